@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.25)
+
+# The version lives once, in include/csg/version.hpp.
+file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/include/csg/version.hpp" _csg_ver REGEX "^#define CSG_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(_part MAJOR MINOR PATCH)
+  string(REGEX REPLACE ".*CSG_VERSION_${_part} ([0-9]+).*" "\\1" CSG_VERSION_${_part} "${_csg_ver}")
+endforeach()
+
+project(csg
+  VERSION ${CSG_VERSION_MAJOR}.${CSG_VERSION_MINOR}.${CSG_VERSION_PATCH}
+  DESCRIPTION "Commonsense scene graphs for target localization and object search"
+  LANGUAGES CXX)
+
+# Tests, benchmarks and tools default on only when libcsg is the top-level project.
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(CSG_MASTER_PROJECT ON)
+else()
+  set(CSG_MASTER_PROJECT OFF)
+endif()
+
+option(CSG_BUILD_TESTS "Build libcsg's tests" ${CSG_MASTER_PROJECT})
+option(CSG_BUILD_BENCH "Build libcsg's benchmarks" ${CSG_MASTER_PROJECT})
+option(CSG_BUILD_TOOLS "Build the csg-* command-line tools" ${CSG_MASTER_PROJECT})
+option(CSG_INSTALL "Generate install rules" ${CSG_MASTER_PROJECT})
+option(CSG_WARNINGS_AS_ERRORS "Treat warnings as errors on libcsg's own targets" OFF)
+set(CSG_SANITIZE "" CACHE STRING "Sanitizers for libcsg's own targets: '', 'address,undefined' or 'thread'")
+set(CSG_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Folder with the public scene data (see scripts/fetch-data.sh); tests that need it skip when absent")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(CsgTargetOptions)
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+# --- components -------------------------------------------------------------------------------
+# libcsg is built as a few static components so that a broken or unfinished part cannot stop
+# the others from building; consumers only ever see the umbrella target csg::csg.
+add_subdirectory(src)
+
+add_library(csg INTERFACE)
+add_library(csg::csg ALIAS csg)
+target_link_libraries(csg INTERFACE ${CSG_COMPONENTS})
+target_compile_features(csg INTERFACE cxx_std_20)
+
+if(CSG_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+
+if(CSG_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(CSG_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+if(CSG_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(DIRECTORY include/csg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(TARGETS csg ${CSG_COMPONENTS} EXPORT csgTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT csgTargets NAMESPACE csg:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/csg)
+  configure_package_config_file(cmake/csgConfig.cmake.in "${CMAKE_CURRENT_BINARY_DIR}/csgConfig.cmake"
+                                INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/csg)
+  write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/csgConfigVersion.cmake"
+                                   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+  install(FILES "${CMAKE_CURRENT_BINARY_DIR}/csgConfig.cmake" "${CMAKE_CURRENT_BINARY_DIR}/csgConfigVersion.cmake"
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/csg)
+  install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/csg)
+endif()

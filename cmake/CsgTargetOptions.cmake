@@ -1,0 +1,56 @@
+# Per-target options for libcsg's own targets: language level, warnings, sanitizers.
+# Nothing here is set globally, so a consumer's flags stay its own.
+
+function(csg_target_options target)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+                                             -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+                                             -Wnull-dereference -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+    if(CSG_WARNINGS_AS_ERRORS)
+      target_compile_options(${target} PRIVATE -Werror)
+    endif()
+  endif()
+  csg_target_sanitize(${target})
+endfunction()
+
+# Test, bench and tool targets: sanitizers as the library, a lighter warning set.
+function(csg_aux_target_options target)
+  target_compile_features(${target} PRIVATE cxx_std_20)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE -Wall -Wextra)
+  endif()
+  csg_target_sanitize(${target})
+endfunction()
+
+function(csg_target_sanitize target)
+  if(CSG_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=${CSG_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    target_link_options(${target} PUBLIC -fsanitize=${CSG_SANITIZE})
+  endif()
+endfunction()
+
+# csg_add_component(NAME DIRS dir... [DEPS target...] [PUBLIC_LIBS lib...])
+# Every .cpp directly inside the listed src/ folders becomes part of the static library csg_NAME.
+function(csg_add_component name)
+  cmake_parse_arguments(ARG "" "" "DIRS;DEPS;PUBLIC_LIBS" ${ARGN})
+  set(_sources)
+  foreach(_dir IN LISTS ARG_DIRS)
+    file(GLOB _s CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.cpp")
+    list(APPEND _sources ${_s})
+  endforeach()
+  if(NOT _sources)
+    message(STATUS "libcsg component '${name}' has no sources yet; skipped")
+    return()
+  endif()
+  add_library(csg_${name} STATIC ${_sources})
+  add_library(csg::${name} ALIAS csg_${name})
+  set_target_properties(csg_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME csg_${name} POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(csg_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(csg_${name} PUBLIC ${ARG_DEPS} ${ARG_PUBLIC_LIBS})
+  csg_target_options(csg_${name})
+  set(CSG_COMPONENTS ${CSG_COMPONENTS} csg_${name} PARENT_SCOPE)
+endfunction()

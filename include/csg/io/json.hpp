@@ -1,0 +1,91 @@
+#pragma once
+/// @file io/json.hpp
+/// Reading JSON input with errors that name the file and the field, and Eigen <-> JSON.
+///
+/// Every importer reads through JsonField so that a wrong type or a missing key always becomes
+/// `csg::Error{parse, file, "objects[3].box.size", "expected an array of 3 numbers, got a string"}`.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "csg/error.hpp"
+#include "csg/geometry.hpp"
+#include "csg/limits.hpp"
+
+namespace csg::io {
+
+using json = nlohmann::json;
+using ordered_json = nlohmann::ordered_json;
+
+/// Reads a whole file into memory; `.gz` files are inflated. Throws Error(io) if it cannot be
+/// read, Error(limit) if it (or its inflated content) exceeds `limits.max_file_bytes`.
+std::string read_file(const std::string& path, const Limits& limits = {});
+
+/// Parses JSON text. Throws Error(parse) naming `file` and the byte offset on a syntax error,
+/// and Error(parse) for text that is not valid UTF-8.
+json parse_json(std::string_view text, const std::string& file);
+
+/// read_file + parse_json.
+json read_json_file(const std::string& path, const Limits& limits = {});
+
+/// Name of a JSON value's type for messages ("a string", "an object", ...).
+const char* type_name(const json& j) noexcept;
+
+/// A cursor into a JSON document that knows where it is (file + path) for error messages.
+class JsonField {
+ public:
+  JsonField(const json& j, std::string file, std::string path = {}, const Limits* limits = nullptr)
+      : j_(&j), file_(std::move(file)), path_(std::move(path)), limits_(limits) {}
+
+  const json& raw() const noexcept { return *j_; }
+  const std::string& file() const noexcept { return file_; }
+  const std::string& path() const noexcept { return path_; }
+
+  bool is_object() const noexcept { return j_->is_object(); }
+  bool is_array() const noexcept { return j_->is_array(); }
+  bool is_null() const noexcept { return j_->is_null(); }
+
+  /// True if this is an object with a non-null member `key`.
+  bool has(std::string_view key) const;
+  /// The member `key`; throws Error(parse) if this is not an object or `key` is missing.
+  JsonField operator[](std::string_view key) const;
+  /// The member `key` if present and not null.
+  std::optional<JsonField> find(std::string_view key) const;
+  /// Element i of an array.
+  JsonField at(std::size_t i) const;
+  /// Array length; throws Error(parse) if this is not an array. Checks `max` (Error(limit)).
+  std::size_t array_size(std::size_t max = static_cast<std::size_t>(-1)) const;
+
+  /// A finite number. Error(parse) for a non-number, Error(invalid) for NaN / Inf.
+  double number() const;
+  /// An integer (a number with no fractional part that fits in int64).
+  long long integer() const;
+  bool boolean() const;
+  /// A string, at most Limits::max_text_bytes long.
+  std::string string() const;
+  /// `[x, y, z]`.
+  Vec3 vec3() const;
+  /// `[x, y]`.
+  Vec2 vec2() const;
+  /// `{"x": .., "y": .., "z": ..}` (AI2-THOR style).
+  Vec3 xyz() const;
+
+  /// Throws Error(code, file, path, problem).
+  [[noreturn]] void fail(ErrorCode code, const std::string& problem) const;
+  /// Throws Error(parse) "expected <what>, got <type>".
+  [[noreturn]] void expected(const char* what) const;
+
+ private:
+  const json* j_;
+  std::string file_;
+  std::string path_;
+  const Limits* limits_;
+};
+
+/// Eigen -> JSON array.
+inline ordered_json to_json_array(const Vec3& v) { return ordered_json::array({v.x(), v.y(), v.z()}); }
+inline ordered_json to_json_array(const Vec2& v) { return ordered_json::array({v.x(), v.y()}); }
+
+}  // namespace csg::io

@@ -1,0 +1,107 @@
+#pragma once
+/// @file scene.hpp
+/// The scene model: rooms, objects and an optional robot pose, in the library frame
+/// (metres, z up, floor plane (x, y); see geometry.hpp).
+///
+/// Thread-safety: a Scene is a value; concurrent reads are safe, writes need exclusive access.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "csg/geometry.hpp"
+
+namespace csg {
+
+/// Stationary items (furniture, fixtures) are the CSG's nodes; movable objects are targets.
+enum class Role : std::uint8_t { stationary, movable };
+
+/// How an object rests on its parent receptacle.
+enum class Relation : std::uint8_t { none, on, in };
+
+const char* to_string(Role r) noexcept;
+const char* to_string(Relation r) noexcept;
+/// Parses "stationary" / "movable"; returns false on anything else.
+bool parse_role(std::string_view s, Role& out) noexcept;
+/// Parses "none" / "on" / "in"; returns false on anything else.
+bool parse_relation(std::string_view s, Relation& out) noexcept;
+
+/// A room: an id, a type ("kitchen", "living_room", "bedroom", "bathroom", or any other
+/// lower-case snake_case word) and its floor polygon.
+struct Room {
+  std::string id;
+  std::string type;
+  Polygon polygon;
+};
+
+/// One object of a scene.
+struct Object {
+  std::string id;        ///< unique within the scene
+  std::string category;  ///< category name as the source spells it ("CounterTop", "kitchen counter")
+  Vec3 position = Vec3::Zero();  ///< reference point (AI2-THOR pivot, ScanNet centroid)
+  Box box;                       ///< axis-aligned bounding box; the edge rule uses its centre
+  std::optional<double> yaw;     ///< heading about +z in radians, counter-clockwise from +x
+  Role role = Role::stationary;
+  std::string parent;            ///< id of the receptacle it rests on / in; empty if none
+  Relation relation = Relation::none;  ///< relation to `parent` (none iff parent is empty)
+  std::string room;              ///< id of the room it is in; empty if unknown
+  bool openable = false;         ///< a receptacle that can be closed (fridge, drawer, cabinet)
+  bool is_open = false;          ///< current state of an openable receptacle
+  std::string asset;             ///< source asset id, informational
+};
+
+/// A robot pose on the floor plane.
+struct RobotPose {
+  Vec2 position = Vec2::Zero();
+  double yaw = 0.0;  ///< radians, counter-clockwise from +x
+};
+
+/// A scene. Objects are kept in a vector (stable order = file order); lookups by id go
+/// through an index that `reindex()` rebuilds (the loaders call it).
+class Scene {
+ public:
+  std::string id;      ///< scene name ("FloorPlan1", "house_100", "scene0000_00")
+  std::string source;  ///< where it came from ("csg-scene", "ithor", "procthor", "rearrangement", "scannet")
+  std::vector<Room> rooms;
+  std::vector<Object> objects;
+  std::optional<RobotPose> robot;
+
+  /// Rebuilds the id → index maps. Call after changing `objects` or `rooms`.
+  /// Throws csg::Error (invalid) on a duplicate id.
+  void reindex();
+
+  bool has_object(std::string_view id) const;
+  /// Pointer to the object, or nullptr.
+  const Object* find_object(std::string_view id) const;
+  Object* find_object(std::string_view id);
+  /// Reference to the object; throws csg::Error (invalid) if there is none.
+  const Object& get_object(std::string_view id) const;
+  /// Index into `objects`, or -1.
+  std::ptrdiff_t object_index(std::string_view id) const;
+
+  bool has_room(std::string_view id) const;
+  const Room* find_room(std::string_view id) const;
+  const Room& get_room(std::string_view id) const;
+
+  /// The room whose polygon contains `p` (the smallest such room), or nullptr.
+  const Room* room_at(const Vec2& p) const;
+
+  std::size_t count(Role r) const;
+
+ private:
+  std::unordered_map<std::string, std::size_t> object_index_;
+  std::unordered_map<std::string, std::size_t> room_index_;
+};
+
+/// Checks everything the format requires beyond syntax: finite numbers, box sizes >= 0,
+/// unique ids, parents that exist and are not the object itself, no parent cycle, relation
+/// set iff parent set, rooms that exist. Throws csg::Error (invalid) naming `file` and the field.
+void validate(const Scene& scene, const std::string& file = {});
+
+/// Canonical room type: "LivingRoom" / "living room" / "Living_Room" -> "living_room".
+std::string canonical_room_type(std::string_view s);
+
+}  // namespace csg

@@ -1,0 +1,14 @@
+# libcsg's components. Each owns whole folders of src/ (see csg_add_component in cmake/);
+# a component with no sources yet is skipped, so later ones may only depend on earlier ones.
+set(CSG_COMPONENTS)
+
+csg_add_component(core DIRS core io
+  PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
+# Word vectors, sentence encoder, knowledge base, node / edge features (issue 3).
+csg_add_component(text DIRS text DEPS csg_core)
+# The CSG-TL model: layers, forward / backward passes, weights file, training (issue 4).
+csg_add_component(model DIRS model DEPS csg_core)
+# Occupancy grid, A*, Dijkstra, likelihood map, regions and costs (Eq. 5-7, issue 5).
+csg_add_component(nav DIRS nav DEPS csg_core)
+
+set(CSG_COMPONENTS ${CSG_COMPONENTS} PARENT_SCOPE)

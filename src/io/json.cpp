@@ -1,0 +1,211 @@
+#include "csg/io/json.hpp"
+
+#include <zlib.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace csg::io {
+
+namespace {
+
+bool ends_with(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+std::string read_gzip(const std::string& path, const Limits& limits) {
+  gzFile f = gzopen(path.c_str(), "rb");
+  if (!f) throw Error(ErrorCode::io, path, "", "cannot open gzip file for reading");
+  std::string out;
+  char buf[1 << 16];
+  for (;;) {
+    const int n = gzread(f, buf, sizeof buf);
+    if (n < 0) {
+      int err = 0;
+      const std::string msg = gzerror(f, &err);
+      gzclose(f);
+      throw Error(ErrorCode::parse, path, "", "corrupt gzip stream: " + msg);
+    }
+    if (n == 0) break;
+    out.append(buf, static_cast<std::size_t>(n));
+    if (out.size() > limits.max_file_bytes) {
+      gzclose(f);
+      throw Error(ErrorCode::limit, path, "",
+                  "inflated size exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+    }
+  }
+  // gzread returns 0 both at a clean end and at a truncated stream; gzclose_r reports the latter.
+  int err = 0;
+  const char* msg = gzerror(f, &err);
+  const std::string tail = (err != Z_OK && err != Z_STREAM_END && msg) ? msg : "";
+  const int rc = gzclose(f);
+  if (!tail.empty() || rc == Z_BUF_ERROR)
+    throw Error(ErrorCode::parse, path, "", "truncated gzip stream" + (tail.empty() ? "" : ": " + tail));
+  return out;
+}
+
+bool valid_utf8(std::string_view s, std::size_t& bad_at) {
+  const auto* p = reinterpret_cast<const unsigned char*>(s.data());
+  const std::size_t n = s.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned char c = p[i];
+    std::size_t len = 0;
+    if (c < 0x80) len = 1;
+    else if ((c >> 5) == 0x6) len = 2;
+    else if ((c >> 4) == 0xE) len = 3;
+    else if ((c >> 3) == 0x1E) len = 4;
+    else { bad_at = i; return false; }
+    if (i + len > n) { bad_at = i; return false; }
+    for (std::size_t k = 1; k < len; ++k)
+      if ((p[i + k] >> 6) != 0x2) { bad_at = i; return false; }
+    i += len;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string read_file(const std::string& path, const Limits& limits) {
+  if (ends_with(path, ".gz")) return read_gzip(path, limits);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorCode::io, path, "", "cannot open file for reading (does it exist?)");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw Error(ErrorCode::io, path, "", "cannot determine file size (is it a directory?)");
+  if (static_cast<unsigned long long>(size) > limits.max_file_bytes)
+    throw Error(ErrorCode::limit, path, "",
+                "file size " + std::to_string(size) + " exceeds the limit of " + std::to_string(limits.max_file_bytes) +
+                    " bytes");
+  in.seekg(0, std::ios::beg);
+  std::string out(static_cast<std::size_t>(size), '\0');
+  if (size > 0 && !in.read(out.data(), size)) throw Error(ErrorCode::io, path, "", "read failed");
+  return out;
+}
+
+json parse_json(std::string_view text, const std::string& file) {
+  std::size_t bad = 0;
+  if (!valid_utf8(text, bad))
+    throw Error(ErrorCode::parse, file, "", "not valid UTF-8 at byte " + std::to_string(bad));
+  try {
+    return json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    std::string what = e.what();
+    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
+    const auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) what = "the file is empty";
+    throw Error(ErrorCode::parse, file, "", "malformed JSON (" + what + ")");
+  }
+}
+
+json read_json_file(const std::string& path, const Limits& limits) { return parse_json(read_file(path, limits), path); }
+
+const char* type_name(const json& j) noexcept {
+  switch (j.type()) {
+    case json::value_t::null: return "null";
+    case json::value_t::object: return "an object";
+    case json::value_t::array: return "an array";
+    case json::value_t::string: return "a string";
+    case json::value_t::boolean: return "a boolean";
+    case json::value_t::number_integer:
+    case json::value_t::number_unsigned:
+    case json::value_t::number_float: return "a number";
+    case json::value_t::binary: return "binary data";
+    case json::value_t::discarded: break;
+  }
+  return "an invalid value";
+}
+
+void JsonField::fail(ErrorCode code, const std::string& problem) const { throw Error(code, file_, path_, problem); }
+
+void JsonField::expected(const char* what) const {
+  fail(ErrorCode::parse, std::string("expected ") + what + ", got " + type_name(*j_));
+}
+
+bool JsonField::has(std::string_view key) const {
+  if (!j_->is_object()) return false;
+  const auto it = j_->find(key);
+  return it != j_->end() && !it->is_null();
+}
+
+JsonField JsonField::operator[](std::string_view key) const {
+  if (!j_->is_object()) expected("an object");
+  const auto it = j_->find(key);
+  const std::string child = path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  if (it == j_->end()) throw Error(ErrorCode::parse, file_, child, "required field is missing");
+  return JsonField(*it, file_, child, limits_);
+}
+
+std::optional<JsonField> JsonField::find(std::string_view key) const {
+  if (!j_->is_object()) expected("an object");
+  const auto it = j_->find(key);
+  if (it == j_->end() || it->is_null()) return std::nullopt;
+  return JsonField(*it, file_, path_.empty() ? std::string(key) : path_ + "." + std::string(key), limits_);
+}
+
+JsonField JsonField::at(std::size_t i) const {
+  if (!j_->is_array()) expected("an array");
+  if (i >= j_->size()) fail(ErrorCode::parse, "index " + std::to_string(i) + " out of range");
+  return JsonField((*j_)[i], file_, path_ + "[" + std::to_string(i) + "]", limits_);
+}
+
+std::size_t JsonField::array_size(std::size_t max) const {
+  if (!j_->is_array()) expected("an array");
+  if (j_->size() > max)
+    fail(ErrorCode::limit, "array of " + std::to_string(j_->size()) + " elements exceeds the limit of " +
+                               std::to_string(max));
+  return j_->size();
+}
+
+double JsonField::number() const {
+  if (!j_->is_number()) expected("a number");
+  const double v = j_->get<double>();
+  if (!std::isfinite(v)) fail(ErrorCode::invalid, "number is not finite");
+  return v;
+}
+
+long long JsonField::integer() const {
+  if (!j_->is_number()) expected("an integer");
+  if (j_->is_number_integer()) return j_->get<long long>();
+  if (j_->is_number_unsigned()) {
+    const auto u = j_->get<unsigned long long>();
+    if (u > static_cast<unsigned long long>(std::numeric_limits<long long>::max())) fail(ErrorCode::invalid, "integer too large");
+    return static_cast<long long>(u);
+  }
+  const double v = j_->get<double>();
+  if (!std::isfinite(v) || v != std::floor(v) || std::abs(v) > 9e15) expected("an integer");
+  return static_cast<long long>(v);
+}
+
+bool JsonField::boolean() const {
+  if (!j_->is_boolean()) expected("a boolean");
+  return j_->get<bool>();
+}
+
+std::string JsonField::string() const {
+  if (!j_->is_string()) expected("a string");
+  const auto& s = j_->get_ref<const std::string&>();
+  const std::size_t max = limits_ ? limits_->max_text_bytes : Limits{}.max_text_bytes;
+  if (s.size() > max)
+    fail(ErrorCode::limit, "string of " + std::to_string(s.size()) + " bytes exceeds the limit of " + std::to_string(max));
+  return s;
+}
+
+Vec3 JsonField::vec3() const {
+  if (!j_->is_array() || j_->size() != 3) expected("an array of 3 numbers");
+  return Vec3(at(0).number(), at(1).number(), at(2).number());
+}
+
+Vec2 JsonField::vec2() const {
+  if (!j_->is_array() || j_->size() != 2) expected("an array of 2 numbers");
+  return Vec2(at(0).number(), at(1).number());
+}
+
+Vec3 JsonField::xyz() const {
+  if (!j_->is_object()) expected("an object {\"x\", \"y\", \"z\"}");
+  return Vec3((*this)["x"].number(), (*this)["y"].number(), (*this)["z"].number());
+}
+
+}  // namespace csg::io

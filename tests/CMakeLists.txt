@@ -1,0 +1,44 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Helpers every test may use: data locations, skipping without ../shared, running tools.
+file(GLOB _support CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+add_library(csg_test_support STATIC ${_support})
+target_include_directories(csg_test_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/support")
+target_link_libraries(csg_test_support PUBLIC csg::csg GTest::gtest)
+target_compile_definitions(csg_test_support PUBLIC
+  CSG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CSG_DEFAULT_DATA_DIR="${CSG_DATA_DIR}"
+  CSG_BINARY_DIR="${PROJECT_BINARY_DIR}"
+  CSG_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
+csg_aux_target_options(csg_test_support)
+
+# csg_add_test_suite(NAME DIRS dir... [LIBS lib...]): one gtest binary per folder set,
+# each TEST registered with CTest on its own (label = NAME).
+function(csg_add_test_suite name)
+  cmake_parse_arguments(ARG "" "" "DIRS;LIBS;LABELS" ${ARGN})
+  set(_sources)
+  foreach(_dir IN LISTS ARG_DIRS)
+    file(GLOB _s CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${_dir}/*.cpp")
+    list(APPEND _sources ${_s})
+  endforeach()
+  if(NOT _sources)
+    return()
+  endif()
+  add_executable(csg_test_${name} ${_sources})
+  target_link_libraries(csg_test_${name} PRIVATE csg_test_support GTest::gtest_main ${ARG_LIBS})
+  csg_aux_target_options(csg_test_${name})
+  gtest_discover_tests(csg_test_${name} PROPERTIES LABELS "${name};${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
+endfunction()
+
+csg_add_test_suite(core DIRS unit/core LABELS unit)
+csg_add_test_suite(io DIRS unit/io LABELS unit)
+csg_add_test_suite(functional DIRS functional LABELS functional)
+if(TARGET csg-build)
+  add_dependencies(csg_test_functional csg-build)
+endif()
+foreach(_comp text model nav)
+  if(TARGET csg_${_comp})
+    csg_add_test_suite(${_comp} DIRS unit/${_comp} LABELS unit)
+  endif()
+endforeach()

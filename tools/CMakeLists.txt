@@ -1,0 +1,24 @@
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+
+# Options, logging and the exception -> exit code mapping shared by every tool.
+file(GLOB _common CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp")
+add_library(csg_tools_common STATIC ${_common})
+target_include_directories(csg_tools_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(csg_tools_common PUBLIC csg::csg CLI11::CLI11 spdlog::spdlog)
+csg_aux_target_options(csg_tools_common)
+
+# Every folder tools/csg-*/ with a main.cpp is one tool.
+file(GLOB _tool_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/csg-*")
+foreach(_dir IN LISTS _tool_dirs)
+  if(IS_DIRECTORY "${_dir}" AND EXISTS "${_dir}/main.cpp")
+    get_filename_component(_tool "${_dir}" NAME)
+    file(GLOB _src CONFIGURE_DEPENDS "${_dir}/*.cpp")
+    add_executable(${_tool} ${_src})
+    target_link_libraries(${_tool} PRIVATE csg_tools_common)
+    csg_aux_target_options(${_tool})
+    if(CSG_INSTALL)
+      install(TARGETS ${_tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    endif()
+  endif()
+endforeach()
