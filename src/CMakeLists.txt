@@ -10,5 +10,8 @@ csg_add_component(text DIRS text DEPS csg_core)
 csg_add_component(model DIRS model DEPS csg_core)
 # Occupancy grid, A*, Dijkstra, likelihood map, regions and costs (Eq. 5-7, issue 5).
 csg_add_component(nav DIRS nav DEPS csg_core)
+# OpenAI-compatible chat-completions client, prompts, reply cache (issue 3, "LLM client").
+find_package(CURL REQUIRED)
+csg_add_component(llm DIRS llm DEPS csg_core PUBLIC_LIBS CURL::libcurl)
 
 set(CSG_COMPONENTS ${CSG_COMPONENTS} PARENT_SCOPE)

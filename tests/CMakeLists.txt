@@ -34,11 +34,38 @@ endfunction()
 csg_add_test_suite(core DIRS unit/core LABELS unit)
 csg_add_test_suite(io DIRS unit/io LABELS unit)
 csg_add_test_suite(functional DIRS functional LABELS functional)
-if(TARGET csg-build)
+if(TARGET csg_test_functional AND TARGET csg-build)
   add_dependencies(csg_test_functional csg-build)
 endif()
-foreach(_comp text model nav)
+foreach(_comp text model nav llm)
   if(TARGET csg_${_comp})
     csg_add_test_suite(${_comp} DIRS unit/${_comp} LABELS unit)
   endif()
 endforeach()
+
+# The llm tests run a real HTTP server on loopback (cpp-httplib). Debian's libcpp-httplib-dev has
+# no CMake package, only pkg-config (and a compiled library whose ABI depends on its -D flags).
+if(TARGET csg_test_llm)
+  find_package(httplib QUIET)
+  if(TARGET httplib::httplib)
+    target_link_libraries(csg_test_llm PRIVATE httplib::httplib)
+  else()
+    find_package(PkgConfig REQUIRED)
+    pkg_check_modules(CPPHTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+    target_link_libraries(csg_test_llm PRIVATE PkgConfig::CPPHTTPLIB)
+  endif()
+endif()
+
+# --- CSG-TL parity with a plain-PyTorch reference (task E / issue 4; owned by the model part) ----
+# The driver writes random models + inputs + C++ outputs; the script recomputes them in PyTorch.
+# The script exits 77 (skipped) when torch cannot be imported.
+set(CSG_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with torch, for the model parity test")
+if(TARGET csg_model)
+  add_executable(csg_model_parity_driver "${CMAKE_CURRENT_SOURCE_DIR}/python/parity_driver.cpp")
+  target_link_libraries(csg_model_parity_driver PRIVATE csg::csg)
+  csg_aux_target_options(csg_model_parity_driver)
+  add_test(NAME model_pytorch_parity
+           COMMAND ${CSG_PYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/python/check_parity.py"
+                   --driver $<TARGET_FILE:csg_model_parity_driver>)
+  set_tests_properties(model_pytorch_parity PROPERTIES SKIP_RETURN_CODE 77 LABELS "model;parity" TIMEOUT 300)
+endif()

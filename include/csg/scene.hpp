@@ -51,6 +51,7 @@ struct Object {
   bool openable = false;         ///< a receptacle that can be closed (fridge, drawer, cabinet)
   bool is_open = false;          ///< current state of an openable receptacle
   std::string asset;             ///< source asset id, informational
+  std::string name;              ///< source instance name (AI2-THOR "Bowl_21eb5c01"), informational; may be empty
 };
 
 /// A robot pose on the floor plane.

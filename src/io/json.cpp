@@ -97,6 +97,13 @@ json parse_json(std::string_view text, const std::string& file) {
     if (pos != std::string::npos) what = what.substr(pos + 2);
     if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) what = "the file is empty";
     throw Error(ErrorCode::parse, file, "", "malformed JSON (" + what + ")");
+  } catch (const json::exception& e) {
+    // Out-of-range literals such as 1e400 (nlohmann's out_of_range.406): well-formed, but no
+    // finite number, which is what every numeric field requires.
+    std::string what = e.what();
+    const auto pos = what.find("] ");
+    if (pos != std::string::npos) what = what.substr(pos + 2);
+    throw Error(ErrorCode::invalid, file, "", "number out of range (" + what + ")");
   }
 }
 

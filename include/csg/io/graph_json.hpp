@@ -1,0 +1,22 @@
+#pragma once
+/// @file io/graph_json.hpp
+/// The csg-graph output of csg-build: nodes, Eq. (1) edges with their reasons and geometry, and
+/// the ground-truth links of every movable object (docs/graph-format.md).
+
+#include <vector>
+
+#include "csg/edge_rule.hpp"
+#include "csg/graph.hpp"
+#include "csg/io/json.hpp"
+#include "csg/scene.hpp"
+
+namespace csg::io {
+
+inline constexpr std::string_view kGraphFormat = "csg-graph";
+inline constexpr int kGraphFormatVersion = 1;
+
+/// Serialises a graph (each undirected pair once, src < dst) and the targets' links.
+ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const std::vector<TargetLinks>& targets,
+                           const EdgeRuleOptions& rule);
+
+}  // namespace csg::io

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs what libcsg needs from Debian's packages, and only what is missing (idempotent).
+#   scripts/install-deps.sh            # build + run
+#   scripts/install-deps.sh --test     # also what the tests need (PyTorch reference, sanitizers, fuzzing)
+set -euo pipefail
+
+packages=(build-essential cmake pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
+          zlib1g-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev libcpp-httplib-dev)
+if [[ "${1:-}" == "--test" ]]; then
+  # python3-torch: the independent PyTorch reference of the model; clang-14 + libclang-rt-14-dev:
+  # libFuzzer harnesses and sanitizer runtimes.
+  packages+=(python3 python3-numpy python3-torch clang-14 libclang-rt-14-dev)
+fi
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]} == 0)); then
+  exit 0
+fi
+echo "install-deps: installing ${missing[*]}" >&2
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

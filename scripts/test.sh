@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# The test command: installs what is missing, builds everything, runs every test.
+#   scripts/test.sh [build-folder]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build="${1:-build}"
+scripts/install-deps.sh --test
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release
+cmake --build "$build" -j "$(nproc)"
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)"

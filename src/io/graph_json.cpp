@@ -1,0 +1,46 @@
+#include "csg/io/graph_json.hpp"
+
+namespace csg::io {
+
+namespace {
+ordered_json reason_list(std::uint8_t r) {
+  ordered_json a = ordered_json::array();
+  if (r & kReasonDistance) a.push_back("distance");
+  if (r & kReasonReceptacle) a.push_back("receptacle");
+  if (r & kReasonNearest) a.push_back("nearest");
+  return a;
+}
+}  // namespace
+
+ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const std::vector<TargetLinks>& targets,
+                           const EdgeRuleOptions& rule) {
+  ordered_json doc;
+  doc["header"] = {{"format", kGraphFormat}, {"version", kGraphFormatVersion}};
+  doc["scene"] = scene.id;
+  doc["edge_rule"] = {{"d_thre", rule.d_thre}, {"metric", to_string(rule.metric)}, {"nearest_fallback", rule.nearest_fallback}};
+  ordered_json nodes = ordered_json::array();
+  for (const GraphNode& n : graph.nodes())
+    nodes.push_back({{"id", n.id}, {"category", n.category}, {"center", to_json_array(n.center)}});
+  doc["nodes"] = std::move(nodes);
+  ordered_json edges = ordered_json::array();
+  for (const GraphEdge& e : graph.edges()) {
+    if (e.src > e.dst) continue;
+    ordered_json j = {{"src", e.src}, {"dst", e.dst}, {"reasons", reason_list(e.reasons)},
+                      {"distance", e.distance}, {"dz", e.dz}};
+    if (e.relation != EdgeRelation::none) j["relation"] = to_string(e.relation);
+    edges.push_back(std::move(j));
+  }
+  doc["edges"] = std::move(edges);
+  ordered_json tj = ordered_json::array();
+  for (const TargetLinks& t : targets) {
+    const Object& o = scene.objects[t.target];
+    ordered_json links = ordered_json::array();
+    for (std::size_t i = 0; i < t.reasons.size(); ++i)
+      if (t.reasons[i]) links.push_back({{"node", i}, {"reasons", reason_list(t.reasons[i])}});
+    tj.push_back({{"id", o.id}, {"category", o.category}, {"links", std::move(links)}});
+  }
+  doc["targets"] = std::move(tj);
+  return doc;
+}
+
+}  // namespace csg::io

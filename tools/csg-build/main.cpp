@@ -1,0 +1,133 @@
+// csg-build: reads scenes in any supported format, writes csg-scene files and (on request) the
+// commonsense scene graph with every movable object's ground-truth links, and prints a summary.
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "common/batch.hpp"
+#include "common/tool.hpp"
+#include "csg/edge_rule.hpp"
+#include "csg/error.hpp"
+#include "csg/io/atomic_file.hpp"
+#include "csg/io/graph_json.hpp"
+#include "csg/io/load.hpp"
+#include "csg/io/scene_json.hpp"
+
+namespace fs = std::filesystem;
+using namespace csg;
+
+namespace {
+
+struct Totals {
+  std::size_t scenes = 0, rooms = 0, stationary = 0, movable = 0, edges = 0, distance = 0, receptacle = 0, nearest = 0;
+};
+
+/// Where one scene's output goes: `out` ending in .json is a file (only valid for one scene),
+/// anything else a folder.
+std::string output_path(const std::string& out, const std::string& id, const char* suffix, std::size_t n_scenes,
+                        const std::string& input) {
+  if (out.ends_with(".json")) {
+    if (n_scenes != 1)
+      throw Error(ErrorCode::usage, input, "",
+                  "gives " + std::to_string(n_scenes) + " scenes; pass a folder, not a .json file, as the output");
+    return out;
+  }
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw Error(ErrorCode::io, out, "", "cannot create the output folder: " + ec.message());
+  return (fs::path(out) / (tools::file_stem(id) + suffix)).string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Builds commonsense scene graphs (paper Eq. 1) from scenes in any supported format.", "csg-build"};
+  tools::CommonOptions common;
+  tools::add_common_options(app, common, /*batch=*/true);
+
+  std::vector<std::string> inputs;
+  std::string format = "auto", output, graph_out, metric = "center-3d", summary = "text";
+  io::LoadOptions load;
+  EdgeRuleOptions rule;
+  bool no_nearest = false;
+  std::string poses = "both";
+  app.add_option("inputs", inputs, "scene files, folders of them, or ScanNet scan folders")->required();
+  app.add_option("--format", format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet")
+      ->capture_default_str();
+  app.add_option("-o,--output", output, "write csg-scene JSON: a .json file (one scene) or a folder");
+  app.add_option("--graph", graph_out, "write the graph + ground-truth links: a .json file (one scene) or a folder");
+  app.add_option("--asset-db", load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
+  app.add_option("--ithor-rooms", load.ithor_rooms, "folder of iTHOR FloorPlan*_physics.json (rearrangement base rooms)");
+  app.add_option("--scannet-labels", load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scans)");
+  app.add_option("--room-type", load.room_type, "override the room type of single-room inputs");
+  app.add_flag("--keep-structural", load.keep_structural, "keep AI2-THOR Floor entries as objects");
+  app.add_option("--episodes", load.episode_last, "rearrangement: use episodes 0..N of each room (default: all)");
+  app.add_option("--poses", poses, "rearrangement: start, target or both")->check(CLI::IsMember({"start", "target", "both"}));
+  app.add_option("--d-thre", rule.d_thre, "Eq. 1 distance threshold in metres")->capture_default_str();
+  app.add_option("--metric", metric, "Eq. 1 distance: center-3d, center-floor or box-gap")->capture_default_str();
+  app.add_flag("--no-nearest", no_nearest, "disable Eq. 1's nearest-item fallback (clause 3)");
+  app.add_option("--summary", summary, "summary format: text, json or none")->check(CLI::IsMember({"text", "json", "none"}));
+
+  return tools::run_tool(app, argc, argv, common, [&]() -> int {
+    if (!io::parse_input_format(format, load.format)) throw Error(ErrorCode::usage, "", "--format", "unknown format '" + format + "'");
+    if (!parse_distance_metric(metric, rule.metric)) throw Error(ErrorCode::usage, "", "--metric", "unknown metric '" + metric + "'");
+    rule.nearest_fallback = !no_nearest;
+    load.poses_start = poses != "target";
+    load.poses_target = poses != "start";
+
+    std::vector<std::string> files;
+    for (const std::string& in : inputs)
+      for (std::string& f : io::expand_inputs(in)) files.push_back(std::move(f));
+    if (files.empty()) throw Error(ErrorCode::usage, inputs.front(), "", "no scene files found");
+
+    std::vector<Totals> totals(files.size());
+    const auto results = tools::run_items(files.size(), common.threads, common.fail_fast, [&](std::size_t i) {
+      // One loader per worker thread: its caches (asset database, base rooms) are not shared.
+      thread_local std::unique_ptr<io::SceneLoader> loader;
+      if (!loader) loader = std::make_unique<io::SceneLoader>(load);
+      const std::vector<Scene> scenes = loader->load(files[i]);
+      std::ostringstream out;
+      for (const Scene& s : scenes) {
+        const SceneGraph g = build_graph(s, rule, load.limits);
+        const ReasonCounts rc = g.reason_counts();
+        Totals& t = totals[i];
+        ++t.scenes;
+        t.rooms += s.rooms.size();
+        t.stationary += g.num_nodes();
+        t.movable += s.count(Role::movable);
+        t.edges += g.num_edges() / 2;
+        t.distance += rc.distance;
+        t.receptacle += rc.receptacle;
+        t.nearest += rc.nearest;
+        if (!output.empty()) io::save_scene(s, output_path(output, s.id, ".json", scenes.size(), files[i]));
+        if (!graph_out.empty()) {
+          const auto doc = io::graph_to_json(s, g, ground_truth_all(s, g, rule), rule);
+          io::write_file_atomic(output_path(graph_out, s.id, ".graph.json", scenes.size(), files[i]), doc.dump(1) + "\n");
+        }
+        if (summary == "text") {
+          out << s.id << ": rooms " << s.rooms.size() << ", stationary " << g.num_nodes() << ", movable "
+              << s.count(Role::movable) << ", edges " << g.num_edges() / 2 << " (distance " << rc.distance
+              << ", receptacle " << rc.receptacle << ", nearest " << rc.nearest << ")\n";
+        } else if (summary == "json") {
+          io::ordered_json j = {{"scene", s.id}, {"input", files[i]}, {"rooms", s.rooms.size()},
+                                {"stationary", g.num_nodes()}, {"movable", s.count(Role::movable)},
+                                {"edges", g.num_edges() / 2},
+                                {"reasons", {{"distance", rc.distance}, {"receptacle", rc.receptacle}, {"nearest", rc.nearest}}}};
+          out << j.dump() << '\n';
+        }
+      }
+      return out.str();
+    });
+    const int code = tools::report_items("csg-build", results, common.fail_fast);
+    Totals sum;
+    for (const Totals& t : totals) {
+      sum.scenes += t.scenes; sum.rooms += t.rooms; sum.stationary += t.stationary; sum.movable += t.movable;
+      sum.edges += t.edges; sum.distance += t.distance; sum.receptacle += t.receptacle; sum.nearest += t.nearest;
+    }
+    if (summary == "text" && sum.scenes > 1)
+      std::cout << "total: " << sum.scenes << " scenes, rooms " << sum.rooms << ", stationary " << sum.stationary
+                << ", movable " << sum.movable << ", edges " << sum.edges << " (distance " << sum.distance
+                << ", receptacle " << sum.receptacle << ", nearest " << sum.nearest << ")\n";
+    return code;
+  });
+}
