@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
 
 #include "csg/io/json.hpp"
 #include "csg/io/scene_json.hpp"
@@ -136,6 +137,57 @@ TEST(CsgBuild, BatchKeepsGoodInputsAndFailsAtTheEnd) {
 TEST(CsgBuild, UsageErrorsExitWith2) {
   EXPECT_EQ(run(build_cmd("")).exit_code, 2);
   EXPECT_EQ(run(build_cmd("x.json --metric manhattan")).exit_code, 2);
+}
+
+}  // namespace
+
+namespace {
+
+// A ScanNet scan folder (the fixture of tests/data/scannet) with its PLY replaced.
+struct ScanCopy {
+  TempDir tmp;
+  fs::path scan;
+  explicit ScanCopy(const std::function<std::string(std::string)>& edit_ply) {
+    const fs::path src = source_dir() / "tests/data/scannet/scene0999_00";
+    scan = tmp / "scene0999_00";
+    fs::create_directory(scan);
+    for (const auto& e : fs::directory_iterator(src)) fs::copy_file(e.path(), scan / e.path().filename());
+    const fs::path ply = scan / "scene0999_00_vh_clean_2.ply";
+    write_text(ply, edit_ply(read_text(ply)));
+  }
+  std::string cmd(const std::string& extra) const {
+    return build_cmd(quote(scan.string()) + " --scannet-labels " +
+                     quote((source_dir() / "tests/data/scannet/scannetv2-labels.fixture.tsv").string()) + " " + extra);
+  }
+};
+
+TEST(CsgBuild, ImportsTheScanNetFixture) {
+  ScanCopy s([](std::string ply) { return ply; });
+  const RunResult r = run(s.cmd("-o " + quote((s.tmp / "out.json").string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("scene0999_00: rooms 1"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(s.tmp / "out.json"));
+}
+
+TEST(CsgBuild, PlyWhoseHeaderLiesIsRejected) {
+  // A header claiming 10^12 vertices: refused before any allocation, as a limit.
+  ScanCopy huge([](std::string ply) {
+    const auto pos = ply.find("element vertex 80");
+    ply.replace(pos, 17, "element vertex 1000000000000");
+    return ply;
+  });
+  const std::string out = (huge.tmp / "out.json").string();
+  RunResult r = run(huge.cmd("-o " + quote(out)));
+  EXPECT_EQ(r.exit_code, 7) << r.err;
+  EXPECT_NE(r.err.find("_vh_clean_2.ply"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("vertex"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // A header whose counts exceed the bytes that follow it: a truncated file.
+  ScanCopy cut([](std::string ply) { return ply.substr(0, ply.size() - 500); });
+  r = run(cut.cmd("-o " + quote((cut.tmp / "out.json").string())));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("_vh_clean_2.ply"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(cut.tmp / "out.json"));
 }
 
 }  // namespace

@@ -1,0 +1,70 @@
+#pragma once
+/// @file io/ithor.hpp
+/// Importer for AI2-THOR object metadata (`controller.last_event.metadata["objects"]`), e.g. the
+/// 120 iTHOR rooms `FloorPlan*_physics.json`. Coordinates are converted from Unity (y up) to the
+/// library frame: map (x, y) = Unity (x, z), up z = Unity y; yaw = 90° − rotation.y (radians).
+///
+/// Mapping: objectId → id, objectType → category, name → name, assetId → asset, position →
+/// position, axisAlignedBoundingBox (center, size) → box, rotation.y → yaw, pickupable → movable
+/// (everything else stationary), openable / isOpen → openable / is_open. One room "room" whose
+/// type comes from the FloorPlan number (ithor_room_type) and whose polygon is the footprint of
+/// the Floor's box (of all boxes if there is no Floor); every object is in it.
+///
+/// **Structural entries** (objectType Floor, Wall, Ceiling) are not objects by default; with
+/// keep_structural they are kept as stationary objects. Either way they are never a parent: an
+/// object resting on the floor has no parent receptacle.
+///
+/// **Several parentReceptacles**: self and structural parents are dropped, and so is a movable
+/// (pickupable) parent of a stationary object (a mug cannot hold up a cabinet); a parent whose box top
+/// lies above the object's box centre while not containing that centre cannot be holding it up
+/// and is dropped too. Each survivor fits "in" (object centre inside its box) or "on"; the primary
+/// parent is then chosen by csg::choose_support (support.hpp): the smallest containing box, unless
+/// a surface nested inside that box is closer; else the "on" parent whose top is closest to the
+/// object's bottom. If every parent is dropped the object has none. The relation is box_relation().
+///
+/// Errors: Error(parse) for wrong types / missing fields, Error(invalid) for non-finite numbers,
+/// negative sizes, duplicate objectIds, a parentReceptacles entry that is no object of the file,
+/// or a parent cycle left after the rule above; each names the file and the field
+/// (`[3].parentReceptacles[1]`, `["Mug|+00.1|..."].objectId`, `objects[2].axisAlignedBoundingBox`).
+
+#include <string>
+
+#include "csg/io/json.hpp"
+#include "csg/limits.hpp"
+#include "csg/scene.hpp"
+
+namespace csg::io {
+
+/// Options shared by the AI2-THOR family of importers (iTHOR, ProcTHOR).
+struct ThorImportOptions {
+  Limits limits;
+  std::string scene_id;          ///< overrides the id derived from the file name ("FloorPlan1", "house_100")
+  std::string room_type;         ///< overrides the room type (of every room)
+  bool keep_structural = false;  ///< keep Floor (and any Wall / Ceiling entries) as stationary objects
+};
+
+/// Unity (x, y up, z) → library (x, y, z up): (x, z, y). Also converts sizes.
+inline Vec3 unity_to_library(const Vec3& u) { return Vec3(u.x(), u.z(), u.y()); }
+/// Unity yaw θ (degrees about +y, clockwise seen from above, 0 = facing +z) → library yaw
+/// (radians, counter-clockwise from +x, wrapped to (-π, π]).
+double unity_yaw_to_library(double theta_deg);
+
+/// Room type of an iTHOR FloorPlan number (1-30 kitchen, 201-230 living_room, 301-330 bedroom,
+/// 401-430 bathroom); empty if none.
+std::string ithor_room_type(int floorplan);
+
+/// True for the objectTypes treated as structure, not furniture: Floor, Wall, Ceiling.
+bool is_structural_type(std::string_view object_type);
+
+/// Scene id of an AI2-THOR file name: folders, ".json"/".gz" and a trailing "_physics" are removed
+/// ("rooms/FloorPlan1_physics.json" → "FloorPlan1").
+std::string thor_scene_id_from_path(const std::string& path);
+
+/// Reads `path` (.json or .json.gz) and imports it with import_ithor_json().
+Scene import_ithor(const std::string& path, const ThorImportOptions& opts = {});
+
+/// Imports AI2-THOR object metadata: a JSON list of objects, a dict keyed by objectId, or a whole
+/// metadata dict with an "objects" list. `file` names the source in errors and gives the scene id.
+Scene import_ithor_json(const json& objects, const std::string& file, const ThorImportOptions& opts = {});
+
+}  // namespace csg::io

@@ -1,0 +1,64 @@
+#pragma once
+/// @file model/weights_file.hpp
+/// The "csg-model" weights file (docs/model-format.md): architecture, feature configuration,
+/// named float32 tensors, their SHA-256, and self-test cases re-run on load.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "csg/limits.hpp"
+#include "csg/model/graph_input.hpp"
+#include "csg/model/model.hpp"
+
+namespace csg::model {
+
+/// Format version written by save(); load() accepts exactly this version.
+inline constexpr std::uint32_t kWeightsFormatVersion = 1;
+
+/// One self-test of a weights file: an input and the probabilities computed when it was saved.
+struct ModelTestCase {
+  GraphInput input;
+  std::vector<float> expected;
+};
+
+/// A loaded weights file.
+struct LoadedModel {
+  Model model;
+  nlohmann::ordered_json features;     ///< the caller's feature configuration, as saved
+  std::vector<ModelTestCase> tests;
+  std::string sha256;                  ///< hex digest of the tensor bytes
+};
+
+/// Writes `model` to `path` atomically (temp file + rename). The outputs of `tests` are computed
+/// now and stored with them. `features` must be a JSON object (Error(invalid) otherwise).
+void save_model(const std::string& path, const Model& model, const nlohmann::ordered_json& features,
+                const std::vector<GraphInput>& tests);
+
+/// Reads a weights file. Wrong magic or version -> Error(version); malformed -> Error(parse);
+/// a tensor of the wrong shape -> Error(invalid) naming it. With `verify`, recomputes the
+/// SHA-256 and re-runs the test cases: a mismatch -> Error(verify) with the case, the position
+/// and both values (tolerance 1e-4 relative + 1e-6 absolute, for other compilers / CPUs).
+LoadedModel load_model(const std::string& path, bool verify = true, const Limits& limits = {});
+
+/// Options of random_graph_input().
+struct RandomGraphOptions {
+  int num_nodes = 8;
+  int max_degree = 4;        ///< each node links to up to this many others (both directions)
+  int table_rows = 6;        ///< U
+  bool isolated_node = true; ///< node 0 gets no scene edge (exercises the empty softmax)
+  float scale = 1.0f;        ///< features uniform in ±scale
+};
+
+/// A reproducible random input that fits `cfg` (for tests, parity checks and file self-tests).
+GraphInput random_graph_input(const ModelConfig& cfg, const RandomGraphOptions& opt, std::uint64_t seed);
+
+/// JSON form of a GraphInput (as stored in test cases and in the parity dumps).
+nlohmann::ordered_json graph_input_to_json(const GraphInput& in);
+/// Inverse of graph_input_to_json(); errors name `file` and the field under `path`.
+GraphInput graph_input_from_json(const nlohmann::json& j, const std::string& file, const std::string& path,
+                                 const Limits& limits = {});
+
+}  // namespace csg::model

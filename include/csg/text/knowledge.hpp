@@ -1,0 +1,110 @@
+#pragma once
+/// @file text/knowledge.hpp
+/// The commonsense knowledge base "csg-knowledge" v1 (docs/knowledge-format.md): per category a
+/// location and a usage text, per unordered category pair a geometric and a functional text;
+/// the texts behind the node features [x_cat, x_loc, x_usage] and edge features [e_geo, e_fun]
+/// of paper Sec. IV-A.
+///
+/// Every name given to a lookup is normalised first (normalize_name(): "CounterTop",
+/// "counter_top" and "counter top" are the same category) and resolves through aliases.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "csg/limits.hpp"
+
+namespace csg::text {
+
+/// The format name and version this libcsg reads and writes.
+inline constexpr const char* kKnowledgeFormat = "csg-knowledge";
+inline constexpr int kKnowledgeVersion = 1;
+
+/// Knowledge about one category.
+struct CategoryKnowledge {
+  std::string key;                   ///< normalised name
+  std::vector<std::string> aliases;  ///< normalised alternative names
+  std::string location;              ///< rooms and surfaces where it is usually found
+  std::string usage;                 ///< what it is used for
+};
+
+/// Knowledge about an unordered pair of categories (a, b are category keys; a may equal b).
+struct PairKnowledge {
+  std::string a;
+  std::string b;
+  std::string geometric;   ///< how the two are usually placed relative to each other
+  std::string functional;  ///< how they relate in use
+};
+
+/// What to do when a merged category or pair already exists.
+enum class MergePolicy {
+  error,     ///< Error(invalid) naming the duplicate
+  override,  ///< the later entry replaces the earlier one
+  keep,      ///< the earlier entry stays (used to fill gaps only)
+};
+
+/// Categories and pairs, with lookup by any normalised name or alias.
+class KnowledgeBase {
+ public:
+  /// Reads one file and validates it on its own (pair endpoints must be categories of the file).
+  /// Throws Error(io) if unreadable, Error(version) for another format or version, Error(parse)
+  /// for a wrong type (`categories.mug.location: expected a string`), Error(invalid) for a key
+  /// that is not normalised, a duplicate alias or pair, an empty text or an unknown endpoint.
+  static KnowledgeBase load(const std::string& path, const Limits& limits = {});
+  /// Reads several files, merges them in order with `policy`, then validates the result (so a
+  /// file of pairs may refer to the categories of another file).
+  static KnowledgeBase load(const std::vector<std::string>& paths, MergePolicy policy = MergePolicy::error,
+                            const Limits& limits = {});
+  /// Parses a document (no cross-file checks: call validate()); `file` names it in errors.
+  static KnowledgeBase parse(std::string_view json_text, const std::string& file, const Limits& limits = {});
+
+  /// Adds the categories and pairs of `other`. Duplicates follow `policy`; an alias of one that
+  /// equals a key or alias of another category is always an Error(invalid).
+  void merge(const KnowledgeBase& other, MergePolicy policy = MergePolicy::error);
+  /// Adds or (per policy) replaces one category; its key and aliases are normalised first.
+  void add_category(CategoryKnowledge c, MergePolicy policy = MergePolicy::error);
+  /// Adds or (per policy) replaces one pair; a and b are resolved to category keys if known.
+  void add_pair(PairKnowledge p, MergePolicy policy = MergePolicy::error);
+
+  /// Checks that every pair's endpoints are categories; Error(invalid) naming the pair.
+  void validate() const;
+
+  /// The document (format, version, provenance, categories in insertion order, pairs).
+  std::string to_json() const;
+  /// to_json() written atomically.
+  void save(const std::string& path) const;
+
+  bool has_category(std::string_view name) const { return find_category(name) != nullptr; }
+  /// The category whose key or alias is normalize_name(name), or nullptr.
+  const CategoryKnowledge* find_category(std::string_view name) const;
+  /// find_category() or Error(invalid) "unknown category".
+  const CategoryKnowledge& get_category(std::string_view name) const;
+  /// The key `name` resolves to.
+  std::optional<std::string> resolve(std::string_view name) const;
+  /// The pair of the categories `a` and `b` in either order (names resolved as above), or nullptr.
+  const PairKnowledge* find_pair(std::string_view a, std::string_view b) const;
+
+  const std::vector<CategoryKnowledge>& categories() const noexcept { return categories_; }
+  const std::vector<PairKnowledge>& pairs() const noexcept { return pairs_; }
+  const std::string& provenance() const noexcept { return provenance_; }
+  void set_provenance(std::string p) { provenance_ = std::move(p); }
+  /// Where the entries came from (the loaded files, for messages).
+  const std::string& source() const noexcept { return source_; }
+
+ private:
+  static std::string pair_key(const std::string& a, const std::string& b);
+  void add_category_at(CategoryKnowledge c, MergePolicy policy, const std::string& file, const std::string& field);
+  void add_pair_at(PairKnowledge p, MergePolicy policy, const std::string& file, const std::string& field);
+  void relink();  // re-resolve pair endpoints once all categories are known
+  std::string provenance_;
+  std::string source_;
+  std::vector<CategoryKnowledge> categories_;
+  std::vector<PairKnowledge> pairs_;
+  std::unordered_map<std::string, std::size_t> names_;  // key or alias -> category index
+  std::unordered_map<std::string, std::size_t> pair_index_;
+};
+
+}  // namespace csg::text

@@ -1,0 +1,277 @@
+#!/usr/bin/env python3
+"""List every category name the shipped knowledge base must cover and check that each resolves.
+
+Sources (all under the public data folder, default ../shared/data relative to the repository):
+  1. iTHOR: the "objectType" of every object in ithor/rooms/*.json (118 types).
+  2. ProcTHOR: the keys and objectTypes of procthor/asset-database.json, plus every objectType
+     reachable from the assetIds of procthor/houses/*.json (objects, their children, doors, windows).
+  3. ScanNet: the N (default 200) most frequent raw_category values of
+     scannet_meta/scanrefer/scannetv2-labels.combined.tsv, ranked by the column "count", ties kept in
+     file order.
+
+Each name is normalised as data/knowledge format "csg-knowledge" v1 prescribes (kb-format):
+CamelCase and acronyms split, snake_case and hyphens become spaces, letters and digits split,
+lower case, single spaces. A name resolves if it equals a category key or an alias.
+
+The script also checks the knowledge base itself (format tag, normalised keys and aliases, no alias
+colliding with another key or alias, non-empty texts). Exit status: 0 all good, 1 missing names or
+an invalid knowledge base, 2 usage / unreadable input. Python 3 standard library only.
+"""
+
+import argparse
+import csv
+import glob
+import json
+import os
+import re
+import sys
+
+# Boundaries inside a CamelCase word: "counterTop" (lower|digit -> upper), "TVStand" (the last
+# capital of an acronym starts the next word), and letter <-> digit ("Shelf2").
+_CAMEL = [
+    (re.compile(r"([a-z])([A-Z])"), r"\1 \2"),
+    (re.compile(r"([A-Z]+)([A-Z][a-z])"), r"\1 \2"),
+    (re.compile(r"([A-Za-z])([0-9])"), r"\1 \2"),
+    (re.compile(r"([0-9])([A-Za-z])"), r"\1 \2"),
+]
+
+
+def normalise(name):
+    """Normalised category name: lower-case words joined by single spaces."""
+    s = name
+    for pattern, repl in _CAMEL:
+        s = pattern.sub(repl, s)
+    # Underscores, hyphens and any other punctuation separate words.
+    s = re.sub(r"[^A-Za-z0-9]+", " ", s)
+    return " ".join(s.lower().split())
+
+
+# The examples of kb-format.md, checked by --self-test.
+_NORMALISE_EXAMPLES = {
+    "CounterTop": "counter top", "TVStand": "tv stand", "ShowerCurtain": "shower curtain",
+    "CD": "cd", "HousePlant": "house plant", "kitchen_counter": "kitchen counter",
+    "Shelf2": "shelf 2", "trash-can": "trash can", "  Paper   Towel ": "paper towel",
+    "wardrobe ": "wardrobe", "ArmChair": "arm chair", "Doorframe": "doorframe",
+}
+
+
+def self_test():
+    bad = [(raw, normalise(raw), want) for raw, want in _NORMALISE_EXAMPLES.items()
+           if normalise(raw) != want]
+    for raw, got, want in bad:
+        print("self-test: normalise(%r) = %r, expected %r" % (raw, got, want), file=sys.stderr)
+    print("self-test: %d of %d normalisation examples pass"
+          % (len(_NORMALISE_EXAMPLES) - len(bad), len(_NORMALISE_EXAMPLES)), file=sys.stderr)
+    return 1 if bad else 0
+
+
+def die(msg):
+    print("kb-category-list: " + msg, file=sys.stderr)
+    sys.exit(2)
+
+
+def load_json(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f)
+    except OSError as e:
+        die("%s: cannot read: %s" % (path, e.strerror))
+    except json.JSONDecodeError as e:
+        die("%s: line %d column %d: malformed JSON: %s" % (path, e.lineno, e.colno, e.msg))
+
+
+def ithor_types(data):
+    files = sorted(glob.glob(os.path.join(data, "ithor", "rooms", "*.json")))
+    if not files:
+        die("%s: no iTHOR room files" % os.path.join(data, "ithor", "rooms"))
+    types = set()
+    for path in files:
+        rooms = load_json(path)
+        if not isinstance(rooms, dict):
+            die("%s: top level: expected an object keyed by objectId" % path)
+        for oid, obj in rooms.items():
+            t = obj.get("objectType") if isinstance(obj, dict) else None
+            if not isinstance(t, str) or not t:
+                die("%s: %s.objectType: missing or not a string" % (path, oid))
+            types.add(t)
+    return types
+
+
+def procthor_types(data):
+    db_path = os.path.join(data, "procthor", "asset-database.json")
+    db = load_json(db_path)
+    if not isinstance(db, dict):
+        die("%s: top level: expected an object keyed by object type" % db_path)
+    types = set(db)
+    asset_type = {}
+    for key, assets in db.items():
+        if not isinstance(assets, list):
+            die("%s: %s: expected a list of assets" % (db_path, key))
+        for i, a in enumerate(assets):
+            if not isinstance(a, dict) or not isinstance(a.get("objectType"), str):
+                die("%s: %s[%d].objectType: missing or not a string" % (db_path, key, i))
+            types.add(a["objectType"])
+            if isinstance(a.get("assetId"), str):
+                asset_type[a["assetId"]] = a["objectType"]
+
+    unresolved = set()
+
+    def visit(obj, path, where):
+        aid = obj.get("assetId") if isinstance(obj, dict) else None
+        if isinstance(aid, str):
+            if aid in asset_type:
+                types.add(asset_type[aid])
+            else:
+                unresolved.add("%s: %s" % (path, where))
+        for j, child in enumerate((obj.get("children") or []) if isinstance(obj, dict) else []):
+            visit(child, path, "%s.children[%d]" % (where, j))
+
+    houses = sorted(glob.glob(os.path.join(data, "procthor", "houses", "*.json")))
+    if not houses:
+        die("%s: no ProcTHOR house files" % os.path.join(data, "procthor", "houses"))
+    for path in houses:
+        house = load_json(path)
+        for section in ("objects", "doors", "windows"):
+            for i, obj in enumerate(house.get(section) or []):
+                visit(obj, path, "%s[%d]" % (section, i))
+    for u in sorted(unresolved):
+        print("kb-category-list: warning: assetId not in the asset database: " + u, file=sys.stderr)
+    return types
+
+
+def scannet_top(data, n):
+    path = os.path.join(data, "scannet_meta", "scanrefer", "scannetv2-labels.combined.tsv")
+    try:
+        with open(path, encoding="utf-8", newline="") as f:
+            rows = list(csv.DictReader(f, delimiter="\t"))
+    except OSError as e:
+        die("%s: cannot read: %s" % (path, e.strerror))
+    ranked = []
+    for i, row in enumerate(rows):
+        try:
+            count = int(row["count"])
+        except (KeyError, TypeError, ValueError):
+            die("%s: row %d: count: not an integer" % (path, i + 2))
+        raw = row.get("raw_category")
+        if not raw:
+            die("%s: row %d: raw_category: missing" % (path, i + 2))
+        ranked.append((-count, i, raw))
+    ranked.sort()  # by count descending, then file order
+    return [raw for _, _, raw in ranked[:n]]
+
+
+def check_kb(kb_path):
+    """Returns (name -> key map, list of problems) for the knowledge base file."""
+    kb = load_json(kb_path)
+    problems = []
+    if not isinstance(kb, dict):
+        return {}, ["top level: expected an object"]
+    if kb.get("format") != "csg-knowledge":
+        problems.append('format: expected "csg-knowledge"')
+    if kb.get("version") != 1:
+        problems.append("version: expected 1")
+    cats = kb.get("categories")
+    if not isinstance(cats, dict):
+        return {}, problems + ["categories: expected an object"]
+    resolve = {}
+    for key, entry in cats.items():
+        where = "categories.%s" % key
+        if normalise(key) != key:
+            problems.append('%s: key is not normalised (expected "%s")' % (where, normalise(key)))
+        if key in resolve:
+            problems.append("%s: key is already an alias of %s" % (where, resolve[key]))
+        resolve.setdefault(key, key)
+    for key, entry in cats.items():
+        where = "categories.%s" % key
+        if not isinstance(entry, dict):
+            problems.append("%s: expected an object" % where)
+            continue
+        for field in ("location", "usage"):
+            text = entry.get(field)
+            if not isinstance(text, str) or not text.strip():
+                problems.append("%s.%s: missing or empty text" % (where, field))
+            elif not text.isascii():
+                problems.append("%s.%s: not plain ASCII" % (where, field))
+        aliases = entry.get("aliases", [])
+        if not isinstance(aliases, list):
+            problems.append("%s.aliases: expected a list" % where)
+            continue
+        for i, alias in enumerate(aliases):
+            aw = "%s.aliases[%d]" % (where, i)
+            if not isinstance(alias, str) or normalise(alias) != alias or not alias:
+                problems.append("%s: alias %r is not a normalised name" % (aw, alias))
+                continue
+            if alias in resolve:
+                problems.append('%s: "%s" already names %s' % (aw, alias, resolve[alias]))
+                continue
+            resolve[alias] = key
+    return resolve, problems
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    repo = os.path.dirname(here)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("data", nargs="?", default=os.path.join(repo, "..", "shared", "data"),
+                    help="public data folder (default: ../shared/data relative to the repository)")
+    ap.add_argument("--kb", default=os.path.join(repo, "data", "knowledge", "categories.json"),
+                    help="knowledge base file to check (default: data/knowledge/categories.json)")
+    ap.add_argument("--scannet-top", type=int, default=200, metavar="N",
+                    help="how many of the most frequent ScanNet raw categories (default 200)")
+    ap.add_argument("--list", action="store_true",
+                    help="print every required name: normalised name, sources, resolving key")
+    ap.add_argument("--no-check", action="store_true",
+                    help="only list the names (implies --list); do not read the knowledge base")
+    ap.add_argument("--self-test", action="store_true",
+                    help="check the name normalisation against the kb-format examples and exit")
+    args = ap.parse_args()
+    if args.self_test:
+        return self_test()
+    if not os.path.isdir(args.data):
+        die("%s: data folder not found" % args.data)
+    if args.scannet_top < 0:
+        die("--scannet-top: must be >= 0")
+
+    sources = {}  # normalised name -> set of "source:raw name"
+
+    def add(src, raw):
+        sources.setdefault(normalise(raw), set()).add("%s:%s" % (src, raw))
+
+    it = ithor_types(args.data)
+    pt = procthor_types(args.data)
+    sn = scannet_top(args.data, args.scannet_top)
+    for t in it:
+        add("ithor", t)
+    for t in pt:
+        add("procthor", t)
+    for t in sn:
+        add("scannet", t)
+
+    resolve, problems = ({}, []) if args.no_check else check_kb(args.kb)
+    names = sorted(sources)
+    if args.list or args.no_check:
+        for n in names:
+            print("%s\t%s\t%s" % (n, ",".join(sorted(sources[n])), resolve.get(n, "-")))
+    if args.no_check:
+        return 0
+
+    missing = [n for n in names if n not in resolve]
+    kb = load_json(args.kb)
+    cats = kb.get("categories", {}) if isinstance(kb, dict) else {}
+    n_alias = sum(len(e.get("aliases", [])) for e in cats.values() if isinstance(e, dict))
+    covered = len(names) - len(missing)
+    print("required names: %d (iTHOR %d, ProcTHOR %d, ScanNet top %d: %d)"
+          % (len(names), len(it), len(pt), args.scannet_top, len(sn)), file=sys.stderr)
+    print("knowledge base: %d categories, %d aliases" % (len(cats), n_alias), file=sys.stderr)
+    print("coverage: %d / %d = %.1f %%" % (covered, len(names),
+                                            100.0 * covered / len(names) if names else 100.0),
+          file=sys.stderr)
+    for p in problems:
+        print("invalid: %s: %s" % (args.kb, p), file=sys.stderr)
+    for n in missing:
+        print("missing: %s  (%s)" % (n, ", ".join(sorted(sources[n]))), file=sys.stderr)
+    return 1 if missing or problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

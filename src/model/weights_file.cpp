@@ -1,0 +1,348 @@
+#include "csg/model/weights_file.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <set>
+
+#include "csg/error.hpp"
+#include "csg/io/atomic_file.hpp"
+#include "csg/io/json.hpp"
+#include "csg/model/sha256.hpp"
+
+namespace csg::model {
+
+namespace {
+
+using io::JsonField;
+using ojson = nlohmann::ordered_json;
+
+// "csg-model\n\x1a\0": a text-mode transfer or a truncated copy breaks the magic visibly.
+constexpr char kMagic[12] = {'c', 's', 'g', '-', 'm', 'o', 'd', 'e', 'l', '\n', '\x1a', '\0'};
+constexpr std::size_t kPrefix = 12 + 4 + 8;  // magic, u32 version, u64 header length
+constexpr std::size_t kAlign = 64;
+constexpr double kRelTol = 1e-4, kAbsTol = 1e-6;
+
+template <typename T>
+void put_le(std::string& out, T v) {
+  for (std::size_t i = 0; i < sizeof(T); ++i) out += static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xff);
+}
+template <typename T>
+T get_le(const std::string& s, std::size_t at) {
+  std::uint64_t v = 0;
+  for (std::size_t i = 0; i < sizeof(T); ++i) v |= std::uint64_t{static_cast<unsigned char>(s[at + i])} << (8 * i);
+  return static_cast<T>(v);
+}
+
+std::string tensor_bytes(std::span<const float> p) {
+  std::string out(p.size() * 4, '\0');
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto u = std::bit_cast<std::uint32_t>(p[i]);
+    for (std::size_t b = 0; b < 4; ++b) out[4 * i + b] = static_cast<char>((u >> (8 * b)) & 0xff);
+  }
+  return out;
+}
+
+ojson architecture_json(const ModelConfig& c) {
+  ojson a;
+  a["model"] = "CSG-TL";
+  a["node_features"] = c.node_features;
+  a["edge_text_features"] = c.edge_text_features;
+  a["edge_numeric_features"] = c.edge_numeric_features;
+  a["gat"] = {{"layers", 2}, {"heads", c.gat_heads}, {"channels", c.gat_channels}, {"concat", true},
+              {"negative_slope", 0.2}, {"self_loops", true}, {"activation", "elu"}};
+  a["transformer"] = {{"heads", c.tc_heads}, {"channels", c.tc_channels}, {"concat", true},
+                      {"root_weight", true}, {"beta", c.beta}, {"activation", "none"}};
+  a["head"] = {{"input", "[v_hat_t, v_hat_i], v_hat = [v*, v]"}, {"hidden", c.mlp_hidden},
+               {"activation", "relu"}, {"output", "sigmoid"}};
+  a["target_flow"] = to_string(c.flow);
+  return a;
+}
+
+ModelConfig architecture_from_json(const JsonField& a) {
+  ModelConfig c;
+  auto int_of = [](const JsonField& f) {
+    const long long v = f.integer();
+    if (v < 0 || v > 65536) f.fail(ErrorCode::invalid, "must be in 0..65536");
+    return static_cast<int>(v);
+  };
+  auto expect = [](const JsonField& f, const std::string& want) {
+    const std::string got = f.raw().is_string() ? f.string() : f.raw().dump();
+    if (got != want) f.fail(ErrorCode::unsupported, "this build supports only " + want + ", the file has " + got);
+  };
+  if (a["model"].string() != "CSG-TL") a["model"].fail(ErrorCode::unsupported, "expected \"CSG-TL\"");
+  c.node_features = int_of(a["node_features"]);
+  c.edge_text_features = int_of(a["edge_text_features"]);
+  c.edge_numeric_features = int_of(a["edge_numeric_features"]);
+  const auto g = a["gat"];
+  expect(g["layers"], "2");
+  c.gat_heads = int_of(g["heads"]);
+  c.gat_channels = int_of(g["channels"]);
+  expect(g["concat"], "true");
+  expect(g["negative_slope"], "0.2");
+  expect(g["self_loops"], "true");
+  expect(g["activation"], "elu");
+  const auto t = a["transformer"];
+  c.tc_heads = int_of(t["heads"]);
+  c.tc_channels = int_of(t["channels"]);
+  expect(t["concat"], "true");
+  expect(t["root_weight"], "true");
+  c.beta = t["beta"].boolean();
+  expect(t["activation"], "none");
+  const auto h = a["head"];
+  c.mlp_hidden = int_of(h["hidden"]);
+  expect(h["activation"], "relu");
+  expect(h["output"], "sigmoid");
+  const std::string flow = a["target_flow"].string();
+  if (flow == "into_target") c.flow = TargetFlow::into_target;
+  else if (flow == "both_ways") c.flow = TargetFlow::both_ways;
+  else a["target_flow"].fail(ErrorCode::invalid, "expected \"into_target\" or \"both_ways\", got \"" + flow + "\"");
+  c.validate(a.file());
+  return c;
+}
+
+ojson matrix_json(const Eigen::MatrixXf& m) {
+  ojson rows = ojson::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    ojson row = ojson::array();
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+Eigen::MatrixXf matrix_from(const JsonField& f, Eigen::Index cols_if_empty, const Limits& limits) {
+  const std::size_t rows = f.array_size(limits.max_edges);
+  if (rows == 0) return Eigen::MatrixXf(0, cols_if_empty);
+  const std::size_t cols = f.at(0).array_size(65536);
+  Eigen::MatrixXf m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  for (std::size_t r = 0; r < rows; ++r) {
+    const auto row = f.at(r);
+    if (row.array_size(65536) != cols) row.fail(ErrorCode::parse, "expected " + std::to_string(cols) + " numbers");
+    for (std::size_t c = 0; c < cols; ++c)
+      m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = static_cast<float>(row.at(c).number());
+  }
+  return m;
+}
+
+std::vector<std::int32_t> ints_from(const JsonField& f, const Limits& limits) {
+  const std::size_t n = f.array_size(limits.max_edges);
+  std::vector<std::int32_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const long long x = f.at(i).integer();
+    if (x < 0 || x > 0x7fffffff) f.at(i).fail(ErrorCode::invalid, "index out of range");
+    v[i] = static_cast<std::int32_t>(x);
+  }
+  return v;
+}
+
+}  // namespace
+
+ojson graph_input_to_json(const GraphInput& in) {
+  ojson j;
+  j["node_features"] = matrix_json(in.node_features);
+  ojson t = ojson::array();
+  for (Eigen::Index i = 0; i < in.target_features.size(); ++i) t.push_back(in.target_features(i));
+  j["target_features"] = std::move(t);
+  j["edge_src"] = in.edge_src;
+  j["edge_dst"] = in.edge_dst;
+  j["edge_table"] = matrix_json(in.edge_table);
+  j["edge_feature"] = in.edge_feature;
+  j["target_edge_feature"] = in.target_edge_feature;
+  j["edge_numeric"] = matrix_json(in.edge_numeric);
+  return j;
+}
+
+GraphInput graph_input_from_json(const nlohmann::json& j, const std::string& file, const std::string& path,
+                                 const Limits& limits) {
+  const JsonField f(j, file, path, &limits);
+  GraphInput in;
+  const auto tf = f["target_features"];
+  const std::size_t F = tf.array_size(65536);
+  in.target_features.resize(static_cast<Eigen::Index>(F));
+  for (std::size_t i = 0; i < F; ++i) in.target_features(static_cast<Eigen::Index>(i)) = static_cast<float>(tf.at(i).number());
+  in.node_features = matrix_from(f["node_features"], static_cast<Eigen::Index>(F), limits);
+  in.edge_src = ints_from(f["edge_src"], limits);
+  in.edge_dst = ints_from(f["edge_dst"], limits);
+  in.edge_table = matrix_from(f["edge_table"], 0, limits);
+  in.edge_feature = ints_from(f["edge_feature"], limits);
+  in.target_edge_feature = ints_from(f["target_edge_feature"], limits);
+  in.edge_numeric = matrix_from(f["edge_numeric"], 0, limits);
+  return in;
+}
+
+GraphInput random_graph_input(const ModelConfig& cfg, const RandomGraphOptions& opt, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto uni = [&] { return static_cast<float>((static_cast<double>(rng() >> 11) * 0x1.0p-53 * 2.0 - 1.0) * static_cast<double>(opt.scale)); };
+  auto below = [&](int n) { return static_cast<int>(rng() % static_cast<std::uint64_t>(std::max(n, 1))); };
+  const int N = std::max(opt.num_nodes, 0), F = cfg.node_features, U = std::max(opt.table_rows, 1);
+  GraphInput in;
+  in.node_features.resize(N, F);
+  for (int i = 0; i < N; ++i)
+    for (int c = 0; c < F; ++c) in.node_features(i, c) = uni();
+  in.target_features.resize(F);
+  for (int c = 0; c < F; ++c) in.target_features(c) = uni();
+  in.edge_table.resize(U, cfg.edge_text_features);
+  for (int r = 0; r < U; ++r)
+    for (int c = 0; c < cfg.edge_text_features; ++c) in.edge_table(r, c) = uni();
+  const int first = opt.isolated_node ? 1 : 0;
+  std::set<std::pair<int, int>> seen;
+  for (int i = first; i < N; ++i) {
+    const int d = 1 + below(std::max(opt.max_degree, 1));
+    for (int t = 0; t < d && N - first > 1; ++t) {
+      const int j = first + below(N - first);
+      if (j == i || seen.count({std::min(i, j), std::max(i, j)})) continue;
+      seen.insert({std::min(i, j), std::max(i, j)});
+      const int f1 = below(U), f2 = below(U);
+      in.edge_src.push_back(i), in.edge_dst.push_back(j), in.edge_feature.push_back(f1);
+      in.edge_src.push_back(j), in.edge_dst.push_back(i), in.edge_feature.push_back(f2);
+    }
+  }
+  for (int i = 0; i < N; ++i) in.target_edge_feature.push_back(below(U));
+  const int E = static_cast<int>(in.edge_src.size()), G = cfg.edge_numeric_features;
+  in.edge_numeric.resize(G > 0 ? E : 0, G);
+  for (int k = 0; k < in.edge_numeric.rows(); ++k)
+    for (int c = 0; c < G; ++c) in.edge_numeric(k, c) = uni();
+  return in;
+}
+
+void save_model(const std::string& path, const Model& model, const ojson& features,
+                const std::vector<GraphInput>& tests) {
+  if (!features.is_object())
+    throw Error(ErrorCode::invalid, path, "features", "the feature configuration must be a JSON object");
+  const std::string data = tensor_bytes(model.parameters());
+  ojson h;
+  h["format"] = "csg-model";
+  h["version"] = kWeightsFormatVersion;
+  h["architecture"] = architecture_json(model.config());
+  h["features"] = features;
+  ojson tensors = ojson::array();
+  for (const auto& t : model.tensors())
+    tensors.push_back({{"name", t.name}, {"dtype", "float32"}, {"shape", {t.rows, t.cols}}, {"offset", t.offset * 4}});
+  h["tensors"] = std::move(tensors);
+  h["data_bytes"] = data.size();
+  h["sha256"] = sha256_hex(data);
+  h["tolerance"] = {{"relative", kRelTol}, {"absolute", kAbsTol}};
+  ojson cases = ojson::array();
+  Workspace<float> ws;
+  for (const auto& in : tests) {
+    const auto p = model.forward(in, ws);
+    cases.push_back({{"input", graph_input_to_json(in)}, {"output", std::vector<float>(p.begin(), p.end())}});
+  }
+  h["test_cases"] = std::move(cases);
+  const std::string header = h.dump();
+  std::string out(kMagic, sizeof kMagic);
+  put_le<std::uint32_t>(out, kWeightsFormatVersion);
+  put_le<std::uint64_t>(out, header.size());
+  out += header;
+  out.append((kAlign - out.size() % kAlign) % kAlign, '\0');
+  out += data;
+  io::write_file_atomic(path, out);
+}
+
+LoadedModel load_model(const std::string& path, bool verify, const Limits& limits) {
+  const std::string bytes = io::read_file(path, limits);
+  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
+    throw Error(ErrorCode::version, path, "magic", "not a csg-model weights file");
+  if (bytes.size() < kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
+  const auto version = get_le<std::uint32_t>(bytes, 12);
+  if (version != kWeightsFormatVersion)
+    throw Error(ErrorCode::version, path, "version",
+                "format version " + std::to_string(version) + "; this build reads version " +
+                    std::to_string(kWeightsFormatVersion));
+  const auto hlen = get_le<std::uint64_t>(bytes, 16);
+  if (hlen > bytes.size() - kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
+  const nlohmann::json hj = io::parse_json(std::string_view(bytes).substr(kPrefix, hlen), path);
+  const JsonField h(hj, path, "", &limits);
+  if (h["format"].string() != "csg-model") h["format"].fail(ErrorCode::version, "expected \"csg-model\"");
+  if (h["version"].integer() != kWeightsFormatVersion) h["version"].fail(ErrorCode::version, "header version differs");
+  const ModelConfig cfg = architecture_from_json(h["architecture"]);
+  LoadedModel lm{Model(cfg), {}, {}, {}};
+  const auto feats = h["features"];
+  if (!feats.is_object()) feats.expected("an object");
+  // parse again preserving the caller's key order
+  lm.features = nlohmann::ordered_json::parse(std::string_view(bytes).substr(kPrefix, hlen))["features"];
+  // Tensors: the same names, shapes and offsets as this build's layout.
+  const auto& layout = lm.model.tensors();
+  const auto tj = h["tensors"];
+  if (tj.array_size(1024) != layout.size())
+    tj.fail(ErrorCode::invalid, "has " + std::to_string(tj.array_size()) + " tensors, the architecture needs " +
+                                    std::to_string(layout.size()));
+  for (std::size_t i = 0; i < layout.size(); ++i) {
+    const auto t = tj.at(i);
+    const std::string name = t["name"].string();
+    if (name != layout[i].name)
+      t["name"].fail(ErrorCode::invalid, "tensor \"" + name + "\" where \"" + layout[i].name + "\" was expected");
+    if (t["dtype"].string() != "float32") t["dtype"].fail(ErrorCode::unsupported, "only float32 tensors are supported");
+    const auto shape = t["shape"];
+    const std::size_t dims = shape.array_size(8);
+    const long long r = dims == 2 ? shape.at(0).integer() : -1, c = dims == 2 ? shape.at(1).integer() : -1;
+    if (r != layout[i].rows || c != layout[i].cols)
+      shape.fail(ErrorCode::invalid, "tensor \"" + name + "\" has shape " + shape.raw().dump() + ", the architecture needs [" +
+                                         std::to_string(layout[i].rows) + "," + std::to_string(layout[i].cols) + "]");
+    if (t["offset"].integer() != static_cast<long long>(layout[i].offset * 4))
+      t["offset"].fail(ErrorCode::invalid, "tensor \"" + name + "\" is not where the layout puts it");
+  }
+  const std::size_t data_at = (kPrefix + hlen + kAlign - 1) / kAlign * kAlign;
+  const std::size_t need = lm.model.num_parameters() * 4;
+  if (static_cast<std::size_t>(h["data_bytes"].integer()) != need)
+    h["data_bytes"].fail(ErrorCode::invalid, "does not match the tensors (" + std::to_string(need) + " bytes)");
+  if (bytes.size() < data_at || bytes.size() - data_at != need)
+    throw Error(ErrorCode::parse, path, "data", "tensor data has " + std::to_string(bytes.size() > data_at ? bytes.size() - data_at : 0) +
+                                                    " bytes, expected " + std::to_string(need));
+  const std::string_view data = std::string_view(bytes).substr(data_at);
+  auto params = lm.model.parameters();
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    std::uint32_t u = 0;
+    for (std::size_t b = 0; b < 4; ++b) u |= std::uint32_t{static_cast<unsigned char>(data[4 * i + b])} << (8 * b);
+    params[i] = std::bit_cast<float>(u);
+  }
+  lm.sha256 = h["sha256"].string();
+  for (std::size_t i = 0; i < params.size(); ++i)
+    if (!std::isfinite(params[i])) {
+      std::size_t t = 0;
+      while (t + 1 < layout.size() && layout[t + 1].offset <= i) ++t;
+      throw Error(ErrorCode::invalid, path, "tensors[" + std::to_string(t) + "]",
+                  "tensor \"" + layout[t].name + "\" contains NaN or infinity");
+    }
+  const auto cases = h["test_cases"];
+  const std::size_t nc = cases.array_size(1000);
+  for (std::size_t i = 0; i < nc; ++i) {
+    const std::string at = "test_cases[" + std::to_string(i) + "]";
+    ModelTestCase tc;
+    tc.input = graph_input_from_json(cases.at(i)["input"].raw(), path, at + ".input", limits);
+    const auto out = cases.at(i)["output"];
+    const std::size_t n = out.array_size(limits.max_objects);
+    for (std::size_t k = 0; k < n; ++k) tc.expected.push_back(static_cast<float>(out.at(k).number()));
+    lm.tests.push_back(std::move(tc));
+  }
+  if (verify) {
+    const std::string digest = sha256_hex(data);
+    if (digest != lm.sha256)
+      throw Error(ErrorCode::verify, path, "sha256", "tensor data hash " + digest + " differs from the header's " + lm.sha256);
+    Workspace<float> ws;
+    for (std::size_t i = 0; i < lm.tests.size(); ++i) {
+      const std::string at = "test_cases[" + std::to_string(i) + "]";
+      std::span<const float> p;
+      try {
+        p = lm.model.forward(lm.tests[i].input, ws);
+      } catch (const Error& e) {
+        throw Error(ErrorCode::verify, path, at + ".input." + e.field(), e.problem());
+      }
+      if (p.size() != lm.tests[i].expected.size())
+        throw Error(ErrorCode::verify, path, at + ".output", "has " + std::to_string(lm.tests[i].expected.size()) +
+                                                                 " values, the input has " + std::to_string(p.size()) + " nodes");
+      for (std::size_t k = 0; k < p.size(); ++k) {
+        const double want = lm.tests[i].expected[k], got = p[k];
+        if (!(std::abs(got - want) <= kAbsTol + kRelTol * std::abs(want)))
+          throw Error(ErrorCode::verify, path, at + ".output[" + std::to_string(k) + "]",
+                      "this build computes " + std::to_string(got) + ", the file says " + std::to_string(want));
+      }
+    }
+  }
+  return lm;
+}
+
+}  // namespace csg::model

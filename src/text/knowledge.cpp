@@ -1,0 +1,319 @@
+#include "csg/text/knowledge.hpp"
+
+#include <algorithm>
+#include <unordered_set>
+
+#include "csg/error.hpp"
+#include "csg/io/atomic_file.hpp"
+#include "csg/io/json.hpp"
+#include "csg/text/tokenize.hpp"
+
+namespace csg::text {
+
+namespace {
+
+using io::JsonField;
+
+// nlohmann's DOM keeps the last of two equal keys silently; a knowledge file with "mug" twice
+// would lose an entry without a word, so duplicates are found in a SAX pass first.
+class DuplicateKeyFinder : public nlohmann::json_sax<io::json> {
+ public:
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override {
+    keys_.emplace_back();
+    return true;
+  }
+  bool end_object() override {
+    keys_.pop_back();
+    path_.resize(keys_.size());
+    return true;
+  }
+  bool start_array(std::size_t) override {
+    keys_.emplace_back();
+    return true;
+  }
+  bool end_array() override {
+    keys_.pop_back();
+    path_.resize(keys_.size());
+    return true;
+  }
+  bool key(string_t& k) override {
+    path_.resize(keys_.size());
+    path_.back() = k;
+    if (!keys_.back().insert(k).second && duplicate_.empty()) {
+      for (const auto& p : path_) duplicate_ += (duplicate_.empty() ? "" : ".") + p;
+    }
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+  const std::string& duplicate() const { return duplicate_; }
+
+ private:
+  std::vector<std::unordered_set<std::string>> keys_;
+  std::vector<std::string> path_;
+  std::string duplicate_;
+};
+
+std::string text_field(const JsonField& f) {
+  std::string s = f.string();
+  if (s.find_first_not_of(" \t\r\n") == std::string::npos) f.fail(ErrorCode::invalid, "text is empty");
+  return s;
+}
+
+void reject_unknown(const JsonField& f, std::initializer_list<std::string_view> known) {
+  for (const auto& [k, v] : f.raw().items()) {
+    if (std::find(known.begin(), known.end(), k) == known.end()) {
+      std::string list;
+      for (const auto& n : known) list += (list.empty() ? "" : ", ") + std::string(n);
+      throw Error(ErrorCode::parse, f.file(), f.path().empty() ? k : f.path() + "." + k,
+                  "unknown field (known: " + list + ")");
+    }
+  }
+}
+
+std::string normalised_or_fail(const std::string& name, const std::string& file, const std::string& field,
+                               const char* what) {
+  const std::string n = normalize_name(name);
+  if (n.empty()) throw Error(ErrorCode::invalid, file, field, std::string(what) + " is empty");
+  if (n != name)
+    throw Error(ErrorCode::invalid, file, field,
+                std::string(what) + " \"" + name + "\" is not a normalised name; write \"" + n + "\"");
+  return n;
+}
+
+}  // namespace
+
+std::string KnowledgeBase::pair_key(const std::string& a, const std::string& b) {
+  return a <= b ? a + '\n' + b : b + '\n' + a;
+}
+
+KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
+  const io::json doc = io::parse_json(json_text, file);
+  {
+    DuplicateKeyFinder dup;
+    io::json::sax_parse(json_text, &dup);
+    if (!dup.duplicate().empty()) throw Error(ErrorCode::invalid, file, dup.duplicate(), "duplicate key");
+  }
+  const JsonField root(doc, file, "", &limits);
+  if (!root.is_object()) root.expected("an object (a csg-knowledge document)");
+  if (!root.has("format"))
+    throw Error(ErrorCode::version, file, "format", "missing: not a csg-knowledge file (expected \"format\": \"csg-knowledge\")");
+  const JsonField fmt = root["format"];
+  if (!fmt.raw().is_string() || fmt.raw().get<std::string>() != kKnowledgeFormat)
+    fmt.fail(ErrorCode::version, "not a csg-knowledge file (expected \"format\": \"csg-knowledge\")");
+  const long long version = root["version"].integer();
+  if (version != kKnowledgeVersion)
+    root["version"].fail(ErrorCode::version, "csg-knowledge version " + std::to_string(version) +
+                                                 " is not supported; this libcsg reads version " +
+                                                 std::to_string(kKnowledgeVersion) + " (upgrade libcsg or convert the file)");
+  reject_unknown(root, {"format", "version", "provenance", "categories", "pairs"});
+
+  KnowledgeBase kb;
+  kb.source_ = file;
+  if (auto p = root.find("provenance")) kb.provenance_ = p->string();
+  if (auto cats = root.find("categories")) {
+    if (!cats->is_object()) cats->expected("an object");
+    if (cats->raw().size() > limits.max_objects)
+      cats->fail(ErrorCode::limit, "more than " + std::to_string(limits.max_objects) + " categories");
+    for (const auto& [key, value] : cats->raw().items()) {
+      const JsonField c = (*cats)[key];
+      if (!c.is_object()) c.expected("an object with location and usage");
+      reject_unknown(c, {"aliases", "location", "usage"});
+      CategoryKnowledge ck;
+      ck.key = key;
+      if (auto al = c.find("aliases")) {
+        const std::size_t n = al->array_size(10'000);
+        for (std::size_t i = 0; i < n; ++i) ck.aliases.push_back(al->at(i).string());
+      }
+      ck.location = text_field(c["location"]);
+      ck.usage = text_field(c["usage"]);
+      kb.add_category_at(std::move(ck), MergePolicy::error, file, c.path());
+    }
+  }
+  if (auto pairs = root.find("pairs")) {
+    const std::size_t n = pairs->array_size(limits.max_edges);
+    for (std::size_t i = 0; i < n; ++i) {
+      const JsonField p = pairs->at(i);
+      if (!p.is_object()) p.expected("an object with a, b, geometric and functional");
+      reject_unknown(p, {"a", "b", "geometric", "functional"});
+      PairKnowledge pk;
+      pk.a = p["a"].string();
+      pk.b = p["b"].string();
+      pk.geometric = text_field(p["geometric"]);
+      pk.functional = text_field(p["functional"]);
+      kb.add_pair_at(std::move(pk), MergePolicy::error, file, p.path());
+    }
+  }
+  return kb;
+}
+
+KnowledgeBase KnowledgeBase::load(const std::string& path, const Limits& limits) {
+  KnowledgeBase kb = parse(io::read_file(path, limits), path, limits);
+  kb.relink();
+  kb.validate();
+  return kb;
+}
+
+KnowledgeBase KnowledgeBase::load(const std::vector<std::string>& paths, MergePolicy policy, const Limits& limits) {
+  KnowledgeBase kb;
+  for (const auto& p : paths) kb.merge(parse(io::read_file(p, limits), p, limits), policy);
+  kb.relink();
+  kb.validate();
+  return kb;
+}
+
+void KnowledgeBase::add_category(CategoryKnowledge c, MergePolicy policy) {
+  c.key = normalize_name(c.key);
+  for (auto& a : c.aliases) a = normalize_name(a);
+  const std::string field = "categories." + c.key;
+  add_category_at(std::move(c), policy, source_, field);
+}
+
+void KnowledgeBase::add_pair(PairKnowledge p, MergePolicy policy) {
+  p.a = normalize_name(p.a);
+  p.b = normalize_name(p.b);
+  add_pair_at(std::move(p), policy, source_, "pairs[" + std::to_string(pairs_.size()) + "]");
+}
+
+void KnowledgeBase::add_category_at(CategoryKnowledge c, MergePolicy policy, const std::string& file,
+                                    const std::string& field) {
+  normalised_or_fail(c.key, file, field, "category key");
+  std::vector<std::string> aliases;
+  for (std::size_t i = 0; i < c.aliases.size(); ++i) {
+    const std::string af = field + ".aliases[" + std::to_string(i) + "]";
+    normalised_or_fail(c.aliases[i], file, af, "alias");
+    if (c.aliases[i] == c.key || std::find(aliases.begin(), aliases.end(), c.aliases[i]) != aliases.end())
+      continue;  // repeating a name of the same category is harmless
+    aliases.push_back(c.aliases[i]);
+  }
+  c.aliases = std::move(aliases);
+
+  std::optional<std::size_t> replace;
+  if (auto it = names_.find(c.key); it != names_.end()) {
+    const CategoryKnowledge& old = categories_[it->second];
+    if (old.key != c.key)
+      throw Error(ErrorCode::invalid, file, field, "key \"" + c.key + "\" is already an alias of category \"" + old.key + "\"");
+    if (policy == MergePolicy::keep) return;
+    if (policy == MergePolicy::error)
+      throw Error(ErrorCode::invalid, file, field,
+                  "duplicate category \"" + c.key + "\" (also in " + (source_.empty() ? "an earlier file" : source_) +
+                      "); remove one or merge with override");
+    replace = it->second;
+  }
+  for (std::size_t i = 0; i < c.aliases.size(); ++i) {
+    const auto it = names_.find(c.aliases[i]);
+    if (it != names_.end() && (!replace || it->second != *replace))
+      throw Error(ErrorCode::invalid, file, field + ".aliases[" + std::to_string(i) + "]",
+                  "alias \"" + c.aliases[i] + "\" is already a name of category \"" + categories_[it->second].key + "\"");
+  }
+  if (replace) {
+    for (const auto& a : categories_[*replace].aliases) names_.erase(a);
+    for (const auto& a : c.aliases) names_[a] = *replace;
+    categories_[*replace] = std::move(c);
+    return;
+  }
+  const std::size_t idx = categories_.size();
+  names_[c.key] = idx;
+  for (const auto& a : c.aliases) names_[a] = idx;
+  categories_.push_back(std::move(c));
+}
+
+void KnowledgeBase::add_pair_at(PairKnowledge p, MergePolicy policy, const std::string& file, const std::string& field) {
+  normalised_or_fail(p.a, file, field + ".a", "category name");
+  normalised_or_fail(p.b, file, field + ".b", "category name");
+  if (auto k = resolve(p.a)) p.a = *k;
+  if (auto k = resolve(p.b)) p.b = *k;
+  const std::string key = pair_key(p.a, p.b);
+  if (auto it = pair_index_.find(key); it != pair_index_.end()) {
+    if (policy == MergePolicy::keep) return;
+    if (policy == MergePolicy::error)
+      throw Error(ErrorCode::invalid, file, field,
+                  "duplicate pair (" + p.a + ", " + p.b + "): pairs are unordered, (a, b) is also (b, a)");
+    pairs_[it->second] = std::move(p);
+    return;
+  }
+  pair_index_[key] = pairs_.size();
+  pairs_.push_back(std::move(p));
+}
+
+void KnowledgeBase::merge(const KnowledgeBase& other, MergePolicy policy) {
+  for (const auto& c : other.categories_) add_category_at(c, policy, other.source_, "categories." + c.key);
+  for (std::size_t i = 0; i < other.pairs_.size(); ++i)
+    add_pair_at(other.pairs_[i], policy, other.source_, "pairs[" + std::to_string(i) + "]");
+  if (provenance_.empty()) provenance_ = other.provenance_;
+  if (!other.source_.empty()) source_ += (source_.empty() ? "" : ", ") + other.source_;
+}
+
+void KnowledgeBase::relink() {
+  std::vector<PairKnowledge> old = std::move(pairs_);
+  pairs_.clear();
+  pair_index_.clear();
+  for (std::size_t i = 0; i < old.size(); ++i)
+    add_pair_at(std::move(old[i]), MergePolicy::error, source_, "pairs[" + std::to_string(i) + "]");
+}
+
+void KnowledgeBase::validate() const {
+  for (std::size_t i = 0; i < pairs_.size(); ++i) {
+    const PairKnowledge& p = pairs_[i];
+    for (const auto& [end, name] : {std::pair{"a", &p.a}, std::pair{"b", &p.b}}) {
+      if (!has_category(*name))
+        throw Error(ErrorCode::invalid, source_, "pairs[" + std::to_string(i) + "]." + end,
+                    "\"" + *name + "\" is not a category of the knowledge base (add it under \"categories\")");
+    }
+  }
+}
+
+std::string KnowledgeBase::to_json() const {
+  io::ordered_json doc;
+  doc["format"] = kKnowledgeFormat;
+  doc["version"] = kKnowledgeVersion;
+  doc["provenance"] = provenance_;
+  io::ordered_json cats = io::ordered_json::object();
+  for (const auto& c : categories_) {
+    io::ordered_json e;
+    e["aliases"] = c.aliases;
+    e["location"] = c.location;
+    e["usage"] = c.usage;
+    cats[c.key] = std::move(e);
+  }
+  doc["categories"] = std::move(cats);
+  io::ordered_json pairs = io::ordered_json::array();
+  for (const auto& p : pairs_)
+    pairs.push_back({{"a", p.a}, {"b", p.b}, {"geometric", p.geometric}, {"functional", p.functional}});
+  doc["pairs"] = std::move(pairs);
+  return doc.dump(2) + "\n";
+}
+
+void KnowledgeBase::save(const std::string& path) const { io::write_file_atomic(path, to_json()); }
+
+std::optional<std::string> KnowledgeBase::resolve(std::string_view name) const {
+  const auto it = names_.find(normalize_name(name));
+  if (it == names_.end()) return std::nullopt;
+  return categories_[it->second].key;
+}
+
+const CategoryKnowledge* KnowledgeBase::find_category(std::string_view name) const {
+  const auto it = names_.find(normalize_name(name));
+  return it == names_.end() ? nullptr : &categories_[it->second];
+}
+
+const CategoryKnowledge& KnowledgeBase::get_category(std::string_view name) const {
+  if (const auto* c = find_category(name)) return *c;
+  throw Error(ErrorCode::invalid, source_, std::string(name),
+              "unknown category (normalised: \"" + normalize_name(name) + "\"); add it to the knowledge base");
+}
+
+const PairKnowledge* KnowledgeBase::find_pair(std::string_view a, std::string_view b) const {
+  const std::string ka = resolve(a).value_or(normalize_name(a));
+  const std::string kb = resolve(b).value_or(normalize_name(b));
+  const auto it = pair_index_.find(pair_key(ka, kb));
+  return it == pair_index_.end() ? nullptr : &pairs_[it->second];
+}
+
+}  // namespace csg::text

@@ -1,0 +1,447 @@
+#include "csg/text/vectors.hpp"
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <random>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+#include "csg/error.hpp"
+#include "csg/io/atomic_file.hpp"
+
+namespace csg::text {
+
+namespace {
+
+// Layout (docs/vectors-format.md): a 64-byte header, the vocabulary, the vectors.
+constexpr char kMagic[8] = {'c', 's', 'g', 'v', 'e', 'c', 's', '\0'};
+constexpr std::size_t kHeaderBytes = 64;
+constexpr std::size_t kHeaderCrcOffset = 52;  // the header checksum covers bytes [0, 52)
+constexpr std::size_t kMaxDim = 4096;
+constexpr std::size_t kMaxWordBytes = 1024;
+
+void put_u16(std::string& s, std::uint16_t v) {
+  s.push_back(static_cast<char>(v & 0xFF));
+  s.push_back(static_cast<char>(v >> 8));
+}
+void put_u32(std::string& s, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+}
+void put_u64(std::string& s, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+}
+void put_f32(std::string& s, float f) {
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &f, 4);
+  put_u32(s, bits);
+}
+
+std::uint16_t get_u16(const unsigned char* p) noexcept {
+  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
+}
+std::uint32_t get_u32(const unsigned char* p) noexcept {
+  return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
+}
+std::uint64_t get_u64(const unsigned char* p) noexcept {
+  return static_cast<std::uint64_t>(get_u32(p)) | (static_cast<std::uint64_t>(get_u32(p + 4)) << 32);
+}
+float get_f32(const unsigned char* p) noexcept {
+  const std::uint32_t bits = get_u32(p);
+  float f = 0;
+  std::memcpy(&f, &bits, 4);
+  return f;
+}
+
+std::uint32_t crc32_of(std::string_view s) noexcept {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  const auto* p = reinterpret_cast<const Bytef*>(s.data());
+  std::size_t left = s.size();
+  while (left > 0) {
+    const auto chunk = static_cast<uInt>(std::min<std::size_t>(left, 1u << 30));
+    crc = crc32(crc, p, chunk);
+    p += chunk;
+    left -= chunk;
+  }
+  return static_cast<std::uint32_t>(crc);
+}
+
+std::uint64_t fnv1a(std::string_view s) noexcept {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const char c : s) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return h ^ (h >> 29);
+}
+
+std::uint64_t vector_bytes_for(Quantization q, std::uint64_t count, std::uint64_t dim) {
+  return q == Quantization::int8 ? count * (4 + dim) : count * dim * 4;
+}
+
+VectorFileInfo parse_header(std::string_view bytes, const std::string& name) {
+  if (bytes.size() < kHeaderBytes) {
+    if (bytes.size() >= 8 && std::memcmp(bytes.data(), kMagic, 8) != 0)
+      throw Error(ErrorCode::version, name, "header.magic", "not a csg-vectors file (wrong magic bytes)");
+    throw Error(ErrorCode::parse, name, "header",
+                "file is truncated: " + std::to_string(bytes.size()) + " bytes, a header alone has 64");
+  }
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (std::memcmp(p, kMagic, 8) != 0)
+    throw Error(ErrorCode::version, name, "header.magic",
+                "not a csg-vectors file (wrong magic bytes); convert word vectors with `csg-vectors convert`");
+  VectorFileInfo info;
+  info.format_version = get_u32(p + 8);
+  if (info.format_version != kVectorFormatVersion)
+    throw Error(ErrorCode::version, name, "header.version",
+                "format version " + std::to_string(info.format_version) + " is not supported (this libcsg reads " +
+                    std::to_string(kVectorFormatVersion) + "); regenerate the file with scripts/make-vectors.sh");
+  if (get_u32(p + kHeaderCrcOffset) != crc32_of(bytes.substr(0, kHeaderCrcOffset)))
+    throw Error(ErrorCode::verify, name, "header.checksum", "header checksum mismatch: the file is corrupt");
+  info.dim = get_u32(p + 12);
+  info.count = get_u32(p + 16);
+  const std::uint32_t q = get_u32(p + 20);
+  if (q != static_cast<std::uint32_t>(Quantization::int8) && q != static_cast<std::uint32_t>(Quantization::float32))
+    throw Error(ErrorCode::unsupported, name, "header.quantization", "unknown quantisation kind " + std::to_string(q));
+  info.quantization = static_cast<Quantization>(q);
+  info.source_vocabulary = get_u32(p + 24);
+  if (info.dim == 0 || info.dim > kMaxDim)
+    throw Error(ErrorCode::parse, name, "header.dim", "dimension " + std::to_string(info.dim) + " is not in 1..4096");
+  if (info.source_vocabulary < info.count)
+    throw Error(ErrorCode::parse, name, "header.source_vocabulary", "smaller than the word count");
+  const std::uint64_t vocab_bytes = get_u64(p + 32);
+  const std::uint64_t vec_bytes = get_u64(p + 40);
+  if (vec_bytes != vector_bytes_for(info.quantization, info.count, info.dim))
+    throw Error(ErrorCode::parse, name, "header.vector_bytes", "does not match count and dim");
+  if (vocab_bytes > 0xFFFFFFFFull || vocab_bytes < std::uint64_t{7} * info.count)
+    throw Error(ErrorCode::parse, name, "header.vocabulary_bytes", "inconsistent with the word count");
+  info.file_bytes = kHeaderBytes + vocab_bytes + vec_bytes;
+  return info;
+}
+
+}  // namespace
+
+namespace detail {
+
+namespace {
+constexpr std::size_t kLarge = std::size_t{4} << 20;
+constexpr std::size_t kHuge = std::size_t{2} << 20;
+}  // namespace
+
+void* large_alloc(std::size_t bytes) {
+  if (bytes < kLarge) {
+    void* p = std::malloc(std::max<std::size_t>(bytes, 1));
+    if (!p) throw std::bad_alloc();
+    return p;
+  }
+  const std::size_t rounded = (bytes + kHuge - 1) / kHuge * kHuge;
+  void* p = std::aligned_alloc(kHuge, rounded);
+  if (!p) throw std::bad_alloc();
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, rounded, MADV_HUGEPAGE);  // advice only: failure just means small pages
+#endif
+  return p;
+}
+
+void large_free(void* p) noexcept { std::free(p); }
+
+}  // namespace detail
+
+const char* to_string(Quantization q) noexcept {
+  switch (q) {
+    case Quantization::int8: return "int8";
+    case Quantization::float32: return "float32";
+  }
+  return "?";
+}
+
+VectorTable::VectorTable(std::size_t dim, std::size_t source_vocabulary)
+    : dim_(dim), source_vocabulary_(source_vocabulary) {}
+
+void VectorTable::add(std::string word, std::uint32_t rank, std::span<const float> v) {
+  if (v.size() != dim_)
+    throw Error(ErrorCode::invalid, "", word, "vector has " + std::to_string(v.size()) + " values, expected " +
+                                                  std::to_string(dim_));
+  if (word.empty() || word.size() > kMaxWordBytes)
+    throw Error(ErrorCode::invalid, "", word, "a word must have 1 to 1024 bytes");
+  if (rank >= source_vocabulary_)
+    throw Error(ErrorCode::invalid, "", word, "rank " + std::to_string(rank) + " >= source vocabulary size");
+  if (!ranks_.empty() && rank <= ranks_.back())
+    throw Error(ErrorCode::invalid, "", word, "words must be added in increasing rank");
+  if (lookup(word)) throw Error(ErrorCode::invalid, "", word, "duplicate word");
+  for (const float x : v)
+    if (!std::isfinite(x)) throw Error(ErrorCode::invalid, "", word, "vector has a non-finite value");
+  if (pool_.size() + word.size() > std::numeric_limits<std::uint32_t>::max())
+    throw Error(ErrorCode::limit, "", word, "vocabulary exceeds 4 GiB");
+  pool_ += word;
+  offsets_.push_back(static_cast<std::uint32_t>(pool_.size()));
+  ranks_.push_back(rank);
+  values_.insert(values_.end(), v.begin(), v.end());
+  if (2 * ranks_.size() > slots_.size()) rehash(std::max<std::size_t>(16, 4 * ranks_.size()));
+  else insert_slot(static_cast<std::uint32_t>(ranks_.size() - 1));
+}
+
+void VectorTable::rehash(std::size_t capacity) {
+  std::size_t cap = 16;
+  while (cap < capacity) cap *= 2;
+  slots_.assign(cap, 0);
+  for (std::size_t i = 0; i < ranks_.size(); ++i) insert_slot(static_cast<std::uint32_t>(i));
+}
+
+void VectorTable::insert_slot(std::uint32_t i) {
+  const std::size_t mask = slots_.size() - 1;
+  std::size_t h = static_cast<std::size_t>(fnv1a(word_at(i))) & mask;
+  while (slots_[h] != 0) h = (h + 1) & mask;
+  slots_[h] = i + 1;
+}
+
+std::optional<std::size_t> VectorTable::lookup(std::string_view word) const noexcept {
+  if (slots_.empty()) return std::nullopt;
+  const std::size_t mask = slots_.size() - 1;
+  for (std::size_t h = static_cast<std::size_t>(fnv1a(word)) & mask;; h = (h + 1) & mask) {
+    const std::uint32_t s = slots_[h];
+    if (s == 0) return std::nullopt;
+    if (word_at(s - 1) == word) return s - 1;
+  }
+}
+
+std::string VectorTable::serialize(Quantization q) const {
+  std::string vocab;
+  for (std::size_t i = 0; i < size(); ++i) {
+    const std::string_view w = word_at(i);
+    put_u32(vocab, ranks_[i]);
+    put_u16(vocab, static_cast<std::uint16_t>(w.size()));
+    vocab += w;
+  }
+  std::string vecs;
+  const std::size_t n = size();
+  if (q == Quantization::int8) {
+    vecs.reserve(n * (4 + dim_));
+    std::vector<float> scales(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      float m = 0;
+      for (std::size_t d = 0; d < dim_; ++d) m = std::max(m, std::fabs(values_[i * dim_ + d]));
+      // Symmetric max-abs scaling: 0 stays exactly 0 and the sign is kept.
+      scales[i] = m / 127.0f;
+      put_f32(vecs, scales[i]);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const float inv = scales[i] > 0 ? 1.0f / scales[i] : 0.0f;
+      for (std::size_t d = 0; d < dim_; ++d) {
+        const float c = std::clamp(std::nearbyint(values_[i * dim_ + d] * inv), -127.0f, 127.0f);
+        vecs.push_back(static_cast<char>(static_cast<std::int8_t>(c)));
+      }
+    }
+  } else {
+    vecs.reserve(n * dim_ * 4);
+    for (const float x : values_) put_f32(vecs, x);
+  }
+  std::string out;
+  out.reserve(kHeaderBytes + vocab.size() + vecs.size());
+  out.append(kMagic, 8);
+  put_u32(out, kVectorFormatVersion);
+  put_u32(out, static_cast<std::uint32_t>(dim_));
+  put_u32(out, static_cast<std::uint32_t>(n));
+  put_u32(out, static_cast<std::uint32_t>(q));
+  put_u32(out, static_cast<std::uint32_t>(source_vocabulary_));
+  put_u32(out, 0);  // flags
+  put_u64(out, vocab.size());
+  put_u64(out, vecs.size());
+  const std::string body = vocab + vecs;
+  put_u32(out, crc32_of(body));
+  put_u32(out, crc32_of(out));
+  out.append(kHeaderBytes - out.size(), '\0');
+  out += body;
+  return out;
+}
+
+void VectorTable::save(const std::string& path, Quantization q) const { io::write_file_atomic(path, serialize(q)); }
+
+VectorFileInfo VectorTable::read_info(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorCode::io, path, "", "cannot open for reading");
+  std::string head(kHeaderBytes, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(kHeaderBytes));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  VectorFileInfo info = parse_header(head, path);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw Error(ErrorCode::io, path, "", "cannot stat: " + ec.message());
+  if (size != info.file_bytes)
+    throw Error(ErrorCode::parse, path, "", "file has " + std::to_string(size) + " bytes, its header says " +
+                                                std::to_string(info.file_bytes) + " (truncated or damaged)");
+  return info;
+}
+
+VectorTable VectorTable::load(const std::string& path, const Limits& limits) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw Error(ErrorCode::io, path, "", "cannot open for reading");
+  const std::streamoff size = in.tellg();
+  if (size < 0) throw Error(ErrorCode::io, path, "", "cannot determine the file size");
+  if (static_cast<std::uint64_t>(size) > limits.max_file_bytes)
+    throw Error(ErrorCode::limit, path, "", "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+  std::vector<char, detail::LargeAllocator<char>> bytes(static_cast<std::size_t>(size));
+  in.seekg(0);
+  if (size > 0 && !in.read(bytes.data(), size)) throw Error(ErrorCode::io, path, "", "read failed");
+  return parse(std::string_view(bytes.data(), bytes.size()), path, limits);
+}
+
+VectorTable VectorTable::parse(std::string_view bytes, const std::string& name, const Limits& limits) {
+  if (bytes.size() > limits.max_file_bytes)
+    throw Error(ErrorCode::limit, name, "", "input exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+  const VectorFileInfo info = parse_header(bytes, name);
+  if (bytes.size() != info.file_bytes)
+    throw Error(ErrorCode::parse, name, "", "file has " + std::to_string(bytes.size()) + " bytes, its header says " +
+                                                std::to_string(info.file_bytes) +
+                                                (bytes.size() < info.file_bytes ? " (truncated)" : " (trailing data)"));
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (get_u32(p + 48) != crc32_of(bytes.substr(kHeaderBytes)))
+    throw Error(ErrorCode::verify, name, "checksum", "body checksum mismatch: the file is corrupt");
+
+  VectorTable t(info.dim, info.source_vocabulary);
+  t.quantization_ = info.quantization;
+  const std::size_t n = info.count;
+  const std::size_t dim = info.dim;
+  const std::uint64_t vocab_bytes = get_u64(p + 32);
+  t.ranks_.reserve(n);
+  t.offsets_.reserve(n + 1);
+  t.pool_.reserve(static_cast<std::size_t>(vocab_bytes));
+  std::size_t off = kHeaderBytes;
+  const std::size_t vocab_end = kHeaderBytes + static_cast<std::size_t>(vocab_bytes);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (off + 6 > vocab_end)
+      throw Error(ErrorCode::parse, name, "vocabulary[" + std::to_string(i) + "]", "vocabulary ends early");
+    const std::uint32_t rank = get_u32(p + off);
+    const std::size_t len = get_u16(p + off + 4);
+    off += 6;
+    if (len == 0 || off + len > vocab_end)
+      throw Error(ErrorCode::parse, name, "vocabulary[" + std::to_string(i) + "]", "bad word length");
+    if (rank >= info.source_vocabulary || (!t.ranks_.empty() && rank <= t.ranks_.back()))
+      throw Error(ErrorCode::parse, name, "vocabulary[" + std::to_string(i) + "]",
+                  "ranks must increase and stay below the source vocabulary size");
+    t.pool_.append(bytes.substr(off, len));
+    off += len;
+    t.offsets_.push_back(static_cast<std::uint32_t>(t.pool_.size()));
+    t.ranks_.push_back(rank);
+  }
+  if (off != vocab_end) throw Error(ErrorCode::parse, name, "vocabulary", "has trailing bytes");
+  t.slots_.assign(16, 0);
+  while (t.slots_.size() < 2 * n) t.slots_.resize(t.slots_.size() * 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (t.lookup(t.word_at(i)))
+      throw Error(ErrorCode::invalid, name, "vocabulary[" + std::to_string(i) + "]",
+                  "duplicate word \"" + std::string(t.word_at(i)) + "\"");
+    t.insert_slot(static_cast<std::uint32_t>(i));
+  }
+
+  t.values_.resize(n * dim);
+  const unsigned char* v = p + vocab_end;
+  if (info.quantization == Quantization::int8) {
+    const unsigned char* codes = v + 4 * n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const float s = get_f32(v + 4 * i);
+      if (!std::isfinite(s) || s < 0)
+        throw Error(ErrorCode::parse, name, "scales[" + std::to_string(i) + "]", "not a finite non-negative number");
+      const auto* c = reinterpret_cast<const std::int8_t*>(codes + i * dim);
+      float* out = t.values_.data() + i * dim;
+      for (std::size_t d = 0; d < dim; ++d) out[d] = s * static_cast<float>(c[d]);
+    }
+  } else {
+    for (std::size_t k = 0; k < n * dim; ++k) {
+      const float x = get_f32(v + 4 * k);
+      if (!std::isfinite(x))
+        throw Error(ErrorCode::parse, name, "vectors[" + std::to_string(k / dim) + "]", "non-finite value");
+      t.values_[k] = x;
+    }
+  }
+  return t;
+}
+
+std::optional<std::size_t> VectorTable::index(std::string_view word) const {
+  if (auto i = lookup(word)) return i;
+  if (std::any_of(word.begin(), word.end(), [](char c) { return c >= 'A' && c <= 'Z'; })) {
+    std::string low(word);
+    for (char& c : low)
+      if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+    if (auto i = lookup(low)) return i;
+  }
+  return std::nullopt;
+}
+
+const float* VectorTable::find(std::string_view word) const {
+  const auto i = index(word);
+  return i ? vector_at(*i) : nullptr;
+}
+
+std::optional<std::uint32_t> VectorTable::rank(std::string_view word) const {
+  const auto i = index(word);
+  if (!i) return std::nullopt;
+  return ranks_[*i];
+}
+
+std::vector<std::pair<std::string, float>> VectorTable::nearest(const float* v, std::size_t k,
+                                                                std::optional<std::size_t> skip) const {
+  std::vector<std::pair<float, std::size_t>> scored;
+  scored.reserve(size());
+  for (std::size_t i = 0; i < size(); ++i)
+    if (!skip || *skip != i) scored.emplace_back(cosine(v, vector_at(i), dim_), i);
+  k = std::min(k, scored.size());
+  // Ties broken by rank so the answer does not depend on the sort implementation.
+  std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(k), scored.end(),
+                    [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+  std::vector<std::pair<std::string, float>> out;
+  for (std::size_t i = 0; i < k; ++i) out.emplace_back(std::string(word_at(scored[i].second)), scored[i].first);
+  return out;
+}
+
+float cosine(const float* a, const float* b, std::size_t dim) noexcept {
+  double ab = 0, aa = 0, bb = 0;
+  for (std::size_t d = 0; d < dim; ++d) {
+    const auto x = static_cast<double>(a[d]);
+    const auto y = static_cast<double>(b[d]);
+    ab += x * y;
+    aa += x * x;
+    bb += y * y;
+  }
+  if (aa <= 0 || bb <= 0) return 0.0f;
+  return static_cast<float>(ab / std::sqrt(aa * bb));
+}
+
+SimilarityError similarity_error(const VectorTable& a, const VectorTable& b, std::size_t pairs, std::uint64_t seed) {
+  if (a.dim() != b.dim()) throw Error(ErrorCode::invalid, "", "dim", "the two tables have different dimensions");
+  std::vector<std::pair<std::size_t, std::size_t>> common;  // (index in a, index in b)
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (auto j = b.index(a.word_at(i))) common.emplace_back(i, *j);
+  SimilarityError r;
+  if (common.size() < 2 || pairs == 0) return r;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, common.size() - 1);
+  double sum = 0, sum2 = 0;
+  for (std::size_t k = 0; k < pairs; ++k) {
+    const auto x = common[pick(rng)];
+    auto y = common[pick(rng)];
+    while (y.first == x.first) y = common[pick(rng)];
+    const double d = static_cast<double>(cosine(a.vector_at(x.first), a.vector_at(y.first), a.dim())) -
+                     static_cast<double>(cosine(b.vector_at(x.second), b.vector_at(y.second), b.dim()));
+    sum += std::fabs(d);
+    sum2 += d * d;
+    r.max_abs = std::max(r.max_abs, std::fabs(d));
+  }
+  r.pairs = pairs;
+  r.mean_abs = sum / static_cast<double>(pairs);
+  r.rms = std::sqrt(sum2 / static_cast<double>(pairs));
+  return r;
+}
+
+}  // namespace csg::text

@@ -1,0 +1,95 @@
+// The hot path allocates nothing after warm-up: a counting global operator new (and, on glibc
+// without sanitizers, a counting malloc, because Eigen's GEMM blocking buffers use malloc).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <algorithm>
+#include <cstdio>
+#include <new>
+#include <string>
+
+#include "csg/model/model.hpp"
+#include "csg/model/weights_file.hpp"
+
+namespace {
+std::atomic<long> g_allocs{0};
+std::atomic<bool> g_counting{false};
+void* g_where[16];  // callers of the first allocations, for the failure message
+void note(void* where) {
+  const long k = g_allocs.fetch_add(1, std::memory_order_relaxed);
+  if (k < 16) g_where[k] = where;
+}
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) note(__builtin_return_address(0));
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && !defined(CSG_NO_MALLOC_HOOK)
+#define CSG_COUNT_MALLOC 1
+extern "C" void* __libc_malloc(std::size_t);
+extern "C" void* malloc(std::size_t n) {
+  if (g_counting.load(std::memory_order_relaxed)) {
+    g_counting = false;  // the caller lookup below must not recurse
+    note(__builtin_return_address(0));
+    g_counting = true;
+  }
+  return __libc_malloc(n);
+}
+#endif
+
+namespace {
+
+using namespace csg::model;
+
+TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
+  ModelConfig c;
+  c.node_features = 300;
+  c.edge_text_features = 200;
+  c.edge_numeric_features = 2;
+  for (TargetFlow flow : {TargetFlow::into_target, TargetFlow::both_ways}) {
+    c.flow = flow;
+    Model m(c);
+    m.init_random(1);
+    RandomGraphOptions o;
+    o.num_nodes = 200;
+    o.table_rows = 40;
+    const GraphInput big = random_graph_input(c, o, 1);
+    o.num_nodes = 50;
+    const GraphInput mid = random_graph_input(c, o, 2);
+    Workspace<float> ws;
+    m.forward(big, ws);  // warm-up at the largest size
+    SceneCache<float> cache;
+    if (flow == TargetFlow::into_target) {
+      m.prepare_scene(mid, cache);
+      m.forward_target(cache, mid.target_features, mid.target_edge_feature, ws);
+    }
+    g_allocs = 0;
+    g_counting = true;
+    float sink = 0;
+    for (int rep = 0; rep < 3; ++rep) {
+      sink += m.forward(mid, ws)[0];
+      sink += m.forward(big, ws)[0];
+      if (flow == TargetFlow::into_target)
+        sink += m.forward_target(cache, mid.target_features, mid.target_edge_feature, ws)[0];
+    }
+    g_counting = false;
+    std::string where;
+    for (long k = 0; k < std::min(g_allocs.load(), 16L); ++k) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, " %lx", static_cast<unsigned long>(reinterpret_cast<char*>(g_where[k]) - reinterpret_cast<char*>(&note)));
+      where += buf;
+    }
+    EXPECT_EQ(g_allocs.load(), 0) << "flow " << to_string(flow) << " (sink " << sink << "), callers:" << where;
+  }
+#ifndef CSG_COUNT_MALLOC
+  GTEST_LOG_(INFO) << "malloc not counted in this build (sanitizer or non-glibc); operator new only";
+#endif
+}
+
+}  // namespace

@@ -1,0 +1,165 @@
+// Backward pass: every parameter tensor (i.e. every layer) of the whole model against central
+// finite differences in double precision, the loss against Eq. 4 computed from the
+// probabilities, and Adam against its closed-form first step.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "csg/error.hpp"
+#include "csg/model/model.hpp"
+#include "csg/model/training.hpp"
+#include "csg/model/weights_file.hpp"
+
+using namespace csg::model;
+
+namespace {
+
+ModelConfig config(bool beta, TargetFlow flow, int G) {
+  ModelConfig c;
+  c.node_features = 5;
+  c.edge_text_features = 4;
+  c.edge_numeric_features = G;
+  c.gat_heads = 2;
+  c.gat_channels = 3;
+  c.tc_heads = 2;
+  c.tc_channels = 3;
+  c.mlp_hidden = 6;
+  c.beta = beta;
+  c.flow = flow;
+  return c;
+}
+
+std::vector<float> labels_for(int N, std::uint64_t seed) {
+  std::mt19937_64 r(seed);
+  std::vector<float> y(static_cast<std::size_t>(N));
+  for (auto& v : y) v = (r() % 3 == 0) ? 1.0f : 0.0f;
+  y[0] = 1.0f;
+  return y;
+}
+
+struct GradCase {
+  bool beta;
+  TargetFlow flow;
+  int G;
+  double pos_weight;
+};
+
+class GradientCheck : public ::testing::TestWithParam<GradCase> {};
+
+TEST_P(GradientCheck, EveryTensorMatchesFiniteDifferences) {
+  const GradCase gc = GetParam();
+  const ModelConfig cfg = config(gc.beta, gc.flow, gc.G);
+  BasicModel<double> m(cfg);
+  m.init_random(21);
+  RandomGraphOptions o;
+  o.num_nodes = 7;
+  o.scale = 1.5f;
+  const GraphInput in = random_graph_input(cfg, o, 5);
+  const auto y = labels_for(7, 3);
+  Workspace<double> ws;
+  std::vector<double> grad(m.num_parameters(), 0.0);
+  const double loss = loss_and_gradient(m, in, y, gc.pos_weight, ws, grad);
+  // Eq. 4 from the probabilities, independently of the logit-based formula.
+  const auto p = m.forward(in, ws);
+  double want = 0;
+  for (std::size_t i = 0; i < y.size(); ++i)
+    want -= gc.pos_weight * y[i] * std::log(p[i]) + (1 - y[i]) * std::log(1 - p[i]);
+  EXPECT_NEAR(loss, want / 7.0, 1e-12);
+
+  auto params = m.parameters();
+  auto loss_at = [&] {
+    std::vector<double> scratch(m.num_parameters(), 0.0);
+    return loss_and_gradient(m, in, y, gc.pos_weight, ws, scratch);
+  };
+  const double h = 1e-6;
+  for (const auto& t : m.tensors()) {
+    double worst = 0, scale = 0;
+    const std::size_t step = std::max<std::size_t>(1, t.size() / 20);
+    for (std::size_t e = 0; e < t.size(); e += step) {
+      const std::size_t i = t.offset + e;
+      const double keep = params[i];
+      params[i] = keep + h;
+      const double lp = loss_at();
+      params[i] = keep - h;
+      const double lm = loss_at();
+      params[i] = keep;
+      const double fd = (lp - lm) / (2 * h);
+      worst = std::max(worst, std::abs(fd - grad[i]));
+      scale = std::max(scale, std::abs(fd));
+    }
+    EXPECT_LE(worst, 1e-8 + 1e-5 * scale) << t.name << " (max |fd| " << scale << ")";
+    // A gradient that is identically zero would pass trivially, so every tensor must matter -
+    // except the key bias: q_i . b_k is the same for all edges into i, and softmax ignores it.
+    if (t.name != "tc.lin_key.bias") {
+      EXPECT_GT(scale, 1e-9) << t.name;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Model, GradientCheck,
+                         ::testing::Values(GradCase{false, TargetFlow::into_target, 0, 1.0},
+                                           GradCase{true, TargetFlow::into_target, 2, 2.5},
+                                           GradCase{false, TargetFlow::both_ways, 2, 1.0},
+                                           GradCase{true, TargetFlow::both_ways, 0, 3.0}));
+
+TEST(Backward, GradientAccumulates) {
+  const ModelConfig cfg = config(false, TargetFlow::into_target, 0);
+  BasicModel<double> m(cfg);
+  m.init_random(2);
+  RandomGraphOptions o;
+  const GraphInput in = random_graph_input(cfg, o, 8);
+  const auto y = labels_for(in.num_nodes(), 1);
+  Workspace<double> ws;
+  std::vector<double> g1(m.num_parameters(), 0.0), g2(m.num_parameters(), 0.0);
+  loss_and_gradient(m, in, y, 1.0, ws, g1);
+  loss_and_gradient(m, in, y, 1.0, ws, g2);
+  loss_and_gradient(m, in, y, 1.0, ws, g2);
+  for (std::size_t i = 0; i < g1.size(); ++i) ASSERT_NEAR(g2[i], 2 * g1[i], 1e-12);
+  std::vector<double> wrong(3);
+  EXPECT_THROW(loss_and_gradient(m, in, y, 1.0, ws, std::span<double>(wrong)), csg::Error);
+}
+
+TEST(Adam, FirstStepIsLearningRateTimesSign) {
+  Adam opt(3, 0.01);
+  std::vector<float> p = {1.0f, -2.0f, 0.5f}, g = {0.3f, -4.0f, 0.0f};
+  opt.step(p, g);
+  // m̂ = g, v̂ = g², so the step is lr · g / (|g| + eps)
+  EXPECT_NEAR(p[0], 1.0f - 0.01f, 1e-6);
+  EXPECT_NEAR(p[1], -2.0f + 0.01f, 1e-6);
+  EXPECT_EQ(p[2], 0.5f);
+  EXPECT_EQ(opt.steps(), 1);
+}
+
+TEST(Training, ShortRunLowersTheLoss) {
+  const ModelConfig cfg = config(false, TargetFlow::into_target, 1);
+  Model m(cfg);
+  m.init_random(4);
+  std::vector<GraphInput> graphs;
+  std::vector<std::vector<float>> labels;
+  for (int k = 0; k < 4; ++k) {
+    RandomGraphOptions o;
+    o.num_nodes = 10;
+    graphs.push_back(random_graph_input(cfg, o, 40 + static_cast<std::uint64_t>(k)));
+    labels.push_back(labels_for(10, 9 + static_cast<std::uint64_t>(k)));
+  }
+  Workspace<float> ws;
+  Adam opt(m.num_parameters(), 0.01);
+  std::vector<float> grad(m.num_parameters());
+  auto epoch = [&](bool update) {
+    std::fill(grad.begin(), grad.end(), 0.0f);
+    float total = 0;
+    for (std::size_t k = 0; k < graphs.size(); ++k) total += loss_and_gradient(m, graphs[k], labels[k], 1.0f, ws, std::span<float>(grad));
+    if (update) {
+      for (auto& gi : grad) gi /= static_cast<float>(graphs.size());
+      opt.step(m.parameters(), grad);
+    }
+    return total / static_cast<float>(graphs.size());
+  };
+  const float first = epoch(false);
+  for (int it = 0; it < 60; ++it) epoch(true);
+  const float last = epoch(false);
+  EXPECT_LT(last, 0.5f * first) << "first " << first << " last " << last;
+}
+
+}  // namespace

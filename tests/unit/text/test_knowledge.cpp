@@ -1,0 +1,254 @@
+#include <gtest/gtest.h>
+
+#include "csg/error.hpp"
+#include "csg/text/knowledge.hpp"
+#include "csg_test.hpp"
+
+using csg::ErrorCode;
+using csg::text::KnowledgeBase;
+using csg::text::MergePolicy;
+
+namespace {
+
+const char* kCats = R"({
+  "format": "csg-knowledge", "version": 1, "provenance": "test fixture",
+  "categories": {
+    "mug": {"aliases": ["coffee mug", "tea mug"],
+            "location": "Kitchens on countertops and shelves.", "usage": "Drinking hot drinks."},
+    "coffee machine": {"location": "On kitchen countertops.", "usage": "Brewing coffee."},
+    "counter top": {"aliases": ["kitchen counter", "counter"], "location": "Kitchens.", "usage": "A work surface."}
+  },
+  "pairs": [
+    {"a": "mug", "b": "coffee machine", "geometric": "Under the spout.", "functional": "Coffee is brewed into it."}
+  ]
+})";
+
+const char* kPairs = R"({
+  "format": "csg-knowledge", "version": 1,
+  "pairs": [
+    {"a": "kitchen counter", "b": "coffee machine", "geometric": "It stands on the counter.", "functional": "The counter holds it."}
+  ]
+})";
+
+struct Failure {
+  ErrorCode code{};
+  std::string field;
+  std::string problem;
+};
+
+Failure parse_fail(const std::string& text) {
+  try {
+    KnowledgeBase kb = KnowledgeBase::parse(text, "kb.json");
+    kb.validate();
+  } catch (const csg::Error& e) {
+    EXPECT_EQ(e.file(), "kb.json");
+    return {e.code(), e.field(), e.problem()};
+  }
+  ADD_FAILURE() << "no error for " << text;
+  return {};
+}
+
+std::string doc(const std::string& categories, const std::string& pairs = "[]") {
+  return R"({"format": "csg-knowledge", "version": 1, "categories": )" + categories + R"(, "pairs": )" + pairs + "}";
+}
+
+}  // namespace
+
+TEST(KnowledgeBase, LookupByAnyName) {
+  const KnowledgeBase kb = KnowledgeBase::parse(kCats, "kb.json");
+  EXPECT_EQ(kb.categories().size(), 3u);
+  EXPECT_EQ(kb.provenance(), "test fixture");
+  EXPECT_TRUE(kb.has_category("mug"));
+  EXPECT_TRUE(kb.has_category("Mug"));
+  EXPECT_TRUE(kb.has_category("CoffeeMug"));
+  EXPECT_TRUE(kb.has_category("tea_mug"));
+  EXPECT_TRUE(kb.has_category("CounterTop"));
+  EXPECT_TRUE(kb.has_category("CoffeeMachine"));
+  EXPECT_FALSE(kb.has_category("sofa"));
+  EXPECT_EQ(kb.find_category("kitchen_counter")->key, "counter top");
+  EXPECT_EQ(kb.get_category("TEA MUG").usage, "Drinking hot drinks.");
+  EXPECT_EQ(*kb.resolve("Counter"), "counter top");
+  EXPECT_EQ(kb.find_category("sofa"), nullptr);
+  try {
+    kb.get_category("Sofa");
+    FAIL();
+  } catch (const csg::Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::invalid);
+    EXPECT_NE(e.problem().find("unknown category"), std::string::npos);
+  }
+}
+
+TEST(KnowledgeBase, PairsAreUnordered) {
+  const KnowledgeBase kb = KnowledgeBase::parse(kCats, "kb.json");
+  const auto* p = kb.find_pair("mug", "coffee machine");
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(kb.find_pair("CoffeeMachine", "Mug"), p);
+  EXPECT_EQ(kb.find_pair("coffee mug", "coffee_machine"), p);
+  EXPECT_EQ(p->geometric, "Under the spout.");
+  EXPECT_EQ(kb.find_pair("mug", "counter top"), nullptr);
+  EXPECT_EQ(kb.find_pair("mug", "sofa"), nullptr);
+}
+
+TEST(KnowledgeBase, LoadSeveralFilesAndMerge) {
+  csg::test::TempDir dir;
+  csg::test::write_text(dir / "cats.json", kCats);
+  csg::test::write_text(dir / "pairs.json", kPairs);
+  // The pair file alone refers to unknown categories.
+  try {
+    KnowledgeBase::load((dir / "pairs.json").string());
+    FAIL();
+  } catch (const csg::Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::invalid);
+    EXPECT_EQ(e.field(), "pairs[0].a");
+  }
+  // Loaded together, its alias endpoint resolves to the key.
+  const KnowledgeBase kb = KnowledgeBase::load({(dir / "pairs.json").string(), (dir / "cats.json").string()});
+  EXPECT_EQ(kb.pairs().size(), 2u);
+  const auto* p = kb.find_pair("coffee machine", "counter top");
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->a, "counter top");
+  // A duplicate category across files is an error unless told otherwise.
+  EXPECT_THROW(KnowledgeBase::load({(dir / "cats.json").string(), (dir / "cats.json").string()}), csg::Error);
+  EXPECT_EQ(KnowledgeBase::load({(dir / "cats.json").string(), (dir / "cats.json").string()}, MergePolicy::override)
+                .categories()
+                .size(),
+            3u);
+}
+
+TEST(KnowledgeBase, MergePolicies) {
+  KnowledgeBase a = KnowledgeBase::parse(kCats, "a.json");
+  KnowledgeBase b = KnowledgeBase::parse(doc(R"({"mug": {"aliases": ["beaker"], "location": "Offices.", "usage": "Pens."}})"), "b.json");
+  KnowledgeBase keep = a;
+  keep.merge(b, MergePolicy::keep);
+  EXPECT_EQ(keep.get_category("mug").location, "Kitchens on countertops and shelves.");
+  EXPECT_FALSE(keep.has_category("beaker"));
+  KnowledgeBase over = a;
+  over.merge(b, MergePolicy::override);
+  EXPECT_EQ(over.get_category("mug").location, "Offices.");
+  EXPECT_TRUE(over.has_category("beaker"));
+  EXPECT_FALSE(over.has_category("coffee mug"));  // the replaced entry's aliases are gone
+  try {
+    KnowledgeBase c = a;
+    c.merge(b);
+    FAIL();
+  } catch (const csg::Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::invalid);
+    EXPECT_EQ(e.file(), "b.json");
+    EXPECT_EQ(e.field(), "categories.mug");
+  }
+}
+
+TEST(KnowledgeBase, SaveRoundTrip) {
+  csg::test::TempDir dir;
+  KnowledgeBase kb = KnowledgeBase::parse(kCats, "kb.json");
+  kb.add_category({"TVStand", {"TV_Cabinet"}, "Living rooms.", "Holds a television."});
+  kb.add_pair({"tv stand", "Mug", "Rarely near each other.", "Unrelated."});
+  kb.save((dir / "out.json").string());
+  const KnowledgeBase back = KnowledgeBase::load((dir / "out.json").string());
+  ASSERT_EQ(back.categories().size(), 4u);
+  EXPECT_EQ(back.categories()[3].key, "tv stand");
+  EXPECT_EQ(back.categories()[3].aliases, std::vector<std::string>{"tv cabinet"});
+  EXPECT_EQ(back.find_pair("mug", "tv stand")->functional, "Unrelated.");
+  EXPECT_EQ(back.find_pair("mug", "tv stand")->b, "mug");
+  EXPECT_EQ(back.to_json(), kb.to_json());
+}
+
+TEST(KnowledgeBase, ErrorsNameTheField) {
+  Failure f = parse_fail(doc(R"({"mug": {"location": 3, "usage": "x"}})"));
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  EXPECT_EQ(f.field, "categories.mug.location");
+  EXPECT_EQ(f.problem, "expected a string, got a number");
+
+  f = parse_fail(doc(R"({"mug": {"location": "x"}})"));
+  EXPECT_EQ(f.field, "categories.mug.usage");
+
+  f = parse_fail(doc(R"({"mug": {"location": "  ", "usage": "x"}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.mug.location");
+
+  f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "x", "usgae": "y"}})"));
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  EXPECT_EQ(f.field, "categories.mug.usgae");
+
+  f = parse_fail(doc(R"({"CounterTop": {"location": "x", "usage": "y"}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.CounterTop");
+  EXPECT_NE(f.problem.find("\"counter top\""), std::string::npos);
+
+  f = parse_fail(doc(R"({"mug": {"aliases": ["Tea Mug"], "location": "x", "usage": "y"}})"));
+  EXPECT_EQ(f.field, "categories.mug.aliases[0]");
+
+  f = parse_fail(doc(R"({"mug": {"aliases": "cup", "location": "x", "usage": "y"}})"));
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  EXPECT_EQ(f.field, "categories.mug.aliases");
+
+  f = parse_fail(doc("[]"));
+  EXPECT_EQ(f.field, "categories");
+
+  f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y"}})", R"([{"a": "mug", "b": "sofa", "geometric": "g", "functional": "f"}])"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "pairs[0].b");
+
+  f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y"}})", R"([{"a": "mug", "b": "mug", "geometric": "g"}])"));
+  EXPECT_EQ(f.field, "pairs[0].functional");
+}
+
+TEST(KnowledgeBase, DuplicatesAreRejected) {
+  // An alias that is another category's key or alias.
+  Failure f = parse_fail(doc(R"({"cup": {"location": "x", "usage": "y"},
+                                 "mug": {"aliases": ["cup"], "location": "x", "usage": "y"}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.mug.aliases[0]");
+  f = parse_fail(doc(R"({"beaker": {"aliases": ["glass"], "location": "x", "usage": "y"},
+                         "tumbler": {"aliases": ["glass"], "location": "x", "usage": "y"}})"));
+  EXPECT_EQ(f.field, "categories.tumbler.aliases[0]");
+  // A key that is another category's alias ("a cup" sorts before "mug", so the key comes second).
+  f = parse_fail(doc(R"({"a cup": {"aliases": ["mug"], "location": "x", "usage": "y"},
+                         "mug": {"location": "x", "usage": "y"}})"));
+  EXPECT_EQ(f.field, "categories.mug");
+  // The same key twice in one file.
+  f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y"}, "mug": {"location": "x2", "usage": "y2"}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.mug");
+  // The same pair in either order.
+  f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y"}, "cup": {"location": "x", "usage": "y"}})",
+                     R"([{"a": "mug", "b": "cup", "geometric": "g", "functional": "f"},
+                         {"a": "cup", "b": "mug", "geometric": "g", "functional": "f"}])"));
+  EXPECT_EQ(f.field, "pairs[1]");
+  // Repeating one's own name as an alias is harmless.
+  const KnowledgeBase kb = KnowledgeBase::parse(doc(R"({"mug": {"aliases": ["mug", "cup", "cup"], "location": "x", "usage": "y"}})"), "k");
+  EXPECT_EQ(kb.categories()[0].aliases, std::vector<std::string>{"cup"});
+}
+
+TEST(KnowledgeBase, FormatAndVersionChecks) {
+  Failure f = parse_fail(R"({"version": 1, "categories": {}})");
+  EXPECT_EQ(f.code, ErrorCode::version);
+  EXPECT_EQ(f.field, "format");
+  f = parse_fail(R"({"format": "csg-scene", "version": 1})");
+  EXPECT_EQ(f.code, ErrorCode::version);
+  f = parse_fail(R"({"format": "csg-knowledge", "version": 2, "categories": {}})");
+  EXPECT_EQ(f.code, ErrorCode::version);
+  EXPECT_EQ(f.field, "version");
+  EXPECT_NE(f.problem.find("version 1"), std::string::npos);
+  f = parse_fail(R"({"format": "csg-knowledge", "version": 1, "categories": {}, "extra": 1})");
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  EXPECT_EQ(f.field, "extra");
+  f = parse_fail(R"({"format": "csg-knowledge", "version": 1, "categories": {)");
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  f = parse_fail("[1, 2]");
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  EXPECT_THROW(KnowledgeBase::load("/nonexistent/kb.json"), csg::Error);
+}
+
+TEST(KnowledgeBase, ShippedKnowledgeLoads) {
+  const auto dir = csg::test::source_dir() / "data/knowledge";
+  if (!std::filesystem::exists(dir / "categories.json")) GTEST_SKIP() << "no data/knowledge/categories.json";
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".json") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  const KnowledgeBase kb = KnowledgeBase::load(files);
+  EXPECT_GT(kb.categories().size(), 100u);
+  EXPECT_TRUE(kb.has_category("CounterTop"));
+  EXPECT_TRUE(kb.has_category("TVStand"));
+}
