@@ -16,7 +16,7 @@
 #include <utility>
 
 #include "csg/io/atomic_file.hpp"
-#include "csg/llm/sha256.hpp"
+#include "csg/sha256.hpp"
 
 namespace csg::llm {
 

@@ -10,7 +10,7 @@
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
 #include "csg/io/json.hpp"
-#include "csg/model/sha256.hpp"
+#include "csg/sha256.hpp"
 
 namespace csg::model {
 

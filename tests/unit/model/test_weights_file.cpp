@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "csg/error.hpp"
-#include "csg/model/sha256.hpp"
+#include "csg/sha256.hpp"
 #include "csg/model/weights_file.hpp"
 #include "csg_test.hpp"
 
@@ -86,7 +86,7 @@ TEST(WeightsFile, RoundTripAndSelfTest) {
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p[i], lm.tests[2].expected[i]);
   // The hash is the SHA-256 of the last data_bytes bytes of the file.
   const std::string bytes = slurp(path);
-  EXPECT_EQ(lm.sha256, sha256_hex(bytes.substr(bytes.size() - m.num_parameters() * 4)));
+  EXPECT_EQ(lm.sha256, csg::sha256_hex(bytes.substr(bytes.size() - m.num_parameters() * 4)));
   EXPECT_EQ(std::memcmp(bytes.data(), "csg-model\n\x1a", 12), 0);
 }
 
@@ -148,8 +148,8 @@ TEST(WeightsFile, TestCaseMismatchNamesCaseAndPosition) {
   const std::size_t nbytes = m.num_parameters() * 4;
   a.replace(a.size() - nbytes, nbytes, b.substr(b.size() - nbytes));
   // fix the hash so that the test cases are what fails
-  const std::string h_old = sha256_hex(slurp(path).substr(a.size() - nbytes));
-  const std::string h_new = sha256_hex(a.substr(a.size() - nbytes));
+  const std::string h_old = csg::sha256_hex(slurp(path).substr(a.size() - nbytes));
+  const std::string h_new = csg::sha256_hex(a.substr(a.size() - nbytes));
   patch(a, h_old, h_new);
   spit(path, a);
   try {

@@ -1,5 +1,5 @@
 #pragma once
-/// @file model/sha256.hpp
+/// @file sha256.hpp
 /// SHA-256 (FIPS 180-4), used to fingerprint the tensors of a weights file.
 
 #include <array>
@@ -8,13 +8,14 @@
 #include <string>
 #include <string_view>
 
-namespace csg::model {
+namespace csg {
 
 /// Incremental SHA-256.
 class Sha256 {
  public:
   Sha256() noexcept;
   void update(const void* data, std::size_t size) noexcept;
+  void update(std::string_view bytes) noexcept { update(bytes.data(), bytes.size()); }
   /// The digest; the object must not be updated afterwards.
   std::array<std::uint8_t, 32> finish() noexcept;
 
@@ -31,4 +32,4 @@ std::string sha256_hex(std::string_view data);
 /// Lower-case hex of a digest.
 std::string to_hex(const std::array<std::uint8_t, 32>& digest);
 
-}  // namespace csg::model
+}  // namespace csg

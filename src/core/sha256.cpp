@@ -1,9 +1,9 @@
-#include "csg/model/sha256.hpp"
+#include "csg/sha256.hpp"
 
 #include <algorithm>
 #include <cstring>
 
-namespace csg::model {
+namespace csg {
 
 namespace {
 constexpr std::array<std::uint32_t, 64> kRound = {
@@ -104,4 +104,4 @@ std::string sha256_hex(std::string_view data) {
   return to_hex(h.finish());
 }
 
-}  // namespace csg::model
+}  // namespace csg
