@@ -183,6 +183,13 @@ class SpatialIndex {
   std::uint32_t epoch_ = 0;
 };
 
+// The receptacle clause looks parents up by id; an unindexed scene would silently lose it.
+void check_indexed(const Scene& scene) {
+  if (!scene.objects.empty() && scene.object_index(scene.objects.front().id) != 0)
+    throw Error(ErrorCode::invalid, scene.id, "objects",
+                "the scene's id index is stale; call Scene::reindex() after editing its objects");
+}
+
 void check_options(const EdgeRuleOptions& opts) {
   if (!std::isfinite(opts.d_thre) || opts.d_thre < 0)
     throw Error(ErrorCode::usage, "", "d_thre", "the distance threshold must be a finite number >= 0");
@@ -226,6 +233,7 @@ std::size_t TargetLinks::num_linked() const noexcept {
 
 SceneGraph build_graph(const Scene& scene, const EdgeRuleOptions& opts, const Limits& limits) {
   check_options(opts);
+  check_indexed(scene);
   const NodeSet ns = stationary_nodes(scene);
   const std::size_t n = ns.object_of.size();
   SpatialIndex index(ns.boxes, opts.metric, opts.d_thre);
@@ -351,6 +359,7 @@ std::vector<Box> node_boxes(const Scene& scene, const SceneGraph& graph) {
 TargetLinks ground_truth_links(const Scene& scene, const SceneGraph& graph, std::size_t target,
                                const EdgeRuleOptions& opts) {
   check_options(opts);
+  check_indexed(scene);
   const std::vector<Box> boxes = node_boxes(scene, graph);
   SpatialIndex index(boxes, opts.metric, opts.d_thre);
   return links_with_index(scene, graph, target, opts, index);
@@ -358,6 +367,7 @@ TargetLinks ground_truth_links(const Scene& scene, const SceneGraph& graph, std:
 
 std::vector<TargetLinks> ground_truth_all(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts) {
   check_options(opts);
+  check_indexed(scene);
   const std::vector<Box> boxes = node_boxes(scene, graph);
   SpatialIndex index(boxes, opts.metric, opts.d_thre);
   std::vector<TargetLinks> out;

@@ -275,6 +275,14 @@ TEST(EdgeRule, EdgeLimitIsAnError) {
   }
 }
 
+TEST(EdgeRule, StaleIndexIsAnError) {
+  Scene s = scene_of({make("a", Role::stationary, {0, 0, 0})});
+  s.objects.insert(s.objects.begin(), make("b", Role::stationary, {1, 0, 0}));  // no reindex()
+  EXPECT_THROW(build_graph(s), csg::Error);
+  s.reindex();
+  EXPECT_EQ(build_graph(s).num_nodes(), 2u);
+}
+
 TEST(EdgeRule, EmptyAndSingleItemScenes) {
   EXPECT_EQ(build_graph(scene_of({})).num_nodes(), 0u);
   const Scene one = scene_of({make("a", Role::stationary, {0, 0, 0}), make("m", Role::movable, {5, 0, 0})});
