@@ -12,6 +12,12 @@
 #include "csg/model/model.hpp"
 #include "csg/model/weights_file.hpp"
 
+// The replacement operator new / delete pair below is malloc / free on purpose; GCC cannot see
+// that both halves are replaced together.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 namespace {
 std::atomic<long> g_allocs{0};
 std::atomic<bool> g_counting{false};
