@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <memory>
 #include <cstring>
 #include <filesystem>
 #include <istream>
@@ -30,7 +31,9 @@ bool is_token_word(const std::string& w) {
 class PackageBuf : public std::streambuf {
  public:
   explicit PackageBuf(std::string path) : path_(std::move(path)) {
-    f_ = gzopen(path_.c_str(), "rb");
+    // Owned by a member, so that a throw later in this constructor still closes it.
+    file_.reset(gzopen(path_.c_str(), "rb"));
+    f_ = file_.get();
     if (!f_) throw Error(ErrorCode::io, path_, "", "cannot open for reading");
     gzbuffer(f_, 1 << 20);
     std::array<char, 512> block{};
@@ -42,9 +45,7 @@ class PackageBuf : public std::streambuf {
       setg(buf_.data(), buf_.data(), buf_.data() + got);
     }
   }
-  ~PackageBuf() override {
-    if (f_) gzclose(f_);
-  }
+  ~PackageBuf() override = default;
   PackageBuf(const PackageBuf&) = delete;
   PackageBuf& operator=(const PackageBuf&) = delete;
   const std::string& member() const { return member_; }
@@ -118,6 +119,10 @@ class PackageBuf : public std::streambuf {
   }
 
   std::string path_;
+  struct GzClose {
+    void operator()(gzFile f) const noexcept { gzclose(f); }
+  };
+  std::unique_ptr<gzFile_s, GzClose> file_;
   gzFile f_ = nullptr;
   std::array<char, 1 << 16> buf_{};
   bool limited_ = false;
