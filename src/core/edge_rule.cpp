@@ -107,14 +107,9 @@ class SpatialIndex {
     ++epoch_;
     for (long y = y0; y <= y1; ++y)
       for (long x = x0; x <= x1; ++x) {
-        const auto c = static_cast<std::size_t>(y * nx_ + x);
-        for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) {
-          const auto j = static_cast<std::size_t>(items_[k]);
-          if (stamp_[j] == epoch_ || static_cast<std::ptrdiff_t>(j) == skip) continue;
-          stamp_[j] = epoch_;
-          const double dist = rule_distance(q, boxes_[j], metric_);
+        visit_cell(x, y, q, skip, [&](std::size_t j, double dist) {
           if (dist < d) f(j, dist);
-        }
+        });
       }
   }
 
@@ -138,17 +133,12 @@ class SpatialIndex {
         const bool edge_row = ring == 0 || y == ay || y == by;
         for (long x = ax; x <= bx; x += (edge_row ? 1 : std::max(1L, bx - ax))) {
           if (x < 0 || x >= nx_) continue;
-          const auto c = static_cast<std::size_t>(y * nx_ + x);
-          for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) {
-            const auto j = static_cast<std::size_t>(items_[k]);
-            if (stamp_[j] == epoch_ || static_cast<std::ptrdiff_t>(j) == skip) continue;
-            stamp_[j] = epoch_;
-            const double dist = rule_distance(q, boxes_[j], metric_);
+          visit_cell(x, y, q, skip, [&](std::size_t j, double dist) {
             if (dist < best_dist || (dist == best_dist && static_cast<std::ptrdiff_t>(j) < best)) {
               best_dist = dist;
               best = static_cast<std::ptrdiff_t>(j);
             }
-          }
+          });
         }
       }
     }
@@ -156,6 +146,18 @@ class SpatialIndex {
   }
 
  private:
+  /// Calls f(j, distance to q) for each item of cell (x, y) not yet seen in this query (epoch).
+  template <class F>
+  void visit_cell(long x, long y, const Box& q, std::ptrdiff_t skip, F&& f) {
+    const auto c = static_cast<std::size_t>(y * nx_ + x);
+    for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(items_[k]);
+      if (stamp_[j] == epoch_ || static_cast<std::ptrdiff_t>(j) == skip) continue;
+      stamp_[j] = epoch_;
+      f(j, rule_distance(q, boxes_[j], metric_));
+    }
+  }
+
   void extent(const Box& q, Vec2& lo, Vec2& hi) const {
     const Vec2 c = q.center.head<2>();
     const Vec2 h = metric_ == DistanceMetric::box_gap ? Vec2(0.5 * q.size.head<2>()) : Vec2::Zero();
