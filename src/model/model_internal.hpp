@@ -60,23 +60,19 @@ struct Graph {
   std::vector<std::int32_t> goff, gsrc;     // GATConv edges: one self-loop first, then off's edges
 };
 
-/// Views of the named parameter tensors of one model (row-major, [out, in]).
-template <typename S>
-struct Params {
-  using M = CMatMap<S>;
+/// Views of the named tensors of one model (row-major, [out, in]): read-only over the parameters,
+/// mutable over a gradient vector of the same layout.
+template <typename Map>
+struct TensorViews {
+  using M = Map;
   M g1_w, g1_as, g1_ad, g1_b, g2_w, g2_as, g2_ad, g2_b;
   M q_w, q_b, k_w, k_b, v_w, v_b, e_w, s_w, s_b, beta_w;
   M h1_w, h1_b, h2_w, h2_b;
 };
-
-/// The same for a gradient vector (mutable).
 template <typename S>
-struct Grads {
-  using M = MatMap<S>;
-  M g1_w, g1_as, g1_ad, g1_b, g2_w, g2_as, g2_ad, g2_b;
-  M q_w, q_b, k_w, k_b, v_w, v_b, e_w, s_w, s_b, beta_w;
-  M h1_w, h1_b, h2_w, h2_b;
-};
+using Params = TensorViews<CMatMap<S>>;
+template <typename S>
+using Grads = TensorViews<MatMap<S>>;
 
 /// Tensor order of tensor_layout(); lin_beta (only with cfg.beta) is last.
 enum TensorId : int {

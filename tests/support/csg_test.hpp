@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <string>
 
+#include "csg/error.hpp"
+
 namespace csg::test {
 
 namespace fs = std::filesystem;
@@ -47,6 +49,18 @@ std::string read_text(const fs::path& path);
 
 /// Shell-quotes one argument.
 std::string quote(const std::string& s);
+
+/// Runs `f` and returns the csg::Error it throws; records a test failure if it throws none.
+template <class F>
+csg::Error catch_error(F&& f) {
+  try {
+    f();
+  } catch (const csg::Error& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no csg::Error thrown";
+  return csg::Error(csg::ErrorCode::usage, "", "", "none");
+}
 
 }  // namespace csg::test
 

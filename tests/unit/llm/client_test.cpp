@@ -40,16 +40,7 @@ LlmConfig fast_config(const std::string& base_url) {
   return c;
 }
 
-template <class F>
-Error catch_error(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no csg::Error thrown";
-  return Error(ErrorCode::usage, "", "", "none");
-}
+using csg::test::catch_error;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -13,16 +13,7 @@ using csg::llm::FieldKind;
 using csg::llm::json;
 using csg::llm::LlmConfig;
 
-template <class F>
-Error catch_error(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no csg::Error thrown";
-  return Error(ErrorCode::usage, "", "", "none");
-}
+using csg::test::catch_error;
 
 TEST(LlmConfig, ParsesAllKeysAndKeepsDefaults) {
   const json j = json::parse(R"({"base_url": "http://127.0.0.1:11434", "model": "llama3.1", "timeout_s": 5,
