@@ -22,7 +22,9 @@ option(CSG_BUILD_TESTS "Build libcsg's tests" ${CSG_MASTER_PROJECT})
 option(CSG_BUILD_BENCH "Build libcsg's benchmarks" ${CSG_MASTER_PROJECT})
 option(CSG_BUILD_TOOLS "Build the csg-* command-line tools" ${CSG_MASTER_PROJECT})
 option(CSG_INSTALL "Generate install rules" ${CSG_MASTER_PROJECT})
+option(CSG_BUILD_FUZZERS "Build the libFuzzer harnesses in tests/fuzz (Clang only; see scripts/fuzz.sh)" OFF)
 option(CSG_WARNINGS_AS_ERRORS "Treat warnings as errors on libcsg's own targets" OFF)
+option(CSG_NATIVE "Optimise for this machine's CPU (-march=native); the binaries may not run on other CPUs" OFF)
 set(CSG_SANITIZE "" CACHE STRING "Sanitizers for libcsg's own targets: '', 'address,undefined' or 'thread'")
 set(CSG_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the public scene data (see scripts/fetch-data.sh); tests that need it skip when absent")
@@ -61,6 +63,10 @@ endif()
 
 if(CSG_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(CSG_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(CSG_INSTALL)

@@ -1,85 +1,278 @@
-// CSG-TL forward pass vs graph size (issue 6). Widths as shipped (GAT 4x32 twice, TC 4x32,
-// MLP 64), F = 900 node features (3 x 300-d text vectors), 600-d category-pair edge features,
-// 2 numeric edge attributes; each node links to 1-4 others (both directions).
-//   csg_bench_model [--benchmark_filter=...]
+// CSG-TL forward pass vs graph size, many targets per scene, the dense products alone and the
+// machine's float32 FMA peak (issue 6). Widths: F = 300 node features (3 x 100-d text vectors),
+// D_text = 200 edge text features, G = 4 numeric edge attributes, the default layers (GAT 4 x 32
+// twice, TC 4 x 32, MLP 64). Graphs have the in-degree distribution of the real iTHOR + ProcTHOR
+// Eq. 1 graphs (bench/synthetic_graph.hpp). One thread.
+//   csg_bench_model [--benchmark_filter=...] [--benchmark_min_time=0.2]
+// Counters: FLOP = per query (bench/synthetic_graph.hpp flops()), GFLOP/s, of_peak = GFLOP/s over
+// the best single-core FMA peak measured by BM_FmaPeak's kernel, ns_per_edge = time / directed
+// scene edges, per_target_us = time per target.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <ctime>
+#include <cstring>
+#include <immintrin.h>
 
 #include "csg/model/model.hpp"
-#include "csg/model/weights_file.hpp"
+#include "model_internal.hpp"  // src/model: the model's own blocked GEMM
+#include "synthetic_graph.hpp"
 
 namespace {
 
 using namespace csg::model;
+using csg::bench::bench_config;
+using csg::bench::flops;
+using csg::bench::kRealProfile;
+using csg::bench::synthetic_query;
 
-ModelConfig shipped_like(TargetFlow flow) {
-  ModelConfig c;
-  c.node_features = 900;
-  c.edge_text_features = 600;
-  c.edge_numeric_features = 2;
-  c.flow = flow;
-  return c;
+// ---------------------------------------------------------------------------------------------
+// Float32 FMA peak: independent accumulator chains (more than latency x ports), no memory.
+
+__attribute__((target("avx512f"), noinline)) float fma_avx512(long iters) {
+  __m512 a[16];
+  for (int k = 0; k < 16; ++k) a[k] = _mm512_set1_ps(1.0f + 0.001f * static_cast<float>(k));
+  const __m512 b = _mm512_set1_ps(0.9999999f), c = _mm512_set1_ps(1e-7f);
+  for (long i = 0; i < iters; ++i) {
+#pragma GCC unroll 16
+    for (int k = 0; k < 16; ++k) a[k] = _mm512_fmadd_ps(a[k], b, c);
+  }
+  __m512 s = a[0];
+  for (int k = 1; k < 16; ++k) s = _mm512_add_ps(s, a[k]);
+  alignas(64) float out[16];  // not _mm512_reduce_add_ps: GCC 12's header warns in it
+  _mm512_store_ps(out, s);
+  float r = 0;
+  for (float v : out) r += v;
+  return r;
 }
 
-GraphInput scene(const ModelConfig& c, int N) {
-  RandomGraphOptions o;
-  o.num_nodes = N;
-  o.max_degree = 4;
-  o.table_rows = std::min(2 * N, 500);
-  o.isolated_node = false;
-  return random_graph_input(c, o, 1234);
+__attribute__((target("avx2,fma"), noinline)) float fma_avx2(long iters) {
+  __m256 a[12];
+  for (int k = 0; k < 12; ++k) a[k] = _mm256_set1_ps(1.0f + 0.001f * static_cast<float>(k));
+  const __m256 b = _mm256_set1_ps(0.9999999f), c = _mm256_set1_ps(1e-7f);
+  for (long i = 0; i < iters; ++i) {
+#pragma GCC unroll 12
+    for (int k = 0; k < 12; ++k) a[k] = _mm256_fmadd_ps(a[k], b, c);
+  }
+  __m256 s = a[0];
+  for (int k = 1; k < 12; ++k) s = _mm256_add_ps(s, a[k]);
+  alignas(32) float out[8];
+  _mm256_store_ps(out, s);
+  float r = 0;
+  for (float v : out) r += v;
+  return r;
 }
 
-void counters(benchmark::State& st, const GraphInput& in) {
+// Baseline x86-64 (SSE2, no FMA): what a default build's vector code can use at best;
+// independent multiply and add chains, since the two run on different ports.
+__attribute__((noinline)) float muladd_sse(long iters) {
+  __m128 a[12];
+  for (int k = 0; k < 12; ++k) a[k] = _mm_set1_ps(1.0f + 0.001f * static_cast<float>(k));
+  const __m128 b = _mm_set1_ps(0.9999999f), c = _mm_set1_ps(1e-7f);
+  for (long i = 0; i < iters; ++i) {
+#pragma GCC unroll 6
+    for (int k = 0; k < 6; ++k) a[k] = _mm_mul_ps(a[k], b);
+#pragma GCC unroll 6
+    for (int k = 6; k < 12; ++k) a[k] = _mm_add_ps(a[k], c);
+    __asm__ volatile("" : "+x"(a[0]), "+x"(a[1]), "+x"(a[2]), "+x"(a[3]), "+x"(a[4]), "+x"(a[5]), "+x"(a[6]),
+                     "+x"(a[7]), "+x"(a[8]), "+x"(a[9]), "+x"(a[10]), "+x"(a[11]));  // keep the chains
+  }
+  __m128 s = a[0];
+  for (int k = 1; k < 12; ++k) s = _mm_add_ps(s, a[k]);
+  alignas(16) float out[4];
+  _mm_store_ps(out, s);
+  return out[0] + out[1] + out[2] + out[3];
+}
+
+enum class Isa { avx512, avx2, sse };
+double flop_per_iter(Isa isa) { return isa == Isa::avx512 ? 16 * 16 * 2 : isa == Isa::avx2 ? 12 * 8 * 2 : 12 * 4; }
+bool supported(Isa isa) {
+  __builtin_cpu_init();
+  if (isa == Isa::avx512) return __builtin_cpu_supports("avx512f");
+  if (isa == Isa::avx2) return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return true;
+}
+float run_kernel(Isa isa, long iters) {
+  // The kernels are pure: without this GCC hoists a repeated call with the same argument.
+  benchmark::DoNotOptimize(iters);
+  return isa == Isa::avx512 ? fma_avx512(iters) : isa == Isa::avx2 ? fma_avx2(iters) : muladd_sse(iters);
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Best single-core float32 GFLOP/s over the ISAs this CPU has (measured once, ~0.3 s), on
+/// thread CPU time like Google Benchmark's rates, so that other processes on the cores do not
+/// lower it.
+double peak_gflops() {
+  static const double peak = [] {
+    double best = 0;
+    for (Isa isa : {Isa::avx512, Isa::avx2, Isa::sse}) {
+      if (!supported(isa)) continue;
+      const long iters = 4'000'000;
+      run_kernel(isa, iters / 10);  // warm-up (clock ramp)
+      for (int rep = 0; rep < 3; ++rep) {
+        const double t0 = thread_cpu_seconds();
+        benchmark::DoNotOptimize(run_kernel(isa, iters));
+        const double s = thread_cpu_seconds() - t0;
+        best = std::max(best, flop_per_iter(isa) * static_cast<double>(iters) / s / 1e9);
+      }
+    }
+    return best;
+  }();
+  return peak;
+}
+
+void BM_FmaPeak(benchmark::State& st, Isa isa) {
+  if (!supported(isa)) {
+    st.SkipWithError("this CPU lacks the instruction set");
+    return;
+  }
+  const long iters = 1'000'000;
+  for (auto _ : st) benchmark::DoNotOptimize(run_kernel(isa, iters));
+  st.counters["GFLOP/s"] = benchmark::Counter(flop_per_iter(isa) * static_cast<double>(iters) / 1e9,
+                                              benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK_CAPTURE(BM_FmaPeak, avx512_fma, Isa::avx512)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FmaPeak, avx2_fma, Isa::avx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_FmaPeak, sse2_mul_add, Isa::sse)->Unit(benchmark::kMillisecond);
+
+// ---------------------------------------------------------------------------------------------
+
+void flop_counters(benchmark::State& st, double flop, double per_iteration_queries = 1) {
+  st.counters["FLOP"] = flop;
+  st.counters["GFLOP/s"] = benchmark::Counter(flop * per_iteration_queries / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["of_peak"] = benchmark::Counter(flop * per_iteration_queries / 1e9 / peak_gflops(),
+                                              benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void graph_counters(benchmark::State& st, const GraphInput& in) {
   st.counters["nodes"] = in.num_nodes();
   st.counters["edges"] = in.num_edges();
-  st.counters["ns_per_edge"] = benchmark::Counter(static_cast<double>(std::max(in.num_edges(), 1)),
+  st.counters["rows"] = static_cast<double>(in.edge_table.rows());
+  st.counters["ns_per_edge"] = benchmark::Counter(1e-9 * static_cast<double>(std::max(in.num_edges(), 1)),
                                                   benchmark::Counter::kIsIterationInvariantRate |
                                                       benchmark::Counter::kInvert);
 }
 
 void BM_Forward(benchmark::State& st, TargetFlow flow) {
-  const ModelConfig c = shipped_like(flow);
+  const ModelConfig c = bench_config(flow);
   Model m(c);
   m.init_random(1);
-  const GraphInput in = scene(c, static_cast<int>(st.range(0)));
+  const GraphInput in = synthetic_query(c, static_cast<int>(st.range(0)), kRealProfile, 1234);
   Workspace<float> ws;
   m.forward(in, ws);
   for (auto _ : st) benchmark::DoNotOptimize(m.forward(in, ws).data());
-  counters(st, in);
+  graph_counters(st, in);
+  flop_counters(st, flops(c, in.num_nodes(), in.num_edges(), static_cast<double>(in.edge_table.rows())).total());
 }
-BENCHMARK_CAPTURE(BM_Forward, into_target, TargetFlow::into_target)->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Arg(5000)
-    ->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Forward, both_ways, TargetFlow::both_ways)->Arg(10)->Arg(50)->Arg(200)->Arg(1000)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Forward, into_target, TargetFlow::into_target)
+    ->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Arg(5000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Forward, both_ways, TargetFlow::both_ways)
+    ->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
-// Many targets in one scene: the per-scene states are computed once (prepare_scene); each
-// further target costs only its own rows.
-void BM_TargetWithSceneCache(benchmark::State& st) {
-  const ModelConfig c = shipped_like(TargetFlow::into_target);
+// Many targets in one scene (range(1) of them, e.g. every movable category of the scene): one
+// prepare_scene, then forward_target per target. per_target_us includes the amortised prepare.
+void BM_ManyTargets(benchmark::State& st) {
+  const ModelConfig c = bench_config(TargetFlow::into_target);
   Model m(c);
   m.init_random(1);
-  const GraphInput in = scene(c, static_cast<int>(st.range(0)));
+  const int N = static_cast<int>(st.range(0)), targets = static_cast<int>(st.range(1));
+  const GraphInput in = synthetic_query(c, N, kRealProfile, 1234);
+  std::vector<Eigen::RowVectorXf> tf;
+  for (int t = 0; t < targets; ++t) tf.push_back(synthetic_query(c, 1, kRealProfile, 99 + static_cast<std::uint64_t>(t)).target_features);
+  SceneCache<float> cache;
+  Workspace<float> ws;
+  for (auto _ : st) {
+    m.prepare_scene(in, cache);
+    for (int t = 0; t < targets; ++t)
+      benchmark::DoNotOptimize(m.forward_target(cache, tf[static_cast<std::size_t>(t)], in.target_edge_feature, ws).data());
+  }
+  st.counters["nodes"] = N;
+  st.counters["targets"] = targets;
+  st.counters["per_target_us"] = benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate |
+                                                                        benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ManyTargets)->ArgsProduct({{50, 200, 1000}, {15, 60}})->Unit(benchmark::kMicrosecond);
+
+// One more target against a prepared scene (the marginal cost).
+void BM_TargetWithSceneCache(benchmark::State& st) {
+  const ModelConfig c = bench_config(TargetFlow::into_target);
+  Model m(c);
+  m.init_random(1);
+  const GraphInput in = synthetic_query(c, static_cast<int>(st.range(0)), kRealProfile, 1234);
   SceneCache<float> cache;
   m.prepare_scene(in, cache);
   Workspace<float> ws;
   for (auto _ : st)
     benchmark::DoNotOptimize(m.forward_target(cache, in.target_features, in.target_edge_feature, ws).data());
-  counters(st, in);
+  graph_counters(st, in);
 }
 BENCHMARK(BM_TargetWithSceneCache)->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
 void BM_PrepareScene(benchmark::State& st) {
-  const ModelConfig c = shipped_like(TargetFlow::into_target);
+  const ModelConfig c = bench_config(TargetFlow::into_target);
   Model m(c);
   m.init_random(1);
-  const GraphInput in = scene(c, static_cast<int>(st.range(0)));
+  const GraphInput in = synthetic_query(c, static_cast<int>(st.range(0)), kRealProfile, 1234);
   SceneCache<float> cache;
   for (auto _ : st) m.prepare_scene(in, cache);
-  counters(st, in);
+  graph_counters(st, in);
 }
 BENCHMARK(BM_PrepareScene)->Arg(50)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+// The dense products of one forward() alone, with the model's GEMM helper and the same shapes
+// (row-major activations times [out, in] weights): what "half of peak" is judged on.
+void BM_DenseProducts(benchmark::State& st) {
+  using detail::RowMat;
+  const ModelConfig c = bench_config(TargetFlow::into_target);
+  const int N = static_cast<int>(st.range(0));
+  const GraphInput in = synthetic_query(c, N, kRealProfile, 1234);
+  const Eigen::Index n = N + 1, U = in.edge_table.rows(), F = c.node_features, G1 = c.gat_width(), T = c.tc_width();
+  const Eigen::Index Dt = c.edge_text_features, Ef = c.edge_features(), M = c.mlp_hidden, D = c.fused_width();
+  const RowMat<float> x0 = RowMat<float>::Random(n, F), x1 = RowMat<float>::Random(n, G1), x3 = RowMat<float>::Random(n, T);
+  const RowMat<float> table = RowMat<float>::Random(U, Dt);
+  const RowMat<float> w1 = RowMat<float>::Random(G1, F), w2 = RowMat<float>::Random(G1, G1);
+  const RowMat<float> wq = RowMat<float>::Random(4 * T, G1), we = RowMat<float>::Random(T, Ef);
+  const RowMat<float> wh = RowMat<float>::Random(M, 2 * D);
+  RowMat<float> h1(n, G1), h2(n, G1), qkvs(n, 4 * T), ptab(U, T), a(N, M);
+  for (auto _ : st) {
+    detail::gemm_nt(h1, x0, w1, false);
+    detail::gemm_nt(h2, x1, w2, false);
+    detail::gemm_nt(qkvs, x1, wq, false);  // the four TC projections, as one [4T, G1] product
+    detail::gemm_nt(ptab, table, we.leftCols(Dt), false);
+    detail::gemm_nt(a, x3.topRows(N), wh.middleCols(D, T), false);
+    detail::gemm_nt(a, x0.topRows(N), wh.middleCols(D + T, F), true);
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  const double dense = flops(c, N, in.num_edges(), static_cast<double>(U)).dense;
+  flop_counters(st, dense);
+  st.counters["nodes"] = N;
+}
+BENCHMARK(BM_DenseProducts)->Arg(50)->Arg(1000)->Arg(5000)->Unit(benchmark::kMicrosecond);
+
+// The generator's degree statistics at each size (compare with csg_bench_degrees).
+void BM_SyntheticDegrees(benchmark::State& st) {
+  const ModelConfig c = bench_config();
+  const int N = static_cast<int>(st.range(0));
+  GraphInput in;
+  for (auto _ : st) in = synthetic_query(c, N, kRealProfile, 1234);
+  std::vector<int> deg(static_cast<std::size_t>(N), 0);
+  for (auto d : in.edge_dst) ++deg[static_cast<std::size_t>(d)];
+  double s = 0, s2 = 0;
+  for (int d : deg) s += d, s2 += static_cast<double>(d) * d;
+  const double mean = s / N;
+  st.counters["deg_mean"] = mean;
+  st.counters["deg_sd"] = std::sqrt(std::max(0.0, s2 / N - mean * mean));
+  st.counters["deg_max"] = *std::max_element(deg.begin(), deg.end());
+  st.counters["rows"] = static_cast<double>(in.edge_table.rows());
+  st.counters["edges"] = in.num_edges();
+}
+BENCHMARK(BM_SyntheticDegrees)->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Arg(5000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

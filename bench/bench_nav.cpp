@@ -1,13 +1,27 @@
 // Navigation benchmarks on synthetic square rooms of 10 m and 30 m side (0.05 m cells:
-// 40 000 and 360 000 cells) with seeded random furniture and 40 items.
+// 40 000 and 360 000 cells) with seeded random furniture and 40 items: grid, likelihood map
+// (Eq. 5), regions + cost (Eq. 5-7 in one call), A*, Dijkstra; and the inputs a query needs:
+// the example scene JSON, an iTHOR room (skipped without the public data), the word vectors.
 //   csg_bench_nav --benchmark_filter=... ; the argument is the room side in metres.
 
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
 #include <map>
 #include <random>
 
+#include "csg/edge_rule.hpp"
+#include "csg/io/load.hpp"
+#include "csg/io/scene_json.hpp"
 #include "csg/nav/localize.hpp"
+#include "csg/text/vectors.hpp"
+
+#ifndef CSG_BENCH_SOURCE_DIR
+#define CSG_BENCH_SOURCE_DIR "."
+#endif
+#ifndef CSG_BENCH_DATA_DIR
+#define CSG_BENCH_DATA_DIR "../shared/data"
+#endif
 
 using namespace csg::nav;
 
@@ -81,8 +95,55 @@ void BM_Dijkstra(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(dijkstra(w.grid, w.start));
 }
 
+const std::string kSource = CSG_BENCH_SOURCE_DIR;
+
+void BM_LoadSceneJson(benchmark::State& st) {
+  const std::string path = kSource + "/data/scenes/apartment.json";
+  if (!std::filesystem::exists(path)) return st.SkipWithError("data/scenes/apartment.json not found");
+  std::size_t objects = 0;
+  for (auto _ : st) objects = csg::io::load_scene(path).objects.size();
+  st.counters["objects"] = static_cast<double>(objects);
+  st.counters["KB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e3;
+}
+
+// An AI2-THOR room as shipped (the full object metadata): loader + Eq. 1 graph.
+void BM_LoadIthorRoomAndGraph(benchmark::State& st) {
+  const std::string path = std::string(CSG_BENCH_DATA_DIR) + "/ithor/rooms/FloorPlan1_physics.json";
+  if (!std::filesystem::exists(path)) return st.SkipWithError("public data absent (../shared/data)");
+  std::size_t nodes = 0, edges = 0;
+  for (auto _ : st) {
+    const auto scenes = csg::io::load_scenes(path);
+    const csg::SceneGraph g = csg::build_graph(scenes.front());
+    nodes = g.num_nodes(), edges = g.num_edges();
+  }
+  st.counters["nodes"] = static_cast<double>(nodes);
+  st.counters["edges"] = static_cast<double>(edges);
+}
+
+void BM_GridOfExampleScene(benchmark::State& st) {
+  const std::string path = kSource + "/data/scenes/apartment.json";
+  if (!std::filesystem::exists(path)) return st.SkipWithError("data/scenes/apartment.json not found");
+  const csg::Scene s = csg::io::load_scene(path);
+  std::size_t cells = 0;
+  for (auto _ : st) cells = OccupancyGrid::from_scene(s).size();
+  st.counters["cells"] = static_cast<double>(cells);
+}
+
+void BM_LoadVectorFile(benchmark::State& st) {
+  const std::string path = kSource + "/data/vectors/glove-wink-100d-q8.csgv";
+  if (!std::filesystem::exists(path)) return st.SkipWithError("data/vectors/glove-wink-100d-q8.csgv not found");
+  std::size_t words = 0;
+  for (auto _ : st) words = csg::text::VectorTable::load(path).size();
+  st.counters["words"] = static_cast<double>(words);
+  st.counters["MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
+}
+
 }  // namespace
 
+BENCHMARK(BM_LoadSceneJson)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LoadIthorRoomAndGraph)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GridOfExampleScene)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LoadVectorFile)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GridFromScene)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LikelihoodMap)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocalizeRegions)->Arg(10)->Arg(30)->Unit(benchmark::kMillisecond);

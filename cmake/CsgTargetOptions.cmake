@@ -17,6 +17,15 @@ function(csg_target_options target)
     endif()
   endif()
   csg_target_sanitize(${target})
+  if(CSG_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    # PUBLIC: everything that links libcsg must see the same vector ISA, or Eigen's alignment
+    # (EIGEN_MAX_ALIGN_BYTES) differs between allocating and freeing translation units.
+    target_compile_options(${target} PUBLIC -march=native)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      # GCC 12's AVX-512 intrinsic headers trip -Wmaybe-uninitialized inside Eigen (GCC PR 105593).
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)
+    endif()
+  endif()
 endfunction()
 
 # Test, bench and tool targets: sanitizers as the library, a lighter warning set.
@@ -26,6 +35,9 @@ function(csg_aux_target_options target)
     target_compile_options(${target} PRIVATE -Wall -Wextra)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
       target_compile_options(${target} PRIVATE -Wno-restrict)
+      if(CSG_NATIVE AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+        target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-uninitialized)  # GCC PR 105593
+      endif()
     endif()
   endif()
   csg_target_sanitize(${target})

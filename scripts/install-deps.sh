@@ -2,6 +2,7 @@
 # Installs what libcsg needs from Debian's packages, and only what is missing (idempotent).
 #   scripts/install-deps.sh            # build + run
 #   scripts/install-deps.sh --test     # also what the tests need (PyTorch reference, sanitizers, fuzzing)
+#   scripts/install-deps.sh --fuzz     # build + run, and clang-14 with libFuzzer (scripts/fuzz.sh)
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
@@ -10,6 +11,10 @@ if [[ "${1:-}" == "--test" ]]; then
   # python3-torch: the independent PyTorch reference of the model; clang-14 + libclang-rt-14-dev:
   # libFuzzer harnesses and sanitizer runtimes.
   packages+=(python3 python3-numpy python3-torch clang-14 libclang-rt-14-dev)
+fi
+if [[ "${1:-}" == "--fuzz" ]]; then
+  # scripts/fuzz.sh: clang-14 and its libFuzzer / sanitizer runtimes.
+  packages+=(clang-14 libclang-rt-14-dev)
 fi
 
 missing=()

@@ -13,5 +13,13 @@ csg_add_component(nav DIRS nav DEPS csg_core)
 # OpenAI-compatible chat-completions client, prompts, reply cache (issue 3, "LLM client").
 find_package(CURL REQUIRED)
 csg_add_component(llm DIRS llm DEPS csg_core PUBLIC_LIBS CURL::libcurl)
+# Features, scorers and the localization pipeline: scene -> graph -> model -> Eq. 5-7 (issues 3-5).
+csg_add_component(pipeline DIRS pipeline DEPS csg_text csg_model csg_nav csg_llm)
+# Link-prediction evaluation: metrics, evaluate_links() behind csg-eval (issue 4).
+csg_add_component(eval DIRS eval DEPS csg_pipeline)
+# Search simulator, the CSG-OS loop, policies, episodes and SR / SPL (issue 5).
+if(TARGET csg_pipeline)
+  csg_add_component(search DIRS search DEPS csg_pipeline csg_nav)
+endif()
 
 set(CSG_COMPONENTS ${CSG_COMPONENTS} PARENT_SCOPE)

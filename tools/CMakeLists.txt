@@ -7,6 +7,9 @@ add_library(csg_tools_common STATIC ${_common})
 target_include_directories(csg_tools_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(csg_tools_common PUBLIC csg::csg CLI11::CLI11 spdlog::spdlog)
 csg_aux_target_options(csg_tools_common)
+# Where default_data_path() looks for the shipped data (tools/common/data_path.hpp).
+set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/common/data_path.cpp" PROPERTIES COMPILE_DEFINITIONS
+  "CSG_SOURCE_DATA_DIR=\"${PROJECT_SOURCE_DIR}/data\";CSG_INSTALL_DATA_DIR=\"${CMAKE_INSTALL_FULL_DATADIR}/csg\"")
 
 # Every folder tools/csg-*/ with a main.cpp is one tool.
 file(GLOB _tool_dirs LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/csg-*")

@@ -133,10 +133,12 @@ void validate(const Scene& s, const std::string& file) {
     if (!finite(o.box.size) || (o.box.size.array() < 0).any())
       throw Error(ErrorCode::invalid, file, at(i) + ".box.size", "sizes must be finite and >= 0");
     constexpr double kMaxCoord = 1e5;  // 100 km: anything beyond is a unit or parsing error
-    if ((o.position.cwiseAbs().array() > kMaxCoord).any() || (o.box.center.cwiseAbs().array() > kMaxCoord).any() ||
-        (o.box.size.array() > kMaxCoord).any())
-      throw Error(ErrorCode::invalid, file, at(i) + ".position",
-                  "coordinate beyond 1e5 m; the format is in metres");
+    // The box first: a scene file's position defaults to the box centre, so naming position would
+    // point the user at a field they never wrote.
+    const auto beyond = [&](const Vec3& v) { return (v.cwiseAbs().array() > kMaxCoord).any(); };
+    const char* far = beyond(o.box.center) ? ".box.center" : beyond(o.box.size) ? ".box.size"
+                      : beyond(o.position) ? ".position" : nullptr;
+    if (far) throw Error(ErrorCode::invalid, file, at(i) + far, "coordinate beyond 1e5 m; the format is in metres");
     if (o.yaw && !std::isfinite(*o.yaw)) throw Error(ErrorCode::invalid, file, at(i) + ".yaw", "yaw is not finite");
     if (o.parent.empty() != (o.relation == Relation::none))
       throw Error(ErrorCode::invalid, file, at(i) + ".relation",

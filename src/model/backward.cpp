@@ -20,7 +20,8 @@ template <typename S> inline S softplus(S x) noexcept { return x > S(0) ? x + st
 template <typename S>
 void gat_backward(const CMatMap<S>& W, const CMatMap<S>& as, const CMatMap<S>& ad, const MatMap<S>& Xin,
                   const detail::Graph& g, detail::GatState<S>& st, MatMap<S>& dx, MatMap<S>& dW, MatMap<S>& das,
-                  MatMap<S>& dad, MatMap<S>& db, detail::WorkspaceImpl<S>& w, MatMap<S>* dXin) {
+                  MatMap<S>& dad, MatMap<S>& db, detail::WorkspaceImpl<S>& w, MatMap<S>* dXin,
+                  const S* amask) {
   const Index n = g.n, H = as.rows(), C = as.cols(), HC = H * C;
   auto h = st.h.mat(n, HC), ss = st.ssrc.mat(n, H), sd = st.sdst.mat(n, H), z = st.z.mat(n, HC), x = st.x.mat(n, HC);
   const Index Eg = g.goff[static_cast<std::size_t>(n)];
@@ -37,8 +38,10 @@ void gat_backward(const CMatMap<S>& W, const CMatMap<S>& as, const CMatMap<S>& a
     for (Index k = b; k < e; ++k) {
       const Index j = g.gsrc[static_cast<std::size_t>(k)];
       for (Index hh = 0; hh < H; ++hh) {
-        dal(k, hh) = dz.row(i).segment(hh * C, C).dot(h.row(j).segment(hh * C, C));
-        dh.row(j).segment(hh * C, C) += al(k, hh) * dz.row(i).segment(hh * C, C);
+        // dal is the gradient of the undropped coefficient (the softmax output).
+        const S mk = amask ? amask[k * H + hh] : S(1);
+        dal(k, hh) = mk * dz.row(i).segment(hh * C, C).dot(h.row(j).segment(hh * C, C));
+        dh.row(j).segment(hh * C, C) += mk * al(k, hh) * dz.row(i).segment(hh * C, C);
       }
     }
     for (Index hh = 0; hh < H; ++hh) {
@@ -65,7 +68,7 @@ void gat_backward(const CMatMap<S>& W, const CMatMap<S>& as, const CMatMap<S>& a
 
 template <typename S>
 S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::span<const float> labels, S pos_weight,
-                    Workspace<S>& ws, std::span<S> grad) {
+                    Workspace<S>& ws, std::span<S> grad, const TrainingNoise& noise) {
   if (grad.size() != model.num_parameters())
     throw Error(ErrorCode::invalid, "loss_and_gradient", "grad", "must have num_parameters() entries");
   if (labels.size() != static_cast<std::size_t>(in.num_nodes()))
@@ -73,8 +76,18 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (!(labels[i] >= 0.0f && labels[i] <= 1.0f))
       throw Error(ErrorCode::invalid, "loss_and_gradient", "labels[" + std::to_string(i) + "]", "must be in [0, 1]");
-  model.forward(in, ws);
+  auto check_rate = [](float p, const char* field) {
+    if (!(p >= 0.0f && p < 1.0f))
+      throw Error(ErrorCode::invalid, "TrainingNoise", field, "must be in [0, 1), got " + std::to_string(p));
+  };
+  check_rate(noise.attention_dropout, "attention_dropout");
+  check_rate(noise.feature_dropout, "feature_dropout");
+  model.validate(in);
   auto& w = ws.impl();
+  detail::forward_graph(model, in, w, noise);
+  const auto mul_mask = [](MatMap<S>& d, detail::Buf<S>& mask) {
+    for (Index i = 0; i < d.size(); ++i) d.data()[i] *= mask.v[static_cast<std::size_t>(i)];
+  };
   const ModelConfig& cfg = model.config();
   const auto P = detail::make_view<detail::Params<S>>(model.tensors(), model.parameters().data());
   auto Gd = detail::make_view<detail::Grads<S>>(model.tensors(), grad.data());
@@ -110,9 +123,11 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
   auto dout = w.d_out.mat(n, T);
   dout.topRows(N).noalias() = dhz * P.h1_w.middleCols(D, T);
   dout.row(N).noalias() = dat * P.h1_w.leftCols(T);
+  if (w.drop_feat) mul_mask(dout, w.out_mask);
   // TransformerConv.
   const detail::Graph& g = w.g;
-  auto X2 = w.gat2.x.mat(n, G1);
+  auto X2 = w.drop_feat ? w.gat2.xd.mat(n, G1) : w.gat2.x.mat(n, G1);
+  const S* amt = w.drop_att ? w.tc_amask.v.data() : nullptr;
   auto q = w.q.mat(n, T), k = w.k.mat(n, T), v = w.v.mat(n, T), s = w.s.mat(n, T), m = w.m.mat(n, T);
   auto beta = w.beta.mat(n, 1), ptab = w.ptab.mat(w.U, T);
   auto en = w.enum_.mat(G > 0 ? w.E : 0, T);
@@ -148,8 +163,9 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
         const auto dmh = dm.row(i).segment(h * C, C);
         S d = dmh.dot(v.row(j).segment(h * C, C) + ptab.row(r).segment(h * C, C));
         if (nu >= 0 && G > 0) d += dmh.dot(en.row(nu).segment(h * C, C));
-        dal(kk, h) = d;
-        const S a = al(kk, h);
+        const S mk = amt ? amt[kk * H + h] : S(1);
+        dal(kk, h) = d * mk;
+        const S a = al(kk, h) * mk;
         dv.row(j).segment(h * C, C) += a * dmh;
         dptab.row(r).segment(h * C, C) += a * dmh;
         if (nu >= 0 && G > 0) den.row(nu).segment(h * C, C) += a * dmh;
@@ -187,25 +203,29 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
   dx2.noalias() += dk * P.k_w;
   dx2.noalias() += dv * P.v_w;
   dx2.noalias() += ds * P.s_w;
+  if (w.drop_feat) mul_mask(dx2, w.gat2.fmask);
   // GATConv 2 and 1.
   auto dx1 = w.d_x1.mat(n, G1);
-  auto X1 = w.gat1.x.mat(n, G1);
-  gat_backward(P.g2_w, P.g2_as, P.g2_ad, X1, g, w.gat2, dx2, Gd.g2_w, Gd.g2_as, Gd.g2_ad, Gd.g2_b, w, &dx1);
+  auto X1 = w.drop_feat ? w.gat1.xd.mat(n, G1) : w.gat1.x.mat(n, G1);
+  gat_backward(P.g2_w, P.g2_as, P.g2_ad, X1, g, w.gat2, dx2, Gd.g2_w, Gd.g2_as, Gd.g2_ad, Gd.g2_b, w, &dx1,
+               w.drop_att ? w.gat2.amask.v.data() : nullptr);
+  if (w.drop_feat) mul_mask(dx1, w.gat1.fmask);
   auto X0 = w.x0.mat(n, F);
   gat_backward(P.g1_w, P.g1_as, P.g1_ad, X0, g, w.gat1, dx1, Gd.g1_w, Gd.g1_as, Gd.g1_ad, Gd.g1_b, w,
-               static_cast<MatMap<S>*>(nullptr));
+               static_cast<MatMap<S>*>(nullptr), w.drop_att ? w.gat1.amask.v.data() : nullptr);
   return loss;
 }
 
 }  // namespace
 
 float loss_and_gradient(const BasicModel<float>& model, const GraphInput& in, std::span<const float> labels,
-                        float pos_weight, Workspace<float>& ws, std::span<float> grad) {
-  return loss_and_gradient_impl(model, in, labels, pos_weight, ws, grad);
+                        float pos_weight, Workspace<float>& ws, std::span<float> grad, const TrainingNoise& noise) {
+  return loss_and_gradient_impl(model, in, labels, pos_weight, ws, grad, noise);
 }
 double loss_and_gradient(const BasicModel<double>& model, const GraphInput& in, std::span<const float> labels,
-                         double pos_weight, Workspace<double>& ws, std::span<double> grad) {
-  return loss_and_gradient_impl(model, in, labels, pos_weight, ws, grad);
+                         double pos_weight, Workspace<double>& ws, std::span<double> grad,
+                         const TrainingNoise& noise) {
+  return loss_and_gradient_impl(model, in, labels, pos_weight, ws, grad, noise);
 }
 
 Adam::Adam(std::size_t num_parameters, double lr_, double beta1, double beta2, double eps)

@@ -103,7 +103,8 @@ void softmax_column(MatMap<S>& a, Index b, Index e, Index h) noexcept {
 /// GATConv (method.md §3) over graph g, then ELU.
 template <typename S>
 void gat_forward(const CMatMap<S>& W, const CMatMap<S>& as, const CMatMap<S>& ad, const CMatMap<S>& bias,
-                 const MatMap<S>& X, const detail::Graph& g, detail::GatState<S>& st) noexcept {
+                 const MatMap<S>& X, const detail::Graph& g, detail::GatState<S>& st,
+                 const S* amask = nullptr) noexcept {
   const Index n = g.n, H = as.rows(), C = as.cols(), HC = H * C;
   auto h = st.h.mat(n, HC);
   detail::gemm_nt(h, X, W, false);
@@ -127,7 +128,10 @@ void gat_forward(const CMatMap<S>& W, const CMatMap<S>& as, const CMatMap<S>& ad
     z.row(i) = bias.row(0);
     for (Index k = b; k < e; ++k) {
       const Index j = g.gsrc[static_cast<std::size_t>(k)];
-      for (Index hh = 0; hh < H; ++hh) z.row(i).segment(hh * C, C) += al(k, hh) * h.row(j).segment(hh * C, C);
+      for (Index hh = 0; hh < H; ++hh) {
+        const S a = amask ? al(k, hh) * amask[k * H + hh] : al(k, hh);
+        z.row(i).segment(hh * C, C) += a * h.row(j).segment(hh * C, C);
+      }
     }
     x.row(i) = z.row(i).unaryExpr([](S v) { return elu(v); });
   }
@@ -268,7 +272,7 @@ void build_graph(const GraphInput& in, bool with_target, TargetFlow flow, detail
 /// TransformerConv with edge features (method.md §3) over graph g.
 template <typename S>
 void tc_forward(const ModelConfig& cfg, const detail::Params<S>& P, const MatMap<S>& X, const detail::Graph& g,
-                detail::WorkspaceImpl<S>& w) noexcept {
+                detail::WorkspaceImpl<S>& w, const S* amask = nullptr) noexcept {
   const Index n = g.n, H = cfg.tc_heads, C = cfg.tc_channels, T = H * C;
   const Index Dt = cfg.edge_text_features, G = cfg.edge_numeric_features;
   auto q = w.q.mat(n, T), k = w.k.mat(n, T), v = w.v.mat(n, T), s = w.s.mat(n, T);
@@ -314,7 +318,7 @@ void tc_forward(const ModelConfig& cfg, const detail::Params<S>& P, const MatMap
       const auto r = g.row[static_cast<std::size_t>(kk)];
       const auto nu = g.num[static_cast<std::size_t>(kk)];
       for (Index h = 0; h < H; ++h) {
-        const S a = al(kk, h);
+        const S a = amask ? al(kk, h) * amask[kk * H + h] : al(kk, h);
         m.row(i).segment(h * C, C) += a * (v.row(j).segment(h * C, C) + ptab.row(r).segment(h * C, C));
         if (nu >= 0 && G > 0) m.row(i).segment(h * C, C) += a * en.row(nu).segment(h * C, C);
       }
@@ -378,24 +382,86 @@ void head_target(const ModelConfig& cfg, const detail::Params<S>& P, const Out& 
   }
 }
 
+std::uint64_t splitmix64(std::uint64_t x) noexcept {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+/// Dropout mask of `count` entries (0 or 1/(1-p)) for layer `stream`: entry i depends only on
+/// (seed, stream, i), so the masks of a graph do not depend on which thread draws them.
+template <typename S>
+const S* draw_mask(Buf<S>& b, Index count, std::uint64_t seed, std::uint64_t stream, float p) {
+  auto m = b.mat(count, 1);
+  const std::uint64_t base = splitmix64(seed ^ splitmix64(stream));
+  const S keep = S(1) / (S(1) - static_cast<S>(p));
+  for (Index i = 0; i < count; ++i) {
+    const float u = static_cast<float>(splitmix64(base + static_cast<std::uint64_t>(i)) >> 40) * 0x1.0p-24f;
+    m(i, 0) = u < p ? S(0) : keep;
+  }
+  return m.data();
+}
+
 }  // namespace
+
+template <typename S>
+void detail::forward_graph(const BasicModel<S>& model, const GraphInput& in, WorkspaceImpl<S>& w,
+                           const TrainingNoise& noise) {
+  const ModelConfig& cfg = model.config();
+  const auto P = make_view<Params<S>>(model.tensors(), model.parameters().data());
+  load_input(in, true, w);
+  build_graph(in, true, cfg.flow, w.g);
+  const Index n = w.g.n, N = w.N, F = cfg.node_features, G1 = cfg.gat_width(), T = cfg.tc_width();
+  const float pa = noise.attention_dropout, pf = noise.feature_dropout;
+  w.drop_att = pa > 0.0f;
+  w.drop_feat = pf > 0.0f;
+  auto x0 = w.x0.mat(n, F);
+  if (w.drop_feat) {
+    // In place: nothing downstream needs the undropped input.
+    const S* mk = draw_mask(w.x0_mask, n * F, noise.seed, 0, pf);
+    for (Index i = 0; i < n * F; ++i) x0.data()[i] *= mk[i];
+  }
+  // The ELU output stays intact (the backward pass takes its derivative from it); the next
+  // layer reads the dropped copy.
+  auto layer_out = [&](detail::GatState<S>& st, std::uint64_t stream) -> MatMap<S> {
+    auto x = st.x.mat(n, G1);
+    if (!w.drop_feat) return x;
+    auto xd = st.xd.mat(n, G1);
+    const S* mk = draw_mask(st.fmask, n * G1, noise.seed, stream, pf);
+    for (Index i = 0; i < n * G1; ++i) xd.data()[i] = x.data()[i] * mk[i];
+    return xd;
+  };
+  const Index Eg = w.g.goff[static_cast<std::size_t>(n)], Et = w.g.off[static_cast<std::size_t>(n)];
+  const S* am1 = w.drop_att ? draw_mask(w.gat1.amask, Eg * cfg.gat_heads, noise.seed, 1, pa) : nullptr;
+  gat_forward(P.g1_w, P.g1_as, P.g1_ad, P.g1_b, x0, w.g, w.gat1, am1);
+  const auto x1 = layer_out(w.gat1, 2);
+  const S* am2 = w.drop_att ? draw_mask(w.gat2.amask, Eg * cfg.gat_heads, noise.seed, 3, pa) : nullptr;
+  gat_forward(P.g2_w, P.g2_as, P.g2_ad, P.g2_b, x1, w.g, w.gat2, am2);
+  const auto x2 = layer_out(w.gat2, 4);
+  const S* amt = w.drop_att ? draw_mask(w.tc_amask, Et * cfg.tc_heads, noise.seed, 5, pa) : nullptr;
+  tc_forward(cfg, P, x2, w.g, w, amt);
+  auto out = w.out.mat(n, T);
+  if (w.drop_feat) {
+    // In place: the backward pass needs only the dropped v* (and the mask).
+    const S* mk = draw_mask(w.out_mask, n * T, noise.seed, 6, pf);
+    for (Index i = 0; i < n * T; ++i) out.data()[i] *= mk[i];
+  }
+  head_nodes(cfg, P, w);
+  head_target(cfg, P, out.row(N), x0.row(N), w.a.mat(N, cfg.mlp_hidden), w);
+}
+
+template void detail::forward_graph<float>(const BasicModel<float>&, const GraphInput&, detail::WorkspaceImpl<float>&,
+                                           const TrainingNoise&);
+template void detail::forward_graph<double>(const BasicModel<double>&, const GraphInput&,
+                                            detail::WorkspaceImpl<double>&, const TrainingNoise&);
 
 template <typename S>
 std::span<const S> BasicModel<S>::forward(const GraphInput& in, Workspace<S>& ws) const {
   validate(in);
   auto& w = ws.impl();
-  const auto P = detail::make_view<detail::Params<S>>(layout_, params_.data());
-  load_input(in, true, w);
-  build_graph(in, true, cfg_.flow, w.g);
-  const Index n = w.g.n, N = w.N;
-  gat_forward(P.g1_w, P.g1_as, P.g1_ad, P.g1_b, w.x0.mat(n, cfg_.node_features), w.g, w.gat1);
-  gat_forward(P.g2_w, P.g2_as, P.g2_ad, P.g2_b, w.gat1.x.mat(n, cfg_.gat_width()), w.g, w.gat2);
-  tc_forward(cfg_, P, w.gat2.x.mat(n, cfg_.gat_width()), w.g, w);
-  head_nodes(cfg_, P, w);
-  auto out = w.out.mat(n, cfg_.tc_width());
-  auto x0 = w.x0.mat(n, cfg_.node_features);
-  head_target(cfg_, P, out.row(N), x0.row(N), w.a.mat(N, cfg_.mlp_hidden), w);
-  return {w.prob.v.data(), static_cast<std::size_t>(N)};
+  detail::forward_graph(*this, in, w, TrainingNoise{});
+  return {w.prob.v.data(), static_cast<std::size_t>(w.N)};
 }
 
 template <typename S>

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "csg/model/model.hpp"
+#include "csg/model/training.hpp"
 
 namespace csg::model::detail {
 
@@ -98,6 +99,9 @@ View make_view(const std::vector<TensorInfo>& layout, Ptr p) {
 template <typename S>
 struct GatState {
   Buf<S> h, ssrc, sdst, alpha, z, x;  // h = W x; scores; alpha per (edge, head); z pre-ELU; x = ELU(z)
+  // Training noise only: attention mask (edge, head) and feature mask / dropped output (n x HC).
+  // Masks hold 0 or 1/(1-p), so that the dropped value is a product the backward pass can reuse.
+  Buf<S> amask, fmask, xd;
 };
 
 template <typename S>
@@ -111,8 +115,16 @@ struct WorkspaceImpl {
   // per-target scratch of forward_target
   Buf<S> t_x0, t_h, t_ss, t_sd, t_alpha, t_z, t_x1, t_x2, t_q, t_s, t_m, t_out, t_pq, t_w, t_a;
   // backward scratch
+  // training noise (TrainingNoise): flags of the last forward_graph and the masks it drew
+  bool drop_att = false, drop_feat = false;
+  Buf<S> x0_mask, tc_amask, out_mask;
   Buf<S> d_hz, d_out, d_m, d_q, d_k, d_v, d_s, d_ptab, d_enum, d_x, d_z, d_h, d_ss, d_sd, d_alpha, d_x2, d_x1;
 };
+
+/// The full-graph forward pass (scene + target) into `w`, with optional training noise (dropout
+/// masks drawn from `noise.seed`; none when both rates are 0). `in` must be validated already.
+template <typename S>
+void forward_graph(const BasicModel<S>& model, const GraphInput& in, WorkspaceImpl<S>& w, const TrainingNoise& noise);
 
 template <typename S>
 struct SceneCacheImpl {

@@ -30,7 +30,7 @@ void put_le(std::string& out, T v) {
   for (std::size_t i = 0; i < sizeof(T); ++i) out += static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xff);
 }
 template <typename T>
-T get_le(const std::string& s, std::size_t at) {
+T get_le(std::string_view s, std::size_t at) {
   std::uint64_t v = 0;
   for (std::size_t i = 0; i < sizeof(T); ++i) v |= std::uint64_t{static_cast<unsigned char>(s[at + i])} << (8 * i);
   return static_cast<T>(v);
@@ -243,7 +243,10 @@ void save_model(const std::string& path, const Model& model, const ojson& featur
 }
 
 LoadedModel load_model(const std::string& path, bool verify, const Limits& limits) {
-  const std::string bytes = io::read_file(path, limits);
+  return parse_model(io::read_file(path, limits), path, verify, limits);
+}
+
+LoadedModel parse_model(std::string_view bytes, const std::string& path, bool verify, const Limits& limits) {
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw Error(ErrorCode::version, path, "magic", "not a csg-model weights file");
   if (bytes.size() < kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
@@ -259,6 +262,13 @@ LoadedModel load_model(const std::string& path, bool verify, const Limits& limit
   if (h["format"].string() != "csg-model") h["format"].fail(ErrorCode::version, "expected \"csg-model\"");
   if (h["version"].integer() != kWeightsFormatVersion) h["version"].fail(ErrorCode::version, "header version differs");
   const ModelConfig cfg = architecture_from_json(h["architecture"]);
+  // The architecture alone fixes the tensor bytes (up to 65536^2 floats per tensor): check them
+  // against what the file holds before the model allocates them.
+  std::size_t expected_params = 0;
+  for (const TensorInfo& t : tensor_layout(cfg)) expected_params += t.size();
+  if (expected_params > (bytes.size() - kPrefix - hlen) / 4)
+    throw Error(ErrorCode::parse, path, "data", "tensor data has at most " + std::to_string(bytes.size() - kPrefix - hlen) +
+                                                    " bytes, expected " + std::to_string(expected_params * 4) + " for this architecture");
   LoadedModel lm{Model(cfg), {}, {}, {}};
   const auto feats = h["features"];
   if (!feats.is_object()) feats.expected("an object");

@@ -88,6 +88,10 @@ int main(int argc, char** argv) {
       const std::vector<Scene> scenes = loader->load(files[i]);
       std::ostringstream out;
       for (const Scene& s : scenes) {
+        // A graph without nodes leaves the localizer nothing to rank (issue 7): refuse it by name.
+        if (s.count(Role::stationary) == 0)
+          throw Error(ErrorCode::invalid, files[i], "objects",
+                      s.objects.empty() ? "the scene has no objects" : "the scene has no stationary item (the graph would have no nodes)");
         const SceneGraph g = build_graph(s, rule, load.limits);
         const ReasonCounts rc = g.reason_counts();
         Totals& t = totals[i];

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -42,6 +43,8 @@ void save_model(const std::string& path, const Model& model, const nlohmann::ord
 /// SHA-256 and re-runs the test cases: a mismatch -> Error(verify) with the case, the position
 /// and both values (tolerance 1e-4 relative + 1e-6 absolute, for other compilers / CPUs).
 LoadedModel load_model(const std::string& path, bool verify = true, const Limits& limits = {});
+/// load_model() on the bytes of a weights file already in memory; `name` names it in errors.
+LoadedModel parse_model(std::string_view bytes, const std::string& name, bool verify = true, const Limits& limits = {});
 
 /// Options of random_graph_input().
 struct RandomGraphOptions {

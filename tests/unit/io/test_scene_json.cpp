@@ -107,7 +107,7 @@ TEST(SceneJson, BadContentNamesTheField) {
   expect_error(mutate(R"("center": [1, 0.3, 0.45])", R"("center": [1, 1e400, 0.45])"), ErrorCode::invalid, "",
                "1e400");
   expect_error(mutate(R"("center": [1, 0.3, 0.45])", R"("center": [1, 1e308, 0.45])"), ErrorCode::invalid,
-               "objects[0].position", "1e5");
+               "objects[0].box.center", "1e5");
   expect_error(mutate(R"("id": "mug")", R"("id": "counter")"), ErrorCode::invalid, "objects[1].id", "duplicate");
   expect_error(mutate(R"("parent": "counter")", R"("parent": "shelf")"), ErrorCode::invalid, "objects[1].parent",
                "does not exist");

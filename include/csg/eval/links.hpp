@@ -1,0 +1,86 @@
+#pragma once
+/// @file eval/links.hpp
+/// The link-prediction evaluation (paper Table I; method.md §7): every method scores the
+/// stationary items of a scene for a movable target, and is compared with the target's Eq. (1)
+/// ground truth (ground_truth_links). One graph = one (scene, target object) pair.
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "csg/edge_rule.hpp"
+#include "csg/eval/metrics.hpp"
+#include "csg/limits.hpp"
+#include "csg/pipeline/scorer.hpp"
+#include "csg/scene.hpp"
+
+namespace csg::eval {
+
+/// One graph of a dataset: a target object of one of its scenes.
+struct LinkCase {
+  std::size_t scene = 0;   ///< index into LinkDataset::scenes
+  std::size_t target = 0;  ///< index into that scene's objects; must be movable
+};
+
+/// A named set of scenes and the targets to evaluate in them.
+struct LinkDataset {
+  std::string name;
+  std::vector<Scene> scenes;
+  std::vector<LinkCase> cases;  ///< empty: every movable object of every scene, in scene order
+};
+
+/// How a target object becomes the query the scorers see.
+using QueryFn = std::function<TargetQuery(const Scene&, const Object&)>;
+
+/// The query of a plain category without a knowledge base: request = the source name,
+/// category = its normalised form, the name standing in for both texts.
+TargetQuery plain_query(const Scene& scene, const Object& target);
+
+/// The group a case is reported under: the canonical room type of a single-room scene,
+/// "house" for a scene with several rooms, "scene" for one without rooms.
+std::string link_group(const Scene& scene);
+
+/// Options of evaluate_links().
+struct LinkEvalOptions {
+  EdgeRuleOptions edges;               ///< Eq. (1) for the graphs and the ground truth
+  double threshold = kLinkThreshold;   ///< the paper's H
+  unsigned threads = 1;                ///< worker threads over scenes (0 = all cores)
+  Limits limits;
+  QueryFn query;                       ///< empty: plain_query
+};
+
+/// The metrics of one method on one group of one dataset.
+struct LinkGroupResult {
+  std::string method;
+  std::string dataset;
+  std::string group;  ///< a room type, "house", "scene", or "all" (the whole dataset)
+  LinkSummary summary;
+};
+
+/// What evaluate_links() returns.
+struct LinkEvaluation {
+  std::vector<std::string> methods;
+  std::vector<LinkGroupResult> results;  ///< per dataset (input order), group (sorted, "all" last), method
+  EdgeRuleOptions edges;
+  double threshold = kLinkThreshold;
+
+  /// The result or nullptr.
+  const LinkGroupResult* find(const std::string& method, const std::string& dataset, const std::string& group) const;
+  /// The "csg-eval-links" v1 document (docs/eval.md).
+  nlohmann::ordered_json to_json() const;
+  /// A Markdown table: dataset, group, method, graphs, recall@0.5, precision, F1, AUROC, top-1, top-3.
+  std::string to_markdown() const;
+};
+
+/// Evaluates every scorer on every case of every dataset. A dataset with more than one group also
+/// gets the group "all". Results do not depend on `threads` (per-graph metrics are summed in case
+/// order). Throws Error(invalid) naming the method, scene and target when a scorer returns the
+/// wrong number of likelihoods or one outside [0, 1], Error(invalid) for a case that is out of
+/// range or not movable, Error(usage) for duplicate method names or no method.
+LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const std::vector<const ItemScorer*>& scorers,
+                              const LinkEvalOptions& opts = {});
+
+}  // namespace csg::eval

@@ -1,0 +1,55 @@
+#pragma once
+/// @file pipeline/csgtl.hpp
+/// CSG-TL as an ItemScorer: features from the knowledge base and word vectors, then the model
+/// (paper Eq. 2). Loads a weights file together with the knowledge it was trained with.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "csg/limits.hpp"
+#include "csg/model/weights_file.hpp"
+#include "csg/pipeline/features.hpp"
+#include "csg/pipeline/scorer.hpp"
+#include "csg/text/knowledge.hpp"
+#include "csg/text/vectors.hpp"
+
+namespace csg {
+
+/// Word vectors, sentence encoder and knowledge base, loaded once and shared.
+struct Knowledge {
+  text::VectorTable vectors;
+  std::unique_ptr<text::SentenceEncoder> encoder;
+  text::KnowledgeBase kb;
+
+  /// Loads the vector file and the knowledge files (merged in order, later ones override).
+  static std::shared_ptr<const Knowledge> load(const std::string& vectors_path,
+                                               const std::vector<std::string>& knowledge_paths,
+                                               const Limits& limits = {});
+};
+
+/// CSG-TL scorer. The feature configuration is read from the weights file.
+class CsgTlScorer final : public ItemScorer {
+ public:
+  CsgTlScorer(std::shared_ptr<const Knowledge> knowledge, model::LoadedModel model, std::string name = "csg-tl");
+  /// Loads and verifies `weights_path`.
+  static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const Knowledge> knowledge, const std::string& weights_path,
+                                           std::string name = "csg-tl", const Limits& limits = {});
+
+  std::string name() const override { return name_; }
+  std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const override;
+  std::vector<std::vector<double>> score_many(const Scene& scene, const SceneGraph& graph,
+                                              const std::vector<TargetQuery>& targets) const override;
+
+  const model::Model& model() const noexcept { return model_.model; }
+  const FeatureBuilder& features() const noexcept { return *features_; }
+  const Knowledge& knowledge() const noexcept { return *knowledge_; }
+
+ private:
+  std::shared_ptr<const Knowledge> knowledge_;
+  model::LoadedModel model_;
+  std::unique_ptr<FeatureBuilder> features_;
+  std::string name_;
+};
+
+}  // namespace csg

@@ -1,0 +1,67 @@
+#pragma once
+/// @file pipeline/localize.hpp
+/// One CSG-TL → CSG-OS localization (paper Sec. IV-B): score the scene's items for a target,
+/// turn the scores into the likelihood map and ranked regions (Eq. 5–7), pick the next goal.
+/// csg-localize and the search loop call this.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "csg/edge_rule.hpp"
+#include "csg/nav/grid.hpp"
+#include "csg/nav/localize.hpp"
+#include "csg/pipeline/scorer.hpp"
+#include "csg/scene.hpp"
+
+namespace csg {
+
+/// Options of localize().
+struct LocalizeOptions {
+  EdgeRuleOptions edges;        ///< Eq. 1 options for the scene graph
+  nav::GridOptions grid;        ///< occupancy grid
+  nav::LocalizeParams params;   ///< Eq. 5–7 parameters (preset, r, threshold, fallback)
+  std::size_t top_items = 0;    ///< items kept in the result (0 = all)
+  std::size_t top_regions = 10; ///< regions kept in the result (0 = all)
+  /// A request that names rooms ("… in the living room") multiplies the likelihood of items outside
+  /// every named room by this factor, when the scene has a room of a named type (1 = text only, as
+  /// in the paper, where hints refine the location text alone).
+  double room_hint_factor = 0.25;
+};
+
+/// A scene prepared once for many localizations: its graph and occupancy grid.
+struct PreparedScene {
+  const Scene* scene = nullptr;
+  SceneGraph graph;
+  nav::OccupancyGrid grid;
+  static PreparedScene make(const Scene& scene, const LocalizeOptions& opts, const Limits& limits = {});
+};
+
+/// One item's score.
+struct ScoredItem {
+  std::size_t node = 0;     ///< index into the graph's nodes
+  std::string id;
+  std::string category;
+  Vec3 position = Vec3::Zero();
+  double likelihood = 0.0;
+};
+
+/// What a localization returns.
+struct LocalizeResult {
+  TargetQuery target;
+  std::vector<ScoredItem> items;  ///< sorted by likelihood, highest first (ties: node order)
+  nav::Localization localization; ///< map, regions sorted by cost, goal
+  Vec2 robot = Vec2::Zero();      ///< the robot position used for D
+  bool robot_given = false;       ///< false: the scene's robot pose or the centre of free space
+};
+
+/// Localizes `target` in a prepared scene. `robot` overrides the scene's robot pose.
+LocalizeResult localize(const PreparedScene& scene, const ItemScorer& scorer, const TargetQuery& target,
+                        const std::optional<Vec2>& robot, const LocalizeOptions& opts);
+
+/// The JSON document csg-localize prints for one result (docs/localize-format.md).
+nlohmann::ordered_json to_json(const LocalizeResult& r, const PreparedScene& scene, const LocalizeOptions& opts);
+
+}  // namespace csg

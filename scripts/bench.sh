@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Runs libcsg's benchmark suite and the PyTorch side-by-side, printing the commit and the CPU.
+#   scripts/bench.sh [BUILD_DIR] [--quick]
+# BUILD_DIR (default: build) must have the bench targets built:
+#   cmake --build BUILD_DIR --target csg_bench_model csg_bench_nav csg_bench_graph csg_bench_text \
+#         csg_bench_degrees csg_bench_compare
+# --quick: a smoke run (0.01 s per benchmark, one repetition). Otherwise every benchmark runs
+# 5 repetitions of >= 0.2 s and prints their median and standard deviation.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+build=${1:-$root/build}
+[[ ${1:-} == --quick ]] && build=$root/build
+quick=0
+for a in "$@"; do [[ $a == --quick ]] && quick=1; done
+bench=$build/bench
+[[ -x $bench/csg_bench_model ]] || { echo "error: $bench/csg_bench_model not found; build the bench targets" >&2; exit 2; }
+
+echo "commit: $(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)$(git -C "$root" diff --quiet 2>/dev/null || echo ' (modified)')"
+echo "cpu: $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ //') ($(nproc) cores), load: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "build: $build ($(grep -E '^CSG_NATIVE:' "$build/CMakeCache.txt" 2>/dev/null || echo 'CSG_NATIVE:unknown'))"
+echo
+
+if (( quick )); then
+  args=(--benchmark_min_time=0.01)
+else
+  args=(--benchmark_min_time=0.2 --benchmark_repetitions=5 --benchmark_report_aggregates_only=true)
+fi
+"$bench/csg_bench_degrees" || true
+echo
+for b in model nav graph text; do
+  "$bench/csg_bench_$b" "${args[@]}"
+done
+echo
+py=/usr/bin/python3
+[[ -x $py ]] || py=python3
+if (( quick )); then
+  "$py" "$root/bench/pytorch_compare.py" --driver "$bench/csg_bench_compare" --sizes 10 50 --min-time 0.05
+else
+  "$py" "$root/bench/pytorch_compare.py" --driver "$bench/csg_bench_compare"
+fi
+echo
+"$bench/csg_bench_compare" mem 50 "$root/data/vectors/glove-wink-100d-q8.csgv"

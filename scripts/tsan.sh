@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# ThreadSanitizer run of the multi-threaded paths only (issue 7): the tools' worker pool
+# (csg-build --threads over a folder of good and bad inputs), concurrent model forward passes and
+# the threaded trainer. Fails on any data race or other TSan report.
+#   scripts/tsan.sh [build-folder]        (default build-tsan)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build="${1:-build-tsan}"
+start=$(date +%s)
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" -DCSG_SANITIZE=thread \
+  -DCSG_BUILD_BENCH=OFF -DCSG_INSTALL=OFF >/dev/null
+targets=(csg-build csg_test_model)
+cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
+echo "tsan: built in $(( $(date +%s) - start )) s"
+
+# exitcode=66: a TSan report is told apart from the tools' own exit codes (0-10).
+export TSAN_OPTIONS="halt_on_error=1:exitcode=66:second_deadlock_stack=1"
+ctest --test-dir "$build" --output-on-failure -R 'ConcurrentForward|Trainer\.SameSeed|Trainer\.LearnsALearnableTask'
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+threaded() {  # expected exit code, then csg-build arguments
+  local want="$1"; shift
+  local rc=0
+  "$build/tools/csg-build" --threads 4 --summary none "$@" >/dev/null 2>"$tmp/err" || rc=$?
+  if grep -q "ThreadSanitizer" "$tmp/err" || [[ $rc -ne $want ]]; then
+    cat "$tmp/err" >&2
+    echo "tsan: csg-build --threads 4 $* exited $rc (expected $want)" >&2
+    exit 1
+  fi
+  echo "tsan: csg-build --threads 4 $(basename "${@: -1}"): exit $rc as expected"
+}
+# Good scenes written by four workers at once (atomic outputs into one folder).
+mkdir -p "$tmp/in" "$tmp/out"
+for i in 1 2 3 4 5 6 7 8; do
+  sed "s/\"id\": \"apartment\"/\"id\": \"apartment$i\"/" data/scenes/apartment.json >"$tmp/in/apartment$i.json"
+done
+threaded 0 "$tmp/in" -o "$tmp/out" --graph "$tmp/out"
+# Bad inputs: errors raised on several workers at once and gathered into one report.
+threaded 1 --format csg-scene tests/data/bad/scene/negative-size.json tests/data/bad/scene/missing-parent.json \
+  tests/data/bad/scene/duplicate-object-id.json "$tmp/in"
+# The iTHOR rooms, when the public data is present: one SceneLoader per worker.
+data="${CSG_DATA_DIR:-../shared/data}"
+if [[ -d "$data/ithor/rooms" ]]; then threaded 0 --format ithor "$data/ithor/rooms"; fi
+echo "tsan: done in $(( $(date +%s) - start )) s"

@@ -1,0 +1,246 @@
+#include "csg/eval/links.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "csg/error.hpp"
+#include "csg/graph.hpp"
+#include "csg/text/tokenize.hpp"
+
+namespace csg::eval {
+
+namespace {
+
+/// One graph's outcome: its group and a LinkMetrics per method.
+struct CaseResult {
+  std::string group;
+  std::vector<LinkMetrics> metrics;
+};
+
+std::string case_name(const Scene& s, const Object& o) { return s.id + "/" + o.id; }
+
+/// All cases of one scene, scored by every method.
+std::vector<CaseResult> run_scene(const Scene& scene, const std::vector<std::size_t>& targets,
+                                  const std::vector<const ItemScorer*>& scorers, const LinkEvalOptions& opts,
+                                  const QueryFn& query) {
+  const SceneGraph graph = build_graph(scene, opts.edges, opts.limits);
+  const std::string group = link_group(scene);
+  std::vector<TargetQuery> queries;
+  std::vector<TargetLinks> truth;
+  queries.reserve(targets.size());
+  truth.reserve(targets.size());
+  for (const std::size_t t : targets) {
+    queries.push_back(query(scene, scene.objects[t]));
+    truth.push_back(ground_truth_links(scene, graph, t, opts.edges));
+  }
+  std::vector<CaseResult> out(targets.size());
+  for (CaseResult& c : out) {
+    c.group = group;
+    c.metrics.resize(scorers.size());
+  }
+  if (targets.empty()) return out;
+
+  std::vector<std::uint8_t> gt(graph.num_nodes());
+  for (std::size_t m = 0; m < scorers.size(); ++m) {
+    const std::vector<std::vector<double>> scores = scorers[m]->score_many(scene, graph, queries);
+    if (scores.size() != targets.size())
+      throw Error(ErrorCode::invalid, scorers[m]->name(), scene.id,
+                  "returned " + std::to_string(scores.size()) + " score lists for " + std::to_string(targets.size()) +
+                      " targets");
+    for (std::size_t c = 0; c < targets.size(); ++c) {
+      const Object& target = scene.objects[targets[c]];
+      const std::vector<double>& p = scores[c];
+      if (p.size() != graph.num_nodes())
+        throw Error(ErrorCode::invalid, scorers[m]->name(), case_name(scene, target),
+                    "returned " + std::to_string(p.size()) + " likelihoods for " + std::to_string(graph.num_nodes()) +
+                        " items");
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (!(p[i] >= 0.0 && p[i] <= 1.0))
+          throw Error(ErrorCode::invalid, scorers[m]->name(), case_name(scene, target) + "[" + std::to_string(i) + "]",
+                      "likelihood " + std::to_string(p[i]) + " is not in [0, 1]");
+      for (std::size_t i = 0; i < gt.size(); ++i) gt[i] = truth[c].reasons[i] != kReasonNone ? 1 : 0;
+      out[c].metrics[m] = link_metrics(p, gt, opts.threshold);
+    }
+  }
+  return out;
+}
+
+std::string fmt(const MetricMean& m) {
+  if (m.count == 0) return "–";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3f", m.mean());
+  return buf;
+}
+
+}  // namespace
+
+TargetQuery plain_query(const Scene& /*scene*/, const Object& target) {
+  TargetQuery q;
+  q.request = target.category;
+  q.category = text::normalize_name(target.category);
+  q.location = q.category;
+  q.usage = q.category;
+  q.matched_by = "unknown";
+  return q;
+}
+
+std::string link_group(const Scene& scene) {
+  if (scene.rooms.size() > 1) return "house";
+  if (scene.rooms.empty()) return "scene";
+  std::string t = canonical_room_type(scene.rooms.front().type);
+  return t.empty() ? "scene" : t;
+}
+
+const LinkGroupResult* LinkEvaluation::find(const std::string& method, const std::string& dataset,
+                                            const std::string& group) const {
+  for (const LinkGroupResult& r : results)
+    if (r.method == method && r.dataset == dataset && r.group == group) return &r;
+  return nullptr;
+}
+
+LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const std::vector<const ItemScorer*>& scorers,
+                              const LinkEvalOptions& opts) {
+  if (scorers.empty()) throw Error(ErrorCode::usage, "", "methods", "no method to evaluate");
+  LinkEvaluation ev;
+  ev.edges = opts.edges;
+  ev.threshold = opts.threshold;
+  {
+    std::set<std::string> seen;
+    for (const ItemScorer* s : scorers) {
+      if (s == nullptr) throw Error(ErrorCode::usage, "", "methods", "a method is missing (null scorer)");
+      if (!seen.insert(s->name()).second)
+        throw Error(ErrorCode::usage, "", "methods", "two methods are called '" + s->name() + "'");
+      ev.methods.push_back(s->name());
+    }
+  }
+  const QueryFn query = opts.query ? opts.query : QueryFn(plain_query);
+
+  for (const LinkDataset& ds : datasets) {
+    // Targets per scene, in case order within each scene.
+    std::vector<std::vector<std::size_t>> targets(ds.scenes.size());
+    std::vector<std::pair<std::size_t, std::size_t>> order;  // (scene, position in targets[scene])
+    if (ds.cases.empty()) {
+      for (std::size_t s = 0; s < ds.scenes.size(); ++s)
+        for (std::size_t o = 0; o < ds.scenes[s].objects.size(); ++o)
+          if (ds.scenes[s].objects[o].role == Role::movable) {
+            order.emplace_back(s, targets[s].size());
+            targets[s].push_back(o);
+          }
+    } else {
+      for (std::size_t c = 0; c < ds.cases.size(); ++c) {
+        const LinkCase& lc = ds.cases[c];
+        const std::string field = "cases[" + std::to_string(c) + "]";
+        if (lc.scene >= ds.scenes.size())
+          throw Error(ErrorCode::invalid, ds.name, field + ".scene", "no scene " + std::to_string(lc.scene));
+        const Scene& s = ds.scenes[lc.scene];
+        if (lc.target >= s.objects.size())
+          throw Error(ErrorCode::invalid, ds.name, field + ".target", "scene " + s.id + " has no object " +
+                                                                          std::to_string(lc.target));
+        if (s.objects[lc.target].role != Role::movable)
+          throw Error(ErrorCode::invalid, ds.name, field + ".target",
+                      "object " + s.objects[lc.target].id + " of " + s.id + " is not movable");
+        order.emplace_back(lc.scene, targets[lc.scene].size());
+        targets[lc.scene].push_back(lc.target);
+      }
+    }
+
+    // Scenes are independent; workers take them in turn and write into their own slot.
+    std::vector<std::vector<CaseResult>> per_scene(ds.scenes.size());
+    unsigned threads = opts.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : opts.threads;
+    threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, ds.scenes.size())));
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::size_t failed_at = ds.scenes.size();
+    std::mutex failure_mutex;
+    auto worker = [&]() {
+      for (;;) {
+        const std::size_t s = next.fetch_add(1);
+        if (s >= ds.scenes.size()) return;
+        if (targets[s].empty()) continue;
+        try {
+          per_scene[s] = run_scene(ds.scenes[s], targets[s], scorers, opts, query);
+        } catch (...) {
+          // Keep the failure of the earliest scene, so the error does not depend on `threads`.
+          std::lock_guard lock(failure_mutex);
+          if (s < failed_at) {
+            failed_at = s;
+            failure = std::current_exception();
+          }
+        }
+      }
+    };
+    if (threads <= 1) {
+      worker();
+    } else {
+      std::vector<std::thread> pool;
+      pool.reserve(threads);
+      for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+      for (std::thread& t : pool) t.join();
+    }
+    if (failure) std::rethrow_exception(failure);
+
+    std::map<std::string, std::vector<LinkSummary>> groups;
+    std::vector<LinkSummary> all(scorers.size());
+    for (const auto& [s, k] : order) {
+      const CaseResult& c = per_scene[s][k];
+      auto& g = groups[c.group];
+      if (g.empty()) g.resize(scorers.size());
+      for (std::size_t m = 0; m < scorers.size(); ++m) {
+        g[m].add(c.metrics[m]);
+        all[m].add(c.metrics[m]);
+      }
+    }
+    auto emit = [&](const std::string& group, const std::vector<LinkSummary>& sums) {
+      for (std::size_t m = 0; m < scorers.size(); ++m)
+        ev.results.push_back({ev.methods[m], ds.name, group, sums[m]});
+    };
+    for (const auto& [name, sums] : groups) emit(name, sums);
+    if (groups.size() != 1) emit("all", all);
+  }
+  return ev;
+}
+
+nlohmann::ordered_json LinkEvaluation::to_json() const {
+  nlohmann::ordered_json doc;
+  doc["format"] = "csg-eval-links";
+  doc["version"] = 1;
+  doc["threshold"] = threshold;
+  doc["edge_rule"] = {{"d_thre", edges.d_thre}, {"metric", to_string(edges.metric)},
+                      {"nearest_fallback", edges.nearest_fallback}};
+  doc["methods"] = methods;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const LinkGroupResult& r : results) {
+    nlohmann::ordered_json row;
+    row["method"] = r.method;
+    row["dataset"] = r.dataset;
+    row["group"] = r.group;
+    const nlohmann::ordered_json summary = r.summary.to_json();
+    for (const auto& [k, v] : summary.items()) row[k] = v;
+    rows.push_back(std::move(row));
+  }
+  doc["results"] = std::move(rows);
+  return doc;
+}
+
+std::string LinkEvaluation::to_markdown() const {
+  std::ostringstream out;
+  out << "| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 |\n"
+      << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const LinkGroupResult& r : results) {
+    const LinkSummary& s = r.summary;
+    out << "| " << r.dataset << " | " << r.group << " | " << r.method << " | " << s.graphs << " | " << fmt(s.recall)
+        << " | " << fmt(s.precision) << " | " << fmt(s.f1) << " | " << fmt(s.auroc) << " | " << fmt(s.top1) << " | "
+        << fmt(s.top3) << " |\n";
+  }
+  return out.str();
+}
+
+}  // namespace csg::eval

@@ -1,0 +1,75 @@
+#include "csg/pipeline/csgtl.hpp"
+
+#include "csg/error.hpp"
+
+namespace csg {
+
+std::shared_ptr<const Knowledge> Knowledge::load(const std::string& vectors_path,
+                                                 const std::vector<std::string>& knowledge_paths,
+                                                 const Limits& limits) {
+  auto k = std::make_shared<Knowledge>();
+  k->vectors = text::VectorTable::load(vectors_path, limits);
+  k->encoder = std::make_unique<text::SentenceEncoder>(k->vectors);
+  k->kb = text::KnowledgeBase::load(knowledge_paths, text::MergePolicy::override, limits);
+  return k;
+}
+
+CsgTlScorer::CsgTlScorer(std::shared_ptr<const Knowledge> knowledge, model::LoadedModel model, std::string name)
+    : knowledge_(std::move(knowledge)), model_(std::move(model)), name_(std::move(name)) {
+  if (!knowledge_ || !knowledge_->encoder) throw Error(ErrorCode::usage, "", "knowledge", "no knowledge loaded");
+  const FeatureOptions fo = FeatureOptions::from_json(model_.features, "weights file");
+  features_ = std::make_unique<FeatureBuilder>(knowledge_->kb, *knowledge_->encoder, fo);
+  const auto& cfg = model_.model.config();
+  auto check = [&](const char* field, int want, int have) {
+    if (want != have)
+      throw Error(ErrorCode::invalid, "weights file", std::string("architecture.") + field,
+                  "the model expects " + std::to_string(want) + " but the word vectors and feature options give " +
+                      std::to_string(have) + " (a model trained with other vectors?)");
+  };
+  check("node_features", cfg.node_features, features_->node_width());
+  check("edge_text_features", cfg.edge_text_features, features_->edge_text_width());
+  check("edge_numeric_features", cfg.edge_numeric_features, features_->edge_numeric_width());
+}
+
+std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const Knowledge> knowledge,
+                                               const std::string& weights_path, std::string name, const Limits& limits) {
+  auto m = model::load_model(weights_path, true, limits);
+  try {
+    return std::make_unique<CsgTlScorer>(std::move(knowledge), std::move(m), std::move(name));
+  } catch (Error& e) {
+    if (e.file() == "weights file") throw Error(e.code(), weights_path, e.field(), e.problem());
+    throw;
+  }
+}
+
+std::vector<double> CsgTlScorer::score(const Scene&, const SceneGraph& graph, const TargetQuery& target) const {
+  if (graph.num_nodes() == 0) return {};
+  const model::GraphInput in = features_->build(graph, target);
+  model::Workspace<float> ws;
+  const auto p = model_.model.forward(in, ws);
+  return {p.begin(), p.end()};
+}
+
+std::vector<std::vector<double>> CsgTlScorer::score_many(const Scene& scene, const SceneGraph& graph,
+                                                         const std::vector<TargetQuery>& targets) const {
+  if (model_.model.config().flow != model::TargetFlow::into_target || targets.size() < 2 || graph.num_nodes() == 0)
+    return ItemScorer::score_many(scene, graph, targets);
+  // Scene node states do not depend on the target: compute them once, then one cheap pass per target.
+  model::GraphInput in = features_->build_scene(graph);
+  std::vector<std::vector<std::int32_t>> target_rows;
+  std::vector<Eigen::RowVectorXf> target_feats(targets.size());
+  for (std::size_t t = 0; t < targets.size(); ++t)
+    target_rows.push_back(features_->add_target(graph, targets[t], in, target_feats[t]));
+  model::SceneCache<float> cache;
+  model_.model.prepare_scene(in, cache);
+  model::Workspace<float> ws;
+  std::vector<std::vector<double>> out;
+  out.reserve(targets.size());
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const auto p = model_.model.forward_target(cache, target_feats[t], target_rows[t], ws);
+    out.emplace_back(p.begin(), p.end());
+  }
+  return out;
+}
+
+}  // namespace csg

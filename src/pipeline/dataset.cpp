@@ -1,0 +1,154 @@
+#include "csg/pipeline/dataset.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <exception>
+#include <thread>
+#include <unordered_set>
+
+#include "csg/error.hpp"
+
+namespace csg {
+
+const char* to_string(Split s) noexcept {
+  switch (s) {
+    case Split::train: return "train";
+    case Split::val: return "val";
+    case Split::test: return "test";
+  }
+  return "?";
+}
+
+bool parse_split(std::string_view s, Split& out) noexcept {
+  if (s == "train") out = Split::train;
+  else if (s == "val") out = Split::val;
+  else if (s == "test") out = Split::test;
+  else return false;
+  return true;
+}
+
+namespace {
+
+std::optional<int> floorplan_number(std::string_view id) {
+  constexpr std::string_view prefix = "FloorPlan";
+  if (!id.starts_with(prefix)) return std::nullopt;
+  id.remove_prefix(prefix.size());
+  int n = 0;
+  const auto [p, ec] = std::from_chars(id.data(), id.data() + id.size(), n);
+  if (ec != std::errc{} || p == id.data()) return std::nullopt;
+  if (p != id.data() + id.size() && *p != '/' && *p != '_') return std::nullopt;
+  if (n < 1 || n > 430 || n % 100 < 1 || n % 100 > 30) return std::nullopt;
+  return n;
+}
+
+}  // namespace
+
+std::optional<Split> ithor_split(std::string_view scene_id) {
+  const auto n = floorplan_number(scene_id);
+  if (!n) return std::nullopt;
+  const int k = *n % 100;
+  if (k <= 20) return Split::train;
+  if (k <= 25) return Split::val;
+  return Split::test;
+}
+
+std::string ithor_room_type(std::string_view scene_id) {
+  const auto n = floorplan_number(scene_id);
+  if (!n) return {};
+  switch (*n / 100) {
+    case 0: return "kitchen";
+    case 2: return "living_room";
+    case 3: return "bedroom";
+    case 4: return "bathroom";
+    default: return {};
+  }
+}
+
+namespace {
+
+std::string base_id(const std::string& id) { return id.substr(0, id.find('/')); }
+
+std::string placement_key(const Scene& s, const Object& o) {
+  auto cm = [](double v) { return std::to_string(std::llround(v * 100.0)); };
+  return base_id(s.id) + '|' + o.id + '|' + cm(o.box.center.x()) + ',' + cm(o.box.center.y()) + ',' +
+         cm(o.box.center.z()) + '|' + o.parent;
+}
+
+struct Job {
+  std::size_t scene = 0, object = 0;
+};
+
+}  // namespace
+
+std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scenes, const FeatureBuilder& features,
+                                                  const ExampleOptions& opts) {
+  if (opts.threads < 1 || opts.threads > 256)
+    throw Error(ErrorCode::usage, "", "threads", "must be in 1..256, got " + std::to_string(opts.threads));
+  // Dedup is decided serially, in scene order, so the kept set does not depend on threads.
+  std::vector<Job> jobs;
+  std::unordered_set<std::string> seen;
+  for (std::size_t s = 0; s < scenes.size(); ++s)
+    for (std::size_t o = 0; o < scenes[s].objects.size(); ++o) {
+      const Object& obj = scenes[s].objects[o];
+      if (obj.role != Role::movable) continue;
+      if (opts.deduplicate && !seen.insert(placement_key(scenes[s], obj)).second) continue;
+      jobs.push_back({s, o});
+    }
+
+  std::vector<SceneGraph> graphs(scenes.size());
+  std::vector<model::GraphInput> bases(scenes.size());
+  std::vector<std::optional<model::TrainingExample>> out(jobs.size());
+  auto work = [&](unsigned t, unsigned nt) {
+    for (std::size_t s = t; s < scenes.size(); s += nt) {
+      graphs[s] = build_graph(scenes[s], opts.edges);
+      bases[s] = features.build_scene(graphs[s]);
+    }
+  };
+  auto work2 = [&](unsigned t, unsigned nt) {
+    for (std::size_t j = t; j < jobs.size(); j += nt) {
+      const Scene& sc = scenes[jobs[j].scene];
+      const SceneGraph& g = graphs[jobs[j].scene];
+      if (g.num_nodes() == 0) continue;
+      const Object& obj = sc.objects[jobs[j].object];
+      const TargetLinks gt = ground_truth_links(sc, g, jobs[j].object, opts.edges);
+      if (opts.skip_unlinked && gt.num_linked() == 0) continue;
+      model::TrainingExample ex;
+      ex.input = bases[jobs[j].scene];
+      Eigen::RowVectorXf row;
+      ex.input.target_edge_feature =
+          features.add_target(g, category_target(obj.category, features.knowledge_base()), ex.input, row);
+      ex.input.target_features = row;
+      ex.labels.resize(gt.reasons.size());
+      for (std::size_t i = 0; i < gt.reasons.size(); ++i) ex.labels[i] = gt.reasons[i] ? 1.0f : 0.0f;
+      ex.name = sc.id + "/" + obj.id;
+      out[j] = std::move(ex);
+    }
+  };
+  // A worker's exception is rethrown here (the first by thread index), never lost to terminate().
+  auto run = [&](auto& fn) {
+    const unsigned nt = static_cast<unsigned>(opts.threads);
+    std::vector<std::exception_ptr> errors(nt);
+    auto guarded = [&](unsigned t) {
+      try {
+        fn(t, nt);
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < nt; ++t) pool.emplace_back(guarded, t);
+    guarded(0u);
+    for (auto& th : pool) th.join();
+    for (auto& e : errors)
+      if (e) std::rethrow_exception(e);
+  };
+  run(work);
+  run(work2);
+  std::vector<model::TrainingExample> result;
+  result.reserve(out.size());
+  for (auto& e : out)
+    if (e) result.push_back(std::move(*e));
+  return result;
+}
+
+}  // namespace csg

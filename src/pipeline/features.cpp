@@ -1,0 +1,310 @@
+#include "csg/pipeline/features.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <shared_mutex>
+
+#include "csg/error.hpp"
+#include "csg/io/json.hpp"
+#include "csg/text/tokenize.hpp"
+
+namespace csg {
+
+const char* to_string(FeatureMode m) noexcept {
+  return m == FeatureMode::commonsense ? "commonsense" : "category_only";
+}
+bool parse_feature_mode(std::string_view s, FeatureMode& out) noexcept {
+  if (s == "commonsense") { out = FeatureMode::commonsense; return true; }
+  if (s == "category_only" || s == "category-only" || s == "no-commonsense") { out = FeatureMode::category_only; return true; }
+  return false;
+}
+const char* to_string(EdgeNumeric m) noexcept { return m == EdgeNumeric::none ? "none" : "geometry"; }
+bool parse_edge_numeric(std::string_view s, EdgeNumeric& out) noexcept {
+  if (s == "none") { out = EdgeNumeric::none; return true; }
+  if (s == "geometry") { out = EdgeNumeric::geometry; return true; }
+  return false;
+}
+
+nlohmann::ordered_json FeatureOptions::to_json() const {
+  nlohmann::ordered_json j;
+  j["mode"] = to_string(mode);
+  j["edge_numeric"] = to_string(numeric);
+  j["text_scale"] = text_scale;
+  return j;
+}
+
+FeatureOptions FeatureOptions::from_json(const nlohmann::json& j, const std::string& file) {
+  FeatureOptions o;
+  if (!j.is_object()) throw Error(ErrorCode::parse, file, "features", "expected an object");
+  auto text_field = [&](const char* key, auto parse, auto& out) {
+    auto it = j.find(key);
+    if (it == j.end()) throw Error(ErrorCode::parse, file, std::string("features.") + key, "missing");
+    if (!it->is_string()) throw Error(ErrorCode::parse, file, std::string("features.") + key, "expected a string");
+    if (!parse(it->template get<std::string>(), out))
+      throw Error(ErrorCode::invalid, file, std::string("features.") + key, "unknown value '" + it->template get<std::string>() + "'");
+  };
+  text_field("mode", [](const std::string& s, FeatureMode& m) { return parse_feature_mode(s, m); }, o.mode);
+  text_field("edge_numeric", [](const std::string& s, EdgeNumeric& m) { return parse_edge_numeric(s, m); }, o.numeric);
+  if (auto it = j.find("text_scale"); it != j.end()) {
+    if (!it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() <= 0 || it->get<double>() > 1e4)
+      throw Error(ErrorCode::invalid, file, "features.text_scale", "expected a number in (0, 1e4]");
+    o.text_scale = it->get<float>();
+  }
+  return o;
+}
+
+TargetQuery category_target(std::string_view category, const text::KnowledgeBase& kb) {
+  TargetQuery t;
+  t.request = std::string(category);
+  if (const auto* c = kb.find_category(category)) {
+    t.category = c->key;
+    t.location = c->location;
+    t.usage = c->usage;
+    t.known = true;
+    t.matched_by = text::normalize_name(category) == c->key ? "category" : "alias";
+  } else {
+    // Unknown everywhere: the name stands in for both texts (docs/knowledge-format.md, Fallbacks).
+    t.category = text::normalize_name(category);
+    t.location = t.category;
+    t.usage = t.category;
+    t.matched_by = "unknown";
+  }
+  return t;
+}
+
+struct FeatureBuilder::Cache {
+  mutable std::shared_mutex mutex;
+  std::unordered_map<std::string, Eigen::VectorXf> texts;  // text -> encoding
+  std::unordered_map<std::string, bool> node_fallback;     // category -> had no KB entry
+  std::unordered_map<std::string, bool> pair_fallback;     // "a\x1fb" -> had no KB pair
+};
+
+FeatureBuilder::FeatureBuilder(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, FeatureOptions opts)
+    : kb_(&kb), enc_(&encoder), opts_(opts), cache_(std::make_unique<Cache>()) {}
+FeatureBuilder::~FeatureBuilder() = default;
+
+int FeatureBuilder::node_width() const noexcept {
+  const int d = static_cast<int>(enc_->dim());
+  return opts_.mode == FeatureMode::commonsense ? 3 * d : d;
+}
+int FeatureBuilder::edge_text_width() const noexcept { return 2 * static_cast<int>(enc_->dim()); }
+int FeatureBuilder::edge_numeric_width() const noexcept { return opts_.numeric == EdgeNumeric::geometry ? 4 : 0; }
+
+model::ModelConfig FeatureBuilder::model_config(model::ModelConfig base) const {
+  base.node_features = node_width();
+  base.edge_text_features = edge_text_width();
+  base.edge_numeric_features = edge_numeric_width();
+  return base;
+}
+
+namespace {
+
+// Encodings are pure functions of the text, so a shared cache keyed by text is always valid.
+Eigen::VectorXf cached_encoding(std::unordered_map<std::string, Eigen::VectorXf>& texts, std::shared_mutex& mutex,
+                                const text::SentenceEncoder& enc, const std::string& text, float scale) {
+  {
+    std::shared_lock lock(mutex);
+    auto it = texts.find(text);
+    if (it != texts.end()) return it->second;
+  }
+  Eigen::VectorXf v = enc.encode(text) * scale;
+  std::unique_lock lock(mutex);
+  return texts.emplace(text, std::move(v)).first->second;
+}
+
+struct NodeTexts {
+  std::string name, location, usage;
+  bool fallback = false;
+};
+
+NodeTexts node_texts(const text::KnowledgeBase& kb, std::string_view category) {
+  NodeTexts t;
+  if (const auto* c = kb.find_category(category)) {
+    t.name = c->key;
+    t.location = c->location;
+    t.usage = c->usage;
+  } else {
+    t.name = text::normalize_name(category);
+    t.location = t.name;
+    t.usage = t.name;
+    t.fallback = true;
+  }
+  return t;
+}
+
+}  // namespace
+
+Eigen::RowVectorXf FeatureBuilder::target_feature(const TargetQuery& target) const {
+  const int d = static_cast<int>(enc_->dim());
+  Eigen::RowVectorXf row(node_width());
+  auto enc = [&](const std::string& s) { return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale); };
+  const std::string name = target.category.empty() ? text::normalize_name(target.request) : target.category;
+  row.segment(0, d) = enc(name).transpose();
+  if (opts_.mode == FeatureMode::commonsense) {
+    row.segment(d, d) = enc(target.location.empty() ? name : target.location).transpose();
+    row.segment(2 * d, d) = enc(target.usage.empty() ? name : target.usage).transpose();
+  }
+  return row;
+}
+
+Eigen::RowVectorXf FeatureBuilder::node_feature(std::string_view category) const {
+  const NodeTexts t = node_texts(*kb_, category);
+  {
+    std::unique_lock lock(cache_->mutex);
+    cache_->node_fallback.emplace(t.name, t.fallback);
+  }
+  TargetQuery q;
+  q.category = t.name;
+  q.location = t.location;
+  q.usage = t.usage;
+  return target_feature(q);
+}
+
+namespace {
+
+// The edge-table rows of one model input, deduplicated by key.
+struct TableBuilder {
+  std::unordered_map<std::string, std::int32_t> index;
+  std::vector<Eigen::VectorXf> rows;
+  template <class Make>
+  std::int32_t get(const std::string& key, Make make) {
+    auto it = index.find(key);
+    if (it != index.end()) return it->second;
+    const auto r = static_cast<std::int32_t>(rows.size());
+    rows.push_back(make());
+    index.emplace(key, r);
+    return r;
+  }
+};
+
+std::string ordered_key(const std::string& a, const std::string& b) { return a + '\x1f' + b; }
+std::string unordered_key(const std::string& a, const std::string& b) {
+  return a <= b ? ordered_key(a, b) : ordered_key(b, a);
+}
+
+}  // namespace
+
+model::GraphInput FeatureBuilder::build_scene(const SceneGraph& graph) const {
+  model::GraphInput in;
+  const auto n = static_cast<Eigen::Index>(graph.num_nodes());
+  const int d = static_cast<int>(enc_->dim());
+  in.node_features.resize(n, node_width());
+  std::vector<NodeTexts> texts;
+  texts.reserve(graph.num_nodes());
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& node = graph.nodes()[static_cast<std::size_t>(i)];
+    texts.push_back(node_texts(*kb_, node.category));
+    in.node_features.row(i) = node_feature(node.category);
+  }
+  auto enc = [&](const std::string& s) { return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale); };
+
+  TableBuilder table;
+  const std::size_t e = graph.num_edges();
+  in.edge_src.resize(e);
+  in.edge_dst.resize(e);
+  in.edge_feature.resize(e);
+  const int g = edge_numeric_width();
+  in.edge_numeric.resize(static_cast<Eigen::Index>(e), g);
+  for (std::size_t k = 0; k < e; ++k) {
+    const GraphEdge& ge = graph.edges()[k];
+    in.edge_src[k] = ge.src;
+    in.edge_dst[k] = ge.dst;
+    const NodeTexts& a = texts[static_cast<std::size_t>(ge.src)];
+    const NodeTexts& b = texts[static_cast<std::size_t>(ge.dst)];
+    if (opts_.mode == FeatureMode::category_only) {
+      in.edge_feature[k] = table.get(ordered_key(a.name, b.name), [&] {
+        Eigen::VectorXf v(2 * d);
+        v << enc(a.name), enc(b.name);
+        return v;
+      });
+    } else {
+      in.edge_feature[k] = table.get(unordered_key(a.name, b.name), [&] {
+        Eigen::VectorXf v(2 * d);
+        const auto* p = kb_->find_pair(a.name, b.name);
+        if (p) {
+          v << enc(p->geometric), enc(p->functional);
+        } else {
+          // Fallback (docs/knowledge-format.md): the pair's placement and use are approximated by
+          // the mean of the two categories' location and usage encodings.
+          v << 0.5f * (enc(a.location) + enc(b.location)), 0.5f * (enc(a.usage) + enc(b.usage));
+        }
+        std::unique_lock lock(cache_->mutex);
+        cache_->pair_fallback.emplace(unordered_key(a.name, b.name), p == nullptr);
+        return v;
+      });
+    }
+    if (g == 4) {
+      float on = 0, inside = 0;
+      switch (ge.relation) {
+        case EdgeRelation::on: on = 1; break;
+        case EdgeRelation::supports: on = -1; break;
+        case EdgeRelation::in: inside = 1; break;
+        case EdgeRelation::contains: inside = -1; break;
+        case EdgeRelation::none: break;
+      }
+      in.edge_numeric.row(static_cast<Eigen::Index>(k)) << ge.distance, ge.dz, on, inside;
+    }
+  }
+  in.edge_table.resize(static_cast<Eigen::Index>(table.rows.size()), edge_text_width());
+  for (std::size_t r = 0; r < table.rows.size(); ++r) in.edge_table.row(static_cast<Eigen::Index>(r)) = table.rows[r].transpose();
+  return in;
+}
+
+std::vector<std::int32_t> FeatureBuilder::add_target(const SceneGraph& graph, const TargetQuery& target,
+                                                     model::GraphInput& scene, Eigen::RowVectorXf& target_row) const {
+  const int d = static_cast<int>(enc_->dim());
+  auto enc = [&](const std::string& s) { return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale); };
+  target_row = target_feature(target);
+  const std::string tname = target.category.empty() ? text::normalize_name(target.request) : target.category;
+  const std::string tloc = target.location.empty() ? tname : target.location;
+  const std::string tuse = target.usage.empty() ? tname : target.usage;
+
+  std::unordered_map<std::string, std::int32_t> rows;  // item category -> new table row
+  std::vector<Eigen::VectorXf> extra;
+  std::vector<std::int32_t> out(graph.num_nodes());
+  const auto base = static_cast<std::int32_t>(scene.edge_table.rows());
+  for (std::size_t i = 0; i < graph.num_nodes(); ++i) {
+    const NodeTexts item = node_texts(*kb_, graph.nodes()[i].category);
+    auto it = rows.find(item.name);
+    if (it == rows.end()) {
+      Eigen::VectorXf v(2 * d);
+      if (opts_.mode == FeatureMode::category_only) {
+        v << enc(tname), enc(item.name);
+      } else if (const auto* p = kb_->find_pair(tname, item.name)) {
+        v << enc(p->geometric), enc(p->functional);
+      } else {
+        v << 0.5f * (enc(tloc) + enc(item.location)), 0.5f * (enc(tuse) + enc(item.usage));
+        std::unique_lock lock(cache_->mutex);
+        cache_->pair_fallback.emplace(unordered_key(tname, item.name), true);
+      }
+      it = rows.emplace(item.name, base + static_cast<std::int32_t>(extra.size())).first;
+      extra.push_back(std::move(v));
+    }
+    out[i] = it->second;
+  }
+  const Eigen::Index old_rows = scene.edge_table.rows();
+  scene.edge_table.conservativeResize(old_rows + static_cast<Eigen::Index>(extra.size()), edge_text_width());
+  for (std::size_t r = 0; r < extra.size(); ++r)
+    scene.edge_table.row(old_rows + static_cast<Eigen::Index>(r)) = extra[r].transpose();
+  return out;
+}
+
+model::GraphInput FeatureBuilder::build(const SceneGraph& graph, const TargetQuery& target) const {
+  model::GraphInput in = build_scene(graph);
+  Eigen::RowVectorXf row;
+  in.target_edge_feature = add_target(graph, target, in, row);
+  in.target_features = row;
+  return in;
+}
+
+FeatureStats FeatureBuilder::stats() const {
+  std::shared_lock lock(cache_->mutex);
+  FeatureStats s;
+  s.nodes = cache_->node_fallback.size();
+  for (const auto& [k, f] : cache_->node_fallback) s.nodes_fallback += f ? 1 : 0;
+  s.pairs = cache_->pair_fallback.size();
+  for (const auto& [k, f] : cache_->pair_fallback) s.pairs_fallback += f ? 1 : 0;
+  return s;
+}
+
+}  // namespace csg

@@ -1,0 +1,135 @@
+#include "csg/pipeline/localize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "csg/error.hpp"
+
+namespace csg {
+
+PreparedScene PreparedScene::make(const Scene& scene, const LocalizeOptions& opts, const Limits& limits) {
+  PreparedScene p;
+  p.scene = &scene;
+  p.graph = build_graph(scene, opts.edges, limits);
+  p.grid = nav::OccupancyGrid::from_scene(scene, opts.grid, scene.id);
+  return p;
+}
+
+namespace {
+
+// Without a pose, the robot stands at the free cell nearest the middle of the free space:
+// a neutral start that favours no item.
+Vec2 default_robot(const nav::OccupancyGrid& grid) {
+  Vec2 sum = Vec2::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    const nav::Cell c = grid.cell_of_index(i);
+    if (!grid.free(c)) continue;
+    sum += grid.cell_center(c);
+    ++n;
+  }
+  if (n == 0) return grid.origin();
+  const Vec2 mid = sum / static_cast<double>(n);
+  if (auto c = grid.nearest_free(mid)) return grid.cell_center(*c);
+  return mid;
+}
+
+}  // namespace
+
+LocalizeResult localize(const PreparedScene& ps, const ItemScorer& scorer, const TargetQuery& target,
+                        const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
+  if (!ps.scene) throw Error(ErrorCode::usage, "", "scene", "PreparedScene without a scene");
+  const Scene& scene = *ps.scene;
+  LocalizeResult r;
+  r.target = target;
+  const std::vector<double> p = scorer.score(scene, ps.graph, target);
+  if (p.size() != ps.graph.num_nodes())
+    throw std::logic_error(scene.id + ": scorer '" + scorer.name() + "' returned " +
+                                                             std::to_string(p.size()) + " scores for " +
+                                                             std::to_string(ps.graph.num_nodes()) + " items");
+  // Room hints: a user who says where the object was expects the search to start there.
+  std::vector<double> factor(p.size(), 1.0);
+  if (!target.room_hints.empty() && opts.room_hint_factor != 1.0) {
+    auto hinted = [&](const Room* room) {
+      return room && std::find(target.room_hints.begin(), target.room_hints.end(), canonical_room_type(room->type)) !=
+                      target.room_hints.end();
+    };
+    bool any = false;
+    for (const auto& room : scene.rooms) any = any || hinted(&room);
+    if (any)
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        const Object& o = scene.objects[ps.graph.nodes()[i].object];
+        if (!hinted(scene.room_at(Vec2(o.box.center.x(), o.box.center.y())))) factor[i] = opts.room_hint_factor;
+      }
+  }
+  std::vector<nav::ItemLikelihood> items(p.size());
+  r.items.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const GraphNode& n = ps.graph.nodes()[i];
+    const Object& o = scene.objects[n.object];
+    items[i] = {n.id, Vec2(o.box.center.x(), o.box.center.y()), std::clamp(p[i] * factor[i], 0.0, 1.0)};
+    r.items[i] = {i, n.id, n.category, o.box.center, items[i].likelihood};
+  }
+  std::stable_sort(r.items.begin(), r.items.end(),
+                   [](const ScoredItem& a, const ScoredItem& b) { return a.likelihood > b.likelihood; });
+  if (opts.top_items && r.items.size() > opts.top_items) r.items.resize(opts.top_items);
+
+  if (robot) {
+    r.robot = *robot;
+    r.robot_given = true;
+  } else if (scene.robot) {
+    r.robot = scene.robot->position;
+    r.robot_given = true;
+  } else {
+    r.robot = default_robot(ps.grid);
+  }
+  if (!items.empty()) r.localization = nav::localize_regions(items, ps.grid, r.robot, opts.params);
+  return r;
+}
+
+nlohmann::ordered_json to_json(const LocalizeResult& r, const PreparedScene& ps, const LocalizeOptions& opts) {
+  using nlohmann::ordered_json;
+  ordered_json j;
+  j["format"] = "csg-localization";
+  j["version"] = 1;
+  j["scene"] = ps.scene ? ps.scene->id : "";
+  ordered_json t;
+  t["request"] = r.target.request;
+  t["category"] = r.target.category;
+  t["matched_by"] = r.target.matched_by;
+  t["known"] = r.target.known;
+  t["room_hints"] = r.target.room_hints;
+  j["target"] = t;
+  j["robot"] = {{"position", {r.robot.x(), r.robot.y()}}, {"given", r.robot_given}};
+  ordered_json items = ordered_json::array();
+  for (const auto& it : r.items)
+    items.push_back({{"id", it.id},
+                     {"category", it.category},
+                     {"position", {it.position.x(), it.position.y(), it.position.z()}},
+                     {"likelihood", it.likelihood}});
+  j["items"] = std::move(items);
+  const auto& loc = r.localization;
+  ordered_json regions = ordered_json::array();
+  const std::size_t nr = opts.top_regions ? std::min(opts.top_regions, loc.regions.size()) : loc.regions.size();
+  for (std::size_t k = 0; k < nr; ++k) {
+    const auto& g = loc.regions[k];
+    regions.push_back({{"rank", k + 1},
+                       {"center", {g.center.x(), g.center.y()}},
+                       {"point", {g.point_world.x(), g.point_world.y()}},
+                       {"weight", g.weight},
+                       {"weight_rank", g.weight_rank},
+                       {"distance", g.distance},
+                       {"cost", g.cost}});
+  }
+  j["regions"] = std::move(regions);
+  j["fallback"] = loc.map.fallback;
+  if (auto g = loc.goal())
+    j["goal"] = {{"point", {g->point_world.x(), g->point_world.y()}}, {"cost", g->cost}, {"distance", g->distance}};
+  else
+    j["goal"] = nullptr;
+  return j;
+}
+
+}  // namespace csg

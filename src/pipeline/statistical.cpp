@@ -1,0 +1,294 @@
+#include "csg/pipeline/statistical.hpp"
+
+#include <algorithm>
+#include <initializer_list>
+
+#include <nlohmann/json.hpp>
+
+#include "csg/error.hpp"
+#include "csg/io/atomic_file.hpp"
+#include "csg/io/json.hpp"
+#include "csg/text/tokenize.hpp"
+
+namespace csg {
+
+namespace {
+
+using text::normalize_name;
+
+double rate(const PairCount& c) noexcept {
+  return c.total == 0 ? 0.0 : static_cast<double>(c.linked) / static_cast<double>(c.total);
+}
+
+std::uint64_t count_field(const io::JsonField& f) {
+  const long long v = f.integer();
+  if (v < 0) f.fail(ErrorCode::invalid, "a count must be >= 0, got " + std::to_string(v));
+  return static_cast<std::uint64_t>(v);
+}
+
+/// `[linked, total]` with linked <= total.
+PairCount pair_field(const io::JsonField& f) {
+  if (!f.is_array() || f.array_size() != 2) f.expected("an array [linked, total]");
+  PairCount c{count_field(f.at(0)), count_field(f.at(1))};
+  if (c.linked > c.total)
+    f.fail(ErrorCode::invalid, "linked " + std::to_string(c.linked) + " exceeds total " + std::to_string(c.total));
+  return c;
+}
+
+nlohmann::ordered_json pair_json(const PairCount& c) { return nlohmann::ordered_json::array({c.linked, c.total}); }
+
+void add_to(PairCount& c, bool linked) noexcept {
+  ++c.total;
+  if (linked) ++c.linked;
+}
+
+void reject_unknown(const io::JsonField& f, std::initializer_list<std::string_view> allowed) {
+  for (const auto& [key, value] : f.raw().items()) {
+    bool ok = false;
+    for (const std::string_view a : allowed) ok = ok || key == a;
+    if (!ok) f[key].fail(ErrorCode::parse, "unknown field");
+  }
+}
+
+}  // namespace
+
+const char* to_string(Unseen u) noexcept { return u == Unseen::zero ? "zero" : "marginal"; }
+
+bool parse_unseen(std::string_view s, Unseen& out) noexcept {
+  if (s == "marginal") out = Unseen::marginal;
+  else if (s == "zero") out = Unseen::zero;
+  else return false;
+  return true;
+}
+
+// --- CooccurrenceTable ---------------------------------------------------------------------------
+
+void CooccurrenceTable::add(std::string_view target_category, std::string_view item_category, bool linked) {
+  TargetCounts& t = targets_[normalize_name(target_category)];
+  add_to(t.all, linked);
+  add_to(t.items[normalize_name(item_category)], linked);
+  add_to(overall_, linked);
+}
+
+void CooccurrenceTable::add_scene(const Scene& scene, const EdgeRuleOptions& opts, const Limits& limits) {
+  const SceneGraph graph = build_graph(scene, opts, limits);
+  std::vector<std::string> items;
+  items.reserve(graph.num_nodes());
+  for (const GraphNode& n : graph.nodes()) items.push_back(normalize_name(n.category));
+  for (const TargetLinks& gt : ground_truth_all(scene, graph, opts)) {
+    TargetCounts& t = targets_[normalize_name(scene.objects[gt.target].category)];
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const bool linked = gt.reasons[i] != kReasonNone;
+      add_to(t.all, linked);
+      add_to(t.items[items[i]], linked);
+      add_to(overall_, linked);
+    }
+  }
+  ++scenes_;
+  rule_ = opts;
+}
+
+void CooccurrenceTable::merge(const CooccurrenceTable& other) {
+  for (const auto& [name, o] : other.targets_) {
+    TargetCounts& t = targets_[name];
+    t.all.linked += o.all.linked;
+    t.all.total += o.all.total;
+    for (const auto& [item, c] : o.items) {
+      PairCount& p = t.items[item];
+      p.linked += c.linked;
+      p.total += c.total;
+    }
+  }
+  overall_.linked += other.overall_.linked;
+  overall_.total += other.overall_.total;
+  scenes_ += other.scenes_;
+}
+
+double CooccurrenceTable::probability(std::string_view target_category, std::string_view item_category,
+                                      Unseen unseen) const {
+  const auto t = targets_.find(normalize_name(target_category));
+  if (t == targets_.end()) return unseen == Unseen::marginal ? rate(overall_) : 0.0;
+  const auto i = t->second.items.find(normalize_name(item_category));
+  if (i == t->second.items.end() || i->second.total == 0)
+    return unseen == Unseen::marginal ? rate(t->second.all) : 0.0;
+  return rate(i->second);
+}
+
+std::string CooccurrenceTable::to_json() const {
+  nlohmann::ordered_json doc;
+  doc["format"] = kCooccurrenceFormat;
+  doc["version"] = kCooccurrenceVersion;
+  doc["edge_rule"] = {{"d_thre", rule_.d_thre},
+                      {"metric", csg::to_string(rule_.metric)},
+                      {"nearest_fallback", rule_.nearest_fallback}};
+  doc["scenes"] = scenes_;
+  doc["overall"] = pair_json(overall_);
+  nlohmann::ordered_json targets = nlohmann::ordered_json::object();
+  for (const auto& [name, t] : targets_) {
+    nlohmann::ordered_json items = nlohmann::ordered_json::object();
+    for (const auto& [item, c] : t.items) items[item] = pair_json(c);
+    targets[name] = {{"all", pair_json(t.all)}, {"items", std::move(items)}};
+  }
+  doc["targets"] = std::move(targets);
+  return doc.dump(1) + "\n";
+}
+
+void CooccurrenceTable::save(const std::string& path) const { io::write_file_atomic(path, to_json()); }
+
+CooccurrenceTable CooccurrenceTable::load(const std::string& path, const Limits& limits) {
+  return parse(io::read_file(path, limits), path, limits);
+}
+
+CooccurrenceTable CooccurrenceTable::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
+  const io::json doc = io::parse_json(json_text, file);
+  const io::JsonField root(doc, file, "", &limits);
+  if (!root.is_object()) root.expected("an object");
+  if (!root.has("format"))
+    throw Error(ErrorCode::version, file, "format", "missing: not a csg-cooccurrence file");
+  if (root["format"].string() != kCooccurrenceFormat)
+    root["format"].fail(ErrorCode::version, "not a csg-cooccurrence file (expected \"format\": \"csg-cooccurrence\")");
+  const long long version = root["version"].integer();
+  if (version != kCooccurrenceVersion)
+    root["version"].fail(ErrorCode::version, "csg-cooccurrence version " + std::to_string(version) +
+                                                 " is not supported; this libcsg reads version " +
+                                                 std::to_string(kCooccurrenceVersion));
+  reject_unknown(root, {"format", "version", "edge_rule", "scenes", "overall", "targets"});
+
+  CooccurrenceTable t;
+  if (const auto rule = root.find("edge_rule")) {
+    if (!rule->is_object()) rule->expected("an object");
+    reject_unknown(*rule, {"d_thre", "metric", "nearest_fallback"});
+    if (const auto d = rule->find("d_thre")) {
+      t.rule_.d_thre = d->number();
+      if (t.rule_.d_thre < 0) d->fail(ErrorCode::invalid, "must be >= 0");
+    }
+    if (const auto m = rule->find("metric"))
+      if (!parse_distance_metric(m->string(), t.rule_.metric)) m->fail(ErrorCode::invalid, "unknown distance metric");
+    if (const auto n = rule->find("nearest_fallback")) t.rule_.nearest_fallback = n->boolean();
+  }
+  if (const auto s = root.find("scenes")) t.scenes_ = static_cast<std::size_t>(count_field(*s));
+
+  const io::JsonField targets = root["targets"];
+  if (!targets.is_object()) targets.expected("an object");
+  PairCount sum;
+  for (const auto& [name, value] : targets.raw().items()) {
+    const io::JsonField tf = targets[name];
+    if (name.empty() || normalize_name(name) != name)
+      tf.fail(ErrorCode::invalid, "a target category must be a normalised name (\"" + normalize_name(name) + "\")");
+    if (!tf.is_object()) tf.expected("an object");
+    reject_unknown(tf, {"all", "items"});
+    TargetCounts tc;
+    tc.all = pair_field(tf["all"]);
+    const io::JsonField items = tf["items"];
+    if (!items.is_object()) items.expected("an object");
+    PairCount item_sum;
+    for (const auto& [item, c] : items.raw().items()) {
+      const io::JsonField f = items[item];
+      if (item.empty() || normalize_name(item) != item)
+        f.fail(ErrorCode::invalid, "an item category must be a normalised name (\"" + normalize_name(item) + "\")");
+      const PairCount pc = pair_field(f);
+      item_sum.linked += pc.linked;
+      item_sum.total += pc.total;
+      tc.items.emplace(item, pc);
+    }
+    // The marginal rate must be the rate over the listed items, or a hand-edited file would
+    // silently score unseen pairs with a rate no training set produced.
+    if (item_sum.linked != tc.all.linked || item_sum.total != tc.all.total)
+      tf["all"].fail(ErrorCode::invalid, "[" + std::to_string(tc.all.linked) + ", " + std::to_string(tc.all.total) +
+                                             "] is not the sum of the items' counts [" +
+                                             std::to_string(item_sum.linked) + ", " + std::to_string(item_sum.total) +
+                                             "]");
+    sum.linked += tc.all.linked;
+    sum.total += tc.all.total;
+    t.targets_.emplace(name, std::move(tc));
+  }
+  t.overall_ = pair_field(root["overall"]);
+  if (t.overall_.linked != sum.linked || t.overall_.total != sum.total)
+    root["overall"].fail(ErrorCode::invalid, "is not the sum of the targets' counts [" + std::to_string(sum.linked) +
+                                                 ", " + std::to_string(sum.total) + "]");
+  return t;
+}
+
+// --- ReceptaclePrior -----------------------------------------------------------------------------
+
+void ReceptaclePrior::add(std::string_view receptacle, std::string_view object, std::uint64_t count) {
+  Entry& e = objects_[normalize_name(object)];
+  std::uint64_t& c = e.receptacles[normalize_name(receptacle)];
+  c += count;
+  e.max_count = std::max(e.max_count, c);
+}
+
+ReceptaclePrior ReceptaclePrior::load(const std::string& path, const Limits& limits) {
+  return parse(io::read_file(path, limits), path, limits);
+}
+
+ReceptaclePrior ReceptaclePrior::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
+  const io::json doc = io::parse_json(json_text, file);
+  const io::JsonField root(doc, file, "", &limits);
+  if (!root.is_object()) root.expected("an object {receptacle type: {object type: {count, p}}}");
+  ReceptaclePrior prior;
+  for (const auto& [rec, objects] : root.raw().items()) {
+    const io::JsonField rf = root[rec];
+    if (normalize_name(rec).empty()) rf.fail(ErrorCode::invalid, "a receptacle type needs a name");
+    if (!rf.is_object()) rf.expected("an object {object type: {count, p}}");
+    for (const auto& [obj, entry] : rf.raw().items()) {
+      const io::JsonField of = rf[obj];
+      if (normalize_name(obj).empty()) of.fail(ErrorCode::invalid, "an object type needs a name");
+      if (!of.is_object()) of.expected("an object {count, p}");
+      const std::uint64_t count = count_field(of["count"]);
+      // A listed pair with count 0 would be "listed" yet never seen; treat it as not listed.
+      if (count > 0) prior.add(rec, obj, count);
+    }
+  }
+  return prior;
+}
+
+double ReceptaclePrior::probability(std::string_view target_category, std::string_view item_category) const {
+  const auto o = objects_.find(normalize_name(target_category));
+  if (o == objects_.end()) return 0.0;
+  const auto r = o->second.receptacles.find(normalize_name(item_category));
+  if (r == o->second.receptacles.end()) return 0.0;
+  return 0.5 + 0.5 * static_cast<double>(r->second) / static_cast<double>(o->second.max_count);
+}
+
+// --- StatisticalScorer ---------------------------------------------------------------------------
+
+StatisticalScorer::StatisticalScorer(CooccurrenceTable table, Unseen unseen, std::string name)
+    : table_(std::move(table)), unseen_(unseen), name_(std::move(name)) {}
+
+StatisticalScorer::StatisticalScorer(ReceptaclePrior prior, std::string name)
+    : receptacles_(true), prior_(std::move(prior)), name_(std::move(name)) {}
+
+std::unique_ptr<StatisticalScorer> StatisticalScorer::load(const std::string& path, Unseen unseen,
+                                                          const Limits& limits) {
+  const std::string text = io::read_file(path, limits);
+  const io::json doc = io::parse_json(text, path);
+  if (doc.is_object() && doc.contains("format"))
+    return std::make_unique<StatisticalScorer>(CooccurrenceTable::parse(text, path, limits), unseen);
+  return std::make_unique<StatisticalScorer>(ReceptaclePrior::parse(text, path, limits));
+}
+
+std::string StatisticalScorer::resolve_target(const TargetQuery& target) const {
+  // The tables are keyed by the sources' own names; a query's category may be a knowledge-base
+  // key reached through an alias, while a plain-category request still carries the source name.
+  const auto known = [&](const std::string& c) {
+    return receptacles_ ? prior_.has_object(c) : table_.targets().count(c) > 0;
+  };
+  if (!target.request.empty()) {
+    std::string req = normalize_name(target.request);
+    if (known(req)) return req;
+  }
+  return normalize_name(target.category);
+}
+
+std::vector<double> StatisticalScorer::score(const Scene& /*scene*/, const SceneGraph& graph,
+                                             const TargetQuery& target) const {
+  const std::string cat = resolve_target(target);
+  std::vector<double> p;
+  p.reserve(graph.num_nodes());
+  for (const GraphNode& n : graph.nodes())
+    p.push_back(receptacles_ ? prior_.probability(cat, n.category) : table_.probability(cat, n.category, unseen_));
+  return p;
+}
+
+}  // namespace csg

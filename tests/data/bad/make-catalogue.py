@@ -1,0 +1,412 @@
+#!/usr/bin/env python3
+"""Writes the bad-input catalogue (tests/data/bad/): malformed inputs of every format libcsg reads
+and catalogue.json, the manifest tests/functional/test_bad_inputs.cpp walks.
+
+Every file is derived from small handmade documents written here or from the project's own
+fixture tests/data/scannet/scene0999_00; nothing comes from ../shared. Binary inputs that cannot be
+committed as text (csg-vectors and csg-model files) are described by a "generate" recipe and made
+by the test itself in a temporary folder.
+
+Manifest entry: file (relative to this folder, or the name of a generated file), tool (a csg-*
+tool, or "lib:<loader>" for a format no tool reads yet), args ({file} = the input, {dir} = this
+folder), exit (expected exit code = csg::ErrorCode), message (substrings the error must contain:
+the file name, the field, the problem).
+
+Run: python3 tests/data/bad/make-catalogue.py   (rewrites every file; deterministic)
+"""
+import copy
+import json
+import os
+import shutil
+import struct
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FIXTURE = os.path.join(HERE, "..", "scannet")
+entries = []
+
+
+def write(rel, data):
+    path = os.path.join(HERE, rel)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "wb") as f:
+        f.write(data if isinstance(data, bytes) else data.encode("utf-8"))
+
+
+def add(rel, tool, args, code, message, data=None, generate=None):
+    if data is not None:
+        write(rel, data)
+    e = {"file": rel, "tool": tool, "args": args, "exit": code, "message": message}
+    if generate:
+        e["generate"] = generate
+    entries.append(e)
+
+
+def dumps(doc):
+    return json.dumps(doc, indent=1) + "\n"
+
+
+# ---- csg-scene ------------------------------------------------------------------------------
+GOOD = {
+    "header": {"format": "csg-scene", "version": 1},
+    "rooms": [{"id": "kitchen", "type": "kitchen", "polygon": [[-2, -2], [3, -2], [3, 3], [-2, 3]]}],
+    "objects": [
+        {"id": "table", "category": "DiningTable", "role": "stationary", "room": "kitchen",
+         "box": {"center": [0, 0, 0.4], "size": [1, 1, 0.8]}},
+        {"id": "chair", "category": "Chair", "role": "stationary", "room": "kitchen",
+         "box": {"center": [0.8, 0, 0.45], "size": [0.4, 0.4, 0.9]}},
+        {"id": "mug", "category": "Mug", "role": "movable", "parent": "table", "relation": "on", "room": "kitchen",
+         "box": {"center": [0, 0, 0.85], "size": [0.1, 0.1, 0.1]}},
+    ],
+}
+
+
+def scene(mutate):
+    d = copy.deepcopy(GOOD)
+    mutate(d)
+    return d
+
+
+def scene_entry(name, code, message, doc=None, text=None, args=("{file}",)):
+    rel = "scene/" + name
+    data = text if text is not None else dumps(doc)
+    add(rel, "csg-build", list(args), code, [name] + message, data=data)
+
+
+good_text = dumps(GOOD)
+scene_entry("truncated.json", 4, ["syntax error"], text=good_text[: len(good_text) // 2])
+scene_entry("empty-file.json", 4, ["malformed JSON", "empty"], text="")
+scene_entry("not-json.json", 4, ["syntax error"], text="this is not JSON\n")
+scene_entry("top-level-array.json", 10, ["not a known scene format", "--format"], text="[1, 2, 3]\n")
+bad_utf8 = good_text.replace('"Chair"', '"Ch\udcffair"').encode("utf-8", "surrogateescape")
+scene_entry("non-utf8.json", 4, ["UTF-8"], text=bad_utf8)
+# Without a header a document is not recognised as csg-scene (it looks like a ProcTHOR house).
+scene_entry("no-header.json", 2, ["ProcTHOR house", "--asset-db"], doc=scene(lambda d: d.pop("header")))
+scene_entry("no-header-forced.json", 6, ["header", "not a csg-scene file"], doc=scene(lambda d: d.pop("header")),
+            args=("--format", "csg-scene", "{file}"))
+scene_entry("other-format.json", 6, ["header.format", "csg-graph"],
+            doc=scene(lambda d: d["header"].update(format="csg-graph")), args=("--format", "csg-scene", "{file}"))
+scene_entry("newer-version.json", 6, ["header.version", "upgrade"], doc=scene(lambda d: d["header"].update(version=2)))
+scene_entry("version-string.json", 4, ["header.version", "got a string"],
+            doc=scene(lambda d: d["header"].update(version="1")))
+scene_entry("units-cm.json", 5, ["header.units", "cm"], doc=scene(lambda d: d["header"].update(units="cm")))
+scene_entry("objects-object.json", 4, ["objects", "expected an array"], doc=scene(lambda d: d.update(objects={})))
+scene_entry("size-string.json", 4, ["objects[0].box.size", "got a string"],
+            doc=scene(lambda d: d["objects"][0]["box"].update(size="big")))
+scene_entry("size-two-numbers.json", 4, ["objects[0].box.size", "3 numbers"],
+            doc=scene(lambda d: d["objects"][0]["box"].update(size=[1, 1])))
+scene_entry("center-nan-string.json", 4, ["objects[1].box.center[0]", "got a string"],
+            doc=scene(lambda d: d["objects"][1]["box"].update(center=["NaN", 0, 0])))
+scene_entry("center-inf-literal.json", 5, ["1e400"],
+            text=dumps(scene(lambda d: d["objects"][1]["box"].update(center=["@INF@", 0, 0.45]))).replace('"@INF@"', "1e400"))
+scene_entry("center-1e308.json", 5, ["objects[1].box.center", "beyond 1e5 m"],
+            doc=scene(lambda d: d["objects"][1]["box"].update(center=[1e308, 0, 0.45])))
+scene_entry("position-huge.json", 5, ["objects[2].position"],
+            doc=scene(lambda d: d["objects"][2].update(position=[0, -1e300, 0.8])))
+scene_entry("negative-size.json", 5, ["objects[0].box.size", ">= 0"],
+            doc=scene(lambda d: d["objects"][0]["box"].update(size=[1, -1, 0.8])))
+scene_entry("yaw-string.json", 4, ["objects[0].yaw", "got a string"], doc=scene(lambda d: d["objects"][0].update(yaw="north")))
+scene_entry("duplicate-object-id.json", 5, ["objects[1].id", "duplicate", "table"],
+            doc=scene(lambda d: d["objects"][1].update(id="table")))
+scene_entry("missing-object-id.json", 4, ["objects[1]", "id"], doc=scene(lambda d: d["objects"][1].pop("id")))
+scene_entry("empty-object-id.json", 5, ["objects[1].id", "empty"], doc=scene(lambda d: d["objects"][1].update(id="")))
+scene_entry("empty-category.json", 5, ["objects[0].category", "empty"],
+            doc=scene(lambda d: d["objects"][0].update(category="")))
+scene_entry("bad-role.json", 5, ["objects[0].role", "'stationary' or 'movable'"], doc=scene(lambda d: d["objects"][0].update(role="floating")))
+scene_entry("missing-parent.json", 5, ["objects[2].parent", "sideboard", "does not exist"],
+            doc=scene(lambda d: d["objects"][2].update(parent="sideboard")))
+scene_entry("self-parent.json", 5, ["objects[2].parent", "own parent"], doc=scene(lambda d: d["objects"][2].update(parent="mug")))
+
+
+def cycle(d):
+    d["objects"][0].update(parent="chair", relation="on")
+    d["objects"][1].update(parent="table", relation="on")
+
+
+scene_entry("parent-cycle.json", 5, [".parent", "cycle"], doc=scene(cycle))
+scene_entry("parent-without-relation.json", 4, ["objects[2].relation", "missing"], doc=scene(lambda d: d["objects"][2].pop("relation")))
+scene_entry("bad-relation.json", 5, ["objects[2].relation", "'on' or 'in'"],
+            doc=scene(lambda d: d["objects"][2].update(relation="under")))
+scene_entry("unknown-room.json", 5, ["objects[0].room", "garage", "does not exist"],
+            doc=scene(lambda d: d["objects"][0].update(room="garage")))
+scene_entry("duplicate-room.json", 5, ["rooms[1].id", "duplicate"], doc=scene(lambda d: d["rooms"].append(copy.deepcopy(d["rooms"][0]))))
+scene_entry("polygon-two-vertices.json", 5, ["rooms[0].polygon", "3 vertices"],
+            doc=scene(lambda d: d["rooms"][0].update(polygon=[[0, 0], [1, 0]])))
+scene_entry("robot-position-string.json", 4, ["robot.position", "got a string"],
+            doc=scene(lambda d: d.update(robot={"position": "door"})))
+scene_entry("id-too-long.json", 7, ["objects[0].id", "65536"], doc=scene(lambda d: d["objects"][0].update(id="x" * 70000)))
+scene_entry("empty-scene.json", 5, ["objects", "no objects"], doc=scene(lambda d: d.update(objects=[])))
+scene_entry("no-stationary-item.json", 5, ["objects", "no stationary item"],
+            doc=scene(lambda d: d.update(objects=[{"id": "mug", "category": "Mug", "role": "movable",
+                                                   "box": {"center": [0, 0, 0.05], "size": [0.1, 0.1, 0.1]}}])))
+
+# ---- AI2-THOR metadata (iTHOR rooms) ---------------------------------------------------------
+
+
+def thor_object(oid, otype, center, size, pickupable=False, parents=None):
+    c = {"x": center[0], "y": center[1], "z": center[2]}
+    return {"objectId": oid, "objectType": otype, "name": otype + "_a1", "position": dict(c),
+            "rotation": {"x": 0, "y": 0, "z": 0},
+            "axisAlignedBoundingBox": {"center": c, "size": {"x": size[0], "y": size[1], "z": size[2]}},
+            "pickupable": pickupable, "openable": False, "isOpen": False, "parentReceptacles": parents}
+
+
+def ithor_room():
+    return [thor_object("Floor|+00.00|+00.00|+00.00", "Floor", [0, 0, 0], [6, 0.02, 6]),
+            thor_object("CounterTop|+01.00|+00.45|+00.00", "CounterTop", [1, 0.45, 0], [2, 0.9, 0.6],
+                        parents=["Floor|+00.00|+00.00|+00.00"]),
+            thor_object("Mug|+01.00|+00.95|+00.00", "Mug", [1, 0.95, 0], [0.1, 0.1, 0.1], pickupable=True,
+                        parents=["CounterTop|+01.00|+00.45|+00.00"])]
+
+
+def ithor_entry(name, code, message, objs=None, text=None):
+    rel = "ithor/" + name
+    add(rel, "csg-build", ["--format", "ithor", "{file}"], code, [name] + message,
+        data=text if text is not None else dumps(objs))
+
+
+r = ithor_room()
+r[2]["objectId"] = r[1]["objectId"]
+ithor_entry("FloorPlan1_duplicate-id_physics.json", 5, ["objectId", "duplicate"], r)
+r = ithor_room()
+r[2]["parentReceptacles"] = ["Shelf|+09.00|+00.00|+00.00"]
+ithor_entry("FloorPlan2_unknown-parent_physics.json", 5, ["[2].parentReceptacles[0]", "Shelf|+09.00"], r)
+r = ithor_room()
+r[1]["axisAlignedBoundingBox"]["size"]["y"] = -0.9
+ithor_entry("FloorPlan3_negative-size_physics.json", 5, ["[1].axisAlignedBoundingBox.size"], r)
+r = ithor_room()
+r[2]["position"]["x"] = "1.0"
+ithor_entry("FloorPlan4_position-string_physics.json", 4, ["[2].position.x", "got a string"], r)
+ithor_entry("FloorPlan5_number_physics.json", 4, ["expected"], text="42\n")
+r = ithor_room()
+r[1]["axisAlignedBoundingBox"]["center"]["z"] = 1e308
+ithor_entry("FloorPlan6_huge-center_physics.json", 5, ["box.center", "beyond 1e5 m"], r)
+
+# ---- ProcTHOR houses + asset database --------------------------------------------------------
+DB = {"Dresser": [{"assetId": "Dresser_1", "objectType": "Dresser", "primaryProperty": "Moveable",
+                   "boundingBox": {"x": 2.0, "y": 0.8, "z": 0.5}, "secondaryProperties": ["Receptacle", "CanOpen"]}],
+      "ToiletPaper": [{"assetId": "TP_1", "objectType": "ToiletPaper", "primaryProperty": "CanPickup",
+                       "boundingBox": {"x": 0.1, "y": 0.12, "z": 0.1}}]}
+write("procthor/asset-database.json", dumps(DB))
+
+
+def house(objects, rooms=None):
+    return {"rooms": rooms if rooms is not None else [
+        {"id": "room|1", "roomType": "Bedroom",
+         "floorPolygon": [{"x": 0, "y": 0, "z": 0}, {"x": 4, "y": 0, "z": 0}, {"x": 4, "y": 0, "z": 3}, {"x": 0, "y": 0, "z": 3}]}],
+        "objects": objects}
+
+
+def pobj(oid, asset, x, z, children=None):
+    o = {"id": oid, "assetId": asset, "position": {"x": x, "y": 0.4, "z": z}, "rotation": {"x": 0, "y": 0, "z": 0}}
+    if children:
+        o["children"] = children
+    return o
+
+
+def procthor_entry(name, code, message, doc=None, text=None, db="{dir}/procthor/asset-database.json", named=True):
+    rel = "procthor/" + name
+    add(rel, "csg-build", ["--format", "procthor", "--asset-db", db, "{file}"], code, ([name] if named else []) + message,
+        data=text if text is not None else dumps(doc))
+
+
+procthor_entry("house_unknown-asset.json", 5, ["objects[0].children[0].assetId", "Lamp_9"],
+               house([pobj("d", "Dresser_1", 1, 1, [pobj("l", "Lamp_9", 1, 1)])]))
+procthor_entry("house_one-vertex-room.json", 5, ["rooms[0]", "floorPolygon"],
+               house([], rooms=[{"id": "room|1", "roomType": "Bedroom", "floorPolygon": [{"x": 0, "y": 0, "z": 0}]}]))
+procthor_entry("house_objects-number.json", 4, ["objects", "expected an array"], {"rooms": [], "objects": 3})
+procthor_entry("house_position-null.json", 4, ["objects[0].position"], house([dict(pobj("d", "Dresser_1", 1, 1), position=None)]))
+procthor_entry("house_duplicate-id.json", 5, ["objects[1]", "duplicate"],
+               house([pobj("d", "Dresser_1", 1, 1), pobj("d", "Dresser_1", 3, 1)]))
+procthor_entry("house_outside-every-room.json", 5, ["objects[0]", "room"], house([pobj("d", "Dresser_1", 40, 40)]))
+bad_db = copy.deepcopy(DB)
+bad_db["Dresser"][0]["boundingBox"] = "2x0.8x0.5"
+write("procthor/asset-database-bad.json", dumps(bad_db))
+procthor_entry("house_ok-for-bad-db.json", 4, ["asset-database-bad.json", "Dresser[0].boundingBox", "got a string"],
+               house([pobj("d", "Dresser_1", 1, 1)]), db="{dir}/procthor/asset-database-bad.json",
+               named=False)  # the error is in the database, and names it
+
+# ---- rearrangement episodes (base rooms: rearrangement/rooms/) ----------------------------------
+write("rearrangement/rooms/FloorPlan1_physics.json", dumps(ithor_room()))
+
+
+def pose(name, x, y, z, yaw=0):
+    return {"name": name, "position": {"x": x, "y": y, "z": z}, "rotation": {"x": 0, "y": yaw, "z": 0}}
+
+
+def rearr_entry(name, code, message, doc=None, text=None):
+    rel = "rearrangement/" + name
+    add(rel, "csg-build", ["--format", "rearrangement", "--ithor-rooms", "{dir}/rearrangement/rooms", "{file}"], code,
+        [name] + message, data=text if text is not None else dumps(doc))
+
+
+rearr_entry("val-position-string.json", 4, ["FloorPlan1[0].starting_poses[0].position.x", "got a string"],
+            {"FloorPlan1": [{"starting_poses": [dict(pose("Mug_a1", 1, 0.95, 0), position={"x": "1", "y": 0.95, "z": 0})],
+                             "target_poses": [pose("Mug_a1", 1.5, 0.95, 0)]}]})
+rearr_entry("val-unknown-object.json", 5, ["Teapot_zz"],
+            {"FloorPlan1": [{"starting_poses": [pose("Teapot_zz", 1, 0.95, 0)], "target_poses": [pose("Teapot_zz", 1, 0.95, 0)]}]})
+rearr_entry("val-list.json", 4, ["expected an object"], text="[]\n")
+rearr_entry("val-missing-target.json", 4, ["FloorPlan1[0]", "target_poses"],
+            {"FloorPlan1": [{"starting_poses": [pose("Mug_a1", 1, 0.95, 0)]}]})
+
+# ---- ScanNet scans (copies of the fixture scene0999_00 with one file broken) --------------------
+LABELS = "{dir}/../scannet/scannetv2-labels.fixture.tsv"
+
+
+def scan(scan_id, code, message, mutate):
+    src = os.path.join(FIXTURE, "scene0999_00")
+    dst = os.path.join(HERE, "scannet", scan_id)
+    if os.path.isdir(dst):
+        shutil.rmtree(dst)
+    os.makedirs(dst)
+    files = {}
+    for f in os.listdir(src):
+        with open(os.path.join(src, f), "rb") as fh:
+            files[f.replace("scene0999_00", scan_id)] = fh.read()
+    mutate(files, scan_id)
+    for name, data in files.items():
+        if data is not None:
+            write(os.path.join("scannet", scan_id, name), data)
+    add("scannet/" + scan_id, "csg-build", ["--format", "scannet", "--scannet-labels", LABELS, "{file}"], code, message)
+
+
+def agg(files, s):
+    return json.loads(files[s + ".aggregation.json"])
+
+
+def set_json(files, name, doc):
+    files[name] = dumps(doc).encode()
+
+
+def m_segs_short(files, s):
+    n = s + "_vh_clean_2.0.010000.segs.json"
+    d = json.loads(files[n])
+    d["segIndices"] = d["segIndices"][:-5]
+    set_json(files, n, d)
+
+
+def m_unknown_segment(files, s):
+    d = agg(files, s)
+    d["segGroups"][1]["segments"].append(777777)
+    set_json(files, s + ".aggregation.json", d)
+
+
+def m_seggroups_object(files, s):
+    d = agg(files, s)
+    d["segGroups"] = {"0": d["segGroups"][0]}
+    set_json(files, s + ".aggregation.json", d)
+
+
+def m_duplicate_object(files, s):
+    d = agg(files, s)
+    d["segGroups"][2]["objectId"] = 1
+    set_json(files, s + ".aggregation.json", d)
+
+
+def ply_header(files, s, vertex_count):
+    n = s + "_vh_clean_2.ply"
+    data = files[n]
+    head, _, body = data.partition(b"end_header\n")
+    head = head.replace(b"element vertex 80", b"element vertex " + str(vertex_count).encode())
+    files[n] = head + b"end_header\n" + body
+
+
+def m_ply_huge(files, s):
+    ply_header(files, s, 10**12)
+
+
+def m_ply_truncated(files, s):
+    n = s + "_vh_clean_2.ply"
+    files[n] = files[n][: len(files[n]) // 2]
+
+
+def m_ply_nan(files, s):
+    n = s + "_vh_clean_2.ply"
+    data = files[n]
+    at = data.index(b"end_header\n") + len(b"end_header\n")
+    files[n] = data[:at] + struct.pack("<f", float("nan")) + data[at + 4:]
+
+
+def m_ply_no_magic(files, s):
+    n = s + "_vh_clean_2.ply"
+    files[n] = b"plx" + files[n][3:]
+
+
+def m_no_ply(files, s):
+    files[s + "_vh_clean_2.ply"] = None
+
+
+def m_bad_alignment(files, s):
+    files[s + ".txt"] = b"axisAlignment = 1 0 0 0 0 1 0 0 0 0 1\nsceneType = Kitchen\n"
+
+
+def m_segs_string(files, s):
+    n = s + "_vh_clean_2.0.010000.segs.json"
+    d = json.loads(files[n])
+    d["segIndices"][3] = "92"
+    set_json(files, n, d)
+
+
+scan("scene0901_00", 5, ["scene0901_00_vh_clean_2.0.010000.segs.json", "segIndices", "vertices"], m_segs_short)
+scan("scene0902_00", 5, ["scene0902_00.aggregation.json", "segGroups[1].segments", "777777"], m_unknown_segment)
+scan("scene0903_00", 4, ["scene0903_00.aggregation.json", "segGroups", "expected an array"], m_seggroups_object)
+scan("scene0904_00", 5, ["scene0904_00.aggregation.json", "segGroups[2].objectId", "duplicate"], m_duplicate_object)
+scan("scene0905_00", 7, ["scene0905_00_vh_clean_2.ply", "element vertex", "1000000000000"], m_ply_huge)
+scan("scene0906_00", 4, ["scene0906_00_vh_clean_2.ply", "truncated"], m_ply_truncated)
+scan("scene0907_00", 5, ["scene0907_00_vh_clean_2.ply", "vertex[0].x", "finite"], m_ply_nan)
+scan("scene0908_00", 4, ["scene0908_00_vh_clean_2.ply", "ply"], m_ply_no_magic)
+scan("scene0909_00", 3, ["scene0909_00_vh_clean_2.ply"], m_no_ply)
+scan("scene0910_00", 4, ["scene0910_00.txt", "axisAlignment", "16"], m_bad_alignment)
+scan("scene0911_00", 4, ["scene0911_00_vh_clean_2.0.010000.segs.json", "segIndices[3]", "got a string"], m_segs_string)
+
+# ---- knowledge base (no tool reads it alone yet: the test calls KnowledgeBase::load) -------------
+KB = {"format": "csg-knowledge", "version": 1, "provenance": "bad-input catalogue",
+      "categories": {"mug": {"aliases": ["coffee mug"], "location": "Kitchen counters.", "usage": "Drinking."},
+                     "table": {"location": "Dining rooms.", "usage": "Eating at."}},
+      "pairs": [{"a": "mug", "b": "table", "geometric": "On it.", "functional": "Drinks are served on it."}]}
+
+
+def kb(name, code, message, mutate=None, text=None):
+    d = copy.deepcopy(KB)
+    if mutate:
+        mutate(d)
+    add("knowledge/" + name, "lib:knowledge", ["{file}"], code, [name] + message,
+        data=text if text is not None else dumps(d))
+
+
+kb("other-format.json", 6, ["format", "not a csg-knowledge file"], lambda d: d.update(format="csg-scene"))
+kb("newer-version.json", 6, ["version", "upgrade"], lambda d: d.update(version=2))
+kb("location-number.json", 4, ["categories.mug.location", "expected a string"],
+   lambda d: d["categories"]["mug"].update(location=3))
+kb("unknown-endpoint.json", 5, ["pairs[0]", "sofa"], lambda d: d["pairs"][0].update(b="sofa"))
+kb("duplicate-alias.json", 5, ["categories.table.aliases[0]", "coffee mug"],
+   lambda d: d["categories"]["table"].update(aliases=["coffee mug"]))
+kb("empty-usage.json", 5, ["categories.table.usage", "empty"], lambda d: d["categories"]["table"].update(usage=""))
+kb("non-utf8.json", 4, ["UTF-8"], text=dumps(KB).replace("Drinking.", "Drink\udce9ing.").encode("utf-8", "surrogateescape"))
+kb("truncated.json", 4, ["syntax error"], text=dumps(KB)[:100])
+
+# ---- csg-vectors (binary: generated by the test from a small table) ------------------------------
+for name, gen, code, msg in [
+        ("other-magic.csgv", "vectors:magic", 6, ["magic", "not a csg-vectors file"]),
+        ("version-2.csgv", "vectors:version=2", 6, ["version", "make-vectors.sh"]),
+        ("truncated.csgv", "vectors:truncate", 4, ["truncated"]),
+        ("flipped-byte.csgv", "vectors:flip-body", 8, ["checksum"]),
+        ("empty.csgv", "vectors:empty", 4, ["header", "truncated"])]:
+    add("vectors/" + name, "csg-vectors", ["similar", "{file}", "mug"], code, [name] + msg, generate=gen)
+
+# ---- csg-model weights (binary: generated by the test; no tool loads a model yet) ------------------
+for name, gen, code, msg in [
+        ("wrong-shape.csgm", "weights:shape", 5, ["tensors[0].shape", "the architecture needs"]),
+        ("wrong-hash.csgm", "weights:flip-data", 8, ["sha256", "differs"]),
+        ("version-9.csgm", "weights:version=9", 6, ["version", "format version 9"]),
+        ("truncated.csgm", "weights:truncate", 4, ["data", "bytes, expected"]),
+        ("huge-architecture.csgm", "weights:huge-architecture", 4, ["data", "for this architecture"]),
+        ("not-a-model.csgm", "weights:magic", 6, ["magic", "not a csg-model weights file"])]:
+    add("weights/" + name, "lib:load_model", ["{file}"], code, [name] + msg, generate=gen)
+
+with open(os.path.join(HERE, "catalogue.json"), "w") as f:
+    json.dump({"format": "csg-bad-inputs", "version": 1,
+               "about": "Malformed inputs and the error each must give; made by make-catalogue.py, walked by "
+                        "tests/functional/test_bad_inputs.cpp.",
+               "entries": entries}, f, indent=1)
+    f.write("\n")
+print(f"{len(entries)} entries")

@@ -1,0 +1,111 @@
+// csg-localize and csg-train end to end: the main job on the shipped scene and model, batch
+// output, determinism across --threads, and bad input with its exit code and message.
+#include <gtest/gtest.h>
+
+#include "csg/io/json.hpp"
+#include "csg_test.hpp"
+
+namespace {
+
+using namespace csg::test;
+
+const fs::path kScene = source_dir() / "data/scenes/apartment.json";
+
+std::string loc(const std::string& args) { return quote(tool("csg-localize").string()) + " " + args; }
+
+}  // namespace
+
+TEST(CsgLocalize, MainJobOnTheShippedSceneAndModel) {
+  TempDir tmp;
+  const fs::path svg = tmp.path() / "a.svg", out = tmp.path() / "a.json";
+  const RunResult r = run(loc(quote(kScene.string()) + " -t \"the mug I left in the kitchen\" --svg " +
+                              quote(svg.string()) + " -o " + quote(out.string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = csg::io::parse_json(read_text(out), out.string());
+  EXPECT_EQ(j["format"], "csg-localization");
+  EXPECT_EQ(j["scene"], "apartment");
+  EXPECT_EQ(j["target"]["category"], "mug");
+  EXPECT_EQ(j["target"]["room_hints"][0], "kitchen");
+  ASSERT_EQ(j["items"].size(), 5u);  // --top 5 by default
+  for (std::size_t k = 1; k < j["items"].size(); ++k)
+    EXPECT_GE(j["items"][k - 1]["likelihood"].get<double>(), j["items"][k]["likelihood"].get<double>());
+  ASSERT_FALSE(j["goal"].is_null());
+  EXPECT_EQ(j["goal"]["point"], j["regions"][0]["point"]);
+  for (std::size_t k = 1; k < j["regions"].size(); ++k)
+    EXPECT_LE(j["regions"][k - 1]["cost"].get<double>(), j["regions"][k]["cost"].get<double>());
+  const std::string pic = read_text(svg);
+  EXPECT_NE(pic.find("<svg"), std::string::npos);
+  EXPECT_NE(pic.find("#ff00ff"), std::string::npos);
+  EXPECT_NE(r.err.find("goal 1:"), std::string::npos);  // the text summary
+  for (const auto& e : fs::directory_iterator(tmp.path()))
+    EXPECT_TRUE(e.path() == svg || e.path() == out) << "left behind: " << e.path();
+}
+
+TEST(CsgLocalize, BatchIsJsonLinesAndIndependentOfThreads) {
+  TempDir tmp;
+  const fs::path list = tmp.path() / "list.jsonl";
+  write_text(list, "{\"scene\": " + nlohmann::json(kScene.string()).dump() + ", \"targets\": [\"mug\", \"towel\"]}\n" +
+                       "{\"scene\": " + nlohmann::json(kScene.string()).dump() +
+                       ", \"targets\": [\"remote control\"], \"robot\": [1.0, 1.0]}\n");
+  const RunResult a = run(loc(quote(list.string()) + " -q --threads 1"));
+  const RunResult b = run(loc(quote(list.string()) + " -q --threads 2"));
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  EXPECT_EQ(a.out, b.out);
+  std::istringstream in(a.out);
+  std::string line;
+  std::vector<std::string> cats;
+  while (std::getline(in, line)) cats.push_back(csg::io::parse_json(line, "out")["target"]["category"]);
+  EXPECT_EQ(cats, (std::vector<std::string>{"mug", "towel", "remote control"}));
+}
+
+TEST(CsgLocalize, BadInputHasItsExitCodeAndNamesTheProblem) {
+  TempDir tmp;
+  {
+    const RunResult r = run(loc(quote((tmp.path() / "missing.json").string()) + " -t mug"));
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+  }
+  {
+    const RunResult r = run(loc(quote(kScene.string())));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("--target"), std::string::npos) << r.err;
+  }
+  {
+    const RunResult r = run(loc(quote(kScene.string()) + " -t mug --robot 1,nan"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("--robot"), std::string::npos) << r.err;
+  }
+  {
+    const fs::path list = tmp.path() / "bad.jsonl";
+    write_text(list, "{\"scene\": 5}\n");
+    const RunResult r = run(loc(quote(list.string()) + " -t mug"));
+    EXPECT_EQ(r.exit_code, 4);
+    EXPECT_NE(r.err.find("line 1.scene"), std::string::npos) << r.err;
+  }
+  {
+    const fs::path model = tmp.path() / "model.csgm";
+    write_text(model, "not a model");
+    const fs::path out = tmp.path() / "out.json";
+    const RunResult r = run(loc(quote(kScene.string()) + " -t mug --model " + quote(model.string()) + " -o " +
+                                quote(out.string())));
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("model.csgm"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+TEST(CsgTrain, TrainsAModelThatCsgLocalizeLoads) {
+  TempDir tmp;
+  const fs::path model = tmp.path() / "m.csgm";
+  const RunResult t = run(quote(tool("csg-train").string()) + " " + quote(kScene.string()) + " --val " +
+                          quote(kScene.string()) + " --epochs 2 --heads 2 --channels 8 -o " + quote(model.string()));
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.err.find("epoch   2/2"), std::string::npos) << t.err;
+  const RunResult r = run(loc(quote(kScene.string()) + " -t mug -q --model " + quote(model.string())));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const RunResult bad = run(quote(tool("csg-train").string()) + " " + quote(kScene.string()) +
+                            " --features telepathy -o " + quote(model.string()));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--features"), std::string::npos) << bad.err;
+}

@@ -1,0 +1,334 @@
+// Dropout (gradient exact for the drawn masks, full dropout leaves only the head's biases,
+// inference unchanged) and the training loop (learns a learnable task, identical for 1 and 2
+// threads, early stopping restores the best epoch, metrics against a hand-worked example).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "csg/error.hpp"
+#include "csg/model/model.hpp"
+#include "csg/model/trainer.hpp"
+#include "csg/model/training.hpp"
+#include "csg/model/weights_file.hpp"
+
+using namespace csg::model;
+
+namespace {
+
+ModelConfig small_config(bool beta, TargetFlow flow, int G) {
+  ModelConfig c;
+  c.node_features = 5;
+  c.edge_text_features = 4;
+  c.edge_numeric_features = G;
+  c.gat_heads = 2;
+  c.gat_channels = 3;
+  c.tc_heads = 2;
+  c.tc_channels = 3;
+  c.mlp_hidden = 6;
+  c.beta = beta;
+  c.flow = flow;
+  return c;
+}
+
+std::vector<float> some_labels(int N, std::uint64_t seed) {
+  std::mt19937_64 r(seed);
+  std::vector<float> y(static_cast<std::size_t>(N));
+  for (auto& v : y) v = (r() % 3 == 0) ? 1.0f : 0.0f;
+  y[0] = 1.0f;
+  return y;
+}
+
+struct DropCase {
+  bool beta;
+  TargetFlow flow;
+  int G;
+};
+
+class DropoutGradient : public ::testing::TestWithParam<DropCase> {};
+
+TEST_P(DropoutGradient, ExactForTheDrawnMasks) {
+  const DropCase dc = GetParam();
+  const ModelConfig cfg = small_config(dc.beta, dc.flow, dc.G);
+  BasicModel<double> m(cfg);
+  m.init_random(31);
+  RandomGraphOptions o;
+  o.num_nodes = 7;
+  o.scale = 1.5f;
+  const GraphInput in = random_graph_input(cfg, o, 9);
+  const auto y = some_labels(7, 4);
+  const TrainingNoise noise{12345, 0.3f, 0.25f};
+  Workspace<double> ws;
+  const auto p0 = m.forward(in, ws);
+  const std::vector<double> p_before(p0.begin(), p0.end());
+
+  std::vector<double> grad(m.num_parameters(), 0.0), plain(m.num_parameters(), 0.0);
+  const double loss = loss_and_gradient(m, in, y, 1.5, ws, grad, noise);
+  const double plain_loss = loss_and_gradient(m, in, y, 1.5, ws, plain);
+  EXPECT_GT(std::abs(loss - plain_loss), 1e-6) << "dropout changed nothing";
+  std::vector<double> scratch(m.num_parameters(), 0.0);
+  EXPECT_EQ(loss_and_gradient(m, in, y, 1.5, ws, scratch, noise), loss) << "same seed, same masks";
+  EXPECT_NE(loss_and_gradient(m, in, y, 1.5, ws, scratch, TrainingNoise{12346, 0.3f, 0.25f}), loss);
+
+  // Inference after a noisy step is the plain model again.
+  const auto p_after = m.forward(in, ws);
+  for (std::size_t i = 0; i < p_before.size(); ++i) EXPECT_EQ(p_after[i], p_before[i]);
+
+  auto params = m.parameters();
+  auto loss_at = [&] {
+    std::fill(scratch.begin(), scratch.end(), 0.0);
+    return loss_and_gradient(m, in, y, 1.5, ws, scratch, noise);
+  };
+  const double h = 1e-6;
+  int differs = 0;
+  for (const auto& t : m.tensors()) {
+    double worst = 0, scale = 0;
+    const std::size_t step = std::max<std::size_t>(1, t.size() / 15);
+    for (std::size_t e = 0; e < t.size(); e += step) {
+      const std::size_t i = t.offset + e;
+      const double keep = params[i];
+      params[i] = keep + h;
+      const double lp = loss_at();
+      params[i] = keep - h;
+      const double lm = loss_at();
+      params[i] = keep;
+      const double fd = (lp - lm) / (2 * h);
+      worst = std::max(worst, std::abs(fd - grad[i]));
+      scale = std::max(scale, std::abs(fd));
+      differs += std::abs(grad[i] - plain[i]) > 1e-9;
+    }
+    EXPECT_LE(worst, 1e-8 + 1e-5 * scale) << t.name << " (max |fd| " << scale << ")";
+  }
+  EXPECT_GT(differs, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Model, DropoutGradient,
+                         ::testing::Values(DropCase{false, TargetFlow::into_target, 0},
+                                           DropCase{true, TargetFlow::into_target, 2},
+                                           DropCase{true, TargetFlow::both_ways, 2}));
+
+TEST(Dropout, FullFeatureDropoutLeavesOnlyTheHeadBiases) {
+  // With every input feature and v* dropped, every scene node's logit is
+  // w2 . ReLU(b1) + b2 whatever the graph, computed here by hand.
+  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  BasicModel<double> m(cfg);
+  m.init_random(5);
+  const GraphInput in = random_graph_input(cfg, RandomGraphOptions{}, 3);
+  const auto y = some_labels(in.num_nodes(), 8);
+  const auto P = m.parameters();
+  const TensorInfo *b1 = m.find_tensor("head.lin1.bias"), *w2 = m.find_tensor("head.lin2.weight"),
+                   *b2 = m.find_tensor("head.lin2.bias");
+  double z = P[b2->offset];
+  for (int c = 0; c < cfg.mlp_hidden; ++c)
+    z += P[w2->offset + static_cast<std::size_t>(c)] * std::max(0.0, P[b1->offset + static_cast<std::size_t>(c)]);
+  const double p = 1 / (1 + std::exp(-z));
+  double want = 0;
+  for (const float yf : y) {
+    const double yi = yf;
+    want -= yi * std::log(p) + (1 - yi) * std::log(1 - p);
+  }
+  want /= static_cast<double>(y.size());
+  Workspace<double> ws;
+  std::vector<double> grad(m.num_parameters(), 0.0);
+  const float almost_one = std::nextafter(1.0f, 0.0f);
+  EXPECT_NEAR(loss_and_gradient(m, in, y, 1.0, ws, grad, TrainingNoise{77, 0.0f, almost_one}), want, 1e-12);
+}
+
+TEST(Dropout, RejectsBadRates) {
+  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  Model m(cfg);
+  const GraphInput in = random_graph_input(cfg, RandomGraphOptions{}, 3);
+  const auto y = some_labels(in.num_nodes(), 8);
+  Workspace<float> ws;
+  std::vector<float> grad(m.num_parameters());
+  try {
+    loss_and_gradient(m, in, y, 1.0f, ws, grad, TrainingNoise{1, 1.0f, 0.0f});
+    FAIL() << "no error";
+  } catch (const csg::Error& e) {
+    EXPECT_EQ(e.field(), "attention_dropout");
+  }
+  EXPECT_THROW(loss_and_gradient(m, in, y, 1.0f, ws, grad, TrainingNoise{1, 0.0f, std::nanf("")}), csg::Error);
+}
+
+/// A learnable task: node i is linked iff its first feature is positive and the target's
+/// second feature is positive, or its first feature is negative and the target's is negative.
+std::vector<TrainingExample> learnable(const ModelConfig& cfg, int count, int N, std::uint64_t seed) {
+  std::vector<TrainingExample> out;
+  for (int k = 0; k < count; ++k) {
+    RandomGraphOptions o;
+    o.num_nodes = N;
+    o.isolated_node = false;
+    TrainingExample ex;
+    ex.input = random_graph_input(cfg, o, seed + static_cast<std::uint64_t>(k));
+    const bool t = ex.input.target_features(1) > 0;
+    for (int i = 0; i < N; ++i) ex.labels.push_back((ex.input.node_features(i, 0) > 0) == t ? 1.0f : 0.0f);
+    ex.name = "g" + std::to_string(k);
+    out.push_back(std::move(ex));
+  }
+  return out;
+}
+
+TEST(Trainer, LearnsALearnableTask) {
+  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 1);
+  Model m(cfg);
+  m.init_random(3);
+  const auto tr = learnable(cfg, 96, 10, 100), va = learnable(cfg, 16, 10, 900);
+  const LinkMetrics before = evaluate_links(m, va, 1.0f);
+  TrainOptions o;
+  o.epochs = 60;
+  o.batch_size = 8;
+  o.lr = 1e-2;
+  o.pos_weight = 1.0f;
+  o.patience = 0;
+  o.attention_dropout = 0.05f;
+  o.feature_dropout = 0.05f;
+  const TrainResult r = train(m, tr, va, o);
+  ASSERT_EQ(r.history.size(), 60u);
+  EXPECT_LT(r.history.back().train_loss, 0.5 * r.history.front().train_loss);
+  const LinkMetrics after = evaluate_links(m, va, 1.0f);
+  EXPECT_LT(after.loss, 0.6 * before.loss) << "before " << before.loss << " after " << after.loss;
+  // About half the nodes are linked: predicting every link gives F1 ~ 0.67.
+  EXPECT_GT(after.f1, 0.85) << "recall " << after.recall << " precision " << after.precision;
+  EXPECT_EQ(after.graphs, 16u);
+}
+
+TEST(Trainer, SameSeedSameModelForOneAndTwoThreads) {
+  const ModelConfig cfg = small_config(true, TargetFlow::both_ways, 1);
+  const auto tr = learnable(cfg, 20, 9, 5), va = learnable(cfg, 6, 9, 50);
+  auto run = [&](int threads) {
+    Model m(cfg);
+    m.init_random(11);
+    TrainOptions o;
+    o.epochs = 3;
+    o.batch_size = 6;
+    o.threads = threads;
+    o.seed = 99;
+    o.patience = 0;
+    o.attention_dropout = 0.2f;
+    o.feature_dropout = 0.2f;
+    const TrainResult r = train(m, tr, va, o);
+    return std::make_pair(std::vector<float>(m.parameters().begin(), m.parameters().end()), r.history.back().val.loss);
+  };
+  const auto a = run(1), b = run(2);
+  ASSERT_EQ(a.first.size(), b.first.size());
+  for (std::size_t i = 0; i < a.first.size(); ++i) ASSERT_EQ(a.first[i], b.first[i]) << "parameter " << i;
+  EXPECT_EQ(a.second, b.second);
+  Model m0(cfg);
+  m0.init_random(11);
+  EXPECT_NE(std::vector<float>(m0.parameters().begin(), m0.parameters().end()), a.first) << "nothing trained";
+}
+
+TEST(Trainer, EarlyStoppingRestoresTheBestEpoch) {
+  // Validation labels are the opposite of the training rule, so validation loss rises as the
+  // model learns: the best epoch is early and training stops `patience` epochs later.
+  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  Model m(cfg);
+  m.init_random(8);
+  const auto tr = learnable(cfg, 24, 8, 300);
+  auto va = learnable(cfg, 8, 8, 700);
+  for (auto& ex : va)
+    for (auto& y : ex.labels) y = 1.0f - y;
+  TrainOptions o;
+  o.epochs = 50;
+  o.batch_size = 8;
+  o.lr = 1e-2;
+  o.pos_weight = 1.0f;
+  o.patience = 3;
+  o.select = SelectBy::loss;
+  int calls = 0;
+  o.progress = [&](const TrainProgress& p) {
+    ++calls;
+    EXPECT_EQ(p.epoch, calls);
+    EXPECT_EQ(p.max_epochs, 50);
+  };
+  const TrainResult r = train(m, tr, va, o);
+  ASSERT_TRUE(r.stopped_early);
+  ASSERT_EQ(static_cast<int>(r.history.size()), r.best_epoch + 3);
+  EXPECT_EQ(calls, static_cast<int>(r.history.size()));
+  std::size_t argmin = 0;
+  for (std::size_t e = 0; e < r.history.size(); ++e)
+    if (r.history[e].val.loss < r.history[argmin].val.loss) argmin = e;
+  EXPECT_EQ(r.best_epoch, static_cast<int>(argmin) + 1);
+  // The model now holds the best epoch's parameters: re-evaluating gives its recorded figures.
+  const LinkMetrics now = evaluate_links(m, va, r.pos_weight);
+  EXPECT_DOUBLE_EQ(now.loss, r.history[argmin].val.loss);
+  EXPECT_DOUBLE_EQ(now.f1, r.best.f1);
+  EXPECT_LT(now.loss, r.history.back().val.loss);
+}
+
+TEST(Trainer, MetricsOfAConstantModel) {
+  // All parameters 0 except the output bias ln 3: every p_i = 0.75, every link predicted.
+  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  Model m(cfg);
+  m.parameters()[m.find_tensor("head.lin2.bias")->offset] = std::log(3.0f);
+  auto make = [&](std::vector<float> y) {
+    RandomGraphOptions o;
+    o.num_nodes = static_cast<int>(y.size());
+    TrainingExample ex{random_graph_input(cfg, o, y.size()), std::move(y), ""};
+    return ex;
+  };
+  const std::vector<TrainingExample> ex = {make({1, 0, 0, 0}), make({1, 1}), make({0, 0, 0})};
+  const LinkMetrics r = evaluate_links(m, ex, 1.0f, 2);
+  EXPECT_EQ(r.graphs, 3u);
+  EXPECT_EQ(r.scored, 2u);
+  EXPECT_NEAR(r.recall, 1.0, 1e-12);
+  EXPECT_NEAR(r.precision, (0.25 + 1.0) / 2, 1e-12);
+  EXPECT_NEAR(r.f1, (0.4 + 1.0) / 2, 1e-12);
+  const double l1 = std::log(4.0 / 3.0), l0 = std::log(4.0);
+  EXPECT_NEAR(r.loss, ((l1 + 3 * l0) / 4 + l1 + l0) / 3, 1e-6);
+  // Auto weight: 6 negatives / 3 positives -> sqrt(2).
+  EXPECT_NEAR(auto_pos_weight(ex), std::sqrt(2.0f), 1e-6);
+}
+
+TEST(Trainer, RejectsBadInputBeforeTraining) {
+  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  Model m(cfg);
+  auto tr = learnable(cfg, 3, 5, 1);
+  auto field_of = [&](const std::vector<TrainingExample>& t, const TrainOptions& o) -> std::string {
+    try {
+      train(m, t, {}, o);
+    } catch (const csg::Error& e) {
+      return e.field();
+    }
+    return "(no error)";
+  };
+  TrainOptions o;
+  o.batch_size = 0;
+  EXPECT_EQ(field_of(tr, o), "batch_size");
+  o = TrainOptions{};
+  o.threads = -1;
+  EXPECT_EQ(field_of(tr, o), "threads");
+  o = TrainOptions{};
+  o.feature_dropout = 1.0f;
+  EXPECT_EQ(field_of(tr, o), "feature_dropout");
+  tr[1].labels.pop_back();
+  EXPECT_EQ(field_of(tr, TrainOptions{}), "train[1].labels");
+  tr[1].labels.push_back(2.0f);
+  EXPECT_EQ(field_of(tr, TrainOptions{}), "train[1].labels[4]");
+  tr[1].labels.back() = 0.0f;
+  tr[2].input.edge_dst[0] = 99;
+  EXPECT_EQ(field_of(tr, TrainOptions{}), "train[2].input.edge_dst[0]");
+  EXPECT_EQ(field_of({}, TrainOptions{}), "train");
+}
+
+TEST(Trainer, ProgressPrinterWritesOneLine) {
+  TrainProgress p;
+  p.epoch = 3;
+  p.max_epochs = 60;
+  p.train_loss = 0.5;
+  p.val.graphs = 4;
+  p.val.f1 = 0.625;
+  p.improved = true;
+  p.elapsed_s = 12.0;
+  p.remaining_s = 245.0;
+  ::testing::internal::CaptureStderr();
+  print_progress(p);
+  const std::string s = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(s.find("epoch   3/60"), std::string::npos) << s;
+  EXPECT_NE(s.find("F1 0.625 *"), std::string::npos) << s;
+  EXPECT_NE(s.find("4m05s left"), std::string::npos) << s;
+  EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 1);
+}
+
+}  // namespace

@@ -1,0 +1,149 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "csg/edge_rule.hpp"
+#include "csg/error.hpp"
+#include "csg/pipeline/features.hpp"
+#include "csg_test.hpp"
+#include "pipeline_fixture.hpp"
+
+using namespace csg;
+
+namespace {
+
+struct World {
+  text::VectorTable vectors = test::tiny_vectors();
+  text::SentenceEncoder enc{vectors};
+  text::KnowledgeBase kb = test::tiny_kb();
+  Scene scene = test::tiny_scene();
+  SceneGraph graph = build_graph(scene);
+};
+
+void expect_row(const Eigen::RowVectorXf& got, Eigen::Index at, const Eigen::VectorXf& want) {
+  for (Eigen::Index k = 0; k < want.size(); ++k) EXPECT_NEAR(got[at + k], want[k], 1e-6) << "column " << at + k;
+}
+
+}  // namespace
+
+TEST(Features, NodeRowIsCategoryLocationUsage) {
+  World w;
+  const FeatureBuilder fb(w.kb, w.enc);
+  ASSERT_EQ(fb.node_width(), 6);
+  const auto row = fb.node_feature("CounterTop");
+  expect_row(row, 0, w.enc.encode("counter top"));
+  expect_row(row, 2, w.enc.encode("kitchen"));
+  expect_row(row, 4, w.enc.encode("table top"));
+}
+
+TEST(Features, UnknownCategoryFallsBackToItsName) {
+  World w;
+  const FeatureBuilder fb(w.kb, w.enc);
+  const auto row = fb.node_feature("CoffeeTable");  // not in the KB
+  const auto name = w.enc.encode("coffee table");
+  expect_row(row, 0, name);
+  expect_row(row, 2, name);
+  expect_row(row, 4, name);
+  const auto st = fb.stats();
+  EXPECT_EQ(st.nodes_fallback, 1u);
+}
+
+TEST(Features, SceneEdgesCarryPairTextsAndGeometry) {
+  World w;
+  // Counter and sofa are 3 m apart, so the only Eq. 1 edge is the nearest-item fallback.
+  ASSERT_EQ(w.graph.num_nodes(), 2u);
+  ASSERT_EQ(w.graph.num_edges(), 2u);
+  const FeatureBuilder fb(w.kb, w.enc);
+  const model::GraphInput in = fb.build_scene(w.graph);
+  ASSERT_EQ(in.edge_table.rows(), 1);  // one unordered pair, one row for both directions
+  EXPECT_EQ(in.edge_feature[0], in.edge_feature[1]);
+  // No pair text for (counter top, sofa): means of the two location / usage encodings.
+  const Eigen::VectorXf geo = 0.5f * (w.enc.encode("kitchen") + w.enc.encode("sofa"));
+  const Eigen::VectorXf fun = 0.5f * (w.enc.encode("table top") + w.enc.encode("sit"));
+  expect_row(in.edge_table.row(0), 0, geo);
+  expect_row(in.edge_table.row(0), 2, fun);
+  ASSERT_EQ(in.edge_numeric.cols(), 4);
+  for (int k = 0; k < 2; ++k) {
+    const GraphEdge& e = w.graph.edges()[static_cast<std::size_t>(k)];
+    EXPECT_FLOAT_EQ(in.edge_numeric(k, 0), e.distance);
+    EXPECT_FLOAT_EQ(in.edge_numeric(k, 1), e.dz);
+    EXPECT_EQ(in.edge_numeric(k, 2), 0.0f);
+    EXPECT_EQ(in.edge_numeric(k, 3), 0.0f);
+  }
+  EXPECT_NEAR(in.edge_numeric(0, 0), std::sqrt(3.0 * 3.0 + 0.05 * 0.05), 1e-5);  // centre-3d, by hand: dx 3, dz 0.05
+}
+
+TEST(Features, OnRelationIsSigned) {
+  World w;
+  // Put a small stationary shelf on the counter so that an "on" edge exists.
+  w.scene.objects.push_back(test::make_object("shelf", "Shelf", Role::stationary, {0.5, 1.5, 1.0}, {0.3, 0.3, 0.2}));
+  w.scene.objects.back().parent = "counter";
+  w.scene.objects.back().relation = Relation::on;
+  w.scene.reindex();
+  const SceneGraph g = build_graph(w.scene);
+  const FeatureBuilder fb(w.kb, w.enc);
+  const model::GraphInput in = fb.build_scene(g);
+  int on = 0, supports = 0;
+  for (std::size_t k = 0; k < g.num_edges(); ++k) {
+    if (g.edges()[k].relation == EdgeRelation::on) {
+      EXPECT_EQ(in.edge_numeric(static_cast<Eigen::Index>(k), 2), 1.0f);
+      ++on;
+    }
+    if (g.edges()[k].relation == EdgeRelation::supports) {
+      EXPECT_EQ(in.edge_numeric(static_cast<Eigen::Index>(k), 2), -1.0f);
+      ++supports;
+    }
+  }
+  EXPECT_EQ(on, 1);
+  EXPECT_EQ(supports, 1);
+}
+
+TEST(Features, TargetPairsUseTheirTexts) {
+  World w;
+  const FeatureBuilder fb(w.kb, w.enc);
+  const TargetQuery mug = category_target("Mug", w.kb);
+  EXPECT_TRUE(mug.known);
+  const model::GraphInput in = fb.build(w.graph, mug);
+  ASSERT_EQ(in.target_edge_feature.size(), 2u);
+  const int counter_row = in.target_edge_feature[0];
+  // (mug, counter top) has a pair entry.
+  expect_row(in.edge_table.row(counter_row), 0, w.enc.encode("mug top"));
+  expect_row(in.edge_table.row(counter_row), 2, w.enc.encode("drink kitchen"));
+  // The target row is the mug's KB texts.
+  expect_row(in.target_features, 0, w.enc.encode("mug"));
+  expect_row(in.target_features, 2, w.enc.encode("kitchen counter top"));
+  // build() equals build_scene() + add_target().
+  model::GraphInput scene = fb.build_scene(w.graph);
+  Eigen::RowVectorXf row;
+  const auto rows = fb.add_target(w.graph, mug, scene, row);
+  EXPECT_EQ(rows, in.target_edge_feature);
+  EXPECT_TRUE(scene.edge_table.isApprox(in.edge_table));
+  EXPECT_TRUE(row.isApprox(in.target_features));
+}
+
+TEST(Features, CategoryOnlyModeHasNoTexts) {
+  World w;
+  const FeatureBuilder fb(w.kb, w.enc, {FeatureMode::category_only, EdgeNumeric::none});
+  EXPECT_EQ(fb.node_width(), 2);
+  EXPECT_EQ(fb.edge_numeric_width(), 0);
+  const model::GraphInput in = fb.build(w.graph, category_target("mug", w.kb));
+  // Ordered pairs: (counter, sofa) and (sofa, counter) are two rows.
+  ASSERT_EQ(in.edge_table.rows(), 2 + 2);
+  const auto& e0 = w.graph.edges()[0];
+  const Eigen::RowVectorXf r = in.edge_table.row(in.edge_feature[0]);
+  const std::string a = e0.src == 0 ? "counter top" : "sofa", b = e0.dst == 0 ? "counter top" : "sofa";
+  expect_row(r, 0, w.enc.encode(a));
+  expect_row(r, 2, w.enc.encode(b));
+  expect_row(in.target_features, 0, w.enc.encode("mug"));
+}
+
+TEST(Features, OptionsRoundTripAndRejectUnknownValues) {
+  const FeatureOptions o{FeatureMode::category_only, EdgeNumeric::none};
+  EXPECT_EQ(FeatureOptions::from_json(o.to_json(), "f"), o);
+  nlohmann::json bad = o.to_json();
+  bad["mode"] = "telepathy";
+  const Error e = test::catch_error([&] { FeatureOptions::from_json(bad, "model.csgm"); });
+  EXPECT_EQ(e.code(), ErrorCode::invalid);
+  EXPECT_EQ(e.file(), "model.csgm");
+  EXPECT_EQ(e.field(), "features.mode");
+}

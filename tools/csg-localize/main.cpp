@@ -1,0 +1,201 @@
+// csg-localize: where to look for a target (paper Sec. IV): scores the scene's items with CSG-TL,
+// ranks square regions by Eq. 5–7 and prints the next goal. One scene and one target print one
+// JSON document; several print JSON Lines, one per (scene, target), in input order.
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "common/batch.hpp"
+#include "common/data_path.hpp"
+#include "common/tool.hpp"
+#include "csg/error.hpp"
+#include "csg/io/atomic_file.hpp"
+#include "csg/io/json.hpp"
+#include "csg/io/load.hpp"
+#include "csg/llm/client.hpp"
+#include "csg/pipeline/csgtl.hpp"
+#include "csg/pipeline/localize.hpp"
+#include "csg/pipeline/svg.hpp"
+#include "csg/pipeline/target.hpp"
+
+using namespace csg;
+
+namespace {
+
+std::string shipped(const std::string& given, const char* rel) {
+  if (!given.empty()) return given;
+  std::string p = tools::default_data_path(rel);
+  if (p.empty())
+    throw Error(ErrorCode::io, rel, "", "shipped data file not found; pass its path explicitly or set CSG_SHARE_DIR");
+  return p;
+}
+
+struct Job {
+  std::string input;               // scene file or folder entry
+  std::vector<std::string> targets;
+  std::optional<Vec2> robot;
+};
+
+// A .jsonl list: one {"scene": path, "targets": [..], "robot": [x, y]} per line; relative scene
+// paths are relative to the list's folder.
+std::vector<Job> read_list(const std::string& path, const std::vector<std::string>& default_targets,
+                           const std::optional<Vec2>& default_robot) {
+  std::istringstream in(io::read_file(path));
+  std::vector<Job> jobs;
+  std::string line;
+  const std::string dir = path.find('/') == std::string::npos ? "." : path.substr(0, path.find_last_of('/'));
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string field = "line " + std::to_string(n);
+    const nlohmann::json j = io::parse_json(line, path);
+    if (!j.is_object() || !j.contains("scene") || !j["scene"].is_string())
+      throw Error(ErrorCode::parse, path, field + ".scene", "expected an object with a string \"scene\"");
+    Job job;
+    job.input = j["scene"].get<std::string>();
+    if (!job.input.starts_with('/')) job.input = dir + "/" + job.input;
+    if (j.contains("targets")) {
+      if (!j["targets"].is_array()) throw Error(ErrorCode::parse, path, field + ".targets", "expected an array of strings");
+      for (std::size_t k = 0; k < j["targets"].size(); ++k) {
+        if (!j["targets"][k].is_string())
+          throw Error(ErrorCode::parse, path, field + ".targets[" + std::to_string(k) + "]", "expected a string");
+        job.targets.push_back(j["targets"][k].get<std::string>());
+      }
+    } else {
+      job.targets = default_targets;
+    }
+    job.robot = default_robot;
+    if (j.contains("robot")) {
+      const auto& r = j["robot"];
+      if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number())
+        throw Error(ErrorCode::parse, path, field + ".robot", "expected [x, y] in metres");
+      job.robot = Vec2(r[0].get<double>(), r[1].get<double>());
+    }
+    if (job.targets.empty()) throw Error(ErrorCode::usage, path, field + ".targets", "no target (and no --target)");
+    jobs.push_back(std::move(job));
+  }
+  return jobs;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Localizes a target object in scenes with CSG-TL and ranks where to look (Eq. 5-7).", "csg-localize"};
+  tools::CommonOptions common;
+  tools::add_common_options(app, common, /*batch=*/true);
+
+  std::vector<std::string> inputs, targets, knowledge;
+  std::string model_path, vectors, preset = "auto", out, svg, robot_s, format = "auto", llm_config;
+  io::LoadOptions load;
+  LocalizeOptions lopt;
+  std::size_t top = 5;
+  bool quiet = false, llm = false;
+  app.add_option("inputs", inputs, "scene files, folders of them, or a .jsonl list of {scene, targets, robot}")->required();
+  app.add_option("-t,--target", targets, "a category (\"mug\") or a free-form request (\"the remote I left in the living room\")");
+  app.add_option("--robot", robot_s, "robot position x,y in metres (default: the scene's robot, else the middle of free space)");
+  app.add_option("--model", model_path, "csg-model weights (default: the shipped data/models/csg-tl.csgm)");
+  app.add_option("--vectors", vectors, "word-vector file (default: the shipped one)");
+  app.add_option("--knowledge", knowledge, "knowledge-base files (default: the shipped categories + pairs)");
+  app.add_option("--preset", preset, "Eq. 5-7 hyperparameters: auto, ai2thor, procthor, real_world")->capture_default_str();
+  app.add_option("--radius", lopt.params.radius, "r of Eq. 5-6 (m)")->capture_default_str();
+  app.add_option("--room-hint-factor", lopt.room_hint_factor,
+                 "likelihood factor for items outside the rooms a request names (1 = hints refine the text only)")
+      ->capture_default_str();
+  app.add_option("--top", top, "items and regions printed (0 = all)")->capture_default_str();
+  app.add_option("-o,--output", out, "write the JSON (Lines) here instead of stdout (atomically)");
+  app.add_option("--svg", svg, "draw the first localization (rooms, items, heat map, top-3 points, robot)");
+  app.add_option("--format", format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet")->capture_default_str();
+  app.add_option("--asset-db", load.asset_db, "ProcTHOR asset-database.json");
+  app.add_flag("--llm", llm, "resolve free-form targets with the LLM configured by CSG_LLM_* (docs/llm.md)");
+  app.add_option("--llm-config", llm_config, "LLM config JSON (docs/llm.md); implies --llm");
+  app.add_flag("-q,--quiet", quiet, "no text summary on stderr");
+
+  return tools::run_tool(app, argc, argv, common, [&]() -> int {
+    if (!io::parse_input_format(format, load.format)) throw Error(ErrorCode::usage, "", "--format", "unknown format '" + format + "'");
+    std::optional<Vec2> robot;
+    if (!robot_s.empty()) {
+      double x = 0, y = 0;
+      char comma = 0;
+      std::istringstream rs(robot_s);
+      if (!(rs >> x >> comma >> y) || comma != ',' || !std::isfinite(x) || !std::isfinite(y))
+        throw Error(ErrorCode::usage, "", "--robot", "expected x,y in metres, got '" + robot_s + "'");
+      robot = Vec2(x, y);
+    }
+    if (preset != "auto" && !nav::preset_by_name(preset))
+      throw Error(ErrorCode::usage, "", "--preset", "unknown preset '" + preset + "'");
+    lopt.top_items = top;
+    lopt.top_regions = top;
+
+    std::vector<Job> jobs;
+    for (const auto& in : inputs) {
+      if (in.ends_with(".jsonl")) {
+        for (auto& j : read_list(in, targets, robot)) jobs.push_back(std::move(j));
+        continue;
+      }
+      if (targets.empty()) throw Error(ErrorCode::usage, "", "--target", "no target given");
+      for (const auto& f : io::expand_inputs(in)) jobs.push_back({f, targets, robot});
+    }
+
+    if (knowledge.empty()) knowledge = {shipped("", "knowledge/categories.json"), shipped("", "knowledge/pairs.json")};
+    auto kn = Knowledge::load(shipped(vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge);
+    const auto scorer = CsgTlScorer::load(kn, shipped(model_path, "models/csg-tl.csgm"));
+    std::unique_ptr<llm::ChatClient> client;
+    if (llm || !llm_config.empty()) {
+      llm::LlmConfig cfg = llm_config.empty() ? llm::LlmConfig{} : llm::load_llm_config(llm_config);
+      llm::apply_llm_env(cfg);
+      llm::validate(cfg);
+      client = std::make_unique<llm::ChatClient>(cfg);
+    }
+
+    std::string first_svg;
+    const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1;
+    const auto results = tools::run_items(jobs.size(), common.threads, common.fail_fast, [&](std::size_t i) {
+      thread_local std::unique_ptr<io::SceneLoader> loader;
+      if (!loader) loader = std::make_unique<io::SceneLoader>(load);
+      std::ostringstream os, summary;
+      for (const Scene& scene : loader->load(jobs[i].input)) {
+        LocalizeOptions o = lopt;
+        if (preset == "auto")
+          o.params.hyper = scene.rooms.size() > 1 ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{})
+                                                  : nav::Hyperparameters(nav::Ai2thorPreset{});
+        else
+          o.params.hyper = *nav::preset_by_name(preset);
+        const PreparedScene ps = PreparedScene::make(scene, o, load.limits);
+        if (ps.graph.num_nodes() == 0)
+          throw Error(ErrorCode::invalid, jobs[i].input, "objects", "the scene has no stationary item to search near");
+        for (const auto& t : jobs[i].targets) {
+          const TargetQuery q = client ? resolve_target_llm(t, *client, kn->kb, *kn->encoder)
+                                       : resolve_target(t, kn->kb, *kn->encoder);
+          const LocalizeResult r = localize(ps, *scorer, q, jobs[i].robot, o);
+          os << to_json(r, ps, o).dump(single ? 2 : -1) << '\n';
+          if (!svg.empty() && i == 0 && first_svg.empty()) first_svg = localization_svg(r, ps);
+          if (!quiet) {
+            summary << scene.id << ": \"" << t << "\" -> " << q.category << " (" << q.matched_by << ")\n";
+            for (std::size_t k = 0; k < std::min<std::size_t>(3, r.items.size()); ++k)
+              summary << "  item " << k + 1 << ": " << r.items[k].id << " (" << r.items[k].category << ") p = "
+                      << r.items[k].likelihood << '\n';
+            for (std::size_t k = 0; k < std::min<std::size_t>(3, r.localization.regions.size()); ++k) {
+              const auto& g = r.localization.regions[k];
+              summary << "  goal " << k + 1 << ": (" << g.point_world.x() << ", " << g.point_world.y() << ") W = "
+                      << g.weight << " D = " << g.distance << " m  C = " << g.cost << '\n';
+            }
+          }
+        }
+      }
+      if (!quiet) std::cerr << summary.str();
+      return os.str();
+    });
+    if (!out.empty()) {
+      std::string all;
+      for (const auto& r : results)
+        if (r.ok) all += r.output;
+      io::write_file_atomic(out, all);
+    }
+    if (!svg.empty() && !first_svg.empty()) io::write_file_atomic(svg, first_svg);
+    if (!out.empty()) {
+      auto silent = results;
+      for (auto& r : silent) r.output.clear();
+      return tools::report_items("csg-localize", silent, common.fail_fast);
+    }
+    return tools::report_items("csg-localize", results, common.fail_fast);
+  });
+}
