@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ThreadSanitizer run of the multi-threaded paths only (issue 7): the tools' worker pool
 # (csg-build --threads over a folder of good and bad inputs), concurrent model forward passes and
-# the threaded trainer. Fails on any data race or other TSan report.
+# the threaded trainer, batch localization and batch search. Fails on any data race or other TSan report.
 #   scripts/tsan.sh [build-folder]        (default build-tsan)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,7 +9,7 @@ build="${1:-build-tsan}"
 start=$(date +%s)
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" -DCSG_SANITIZE=thread \
   -DCSG_BUILD_BENCH=OFF -DCSG_INSTALL=OFF >/dev/null
-targets=(csg-build csg_test_model)
+targets=(csg-build csg-localize csg-search csg_test_model)
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 echo "tsan: built in $(( $(date +%s) - start )) s"
 
@@ -42,4 +42,16 @@ threaded 1 --format csg-scene tests/data/bad/scene/negative-size.json tests/data
 # The iTHOR rooms, when the public data is present: one SceneLoader per worker.
 data="${CSG_DATA_DIR:-../shared/data}"
 if [[ -d "$data/ithor/rooms" ]]; then threaded 0 --format ithor "$data/ithor/rooms"; fi
+# Batch localization and batch search: one shared scorer (model, knowledge, vectors) read by two workers.
+rc=0
+"$build/tools/csg-localize" "$tmp/in" -t mug -t "the remote I left in the living room" --threads 2 -q \
+  >"$tmp/loc.jsonl" 2>"$tmp/err" || rc=$?
+if grep -q "ThreadSanitizer" "$tmp/err" || [[ $rc -ne 0 ]]; then cat "$tmp/err" >&2; echo "tsan: csg-localize failed ($rc)" >&2; exit 1; fi
+echo "tsan: csg-localize --threads 2 on 8 scenes x 2 targets: ok"
+rc=0
+"$build/tools/csg-search" "$tmp/in/apartment1.json" "$tmp/in/apartment2.json" --model data/models/csg-tl.csgm \
+  --model-nocs data/models/csg-tl-nocs.csgm --stat-prior data/models/cooccurrence.json --episodes-per-scene 2 \
+  --threads 2 --quiet >/dev/null 2>"$tmp/err" || rc=$?
+if grep -q "ThreadSanitizer" "$tmp/err" || [[ $rc -ne 0 ]]; then cat "$tmp/err" >&2; echo "tsan: csg-search failed ($rc)" >&2; exit 1; fi
+echo "tsan: csg-search --threads 2 (5 policies, 4 episodes): ok"
 echo "tsan: done in $(( $(date +%s) - start )) s"

@@ -165,6 +165,11 @@ int main(int argc, char** argv) {
         for (const auto& t : jobs[i].targets) {
           const TargetQuery q = client ? resolve_target_llm(t, *client, kn->kb, *kn->encoder)
                                        : resolve_target(t, kn->kb, *kn->encoder);
+          // Nothing of the request is known (no category, alias or vocabulary word): any ranking
+          // would be noise, so say so instead of guessing.
+          if (q.matched_by == "unknown")
+            throw Error(ErrorCode::invalid, jobs[i].input, "target",
+                        "'" + t + "' names no known category and has no word in the vocabulary to match one by");
           const LocalizeResult r = localize(ps, *scorer, q, jobs[i].robot, o);
           os << to_json(r, ps, o).dump(single ? 2 : -1) << '\n';
           if (!svg.empty() && i == 0 && first_svg.empty()) first_svg = localization_svg(r, ps);

@@ -403,6 +403,18 @@ for name, gen, code, msg in [
         ("not-a-model.csgm", "weights:magic", 6, ["magic", "not a csg-model weights file"])]:
     add("weights/" + name, "lib:load_model", ["{file}"], code, [name] + msg, generate=gen)
 
+# ---- csg-localize (the shipped model, knowledge and vectors) --------------------------------------
+GOOD_SCENE = dumps(scene(lambda d: None))
+add("localize/unknown-target.json", "csg-localize", ["{file}", "-t", "zorblax"], 5,
+    ["unknown-target.json", "target", "zorblax", "no known category"], data=GOOD_SCENE)
+add("localize/huge-coordinate.json", "csg-localize", ["{file}", "-t", "mug"], 5,
+    ["huge-coordinate.json", "objects[0].box.center"],
+    data=dumps(scene(lambda d: d["objects"][0]["box"].update(center=[0, 0, 1e308]))))
+add("localize/list-bad-scene.jsonl", "csg-localize", ["{file}", "-t", "mug"], 4,
+    ["list-bad-scene.jsonl", "line 1.scene", "expected an object"], data='{"scene": 5}\n')
+add("localize/list-bad-robot.jsonl", "csg-localize", ["{file}", "-t", "mug"], 4,
+    ["list-bad-robot.jsonl", "line 1.robot", "expected [x, y]"], data='{"scene": "unknown-target.json", "robot": [1]}\n')
+
 with open(os.path.join(HERE, "catalogue.json"), "w") as f:
     json.dump({"format": "csg-bad-inputs", "version": 1,
                "about": "Malformed inputs and the error each must give; made by make-catalogue.py, walked by "
