@@ -41,21 +41,22 @@ fi
 echo
 "$bench/csg_bench_compare" mem 50 "$root/data/vectors/glove-wink-100d-q8.csgv"
 
-# End to end: csg-localize per query in batch mode (one process, 8 scenes x 6 targets), warm-up 1,
+# End to end: csg-localize per query in batch mode (one process, 64 scenes x 6 targets), warm-up 1,
 # the median and spread of 5 runs, with 1 and 2 threads (hyperfine: apt-get install hyperfine).
 loc=$build/tools/csg-localize
 if [[ -x $loc ]] && command -v hyperfine >/dev/null; then
   tmp=$(mktemp -d)
   trap 'rm -rf "$tmp"' EXIT
-  for i in 1 2 3 4 5 6 7 8; do
+  for i in $(seq 1 64); do
     sed "s/\"id\": \"apartment\"/\"id\": \"apartment$i\"/" "$root/data/scenes/apartment.json" >"$tmp/apartment$i.json"
   done
   targets=(-t mug -t "the remote I left in the living room" -t towel -t book -t "a cup on the table" -t pillow)
   runs=5; (( quick )) && runs=1
   hyperfine --warmup 1 --runs "$runs" --style basic --export-markdown "$tmp/e2e.md" \
-    -n "csg-localize 48 queries, 1 thread" "$loc $tmp -q --threads 1 ${targets[*]@Q}" \
-    -n "csg-localize 48 queries, 2 threads" "$loc $tmp -q --threads 2 ${targets[*]@Q}" >/dev/null
-  echo "end-to-end (per query = mean / 48; includes loading the model, knowledge and vectors once):"
+    -n "csg-localize 384 queries, 1 thread" "$loc $tmp -q --threads 1 ${targets[*]@Q}" \
+    -n "csg-localize 384 queries, 2 threads" "$loc $tmp -q --threads 2 ${targets[*]@Q}" \
+    -n "csg-localize start-up + 1 query" "$loc $tmp/apartment1.json -q -t mug" >/dev/null
+  echo "end-to-end (per query = (batch - start-up) / 384):"
   cat "$tmp/e2e.md"
 else
   echo "end-to-end: skipped (needs $loc built and hyperfine installed)"

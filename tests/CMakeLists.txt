@@ -76,6 +76,7 @@ if(TARGET csg_model)
   csg_aux_target_options(csg_model_parity_driver)
   add_test(NAME model_pytorch_parity
            COMMAND ${CSG_PYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/python/check_parity.py"
-                   --driver $<TARGET_FILE:csg_model_parity_driver>)
+                   --driver $<TARGET_FILE:csg_model_parity_driver>
+                   --shipped "${PROJECT_SOURCE_DIR}/data/models/csg-tl.csgm" "${PROJECT_SOURCE_DIR}/data/models/csg-tl-nocs.csgm")
   set_tests_properties(model_pytorch_parity PROPERTIES SKIP_RETURN_CODE 77 LABELS "model;parity" TIMEOUT 300)
 endif()

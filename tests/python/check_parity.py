@@ -2,7 +2,11 @@
 """CSG-TL parity: libcsg's C++ forward pass (and gradients, when the driver writes them)
 against the plain-PyTorch reference in csg_torch_reference.py.
 
-  check_parity.py --driver PATH/csg_model_parity_driver [--keep DIR]
+  check_parity.py --driver PATH/csg_model_parity_driver [--keep DIR] [--shipped FILE.csgm ...]
+
+--shipped: also recompute, in PyTorch, the self-test cases stored in trained weights files. The
+shipped models store real validation graphs (iTHOR rooms x21-x25 with a target), so this is the
+parity check on real scenes with the real weights.
 
 Exits 0 on agreement, 1 on a mismatch, 77 (CTest: skipped) when torch is not importable.
 """
@@ -35,10 +39,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--driver", required=True)
     ap.add_argument("--keep", help="write the driver's files here and keep them")
+    ap.add_argument("--shipped", nargs="*", default=[], help="trained weights files whose test cases to check")
     args = ap.parse_args()
     torch.set_num_threads(1)
     out = args.keep or tempfile.mkdtemp(prefix="csg-parity-")
-    subprocess.run([args.driver, out], check=True)
+    subprocess.run([args.driver, out] + list(args.shipped), check=True)
     manifest = json.load(open(os.path.join(out, "manifest.json")))
     failures, checked, grads_checked = 0, 0, 0
     worst_fwd, worst_grad = 0.0, 0.0
@@ -87,6 +92,26 @@ def main():
                 if abs(float(loss) - rec["loss"]) > GRAD_REL * max(abs(float(loss)), 1e-6):
                     print(f"FAIL {case['name']} input {k}: loss C++ {rec['loss']}, PyTorch {float(loss)}")
                     failures += 1
+    real, worst_real = 0, 0.0
+    for path in args.shipped:
+        header, T32 = ref.load_weights(path, torch.float32)
+        for k, case in enumerate(header["test_cases"]):
+            g = ref.graph_from_json(case["input"], torch.float32)
+            with torch.no_grad():
+                prob = torch.sigmoid(ref.forward(header, T32, g))
+            want = torch.tensor(case["output"], dtype=torch.float32)
+            real += 1
+            if len(want):
+                worst_real = max(worst_real, float(((want - prob).abs() / prob.abs().clamp_min(1e-3)).max()))
+            ok = close(want, prob, FWD_REL, 1e-3)
+            if not bool(ok.all()):
+                i = int((~ok).nonzero()[0])
+                print(f"FAIL {os.path.basename(path)} test case {k} (N={len(want)}): node {i}: "
+                      f"C++ {float(want[i]):.9g}, PyTorch {float(prob[i]):.9g}")
+                failures += 1
+    if args.shipped:
+        print(f"parity on real scenes: {real} stored graphs of {len(args.shipped)} trained models, worst relative "
+              f"difference {worst_real:.2e} (limit {FWD_REL})")
     print(f"parity: {checked} forward inputs over {len(manifest)} models, worst relative difference "
           f"{worst_fwd:.2e} (limit {FWD_REL}); {grads_checked} gradient sets, worst {worst_grad:.2e} "
           f"(limit {GRAD_REL}); {failures} failure(s)")

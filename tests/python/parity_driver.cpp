@@ -43,8 +43,8 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: %s OUT_DIR\n", argv[0]);
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s OUT_DIR [TRAINED.csgm ...]\n", argv[0]);
     return 2;
   }
   try {
@@ -108,6 +108,35 @@ int main(int argc, char** argv) {
                               {"beta", beta}, {"flow", to_string(flow)}});
           ++id;
         }
+    // Trained models on the real graphs stored in their files (iTHOR validation rooms): forward
+    // outputs and double-precision gradients against labels of a fixed pattern.
+    for (int a = 2; a < argc; ++a) {
+      const LoadedModel lm = load_model(argv[a]);
+      const BasicModel<double> md = lm.model.cast<double>();
+      Workspace<float> ws;
+      Workspace<double> wsd;
+      nlohmann::ordered_json inputs = nlohmann::ordered_json::array();
+      for (std::size_t k = 0; k < lm.tests.size(); ++k) {
+        const GraphInput& in = lm.tests[k].input;
+        const auto p = lm.model.forward(in, ws);
+        const std::vector<float> prob(p.begin(), p.end());
+        std::vector<float> labels(prob.size());
+        for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = (i % 4 == k % 4) ? 1.0f : 0.0f;
+        std::vector<double> grad(md.num_parameters(), 0.0);
+        const double loss = loss_and_gradient(md, in, labels, 2.0, wsd, std::span<double>(grad));
+        nlohmann::ordered_json gj;
+        for (const auto& t : md.tensors())
+          gj[t.name] = std::vector<double>(grad.begin() + static_cast<std::ptrdiff_t>(t.offset),
+                                           grad.begin() + static_cast<std::ptrdiff_t>(t.offset + t.size()));
+        inputs.push_back({{"input", graph_input_to_json(in)}, {"prob", prob}, {"labels", labels},
+                          {"pos_weight", 2.0}, {"loss", loss}, {"grad", std::move(gj)}});
+      }
+      const std::string name = "trained" + std::to_string(a - 1);
+      std::ofstream((dir / (name + ".json")).string()) << nlohmann::ordered_json{{"inputs", inputs}}.dump();
+      manifest.push_back({{"name", name + ":" + std::filesystem::path(argv[a]).filename().string()},
+                          {"weights", std::filesystem::absolute(argv[a]).string()}, {"data", name + ".json"},
+                          {"beta", lm.model.config().beta}, {"flow", to_string(lm.model.config().flow)}});
+    }
     std::ofstream((dir / "manifest.json").string()) << manifest.dump(1);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
