@@ -41,7 +41,7 @@ TEST(Interrupted, KilledBatchLeavesOldOrCompleteOutputs) {
   }
   int interrupted = 0;
   // Kill at several moments; each run starts from the state the previous one left.
-  for (const char* after : {"0.2", "0.5", "1.0"}) {
+  for (const char* after : {"0.05", "0.3", "1.0"}) {
     const RunResult r = run("timeout -s KILL " + std::string(after) + " " + quote(tool("csg-build").string()) + " " +
                             quote(in.string()) + " --threads 2 --summary none -o " + quote(out.string()));
     if (r.exit_code != 0) ++interrupted;
