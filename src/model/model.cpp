@@ -477,19 +477,21 @@ void BasicModel<S>::prepare_scene(const GraphInput& in, SceneCache<S>& cache) co
                 "per-scene caching needs flow = into_target (with both_ways every node depends on the target)");
   auto& w = cache.impl().ws;
   cache.impl().ready = false;
-  // The target fields are ignored; if they do not fit, validate with a stand-in target.
+  // The target fields are ignored; if they do not fit (a scene-only input), a stand-in target is
+  // used for validation and loading, which copy the target row too.
+  const GraphInput* src = &in;
+  GraphInput copy;
   if (in.target_features.size() != cfg_.node_features ||
       static_cast<Index>(in.target_edge_feature.size()) != in.node_features.rows()) {
-    GraphInput copy = in;
+    copy = in;
     copy.target_features = Eigen::RowVectorXf::Zero(cfg_.node_features);
     copy.target_edge_feature.assign(static_cast<std::size_t>(in.node_features.rows()), 0);
-    validate(copy);
-  } else {
-    validate(in);
+    src = &copy;
   }
+  validate(*src);
   const auto P = detail::make_view<detail::Params<S>>(layout_, params_.data());
-  load_input(in, false, w);
-  build_graph(in, false, cfg_.flow, w.g);
+  load_input(*src, false, w);
+  build_graph(*src, false, cfg_.flow, w.g);
   const Index n = w.g.n;
   gat_forward(P.g1_w, P.g1_as, P.g1_ad, P.g1_b, w.x0.mat(n, cfg_.node_features), w.g, w.gat1);
   gat_forward(P.g2_w, P.g2_as, P.g2_ad, P.g2_b, w.gat1.x.mat(n, cfg_.gat_width()), w.g, w.gat2);

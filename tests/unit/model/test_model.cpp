@@ -256,6 +256,28 @@ TEST(Model, SceneCacheEqualsFullForward) {
   }
 }
 
+// A scene-only input (no target fields, as FeatureBuilder::build_scene gives) prepares the same
+// cache: the target row must not be read from the missing fields (an assertion in debug builds).
+TEST(Model, SceneCacheFromASceneOnlyInput) {
+  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 2);
+  Model m(cfg);
+  m.init_random(4);
+  RandomGraphOptions o;
+  o.num_nodes = 12;
+  const GraphInput full = random_graph_input(cfg, o, 21);
+  GraphInput scene = full;
+  scene.target_features.resize(0);
+  scene.target_edge_feature.clear();
+  SceneCache<float> cache;
+  m.prepare_scene(scene, cache);
+  Workspace<float> w1, w2;
+  const auto a = m.forward(full, w1);
+  const std::vector<float> want(a.begin(), a.end());
+  const auto fast = m.forward_target(cache, full.target_features, full.target_edge_feature, w2);
+  ASSERT_EQ(fast.size(), want.size());
+  for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(fast[i], want[i], 1e-6) << "node " << i;
+}
+
 TEST(Model, BothWaysRejectsSceneCache) {
   Model m(small_config(false, TargetFlow::both_ways));
   SceneCache<float> cache;
