@@ -10,33 +10,11 @@
 #include "csg/model/model.hpp"
 #include "csg/model/training.hpp"
 #include "csg/model/weights_file.hpp"
+#include "gradient_fixture.hpp"
 
 using namespace csg::model;
 
 namespace {
-
-ModelConfig config(bool beta, TargetFlow flow, int G) {
-  ModelConfig c;
-  c.node_features = 5;
-  c.edge_text_features = 4;
-  c.edge_numeric_features = G;
-  c.gat_heads = 2;
-  c.gat_channels = 3;
-  c.tc_heads = 2;
-  c.tc_channels = 3;
-  c.mlp_hidden = 6;
-  c.beta = beta;
-  c.flow = flow;
-  return c;
-}
-
-std::vector<float> labels_for(int N, std::uint64_t seed) {
-  std::mt19937_64 r(seed);
-  std::vector<float> y(static_cast<std::size_t>(N));
-  for (auto& v : y) v = (r() % 3 == 0) ? 1.0f : 0.0f;
-  y[0] = 1.0f;
-  return y;
-}
 
 struct GradCase {
   bool beta;
@@ -49,14 +27,14 @@ class GradientCheck : public ::testing::TestWithParam<GradCase> {};
 
 TEST_P(GradientCheck, EveryTensorMatchesFiniteDifferences) {
   const GradCase gc = GetParam();
-  const ModelConfig cfg = config(gc.beta, gc.flow, gc.G);
+  const ModelConfig cfg = csg::test::gradient_config(gc.beta, gc.flow, gc.G);
   BasicModel<double> m(cfg);
   m.init_random(21);
   RandomGraphOptions o;
   o.num_nodes = 7;
   o.scale = 1.5f;
   const GraphInput in = random_graph_input(cfg, o, 5);
-  const auto y = labels_for(7, 3);
+  const auto y = csg::test::random_labels(7, 3);
   Workspace<double> ws;
   std::vector<double> grad(m.num_parameters(), 0.0);
   const double loss = loss_and_gradient(m, in, y, gc.pos_weight, ws, grad);
@@ -104,12 +82,12 @@ INSTANTIATE_TEST_SUITE_P(Model, GradientCheck,
                                            GradCase{true, TargetFlow::both_ways, 0, 3.0}));
 
 TEST(Backward, GradientAccumulates) {
-  const ModelConfig cfg = config(false, TargetFlow::into_target, 0);
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
   BasicModel<double> m(cfg);
   m.init_random(2);
   RandomGraphOptions o;
   const GraphInput in = random_graph_input(cfg, o, 8);
-  const auto y = labels_for(in.num_nodes(), 1);
+  const auto y = csg::test::random_labels(in.num_nodes(), 1);
   Workspace<double> ws;
   std::vector<double> g1(m.num_parameters(), 0.0), g2(m.num_parameters(), 0.0);
   loss_and_gradient(m, in, y, 1.0, ws, g1);
@@ -132,7 +110,7 @@ TEST(Adam, FirstStepIsLearningRateTimesSign) {
 }
 
 TEST(Training, ShortRunLowersTheLoss) {
-  const ModelConfig cfg = config(false, TargetFlow::into_target, 1);
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 1);
   Model m(cfg);
   m.init_random(4);
   std::vector<GraphInput> graphs;
@@ -141,7 +119,7 @@ TEST(Training, ShortRunLowersTheLoss) {
     RandomGraphOptions o;
     o.num_nodes = 10;
     graphs.push_back(random_graph_input(cfg, o, 40 + static_cast<std::uint64_t>(k)));
-    labels.push_back(labels_for(10, 9 + static_cast<std::uint64_t>(k)));
+    labels.push_back(csg::test::random_labels(10, 9 + static_cast<std::uint64_t>(k)));
   }
   Workspace<float> ws;
   Adam opt(m.num_parameters(), 0.01);

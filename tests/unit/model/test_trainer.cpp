@@ -12,33 +12,11 @@
 #include "csg/model/trainer.hpp"
 #include "csg/model/training.hpp"
 #include "csg/model/weights_file.hpp"
+#include "gradient_fixture.hpp"
 
 using namespace csg::model;
 
 namespace {
-
-ModelConfig small_config(bool beta, TargetFlow flow, int G) {
-  ModelConfig c;
-  c.node_features = 5;
-  c.edge_text_features = 4;
-  c.edge_numeric_features = G;
-  c.gat_heads = 2;
-  c.gat_channels = 3;
-  c.tc_heads = 2;
-  c.tc_channels = 3;
-  c.mlp_hidden = 6;
-  c.beta = beta;
-  c.flow = flow;
-  return c;
-}
-
-std::vector<float> some_labels(int N, std::uint64_t seed) {
-  std::mt19937_64 r(seed);
-  std::vector<float> y(static_cast<std::size_t>(N));
-  for (auto& v : y) v = (r() % 3 == 0) ? 1.0f : 0.0f;
-  y[0] = 1.0f;
-  return y;
-}
 
 struct DropCase {
   bool beta;
@@ -50,14 +28,14 @@ class DropoutGradient : public ::testing::TestWithParam<DropCase> {};
 
 TEST_P(DropoutGradient, ExactForTheDrawnMasks) {
   const DropCase dc = GetParam();
-  const ModelConfig cfg = small_config(dc.beta, dc.flow, dc.G);
+  const ModelConfig cfg = csg::test::gradient_config(dc.beta, dc.flow, dc.G);
   BasicModel<double> m(cfg);
   m.init_random(31);
   RandomGraphOptions o;
   o.num_nodes = 7;
   o.scale = 1.5f;
   const GraphInput in = random_graph_input(cfg, o, 9);
-  const auto y = some_labels(7, 4);
+  const auto y = csg::test::random_labels(7, 4);
   const TrainingNoise noise{12345, 0.3f, 0.25f};
   Workspace<double> ws;
   const auto p0 = m.forward(in, ws);
@@ -111,11 +89,11 @@ INSTANTIATE_TEST_SUITE_P(Model, DropoutGradient,
 TEST(Dropout, FullFeatureDropoutLeavesOnlyTheHeadBiases) {
   // With every input feature and v* dropped, every scene node's logit is
   // w2 . ReLU(b1) + b2 whatever the graph, computed here by hand.
-  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
   BasicModel<double> m(cfg);
   m.init_random(5);
   const GraphInput in = random_graph_input(cfg, RandomGraphOptions{}, 3);
-  const auto y = some_labels(in.num_nodes(), 8);
+  const auto y = csg::test::random_labels(in.num_nodes(), 8);
   const auto P = m.parameters();
   const TensorInfo *b1 = m.find_tensor("head.lin1.bias"), *w2 = m.find_tensor("head.lin2.weight"),
                    *b2 = m.find_tensor("head.lin2.bias");
@@ -136,10 +114,10 @@ TEST(Dropout, FullFeatureDropoutLeavesOnlyTheHeadBiases) {
 }
 
 TEST(Dropout, RejectsBadRates) {
-  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
   Model m(cfg);
   const GraphInput in = random_graph_input(cfg, RandomGraphOptions{}, 3);
-  const auto y = some_labels(in.num_nodes(), 8);
+  const auto y = csg::test::random_labels(in.num_nodes(), 8);
   Workspace<float> ws;
   std::vector<float> grad(m.num_parameters());
   try {
@@ -170,7 +148,7 @@ std::vector<TrainingExample> learnable(const ModelConfig& cfg, int count, int N,
 }
 
 TEST(Trainer, LearnsALearnableTask) {
-  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 1);
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 1);
   Model m(cfg);
   m.init_random(3);
   const auto tr = learnable(cfg, 96, 10, 100), va = learnable(cfg, 16, 10, 900);
@@ -194,7 +172,7 @@ TEST(Trainer, LearnsALearnableTask) {
 }
 
 TEST(Trainer, SameSeedSameModelForOneAndTwoThreads) {
-  const ModelConfig cfg = small_config(true, TargetFlow::both_ways, 1);
+  const ModelConfig cfg = csg::test::gradient_config(true, TargetFlow::both_ways, 1);
   const auto tr = learnable(cfg, 20, 9, 5), va = learnable(cfg, 6, 9, 50);
   auto run = [&](int threads) {
     Model m(cfg);
@@ -222,7 +200,7 @@ TEST(Trainer, SameSeedSameModelForOneAndTwoThreads) {
 TEST(Trainer, EarlyStoppingRestoresTheBestEpoch) {
   // Validation labels are the opposite of the training rule, so validation loss rises as the
   // model learns: the best epoch is early and training stops `patience` epochs later.
-  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
   Model m(cfg);
   m.init_random(8);
   const auto tr = learnable(cfg, 24, 8, 300);
@@ -259,7 +237,7 @@ TEST(Trainer, EarlyStoppingRestoresTheBestEpoch) {
 
 TEST(Trainer, MetricsOfAConstantModel) {
   // All parameters 0 except the output bias ln 3: every p_i = 0.75, every link predicted.
-  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
   Model m(cfg);
   m.parameters()[m.find_tensor("head.lin2.bias")->offset] = std::log(3.0f);
   auto make = [&](std::vector<float> y) {
@@ -282,7 +260,7 @@ TEST(Trainer, MetricsOfAConstantModel) {
 }
 
 TEST(Trainer, RejectsBadInputBeforeTraining) {
-  const ModelConfig cfg = small_config(false, TargetFlow::into_target, 0);
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
   Model m(cfg);
   auto tr = learnable(cfg, 3, 5, 1);
   auto field_of = [&](const std::vector<TrainingExample>& t, const TrainOptions& o) -> std::string {

@@ -69,4 +69,15 @@ inline Scene tiny_scene(const std::string& id = "FloorPlan1") {
   return s;
 }
 
+/// Vectors, encoder and knowledge base of the tiny world (the encoder refers to `vectors`, so a
+/// World is neither copied nor moved).
+struct TinyKnowledge {
+  text::VectorTable vectors = tiny_vectors();
+  text::SentenceEncoder enc{vectors};
+  text::KnowledgeBase kb = tiny_kb();
+  TinyKnowledge() = default;
+  TinyKnowledge(const TinyKnowledge&) = delete;
+  TinyKnowledge& operator=(const TinyKnowledge&) = delete;
+};
+
 }  // namespace csg::test

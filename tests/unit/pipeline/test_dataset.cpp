@@ -24,11 +24,7 @@ TEST(Splits, StandardIthorRule) {
 }
 
 namespace {
-struct World {
-  text::VectorTable vectors = test::tiny_vectors();
-  text::SentenceEncoder enc{vectors};
-  text::KnowledgeBase kb = test::tiny_kb();
-};
+using World = test::TinyKnowledge;
 }  // namespace
 
 TEST(Examples, OnePerMovableObjectLabelledByEq1) {

@@ -12,10 +12,7 @@ using namespace csg;
 
 namespace {
 
-struct World {
-  text::VectorTable vectors = test::tiny_vectors();
-  text::SentenceEncoder enc{vectors};
-  text::KnowledgeBase kb = test::tiny_kb();
+struct World : test::TinyKnowledge {
   Scene scene = test::tiny_scene();
   SceneGraph graph = build_graph(scene);
 };

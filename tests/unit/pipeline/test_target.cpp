@@ -8,11 +8,7 @@
 using namespace csg;
 
 namespace {
-struct World {
-  text::VectorTable vectors = test::tiny_vectors();
-  text::SentenceEncoder enc{vectors};
-  text::KnowledgeBase kb = test::tiny_kb();
-};
+using World = test::TinyKnowledge;
 }  // namespace
 
 TEST(ResolveTarget, AliasAndRoomHint) {
