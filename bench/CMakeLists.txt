@@ -19,7 +19,7 @@ foreach(_src IN LISTS _benches)
   target_include_directories(csg_${_name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
   csg_aux_target_options(csg_${_name})
 endforeach()
-# The model bench times the model's own blocked GEMM helper (src/model/model_internal.hpp).
+# The model bench times the model's own blocked GEMM helper (src/model/kernels.hpp).
 target_include_directories(csg_bench_model PRIVATE "${PROJECT_SOURCE_DIR}/src/model")
 target_compile_definitions(csg_bench_nav PRIVATE CSG_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CSG_BENCH_DATA_DIR="${CSG_DATA_DIR}")
 

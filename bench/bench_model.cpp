@@ -15,7 +15,7 @@
 #include <immintrin.h>
 
 #include "csg/model/model.hpp"
-#include "model_internal.hpp"  // src/model: the model's own blocked GEMM
+#include "kernels.hpp"  // src/model: the model's own blocked GEMM
 #include "synthetic_graph.hpp"
 
 namespace {
@@ -182,14 +182,17 @@ void BM_ManyTargets(benchmark::State& st) {
   m.init_random(1);
   const int N = static_cast<int>(st.range(0)), targets = static_cast<int>(st.range(1));
   const GraphInput in = synthetic_query(c, N, kRealProfile, 1234);
-  std::vector<Eigen::RowVectorXf> tf;
-  for (int t = 0; t < targets; ++t) tf.push_back(synthetic_query(c, 1, kRealProfile, 99 + static_cast<std::uint64_t>(t)).target_features);
+  std::vector<TargetInput> tq;
+  for (int t = 0; t < targets; ++t) {
+    tq.push_back(target_input(in));
+    tq.back().features = synthetic_query(c, 1, kRealProfile, 99 + static_cast<std::uint64_t>(t)).target_features;
+  }
   SceneCache<float> cache;
   Workspace<float> ws;
   for (auto _ : st) {
     m.prepare_scene(in, cache);
     for (int t = 0; t < targets; ++t)
-      benchmark::DoNotOptimize(m.forward_target(cache, tf[static_cast<std::size_t>(t)], in.target_edge_feature, ws).data());
+      benchmark::DoNotOptimize(m.forward_target(cache, tq[static_cast<std::size_t>(t)], ws).data());
   }
   st.counters["nodes"] = N;
   st.counters["targets"] = targets;
@@ -208,7 +211,7 @@ void BM_TargetWithSceneCache(benchmark::State& st) {
   m.prepare_scene(in, cache);
   Workspace<float> ws;
   for (auto _ : st)
-    benchmark::DoNotOptimize(m.forward_target(cache, in.target_features, in.target_edge_feature, ws).data());
+    benchmark::DoNotOptimize(m.forward_target(cache, target_input(in), ws).data());
   graph_counters(st, in);
 }
 BENCHMARK(BM_TargetWithSceneCache)->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
@@ -232,7 +235,7 @@ void BM_DenseProducts(benchmark::State& st) {
   const int N = static_cast<int>(st.range(0));
   const GraphInput in = synthetic_query(c, N, kRealProfile, 1234);
   const Eigen::Index n = N + 1, U = in.edge_table.rows(), F = c.node_features, G1 = c.gat_width(), T = c.tc_width();
-  const Eigen::Index Dt = c.edge_text_features, Ef = c.edge_features(), M = c.mlp_hidden, D = c.fused_width();
+  const Eigen::Index Dt = c.edge_text_features, Ef = c.tc_edge_width(), M = c.mlp_hidden, D = c.fused_width();
   const RowMat<float> x0 = RowMat<float>::Random(n, F), x1 = RowMat<float>::Random(n, G1), x3 = RowMat<float>::Random(n, T);
   const RowMat<float> table = RowMat<float>::Random(U, Dt);
   const RowMat<float> w1 = RowMat<float>::Random(G1, F), w2 = RowMat<float>::Random(G1, G1);

@@ -125,7 +125,7 @@ int time_it(const std::string& model_path, const std::string& input_path, int th
     const std::vector<double> tt = repeat(
         [&] {
           m.prepare_scene(in, cache);
-          for (int k = 0; k < targets; ++k) m.forward_target(cache, in.target_features, in.target_edge_feature, ws);
+          for (int k = 0; k < targets; ++k) m.forward_target(cache, target_input(in), ws);
         },
         min_time, true);
     out["targets"] = targets;

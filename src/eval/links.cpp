@@ -232,13 +232,19 @@ nlohmann::ordered_json LinkEvaluation::to_json() const {
 
 std::string LinkEvaluation::to_markdown() const {
   std::ostringstream out;
-  out << "| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 |\n"
-      << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  out << "| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 | Brier | ECE |\n"
+      << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  const auto num = [](double v) {
+    if (std::isnan(v)) return std::string("–");
+    char b[16];
+    std::snprintf(b, sizeof b, "%.3f", v);
+    return std::string(b);
+  };
   for (const LinkGroupResult& r : results) {
     const LinkSummary& s = r.summary;
     out << "| " << r.dataset << " | " << r.group << " | " << r.method << " | " << s.graphs << " | " << fmt(s.recall)
         << " | " << fmt(s.precision) << " | " << fmt(s.f1) << " | " << fmt(s.auroc) << " | " << fmt(s.top1) << " | "
-        << fmt(s.top3) << " |\n";
+        << fmt(s.top3) << " | " << num(s.calibration.brier()) << " | " << num(s.calibration.ece()) << " |\n";
   }
   return out.str();
 }

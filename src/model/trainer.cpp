@@ -7,27 +7,22 @@
 #include <cstdio>
 #include <exception>
 #include <mutex>
+#include <numbers>
 #include <thread>
 
 #include "csg/error.hpp"
-#include "csg/model/training.hpp"
+#include "kernels.hpp"
+#include "loss.hpp"
 
 namespace csg::model {
 
 namespace {
 
-std::uint64_t splitmix64(std::uint64_t x) noexcept {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
+using detail::splitmix64;
 
 std::uint64_t mix(std::uint64_t seed, std::uint64_t a, std::uint64_t b) noexcept {
   return splitmix64(splitmix64(splitmix64(seed) + a) + b);
 }
-
-double softplus(double x) noexcept { return x > 0 ? x + std::log1p(std::exp(-x)) : std::log1p(std::exp(x)); }
 
 /// Runs fn(thread, item) for item < count on `threads` threads (the calling thread is thread 0).
 /// Which thread takes which item varies; callers write per-item results only.
@@ -59,33 +54,9 @@ void parallel_for(std::size_t count, int threads, Fn&& fn) {
   if (failure) std::rethrow_exception(failure);
 }
 
-struct GraphFigures {
-  double loss = 0, recall = 0, precision = 0, f1 = 0;
-  bool scored = false;
-};
-
-GraphFigures graph_figures(std::span<const float> prob, std::span<const float> logits, const std::vector<float>& y,
-                           double pos_weight) {
-  GraphFigures g;
-  const std::size_t N = y.size();
-  if (N == 0) return g;
-  std::size_t tp = 0, truth = 0, predicted = 0;
-  for (std::size_t i = 0; i < N; ++i) {
-    const double z = logits[i], yi = y[i];
-    g.loss += pos_weight * yi * softplus(-z) + (1 - yi) * softplus(z);
-    const bool t = y[i] >= 0.5f, p = prob[i] >= 0.5f;
-    truth += t;
-    predicted += p;
-    tp += t && p;
-  }
-  g.loss /= static_cast<double>(N);
-  if (truth > 0) {
-    g.scored = true;
-    g.recall = static_cast<double>(tp) / static_cast<double>(truth);
-    g.precision = predicted > 0 ? static_cast<double>(tp) / static_cast<double>(predicted) : 0.0;
-    g.f1 = g.recall + g.precision > 0 ? 2 * g.recall * g.precision / (g.recall + g.precision) : 0.0;
-  }
-  return g;
+int resolve_threads(int threads) noexcept {
+  if (threads > 0) return std::min(threads, 256);
+  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
 }
 
 void check_examples(const Model& model, const std::vector<TrainingExample>& ex, const char* set) {
@@ -105,6 +76,8 @@ void check_examples(const Model& model, const std::vector<TrainingExample>& ex, 
       if (!(ex[k].labels[i] >= 0.0f && ex[k].labels[i] <= 1.0f))
         throw Error(ErrorCode::invalid, "TrainingExample", at + ".labels[" + std::to_string(i) + "]",
                     "must be in [0, 1]" + who);
+    if (!(ex[k].weight >= 0.0f && std::isfinite(ex[k].weight)))
+      throw Error(ErrorCode::invalid, "TrainingExample", at + ".weight", "must be a finite number >= 0" + who);
   }
 }
 
@@ -112,31 +85,28 @@ void check_options(const TrainOptions& o) {
   auto fail = [](const char* field, const std::string& problem) {
     throw Error(ErrorCode::invalid, "TrainOptions", field, problem);
   };
+  auto rate = [&](float p, const char* field) {
+    if (!(p >= 0 && p < 1)) fail(field, "must be in [0, 1)");
+  };
   if (o.epochs < 1 || o.epochs > 1000000) fail("epochs", "must be in 1..1000000");
   if (o.batch_size < 1 || o.batch_size > 65536) fail("batch_size", "must be in 1..65536");
   if (!(o.lr > 0 && std::isfinite(o.lr))) fail("lr", "must be a positive finite number");
+  if (!(o.warmup_epochs >= 0 && std::isfinite(o.warmup_epochs))) fail("warmup_epochs", "must be >= 0");
+  if (!(o.weight_decay >= 0 && o.weight_decay * o.lr < 1)) fail("weight_decay", "must be >= 0 with lr * weight_decay < 1");
   if (!(o.pos_weight >= 0 && std::isfinite(o.pos_weight))) fail("pos_weight", "must be >= 0 (0 = auto)");
   if (!(o.max_auto_pos_weight >= 1 && std::isfinite(o.max_auto_pos_weight)))
     fail("max_auto_pos_weight", "must be a finite number >= 1");
-  if (!(o.attention_dropout >= 0 && o.attention_dropout < 1)) fail("attention_dropout", "must be in [0, 1)");
-  if (!(o.feature_dropout >= 0 && o.feature_dropout < 1)) fail("feature_dropout", "must be in [0, 1)");
+  if (!(o.bce_weight >= 0 && std::isfinite(o.bce_weight))) fail("bce_weight", "must be >= 0");
+  if (!(o.listwise_weight >= 0 && std::isfinite(o.listwise_weight))) fail("listwise_weight", "must be >= 0");
+  if (!(o.bce_weight > 0 || o.listwise_weight > 0)) fail("bce_weight", "the loss needs a BCE or a listwise term");
+  rate(o.attention_dropout, "attention_dropout");
+  rate(o.feature_dropout, "feature_dropout");
+  rate(o.input_dropout, "input_dropout");
+  rate(o.context_dropout, "context_dropout");
+  if (!(o.ema >= 0 && o.ema < 1)) fail("ema", "must be in [0, 1)");
   if (o.patience < 0) fail("patience", "must be >= 0 (0 = no early stopping)");
+  if (!valid_criterion(o.select)) fail("select", "unknown criterion '" + o.select + "'");
   if (o.threads < 0 || o.threads > 256) fail("threads", "must be in 0..256 (0 = all cores)");
-}
-
-/// True if `a` is strictly better than `b` by `by`.
-bool better(const LinkMetrics& a, const LinkMetrics& b, SelectBy by) noexcept {
-  switch (by) {
-    case SelectBy::recall: return a.recall > b.recall;
-    case SelectBy::loss: return a.loss < b.loss;
-    case SelectBy::f1: break;
-  }
-  return a.f1 > b.f1;
-}
-
-int resolve_threads(int threads) noexcept {
-  if (threads > 0) return std::min(threads, 256);
-  return static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
 }
 
 std::string duration(double s) {
@@ -147,16 +117,68 @@ std::string duration(double s) {
   return buf;
 }
 
+nlohmann::ordered_json figures_json(const SetFigures& f) {
+  nlohmann::ordered_json j = f.links.to_json();
+  j.erase("counts");
+  j["loss"] = f.loss;
+  return j;
+}
+
 }  // namespace
 
+bool valid_criterion(std::string_view by) noexcept {
+  return by == "top1" || by == "top3" || by == "auroc" || by == "f1" || by == "recall" || by == "loss" || by == "rank";
+}
+
+double SetFigures::criterion(std::string_view by) const {
+  auto m = [](const eval::MetricMean& v) { return v.count == 0 ? 0.0 : v.mean(); };
+  if (by == "top1") return m(links.top1);
+  if (by == "top3") return m(links.top3);
+  if (by == "auroc") return m(links.auroc);
+  if (by == "f1") return m(links.f1);
+  if (by == "recall") return m(links.recall);
+  if (by == "loss") return -loss;
+  if (by == "rank") return (m(links.top1) + m(links.top3) + m(links.auroc)) / 3.0;
+  throw Error(ErrorCode::invalid, "TrainOptions", "select", "unknown criterion '" + std::string(by) + "'");
+}
+
+bool parse_schedule(std::string_view s, Schedule& out) noexcept {
+  if (s == "constant") out = Schedule::constant;
+  else if (s == "cosine") out = Schedule::cosine;
+  else return false;
+  return true;
+}
+
+nlohmann::ordered_json EpochRecord::to_json() const {
+  nlohmann::ordered_json j;
+  j["epoch"] = epoch;
+  j["lr"] = lr;
+  j["train_loss"] = train_loss;
+  j["grad_norm"] = grad_norm;
+  j["train"] = figures_json(train);
+  j["val"] = figures_json(val);
+  j["improved"] = improved;
+  j["seconds"] = seconds;
+  j["graphs_per_second"] = graphs_per_second;
+  return j;
+}
+
 void print_progress(const TrainProgress& p) {
-  if (p.val.graphs > 0)
-    std::fprintf(stderr, "epoch %3d/%d  train %.4f | val loss %.4f recall %.3f prec %.3f F1 %.3f %s  %s, ~%s left\n",
-                 p.epoch, p.max_epochs, p.train_loss, p.val.loss, p.val.recall, p.val.precision, p.val.f1,
-                 p.improved ? "*" : " ", duration(p.elapsed_s).c_str(), duration(p.remaining_s).c_str());
+  const EpochRecord& r = *p.record;
+  auto mean = [](const eval::MetricMean& v) { return v.count == 0 ? 0.0 : v.mean(); };
+  const auto& t = r.train.links;
+  const auto& v = r.val.links;
+  if (r.val.links.graphs > 0)
+    std::fprintf(stderr,
+                 "epoch %3d/%d lr %.1e | train loss %.4f top1 %.3f top3 %.3f | val loss %.4f top1 %.3f top3 %.3f AUROC "
+                 "%.3f F1 %.3f %s  %s, ~%s left\n",
+                 r.epoch, p.max_epochs, r.lr, r.train.loss, mean(t.top1), mean(t.top3), r.val.loss, mean(v.top1),
+                 mean(v.top3), mean(v.auroc), mean(v.f1), r.improved ? "*" : " ", duration(p.elapsed_s).c_str(),
+                 duration(p.remaining_s).c_str());
   else
-    std::fprintf(stderr, "epoch %3d/%d  train %.4f %s  %s, ~%s left\n", p.epoch, p.max_epochs, p.train_loss,
-                 p.improved ? "*" : " ", duration(p.elapsed_s).c_str(), duration(p.remaining_s).c_str());
+    std::fprintf(stderr, "epoch %3d/%d lr %.1e | train loss %.4f top1 %.3f top3 %.3f %s  %s, ~%s left\n", r.epoch,
+                 p.max_epochs, r.lr, r.train.loss, mean(t.top1), mean(t.top3), r.improved ? "*" : " ",
+                 duration(p.elapsed_s).c_str(), duration(p.remaining_s).c_str());
 }
 
 float auto_pos_weight(const std::vector<TrainingExample>& examples, float max_weight) {
@@ -170,33 +192,82 @@ float auto_pos_weight(const std::vector<TrainingExample>& examples, float max_we
   return static_cast<float>(std::clamp(std::sqrt(neg / pos), 1.0, static_cast<double>(std::max(1.0f, max_weight))));
 }
 
-LinkMetrics evaluate_links(const Model& model, const std::vector<TrainingExample>& examples, float pos_weight,
-                           int threads) {
+SetFigures evaluate_set(const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& lo,
+                        int threads) {
   threads = resolve_threads(threads);
   std::vector<Workspace<float>> ws(static_cast<std::size_t>(threads));
-  std::vector<GraphFigures> fig(examples.size());
+  std::vector<eval::LinkMetrics> per(examples.size());
+  std::vector<double> loss(examples.size());
+  std::vector<std::vector<double>> scores(static_cast<std::size_t>(threads));
+  std::vector<std::vector<std::uint8_t>> truth(static_cast<std::size_t>(threads));
   parallel_for(examples.size(), threads, [&](std::size_t t, std::size_t k) {
     const auto p = model.forward(examples[k].input, ws[t]);
-    fig[k] = graph_figures(p, model.last_logits(ws[t]), examples[k].labels, pos_weight);
+    const auto& y = examples[k].labels;
+    loss[k] = detail::graph_loss<float>(model.last_logits(ws[t]), y, lo, {});
+    scores[t].assign(p.begin(), p.end());
+    truth[t].resize(y.size());
+    for (std::size_t i = 0; i < y.size(); ++i) truth[t][i] = y[i] >= 0.5f ? 1 : 0;
+    per[k] = eval::link_metrics(scores[t], truth[t]);
   });
-  LinkMetrics m;
-  m.graphs = examples.size();
-  for (const auto& g : fig) {  // fixed order: the same sums for any thread count
-    m.loss += g.loss;
-    if (!g.scored) continue;
-    ++m.scored;
-    m.recall += g.recall;
-    m.precision += g.precision;
-    m.f1 += g.f1;
+  SetFigures f;
+  for (std::size_t k = 0; k < examples.size(); ++k) {  // fixed order: the same sums for any thread count
+    f.links.add(per[k]);
+    f.loss += loss[k];
   }
-  if (m.graphs > 0) m.loss /= static_cast<double>(m.graphs);
-  if (m.scored > 0) {
-    const auto s = static_cast<double>(m.scored);
-    m.recall /= s;
-    m.precision /= s;
-    m.f1 /= s;
+  if (!examples.empty()) f.loss /= static_cast<double>(examples.size());
+  return f;
+}
+
+Calibration fit_calibration(const Model& model, const std::vector<TrainingExample>& examples, int threads) {
+  threads = resolve_threads(threads);
+  std::vector<Workspace<float>> ws(static_cast<std::size_t>(threads));
+  std::vector<std::vector<float>> logits(examples.size());
+  parallel_for(examples.size(), threads, [&](std::size_t t, std::size_t k) {
+    model.forward(examples[k].input, ws[t]);
+    const auto z = model.last_logits(ws[t]);
+    logits[k].assign(z.begin(), z.end());
+  });
+  // Newton's method on the negative log-likelihood of σ(a z + b); it is convex in (a, b).
+  double a = 1, b = 0;
+  auto nll = [&](double sa, double sb) {
+    double s = 0;
+    for (std::size_t k = 0; k < examples.size(); ++k)
+      for (std::size_t i = 0; i < logits[k].size(); ++i) {
+        const double u = sa * logits[k][i] + sb, y = examples[k].labels[i];
+        s += y * detail::softplus(-u) + (1 - y) * detail::softplus(u);
+      }
+    return s;
+  };
+  double cur = nll(a, b);
+  for (int it = 0; it < 100; ++it) {
+    double ga = 0, gb = 0, haa = 0, hab = 0, hbb = 0;
+    for (std::size_t k = 0; k < examples.size(); ++k)
+      for (std::size_t i = 0; i < logits[k].size(); ++i) {
+        const double z = logits[k][i], p = detail::sigmoid(a * z + b), r = p - examples[k].labels[i], w = p * (1 - p);
+        ga += r * z;
+        gb += r;
+        haa += w * z * z;
+        hab += w * z;
+        hbb += w;
+      }
+    const double det = haa * hbb - hab * hab;
+    if (!(det > 1e-12)) break;
+    double da = (hbb * ga - hab * gb) / det, db = (haa * gb - hab * ga) / det;
+    double step = 1;
+    bool moved = false;
+    for (int h = 0; h < 30; ++h, step *= 0.5) {
+      const double na = a - step * da, nb = b - step * db, v = nll(na, nb);
+      if (v < cur) {
+        a = na, b = nb, cur = v, moved = true;
+        break;
+      }
+    }
+    if (!moved || (std::abs(step * da) < 1e-9 && std::abs(step * db) < 1e-9)) break;
   }
-  return m;
+  Calibration c;
+  // A non-positive slope would reverse the ranking; that means no usable signal: keep identity.
+  if (a > 1e-6 && std::isfinite(a) && std::isfinite(b)) c = {a, b};
+  return c;
 }
 
 TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, const std::vector<TrainingExample>& val,
@@ -210,27 +281,54 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
   const auto since = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
 
   TrainResult res;
+  model.set_calibration({});  // training and selection see the raw logits
   res.pos_weight = o.pos_weight > 0 ? o.pos_weight : auto_pos_weight(train_set, o.max_auto_pos_weight);
+  LossOptions lo;
+  lo.pos_weight = res.pos_weight;
+  lo.bce_weight = o.bce_weight;
+  lo.listwise_weight = o.listwise_weight;
   const int threads = resolve_threads(o.threads);
   const std::size_t P = model.num_parameters(), n = train_set.size();
   const auto B = static_cast<std::size_t>(o.batch_size);
   const std::size_t slots = std::min(B, n);
   std::vector<Workspace<float>> ws(static_cast<std::size_t>(threads));
   std::vector<std::vector<float>> graph_grad(slots, std::vector<float>(P));
-  std::vector<float> grad(P), graph_loss(slots), best_params(model.parameters().begin(), model.parameters().end());
+  std::vector<float> grad(P), graph_loss(slots);
+  std::vector<float> best_params(model.parameters().begin(), model.parameters().end());
+  std::vector<float> ema(o.ema > 0 ? P : 0), live(o.ema > 0 ? P : 0);
+  if (o.ema > 0) std::copy(model.parameters().begin(), model.parameters().end(), ema.begin());
   std::vector<std::size_t> order(n);
-  Adam adam(P, o.lr);
-  LinkMetrics best;
+  Adam adam(P, o.lr, 0.9, 0.999, 1e-8, o.weight_decay);
+  const std::size_t steps_per_epoch = (n + B - 1) / B;
+  const double total_steps = static_cast<double>(steps_per_epoch) * o.epochs;
+  const double warm = o.schedule == Schedule::cosine ? o.warmup_epochs * static_cast<double>(steps_per_epoch) : 0.0;
+  auto lr_at = [&](double step) {
+    if (o.schedule == Schedule::constant) return o.lr;
+    if (step < warm) return o.lr * (step + 1) / warm;
+    return o.lr * 0.5 * (1 + std::cos(std::numbers::pi * (step - warm) / std::max(1.0, total_steps - warm)));
+  };
+  // The training graphs evaluated every epoch: a seeded subset, the same each epoch.
+  std::vector<TrainingExample> train_eval;
+  {
+    std::vector<std::size_t> idx(n);
+    for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+    const std::size_t keep = o.train_eval_graphs == 0 ? n : std::min(n, o.train_eval_graphs);
+    for (std::size_t i = 0; i < keep; ++i) std::swap(idx[i], idx[i + splitmix64(o.seed ^ 0x5EEDull ^ i) % (n - i)]);
+    std::sort(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(keep));
+    for (std::size_t i = 0; i < keep; ++i) train_eval.push_back(train_set[idx[i]]);
+  }
+  double best = 0;
   int since_best = 0;
+  long step = 0;
 
   for (int epoch = 1; epoch <= o.epochs; ++epoch) {
     const auto te = clock::now();
     for (std::size_t i = 0; i < n; ++i) order[i] = i;
     // Own Fisher-Yates: std::shuffle's sequence is implementation-defined.
     const std::uint64_t shuffle_seed = mix(o.seed, static_cast<std::uint64_t>(epoch), 0xC0FFEEull);
-    for (std::size_t i = n - 1; i > 0; --i)
-      std::swap(order[i], order[splitmix64(shuffle_seed + i) % (i + 1)]);
-    double epoch_loss = 0;
+    for (std::size_t i = n - 1; i > 0; --i) std::swap(order[i], order[splitmix64(shuffle_seed + i) % (i + 1)]);
+    double epoch_loss = 0, weight_sum = 0, norm_sum = 0;
+    std::size_t batches = 0;
     for (std::size_t b0 = 0; b0 < n; b0 += B) {
       const std::size_t nb = std::min(B, n - b0);
       parallel_for(nb, threads, [&](std::size_t t, std::size_t j) {
@@ -240,51 +338,74 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
         noise.seed = mix(o.seed, static_cast<std::uint64_t>(epoch), k + 1);
         noise.attention_dropout = o.attention_dropout;
         noise.feature_dropout = o.feature_dropout;
-        graph_loss[j] = loss_and_gradient(model, train_set[k].input, train_set[k].labels, res.pos_weight, ws[t],
+        noise.input_dropout = o.input_dropout;
+        noise.context_dropout = o.context_dropout;
+        graph_loss[j] = loss_and_gradient(model, train_set[k].input, train_set[k].labels, lo, ws[t],
                                           std::span<float>(graph_grad[j]), noise);
       });
-      // Sum in graph order, split by parameter range: deterministic for any thread count.
-      const float inv = 1.0f / static_cast<float>(nb);
+      float wsum = 0;
+      for (std::size_t j = 0; j < nb; ++j) wsum += train_set[order[b0 + j]].weight;
+      if (!(wsum > 0)) continue;  // a batch of weight-0 graphs teaches nothing
+      // Weighted sum in graph order, split by parameter range: deterministic for any thread count.
+      const float inv = 1.0f / wsum;
       const auto chunks = static_cast<std::size_t>(threads);
       parallel_for(chunks, threads, [&](std::size_t, std::size_t c) {
-        const std::size_t lo = P * c / chunks, hi = P * (c + 1) / chunks;
-        for (std::size_t i = lo; i < hi; ++i) {
+        const std::size_t lo_i = P * c / chunks, hi = P * (c + 1) / chunks;
+        for (std::size_t i = lo_i; i < hi; ++i) {
           float s = 0;
-          for (std::size_t j = 0; j < nb; ++j) s += graph_grad[j][i];
+          for (std::size_t j = 0; j < nb; ++j) s += train_set[order[b0 + j]].weight * graph_grad[j][i];
           grad[i] = s * inv;
         }
       });
-      for (std::size_t j = 0; j < nb; ++j) epoch_loss += static_cast<double>(graph_loss[j]);
+      double norm = 0;
+      for (const float g : grad) norm += static_cast<double>(g) * g;
+      norm_sum += std::sqrt(norm);
+      ++batches;
+      for (std::size_t j = 0; j < nb; ++j) {
+        epoch_loss += static_cast<double>(train_set[order[b0 + j]].weight) * graph_loss[j];
+        weight_sum += train_set[order[b0 + j]].weight;
+      }
+      adam.lr = lr_at(static_cast<double>(step++));
       adam.step(model.parameters(), grad);
+      if (o.ema > 0) {
+        const auto p = model.parameters();
+        for (std::size_t i = 0; i < P; ++i)
+          ema[i] = static_cast<float>(o.ema * ema[i] + (1 - o.ema) * static_cast<double>(p[i]));
+      }
+    }
+    const double train_seconds = since(te);
+    // Evaluate (and keep) the averaged weights when there are any.
+    if (o.ema > 0) {
+      std::copy(model.parameters().begin(), model.parameters().end(), live.begin());
+      std::copy(ema.begin(), ema.end(), model.parameters().begin());
     }
     EpochRecord rec;
     rec.epoch = epoch;
-    rec.train_loss = epoch_loss / static_cast<double>(n);
-    if (!val.empty()) {
-      rec.val = evaluate_links(model, val, res.pos_weight, threads);
-    } else {
-      rec.val.loss = rec.train_loss;  // selection falls back to the training loss
-    }
-    rec.seconds = since(te);
-    const bool improved =
-        epoch == 1 || (val.empty() ? rec.train_loss < best.loss : better(rec.val, best, o.select));
-    if (improved) {
-      best = rec.val;
+    rec.lr = adam.lr;
+    rec.train_loss = weight_sum > 0 ? epoch_loss / weight_sum : 0.0;
+    rec.grad_norm = batches > 0 ? norm_sum / static_cast<double>(batches) : 0.0;
+    rec.graphs_per_second = train_seconds > 0 ? static_cast<double>(n) / train_seconds : 0.0;
+    rec.train = evaluate_set(model, train_eval, lo, threads);
+    if (!val.empty()) rec.val = evaluate_set(model, val, lo, threads);
+    const double crit = val.empty() ? -rec.train.loss : rec.val.criterion(o.select);
+    rec.improved = epoch == 1 || crit > best;
+    if (rec.improved) {
+      best = crit;
       res.best_epoch = epoch;
+      res.best = rec.val;
       std::copy(model.parameters().begin(), model.parameters().end(), best_params.begin());
       since_best = 0;
     } else {
       ++since_best;
     }
+    if (o.ema > 0) std::copy(live.begin(), live.end(), model.parameters().begin());
+    rec.seconds = since(te);
     res.history.push_back(rec);
     const bool stop = o.patience > 0 && since_best >= o.patience;
     if (o.progress) {
       TrainProgress p;
-      p.epoch = epoch;
+      p.record = &res.history.back();
       p.max_epochs = o.epochs;
-      p.train_loss = rec.train_loss;
-      p.val = val.empty() ? LinkMetrics{} : rec.val;
-      p.improved = improved;
       p.best_epoch = res.best_epoch;
       p.elapsed_s = since(t0);
       p.remaining_s = stop ? 0.0 : p.elapsed_s / epoch * (o.epochs - epoch);
@@ -296,8 +417,10 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
     }
   }
   std::copy(best_params.begin(), best_params.end(), model.parameters().begin());
-  res.best = val.empty() ? LinkMetrics{} : best;
-  if (val.empty()) res.best.loss = best.loss;
+  if (o.calibrate && !val.empty()) {
+    res.calibration = fit_calibration(model, val, threads);
+    model.set_calibration(res.calibration);
+  }
   res.seconds = since(t0);
   return res;
 }

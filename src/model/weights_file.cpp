@@ -49,19 +49,23 @@ ojson architecture_json(const ModelConfig& c) {
   ojson a;
   a["model"] = "CSG-TL";
   a["node_features"] = c.node_features;
+  a["node_attributes"] = c.node_attributes;
+  a["pair_priors"] = c.pair_priors;
+  a["prior_use"] = prior_use_to_string(c.prior_use);
   a["edge_text_features"] = c.edge_text_features;
   a["edge_numeric_features"] = c.edge_numeric_features;
-  a["gat"] = {{"layers", 2}, {"heads", c.gat_heads}, {"channels", c.gat_channels}, {"concat", true},
+  a["gat"] = {{"layers", c.gat_layers}, {"heads", c.gat_heads}, {"channels", c.gat_channels}, {"concat", true},
               {"negative_slope", 0.2}, {"self_loops", true}, {"activation", "elu"}};
   a["transformer"] = {{"heads", c.tc_heads}, {"channels", c.tc_channels}, {"concat", true},
                       {"root_weight", true}, {"beta", c.beta}, {"activation", "none"}};
-  a["head"] = {{"input", "[v_hat_t, v_hat_i], v_hat = [v*, v]"}, {"hidden", c.mlp_hidden},
-               {"activation", "relu"}, {"output", "sigmoid"}};
+  a["head"] = {{"input", "[v_hat_t, v_hat_i, priors], v_hat = [v*, x, attributes]"}, {"hidden", c.mlp_hidden},
+               {"activation", "relu"}, {"bilinear_rank", c.bilinear_rank}, {"output", "sigmoid"}};
   a["target_flow"] = to_string(c.flow);
   return a;
 }
 
-ModelConfig architecture_from_json(const JsonField& a) {
+/// Version 1 files have the paper architecture only: the new fields are absent (their defaults).
+ModelConfig architecture_from_json(const JsonField& a, std::uint32_t version) {
   ModelConfig c;
   auto int_of = [](const JsonField& f) {
     const long long v = f.integer();
@@ -77,7 +81,8 @@ ModelConfig architecture_from_json(const JsonField& a) {
   c.edge_text_features = int_of(a["edge_text_features"]);
   c.edge_numeric_features = int_of(a["edge_numeric_features"]);
   const auto g = a["gat"];
-  expect(g["layers"], "2");
+  if (version == 1) expect(g["layers"], "2");
+  c.gat_layers = int_of(g["layers"]);
   c.gat_heads = int_of(g["heads"]);
   c.gat_channels = int_of(g["channels"]);
   expect(g["concat"], "true");
@@ -95,10 +100,16 @@ ModelConfig architecture_from_json(const JsonField& a) {
   c.mlp_hidden = int_of(h["hidden"]);
   expect(h["activation"], "relu");
   expect(h["output"], "sigmoid");
+  if (version >= 2) {
+    c.node_attributes = int_of(a["node_attributes"]);
+    c.pair_priors = int_of(a["pair_priors"]);
+    const std::string use = a["prior_use"].string();
+    if (!parse_prior_use(use, c.prior_use)) a["prior_use"].fail(ErrorCode::invalid, "unknown prior use \"" + use + "\"");
+    c.bilinear_rank = int_of(h["bilinear_rank"]);
+  }
   const std::string flow = a["target_flow"].string();
-  if (flow == "into_target") c.flow = TargetFlow::into_target;
-  else if (flow == "both_ways") c.flow = TargetFlow::both_ways;
-  else a["target_flow"].fail(ErrorCode::invalid, "expected \"into_target\" or \"both_ways\", got \"" + flow + "\"");
+  if (!parse_target_flow(flow, c.flow))
+    a["target_flow"].fail(ErrorCode::invalid, "expected \"into_target\" or \"both_ways\", got \"" + flow + "\"");
   c.validate(a.file());
   return c;
 }
@@ -146,6 +157,8 @@ ojson graph_input_to_json(const GraphInput& in) {
   ojson t = ojson::array();
   for (Eigen::Index i = 0; i < in.target_features.size(); ++i) t.push_back(in.target_features(i));
   j["target_features"] = std::move(t);
+  if (in.node_attributes.size() > 0) j["node_attributes"] = matrix_json(in.node_attributes);
+  if (in.pair_priors.size() > 0) j["pair_priors"] = matrix_json(in.pair_priors);
   j["edge_src"] = in.edge_src;
   j["edge_dst"] = in.edge_dst;
   j["edge_table"] = matrix_json(in.edge_table);
@@ -164,6 +177,8 @@ GraphInput graph_input_from_json(const nlohmann::json& j, const std::string& fil
   in.target_features.resize(static_cast<Eigen::Index>(F));
   for (std::size_t i = 0; i < F; ++i) in.target_features(static_cast<Eigen::Index>(i)) = static_cast<float>(tf.at(i).number());
   in.node_features = matrix_from(f["node_features"], static_cast<Eigen::Index>(F), limits);
+  if (const auto a = f.find("node_attributes")) in.node_attributes = matrix_from(*a, 0, limits);
+  if (const auto p = f.find("pair_priors")) in.pair_priors = matrix_from(*p, 0, limits);
   in.edge_src = ints_from(f["edge_src"], limits);
   in.edge_dst = ints_from(f["edge_dst"], limits);
   in.edge_table = matrix_from(f["edge_table"], 0, limits);
@@ -205,8 +220,45 @@ GraphInput random_graph_input(const ModelConfig& cfg, const RandomGraphOptions& 
   in.edge_numeric.resize(G > 0 ? E : 0, G);
   for (int k = 0; k < in.edge_numeric.rows(); ++k)
     for (int c = 0; c < G; ++c) in.edge_numeric(k, c) = uni();
+  // Drawn last, so that a configuration without them gets the same graph as before.
+  if (cfg.node_attributes > 0) {
+    in.node_attributes.resize(N, cfg.node_attributes);
+    for (int i = 0; i < N; ++i)
+      for (int c = 0; c < cfg.node_attributes; ++c) in.node_attributes(i, c) = uni();
+  }
+  if (cfg.pair_priors > 0) {
+    in.pair_priors.resize(N, cfg.pair_priors);
+    for (int i = 0; i < N; ++i)
+      for (int c = 0; c < cfg.pair_priors; ++c) in.pair_priors(i, c) = uni();
+  }
   return in;
 }
+
+std::uint64_t weights_checksum(std::string_view bytes) noexcept {
+  // 64-bit multiply-xorshift over little-endian 8-byte words: a few GB/s, enough to catch any
+  // corruption on load; SHA-256 (Verify::sha256) is the cryptographic check.
+  std::uint64_t h = 0x9E3779B97F4A7C15ull ^ static_cast<std::uint64_t>(bytes.size());
+  std::size_t i = 0;
+  auto mixin = [&h](std::uint64_t w) {
+    h ^= w * 0xBF58476D1CE4E5B9ull;
+    h = (h << 27 | h >> 37) * 0x94D049BB133111EBull;
+  };
+  for (; i + 8 <= bytes.size(); i += 8) mixin(get_le<std::uint64_t>(bytes, i));
+  std::uint64_t tail = 0;
+  for (std::size_t k = 0; i + k < bytes.size(); ++k)
+    tail |= std::uint64_t{static_cast<unsigned char>(bytes[i + k])} << (8 * k);
+  mixin(tail);
+  h ^= h >> 31;
+  return h;
+}
+
+namespace {
+
+// The trailer: a tag, the checksum and the SHA-256 of every byte before the trailer.
+constexpr char kTrailerTag[8] = {'c', 's', 'g', 'm', '-', 'e', 'n', 'd'};
+constexpr std::size_t kTrailer = 8 + 8 + 32;
+
+}  // namespace
 
 void save_model(const std::string& path, const Model& model, const ojson& features,
                 const std::vector<GraphInput>& tests) {
@@ -217,13 +269,13 @@ void save_model(const std::string& path, const Model& model, const ojson& featur
   h["format"] = "csg-model";
   h["version"] = kWeightsFormatVersion;
   h["architecture"] = architecture_json(model.config());
+  h["calibration"] = {{"scale", model.calibration().scale}, {"bias", model.calibration().bias}};
   h["features"] = features;
   ojson tensors = ojson::array();
   for (const auto& t : model.tensors())
     tensors.push_back({{"name", t.name}, {"dtype", "float32"}, {"shape", {t.rows, t.cols}}, {"offset", t.offset * 4}});
   h["tensors"] = std::move(tensors);
   h["data_bytes"] = data.size();
-  h["sha256"] = sha256_hex(data);
   h["tolerance"] = {{"relative", kRelTol}, {"absolute", kAbsTol}};
   ojson cases = ojson::array();
   Workspace<float> ws;
@@ -239,41 +291,77 @@ void save_model(const std::string& path, const Model& model, const ojson& featur
   out += header;
   out.append((kAlign - out.size() % kAlign) % kAlign, '\0');
   out += data;
+  const std::uint64_t check = weights_checksum(out);
+  Sha256 sha;
+  sha.update(out);
+  const auto digest = sha.finish();
+  out.append(kTrailerTag, sizeof kTrailerTag);
+  put_le<std::uint64_t>(out, check);
+  out.append(reinterpret_cast<const char*>(digest.data()), digest.size());
   io::write_file_atomic(path, out);
 }
 
-LoadedModel load_model(const std::string& path, bool verify, const Limits& limits) {
+LoadedModel load_model(const std::string& path, Verify verify, const Limits& limits) {
   return parse_model(io::read_file(path, limits), path, verify, limits);
 }
 
-LoadedModel parse_model(std::string_view bytes, const std::string& path, bool verify, const Limits& limits) {
+LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify verify, const Limits& limits) {
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw Error(ErrorCode::version, path, "magic", "not a csg-model weights file");
   if (bytes.size() < kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
   const auto version = get_le<std::uint32_t>(bytes, 12);
-  if (version != kWeightsFormatVersion)
+  if (version != kWeightsFormatVersion && version != 1)
     throw Error(ErrorCode::version, path, "version",
-                "format version " + std::to_string(version) + "; this build reads version " +
+                "format version " + std::to_string(version) + "; this build reads versions 1 and " +
                     std::to_string(kWeightsFormatVersion));
-  const auto hlen = get_le<std::uint64_t>(bytes, 16);
-  if (hlen > bytes.size() - kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
-  const nlohmann::json hj = io::parse_json(std::string_view(bytes).substr(kPrefix, hlen), path);
+  // Version 2: every byte before the trailer is covered by it, the header included.
+  std::string_view body = bytes;
+  std::uint64_t stored_check = 0;
+  std::string stored_sha;
+  if (version >= 2) {
+    if (bytes.size() < kPrefix + kTrailer) throw Error(ErrorCode::parse, path, "trailer", "file truncated");
+    body = bytes.substr(0, bytes.size() - kTrailer);
+    const std::string_view tr = bytes.substr(body.size());
+    if (std::memcmp(tr.data(), kTrailerTag, sizeof kTrailerTag) != 0)
+      throw Error(ErrorCode::parse, path, "trailer", "missing or damaged (file truncated?)");
+    stored_check = get_le<std::uint64_t>(tr, 8);
+    std::array<std::uint8_t, 32> d{};
+    std::memcpy(d.data(), tr.data() + 16, 32);
+    stored_sha = to_hex(d);
+    if (verify != Verify::none && weights_checksum(body) != stored_check)
+      throw Error(ErrorCode::verify, path, "trailer", "checksum mismatch: the file is damaged");
+    if (verify == Verify::sha256) {
+      const std::string digest = sha256_hex(body);
+      if (digest != stored_sha)
+        throw Error(ErrorCode::verify, path, "trailer", "SHA-256 " + digest + " differs from the stored " + stored_sha);
+    }
+  }
+  const auto hlen = get_le<std::uint64_t>(body, 16);
+  if (hlen > body.size() - kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
+  const nlohmann::json hj = io::parse_json(body.substr(kPrefix, hlen), path);
   const JsonField h(hj, path, "", &limits);
   if (h["format"].string() != "csg-model") h["format"].fail(ErrorCode::version, "expected \"csg-model\"");
-  if (h["version"].integer() != kWeightsFormatVersion) h["version"].fail(ErrorCode::version, "header version differs");
-  const ModelConfig cfg = architecture_from_json(h["architecture"]);
+  if (h["version"].integer() != version) h["version"].fail(ErrorCode::version, "header version differs");
+  const ModelConfig cfg = architecture_from_json(h["architecture"], version);
   // The architecture alone fixes the tensor bytes (up to 65536^2 floats per tensor): check them
   // against what the file holds before the model allocates them.
   std::size_t expected_params = 0;
   for (const TensorInfo& t : tensor_layout(cfg)) expected_params += t.size();
-  if (expected_params > (bytes.size() - kPrefix - hlen) / 4)
-    throw Error(ErrorCode::parse, path, "data", "tensor data has at most " + std::to_string(bytes.size() - kPrefix - hlen) +
+  if (expected_params > (body.size() - kPrefix - hlen) / 4)
+    throw Error(ErrorCode::parse, path, "data", "tensor data has at most " + std::to_string(body.size() - kPrefix - hlen) +
                                                     " bytes, expected " + std::to_string(expected_params * 4) + " for this architecture");
-  LoadedModel lm{Model(cfg), {}, {}, {}};
+  LoadedModel lm{Model(cfg), {}, {}, stored_sha};
+  if (const auto cal = h.find("calibration")) {
+    Calibration c;
+    c.scale = (*cal)["scale"].number();
+    c.bias = (*cal)["bias"].number();
+    if (!(c.scale > 0)) (*cal)["scale"].fail(ErrorCode::invalid, "must be > 0");
+    lm.model.set_calibration(c);
+  }
   const auto feats = h["features"];
   if (!feats.is_object()) feats.expected("an object");
   // parse again preserving the caller's key order
-  lm.features = nlohmann::ordered_json::parse(std::string_view(bytes).substr(kPrefix, hlen))["features"];
+  lm.features = nlohmann::ordered_json::parse(body.substr(kPrefix, hlen))["features"];
   // Tensors: the same names, shapes and offsets as this build's layout.
   const auto& layout = lm.model.tensors();
   const auto tj = h["tensors"];
@@ -299,17 +387,17 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, bool ve
   const std::size_t need = lm.model.num_parameters() * 4;
   if (static_cast<std::size_t>(h["data_bytes"].integer()) != need)
     h["data_bytes"].fail(ErrorCode::invalid, "does not match the tensors (" + std::to_string(need) + " bytes)");
-  if (bytes.size() < data_at || bytes.size() - data_at != need)
-    throw Error(ErrorCode::parse, path, "data", "tensor data has " + std::to_string(bytes.size() > data_at ? bytes.size() - data_at : 0) +
+  if (body.size() < data_at || body.size() - data_at != need)
+    throw Error(ErrorCode::parse, path, "data", "tensor data has " + std::to_string(body.size() > data_at ? body.size() - data_at : 0) +
                                                     " bytes, expected " + std::to_string(need));
-  const std::string_view data = std::string_view(bytes).substr(data_at);
+  const std::string_view data = body.substr(data_at);
   auto params = lm.model.parameters();
-  for (std::size_t i = 0; i < params.size(); ++i) {
-    std::uint32_t u = 0;
-    for (std::size_t b = 0; b < 4; ++b) u |= std::uint32_t{static_cast<unsigned char>(data[4 * i + b])} << (8 * b);
-    params[i] = std::bit_cast<float>(u);
+  for (std::size_t i = 0; i < params.size(); ++i) params[i] = std::bit_cast<float>(get_le<std::uint32_t>(data, 4 * i));
+  if (version == 1) {
+    lm.sha256 = h["sha256"].string();
+    if (verify != Verify::none && sha256_hex(data) != lm.sha256)
+      throw Error(ErrorCode::verify, path, "sha256", "tensor data hash " + sha256_hex(data) + " differs from the header's " + lm.sha256);
   }
-  lm.sha256 = h["sha256"].string();
   for (std::size_t i = 0; i < params.size(); ++i)
     if (!std::isfinite(params[i])) {
       std::size_t t = 0;
@@ -328,10 +416,7 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, bool ve
     for (std::size_t k = 0; k < n; ++k) tc.expected.push_back(static_cast<float>(out.at(k).number()));
     lm.tests.push_back(std::move(tc));
   }
-  if (verify) {
-    const std::string digest = sha256_hex(data);
-    if (digest != lm.sha256)
-      throw Error(ErrorCode::verify, path, "sha256", "tensor data hash " + digest + " differs from the header's " + lm.sha256);
+  if (verify != Verify::none) {
     Workspace<float> ws;
     for (std::size_t i = 0; i < lm.tests.size(); ++i) {
       const std::string at = "test_cases[" + std::to_string(i) + "]";

@@ -29,11 +29,13 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const Knowledge> knowledge, model::Load
   check("node_features", cfg.node_features, features_->node_width());
   check("edge_text_features", cfg.edge_text_features, features_->edge_text_width());
   check("edge_numeric_features", cfg.edge_numeric_features, features_->edge_numeric_width());
+  check("node_attributes", cfg.node_attributes, features_->attribute_width());
+  check("pair_priors", cfg.pair_priors, features_->prior_width());
 }
 
 std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const Knowledge> knowledge,
                                                const std::string& weights_path, std::string name, const Limits& limits) {
-  auto m = model::load_model(weights_path, true, limits);
+  auto m = model::load_model(weights_path, model::Verify::checksum, limits);
   try {
     return std::make_unique<CsgTlScorer>(std::move(knowledge), std::move(m), std::move(name));
   } catch (Error& e) {
@@ -42,9 +44,9 @@ std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const Knowledge> 
   }
 }
 
-std::vector<double> CsgTlScorer::score(const Scene&, const SceneGraph& graph, const TargetQuery& target) const {
+std::vector<double> CsgTlScorer::score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const {
   if (graph.num_nodes() == 0) return {};
-  const model::GraphInput in = features_->build(graph, target);
+  const model::GraphInput in = features_->build(scene, graph, target);
   model::Workspace<float> ws;
   const auto p = model_.model.forward(in, ws);
   return {p.begin(), p.end()};
@@ -52,21 +54,20 @@ std::vector<double> CsgTlScorer::score(const Scene&, const SceneGraph& graph, co
 
 std::vector<std::vector<double>> CsgTlScorer::score_many(const Scene& scene, const SceneGraph& graph,
                                                          const std::vector<TargetQuery>& targets) const {
-  if (model_.model.config().flow != model::TargetFlow::into_target || targets.size() < 2 || graph.num_nodes() == 0)
+  if (!model_.model.config().scene_cacheable() || targets.size() < 2 || graph.num_nodes() == 0)
     return ItemScorer::score_many(scene, graph, targets);
   // Scene node states do not depend on the target: compute them once, then one cheap pass per target.
-  model::GraphInput in = features_->build_scene(graph);
-  std::vector<std::vector<std::int32_t>> target_rows;
-  std::vector<Eigen::RowVectorXf> target_feats(targets.size());
-  for (std::size_t t = 0; t < targets.size(); ++t)
-    target_rows.push_back(features_->add_target(graph, targets[t], in, target_feats[t]));
+  model::GraphInput in = features_->build_scene(scene, graph);
+  std::vector<model::TargetInput> inputs;
+  inputs.reserve(targets.size());
+  for (const TargetQuery& t : targets) inputs.push_back(features_->add_target(graph, t, in));
   model::SceneCache<float> cache;
   model_.model.prepare_scene(in, cache);
   model::Workspace<float> ws;
   std::vector<std::vector<double>> out;
   out.reserve(targets.size());
-  for (std::size_t t = 0; t < targets.size(); ++t) {
-    const auto p = model_.model.forward_target(cache, target_feats[t], target_rows[t], ws);
+  for (const model::TargetInput& t : inputs) {
+    const auto p = model_.model.forward_target(cache, t, ws);
     out.emplace_back(p.begin(), p.end());
   }
   return out;

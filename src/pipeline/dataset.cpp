@@ -5,6 +5,7 @@
 #include <exception>
 #include <thread>
 #include <unordered_set>
+#include <algorithm>
 
 #include "csg/error.hpp"
 
@@ -97,11 +98,13 @@ std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scen
 
   std::vector<SceneGraph> graphs(scenes.size());
   std::vector<model::GraphInput> bases(scenes.size());
+  std::vector<std::vector<const CooccurrenceTable*>> excluded(scenes.size());
   std::vector<std::optional<model::TrainingExample>> out(jobs.size());
   auto work = [&](unsigned t, unsigned nt) {
     for (std::size_t s = t; s < scenes.size(); s += nt) {
       graphs[s] = build_graph(scenes[s], opts.edges);
-      bases[s] = features.build_scene(graphs[s]);
+      bases[s] = features.build_scene(scenes[s], graphs[s]);
+      if (opts.exclude) excluded[s] = opts.exclude(scenes[s]);
     }
   };
   auto work2 = [&](unsigned t, unsigned nt) {
@@ -114,13 +117,15 @@ std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scen
       if (opts.skip_unlinked && gt.num_linked() == 0) continue;
       model::TrainingExample ex;
       ex.input = bases[jobs[j].scene];
-      Eigen::RowVectorXf row;
-      ex.input.target_edge_feature =
-          features.add_target(g, category_target(obj.category, features.knowledge_base()), ex.input, row);
-      ex.input.target_features = row;
+      model::TargetInput ti = features.add_target(g, category_target(obj.category, features.knowledge_base()), ex.input,
+                                                  excluded[jobs[j].scene]);
+      ex.input.target_features = std::move(ti.features);
+      ex.input.target_edge_feature = std::move(ti.edge_feature);
+      ex.input.pair_priors = std::move(ti.pair_priors);
       ex.labels.resize(gt.reasons.size());
       for (std::size_t i = 0; i < gt.reasons.size(); ++i) ex.labels[i] = gt.reasons[i] ? 1.0f : 0.0f;
       ex.name = sc.id + "/" + obj.id;
+      ex.weight = opts.weight;
       out[j] = std::move(ex);
     }
   };
@@ -149,6 +154,59 @@ std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scen
   for (auto& e : out)
     if (e) result.push_back(std::move(*e));
   return result;
+}
+
+PriorCounter::PriorCounter(const FeatureBuilder& keys, EdgeRuleOptions edges) : keys_(&keys), edges_(edges) {}
+
+void PriorCounter::add(const std::string& table, const std::vector<Scene>& scenes, int threads) {
+  if (threads < 1 || threads > 256)
+    throw Error(ErrorCode::usage, "", "threads", "must be in 1..256, got " + std::to_string(threads));
+  auto it = std::find_if(sources_.begin(), sources_.end(), [&](const Source& s) { return s.name == table; });
+  if (it == sources_.end()) {
+    sources_.push_back({table, {}, {}});
+    it = sources_.end() - 1;
+  }
+  const auto key = [this](std::string_view c) { return keys_->category_key(c); };
+  // Per-scene tables in parallel, then merged in scene order: the same sums for any thread count.
+  std::vector<CooccurrenceTable> per(scenes.size());
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  auto count = [&](unsigned t) {
+    try {
+      for (std::size_t s = t; s < scenes.size(); s += static_cast<std::size_t>(threads)) {
+        const SceneGraph g = build_graph(scenes[s], edges_);
+        per[s].add_scene(scenes[s], g, edges_, key);
+      }
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < static_cast<unsigned>(threads); ++t) pool.emplace_back(count, t);
+  count(0u);
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (std::size_t s = 0; s < scenes.size(); ++s) {
+    it->all.merge(per[s]);
+    it->own[base_id(scenes[s].id)].merge(per[s]);
+  }
+  it->all.set_edge_rule(edges_);
+}
+
+PriorTables PriorCounter::tables(double smoothing) const {
+  std::vector<PriorTables::Table> t;
+  for (const Source& s : sources_) t.push_back({s.name, s.all});
+  return PriorTables(std::move(t), smoothing);
+}
+
+std::vector<const CooccurrenceTable*> PriorCounter::exclusion(const std::string& table, const Scene& scene) const {
+  std::vector<const CooccurrenceTable*> out(sources_.size(), nullptr);
+  for (std::size_t k = 0; k < sources_.size(); ++k) {
+    if (sources_[k].name != table) continue;
+    const auto it = sources_[k].own.find(base_id(scene.id));
+    if (it != sources_[k].own.end()) out[k] = &it->second;
+  }
+  return out;
 }
 
 }  // namespace csg

@@ -25,11 +25,22 @@ bool parse_edge_numeric(std::string_view s, EdgeNumeric& out) noexcept {
   return false;
 }
 
+const char* to_string(NodeAttributes a) noexcept { return a == NodeAttributes::map ? "map" : "none"; }
+bool parse_node_attributes(std::string_view s, NodeAttributes& out) noexcept {
+  if (s == "none") { out = NodeAttributes::none; return true; }
+  if (s == "map") { out = NodeAttributes::map; return true; }
+  return false;
+}
+
 nlohmann::ordered_json FeatureOptions::to_json() const {
   nlohmann::ordered_json j;
   j["mode"] = to_string(mode);
   j["edge_numeric"] = to_string(numeric);
   j["text_scale"] = text_scale;
+  j["attributes"] = to_string(attributes);
+  if (!attribute_mean.empty()) j["attribute_mean"] = attribute_mean;
+  if (!attribute_scale.empty()) j["attribute_scale"] = attribute_scale;
+  if (priors) j["priors"] = priors->to_json();
   return j;
 }
 
@@ -50,6 +61,29 @@ FeatureOptions FeatureOptions::from_json(const nlohmann::json& j, const std::str
       throw Error(ErrorCode::invalid, file, "features.text_scale", "expected a number in (0, 1e4]");
     o.text_scale = it->get<float>();
   }
+  if (j.contains("attributes"))
+    text_field("attributes", [](const std::string& s, NodeAttributes& a) { return parse_node_attributes(s, a); },
+               o.attributes);
+  auto floats = [&](const char* key, std::vector<float>& out) {
+    auto it = j.find(key);
+    if (it == j.end()) return;
+    const std::string field = std::string("features.") + key;
+    if (!it->is_array() || it->size() != static_cast<std::size_t>(kMapAttributes))
+      throw Error(ErrorCode::invalid, file, field, "expected " + std::to_string(kMapAttributes) + " numbers");
+    for (const auto& v : *it) {
+      if (!v.is_number() || !std::isfinite(v.get<double>()))
+        throw Error(ErrorCode::invalid, file, field, "expected finite numbers");
+      out.push_back(v.get<float>());
+    }
+  };
+  floats("attribute_mean", o.attribute_mean);
+  floats("attribute_scale", o.attribute_scale);
+  if (o.attribute_mean.size() != o.attribute_scale.size())
+    throw Error(ErrorCode::invalid, file, "features.attribute_scale", "must come with attribute_mean");
+  for (const float v : o.attribute_scale)
+    if (!(v > 0)) throw Error(ErrorCode::invalid, file, "features.attribute_scale", "must be > 0");
+  if (auto it = j.find("priors"); it != j.end())
+    o.priors = std::make_shared<const PriorTables>(PriorTables::from_json(*it, file));
   return o;
 }
 
@@ -89,11 +123,17 @@ int FeatureBuilder::node_width() const noexcept {
 }
 int FeatureBuilder::edge_text_width() const noexcept { return 2 * static_cast<int>(enc_->dim()); }
 int FeatureBuilder::edge_numeric_width() const noexcept { return opts_.numeric == EdgeNumeric::geometry ? 4 : 0; }
+int FeatureBuilder::attribute_width() const noexcept {
+  return opts_.attributes == NodeAttributes::map ? kMapAttributes : 0;
+}
+int FeatureBuilder::prior_width() const noexcept { return opts_.priors ? opts_.priors->width() : 0; }
 
 model::ModelConfig FeatureBuilder::model_config(model::ModelConfig base) const {
   base.node_features = node_width();
   base.edge_text_features = edge_text_width();
   base.edge_numeric_features = edge_numeric_width();
+  base.node_attributes = attribute_width();
+  base.pair_priors = prior_width();
   return base;
 }
 
@@ -147,6 +187,56 @@ Eigen::RowVectorXf FeatureBuilder::target_feature(const TargetQuery& target) con
   return row;
 }
 
+std::string FeatureBuilder::category_key(std::string_view category) const {
+  if (const auto* c = kb_->find_category(category)) return c->key;
+  return text::normalize_name(category);
+}
+
+std::array<float, kMapAttributes> FeatureBuilder::raw_attributes(const Scene& scene, const Object& item) {
+  const Vec3 c = item.box.center, sz = item.box.size;
+  auto lg = [](double v, double lo) { return static_cast<float>(std::log(std::max(v, lo))); };
+  std::array<float, kMapAttributes> a{};
+  a[0] = lg(sz.x(), 0.01);
+  a[1] = lg(sz.y(), 0.01);
+  a[2] = lg(sz.z(), 0.01);
+  a[3] = static_cast<float>(c.z() + sz.z() / 2);
+  a[4] = static_cast<float>(c.z() - sz.z() / 2);
+  a[5] = lg(sz.x() * sz.y(), 1e-4);
+  a[6] = item.openable ? 1.0f : 0.0f;
+  const Room* room = item.room.empty() ? nullptr : scene.find_room(item.room);
+  if (!room && scene.rooms.size() == 1) room = &scene.rooms.front();
+  if (room) {
+    const std::string t = canonical_room_type(room->type);
+    static constexpr const char* kTypes[4] = {"kitchen", "living_room", "bedroom", "bathroom"};
+    for (int k = 0; k < 4; ++k)
+      if (t == kTypes[k]) a[static_cast<std::size_t>(7 + k)] = 1.0f;
+  }
+  return a;
+}
+
+std::pair<std::vector<float>, std::vector<float>> FeatureBuilder::attribute_statistics(const std::vector<Scene>& scenes) {
+  std::vector<double> sum(kMapAttributes, 0.0), sq(kMapAttributes, 0.0);
+  double n = 0;
+  for (const Scene& s : scenes)
+    for (const Object& o : s.objects) {
+      if (o.role != Role::stationary) continue;
+      const auto a = raw_attributes(s, o);
+      for (int k = 0; k < kMapAttributes; ++k) {
+        sum[static_cast<std::size_t>(k)] += a[static_cast<std::size_t>(k)];
+        sq[static_cast<std::size_t>(k)] += static_cast<double>(a[static_cast<std::size_t>(k)]) * a[static_cast<std::size_t>(k)];
+      }
+      n += 1;
+    }
+  std::vector<float> mean(kMapAttributes, 0.0f), scale(kMapAttributes, 1.0f);
+  if (n > 0)
+    for (std::size_t k = 0; k < mean.size(); ++k) {
+      const double m = sum[k] / n;
+      mean[k] = static_cast<float>(m);
+      scale[k] = static_cast<float>(std::max(1e-3, std::sqrt(std::max(0.0, sq[k] / n - m * m))));
+    }
+  return {mean, scale};
+}
+
 Eigen::RowVectorXf FeatureBuilder::node_feature(std::string_view category) const {
   const NodeTexts t = node_texts(*kb_, category);
   {
@@ -184,11 +274,25 @@ std::string unordered_key(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-model::GraphInput FeatureBuilder::build_scene(const SceneGraph& graph) const {
+model::GraphInput FeatureBuilder::build_scene(const Scene& scene, const SceneGraph& graph) const {
   model::GraphInput in;
   const auto n = static_cast<Eigen::Index>(graph.num_nodes());
   const int d = static_cast<int>(enc_->dim());
   in.node_features.resize(n, node_width());
+  if (attribute_width() > 0) {
+    in.node_attributes.resize(n, attribute_width());
+    const bool standardise = opts_.attribute_mean.size() == static_cast<std::size_t>(kMapAttributes);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const std::size_t obj = graph.nodes()[static_cast<std::size_t>(i)].object;
+      if (obj >= scene.objects.size())
+        throw Error(ErrorCode::invalid, scene.id, "graph", "the graph was not built from this scene");
+      const auto a = raw_attributes(scene, scene.objects[obj]);
+      for (int k = 0; k < kMapAttributes; ++k) {
+        const auto kk = static_cast<std::size_t>(k);
+        in.node_attributes(i, k) = standardise ? (a[kk] - opts_.attribute_mean[kk]) / opts_.attribute_scale[kk] : a[kk];
+      }
+    }
+  }
   std::vector<NodeTexts> texts;
   texts.reserve(graph.num_nodes());
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -250,18 +354,22 @@ model::GraphInput FeatureBuilder::build_scene(const SceneGraph& graph) const {
   return in;
 }
 
-std::vector<std::int32_t> FeatureBuilder::add_target(const SceneGraph& graph, const TargetQuery& target,
-                                                     model::GraphInput& scene, Eigen::RowVectorXf& target_row) const {
+model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const TargetQuery& target,
+                                              model::GraphInput& scene, std::span<const CooccurrenceTable* const> exclude) const {
   const int d = static_cast<int>(enc_->dim());
   auto enc = [&](const std::string& s) { return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale); };
-  target_row = target_feature(target);
+  model::TargetInput out;
+  out.features = target_feature(target);
   const std::string tname = target.category.empty() ? text::normalize_name(target.request) : target.category;
   const std::string tloc = target.location.empty() ? tname : target.location;
   const std::string tuse = target.usage.empty() ? tname : target.usage;
 
   std::unordered_map<std::string, std::int32_t> rows;  // item category -> new table row
   std::vector<Eigen::VectorXf> extra;
-  std::vector<std::int32_t> out(graph.num_nodes());
+  out.edge_feature.resize(graph.num_nodes());
+  const int P = prior_width();
+  out.pair_priors.resize(static_cast<Eigen::Index>(P > 0 ? graph.num_nodes() : 0), P);
+  std::vector<float> prior_row(static_cast<std::size_t>(P));
   const auto base = static_cast<std::int32_t>(scene.edge_table.rows());
   for (std::size_t i = 0; i < graph.num_nodes(); ++i) {
     const NodeTexts item = node_texts(*kb_, graph.nodes()[i].category);
@@ -280,7 +388,11 @@ std::vector<std::int32_t> FeatureBuilder::add_target(const SceneGraph& graph, co
       it = rows.emplace(item.name, base + static_cast<std::int32_t>(extra.size())).first;
       extra.push_back(std::move(v));
     }
-    out[i] = it->second;
+    out.edge_feature[i] = it->second;
+    if (P > 0) {
+      opts_.priors->features(tname, item.name, prior_row, exclude);
+      for (int c = 0; c < P; ++c) out.pair_priors(static_cast<Eigen::Index>(i), c) = prior_row[static_cast<std::size_t>(c)];
+    }
   }
   const Eigen::Index old_rows = scene.edge_table.rows();
   scene.edge_table.conservativeResize(old_rows + static_cast<Eigen::Index>(extra.size()), edge_text_width());
@@ -289,11 +401,13 @@ std::vector<std::int32_t> FeatureBuilder::add_target(const SceneGraph& graph, co
   return out;
 }
 
-model::GraphInput FeatureBuilder::build(const SceneGraph& graph, const TargetQuery& target) const {
-  model::GraphInput in = build_scene(graph);
-  Eigen::RowVectorXf row;
-  in.target_edge_feature = add_target(graph, target, in, row);
-  in.target_features = row;
+model::GraphInput FeatureBuilder::build(const Scene& scene, const SceneGraph& graph, const TargetQuery& target,
+                                        std::span<const CooccurrenceTable* const> exclude) const {
+  model::GraphInput in = build_scene(scene, graph);
+  model::TargetInput t = add_target(graph, target, in, exclude);
+  in.target_features = std::move(t.features);
+  in.target_edge_feature = std::move(t.edge_feature);
+  in.pair_priors = std::move(t.pair_priors);
   return in;
 }
 

@@ -72,11 +72,16 @@ void CooccurrenceTable::add(std::string_view target_category, std::string_view i
 
 void CooccurrenceTable::add_scene(const Scene& scene, const EdgeRuleOptions& opts, const Limits& limits) {
   const SceneGraph graph = build_graph(scene, opts, limits);
+  add_scene(scene, graph, opts, [](std::string_view c) { return normalize_name(c); });
+}
+
+void CooccurrenceTable::add_scene(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts,
+                                  const std::function<std::string(std::string_view)>& key) {
   std::vector<std::string> items;
   items.reserve(graph.num_nodes());
-  for (const GraphNode& n : graph.nodes()) items.push_back(normalize_name(n.category));
+  for (const GraphNode& n : graph.nodes()) items.push_back(key(n.category));
   for (const TargetLinks& gt : ground_truth_all(scene, graph, opts)) {
-    TargetCounts& t = targets_[normalize_name(scene.objects[gt.target].category)];
+    TargetCounts& t = targets_[key(scene.objects[gt.target].category)];
     for (std::size_t i = 0; i < items.size(); ++i) {
       const bool linked = gt.reasons[i] != kReasonNone;
       add_to(t.all, linked);
@@ -86,6 +91,18 @@ void CooccurrenceTable::add_scene(const Scene& scene, const EdgeRuleOptions& opt
   }
   ++scenes_;
   rule_ = opts;
+}
+
+const TargetCounts* CooccurrenceTable::find_target(const std::string& normalized) const {
+  const auto it = targets_.find(normalized);
+  return it == targets_.end() ? nullptr : &it->second;
+}
+
+const PairCount* CooccurrenceTable::find_pair(const std::string& target, const std::string& item) const {
+  const TargetCounts* t = find_target(target);
+  if (!t) return nullptr;
+  const auto it = t->items.find(item);
+  return it == t->items.end() ? nullptr : &it->second;
 }
 
 void CooccurrenceTable::merge(const CooccurrenceTable& other) {

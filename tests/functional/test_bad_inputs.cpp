@@ -12,6 +12,7 @@
 
 #include "csg/io/json.hpp"
 #include "csg/model/weights_file.hpp"
+#include "csg/sha256.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg/text/vectors.hpp"
 #include "csg_test.hpp"
@@ -73,10 +74,23 @@ std::string good_weights(const TempDir& tmp) {
   return read_bytes(p);
 }
 
-// The weights file with its JSON header replaced (the layout of docs/model-format.md: 12-byte magic,
-// u32 version, u64 header length, header, zero padding to 64 bytes, tensor data).
+// The trailer of a version-2 weights file recomputed over the bytes before it (docs/model-format.md).
+std::string reseal_weights(std::string body) {
+  const std::uint64_t c = csg::model::weights_checksum(body);
+  csg::Sha256 sha;
+  sha.update(body);
+  const auto d = sha.finish();
+  body += "csgm-end";
+  for (int i = 0; i < 8; ++i) body += static_cast<char>((c >> (8 * i)) & 0xff);
+  body.append(reinterpret_cast<const char*>(d.data()), d.size());
+  return body;
+}
+
+// The weights file with its JSON header replaced and the trailer recomputed, so that the edit
+// itself is what the loader meets (layout of docs/model-format.md: 12-byte magic, u32 version,
+// u64 header length, header, zero padding to 64 bytes, tensor data, 48-byte trailer).
 std::string rewrite_weights_header(const std::string& file, const std::function<void(json&)>& edit) {
-  constexpr std::size_t kPrefix = 24, kAlign = 64;
+  constexpr std::size_t kPrefix = 24, kAlign = 64, kTrailer = 48;
   const std::size_t hlen = get_u64(file, 16);
   const std::size_t data_at = (kPrefix + hlen + kAlign - 1) / kAlign * kAlign;
   json h = json::parse(file.substr(kPrefix, hlen));
@@ -86,7 +100,7 @@ std::string rewrite_weights_header(const std::string& file, const std::function<
   for (int i = 0; i < 8; ++i) out += static_cast<char>((header.size() >> (8 * i)) & 0xff);
   out += header;
   out.append((kAlign - out.size() % kAlign) % kAlign, '\0');
-  return out + file.substr(data_at);
+  return reseal_weights(out + file.substr(data_at, file.size() - kTrailer - data_at));
 }
 
 // Makes the binary input of a "generate" recipe.
@@ -113,6 +127,11 @@ std::string generate(const std::string& recipe, const TempDir& tmp) {
   } else if (recipe == "weights:flip-data") {
     const std::size_t hlen = get_u64(w, 16);
     w[(24 + hlen + 63) / 64 * 64] ^= 0x01;  // lowest mantissa bit of the first weight: still finite
+  } else if (recipe == "weights:flip-header") {
+    // One bit of a feature option in the header (what the model's inputs are built from).
+    const auto at = w.find("\"catalogue\"");
+    if (at == std::string::npos) ADD_FAILURE() << "no feature option to flip";
+    else w[at + 1] ^= 0x01;
   } else if (recipe == "weights:version=9") {
     put_u32(w, 12, 9);
   } else if (recipe == "weights:truncate") {
@@ -130,7 +149,7 @@ RunResult run_library(const std::string& loader, const std::string& file) {
   RunResult r;
   try {
     if (loader == "lib:knowledge") (void)csg::text::KnowledgeBase::load(file);
-    else if (loader == "lib:load_model") (void)csg::model::load_model(file, true);
+    else if (loader == "lib:load_model") (void)csg::model::load_model(file, csg::model::Verify::sha256);
     else return {2, "", "unknown loader " + loader};
     r.exit_code = 0;
   } catch (const csg::Error& e) {

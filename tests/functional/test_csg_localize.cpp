@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "csg/io/json.hpp"
+#include <fstream>
+
 #include "csg_test.hpp"
 
 namespace {
@@ -108,4 +110,45 @@ TEST(CsgTrain, TrainsAModelThatCsgLocalizeLoads) {
                             " --features telepathy -o " + quote(model.string()));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--features"), std::string::npos) << bad.err;
+}
+
+// Every option beyond the paper in one run: map attributes, pair priors, a bilinear term, the
+// listwise loss, context dropout, the moving average; the log, the learning curve and --plot.
+TEST(CsgTrain, ExtendedModelWithLogAndLearningCurve) {
+  TempDir tmp;
+  const fs::path model = tmp.path() / "m.csgm", log = tmp.path() / "log.jsonl", svg = tmp.path() / "curve.svg",
+                 svg2 = tmp.path() / "again.svg";
+  const std::string common = quote(tool("csg-train").string()) + " --train rooms=" + quote(kScene.string()) +
+                             " --val rooms=" + quote(kScene.string());
+  const RunResult t = run(common + " --epochs 3 --heads 2 --channels 8 --attributes map --priors --prior-use "
+                                   "target_edge+head+logit --bilinear 4 --listwise 1 --context-dropout 0.5 --ema 0.5 "
+                                   "--select top1 --log " + quote(log.string()) + " --curve " + quote(svg.string()) +
+                                   " -o " + quote(model.string()));
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  // One JSON line per epoch with train and validation figures.
+  std::ifstream f(log);
+  std::string line;
+  int lines = 0;
+  while (std::getline(f, line)) {
+    const auto j = nlohmann::json::parse(line);
+    EXPECT_EQ(j["epoch"], ++lines);
+    EXPECT_TRUE(j["train"].contains("top3"));
+    EXPECT_TRUE(j["val"].contains("auroc"));
+    EXPECT_GT(j["graphs_per_second"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(lines, 3);
+  const std::string picture = read_text(svg);
+  EXPECT_NE(picture.find("<svg"), std::string::npos);
+  EXPECT_NE(picture.find("val top-3"), std::string::npos);
+  // The same picture from the log alone.
+  const RunResult p = run(quote(tool("csg-train").string()) + " --plot " + quote(log.string()) + " --curve " + quote(svg2.string()));
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  EXPECT_NE(read_text(svg2).find("val top-3"), std::string::npos);
+  // The model loads with its priors and attributes, and localizes.
+  const RunResult r = run(loc(quote(kScene.string()) + " -t mug -q --model " + quote(model.string())));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // --priors without --prior-use is a usage error naming the option.
+  const RunResult bad = run(common + " --priors -o " + quote(model.string()));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--prior-use"), std::string::npos) << bad.err;
 }

@@ -17,16 +17,18 @@ MAGIC = b"csg-model\n\x1a\x00"
 
 
 def load_weights(path, dtype=torch.float32):
+    """Header and named tensors of a csg-model file (format versions 1 and 2; docs/model-format.md)."""
     with open(path, "rb") as f:
         raw = f.read()
     if raw[:12] != MAGIC:
         raise ValueError(f"{path}: not a csg-model file")
     version, hlen = struct.unpack_from("<IQ", raw, 12)
-    if version != 1:
+    if version not in (1, 2):
         raise ValueError(f"{path}: version {version}")
-    header = json.loads(raw[24:24 + hlen].decode("utf-8"))
+    body = raw if version == 1 else raw[:-48]  # version 2 ends with a 48-byte trailer
+    header = json.loads(body[24:24 + hlen].decode("utf-8"))
     data_at = (24 + hlen + 63) // 64 * 64
-    data = raw[data_at:]
+    data = body[data_at:]
     tensors = {}
     for t in header["tensors"]:
         rows, cols = t["shape"]
@@ -43,10 +45,13 @@ def graph_from_json(j, dtype=torch.float32):
         x = x.reshape(0, xt.shape[1])
     table = torch.tensor(j["edge_table"], dtype=dtype)
     numeric = torch.tensor(j["edge_numeric"], dtype=dtype) if len(j["edge_numeric"]) else None
+    attrs = torch.tensor(j["node_attributes"], dtype=dtype) if j.get("node_attributes") else None
+    priors = torch.tensor(j["pair_priors"], dtype=dtype) if j.get("pair_priors") else None
     return dict(x=x, xt=xt, src=torch.tensor(j["edge_src"], dtype=torch.long),
                 dst=torch.tensor(j["edge_dst"], dtype=torch.long), table=table,
                 efeat=torch.tensor(j["edge_feature"], dtype=torch.long),
-                tfeat=torch.tensor(j["target_edge_feature"], dtype=torch.long), numeric=numeric)
+                tfeat=torch.tensor(j["target_edge_feature"], dtype=torch.long), numeric=numeric,
+                attrs=attrs, priors=priors)
 
 
 def group_softmax(e, index, n):
@@ -92,42 +97,94 @@ def transformer_conv(x, src, dst, edge_attr, T, H, C, beta):
     return out + x_r
 
 
+def prior_use(a):
+    """The set of places the pair priors enter (architecture.prior_use, e.g. "target_edge+head")."""
+    use = a.get("prior_use", "none")
+    return set() if use == "none" else set(use.split("+"))
+
+
 def forward(header, T, g):
-    """Logits of every scene node (Eq. 2 before the sigmoid)."""
+    """Logits of every scene node (Eq. 2 before the sigmoid and the calibration)."""
     a = header["architecture"]
     N = g["x"].shape[0]
-    x0 = torch.cat([g["x"], g["xt"]], 0)
+    dt = g["x"].dtype
+    A = a.get("node_attributes", 0)
+    P = a.get("pair_priors", 0)
+    use = prior_use(a) if P else set()
+    # node rows: [x, attributes, priors if node_input]; the target row: [x_t, 0, 0]
+    rows, trow = [g["x"]], [g["xt"]]
+    if A:
+        rows.append(g["attrs"].reshape(N, A)); trow.append(torch.zeros((1, A), dtype=dt))
+    x_fused = torch.cat([torch.cat(rows, 1), torch.cat(trow, 1)], 0)  # what v_hat keeps
+    if "node_input" in use:
+        rows.append(g["priors"].reshape(N, P)); trow.append(torch.zeros((1, P), dtype=dt))
+    x0 = torch.cat([torch.cat(rows, 1), torch.cat(trow, 1)], 0)
     G = a["edge_numeric_features"]
-    # scene edges, then the target links (category-pair features only, zero numeric attributes)
-    e_scene = g["table"][g["efeat"]]
+    Pe = P if "target_edge" in use else 0
+    # scene edges [table row, numeric, 0]; target links [table row, 0, priors if target_edge]
+    e_scene = g["table"][g["efeat"]].reshape(-1, g["table"].shape[1])
+    E = e_scene.shape[0]
+    parts = [e_scene]
     if G > 0:
-        num = g["numeric"] if g["numeric"] is not None else torch.zeros((0, G), dtype=x0.dtype)
-        e_scene = torch.cat([e_scene.reshape(-1, g["table"].shape[1]), num.reshape(-1, G)], 1)
-    e_t = g["table"][g["tfeat"]]
+        num = g["numeric"] if g["numeric"] is not None else torch.zeros((0, G), dtype=dt)
+        parts.append(num.reshape(-1, G))
+    if Pe:
+        parts.append(torch.zeros((E, Pe), dtype=dt))
+    e_scene = torch.cat(parts, 1)
+    parts = [g["table"][g["tfeat"]]]
     if G > 0:
-        e_t = torch.cat([e_t, torch.zeros((N, G), dtype=x0.dtype)], 1)
+        parts.append(torch.zeros((N, G), dtype=dt))
+    if Pe:
+        parts.append(g["priors"].reshape(N, P))
+    e_t = torch.cat(parts, 1)
     nodes = torch.arange(N)
     tgt = torch.full((N,), N, dtype=torch.long)
     src = [g["src"], nodes]
     dst = [g["dst"], tgt]
-    attrs = [e_scene.reshape(-1, e_t.shape[1]), e_t]
+    attrs = [e_scene, e_t]
     if a["target_flow"] == "both_ways":
         src.append(tgt)
         dst.append(nodes)
         attrs.append(e_t)
     src, dst, attrs = torch.cat(src), torch.cat(dst), torch.cat(attrs, 0)
     elu = torch.nn.functional.elu
-    h = elu(gat_conv(x0, src, dst, T["gat1.lin.weight"], T["gat1.att_src"], T["gat1.att_dst"], T["gat1.bias"]))
-    h = elu(gat_conv(h, src, dst, T["gat2.lin.weight"], T["gat2.att_src"], T["gat2.att_dst"], T["gat2.bias"]))
+    h = x0
+    for layer in range(1, a["gat"]["layers"] + 1):
+        p = f"gat{layer}."
+        h = elu(gat_conv(h, src, dst, T[p + "lin.weight"], T[p + "att_src"], T[p + "att_dst"], T[p + "bias"]))
     tr = a["transformer"]
     h = transformer_conv(h, src, dst, attrs, T, tr["heads"], tr["channels"], tr["beta"])
-    vhat = torch.cat([h, x0], 1)
-    pair = torch.cat([vhat[N:N + 1].expand(N, -1), vhat[:N]], 1)
-    hid = torch.relu(pair @ T["head.lin1.weight"].t() + T["head.lin1.bias"])
-    return (hid @ T["head.lin2.weight"].t() + T["head.lin2.bias"]).view(-1)
+    vhat = torch.cat([h, x_fused], 1)
+    pair = [vhat[N:N + 1].expand(N, -1), vhat[:N]]
+    if "head" in use:
+        pair.append(g["priors"].reshape(N, P))
+    hid = torch.relu(torch.cat(pair, 1) @ T["head.lin1.weight"].t() + T["head.lin1.bias"])
+    z = (hid @ T["head.lin2.weight"].t() + T["head.lin2.bias"]).view(-1)
+    R = a["head"].get("bilinear_rank", 0)
+    if R:
+        bt = vhat[N:N + 1] @ T["head.bilinear_target.weight"].t()
+        bi = vhat[:N] @ T["head.bilinear_item.weight"].t()
+        z = z + (bi * bt).sum(-1) / math.sqrt(R)
+    if "logit" in use:
+        z = z + (g["priors"].reshape(N, P) @ T["head.prior.weight"].t()).view(-1)
+    return z
+
+
+def probabilities(header, logits):
+    """The calibrated likelihoods sigmoid(scale * z + bias) (identity calibration in version 1)."""
+    c = header.get("calibration", {"scale": 1.0, "bias": 0.0})
+    return torch.sigmoid(c["scale"] * logits + c["bias"])
 
 
 def bce_loss(logits, labels, pos_weight=1.0):
     """Paper Eq. 4: mean over the graph's nodes of the (optionally positive-weighted) BCE."""
     return torch.nn.functional.binary_cross_entropy_with_logits(
         logits, labels, pos_weight=torch.tensor(pos_weight, dtype=logits.dtype), reduction="mean")
+
+
+def training_loss(logits, labels, pos_weight=1.0, bce_weight=1.0, listwise_weight=0.0):
+    """bce_weight * Eq. 4 + listwise_weight * cross-entropy of softmax(logits) against labels / sum(labels)."""
+    loss = bce_weight * bce_loss(logits, labels, pos_weight)
+    if listwise_weight > 0 and float(labels.sum()) > 0:
+        loss = loss - listwise_weight * (labels / labels.sum() * torch.log_softmax(logits, 0)).sum()
+    return loss

@@ -15,6 +15,7 @@
 ///    the chance rate, not a rate that depends on node order).
 /// A graph without positives (P = 0) has none of these metrics; it is counted, not averaged.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -27,6 +28,21 @@ namespace csg::eval {
 /// The paper's H: an item is predicted linked when its likelihood reaches this value.
 inline constexpr double kLinkThreshold = 0.5;
 
+/// Calibration of likelihoods pooled over items: the Brier score (mean squared error of p against
+/// the 0/1 truth) and the expected calibration error over 10 equal-width bins of p,
+/// ECE = Σ_b (n_b / n) · |mean p in b − share of true links in b|. Likelihoods are clamped to [0, 1].
+struct CalibrationStats {
+  static constexpr int kBins = 10;
+  std::array<double, kBins> count{}, p_sum{}, y_sum{};
+  double squared_error = 0.0;
+  std::size_t items = 0;
+  void add(double p, bool linked) noexcept;
+  void merge(const CalibrationStats& other) noexcept;
+  /// NaN without items.
+  double brier() const noexcept;
+  double ece() const noexcept;
+};
+
 /// Metrics of one graph. A metric is empty where it is undefined (see the file comment).
 struct LinkMetrics {
   std::size_t nodes = 0;
@@ -34,6 +50,7 @@ struct LinkMetrics {
   std::size_t predicted = 0;       ///< PP: items with p_i >= threshold
   std::size_t true_positives = 0;  ///< TP
   std::optional<double> recall, precision, f1, auroc, top1, top3;
+  CalibrationStats calibration;    ///< of every item, also in graphs without positives
 };
 
 /// AUROC by the Mann-Whitney statistic with ties counted ½; empty without a positive or a negative.
@@ -46,7 +63,8 @@ std::optional<double> auroc(std::span<const double> scores, std::span<const std:
 /// Empty without a positive; 0 for k = 0.
 std::optional<double> top_k_hit(std::span<const double> scores, std::span<const std::uint8_t> truth, std::size_t k);
 
-/// All metrics of one graph. Throws std::invalid_argument if the spans differ in length.
+/// All metrics of one graph. Throws Error(invalid) if the spans differ in length or a score is
+/// not finite.
 LinkMetrics link_metrics(std::span<const double> scores, std::span<const std::uint8_t> truth,
                          double threshold = kLinkThreshold);
 
@@ -69,10 +87,11 @@ struct LinkSummary {
   std::size_t graphs_without_predictions = 0;  ///< P > 0 but PP = 0 (precision 0)
   std::size_t positives = 0, predicted = 0, true_positives = 0, nodes = 0;  ///< totals (micro)
   MetricMean recall, precision, f1, auroc, top1, top3;
+  CalibrationStats calibration;                ///< pooled over every item of every graph
 
   void add(const LinkMetrics& m) noexcept;
   void merge(const LinkSummary& other) noexcept;
-  /// {"graphs":…, "recall": mean or null, …, "counts": {…}}.
+  /// {"graphs":…, "recall": mean or null, …, "brier", "ece", "counts": {…}}.
   nlohmann::ordered_json to_json() const;
 };
 

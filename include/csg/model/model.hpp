@@ -1,8 +1,11 @@
 #pragma once
 /// @file model/model.hpp
-/// The CSG-TL model (paper Sec. IV-A, Eq. 2-3; method.md §3): two GATConv layers, one
-/// TransformerConv with edge features, v̂ = [v*, v], and an MLP link head with a sigmoid,
+/// The CSG-TL model (paper Sec. IV-A, Eq. 2-3; docs/method.md §3): GATConv layers over the node
+/// inputs, one TransformerConv with edge features, v̂ = [v*, v], and a link head with a sigmoid,
 /// all with PyTorch Geometric semantics so that numbers can be cross-checked against PyTorch.
+/// Beyond the paper, every addition is an option recorded in the weights file: map attributes of
+/// the items, prior features of each (target, item) pair and where they enter, a bilinear term in
+/// the head, the number of GATConv layers, and a calibration of the output.
 ///
 /// Inference is `const` and thread-safe (one Workspace per thread); after the first call with
 /// a given size the hot path allocates nothing.
@@ -12,41 +15,85 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "csg/model/graph_input.hpp"
 
 namespace csg::model {
 
-/// How messages flow on the target–node links (issue 4).
+/// How messages flow on the target–node links.
 enum class TargetFlow : std::uint8_t {
   into_target,  ///< node_i -> target only: scene node states do not depend on the target
-  both_ways,    ///< node_i -> target and target -> node_i
+  both_ways,    ///< node_i -> target and target -> node_i (the paper's figure)
 };
-
 const char* to_string(TargetFlow f) noexcept;
+bool parse_target_flow(std::string_view s, TargetFlow& out) noexcept;
+
+/// Where the pair priors (GraphInput::pair_priors) enter the model; a bit set.
+enum PriorUse : std::uint8_t {
+  kPriorNone = 0,
+  kPriorNodeInput = 1,   ///< appended to each scene node's input row (the target's row gets zeros)
+  kPriorTargetEdge = 2,  ///< appended to the TransformerConv feature of the target–node links
+  kPriorHead = 4,        ///< appended to the link head's input [v̂_t, v̂_i, prior_i]
+  kPriorLogit = 8,       ///< a learned linear term w·prior_i added to the logit
+};
+/// "node_input+target_edge+head+logit" style names; "none" for 0.
+std::string prior_use_to_string(std::uint8_t use);
+/// Inverse of prior_use_to_string() ("+" or "," separated); false on an unknown name.
+bool parse_prior_use(std::string_view s, std::uint8_t& out) noexcept;
 
 /// Architecture. Every field is recorded in the weights file.
 struct ModelConfig {
   int node_features = 0;          ///< F, width of node_features / target_features rows
+  int node_attributes = 0;        ///< A, width of node_attributes rows (0 = none)
+  int pair_priors = 0;            ///< P, width of pair_priors rows (0 = none); blocks of 3 per prior table
   int edge_text_features = 0;     ///< D_text, width of edge_table rows
   int edge_numeric_features = 0;  ///< G, width of edge_numeric rows (may be 0)
-  int gat_heads = 4;              ///< heads of both GATConv layers (concatenated)
-  int gat_channels = 32;          ///< channels per head of both GATConv layers
+  int gat_layers = 2;             ///< GATConv layers before the TransformerConv (0..4; the paper: 2)
+  int gat_heads = 4;              ///< heads of every GATConv layer (concatenated)
+  int gat_channels = 32;          ///< channels per head of every GATConv layer
   int tc_heads = 4;               ///< heads of the TransformerConv (concatenated)
   int tc_channels = 32;           ///< channels per head of the TransformerConv
   int mlp_hidden = 64;            ///< hidden width of the link head
+  int bilinear_rank = 0;          ///< rank R of the head's bilinear term (Bt v̂_t)·(Bi v̂_i)/√R; 0 = off
   bool beta = false;              ///< TransformerConv gate (PyG beta=True)
   TargetFlow flow = TargetFlow::into_target;
+  std::uint8_t prior_use = kPriorNone;  ///< PriorUse bits; must be 0 when pair_priors is 0
 
+  bool uses(PriorUse u) const noexcept { return pair_priors > 0 && (prior_use & u) != 0; }
   int gat_width() const noexcept { return gat_heads * gat_channels; }
   int tc_width() const noexcept { return tc_heads * tc_channels; }
-  int edge_features() const noexcept { return edge_text_features + edge_numeric_features; }
-  /// Width D of v̂ = [v*, v].
-  int fused_width() const noexcept { return tc_width() + node_features; }
-  /// Throws Error(invalid) naming the field if a width is out of range (1..65536).
+  /// Width of the first layer's input rows: [x, attributes, priors if kPriorNodeInput].
+  int input_width() const noexcept { return node_features + node_attributes + (uses(kPriorNodeInput) ? pair_priors : 0); }
+  /// Width of the TransformerConv's input rows.
+  int tc_input_width() const noexcept { return gat_layers > 0 ? gat_width() : input_width(); }
+  /// Width of a TransformerConv edge feature: [edge_table row, numeric, priors if kPriorTargetEdge].
+  int tc_edge_width() const noexcept {
+    return edge_text_features + edge_numeric_features + (uses(kPriorTargetEdge) ? pair_priors : 0);
+  }
+  /// Width D of v̂ = [v*, x, attributes].
+  int fused_width() const noexcept { return tc_width() + node_features + node_attributes; }
+  /// Width of the link head's input: [v̂_t, v̂_i, priors if kPriorHead].
+  int head_input_width() const noexcept { return 2 * fused_width() + (uses(kPriorHead) ? pair_priors : 0); }
+  /// Per-scene caching (prepare_scene) is possible: scene nodes never depend on the target.
+  bool scene_cacheable() const noexcept { return flow == TargetFlow::into_target && !uses(kPriorNodeInput); }
+  /// Throws Error(invalid) naming the field if a width is out of range or options conflict.
   void validate(const std::string& file) const;
   bool operator==(const ModelConfig&) const = default;
+};
+
+/// The paper's CSG-TL: two GATConv layers (4 × 32, ELU), a TransformerConv (4 × 32), v̂ = [v*, v]
+/// and an MLP head (64, ReLU) on [v̂_t, v̂_i]; no attributes, priors or bilinear term.
+ModelConfig paper_config(int node_features, int edge_text_features, int edge_numeric_features,
+                         TargetFlow flow = TargetFlow::both_ways);
+
+/// An affine map of the logit before the sigmoid, p = σ(scale·z + bias) (Platt scaling; a pure
+/// temperature when bias = 0), fitted on validation data after training. Identity by default.
+struct Calibration {
+  double scale = 1.0;
+  double bias = 0.0;
+  bool operator==(const Calibration&) const = default;
 };
 
 /// One named parameter tensor inside the flat parameter vector (row-major, PyTorch's
@@ -59,7 +106,7 @@ struct TensorInfo {
   std::size_t size() const noexcept { return static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols); }
 };
 
-/// The tensors of a model with configuration `cfg`, in file order.
+/// The tensors of a model with configuration `cfg`, in file order (docs/model-format.md).
 std::vector<TensorInfo> tensor_layout(const ModelConfig& cfg);
 
 namespace detail {
@@ -81,8 +128,9 @@ class Workspace {
   std::unique_ptr<detail::WorkspaceImpl<Scalar>> impl_;
 };
 
-/// Per-scene states for TargetFlow::into_target: every scene node's layer states, the edge-table
-/// projection and the link head's node half, so that one more target costs only its own rows.
+/// Per-scene states for a scene_cacheable() model: every scene node's layer states, the
+/// edge-table projection and the link head's node half, so that one more target costs only its
+/// own rows.
 template <typename Scalar>
 class SceneCache {
  public:
@@ -115,9 +163,14 @@ class BasicModel {
   const TensorInfo* find_tensor(const std::string& name) const noexcept;
   std::size_t num_parameters() const noexcept { return params_.size(); }
 
+  const Calibration& calibration() const noexcept { return calib_; }
+  /// Throws Error(invalid) unless scale > 0 and both are finite.
+  void set_calibration(const Calibration& c);
+
   /// Seeded initialisation like PyG: Glorot-uniform weights and attention vectors, biases
-  /// uniform in ±1/sqrt(fan_in) (non-zero so that tests exercise them). Same seed, same model
-  /// on every platform.
+  /// uniform in ±1/sqrt(fan_in) (non-zero so that tests exercise them). The prior logit term
+  /// starts at 1/K on each prior table's log-odds column (K = P/3) and 0 elsewhere, so an
+  /// untrained model ranks like the priors. Same seed, same model on every platform.
   void init_random(std::uint64_t seed);
 
   /// The same model with parameters converted to another scalar type.
@@ -126,6 +179,7 @@ class BasicModel {
     BasicModel<Other> m(cfg_);
     auto dst = m.parameters();
     for (std::size_t i = 0; i < params_.size(); ++i) dst[i] = static_cast<Other>(params_[i]);
+    m.set_calibration(calib_);
     return m;
   }
 
@@ -133,26 +187,24 @@ class BasicModel {
   /// this model: widths, index ranges, self-loops, non-finite values.
   void validate(const GraphInput& in) const;
 
-  /// Likelihood p_i that the target is linked to scene node i (Eq. 2), for i < N. The span
-  /// points into `ws` and stays valid until its next use. Validates `in` first.
+  /// Likelihood p_i that the target is linked to scene node i (Eq. 2), calibrated, for i < N.
+  /// The span points into `ws` and stays valid until its next use. Validates `in` first.
   std::span<const Scalar> forward(const GraphInput& in, Workspace<Scalar>& ws) const;
-  /// The logits of the last forward() / forward_target() with `ws` (before the sigmoid).
+  /// The logits z_i of the last forward() / forward_target() with `ws` (before calibration).
   std::span<const Scalar> last_logits(const Workspace<Scalar>& ws) const noexcept;
 
-  /// TargetFlow::into_target only (Error(unsupported) otherwise): computes the scene's node
+  /// scene_cacheable() models only (Error(unsupported) otherwise): computes the scene's node
   /// states once. The target fields of `in` are ignored.
   void prepare_scene(const GraphInput& in, SceneCache<Scalar>& cache) const;
   /// One target against a prepared scene; equal to forward() on the full input.
-  /// `target_edge_feature` has N entries (rows of the scene's edge_table).
-  std::span<const Scalar> forward_target(const SceneCache<Scalar>& cache,
-                                         const Eigen::RowVectorXf& target_features,
-                                         std::span<const std::int32_t> target_edge_feature,
+  std::span<const Scalar> forward_target(const SceneCache<Scalar>& cache, const TargetInput& target,
                                          Workspace<Scalar>& ws) const;
 
  private:
   ModelConfig cfg_;
   std::vector<TensorInfo> layout_;
   std::vector<Scalar> params_;
+  Calibration calib_;
 };
 
 using Model = BasicModel<float>;

@@ -1,115 +1,140 @@
 #pragma once
 /// @file model/trainer.hpp
-/// The CSG-TL training loop (paper Eq. 4, method.md §4): seeded shuffling, batches of graphs,
-/// Adam, dropout, validation each epoch with the link metrics of method.md §7 at threshold 0.5,
-/// early stopping and a progress display. Results are identical for any thread count.
+/// The CSG-TL training loop (paper Eq. 4, docs/method.md §4): seeded shuffling, batches of
+/// graphs, Adam(W) with a learning-rate schedule, dropout, an exponential moving average of the
+/// weights, train and validation metrics every epoch (the ranking metrics of docs/eval.md),
+/// selection of the best epoch by a configurable criterion, early stopping, and a fit of the
+/// output calibration on the validation graphs. Results are identical for any thread count.
 
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "csg/eval/metrics.hpp"
 #include "csg/model/graph_input.hpp"
 #include "csg/model/model.hpp"
+#include "csg/model/training.hpp"
 
 namespace csg::model {
 
-/// One training graph: one scene's items plus one target (method.md §4), and the ground truth
-/// GT[t, i] (Eq. 1) of every scene node.
+/// One training graph: one scene's items plus one target (docs/method.md §4), and the ground
+/// truth GT[t, i] (Eq. 1) of every scene node.
 struct TrainingExample {
   GraphInput input;
   std::vector<float> labels;  ///< N entries in [0, 1]
   std::string name;           ///< e.g. "FloorPlan1/Mug_3"; used in error messages
+  float weight = 1.0f;        ///< weight of the graph in the batch loss (e.g. < 1 for noisy placements)
 };
 
-/// Link-prediction figures over a set of graphs at threshold 0.5, each a mean over graphs.
-/// Per graph: recall = TP / #true links (the paper's metric, Eq. 5-1), precision = TP /
-/// #predicted links (0 when nothing is predicted), F1 = 2PR / (P + R) (0 when P + R = 0).
-/// Graphs without any true link have no recall; they count only in `loss` and `graphs`.
-struct LinkMetrics {
-  double loss = 0;          ///< mean per-graph BCE (with the training pos_weight)
-  double recall = 0;
-  double precision = 0;
-  double f1 = 0;
-  std::size_t graphs = 0;   ///< all graphs
-  std::size_t scored = 0;   ///< graphs with at least one true link (the means above are over these)
+/// The figures of one set of graphs after an epoch: the link metrics of eval/metrics.hpp
+/// (means over graphs) and the mean per-graph training loss (without dropout).
+struct SetFigures {
+  eval::LinkSummary links;
+  double loss = 0;
+  /// The value of a selection criterion (higher is better; the loss enters negated).
+  double criterion(std::string_view by) const;
 };
 
-/// Which validation figure picks the best epoch.
-enum class SelectBy : std::uint8_t { f1, recall, loss };
+/// What picks the best epoch: "top1", "top3", "auroc", "f1", "recall", "loss", or "rank" (the
+/// mean of top-1, top-3 and AUROC).
+bool valid_criterion(std::string_view by) noexcept;
+
+/// The learning rate over training: constant, or cosine decay to 0 after a linear warm-up.
+enum class Schedule : std::uint8_t { constant, cosine };
+bool parse_schedule(std::string_view s, Schedule& out) noexcept;
+
+/// One epoch of the history.
+struct EpochRecord {
+  int epoch = 0;
+  double lr = 0;               ///< learning rate at the epoch's last step
+  double train_loss = 0;       ///< mean weighted per-graph loss of the epoch's steps (with dropout)
+  double grad_norm = 0;        ///< mean L2 norm of the batch gradients
+  SetFigures train;            ///< on (a fixed subset of) the training graphs, without dropout
+  SetFigures val;              ///< on the validation graphs (empty set: zeros)
+  bool improved = false;       ///< this epoch is the new best
+  double seconds = 0;          ///< wall time of the epoch (training + evaluation)
+  double graphs_per_second = 0;  ///< training graphs (forward + backward) per second of the epoch's steps
+  /// One JSON Lines record (csg-train --log).
+  nlohmann::ordered_json to_json() const;
+};
 
 /// What the progress callback gets after every epoch.
 struct TrainProgress {
-  int epoch = 0;              ///< 1-based
+  const EpochRecord* record = nullptr;
   int max_epochs = 0;
-  double train_loss = 0;      ///< mean per-graph loss of the epoch (with dropout)
-  LinkMetrics val;            ///< on the validation set (empty set: all 0)
-  bool improved = false;      ///< this epoch is the new best
   int best_epoch = 0;
   double elapsed_s = 0;       ///< since train() started
   double remaining_s = 0;     ///< estimate for the remaining epochs (early stopping may end sooner)
 };
-
 using ProgressCallback = std::function<void(const TrainProgress&)>;
 
 /// Writes one line per epoch to stderr:
-/// `epoch  3/60  train 0.4123 | val loss 0.3801 recall 0.812 prec 0.551 F1 0.641 *  12.3 s, ~4m05s left`.
+/// `epoch  3/60 lr 1.2e-03 | train loss 0.4123 top1 0.51 top3 0.70 | val loss … top1 … top3 … AUROC … F1 … *  12.3 s, ~4m05s left`.
 void print_progress(const TrainProgress& p);
 
 /// Options of train(). Defaults are the ones the shipped weights are meant to use.
 struct TrainOptions {
   int epochs = 60;                ///< maximum number of epochs
-  int batch_size = 32;            ///< graphs per Adam step (method.md §4)
-  double lr = 1e-3;               ///< Adam learning rate
+  int batch_size = 32;            ///< graphs per Adam step (docs/method.md §4)
+  double lr = 1e-3;               ///< peak learning rate
+  Schedule schedule = Schedule::cosine;
+  double warmup_epochs = 1.0;     ///< linear warm-up (cosine schedule only)
+  double weight_decay = 0.0;      ///< AdamW's decoupled weight decay
   /// Positive-class weight of the BCE (Eq. 4). 0 = auto: sqrt(negatives / positives) of the
-  /// training labels, clamped to [1, `max_auto_pos_weight`]. Why the square root: with weight w
-  /// the 0.5 threshold corresponds to a calibrated probability of 1/(1+w), and the F1-optimal
-  /// threshold is about half the attainable F1 (0.25-0.4), i.e. w of about 1.5-3; the full
-  /// ratio (5-30 here) would push precision below 0.5.
+  /// training labels, clamped to [1, `max_auto_pos_weight`].
   float pos_weight = 0.0f;
   float max_auto_pos_weight = 10.0f;
-  float attention_dropout = 0.1f;  ///< see TrainingNoise
-  float feature_dropout = 0.1f;    ///< see TrainingNoise
-  std::uint64_t seed = 1;          ///< shuffling and dropout masks (not the initialisation)
-  int patience = 8;                ///< stop after this many epochs without improvement; 0 = never
-  SelectBy select = SelectBy::f1;  ///< figure that picks the best epoch (ties: the earlier one)
-  int threads = 1;                 ///< threads computing the graphs of a batch (0 = all cores, max 256)
-  ProgressCallback progress;       ///< called after each epoch; empty = silent
-};
-
-/// One epoch of the history.
-struct EpochRecord {
-  int epoch = 0;
-  double train_loss = 0;
-  LinkMetrics val;
-  double seconds = 0;  ///< wall time of the epoch (training + validation)
+  double bce_weight = 1.0;        ///< see LossOptions
+  double listwise_weight = 0.0;   ///< see LossOptions
+  float attention_dropout = 0.0f;  ///< see TrainingNoise
+  float feature_dropout = 0.0f;    ///< see TrainingNoise
+  float input_dropout = 0.0f;      ///< see TrainingNoise
+  float context_dropout = 0.0f;    ///< see TrainingNoise
+  double ema = 0.0;               ///< decay of the weights' moving average (0 = off); evaluation uses the average
+  std::uint64_t seed = 1;         ///< shuffling and dropout seed (not the initialisation)
+  int patience = 0;               ///< stop after this many epochs without improvement; 0 = never
+  std::string select = "rank";    ///< criterion that picks the best epoch (ties: the earlier one); see valid_criterion
+  std::size_t train_eval_graphs = 2000;  ///< training graphs evaluated per epoch (a fixed seeded subset; 0 = all)
+  bool calibrate = true;          ///< fit the Calibration on the validation graphs at the end
+  int threads = 1;                ///< threads computing the graphs of a batch (0 = all cores, max 256)
+  ProgressCallback progress;      ///< called after each epoch; empty = silent
 };
 
 struct TrainResult {
   std::vector<EpochRecord> history;
   int best_epoch = 0;        ///< 1-based; the model holds its parameters
-  LinkMetrics best;          ///< validation figures of the best epoch
+  SetFigures best;           ///< validation figures of the best epoch (before calibration)
   float pos_weight = 1.0f;   ///< the weight actually used
+  Calibration calibration;   ///< fitted (identity if not calibrated)
   bool stopped_early = false;
   double seconds = 0;
 };
 
 /// Trains `model` in place (its current parameters are the start; call init_random first).
 /// Each epoch: a seeded shuffle of `train`, batches of `batch_size` graphs whose gradient is the
-/// mean of the per-graph mean BCE (Eq. 4), one Adam step per batch; then validation on `val`.
-/// The parameters of the best epoch (by `select`; with an empty `val`, by training loss) are
-/// restored at the end. Per-graph gradients are summed in a fixed order, so the result is
-/// bit-identical for any `threads`.
+/// weighted mean of the per-graph losses (LossOptions), one Adam step per batch; then the figures
+/// on the training subset and on `val`. The parameters of the best epoch (by `select` on `val`;
+/// with an empty `val`, by the training loss) are restored at the end, and with `calibrate` the
+/// model's Calibration is fitted on `val` by maximum likelihood (Platt scaling). Per-graph
+/// gradients are summed in a fixed order, so the result is bit-identical for any `threads`.
 /// Throws Error(invalid) for bad options or examples (file "TrainOptions" / "TrainingExample",
 /// field e.g. "train[4].labels"), before any training.
 TrainResult train(Model& model, const std::vector<TrainingExample>& train, const std::vector<TrainingExample>& val,
                   const TrainOptions& options);
 
-/// The validation figures of `model` on `examples` (no dropout), computed with `threads`
-/// threads (0 = all cores); the loss uses `pos_weight`.
-LinkMetrics evaluate_links(const Model& model, const std::vector<TrainingExample>& examples, float pos_weight,
-                           int threads = 1);
+/// The figures of `model` on `examples` (no dropout), with `threads` threads (0 = all cores);
+/// the loss uses `loss`.
+SetFigures evaluate_set(const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& loss,
+                        int threads = 1);
+
+/// The calibration that maximises the likelihood of the labels of `examples` under
+/// p = σ(scale·z + bias), z the model's logits (Newton's method on the two parameters).
+Calibration fit_calibration(const Model& model, const std::vector<TrainingExample>& examples, int threads = 1);
 
 /// The auto positive-class weight of TrainOptions::pos_weight for these examples.
 float auto_pos_weight(const std::vector<TrainingExample>& examples, float max_weight = 10.0f);

@@ -1,7 +1,8 @@
 #pragma once
 /// @file model/weights_file.hpp
-/// The "csg-model" weights file (docs/model-format.md): architecture, feature configuration,
-/// named float32 tensors, their SHA-256, and self-test cases re-run on load.
+/// The "csg-model" weights file (docs/model-format.md): architecture, calibration, feature
+/// configuration, named float32 tensors and self-test cases re-run on load, with a trailer that
+/// checks every byte before it.
 
 #include <cstdint>
 #include <string>
@@ -16,8 +17,9 @@
 
 namespace csg::model {
 
-/// Format version written by save(); load() accepts exactly this version.
-inline constexpr std::uint32_t kWeightsFormatVersion = 1;
+/// Format version written by save_model(). load_model() reads this version and version 1 (the
+/// paper architecture, whose hash covers the tensors only).
+inline constexpr std::uint32_t kWeightsFormatVersion = 2;
 
 /// One self-test of a weights file: an input and the probabilities computed when it was saved.
 struct ModelTestCase {
@@ -30,7 +32,14 @@ struct LoadedModel {
   Model model;
   nlohmann::ordered_json features;     ///< the caller's feature configuration, as saved
   std::vector<ModelTestCase> tests;
-  std::string sha256;                  ///< hex digest of the tensor bytes
+  std::string sha256;                  ///< hex SHA-256 of the file's bytes before the trailer (v1: of the tensors)
+};
+
+/// How much load_model() checks.
+enum class Verify : std::uint8_t {
+  none,      ///< structure only
+  checksum,  ///< + the trailer's 64-bit checksum of the whole file and the self-test cases (fast)
+  sha256,    ///< + the SHA-256 of the whole file (csg tools' --verify)
 };
 
 /// Writes `model` to `path` atomically (temp file + rename). The outputs of `tests` are computed
@@ -39,12 +48,17 @@ void save_model(const std::string& path, const Model& model, const nlohmann::ord
                 const std::vector<GraphInput>& tests);
 
 /// Reads a weights file. Wrong magic or version -> Error(version); malformed -> Error(parse);
-/// a tensor of the wrong shape -> Error(invalid) naming it. With `verify`, recomputes the
-/// SHA-256 and re-runs the test cases: a mismatch -> Error(verify) with the case, the position
-/// and both values (tolerance 1e-4 relative + 1e-6 absolute, for other compilers / CPUs).
-LoadedModel load_model(const std::string& path, bool verify = true, const Limits& limits = {});
+/// a tensor of the wrong shape -> Error(invalid) naming it. With `verify` above none, a checksum
+/// or hash mismatch -> Error(verify) on `trailer`, and a self-test output that differs ->
+/// Error(verify) with the case, the position and both values (tolerance 1e-4 relative + 1e-6
+/// absolute, for other compilers / CPUs).
+LoadedModel load_model(const std::string& path, Verify verify = Verify::checksum, const Limits& limits = {});
 /// load_model() on the bytes of a weights file already in memory; `name` names it in errors.
-LoadedModel parse_model(std::string_view bytes, const std::string& name, bool verify = true, const Limits& limits = {});
+LoadedModel parse_model(std::string_view bytes, const std::string& name, Verify verify = Verify::checksum,
+                        const Limits& limits = {});
+
+/// The 64-bit checksum of the trailer (a fast non-cryptographic hash of `bytes`).
+std::uint64_t weights_checksum(std::string_view bytes) noexcept;
 
 /// Options of random_graph_input().
 struct RandomGraphOptions {

@@ -4,7 +4,9 @@
 /// object) — the scene's stationary items plus that target — labelled by Eq. 1, and the iTHOR
 /// room splits.
 
+#include <functional>
 #include <optional>
+#include <unordered_map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "csg/edge_rule.hpp"
 #include "csg/model/trainer.hpp"
 #include "csg/pipeline/features.hpp"
+#include "csg/pipeline/priors.hpp"
 #include "csg/scene.hpp"
 
 namespace csg {
@@ -37,6 +40,10 @@ struct ExampleOptions {
   /// Skip targets with no Eq. 1 link at all (nothing to learn; cannot happen with the nearest
   /// fallback on).
   bool skip_unlinked = true;
+  float weight = 1.0f;  ///< TrainingExample::weight of every example
+  /// The prior counts a scene's graphs leave out of their pair priors (one entry per prior
+  /// table, see FeatureBuilder::add_target); empty = none.
+  std::function<std::vector<const CooccurrenceTable*>(const Scene&)> exclude;
   int threads = 1;
 };
 
@@ -44,5 +51,31 @@ struct ExampleOptions {
 /// "<scene id>/<object id>". Deterministic for any `threads`.
 std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scenes, const FeatureBuilder& features,
                                                   const ExampleOptions& opts = {});
+
+/// Prior tables counted on named sets of training scenes, one table per set, keyed by the
+/// knowledge-base keys of FeatureBuilder::category_key. Each scene's own counts are kept, so
+/// that the training graphs of that scene (and of placements in it, "FloorPlan1/ep0/start" for
+/// "FloorPlan1") can leave them out: a training graph then sees the priors an unseen scene would.
+class PriorCounter {
+ public:
+  PriorCounter(const FeatureBuilder& keys, EdgeRuleOptions edges = {});
+  /// Counts `scenes` into the table `table` (created on first use; tables keep their first-use order).
+  void add(const std::string& table, const std::vector<Scene>& scenes, int threads = 1);
+  /// The tables counted so far.
+  PriorTables tables(double smoothing = 2.0) const;
+  /// For a scene of source `table`: one entry per table, its own counts in `table` (by the id up
+  /// to the first '/') or null.
+  std::vector<const CooccurrenceTable*> exclusion(const std::string& table, const Scene& scene) const;
+
+ private:
+  struct Source {
+    std::string name;
+    CooccurrenceTable all;
+    std::unordered_map<std::string, CooccurrenceTable> own;  // by base scene id
+  };
+  const FeatureBuilder* keys_;
+  EdgeRuleOptions edges_;
+  std::vector<Source> sources_;
+};
 
 }  // namespace csg

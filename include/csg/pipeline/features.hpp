@@ -8,6 +8,9 @@
 /// missing is fixed here and documented in docs/knowledge-format.md ("Fallbacks").
 
 #include <Eigen/Core>
+#include <array>
+#include <span>
+#include <utility>
 #include <cstdint>
 #include <memory>
 #include <mutex>
@@ -21,6 +24,9 @@
 #include "csg/graph.hpp"
 #include "csg/model/graph_input.hpp"
 #include "csg/model/model.hpp"
+#include "csg/pipeline/query.hpp"
+#include "csg/pipeline/priors.hpp"
+#include "csg/scene.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
 
@@ -43,6 +49,16 @@ enum class EdgeNumeric : std::uint8_t {
 const char* to_string(EdgeNumeric m) noexcept;
 bool parse_edge_numeric(std::string_view s, EdgeNumeric& out) noexcept;
 
+/// Map attributes of each stationary item (GraphInput::node_attributes; never of the target).
+enum class NodeAttributes : std::uint8_t {
+  none,  ///< A = 0
+  map,   ///< A = 11: log box size x, y, z (m); top and bottom height (m); log footprint area (m²);
+         ///< openable; room type one-hot (kitchen, living_room, bedroom, bathroom)
+};
+const char* to_string(NodeAttributes a) noexcept;
+bool parse_node_attributes(std::string_view s, NodeAttributes& out) noexcept;
+inline constexpr int kMapAttributes = 11;
+
 /// The feature configuration; recorded in the weights file so that inference builds the
 /// features the model was trained on.
 struct FeatureOptions {
@@ -51,23 +67,16 @@ struct FeatureOptions {
   /// Every text encoding (unit L2 norm) is multiplied by this, so that feature entries are of
   /// order 1 (√dim makes them unit variance) rather than 1/√dim; it speeds up training.
   float text_scale = 1.0f;
+  NodeAttributes attributes = NodeAttributes::none;
+  /// Standardisation of the raw attributes, (a − mean) / scale, measured on the training scenes
+  /// (FeatureBuilder::attribute_statistics); empty = identity.
+  std::vector<float> attribute_mean, attribute_scale;
+  /// Pair priors (GraphInput::pair_priors); null = none.
+  std::shared_ptr<const PriorTables> priors;
 
   nlohmann::ordered_json to_json() const;
   /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field.
   static FeatureOptions from_json(const nlohmann::json& j, const std::string& file);
-  bool operator==(const FeatureOptions&) const = default;
-};
-
-/// A target as the model sees it: a category and its location / usage texts, possibly refined
-/// by a free-form request (pipeline/target.hpp).
-struct TargetQuery {
-  std::string request;   ///< what the user asked ("the cup I left in the living room"), or the category
-  std::string category;  ///< knowledge-base key, or the normalised name when the KB lacks it
-  std::string location;  ///< location text (the KB's, refined by hints)
-  std::string usage;     ///< usage text
-  std::vector<std::string> room_hints;  ///< canonical room types named by the request
-  std::string matched_by;  ///< "category", "alias", "phrase", "embedding", "llm" or "unknown"
-  bool known = false;      ///< the category has a KB entry
 };
 
 /// The query for a plain category name (KB texts, or the name itself as the fallback text).
@@ -94,24 +103,40 @@ class FeatureBuilder {
   int edge_text_width() const noexcept;
   /// G: 0 or 4.
   int edge_numeric_width() const noexcept;
-  /// `base` with the three widths above filled in.
+  /// A: 0 or kMapAttributes.
+  int attribute_width() const noexcept;
+  /// P: the prior tables' width (0 without priors).
+  int prior_width() const noexcept;
+  /// `base` with the five widths above filled in.
   model::ModelConfig model_config(model::ModelConfig base = {}) const;
 
+  /// The key a category has in the knowledge base and the prior tables: its knowledge-base key,
+  /// or its normalised name when the knowledge base lacks it.
+  std::string category_key(std::string_view category) const;
   /// The feature row of a stationary item's category.
   Eigen::RowVectorXf node_feature(std::string_view category) const;
   /// The feature row of a target.
   Eigen::RowVectorXf target_feature(const TargetQuery& target) const;
 
-  /// The model input for `target` against the stationary items of `graph`: node rows in graph
-  /// order, scene edges as in the graph, one edge-table row per distinct category pair (scene
-  /// pairs first, then the target's pairs).
-  model::GraphInput build(const SceneGraph& graph, const TargetQuery& target) const;
+  /// The raw (unstandardised) map attributes of a stationary item of `scene`.
+  static std::array<float, kMapAttributes> raw_attributes(const Scene& scene, const Object& item);
+  /// Mean and scale (standard deviation, at least 1e-3) of the raw attributes over every
+  /// stationary item of `scenes`.
+  static std::pair<std::vector<float>, std::vector<float>> attribute_statistics(const std::vector<Scene>& scenes);
+
+  /// The model input for `target` against the stationary items of `graph` (built from `scene`):
+  /// node rows in graph order, scene edges as in the graph, one edge-table row per distinct
+  /// category pair (scene pairs first, then the target's pairs). `exclude`: see add_target().
+  model::GraphInput build(const Scene& scene, const SceneGraph& graph, const TargetQuery& target,
+                          std::span<const CooccurrenceTable* const> exclude = {}) const;
   /// The scene part only (target fields empty): for model::BasicModel::prepare_scene().
-  model::GraphInput build_scene(const SceneGraph& graph) const;
-  /// Appends the target's edge-table rows to `scene` (built by build_scene() from `graph`) and
-  /// returns the N row indices (target_edge_feature) and fills `target_row`.
-  std::vector<std::int32_t> add_target(const SceneGraph& graph, const TargetQuery& target,
-                                       model::GraphInput& scene, Eigen::RowVectorXf& target_row) const;
+  model::GraphInput build_scene(const Scene& scene, const SceneGraph& graph) const;
+  /// The target part against `scene_in` (built by build_scene() from `graph`): appends the
+  /// target's edge-table rows to `scene_in` and returns the target row, its N edge rows and its
+  /// pair priors. `exclude` (one entry per prior table, each null or counts to subtract) leaves a
+  /// training scene's own counts out of its priors (PriorTables::features).
+  model::TargetInput add_target(const SceneGraph& graph, const TargetQuery& target, model::GraphInput& scene_in,
+                                std::span<const CooccurrenceTable* const> exclude = {}) const;
 
   FeatureStats stats() const;
   const text::KnowledgeBase& knowledge_base() const noexcept { return *kb_; }

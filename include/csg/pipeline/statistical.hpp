@@ -17,6 +17,7 @@
 /// Category names are compared after text::normalize_name().
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -58,12 +59,20 @@ class CooccurrenceTable {
  public:
   /// Adds one scene: builds its graph with `opts` and counts every (movable, stationary) pair.
   void add_scene(const Scene& scene, const EdgeRuleOptions& opts = {}, const Limits& limits = {});
+  /// The same with the scene's graph already built and the categories mapped to table keys by
+  /// `key` (e.g. knowledge-base keys), which must return normalised names.
+  void add_scene(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts,
+                 const std::function<std::string(std::string_view)>& key);
   /// Adds one pair observation directly (names are normalised here).
   void add(std::string_view target_category, std::string_view item_category, bool linked);
   /// Adds every count of `other`.
   void merge(const CooccurrenceTable& other);
 
   const std::map<std::string, TargetCounts>& targets() const noexcept { return targets_; }
+  /// The counts of a target category (normalised name), or nullptr.
+  const TargetCounts* find_target(const std::string& normalized) const;
+  /// The counts of a (target, item) pair (normalised names), or nullptr.
+  const PairCount* find_pair(const std::string& target, const std::string& item) const;
   const PairCount& overall() const noexcept { return overall_; }
   std::size_t scenes() const noexcept { return scenes_; }
   const EdgeRuleOptions& edge_rule() const noexcept { return rule_; }

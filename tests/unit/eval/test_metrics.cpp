@@ -2,6 +2,8 @@
 // the tie-aware top-k hit against an enumeration of every tie-breaking order.
 #include <gtest/gtest.h>
 
+#include "csg/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -92,9 +94,9 @@ TEST(LinkMetrics, FewerNodesThanK) {
 }
 
 TEST(LinkMetrics, RejectsMismatchedOrNonFiniteInput) {
-  EXPECT_THROW(link_metrics(Scores{0.1, 0.2}, Truth{1}), std::invalid_argument);
-  EXPECT_THROW(link_metrics(Scores{std::nan("")}, Truth{1}), std::invalid_argument);
-  EXPECT_THROW(auroc(Scores{0.1, INFINITY}, Truth{1, 0}), std::invalid_argument);
+  EXPECT_THROW(link_metrics(Scores{0.1, 0.2}, Truth{1}), csg::Error);
+  EXPECT_THROW(link_metrics(Scores{std::nan("")}, Truth{1}), csg::Error);
+  EXPECT_THROW(auroc(Scores{0.1, INFINITY}, Truth{1, 0}), csg::Error);
 }
 
 // Pr(pos > neg) + ½ Pr(pos = neg) over every (positive, negative) pair.

@@ -58,8 +58,16 @@ TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
   c.node_features = 300;
   c.edge_text_features = 200;
   c.edge_numeric_features = 2;
-  for (TargetFlow flow : {TargetFlow::into_target, TargetFlow::both_ways}) {
+  // The paper's model, and one with every option beyond it (the shipped kind).
+  for (int variant = 0; variant < 4; ++variant) {
+    const TargetFlow flow = variant % 2 ? TargetFlow::both_ways : TargetFlow::into_target;
     c.flow = flow;
+    if (variant >= 2) {
+      c.node_attributes = 11;
+      c.pair_priors = 6;
+      c.prior_use = kPriorTargetEdge | kPriorHead | kPriorLogit;
+      c.bilinear_rank = 32;
+    }
     Model m(c);
     m.init_random(1);
     RandomGraphOptions o;
@@ -68,12 +76,13 @@ TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
     const GraphInput big = random_graph_input(c, o, 1);
     o.num_nodes = 50;
     const GraphInput mid = random_graph_input(c, o, 2);
+    const TargetInput tmid = target_input(mid);
     Workspace<float> ws;
     m.forward(big, ws);  // warm-up at the largest size
     SceneCache<float> cache;
     if (flow == TargetFlow::into_target) {
       m.prepare_scene(mid, cache);
-      m.forward_target(cache, mid.target_features, mid.target_edge_feature, ws);
+      m.forward_target(cache, tmid, ws);
     }
     g_allocs = 0;
     g_counting = true;
@@ -82,7 +91,7 @@ TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
       sink += m.forward(mid, ws)[0];
       sink += m.forward(big, ws)[0];
       if (flow == TargetFlow::into_target)
-        sink += m.forward_target(cache, mid.target_features, mid.target_edge_feature, ws)[0];
+        sink += m.forward_target(cache, tmid, ws)[0];
     }
     g_counting = false;
     std::string where;
@@ -91,7 +100,8 @@ TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
       std::snprintf(buf, sizeof buf, " %lx", static_cast<unsigned long>(reinterpret_cast<char*>(g_where[k]) - reinterpret_cast<char*>(&note)));
       where += buf;
     }
-    EXPECT_EQ(g_allocs.load(), 0) << "flow " << to_string(flow) << " (sink " << sink << "), callers:" << where;
+    EXPECT_EQ(g_allocs.load(), 0) << "flow " << to_string(flow) << ", variant " << variant << " (sink " << sink
+                                  << "), callers:" << where;
   }
 #ifndef CSG_COUNT_MALLOC
   GTEST_LOG_(INFO) << "malloc not counted in this build (sanitizer or non-glibc); operator new only";

@@ -21,13 +21,28 @@ struct GradCase {
   TargetFlow flow;
   int G;
   double pos_weight;
+  // beyond the paper
+  int attributes = 0, priors = 0;
+  std::uint8_t prior_use = kPriorNone;
+  int bilinear = 0, gat_layers = 2;
+  double listwise = 0.0;
 };
+
+ModelConfig config_of(const GradCase& gc) {
+  ModelConfig cfg = csg::test::gradient_config(gc.beta, gc.flow, gc.G);
+  cfg.node_attributes = gc.attributes;
+  cfg.pair_priors = gc.priors;
+  cfg.prior_use = gc.prior_use;
+  cfg.bilinear_rank = gc.bilinear;
+  cfg.gat_layers = gc.gat_layers;
+  return cfg;
+}
 
 class GradientCheck : public ::testing::TestWithParam<GradCase> {};
 
 TEST_P(GradientCheck, EveryTensorMatchesFiniteDifferences) {
   const GradCase gc = GetParam();
-  const ModelConfig cfg = csg::test::gradient_config(gc.beta, gc.flow, gc.G);
+  const ModelConfig cfg = config_of(gc);
   BasicModel<double> m(cfg);
   m.init_random(21);
   RandomGraphOptions o;
@@ -37,18 +52,28 @@ TEST_P(GradientCheck, EveryTensorMatchesFiniteDifferences) {
   const auto y = csg::test::random_labels(7, 3);
   Workspace<double> ws;
   std::vector<double> grad(m.num_parameters(), 0.0);
-  const double loss = loss_and_gradient(m, in, y, gc.pos_weight, ws, grad);
-  // Eq. 4 from the probabilities, independently of the logit-based formula.
+  const LossOptions lo{gc.pos_weight, 1.0, gc.listwise};
+  const double loss = loss_and_gradient(m, in, y, lo, ws, grad);
+  // Eq. 4 from the probabilities (and the listwise term from a softmax of the logits),
+  // independently of the logit-based formulas.
   const auto p = m.forward(in, ws);
   double want = 0;
   for (std::size_t i = 0; i < y.size(); ++i)
     want -= gc.pos_weight * y[i] * std::log(p[i]) + (1 - y[i]) * std::log(1 - p[i]);
-  EXPECT_NEAR(loss, want / 7.0, 1e-12);
+  want /= 7.0;
+  if (gc.listwise > 0) {
+    const auto z = m.last_logits(ws);
+    double se = 0, ysum = 0, ce = 0;
+    for (std::size_t i = 0; i < y.size(); ++i) se += std::exp(z[i]), ysum += y[i];
+    for (std::size_t i = 0; i < y.size(); ++i) ce -= y[i] / ysum * std::log(std::exp(z[i]) / se);
+    want += gc.listwise * ce;
+  }
+  EXPECT_NEAR(loss, want, 1e-12);
 
   auto params = m.parameters();
   auto loss_at = [&] {
     std::vector<double> scratch(m.num_parameters(), 0.0);
-    return loss_and_gradient(m, in, y, gc.pos_weight, ws, scratch);
+    return loss_and_gradient(m, in, y, lo, ws, scratch);
   };
   const double h = 1e-6;
   for (const auto& t : m.tensors()) {
@@ -75,11 +100,20 @@ TEST_P(GradientCheck, EveryTensorMatchesFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Model, GradientCheck,
-                         ::testing::Values(GradCase{false, TargetFlow::into_target, 0, 1.0},
-                                           GradCase{true, TargetFlow::into_target, 2, 2.5},
-                                           GradCase{false, TargetFlow::both_ways, 2, 1.0},
-                                           GradCase{true, TargetFlow::both_ways, 0, 3.0}));
+INSTANTIATE_TEST_SUITE_P(
+    Model, GradientCheck,
+    ::testing::Values(GradCase{false, TargetFlow::into_target, 0, 1.0}, GradCase{true, TargetFlow::into_target, 2, 2.5},
+                      GradCase{false, TargetFlow::both_ways, 2, 1.0}, GradCase{true, TargetFlow::both_ways, 0, 3.0},
+                      // every option beyond the paper, each prior use alone and all together
+                      GradCase{false, TargetFlow::both_ways, 2, 1.5, 3, 6, kPriorNodeInput},
+                      GradCase{false, TargetFlow::both_ways, 2, 1.5, 0, 6, kPriorTargetEdge},
+                      GradCase{true, TargetFlow::into_target, 2, 1.5, 0, 3, kPriorTargetEdge | kPriorHead},
+                      GradCase{false, TargetFlow::both_ways, 0, 1.0, 2, 6, kPriorLogit, 0, 2, 0.7},
+                      GradCase{true, TargetFlow::both_ways, 2, 2.0, 3, 6,
+                               kPriorNodeInput | kPriorTargetEdge | kPriorHead | kPriorLogit, 4, 2, 0.5},
+                      GradCase{false, TargetFlow::both_ways, 2, 1.0, 2, 0, kPriorNone, 3, 0, 0.0},
+                      GradCase{false, TargetFlow::into_target, 2, 1.0, 0, 0, kPriorNone, 0, 1, 1.0},
+                      GradCase{false, TargetFlow::both_ways, 2, 1.0, 1, 3, kPriorHead, 2, 3, 0.0}));
 
 TEST(Backward, GradientAccumulates) {
   const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
@@ -90,12 +124,12 @@ TEST(Backward, GradientAccumulates) {
   const auto y = csg::test::random_labels(in.num_nodes(), 1);
   Workspace<double> ws;
   std::vector<double> g1(m.num_parameters(), 0.0), g2(m.num_parameters(), 0.0);
-  loss_and_gradient(m, in, y, 1.0, ws, g1);
-  loss_and_gradient(m, in, y, 1.0, ws, g2);
-  loss_and_gradient(m, in, y, 1.0, ws, g2);
+  loss_and_gradient(m, in, y, LossOptions{}, ws, g1);
+  loss_and_gradient(m, in, y, LossOptions{}, ws, g2);
+  loss_and_gradient(m, in, y, LossOptions{}, ws, g2);
   for (std::size_t i = 0; i < g1.size(); ++i) ASSERT_NEAR(g2[i], 2 * g1[i], 1e-12);
   std::vector<double> wrong(3);
-  EXPECT_THROW(loss_and_gradient(m, in, y, 1.0, ws, std::span<double>(wrong)), csg::Error);
+  EXPECT_THROW(loss_and_gradient(m, in, y, LossOptions{}, ws, std::span<double>(wrong)), csg::Error);
 }
 
 TEST(Adam, FirstStepIsLearningRateTimesSign) {
@@ -127,7 +161,7 @@ TEST(Training, ShortRunLowersTheLoss) {
   auto epoch = [&](bool update) {
     std::fill(grad.begin(), grad.end(), 0.0f);
     float total = 0;
-    for (std::size_t k = 0; k < graphs.size(); ++k) total += loss_and_gradient(m, graphs[k], labels[k], 1.0f, ws, std::span<float>(grad));
+    for (std::size_t k = 0; k < graphs.size(); ++k) total += loss_and_gradient(m, graphs[k], labels[k], LossOptions{}, ws, std::span<float>(grad));
     if (update) {
       for (auto& gi : grad) gi /= static_cast<float>(graphs.size());
       opt.step(m.parameters(), grad);

@@ -247,9 +247,10 @@ TEST(Model, SceneCacheEqualsFullForward) {
       const GraphInput other = random_graph_input(cfg, o, 50 + t);
       in.target_features = other.target_features;
       in.target_edge_feature = other.target_edge_feature;
+      in.pair_priors = other.pair_priors;
       const auto full = m.forward(in, w1);
       const std::vector<float> a(full.begin(), full.end());
-      const auto fast = m.forward_target(cache, in.target_features, in.target_edge_feature, w2);
+      const auto fast = m.forward_target(cache, target_input(in), w2);
       ASSERT_EQ(fast.size(), a.size());
       for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(fast[i], a[i], 1e-6) << "target " << t << " node " << i;
     }
@@ -273,7 +274,7 @@ TEST(Model, SceneCacheFromASceneOnlyInput) {
   Workspace<float> w1, w2;
   const auto a = m.forward(full, w1);
   const std::vector<float> want(a.begin(), a.end());
-  const auto fast = m.forward_target(cache, full.target_features, full.target_edge_feature, w2);
+  const auto fast = m.forward_target(cache, target_input(full), w2);
   ASSERT_EQ(fast.size(), want.size());
   for (std::size_t i = 0; i < want.size(); ++i) EXPECT_NEAR(fast[i], want[i], 1e-6) << "node " << i;
 }

@@ -22,6 +22,7 @@ struct DropCase {
   bool beta;
   TargetFlow flow;
   int G;
+  float context = 0.0f;  // context dropout; the seed below keeps v* (a dropped v* has no gradient to check)
 };
 
 class DropoutGradient : public ::testing::TestWithParam<DropCase> {};
@@ -36,18 +37,18 @@ TEST_P(DropoutGradient, ExactForTheDrawnMasks) {
   o.scale = 1.5f;
   const GraphInput in = random_graph_input(cfg, o, 9);
   const auto y = csg::test::random_labels(7, 4);
-  const TrainingNoise noise{12345, 0.3f, 0.25f};
+  const TrainingNoise noise{12345, 0.3f, 0.25f, 0.2f, dc.context};
   Workspace<double> ws;
   const auto p0 = m.forward(in, ws);
   const std::vector<double> p_before(p0.begin(), p0.end());
 
   std::vector<double> grad(m.num_parameters(), 0.0), plain(m.num_parameters(), 0.0);
-  const double loss = loss_and_gradient(m, in, y, 1.5, ws, grad, noise);
-  const double plain_loss = loss_and_gradient(m, in, y, 1.5, ws, plain);
+  const double loss = loss_and_gradient(m, in, y, LossOptions{1.5}, ws, grad, noise);
+  const double plain_loss = loss_and_gradient(m, in, y, LossOptions{1.5}, ws, plain);
   EXPECT_GT(std::abs(loss - plain_loss), 1e-6) << "dropout changed nothing";
   std::vector<double> scratch(m.num_parameters(), 0.0);
-  EXPECT_EQ(loss_and_gradient(m, in, y, 1.5, ws, scratch, noise), loss) << "same seed, same masks";
-  EXPECT_NE(loss_and_gradient(m, in, y, 1.5, ws, scratch, TrainingNoise{12346, 0.3f, 0.25f}), loss);
+  EXPECT_EQ(loss_and_gradient(m, in, y, LossOptions{1.5}, ws, scratch, noise), loss) << "same seed, same masks";
+  EXPECT_NE(loss_and_gradient(m, in, y, LossOptions{1.5}, ws, scratch, TrainingNoise{12346, 0.3f, 0.25f, 0.2f, dc.context}), loss);
 
   // Inference after a noisy step is the plain model again.
   const auto p_after = m.forward(in, ws);
@@ -56,7 +57,7 @@ TEST_P(DropoutGradient, ExactForTheDrawnMasks) {
   auto params = m.parameters();
   auto loss_at = [&] {
     std::fill(scratch.begin(), scratch.end(), 0.0);
-    return loss_and_gradient(m, in, y, 1.5, ws, scratch, noise);
+    return loss_and_gradient(m, in, y, LossOptions{1.5}, ws, scratch, noise);
   };
   const double h = 1e-6;
   int differs = 0;
@@ -84,10 +85,11 @@ TEST_P(DropoutGradient, ExactForTheDrawnMasks) {
 INSTANTIATE_TEST_SUITE_P(Model, DropoutGradient,
                          ::testing::Values(DropCase{false, TargetFlow::into_target, 0},
                                            DropCase{true, TargetFlow::into_target, 2},
-                                           DropCase{true, TargetFlow::both_ways, 2}));
+                                           DropCase{true, TargetFlow::both_ways, 2},
+                                           DropCase{false, TargetFlow::both_ways, 2, 0.5f}));
 
 TEST(Dropout, FullFeatureDropoutLeavesOnlyTheHeadBiases) {
-  // With every input feature and v* dropped, every scene node's logit is
+  // With every input feature and v* dropped (input and feature dropout), every scene node's logit is
   // w2 . ReLU(b1) + b2 whatever the graph, computed here by hand.
   const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
   BasicModel<double> m(cfg);
@@ -110,7 +112,17 @@ TEST(Dropout, FullFeatureDropoutLeavesOnlyTheHeadBiases) {
   Workspace<double> ws;
   std::vector<double> grad(m.num_parameters(), 0.0);
   const float almost_one = std::nextafter(1.0f, 0.0f);
-  EXPECT_NEAR(loss_and_gradient(m, in, y, 1.0, ws, grad, TrainingNoise{77, 0.0f, almost_one}), want, 1e-12);
+  EXPECT_NEAR(loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{77, 0.0f, almost_one, almost_one}), want,
+              1e-12);
+  // Context dropout of the whole v* (this seed drops it) with input dropout does the same.
+  std::vector<double> g2(m.num_parameters(), 0.0);
+  for (std::uint64_t seed = 1;; ++seed) {
+    TrainingNoise n{seed, 0.0f, 0.0f, almost_one, 0.5f};
+    std::vector<double> probe(m.num_parameters(), 0.0);
+    const double l = loss_and_gradient(m, in, y, LossOptions{}, ws, probe, n);
+    if (std::abs(l - want) < 1e-12) break;  // v* dropped for this seed
+    ASSERT_LT(seed, 64u) << "context dropout 0.5 never dropped v* in 64 seeds";
+  }
 }
 
 TEST(Dropout, RejectsBadRates) {
@@ -121,12 +133,14 @@ TEST(Dropout, RejectsBadRates) {
   Workspace<float> ws;
   std::vector<float> grad(m.num_parameters());
   try {
-    loss_and_gradient(m, in, y, 1.0f, ws, grad, TrainingNoise{1, 1.0f, 0.0f});
+    loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{1, 1.0f, 0.0f});
     FAIL() << "no error";
   } catch (const csg::Error& e) {
     EXPECT_EQ(e.field(), "attention_dropout");
   }
-  EXPECT_THROW(loss_and_gradient(m, in, y, 1.0f, ws, grad, TrainingNoise{1, 0.0f, std::nanf("")}), csg::Error);
+  EXPECT_THROW(loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{1, 0.0f, std::nanf("")}), csg::Error);
+  EXPECT_THROW(loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{1, 0.0f, 0.0f, 0.0f, 1.0f}), csg::Error);
+  EXPECT_THROW(loss_and_gradient(m, in, y, LossOptions{-1.0}, ws, grad), csg::Error);
 }
 
 /// A learnable task: node i is linked iff its first feature is positive and the target's
@@ -152,23 +166,30 @@ TEST(Trainer, LearnsALearnableTask) {
   Model m(cfg);
   m.init_random(3);
   const auto tr = learnable(cfg, 96, 10, 100), va = learnable(cfg, 16, 10, 900);
-  const LinkMetrics before = evaluate_links(m, va, 1.0f);
+  const SetFigures before = evaluate_set(m, va, LossOptions{});
   TrainOptions o;
   o.epochs = 60;
   o.batch_size = 8;
   o.lr = 1e-2;
+  o.schedule = Schedule::constant;
   o.pos_weight = 1.0f;
   o.patience = 0;
   o.attention_dropout = 0.05f;
   o.feature_dropout = 0.05f;
+  o.calibrate = false;
   const TrainResult r = train(m, tr, va, o);
   ASSERT_EQ(r.history.size(), 60u);
   EXPECT_LT(r.history.back().train_loss, 0.5 * r.history.front().train_loss);
-  const LinkMetrics after = evaluate_links(m, va, 1.0f);
+  const SetFigures after = evaluate_set(m, va, LossOptions{});
   EXPECT_LT(after.loss, 0.6 * before.loss) << "before " << before.loss << " after " << after.loss;
   // About half the nodes are linked: predicting every link gives F1 ~ 0.67.
-  EXPECT_GT(after.f1, 0.85) << "recall " << after.recall << " precision " << after.precision;
-  EXPECT_EQ(after.graphs, 16u);
+  EXPECT_GT(after.links.f1.mean(), 0.85) << "recall " << after.links.recall.mean();
+  EXPECT_GT(after.links.top1.mean(), 0.9);
+  EXPECT_EQ(after.links.graphs, 16u);
+  // The per-epoch records carry the training-set figures too, and learning shows there.
+  EXPECT_GT(r.history.back().train.links.top1.mean(), r.history.front().train.links.top1.mean() - 1e-9);
+  EXPECT_GT(r.history.back().graphs_per_second, 0.0);
+  EXPECT_GT(r.history.front().grad_norm, 0.0);
 }
 
 TEST(Trainer, SameSeedSameModelForOneAndTwoThreads) {
@@ -185,6 +206,10 @@ TEST(Trainer, SameSeedSameModelForOneAndTwoThreads) {
     o.patience = 0;
     o.attention_dropout = 0.2f;
     o.feature_dropout = 0.2f;
+    o.context_dropout = 0.3f;
+    o.ema = 0.9;
+    o.weight_decay = 0.01;
+    o.listwise_weight = 0.5;
     const TrainResult r = train(m, tr, va, o);
     return std::make_pair(std::vector<float>(m.parameters().begin(), m.parameters().end()), r.history.back().val.loss);
   };
@@ -213,11 +238,13 @@ TEST(Trainer, EarlyStoppingRestoresTheBestEpoch) {
   o.lr = 1e-2;
   o.pos_weight = 1.0f;
   o.patience = 3;
-  o.select = SelectBy::loss;
+  o.select = "loss";
+  o.schedule = Schedule::constant;
+  o.calibrate = false;
   int calls = 0;
   o.progress = [&](const TrainProgress& p) {
     ++calls;
-    EXPECT_EQ(p.epoch, calls);
+    EXPECT_EQ(p.record->epoch, calls);
     EXPECT_EQ(p.max_epochs, 50);
   };
   const TrainResult r = train(m, tr, va, o);
@@ -229,9 +256,9 @@ TEST(Trainer, EarlyStoppingRestoresTheBestEpoch) {
     if (r.history[e].val.loss < r.history[argmin].val.loss) argmin = e;
   EXPECT_EQ(r.best_epoch, static_cast<int>(argmin) + 1);
   // The model now holds the best epoch's parameters: re-evaluating gives its recorded figures.
-  const LinkMetrics now = evaluate_links(m, va, r.pos_weight);
+  const SetFigures now = evaluate_set(m, va, LossOptions{r.pos_weight});
   EXPECT_DOUBLE_EQ(now.loss, r.history[argmin].val.loss);
-  EXPECT_DOUBLE_EQ(now.f1, r.best.f1);
+  EXPECT_DOUBLE_EQ(now.links.f1.mean(), r.best.links.f1.mean());
   EXPECT_LT(now.loss, r.history.back().val.loss);
 }
 
@@ -243,18 +270,26 @@ TEST(Trainer, MetricsOfAConstantModel) {
   auto make = [&](std::vector<float> y) {
     RandomGraphOptions o;
     o.num_nodes = static_cast<int>(y.size());
-    TrainingExample ex{random_graph_input(cfg, o, y.size()), std::move(y), ""};
+    TrainingExample ex{random_graph_input(cfg, o, y.size()), std::move(y), "", 1.0f};
     return ex;
   };
   const std::vector<TrainingExample> ex = {make({1, 0, 0, 0}), make({1, 1}), make({0, 0, 0})};
-  const LinkMetrics r = evaluate_links(m, ex, 1.0f, 2);
+  const SetFigures f = evaluate_set(m, ex, LossOptions{}, 2);
+  const auto& r = f.links;
   EXPECT_EQ(r.graphs, 3u);
-  EXPECT_EQ(r.scored, 2u);
-  EXPECT_NEAR(r.recall, 1.0, 1e-12);
-  EXPECT_NEAR(r.precision, (0.25 + 1.0) / 2, 1e-12);
-  EXPECT_NEAR(r.f1, (0.4 + 1.0) / 2, 1e-12);
+  EXPECT_EQ(r.graphs_without_positives, 1u);
+  EXPECT_NEAR(r.recall.mean(), 1.0, 1e-12);
+  EXPECT_NEAR(r.precision.mean(), (0.25 + 1.0) / 2, 1e-12);
+  EXPECT_NEAR(r.f1.mean(), (0.4 + 1.0) / 2, 1e-12);
+  // Constant scores: top-1 is the chance of drawing a link, 1/4 and 1; AUROC ½ where defined.
+  EXPECT_NEAR(r.top1.mean(), (0.25 + 1.0) / 2, 1e-12);
+  EXPECT_NEAR(r.auroc.mean(), 0.5, 1e-12);
+  EXPECT_EQ(r.auroc.count, 1u);
+  // Brier over the 9 items: 3 links at (0.25)², 6 non-links at (0.75)².
+  EXPECT_NEAR(r.calibration.brier(), (3 * 0.0625 + 6 * 0.5625) / 9, 1e-6);
+  EXPECT_NEAR(r.calibration.ece(), std::abs(0.75 - 3.0 / 9), 1e-6);
   const double l1 = std::log(4.0 / 3.0), l0 = std::log(4.0);
-  EXPECT_NEAR(r.loss, ((l1 + 3 * l0) / 4 + l1 + l0) / 3, 1e-6);
+  EXPECT_NEAR(f.loss, ((l1 + 3 * l0) / 4 + l1 + l0) / 3, 1e-6);
   // Auto weight: 6 negatives / 3 positives -> sqrt(2).
   EXPECT_NEAR(auto_pos_weight(ex), std::sqrt(2.0f), 1e-6);
 }
@@ -280,6 +315,18 @@ TEST(Trainer, RejectsBadInputBeforeTraining) {
   o = TrainOptions{};
   o.feature_dropout = 1.0f;
   EXPECT_EQ(field_of(tr, o), "feature_dropout");
+  o = TrainOptions{};
+  o.select = "precision@7";
+  EXPECT_EQ(field_of(tr, o), "select");
+  o = TrainOptions{};
+  o.ema = 1.0;
+  EXPECT_EQ(field_of(tr, o), "ema");
+  o = TrainOptions{};
+  o.bce_weight = 0.0;
+  EXPECT_EQ(field_of(tr, o), "bce_weight");
+  tr[0].weight = -1.0f;
+  EXPECT_EQ(field_of(tr, TrainOptions{}), "train[0].weight");
+  tr[0].weight = 1.0f;
   tr[1].labels.pop_back();
   EXPECT_EQ(field_of(tr, TrainOptions{}), "train[1].labels");
   tr[1].labels.push_back(2.0f);
@@ -291,13 +338,16 @@ TEST(Trainer, RejectsBadInputBeforeTraining) {
 }
 
 TEST(Trainer, ProgressPrinterWritesOneLine) {
+  EpochRecord rec;
+  rec.epoch = 3;
+  rec.lr = 1e-3;
+  rec.train.loss = 0.5;
+  rec.val.links.graphs = 4;
+  rec.val.links.f1.add(0.625);
+  rec.improved = true;
   TrainProgress p;
-  p.epoch = 3;
+  p.record = &rec;
   p.max_epochs = 60;
-  p.train_loss = 0.5;
-  p.val.graphs = 4;
-  p.val.f1 = 0.625;
-  p.improved = true;
   p.elapsed_s = 12.0;
   p.remaining_s = 245.0;
   ::testing::internal::CaptureStderr();
@@ -307,6 +357,38 @@ TEST(Trainer, ProgressPrinterWritesOneLine) {
   EXPECT_NE(s.find("F1 0.625 *"), std::string::npos) << s;
   EXPECT_NE(s.find("4m05s left"), std::string::npos) << s;
   EXPECT_EQ(std::count(s.begin(), s.end(), '\n'), 1);
+  // The JSON Lines record of the same epoch.
+  const auto j = rec.to_json();
+  EXPECT_EQ(j["epoch"], 3);
+  EXPECT_DOUBLE_EQ(j["val"]["f1"].get<double>(), 0.625);
+  EXPECT_TRUE(j["val"]["top1"].is_null());
+}
+
+TEST(Trainer, CalibrationFitRecoversAKnownScaling) {
+  // Labels drawn with p = σ(0.5·z − 1) from a model's own logits z: the fit must find the map.
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
+  Model m(cfg);
+  m.init_random(17);
+  std::mt19937_64 rng(5);
+  std::vector<TrainingExample> ex;
+  Workspace<float> ws;
+  for (int k = 0; k < 400; ++k) {
+    RandomGraphOptions o;
+    o.num_nodes = 12;
+    o.scale = 3.0f;
+    TrainingExample e;
+    e.input = random_graph_input(cfg, o, 1000 + static_cast<std::uint64_t>(k));
+    m.forward(e.input, ws);
+    const auto z = m.last_logits(ws);
+    for (const float zi : z) {
+      const double p = 1 / (1 + std::exp(-(0.5 * zi - 1.0)));
+      e.labels.push_back(static_cast<double>(rng() >> 11) * 0x1.0p-53 < p ? 1.0f : 0.0f);
+    }
+    ex.push_back(std::move(e));
+  }
+  const Calibration c = fit_calibration(m, ex, 2);
+  EXPECT_NEAR(c.scale, 0.5, 0.1);
+  EXPECT_NEAR(c.bias, -1.0, 0.15);
 }
 
 }  // namespace

@@ -25,7 +25,28 @@ ModelConfig cfg() {
   c.mlp_hidden = 5;
   c.beta = true;
   c.flow = TargetFlow::both_ways;
+  // every option beyond the paper, so that the file carries them all
+  c.node_attributes = 2;
+  c.pair_priors = 3;
+  c.prior_use = kPriorTargetEdge | kPriorLogit;
+  c.bilinear_rank = 2;
+  c.gat_layers = 1;
   return c;
+}
+
+constexpr std::size_t kTrailer = 48;
+
+/// Recomputes the trailer of a version-2 file after a deliberate edit.
+void reseal(std::string& file) {
+  std::string body = file.substr(0, file.size() - kTrailer);
+  const std::uint64_t c = weights_checksum(body);
+  csg::Sha256 sha;
+  sha.update(body);
+  const auto d = sha.finish();
+  std::string tr = file.substr(file.size() - kTrailer, 8);
+  for (int i = 0; i < 8; ++i) tr += static_cast<char>((c >> (8 * i)) & 0xff);
+  tr.append(reinterpret_cast<const char*>(d.data()), d.size());
+  file = body + tr;
 }
 
 std::vector<GraphInput> cases() {
@@ -47,7 +68,7 @@ void spit(const std::string& p, const std::string& s) {
   f << s;
 }
 
-csg::ErrorCode code_of(const std::string& path, bool verify = true, std::string* field = nullptr) {
+csg::ErrorCode code_of(const std::string& path, Verify verify = Verify::sha256, std::string* field = nullptr) {
   try {
     load_model(path, verify);
   } catch (const csg::Error& e) {
@@ -84,10 +105,64 @@ TEST(WeightsFile, RoundTripAndSelfTest) {
   const auto p = m.forward(lm.tests[2].input, w);
   ASSERT_EQ(p.size(), lm.tests[2].expected.size());
   for (std::size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p[i], lm.tests[2].expected[i]);
-  // The hash is the SHA-256 of the last data_bytes bytes of the file.
+  // The trailer: a tag, the checksum and the SHA-256 of every byte before it.
   const std::string bytes = slurp(path);
-  EXPECT_EQ(lm.sha256, csg::sha256_hex(bytes.substr(bytes.size() - m.num_parameters() * 4)));
+  const std::string body = bytes.substr(0, bytes.size() - kTrailer);
+  EXPECT_EQ(bytes.substr(body.size(), 8), "csgm-end");
+  EXPECT_EQ(lm.sha256, csg::sha256_hex(body));
   EXPECT_EQ(std::memcmp(bytes.data(), "csg-model\n\x1a", 12), 0);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[12]), kWeightsFormatVersion);
+  // A calibration survives the round trip.
+  m.set_calibration({0.8, -0.25});
+  save_model(path, m, feats, cases());
+  EXPECT_EQ(load_model(path).model.calibration(), (Calibration{0.8, -0.25}));
+}
+
+TEST(WeightsFile, ReadsVersionOneFiles) {
+  // A version-1 file written by hand from its documented layout: the paper architecture, no
+  // trailer, the SHA-256 of the tensor bytes in the header.
+  TempDir dir;
+  const std::string path = (dir / "v1.csgmodel").string();
+  ModelConfig c = paper_config(6, 4, 1, TargetFlow::into_target);
+  c.gat_heads = 2, c.gat_channels = 3, c.tc_heads = 2, c.tc_channels = 3, c.mlp_hidden = 5;
+  Model m(c);
+  m.init_random(3);
+  std::string data(m.num_parameters() * 4, '\0');
+  std::memcpy(data.data(), m.parameters().data(), data.size());  // little-endian host
+  nlohmann::ordered_json h;
+  h["format"] = "csg-model";
+  h["version"] = 1;
+  h["architecture"] = {{"model", "CSG-TL"}, {"node_features", 6}, {"edge_text_features", 4}, {"edge_numeric_features", 1},
+                       {"gat", {{"layers", 2}, {"heads", 2}, {"channels", 3}, {"concat", true}, {"negative_slope", 0.2},
+                                {"self_loops", true}, {"activation", "elu"}}},
+                       {"transformer", {{"heads", 2}, {"channels", 3}, {"concat", true}, {"root_weight", true},
+                                        {"beta", false}, {"activation", "none"}}},
+                       {"head", {{"hidden", 5}, {"activation", "relu"}, {"output", "sigmoid"}}},
+                       {"target_flow", "into_target"}};
+  h["features"] = nlohmann::ordered_json::object();
+  nlohmann::ordered_json tensors = nlohmann::ordered_json::array();
+  for (const auto& t : m.tensors())
+    tensors.push_back({{"name", t.name}, {"dtype", "float32"}, {"shape", {t.rows, t.cols}}, {"offset", t.offset * 4}});
+  h["tensors"] = tensors;
+  h["data_bytes"] = data.size();
+  h["sha256"] = csg::sha256_hex(data);
+  h["test_cases"] = nlohmann::ordered_json::array();
+  const std::string header = h.dump();
+  std::string file = std::string("csg-model\n\x1a", 12);
+  for (int i = 0; i < 4; ++i) file += static_cast<char>((1u >> (8 * i)) & 0xff);
+  for (int i = 0; i < 8; ++i) file += static_cast<char>((header.size() >> (8 * i)) & 0xff);
+  file += header;
+  file.append((64 - file.size() % 64) % 64, '\0');
+  file += data;
+  spit(path, file);
+  const LoadedModel lm = load_model(path, Verify::sha256);
+  EXPECT_EQ(lm.model.config(), c);
+  for (std::size_t i = 0; i < m.num_parameters(); ++i) ASSERT_EQ(lm.model.parameters()[i], m.parameters()[i]);
+  file[file.size() - 3] ^= 0x10;
+  spit(path, file);
+  std::string field;
+  EXPECT_EQ(code_of(path, Verify::checksum, &field), csg::ErrorCode::verify);
+  EXPECT_EQ(field, "sha256");
 }
 
 TEST(WeightsFile, DetectsCorruption) {
@@ -95,16 +170,30 @@ TEST(WeightsFile, DetectsCorruption) {
   const std::string path = (dir / "m.csgmodel").string();
   Model m(cfg());
   m.init_random(7);
-  save_model(path, m, nlohmann::ordered_json::object(), cases());
+  save_model(path, m, {{"text_encoder", "test"}}, cases());
   const std::string good = slurp(path);
   std::string field;
 
   std::string bad = good;
-  bad[bad.size() - 5] ^= 0x01;  // flip one bit of the last tensor
+  bad[bad.size() - kTrailer - 5] ^= 0x01;  // flip one bit of the last tensor
   spit(path, bad);
-  EXPECT_EQ(code_of(path, true, &field), csg::ErrorCode::verify);
-  EXPECT_EQ(field, "sha256");
-  EXPECT_EQ(code_of(path, false), csg::ErrorCode{0});  // without verify it loads
+  EXPECT_EQ(code_of(path, Verify::checksum, &field), csg::ErrorCode::verify);
+  EXPECT_EQ(field, "trailer");
+  EXPECT_EQ(code_of(path, Verify::none), csg::ErrorCode{0});  // without verification it loads
+
+  // The header is covered too: one flipped bit in a feature option of the header is caught.
+  bad = good;
+  const auto at = bad.find("\"text_encoder\"");
+  ASSERT_NE(at, std::string::npos);
+  bad[at + 2] ^= 0x01;
+  spit(path, bad);
+  EXPECT_EQ(code_of(path, Verify::checksum, &field), csg::ErrorCode::verify);
+  EXPECT_EQ(field, "trailer");
+  // ... and a forged checksum with an untouched SHA-256 by the full check.
+  bad = good;
+  bad[bad.size() - 40] ^= 0x01;
+  spit(path, bad);
+  EXPECT_EQ(code_of(path, Verify::checksum), csg::ErrorCode::verify);
 
   bad = good;
   bad[0] = 'X';
@@ -112,7 +201,7 @@ TEST(WeightsFile, DetectsCorruption) {
   EXPECT_EQ(code_of(path), csg::ErrorCode::version);
 
   bad = good;
-  bad[12] = 2;  // format version
+  bad[12] = 3;  // format version
   spit(path, bad);
   EXPECT_EQ(code_of(path), csg::ErrorCode::version);
 
@@ -122,8 +211,9 @@ TEST(WeightsFile, DetectsCorruption) {
 
   bad = good;
   patch(bad, "\"shape\":[2,4]", "\"shape\":[4,2]");  // gat1.att_src
+  reseal(bad);
   spit(path, bad);
-  EXPECT_EQ(code_of(path, true, &field), csg::ErrorCode::invalid);
+  EXPECT_EQ(code_of(path, Verify::sha256, &field), csg::ErrorCode::invalid);
   EXPECT_EQ(field, "tensors[1].shape");
   try {
     load_model(path);
@@ -146,11 +236,8 @@ TEST(WeightsFile, TestCaseMismatchNamesCaseAndPosition) {
   save_model(other, m2, nlohmann::ordered_json::object(), {});
   const std::string b = slurp(other);
   const std::size_t nbytes = m.num_parameters() * 4;
-  a.replace(a.size() - nbytes, nbytes, b.substr(b.size() - nbytes));
-  // fix the hash so that the test cases are what fails
-  const std::string h_old = csg::sha256_hex(slurp(path).substr(a.size() - nbytes));
-  const std::string h_new = csg::sha256_hex(a.substr(a.size() - nbytes));
-  patch(a, h_old, h_new);
+  a.replace(a.size() - kTrailer - nbytes, nbytes, b.substr(b.size() - kTrailer - nbytes, nbytes));
+  reseal(a);  // so that the test cases are what fails
   spit(path, a);
   try {
     load_model(path);

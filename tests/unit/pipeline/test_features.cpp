@@ -51,7 +51,7 @@ TEST(Features, SceneEdgesCarryPairTextsAndGeometry) {
   ASSERT_EQ(w.graph.num_nodes(), 2u);
   ASSERT_EQ(w.graph.num_edges(), 2u);
   const FeatureBuilder fb(w.kb, w.enc);
-  const model::GraphInput in = fb.build_scene(w.graph);
+  const model::GraphInput in = fb.build_scene(w.scene, w.graph);
   ASSERT_EQ(in.edge_table.rows(), 1);  // one unordered pair, one row for both directions
   EXPECT_EQ(in.edge_feature[0], in.edge_feature[1]);
   // No pair text for (counter top, sofa): means of the two location / usage encodings.
@@ -79,7 +79,7 @@ TEST(Features, OnRelationIsSigned) {
   w.scene.reindex();
   const SceneGraph g = build_graph(w.scene);
   const FeatureBuilder fb(w.kb, w.enc);
-  const model::GraphInput in = fb.build_scene(g);
+  const model::GraphInput in = fb.build_scene(w.scene, g);
   int on = 0, supports = 0;
   for (std::size_t k = 0; k < g.num_edges(); ++k) {
     if (g.edges()[k].relation == EdgeRelation::on) {
@@ -100,7 +100,7 @@ TEST(Features, TargetPairsUseTheirTexts) {
   const FeatureBuilder fb(w.kb, w.enc);
   const TargetQuery mug = category_target("Mug", w.kb);
   EXPECT_TRUE(mug.known);
-  const model::GraphInput in = fb.build(w.graph, mug);
+  const model::GraphInput in = fb.build(w.scene, w.graph, mug);
   ASSERT_EQ(in.target_edge_feature.size(), 2u);
   const int counter_row = in.target_edge_feature[0];
   // (mug, counter top) has a pair entry.
@@ -110,12 +110,13 @@ TEST(Features, TargetPairsUseTheirTexts) {
   expect_row(in.target_features, 0, w.enc.encode("mug"));
   expect_row(in.target_features, 2, w.enc.encode("kitchen counter top"));
   // build() equals build_scene() + add_target().
-  model::GraphInput scene = fb.build_scene(w.graph);
-  Eigen::RowVectorXf row;
-  const auto rows = fb.add_target(w.graph, mug, scene, row);
-  EXPECT_EQ(rows, in.target_edge_feature);
+  model::GraphInput scene = fb.build_scene(w.scene, w.graph);
+  const model::TargetInput t = fb.add_target(w.graph, mug, scene);
+  EXPECT_EQ(t.edge_feature, in.target_edge_feature);
   EXPECT_TRUE(scene.edge_table.isApprox(in.edge_table));
-  EXPECT_TRUE(row.isApprox(in.target_features));
+  EXPECT_TRUE(t.features.isApprox(in.target_features));
+  EXPECT_EQ(in.node_attributes.size(), 0);  // no attributes, no priors by default
+  EXPECT_EQ(in.pair_priors.size(), 0);
 }
 
 TEST(Features, CategoryOnlyModeHasNoTexts) {
@@ -123,7 +124,7 @@ TEST(Features, CategoryOnlyModeHasNoTexts) {
   const FeatureBuilder fb(w.kb, w.enc, {FeatureMode::category_only, EdgeNumeric::none});
   EXPECT_EQ(fb.node_width(), 2);
   EXPECT_EQ(fb.edge_numeric_width(), 0);
-  const model::GraphInput in = fb.build(w.graph, category_target("mug", w.kb));
+  const model::GraphInput in = fb.build(w.scene, w.graph, category_target("mug", w.kb));
   // Ordered pairs: (counter, sofa) and (sofa, counter) are two rows.
   ASSERT_EQ(in.edge_table.rows(), 2 + 2);
   const auto& e0 = w.graph.edges()[0];
@@ -135,12 +136,79 @@ TEST(Features, CategoryOnlyModeHasNoTexts) {
 }
 
 TEST(Features, OptionsRoundTripAndRejectUnknownValues) {
-  const FeatureOptions o{FeatureMode::category_only, EdgeNumeric::none};
-  EXPECT_EQ(FeatureOptions::from_json(o.to_json(), "f"), o);
+  FeatureOptions o{FeatureMode::category_only, EdgeNumeric::none};
+  o.attributes = NodeAttributes::map;
+  o.attribute_mean.assign(kMapAttributes, 0.5f);
+  o.attribute_scale.assign(kMapAttributes, 2.0f);
+  CooccurrenceTable t;
+  t.add("mug", "counter top", true);
+  o.priors = std::make_shared<const PriorTables>(std::vector<PriorTables::Table>{{"ithor", t}}, 3.0);
+  EXPECT_EQ(FeatureOptions::from_json(o.to_json(), "f").to_json(), o.to_json());
   nlohmann::json bad = o.to_json();
   bad["mode"] = "telepathy";
   const Error e = test::catch_error([&] { FeatureOptions::from_json(bad, "model.csgm"); });
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.file(), "model.csgm");
   EXPECT_EQ(e.field(), "features.mode");
+}
+
+TEST(Features, MapAttributesFromTheBoxes) {
+  World w;
+  FeatureOptions o;
+  o.attributes = NodeAttributes::map;
+  const FeatureBuilder raw(w.kb, w.enc, o);
+  EXPECT_EQ(raw.model_config().node_attributes, kMapAttributes);
+  const model::GraphInput in = raw.build_scene(w.scene, w.graph);
+  ASSERT_EQ(in.node_attributes.rows(), 2);
+  // The counter: centre (0.5, 1.5, 0.45), size (0.6, 2.0, 0.9), in the kitchen.
+  const std::vector<float> want = {std::log(0.6f), std::log(2.0f), std::log(0.9f), 0.9f, 0.0f, std::log(1.2f), 0.0f,
+                                   1.0f, 0.0f, 0.0f, 0.0f};
+  const Eigen::Index counter = w.graph.node_index("counter");
+  for (int k = 0; k < kMapAttributes; ++k) EXPECT_NEAR(in.node_attributes(counter, k), want[static_cast<std::size_t>(k)], 1e-5) << k;
+  // Standardised with the training statistics: (a - mean) / scale.
+  const auto [mean, scale] = FeatureBuilder::attribute_statistics({w.scene});
+  EXPECT_NEAR(mean[0], (std::log(0.6f) + std::log(w.scene.get_object("sofa").box.size.x())) / 2, 1e-5);
+  o.attribute_mean = mean;
+  o.attribute_scale = scale;
+  const FeatureBuilder std_fb(w.kb, w.enc, o);
+  const model::GraphInput s2 = std_fb.build_scene(w.scene, w.graph);
+  for (int k = 0; k < kMapAttributes; ++k)
+    EXPECT_NEAR(s2.node_attributes(counter, k), (want[static_cast<std::size_t>(k)] - mean[static_cast<std::size_t>(k)]) / scale[static_cast<std::size_t>(k)], 1e-4);
+}
+
+TEST(Features, PairPriorsAreSmoothedLogOddsWithOwnCountsLeftOut) {
+  World w;
+  // A table: mug linked to the counter top 3 of 4 times, to the sofa 0 of 4; overall 3 of 8.
+  CooccurrenceTable t;
+  for (int k = 0; k < 4; ++k) t.add("mug", "counter top", k < 3), t.add("mug", "sofa", false);
+  FeatureOptions o;
+  o.priors = std::make_shared<const PriorTables>(std::vector<PriorTables::Table>{{"train", t}}, 2.0);
+  const FeatureBuilder fb(w.kb, w.enc, o);
+  EXPECT_EQ(fb.prior_width(), 3);
+  const TargetQuery mug = category_target("Mug", w.kb);
+  model::GraphInput in = fb.build(w.scene, w.graph, mug);
+  ASSERT_EQ(in.pair_priors.rows(), 2);
+  // By hand: p_all = 3/8; p_mug = (3 + 2·3/8) / (8 + 2) = 0.375; p = (3 + 2·0.375) / (4 + 2) = 0.625.
+  const Eigen::Index counter = w.graph.node_index("counter"), sofa = w.graph.node_index("sofa");
+  EXPECT_NEAR(in.pair_priors(counter, 0), std::log(0.625 / 0.375), 1e-5);
+  EXPECT_NEAR(in.pair_priors(counter, 1), std::log(5.0), 1e-6);
+  EXPECT_EQ(in.pair_priors(counter, 2), 1.0f);
+  // sofa: p = (0 + 2·0.375) / 6 = 0.125.
+  EXPECT_NEAR(in.pair_priors(sofa, 0), std::log(0.125 / 0.875), 1e-5);
+  // Leaving out one's own counts (1 link of 1 trial on the counter, 1 trial on the sofa):
+  // p_all = 2/6, p_mug = (2 + 2/3) / 8 = 1/3, p = (2 + 2/3) / (3 + 2) = 8/15.
+  CooccurrenceTable own;
+  own.add("mug", "counter top", true), own.add("mug", "sofa", false);
+  const CooccurrenceTable* ex[1] = {&own};
+  model::GraphInput scene = fb.build_scene(w.scene, w.graph);
+  const model::TargetInput ti = fb.add_target(w.graph, mug, scene, ex);
+  EXPECT_NEAR(ti.pair_priors(counter, 0), std::log((8.0 / 15) / (7.0 / 15)), 1e-5);
+  EXPECT_NEAR(ti.pair_priors(counter, 1), std::log(4.0), 1e-6);
+  // An unseen target gets the overall rate and "not seen".
+  TargetQuery other;
+  other.category = "telescope";
+  const model::GraphInput u = fb.build(w.scene, w.graph, other);
+  EXPECT_NEAR(u.pair_priors(counter, 0), std::log(0.375 / 0.625), 1e-5);
+  EXPECT_EQ(u.pair_priors(counter, 1), 0.0f);
+  EXPECT_EQ(u.pair_priors(counter, 2), 0.0f);
 }

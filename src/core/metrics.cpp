@@ -1,11 +1,12 @@
 #include "csg/eval/metrics.hpp"
 
+#include "csg/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <numeric>
-#include <stdexcept>
 #include <vector>
 
 namespace csg::eval {
@@ -14,10 +15,10 @@ namespace {
 
 void check_sizes(std::span<const double> scores, std::span<const std::uint8_t> truth) {
   if (scores.size() != truth.size())
-    throw std::invalid_argument("link metrics: " + std::to_string(scores.size()) + " scores for " +
-                                std::to_string(truth.size()) + " ground-truth entries");
+    throw Error(ErrorCode::invalid, "link metrics", "scores",
+                std::to_string(scores.size()) + " scores for " + std::to_string(truth.size()) + " ground-truth entries");
   for (const double s : scores)
-    if (!std::isfinite(s)) throw std::invalid_argument("link metrics: a score is not finite");
+    if (!std::isfinite(s)) throw Error(ErrorCode::invalid, "link metrics", "scores", "a score is not finite");
 }
 
 }  // namespace
@@ -94,6 +95,7 @@ LinkMetrics link_metrics(std::span<const double> scores, std::span<const std::ui
     m.positives += t ? 1u : 0u;
     m.predicted += p ? 1u : 0u;
     m.true_positives += (t && p) ? 1u : 0u;
+    m.calibration.add(scores[i], t);
   }
   if (m.positives == 0) return m;
   const double tp = static_cast<double>(m.true_positives);
@@ -106,12 +108,46 @@ LinkMetrics link_metrics(std::span<const double> scores, std::span<const std::ui
   return m;
 }
 
+void CalibrationStats::add(double p, bool linked) noexcept {
+  p = std::clamp(p, 0.0, 1.0);
+  const int b = std::min(kBins - 1, static_cast<int>(p * kBins));
+  count[static_cast<std::size_t>(b)] += 1.0;
+  p_sum[static_cast<std::size_t>(b)] += p;
+  y_sum[static_cast<std::size_t>(b)] += linked ? 1.0 : 0.0;
+  const double e = p - (linked ? 1.0 : 0.0);
+  squared_error += e * e;
+  ++items;
+}
+
+void CalibrationStats::merge(const CalibrationStats& o) noexcept {
+  for (std::size_t b = 0; b < count.size(); ++b) {
+    count[b] += o.count[b];
+    p_sum[b] += o.p_sum[b];
+    y_sum[b] += o.y_sum[b];
+  }
+  squared_error += o.squared_error;
+  items += o.items;
+}
+
+double CalibrationStats::brier() const noexcept {
+  return items == 0 ? std::numeric_limits<double>::quiet_NaN() : squared_error / static_cast<double>(items);
+}
+
+double CalibrationStats::ece() const noexcept {
+  if (items == 0) return std::numeric_limits<double>::quiet_NaN();
+  double e = 0;
+  for (std::size_t b = 0; b < count.size(); ++b)
+    if (count[b] > 0) e += std::abs(p_sum[b] - y_sum[b]);  // n_b/n · |mean p − mean y| = |Σp − Σy| / n
+  return e / static_cast<double>(items);
+}
+
 double MetricMean::mean() const noexcept {
   return count == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / static_cast<double>(count);
 }
 
 void LinkSummary::add(const LinkMetrics& m) noexcept {
   ++graphs;
+  calibration.merge(m.calibration);
   nodes += m.nodes;
   positives += m.positives;
   predicted += m.predicted;
@@ -137,6 +173,7 @@ void LinkSummary::merge(const LinkSummary& o) noexcept {
   predicted += o.predicted;
   true_positives += o.true_positives;
   nodes += o.nodes;
+  calibration.merge(o.calibration);
   for (auto [a, b] : {std::pair{&recall, &o.recall}, std::pair{&precision, &o.precision}, std::pair{&f1, &o.f1},
                       std::pair{&auroc, &o.auroc}, std::pair{&top1, &o.top1}, std::pair{&top3, &o.top3}}) {
     a->sum += b->sum;
@@ -157,6 +194,12 @@ nlohmann::ordered_json LinkSummary::to_json() const {
   j["auroc"] = value(auroc);
   j["top1"] = value(top1);
   j["top3"] = value(top3);
+  const auto num = [](double v) -> nlohmann::ordered_json {
+    if (std::isnan(v)) return nullptr;
+    return v;
+  };
+  j["brier"] = num(calibration.brier());
+  j["ece"] = num(calibration.ece());
   j["counts"] = {{"graphs_without_positives", graphs_without_positives},
                  {"graphs_without_predictions", graphs_without_predictions},
                  {"auroc_graphs", auroc.count},

@@ -1,0 +1,58 @@
+#pragma once
+/// @file pipeline/priors.hpp
+/// Pair priors of CSG-TL (docs/method.md §2.3): for a target category t and an item category i,
+/// statistics of the training scenes that a model may use without knowing where the target is —
+/// per prior table (a named set of training scenes), the smoothed log-odds that an item of
+/// category i is an Eq. 1 link of a target of category t, how many (t, i) trials the table has,
+/// and whether it has seen t at all. The tables travel inside the weights file.
+
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "csg/pipeline/statistical.hpp"
+
+namespace csg {
+
+/// Prior tables and the feature they give. Immutable after construction; thread-safe to read.
+class PriorTables {
+ public:
+  /// Features per table: [log-odds, log(1 + trials), target seen (0/1)].
+  static constexpr int kPerTable = 3;
+
+  struct Table {
+    std::string name;         ///< e.g. "ithor", "procthor"
+    CooccurrenceTable counts;  ///< keyed by knowledge-base keys
+  };
+
+  PriorTables() = default;
+  /// `smoothing` a > 0: p = (linked + a·p_t) / (trials + a) with p_t = (linked_t + a·p_all) / (trials_t + a).
+  explicit PriorTables(std::vector<Table> tables, double smoothing = 2.0);
+
+  bool empty() const noexcept { return tables_.empty(); }
+  std::size_t size() const noexcept { return tables_.size(); }
+  const std::vector<Table>& tables() const noexcept { return tables_; }
+  double smoothing() const noexcept { return smoothing_; }
+  /// P = kPerTable · size().
+  int width() const noexcept { return kPerTable * static_cast<int>(tables_.size()); }
+
+  /// Writes width() features of (target key, item key) into `out`. With `exclude` (one entry per
+  /// table, each null or a table of counts to subtract), the counts of one's own scene are left
+  /// out: how a training graph is featurised so that it sees what an unseen scene would see.
+  void features(const std::string& target, const std::string& item, std::span<float> out,
+                std::span<const CooccurrenceTable* const> exclude = {}) const;
+
+  nlohmann::ordered_json to_json() const;
+  /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field under "priors".
+  static PriorTables from_json(const nlohmann::json& j, const std::string& file);
+
+ private:
+  std::vector<Table> tables_;
+  double smoothing_ = 2.0;
+};
+
+}  // namespace csg

@@ -1,0 +1,58 @@
+#pragma once
+/// @file pipeline/training_run.hpp
+/// One CSG-TL training run from scenes to a trained model (docs/method.md §4): named sources of
+/// training and validation scenes, the map-attribute statistics, the prior tables (one per source
+/// that counts, each scene's own counts left out of its graphs' priors), the examples, the
+/// training loop and the feature configuration to store with the weights.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "csg/model/trainer.hpp"
+#include "csg/pipeline/dataset.hpp"
+#include "csg/pipeline/features.hpp"
+
+namespace csg {
+
+/// A named set of training (and validation) scenes.
+struct TrainingSource {
+  std::string name;
+  std::vector<Scene> train, val;
+  float weight = 1.0f;        ///< TrainingExample::weight of its graphs
+  bool count_priors = true;   ///< its training scenes make one prior table (when priors are on)
+  /// The prior table whose counts of a scene's base room its graphs leave out (default: its
+  /// own), e.g. "ithor" for rearrangement placements of iTHOR rooms.
+  std::string exclude_from;
+  bool deduplicate = true;    ///< ExampleOptions::deduplicate
+};
+
+/// What to train.
+struct TrainingSpec {
+  std::vector<TrainingSource> sources;
+  FeatureOptions features;          ///< mode, numeric, text scale, attributes; statistics and priors are filled in
+  bool priors = false;              ///< pair priors from the counting sources
+  double prior_smoothing = 2.0;
+  model::ModelConfig model;         ///< architecture; the widths are filled in from the features
+  model::TrainOptions train;
+  std::uint64_t init_seed = 1;
+  EdgeRuleOptions edges;
+  int threads = 1;                  ///< example building and counting
+};
+
+/// What a run produced.
+struct TrainingOutcome {
+  std::unique_ptr<model::Model> model;
+  FeatureOptions features;          ///< as trained (statistics and prior tables included)
+  model::TrainResult result;
+  std::size_t train_graphs = 0, val_graphs = 0, train_scenes = 0, val_scenes = 0;
+  nlohmann::ordered_json sources;   ///< per source: scenes and graphs (for the weights file's provenance)
+  std::vector<model::GraphInput> self_tests;  ///< a few validation graphs, stored as the file's test cases
+};
+
+/// Runs the whole pipeline. Throws Error(invalid) when there is no training graph.
+TrainingOutcome run_training(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, const TrainingSpec& spec);
+
+}  // namespace csg

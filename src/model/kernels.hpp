@@ -1,0 +1,126 @@
+#pragma once
+// Internal to the model component: buffers, the blocked product, activations, the one grouped
+// softmax (forward and backward) and the dropout masks shared by every layer.
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace csg::model::detail {
+
+using Index = Eigen::Index;
+template <typename S> using RowMat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+template <typename S> using MatMap = Eigen::Map<RowMat<S>>;
+template <typename S> using CMatMap = Eigen::Map<const RowMat<S>>;
+
+/// A buffer that only grows, so that reuse at the same or a smaller size never allocates.
+template <typename S>
+struct Buf {
+  std::vector<S> v;
+  MatMap<S> mat(Index rows, Index cols) {
+    const auto n = static_cast<std::size_t>(rows * cols);
+    if (v.size() < n) v.resize(n);
+    return MatMap<S>(v.data(), rows, cols);
+  }
+  MatMap<S> zeros(Index rows, Index cols) {
+    auto m = mat(rows, cols);
+    m.setZero();
+    return m;
+  }
+  /// A view of what mat(rows, cols) last returned; the buffer must already be that large.
+  MatMap<S> view(Index rows, Index cols) const noexcept {
+    return MatMap<S>(const_cast<S*>(v.data()), rows, cols);
+  }
+};
+
+/// Y (+)= X * W^T for row-major X (n x K) and W (M x K), in blocks small enough that Eigen's GEMM
+/// keeps its packing buffers on the stack (EIGEN_STACK_ALLOCATION_LIMIT, 128 KiB): without this
+/// the hot path would malloc for N or K beyond a few hundred.
+template <typename Y, typename X, typename W>
+void gemm_nt(Y&& y, const X& x, const W& w, bool accumulate) noexcept {
+  constexpr Index kRows = 96, kDepth = 128, kCols = 128;
+  const Index n = x.rows(), K = x.cols(), M = w.rows();
+  if (!accumulate) y.setZero();
+  for (Index r = 0; r < n; r += kRows) {
+    const Index nr = std::min(kRows, n - r);
+    for (Index c = 0; c < M; c += kCols) {
+      const Index nc = std::min(kCols, M - c);
+      for (Index k = 0; k < K; k += kDepth) {
+        const Index nk = std::min(kDepth, K - k);
+        y.block(r, c, nr, nc).noalias() += x.block(r, k, nr, nk) * w.block(c, k, nc, nk).transpose();
+      }
+    }
+  }
+}
+
+template <typename S> inline S leaky(S x) noexcept { return x > S(0) ? x : S(0.2) * x; }
+template <typename S> inline S leaky_slope(S x) noexcept { return x > S(0) ? S(1) : S(0.2); }
+template <typename S> inline S elu(S x) noexcept { return x > S(0) ? x : std::expm1(x); }
+/// ELU'(z) from z and y = ELU(z): 1 for z > 0, else y + 1.
+template <typename S> inline S elu_slope(S z, S y) noexcept { return z > S(0) ? S(1) : y + S(1); }
+template <typename S> inline S sigmoid(S x) noexcept { return S(1) / (S(1) + std::exp(-x)); }
+template <typename S> inline S softplus(S x) noexcept {
+  return x > S(0) ? x + std::log1p(std::exp(-x)) : std::log1p(std::exp(x));
+}
+
+/// The grouped softmax of PyG (torch_geometric.utils.softmax) over the entries b..e-1 of column
+/// h of `a`, in place:
+///   α_k = exp(s_k − max_j s_j) / (Σ_j exp(s_j − max_j s_j) + 1e-16).
+/// An empty group (a node without incoming edges) stays empty: it aggregates 0.
+template <typename M>
+void softmax_group(M& a, Index b, Index e, Index h) noexcept {
+  using S = typename std::decay_t<M>::Scalar;
+  if (b == e) return;
+  S mx = -std::numeric_limits<S>::infinity();
+  for (Index k = b; k < e; ++k) mx = std::max(mx, a(k, h));
+  S sum = 0;
+  for (Index k = b; k < e; ++k) {
+    a(k, h) = std::exp(a(k, h) - mx);
+    sum += a(k, h);
+  }
+  const S inv = S(1) / (sum + S(1e-16));
+  for (Index k = b; k < e; ++k) a(k, h) *= inv;
+}
+
+/// Backward of softmax_group: given α (column h of `alpha`) and dL/dα (column h of `dalpha`),
+/// writes dL/ds into `dalpha` in place: dL/ds_k = α_k (dL/dα_k − Σ_j α_j dL/dα_j). The 1e-16 of
+/// the forward pass is below float resolution and ignored here.
+template <typename A, typename D>
+void softmax_group_backward(const A& alpha, D& dalpha, Index b, Index e, Index h) noexcept {
+  using S = typename std::decay_t<D>::Scalar;
+  S dot = 0;
+  for (Index k = b; k < e; ++k) dot += alpha(k, h) * dalpha(k, h);
+  for (Index k = b; k < e; ++k) dalpha(k, h) = alpha(k, h) * (dalpha(k, h) - dot);
+}
+
+inline std::uint64_t splitmix64(std::uint64_t x) noexcept {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+/// Dropout mask of `count` entries (0 or 1/(1-p)) for stream `stream`: entry i depends only on
+/// (seed, stream, i), so the masks of a graph do not depend on which thread draws them.
+template <typename S>
+const S* draw_mask(Buf<S>& b, Index count, std::uint64_t seed, std::uint64_t stream, float p) {
+  auto m = b.mat(count, 1);
+  const std::uint64_t base = splitmix64(seed ^ splitmix64(stream));
+  const S keep = S(1) / (S(1) - static_cast<S>(p));
+  for (Index i = 0; i < count; ++i) {
+    const float u = static_cast<float>(splitmix64(base + static_cast<std::uint64_t>(i)) >> 40) * 0x1.0p-24f;
+    m(i, 0) = u < p ? S(0) : keep;
+  }
+  return m.data();
+}
+
+/// Multiplies `d` elementwise by a mask drawn by draw_mask (same size).
+template <typename M, typename S>
+void apply_mask(M& d, const S* mask) noexcept {
+  for (Index i = 0; i < d.size(); ++i) d.data()[i] *= mask[i];
+}
+
+}  // namespace csg::model::detail

@@ -1,0 +1,16 @@
+#pragma once
+// Internal to the model component: the per-graph loss of LossOptions from the logits, shared by
+// the backward pass and the evaluation of the trainer.
+
+#include <span>
+
+#include "csg/model/training.hpp"
+
+namespace csg::model::detail {
+
+/// The loss of one graph from its logits z (N) and labels y (N); with `dlogits` (N, or empty)
+/// also writes dL/dz. N = 0 gives 0.
+template <typename S>
+S graph_loss(std::span<const S> logits, std::span<const float> labels, const LossOptions& lo, std::span<S> dlogits) noexcept;
+
+}  // namespace csg::model::detail
