@@ -56,4 +56,10 @@ double polygon_area(const Polygon& poly);
 /// Distance from `p` to the polygon's boundary (0 on it).
 double polygon_boundary_distance(const Polygon& poly, const Vec2& p);
 
+/// Convex hull (Andrew's monotone chain), counter-clockwise from the lowest (x, then y) point,
+/// without repeating it. A turn counts only when it exceeds 1e-6 rad, so float-rounded points
+/// of a straight edge add no vertices; the hull of a hull's vertices is the same polygon. Fewer
+/// than 3 distinct or only collinear points give an empty polygon.
+Polygon convex_hull(std::vector<Vec2> points);
+
 }  // namespace csg

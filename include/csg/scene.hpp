@@ -13,21 +13,9 @@
 #include <vector>
 
 #include "csg/geometry.hpp"
+#include "csg/role.hpp"
 
 namespace csg {
-
-/// Stationary items (furniture, fixtures) are the CSG's nodes; movable objects are targets.
-enum class Role : std::uint8_t { stationary, movable };
-
-/// How an object rests on its parent receptacle.
-enum class Relation : std::uint8_t { none, on, in };
-
-const char* to_string(Role r) noexcept;
-const char* to_string(Relation r) noexcept;
-/// Parses "stationary" / "movable"; returns false on anything else.
-bool parse_role(std::string_view s, Role& out) noexcept;
-/// Parses "none" / "on" / "in"; returns false on anything else.
-bool parse_relation(std::string_view s, Relation& out) noexcept;
 
 /// A room: an id, a type ("kitchen", "living_room", "bedroom", "bathroom", or any other
 /// lower-case snake_case word) and its floor polygon.

@@ -121,35 +121,6 @@ std::string room_type_from_scene_type(std::string_view scene_type) {
   return t.empty() ? "unknown" : t;
 }
 
-/// Andrew's monotone chain; returns the hull counter-clockwise without repeating the first point.
-Polygon convex_hull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return {};
-  // A turn counts only if it is more than 1e-6 rad: mesh vertices are float32, and the rounding
-  // of a straight wall must not add hull vertices.
-  const auto left_turn = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    const Vec2 u = a - o;
-    const Vec2 w = b - o;
-    return u.x() * w.y() - u.y() * w.x() > 1e-6 * u.norm() * w.norm();
-  };
-  Polygon h(2 * pts.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && !left_turn(h[k - 2], h[k - 1], pts[i])) --k;
-    h[k++] = pts[i];
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && !left_turn(h[k - 2], h[k - 1], pts[i - 1])) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k - 1);
-  if (h.size() < 3) return {};
-  return h;
-}
-
 /// A roles file: {"format": "csg-scannet-roles", "version": 1, "movable": [names]}.
 std::unordered_set<std::string> load_roles(const std::string& path, const Limits& limits) {
   const json j = read_json_file(path, limits);

@@ -4,7 +4,8 @@
 ///
 /// One rule serves category names ("PaperTowelRoll", "kitchen_counter", "Shelf2") and free text
 /// ("A mug sits under the coffee machine's spout."), so that a name and the words of a
-/// knowledge text meet the same vocabulary. The rule (also in docs/knowledge-format.md):
+/// knowledge text meet the same vocabulary. The rule is csg::split_words (csg/words.hpp, in core so
+/// that importers spell categories the same way; also in docs/knowledge-format.md):
 ///  - ASCII letters and digits form words; every other ASCII character (space, '_', '-',
 ///    punctuation) separates words and is dropped. Bytes >= 0x80 (UTF-8) count as letters.
 ///  - A word also ends where a lower-case letter is followed by an upper-case one
