@@ -40,6 +40,9 @@ struct Object {
   bool is_open = false;          ///< current state of an openable receptacle
   std::string asset;             ///< source asset id, informational
   std::string name;              ///< source instance name (AI2-THOR "Bowl_21eb5c01"), informational; may be empty
+  /// The source's asset database did not know `asset`: category, role and box were derived by the
+  /// importer's documented fallback (docs/importers.md, "Assets missing from the database").
+  bool asset_unknown = false;
 };
 
 /// A robot pose on the floor plane.

@@ -98,6 +98,7 @@ Scene scene_from_json(const json& doc, const std::string& file, const Limits& li
     if (auto v = o.find("open")) obj.is_open = v->boolean();
     if (auto v = o.find("asset")) obj.asset = v->string();
     if (auto v = o.find("name")) obj.name = v->string();
+    if (auto v = o.find("asset_unknown")) obj.asset_unknown = v->boolean();
     s.objects.push_back(std::move(obj));
   }
   if (s.id.empty()) {
@@ -158,6 +159,7 @@ ordered_json scene_to_json(const Scene& s) {
     }
     if (!o.asset.empty()) j["asset"] = o.asset;
     if (!o.name.empty()) j["name"] = o.name;
+    if (o.asset_unknown) j["asset_unknown"] = true;
     objs.push_back(std::move(j));
   }
   doc["objects"] = std::move(objs);

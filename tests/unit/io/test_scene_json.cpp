@@ -21,7 +21,9 @@ const char* kMinimal = R"({
      "box": {"center": [1.2, 0.3, 0.95], "size": [0.1, 0.1, 0.1]}, "yaw": 0.3333333333333333,
      "parent": "counter", "relation": "on", "room": "k"},
     {"id": "fridge", "category": "Fridge", "role": "stationary", "openable": true, "open": false,
-     "box": {"center": [3.5, 0.4, 0.9], "size": [0.8, 0.8, 1.8]}, "asset": "Fridge_1"}
+     "box": {"center": [3.5, 0.4, 0.9], "size": [0.8, 0.8, 1.8]}, "asset": "Fridge_1"},
+    {"id": "lighter", "category": "lighter", "role": "movable", "asset": "0123456789abcdef0123456789abcdef",
+     "asset_unknown": true, "box": {"center": [1.5, 0.3, 0.95], "size": [0.2, 0.2, 0.2]}}
   ],
   "robot": {"position": [2, 2], "yaw": 1.5707963267948966}
 })";
@@ -56,7 +58,7 @@ TEST(SceneJson, ParsesEveryField) {
   EXPECT_EQ(s.id, "mini");
   ASSERT_EQ(s.rooms.size(), 1u);
   EXPECT_EQ(s.rooms[0].polygon.size(), 4u);
-  ASSERT_EQ(s.objects.size(), 3u);
+  ASSERT_EQ(s.objects.size(), 4u);
   const Object& mug = s.get_object("mug");
   EXPECT_EQ(mug.role, Role::movable);
   EXPECT_EQ(mug.parent, "counter");
@@ -67,6 +69,8 @@ TEST(SceneJson, ParsesEveryField) {
   EXPECT_EQ(s.get_object("counter").position, Vec3(1, 0.3, 0.45));
   EXPECT_TRUE(s.get_object("fridge").openable);
   EXPECT_EQ(s.get_object("fridge").asset, "Fridge_1");
+  EXPECT_FALSE(s.get_object("fridge").asset_unknown);
+  EXPECT_TRUE(s.get_object("lighter").asset_unknown);
   ASSERT_TRUE(s.robot.has_value());
   EXPECT_EQ(s.count(Role::stationary), 2u);
 }
@@ -83,7 +87,11 @@ TEST(SceneJson, RoundTripIsLossless) {
     EXPECT_EQ(a.objects[i].position, b.objects[i].position);  // bit-exact doubles
     EXPECT_EQ(a.objects[i].box.size, b.objects[i].box.size);
     EXPECT_EQ(a.objects[i].yaw, b.objects[i].yaw);
+    EXPECT_EQ(a.objects[i].asset_unknown, b.objects[i].asset_unknown);
   }
+  // Written only when set, so files of sources without an asset database keep their bytes.
+  const std::string text = csg::test::read_text(tmp / "a.json");
+  EXPECT_EQ(text.find("asset_unknown"), text.rfind("asset_unknown"));
   EXPECT_EQ(a.robot->yaw, b.robot->yaw);
 }
 
