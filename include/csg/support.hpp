@@ -15,6 +15,20 @@
 ///     footprint area, then smaller centre distance, then by order.
 ///  4. If both exist, best-on wins only when its box centre lies inside best-in's box (a shelf
 ///     inside a shelving unit or cabinet: the object is on the shelf); otherwise best-in wins.
+///
+/// **Scan noise** (SupportOptions::scan_noise, used for ScanNet scans and Spark-DSG graphs): boxes
+/// from real perception overlap their supporters — a tissue box's box can reach 28 cm below the
+/// nightstand top it stands on, so its centre falls inside the nightstand's box and its bottom far
+/// from the top. With h = O's box height and "high" meaning O's centre is at least S's top −
+/// `centre_margin` × h (default 0.25: at least a quarter of O rises above the top), the fit of an
+/// object O to a stationary item S is then:
+///  - O's centre inside S's box (1 mm slack): *on* if O is high (it rises out of S: it stands on
+///    it), else *in* (a bottle deep in a sink basin stays in it however far it sticks out);
+///  - otherwise *on* by the clean rule below, or when O is high, its bottom is at most
+///    `on_tolerance` above S's top, and its footprint overlaps S's by at least
+///    `min_footprint_overlap` of its own area (for a zero-area footprint: its centre lies over S).
+/// Without scan noise (the default) the rule is the clean one, so synthetic scenes (AI2-THOR,
+/// ProcTHOR, rearrangement) keep their receptacles.
 
 #include <cstddef>
 #include <span>
@@ -29,6 +43,9 @@ struct SupportOptions {
   double on_tolerance = 0.05;      ///< max |object bottom - supporter top| for "on", metres
   double footprint_margin = 0.02;  ///< slack of the footprint containment test for "on", metres
   bool movable_only = true;        ///< infer only for movable objects (else for every object without a parent)
+  bool scan_noise = false;         ///< boxes from real perception: the tolerant rule of this file's header
+  double min_footprint_overlap = 0.5;  ///< scan noise: share of the object's footprint that must lie over the supporter
+  double centre_margin = 0.25;     ///< scan noise: how far (× the object's box height) its centre may lie below the top
 };
 
 /// "in" if `object`'s centre lies inside `parent` (1 mm slack), else "on".
@@ -49,7 +66,8 @@ SupportChoice choose_support(const Box& object, std::span<const Box> boxes, std:
 /// stationary item S fits
 ///  - "in" when the object's box centre lies inside S's box (1 mm slack), else
 ///  - "on" when |object bottom - S top| <= on_tolerance and the object's footprint lies inside
-///    S's footprint grown by footprint_margin on every side.
+///    S's footprint grown by footprint_margin on every side;
+/// with opts.scan_noise, by the tolerant rule of this file's header.
 /// Among fitting items the rule of this file's header picks one. Overwrites parent / relation of
 /// every object it considers (clearing them when nothing fits); objects it does not consider keep
 /// theirs. A supporter whose own parent chain leads back to the object is skipped, so no cycle

@@ -19,6 +19,36 @@ bool footprint_inside(const Box& inner, const Box& outer, double margin) {
   return (lo_i.array() >= lo_o.array() - margin).all() && (hi_i.array() <= hi_o.array() + margin).all();
 }
 
+/// Area of the intersection of the two boxes' footprints.
+double footprint_overlap(const Box& a, const Box& b) {
+  const Vec2 lo = a.min().head<2>().cwiseMax(b.min().head<2>());
+  const Vec2 hi = a.max().head<2>().cwiseMin(b.max().head<2>());
+  const Vec2 d = (hi - lo).cwiseMax(0.0);
+  return d.x() * d.y();
+}
+
+/// How `o` fits supporter `s` (Relation::none = not at all); see support.hpp.
+Relation fit_of(const Box& o, const Box& s, const SupportOptions& opts) {
+  const double bottom = o.min().z(), s_top = s.max().z();
+  const bool centre_inside = s.contains(o.center, 1e-3);
+  if (!opts.scan_noise) {
+    if (centre_inside) return Relation::in;
+    if (std::abs(bottom - s_top) <= opts.on_tolerance && footprint_inside(o, s, opts.footprint_margin)) return Relation::on;
+    return Relation::none;
+  }
+  const bool centre_high = o.center.z() >= s_top - opts.centre_margin * o.size.z();
+  // With its centre in S's top band, O rises out of S: it stands on it; deeper, it is inside.
+  if (centre_inside) return centre_high ? Relation::on : Relation::in;
+  if (std::abs(bottom - s_top) <= opts.on_tolerance && footprint_inside(o, s, opts.footprint_margin)) return Relation::on;
+  if (bottom > s_top + opts.on_tolerance || !centre_high) return Relation::none;
+  const double area = footprint_area(o);
+  const bool over = area > 0.0 ? footprint_overlap(o, s) >= opts.min_footprint_overlap * area
+                               : ((o.center.head<2>() - s.center.head<2>()).cwiseAbs().array() <=
+                                  0.5 * s.size.head<2>().array() + opts.footprint_margin)
+                                     .all();
+  return over ? Relation::on : Relation::none;
+}
+
 }  // namespace
 
 Relation box_relation(const Box& object, const Box& parent) {
@@ -98,15 +128,10 @@ void infer_support(Scene& scene, const SupportOptions& opts) {
     boxes.clear();
     fits.clear();
     which.clear();
-    const double bottom = o.box.min().z();
     for (std::size_t s : supporters) {
       if (s == i) continue;
       const Box& b = scene.objects[s].box;
-      Relation fit = Relation::none;
-      if (b.contains(o.box.center, 1e-3))
-        fit = Relation::in;
-      else if (std::abs(bottom - b.max().z()) <= opts.on_tolerance && footprint_inside(o.box, b, opts.footprint_margin))
-        fit = Relation::on;
+      const Relation fit = fit_of(o.box, b, opts);
       if (fit == Relation::none || chain_reaches(s, i)) continue;
       boxes.push_back(b);
       fits.push_back(fit);

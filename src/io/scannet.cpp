@@ -174,6 +174,33 @@ const std::vector<std::string>& scannet_default_movable_categories() {
   return list;
 }
 
+namespace {
+
+/// The NYU40 class names of the structure ids (1 wall, 2 floor, 22 ceiling), for a v1 label map
+/// without a nyu40class column; other ids give "" (not structure).
+std::string nyu40_structure_class(int nyu40id) {
+  switch (nyu40id) {
+    case 1: return "wall";
+    case 2: return "floor";
+    case 22: return "ceiling";
+    default: return {};
+  }
+}
+
+/// `category` or, failing that, its singular (a final "s" / "es" dropped) is in `movable`: a v1
+/// label map gives the annotators' plurals ("books"); v2 categories are already singular.
+bool listed_movable(const std::unordered_set<std::string>& movable, const std::string& category) {
+  if (movable.count(category)) return true;
+  if (category.size() > 1 && category.back() == 's') {
+    if (movable.count(category.substr(0, category.size() - 1))) return true;
+    if (category.size() > 2 && category[category.size() - 2] == 'e' && movable.count(category.substr(0, category.size() - 2)))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 // --- label map --------------------------------------------------------------------------------
 
 ScanNetLabelMap ScanNetLabelMap::load(const std::string& tsv_path, const Limits& limits) {
@@ -186,19 +213,30 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
   while (first < lines.size() && trim(lines[first]).empty()) ++first;
   if (first == lines.size()) throw Error(ErrorCode::parse, file, "line 1", "the label map is empty (no header row)");
   const auto header = split(lines[first], '\t');
-  const char* required[] = {"id", "raw_category", "category", "nyu40id", "nyu40class"};
-  std::array<std::size_t, 5> col{};
-  for (std::size_t r = 0; r < 5; ++r) {
-    const auto it = std::find_if(header.begin(), header.end(), [&](std::string_view h) { return trim(h) == required[r]; });
-    if (it == header.end())
-      throw Error(ErrorCode::parse, file, "line " + std::to_string(first + 1) + "." + required[r],
-                  std::string("the header row has no '") + required[r] +
-                      "' column (is this scannetv2-labels.combined.tsv, tab separated?)");
-    col[r] = static_cast<std::size_t>(it - header.begin());
-  }
-  const std::size_t need = *std::max_element(col.begin(), col.end()) + 1;
-
+  auto column = [&](const char* name) -> std::ptrdiff_t {
+    const auto it = std::find_if(header.begin(), header.end(), [&](std::string_view h) { return trim(h) == name; });
+    return it == header.end() ? -1 : it - header.begin();
+  };
+  // v2 (scannetv2-labels.combined.tsv) maps the annotators' raw_category to a normalised category;
+  // v1 (scannet-labels.combined.tsv: id, category, count, nyuId, nyu40id, ...) has only the label
+  // the annotators typed, which is then both.
   ScanNetLabelMap map;
+  map.version_ = column("raw_category") >= 0 ? 2 : 1;
+  enum { kId, kRaw, kCategory, kNyu40id, kNyu40class, kColumns };
+  const char* names[kColumns] = {"id", "raw_category", "category", "nyu40id", "nyu40class"};
+  const bool required[kColumns] = {true, map.version_ == 2, true, true, map.version_ == 2};
+  std::array<std::ptrdiff_t, kColumns> col{};
+  for (int r = 0; r < kColumns; ++r) {
+    col[r] = column(names[r]);
+    if (col[r] < 0 && required[r])
+      throw Error(ErrorCode::parse, file, "line " + std::to_string(first + 1) + "." + names[r],
+                  std::string("the header row has no '") + names[r] +
+                      "' column (is this scannetv2-labels.combined.tsv or the v1 scannet-labels.combined.tsv, tab separated?)");
+  }
+  if (map.version_ == 1) col[kRaw] = col[kCategory];
+  const std::string raw_name = map.version_ == 2 ? "raw_category" : "category";
+  const std::size_t need = static_cast<std::size_t>(*std::max_element(col.begin(), col.end())) + 1;
+
   for (std::size_t li = first + 1; li < lines.size(); ++li) {
     if (trim(lines[li]).empty()) continue;
     const std::string where = "line " + std::to_string(li + 1);
@@ -206,27 +244,32 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
     if (f.size() < need)
       throw Error(ErrorCode::parse, file, where,
                   "expected at least " + std::to_string(need) + " tab-separated fields, got " + std::to_string(f.size()));
-    for (std::size_t r = 0; r < 5; ++r)
-      if (f[col[r]].size() > limits.max_text_bytes)
-        throw Error(ErrorCode::limit, file, where + "." + required[r], "field exceeds the text limit");
+    auto field = [&](int r) -> std::string_view {
+      if (col[r] < 0) return {};
+      const std::string_view v = trim(f[static_cast<std::size_t>(col[r])]);
+      if (v.size() > limits.max_text_bytes)
+        throw Error(ErrorCode::limit, file, where + "." + names[r], "field exceeds the text limit");
+      return v;
+    };
     ScanNetLabel row;
-    const std::string_view id = trim(f[col[0]]);
-    const std::string_view nyu = trim(f[col[3]]);
+    const std::string_view id = field(kId);
+    const std::string_view nyu = field(kNyu40id);
     if (!parse_int(id, row.id))
       throw Error(ErrorCode::parse, file, where + ".id", "'" + std::string(id) + "' is not an integer");
     if (!parse_int(nyu, row.nyu40id))
       throw Error(ErrorCode::parse, file, where + ".nyu40id", "'" + std::string(nyu) + "' is not an integer");
-    row.raw_category = std::string(trim(f[col[1]]));
-    row.category = std::string(trim(f[col[2]]));
-    row.nyu40class = std::string(trim(f[col[4]]));
+    row.raw_category = std::string(field(kRaw));
+    row.category = std::string(field(kCategory));
+    row.nyu40class = std::string(field(kNyu40class));
+    if (row.nyu40class.empty()) row.nyu40class = nyu40_structure_class(row.nyu40id);
     if (row.raw_category.empty())
-      throw Error(ErrorCode::parse, file, where + ".raw_category", "raw_category is empty");
+      throw Error(ErrorCode::parse, file, where + "." + raw_name, raw_name + " is empty");
     if (row.category.empty()) row.category = row.raw_category;
     if (map.rows_.size() >= limits.max_objects)
       throw Error(ErrorCode::limit, file, where, "more rows than the limit of " + std::to_string(limits.max_objects));
     const std::string key = row.raw_category;
     if (!map.rows_.emplace(key, std::move(row)).second)
-      throw Error(ErrorCode::invalid, file, where + ".raw_category", "duplicate raw_category '" + key + "'");
+      throw Error(ErrorCode::invalid, file, where + "." + raw_name, "duplicate " + raw_name + " '" + key + "'");
   }
   return map;
 }
@@ -393,7 +436,7 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
     o.category = category;
     o.position = sum / static_cast<double>(members.size());
     o.box = Box{0.5 * (lo + hi), hi - lo};
-    o.role = movable.count(lower(category)) ? Role::movable : Role::stationary;
+    o.role = listed_movable(movable, lower(category)) ? Role::movable : Role::stationary;
     o.room = "room";
     scene.objects.push_back(std::move(o));
   }
@@ -410,7 +453,7 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
   scene.rooms.push_back(std::move(room));
 
   scene.reindex();
-  if (opts.infer_support) infer_support(scene, SupportOptions{});
+  if (opts.infer_support) infer_support(scene, opts.support);
   validate(scene, in.aggregation);
   return scene;
 }

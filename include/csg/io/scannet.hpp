@@ -10,7 +10,7 @@
 /// - `<scan>_vh_clean_2.0.010000.segs.json`: `{"sceneId", "params", "segIndices": [segment id per vertex]}`
 /// - `<scan>_vh_clean_2.ply`: the mesh (binary little-endian; only the vertices are used)
 /// - `<scan>.txt` (optional): `axisAlignment = <16 numbers, row-major 4x4>`, `sceneType = Kitchen`
-/// - `scannetv2-labels.combined.tsv`: raw_category -> category, nyu40id, nyu40class
+/// - `scannetv2-labels.combined.tsv` (or v1 `scannet-labels.combined.tsv`): raw_category -> category, nyu40id, nyu40class
 ///
 /// ScanNet is already metric and z-up, so the only transform is the axis alignment.
 /// See docs/importers.md, section "ScanNet", for every decision made here.
@@ -24,6 +24,7 @@
 
 #include "csg/limits.hpp"
 #include "csg/scene.hpp"
+#include "csg/support.hpp"
 
 namespace csg::io {
 
@@ -39,9 +40,12 @@ struct ScanNetLabel {
 /// The ScanNet label map: raw annotation label -> normalised category and NYU40 class.
 class ScanNetLabelMap {
  public:
-  /// Reads the tab-separated label map. The header row must name (in any order) at least the
-  /// columns id, raw_category, category, nyu40id and nyu40class; other columns are ignored.
-  /// Fields are trimmed; CRLF line ends are accepted.
+  /// Reads the tab-separated label map, v2 or v1. A v2 header (it has a raw_category column) must
+  /// name, in any order, at least id, raw_category, category, nyu40id and nyu40class. A v1 header
+  /// (`id category count nyuId nyu40id ...`, no raw_category) must name id, category and nyu40id:
+  /// its category is the raw label and the category alike, and without a nyu40class column the
+  /// structure classes come from nyu40id (1 wall, 2 floor, 22 ceiling). Other columns are ignored;
+  /// fields are trimmed; CRLF line ends are accepted.
   /// Throws Error(io) if unreadable, Error(parse) naming `line N.<column>` for a missing column or
   /// a non-integer id, Error(invalid) for a duplicate raw_category, Error(limit) for a field longer
   /// than Limits::max_text_bytes or more rows than Limits::max_objects.
@@ -53,9 +57,12 @@ class ScanNetLabelMap {
   const ScanNetLabel* find(std::string_view raw) const;
   bool has(std::string_view raw) const { return find(raw) != nullptr; }
   std::size_t size() const noexcept { return rows_.size(); }
+  /// 2 for a v2 map (a raw_category column), 1 for a v1 map.
+  int version() const noexcept { return version_; }
 
  private:
   std::unordered_map<std::string, ScanNetLabel> rows_;
+  int version_ = 2;
 };
 
 /// The files of one scan. `aggregation`, `segs`, `ply` and `label_map` are required.
@@ -85,6 +92,12 @@ struct ScanNetOptions {
   bool keep_structure = false;
   /// Infer on/in relations from the boxes with csg::infer_support (support.hpp).
   bool infer_support = true;
+  /// The options of that inference: the scan-noise rule, since scanned boxes overlap their supporters.
+  SupportOptions support = [] {
+    SupportOptions s;
+    s.scan_noise = true;
+    return s;
+  }();
 };
 
 /// The files of a ScanNet scan folder `<...>/<scan>/`: `<scan>.aggregation.json`,

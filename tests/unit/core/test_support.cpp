@@ -2,7 +2,9 @@
 // box numbers written next to it (tops = centre.z + size.z / 2, bottoms = centre.z - size.z / 2).
 #include <gtest/gtest.h>
 
+#include "csg/io/scene_json.hpp"
 #include "csg/support.hpp"
+#include "csg_test.hpp"
 
 namespace {
 
@@ -164,6 +166,79 @@ TEST(Support, BoxRelation) {
   const Box parent{{0, 0, 0.5}, {1, 1, 1}};
   EXPECT_EQ(csg::box_relation(Box{{0, 0, 0.5}, {0.1, 0.1, 0.1}}, parent), Relation::in);
   EXPECT_EQ(csg::box_relation(Box{{0, 0, 1.05}, {0.1, 0.1, 0.1}}, parent), Relation::on);
+}
+
+}  // namespace
+
+namespace {
+
+// The noisy-box fixture tests/data/support/noisy_scan.json; each object's "note" derives its
+// expected supporter from the box numbers.
+Scene noisy_scan() {
+  const std::string path = (csg::test::source_dir() / "tests/data/support/noisy_scan.json").string();
+  return csg::io::load_scene(path);
+}
+
+csg::SupportOptions scan_options() {
+  csg::SupportOptions o;
+  o.scan_noise = true;
+  return o;
+}
+
+void expect_support(const Scene& s, const std::string& id, const std::string& parent, Relation rel) {
+  const Object& o = s.get_object(id);
+  EXPECT_EQ(o.parent, parent) << id;
+  EXPECT_EQ(o.relation, rel) << id;
+}
+
+TEST(ScanNoise, NoisyBoxesFindTheirSupporters) {
+  Scene s = noisy_scan();
+  csg::infer_support(s, scan_options());
+  expect_support(s, "tissue_box", "nightstand", Relation::on);
+  expect_support(s, "remote", "nightstand", Relation::on);
+  expect_support(s, "book", "bookshelf", Relation::in);
+  expect_support(s, "cup", "table", Relation::on);
+  expect_support(s, "phone", "", Relation::none);
+  expect_support(s, "bottle", "sink", Relation::in);
+  expect_support(s, "ball", "", Relation::none);
+}
+
+TEST(ScanNoise, TheCleanRuleMissesThemAndStaysTheDefault) {
+  Scene s = noisy_scan();
+  csg::infer_support(s);
+  expect_support(s, "tissue_box", "nightstand", Relation::in);  // the centre sank into the nightstand's box
+  expect_support(s, "remote", "nightstand", Relation::in);
+  expect_support(s, "book", "bookshelf", Relation::in);
+  expect_support(s, "cup", "", Relation::none);                  // its footprint is not inside the table's
+  expect_support(s, "phone", "", Relation::none);
+  expect_support(s, "bottle", "sink", Relation::in);
+  expect_support(s, "ball", "", Relation::none);
+}
+
+TEST(ScanNoise, MarginsAreTheOptions) {
+  // With no centre margin the tissue box (centre 8 cm below the top) is in the nightstand again,
+  // and with an overlap of 70 % required the cup (60 %) loses the table.
+  Scene s = noisy_scan();
+  csg::SupportOptions o = scan_options();
+  o.centre_margin = 0.0;
+  o.min_footprint_overlap = 0.7;
+  csg::infer_support(s, o);
+  expect_support(s, "tissue_box", "nightstand", Relation::in);
+  expect_support(s, "cup", "", Relation::none);
+}
+
+TEST(ScanNoise, CleanCasesKeepTheirSupportUnderTheScanRule) {
+  // The clean fixtures above under the scan rule: a cup standing on the table is on it, a cup in
+  // the cabinet (centre 0.3, far below the top 1.0) is in it.
+  Scene a = scene_of({table(), make("Cup", Role::movable, {0.1, 0.1, 0.80}, {0.1, 0.1, 0.1})});
+  csg::infer_support(a, scan_options());
+  EXPECT_EQ(a.objects[1].parent, "Table");
+  EXPECT_EQ(a.objects[1].relation, Relation::on);
+  Scene b = scene_of({make("Cabinet", Role::stationary, {2, 0, 0.5}, {0.6, 0.6, 1.0}),
+                      make("Cup", Role::movable, {2, 0, 0.3}, {0.1, 0.1, 0.1})});
+  csg::infer_support(b, scan_options());
+  EXPECT_EQ(b.objects[1].parent, "Cabinet");
+  EXPECT_EQ(b.objects[1].relation, Relation::in);
 }
 
 }  // namespace

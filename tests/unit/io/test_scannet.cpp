@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <filesystem>
@@ -284,6 +286,64 @@ TEST(ScanNet, LabelMapFixture) {
   EXPECT_EQ(m.find(" books "), books);
   EXPECT_EQ(m.find("book"), nullptr);
   EXPECT_FALSE(m.has("gizmo"));
+}
+
+// The fixture map in ScanNet v1's layout: no raw_category column, the category column holds the
+// annotators' label (v1 has no normalised spelling), nyu40class dropped as well.
+std::string fixture_tsv_v1() {
+  std::istringstream in(csg::test::read_text(fixture_tsv()));
+  std::string line, out;
+  bool header = true;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    for (std::string x; std::getline(ls, x, '\t');) f.push_back(x);
+    // v2 columns: id raw_category category count nyu40id eigen13id nyuClass nyu40class ...
+    if (header) {
+      out += "id\tcategory\tcount\tnyuId\tnyu40id\teigen13id\tnyuClass\n";
+      header = false;
+    } else {
+      out += f[0] + "\t" + f[1] + "\t" + f[3] + "\t0\t" + f[4] + "\t" + f[5] + "\t" + f[6] + "\n";
+    }
+  }
+  return out;
+}
+
+TEST(ScanNet, LabelMapV1) {
+  const ScanNetLabelMap m = ScanNetLabelMap::parse(fixture_tsv_v1(), "scannet-labels.combined.tsv");
+  EXPECT_EQ(m.version(), 1);
+  EXPECT_EQ(ScanNetLabelMap::load(fixture_tsv()).version(), 2);
+  EXPECT_EQ(m.size(), 7u);
+  const csg::io::ScanNetLabel* books = m.find("books");
+  ASSERT_NE(books, nullptr);
+  EXPECT_EQ(books->category, "books");  // the raw label: v1 has nothing else
+  EXPECT_EQ(books->nyu40id, 23);
+  EXPECT_EQ(books->id, 6);
+  EXPECT_EQ(m.find("floor")->nyu40class, "floor");  // from nyu40id 2, the column being absent
+  EXPECT_EQ(m.find("table")->nyu40class, "");
+  // A v1 header without nyu40id, and a v1 row whose id is no integer.
+  expect_error([&] { ScanNetLabelMap::parse("id\tcategory\tcount\n1\tcup\t3\n", "v1.tsv"); }, ErrorCode::parse, "v1.tsv",
+               "line 1.nyu40id");
+  expect_error([&] { ScanNetLabelMap::parse("id\tcategory\tcount\tnyuId\tnyu40id\nx\tcup\t3\t0\t40\n", "v1.tsv"); },
+               ErrorCode::parse, "v1.tsv", "line 2.id");
+  expect_error([&] { ScanNetLabelMap::parse("id\tcategory\tcount\tnyuId\tnyu40id\n1\tcup\t3\t0\t40\n2\tcup\t1\t0\t40\n", "v1.tsv"); },
+               ErrorCode::invalid, "v1.tsv", "line 3.category");
+}
+
+TEST(ScanNet, ImportsWithAV1LabelMap) {
+  csg::test::TempDir tmp;
+  csg::test::write_text(tmp / "scannet-labels.combined.tsv", fixture_tsv_v1());
+  const csg::Scene v1 = csg::io::import_scannet(fixture_inputs(fixture_scan(), (tmp / "scannet-labels.combined.tsv").string()));
+  const csg::Scene v2 = csg::io::import_scannet(fixture_inputs());
+  ASSERT_EQ(v1.objects.size(), v2.objects.size());  // the floor is structure in both (nyu40id 2)
+  for (std::size_t k = 0; k < v1.objects.size(); ++k) {
+    const csg::Object& a = v1.objects[k];
+    const csg::Object& b = v2.objects[k];
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.role, b.role) << a.category;          // "books" is movable as "book" is
+    EXPECT_EQ(a.parent, b.parent) << a.category;
+    EXPECT_EQ(a.category == "books" ? "book" : a.category, b.category);
+  }
 }
 
 TEST(ScanNet, LabelMapErrors) {
