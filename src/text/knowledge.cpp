@@ -124,7 +124,7 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
     for (const auto& [key, value] : cats->raw().items()) {
       const JsonField c = (*cats)[key];
       if (!c.is_object()) c.expected("an object with location and usage");
-      reject_unknown(c, {"aliases", "location", "usage"});
+      reject_unknown(c, {"aliases", "location", "usage", "role"});
       CategoryKnowledge ck;
       ck.key = key;
       if (auto al = c.find("aliases")) {
@@ -133,6 +133,11 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
       }
       ck.location = text_field(c["location"]);
       ck.usage = text_field(c["usage"]);
+      if (auto r = c.find("role")) {
+        Role role{};
+        if (!parse_role(r->string(), role)) r->fail(ErrorCode::invalid, "role must be 'movable' or 'stationary'");
+        ck.role = role;
+      }
       kb.add_category_at(std::move(ck), MergePolicy::error, file, c.path());
     }
   }
@@ -280,6 +285,7 @@ std::string KnowledgeBase::to_json() const {
     e["aliases"] = c.aliases;
     e["location"] = c.location;
     e["usage"] = c.usage;
+    if (c.role) e["role"] = csg::to_string(*c.role);
     cats[c.key] = std::move(e);
   }
   doc["categories"] = std::move(cats);
@@ -314,6 +320,14 @@ const PairKnowledge* KnowledgeBase::find_pair(std::string_view a, std::string_vi
   const std::string kb = resolve(b).value_or(normalize_name(b));
   const auto it = pair_index_.find(pair_key(ka, kb));
   return it == pair_index_.end() ? nullptr : &pairs_[it->second];
+}
+
+io::CategoryRole category_role(std::shared_ptr<const KnowledgeBase> kb) {
+  return [kb = std::move(kb)](std::string_view name) -> std::optional<Role> {
+    if (kb)
+      if (const CategoryKnowledge* c = kb->find_category(name); c && c->role) return c->role;
+    return io::default_category_role(name);
+  };
 }
 
 }  // namespace csg::text

@@ -9,13 +9,16 @@
 /// "counter_top" and "counter top" are the same category) and resolves through aliases.
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
 
+#include "csg/io/roles.hpp"
 #include "csg/limits.hpp"
+#include "csg/role.hpp"
 
 namespace csg::text {
 
@@ -29,6 +32,9 @@ struct CategoryKnowledge {
   std::vector<std::string> aliases;  ///< normalised alternative names
   std::string location;              ///< rooms and surfaces where it is usually found
   std::string usage;                 ///< what it is used for
+  /// Its usual role: movable for a small object a person picks up and leaves elsewhere,
+  /// stationary for furniture and fixtures; unset if the entry does not say.
+  std::optional<Role> role = std::nullopt;
 };
 
 /// Knowledge about an unordered pair of categories (a, b are category keys; a may equal b).
@@ -106,5 +112,10 @@ class KnowledgeBase {
   std::unordered_map<std::string, std::size_t> names_;  // key or alias -> category index
   std::unordered_map<std::string, std::size_t> pair_index_;
 };
+
+/// The importers' category rule (io/roles.hpp) from a knowledge base: the role of the category a
+/// name resolves to when its entry has one, else io::default_category_role(name). Keeps `kb` alive;
+/// safe to call from several threads.
+io::CategoryRole category_role(std::shared_ptr<const KnowledgeBase> kb);
 
 }  // namespace csg::text

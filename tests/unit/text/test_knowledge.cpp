@@ -252,3 +252,39 @@ TEST(KnowledgeBase, ShippedKnowledgeLoads) {
   EXPECT_TRUE(kb.has_category("CounterTop"));
   EXPECT_TRUE(kb.has_category("TVStand"));
 }
+
+TEST(KnowledgeBase, CategoryRoles) {
+  const std::string text = doc(R"({"mug": {"aliases": ["coffee mug"], "location": "Kitchens.", "usage": "Drinking.", "role": "movable"},
+    "gizmo": {"location": "Workshops.", "usage": "Tinkering.", "role": "stationary"},
+    "vase": {"location": "Tables.", "usage": "Flowers."}})");
+  const KnowledgeBase kb = KnowledgeBase::parse(text, "kb.json");
+  EXPECT_EQ(kb.get_category("mug").role, csg::Role::movable);
+  EXPECT_EQ(kb.get_category("gizmo").role, csg::Role::stationary);
+  EXPECT_FALSE(kb.get_category("vase").role.has_value());
+  // Written back only where set.
+  const KnowledgeBase back = KnowledgeBase::parse(kb.to_json(), "back.json");
+  EXPECT_EQ(back.get_category("mug").role, csg::Role::movable);
+  EXPECT_FALSE(back.get_category("vase").role.has_value());
+  EXPECT_EQ(back.to_json(), kb.to_json());
+
+  // The importers' rule: the entry's role through any name, else the built-in list.
+  const csg::io::CategoryRole rule = csg::text::category_role(std::make_shared<const KnowledgeBase>(kb));
+  EXPECT_EQ(rule("CoffeeMug"), csg::Role::movable);
+  EXPECT_EQ(rule("Gizmo"), csg::Role::stationary);
+  EXPECT_EQ(rule("vase"), csg::Role::movable);          // no role here: the built-in list knows vases
+  EXPECT_EQ(rule("dining table"), std::nullopt);        // known to neither as movable
+
+  const Failure f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y", "role": "portable"}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.mug.role");
+}
+
+TEST(KnowledgeBase, ShippedRolesDecideRoboThorStaticTypes) {
+  const auto path = csg::test::source_dir() / "data/knowledge/categories.json";
+  const csg::io::CategoryRole rule =
+      csg::text::category_role(std::make_shared<const KnowledgeBase>(KnowledgeBase::load(path.string())));
+  for (const char* t : {"Mug", "Pen", "Fork", "Book", "Pencil", "CellPhone", "ButterKnife", "SaltShaker", "Candle"})
+    EXPECT_EQ(rule(t), csg::Role::movable) << t;
+  for (const char* t : {"Painting", "Television", "Sink", "Faucet", "Chair", "CounterTop", "DiningTable", "HousePlant"})
+    EXPECT_EQ(rule(t), csg::Role::stationary) << t;
+}
