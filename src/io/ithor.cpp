@@ -25,6 +25,24 @@ std::string ithor_room_type(int n) {
 
 bool is_structural_type(std::string_view t) { return t == "Floor" || t == "Wall" || t == "Ceiling"; }
 
+const char* to_string(UnknownAssets u) noexcept {
+  switch (u) {
+    case UnknownAssets::keep: return "import";
+    case UnknownAssets::skip: return "skip";
+    case UnknownAssets::error: return "error";
+  }
+  return "import";
+}
+
+bool parse_unknown_assets(std::string_view s, UnknownAssets& out) noexcept {
+  for (UnknownAssets u : {UnknownAssets::keep, UnknownAssets::skip, UnknownAssets::error})
+    if (s == to_string(u)) {
+      out = u;
+      return true;
+    }
+  return false;
+}
+
 std::string thor_scene_id_from_path(const std::string& path) {
   std::string s = path;
   if (const auto slash = s.find_last_of('/'); slash != std::string::npos) s = s.substr(slash + 1);

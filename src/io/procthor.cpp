@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "csg/support.hpp"
+#include "csg/words.hpp"
 
 namespace csg::io {
 
@@ -64,13 +65,54 @@ Vec2 rotated_extents(const Vec2& size_xy, double yaw_deg) {
   return Vec2(c * size_xy.x() + s * size_xy.y(), s * size_xy.x() + c * size_xy.y());
 }
 
+std::string unknown_asset_category(std::string_view object_type) {
+  // Objaverse types are "Obja" + the CamelCase name of the thing.
+  if (object_type.size() > 4 && object_type.substr(0, 4) == "Obja" && object_type[4] >= 'A' && object_type[4] <= 'Z')
+    object_type.remove_prefix(4);
+  return words_of(object_type);
+}
+
 namespace {
 
 struct Importer {
   const ThorImportOptions& opts;
   const AssetDatabase& db;
   Scene& scene;
+  ProcthorImportStats& stats;
   std::unordered_map<std::string, std::size_t> index{};
+
+  void add_children(const JsonField& f, const std::string& parent, std::size_t depth) {
+    if (auto ch = f.find("children")) {
+      const std::size_t n = ch->array_size(opts.limits.max_objects);
+      for (std::size_t k = 0; k < n; ++k) add(ch->at(k), parent, depth + 1);
+    }
+  }
+
+  /// Category, role and box of an object whose asset the database lacks (see procthor.hpp).
+  void guess_unknown(const JsonField& f, const JsonField& asset, const std::string& parent, Object& o) const {
+    const auto type = f.find("objectType");
+    if (!type)
+      asset.fail(ErrorCode::invalid, "unknown assetId '" + o.asset +
+                                         "' (not in the asset database) and no objectType to import it by "
+                                         "(--unknown-assets skip leaves such objects out)");
+    o.category = unknown_asset_category(type->string());
+    if (o.category.empty()) type->fail(ErrorCode::invalid, "objectType has no letters to name a category by");
+    bool kinematic = false;
+    if (auto k = f.find("kinematic")) kinematic = k->boolean();
+    bool has_children = false;
+    if (auto ch = f.find("children")) has_children = ch->array_size(opts.limits.max_objects) > 0;
+    if (kinematic || has_children) {
+      o.role = Role::stationary;  // fixed in place by the generator, or holding other objects
+    } else if (const auto r = category_role(opts.category_role, o.category)) {
+      o.role = *r;
+    } else {
+      o.role = parent.empty() ? Role::stationary : Role::movable;  // ProcTHOR places small objects on receptacles
+    }
+    const double side = o.role == Role::movable ? kUnknownMovableBox : kUnknownStationaryBox;
+    o.box.center = o.position;
+    o.box.size = Vec3::Constant(side);
+    o.asset_unknown = true;
+  }
 
   void add(const JsonField& f, const std::string& parent, std::size_t depth) {
     if (depth > 64) f.fail(ErrorCode::limit, "children nested more than 64 levels deep");
@@ -78,25 +120,44 @@ struct Importer {
     if (scene.objects.size() >= opts.limits.max_objects)
       f.fail(ErrorCode::limit, "more than " + std::to_string(opts.limits.max_objects) + " objects");
     Object o;
-    const JsonField id = f["id"];
-    o.id = id.string();
-    if (o.id.empty()) id.fail(ErrorCode::invalid, "object id is empty");
     const JsonField asset = f["assetId"];
     o.asset = asset.string();
     const AssetInfo* info = db.find(o.asset);
-    if (!info) asset.fail(ErrorCode::invalid, "unknown assetId '" + o.asset + "' (not in the asset database)");
-    o.category = info->object_type;
-    o.role = info->primary_property == "CanPickup" ? Role::movable : Role::stationary;
-    o.openable = info->openable;
+    if (!info) {
+      if (opts.unknown_assets == UnknownAssets::error)
+        asset.fail(ErrorCode::invalid, "unknown assetId '" + o.asset + "' (not in the asset database)");
+      if (opts.unknown_assets == UnknownAssets::skip) {
+        ++stats.unknown_skipped;
+        add_children(f, parent, depth);
+        return;
+      }
+    }
+    const JsonField id = f["id"];
+    o.id = id.string();
+    if (o.id.empty()) id.fail(ErrorCode::invalid, "object id is empty");
     if (auto v = f.find("openness")) o.is_open = v->number() > 0;
     o.position = unity_to_library(f["position"].xyz());
     double yaw_deg = 0;
     if (auto r = f.find("rotation")) yaw_deg = (*r)["y"].number();
     o.yaw = unity_yaw_to_library(yaw_deg);
-    // A turn about the vertical gives the same footprint extents whichever way it is measured.
-    const Vec2 ext = rotated_extents(info->size.head<2>(), yaw_deg);
-    o.box.center = o.position;
-    o.box.size = Vec3(ext.x(), ext.y(), info->size.z());
+    if (info) {
+      o.category = info->object_type;
+      o.role = info->primary_property == "CanPickup" ? Role::movable : Role::stationary;
+      // RoboTHOR's decorative mugs, pens and books are Static in the database but are what a
+      // robot is asked to find: the type decides, not the asset.
+      if (info->primary_property == "Static" && category_role(opts.category_role, o.category) == Role::movable) {
+        o.role = Role::movable;
+        ++stats.static_made_movable;
+      }
+      o.openable = info->openable;
+      // A turn about the vertical gives the same footprint extents whichever way it is measured.
+      const Vec2 ext = rotated_extents(info->size.head<2>(), yaw_deg);
+      o.box.center = o.position;
+      o.box.size = Vec3(ext.x(), ext.y(), info->size.z());
+    } else {
+      guess_unknown(f, asset, parent, o);
+      ++stats.unknown_imported;
+    }
     if (!parent.empty()) {
       o.parent = parent;
       o.relation = box_relation(o.box, scene.objects[index.at(parent)].box);
@@ -106,10 +167,7 @@ struct Importer {
       id.fail(ErrorCode::invalid, "duplicate object id '" + o.id + "'");
     const std::string me = o.id;
     scene.objects.push_back(std::move(o));
-    if (auto ch = f.find("children")) {
-      const std::size_t n = ch->array_size(opts.limits.max_objects);
-      for (std::size_t k = 0; k < n; ++k) add(ch->at(k), me, depth + 1);
-    }
+    add_children(f, me, depth);
   }
 
   std::string room_of(const JsonField& f, const Vec2& p) const {
@@ -133,12 +191,13 @@ struct Importer {
 
 }  // namespace
 
-Scene import_procthor(const std::string& house_path, const AssetDatabase& db, const ThorImportOptions& opts) {
-  return import_procthor_json(read_json_file(house_path, opts.limits), house_path, db, opts);
+Scene import_procthor(const std::string& house_path, const AssetDatabase& db, const ThorImportOptions& opts,
+                      ProcthorImportStats* stats) {
+  return import_procthor_json(read_json_file(house_path, opts.limits), house_path, db, opts, stats);
 }
 
 Scene import_procthor_json(const json& house, const std::string& file, const AssetDatabase& db,
-                           const ThorImportOptions& opts) {
+                           const ThorImportOptions& opts, ProcthorImportStats* stats) {
   const Limits& lim = opts.limits;
   const JsonField top(house, file, "", &lim);
   if (!top.is_object()) top.expected("an object (an AI2-THOR house)");
@@ -169,7 +228,8 @@ Scene import_procthor_json(const json& house, const std::string& file, const Ass
   }
   scene.reindex();
 
-  Importer imp{opts, db, scene};
+  ProcthorImportStats local;
+  Importer imp{opts, db, scene, local};
   const JsonField objects = top["objects"];
   const std::size_t n = objects.array_size(lim.max_objects);
   for (std::size_t i = 0; i < n; ++i) imp.add(objects.at(i), {}, 0);
@@ -184,6 +244,7 @@ Scene import_procthor_json(const json& house, const std::string& file, const Ass
   }
   scene.reindex();
   validate(scene, file);
+  if (stats) *stats = local;
   return scene;
 }
 

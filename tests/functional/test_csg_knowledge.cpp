@@ -113,7 +113,7 @@ TEST(CsgKnowledge, ShippedKnowledgeCoversThePublicScenes) {
     const RunResult r = run(kn("check " + quote((data_dir() / sub).string()) + " --json --threads 2"));
     ASSERT_EQ(r.exit_code, 0) << sub << ": " << r.err;
     const json j = json::parse(r.out);
-    EXPECT_GT(j["nodes"]["total"].get<int>(), 900) << sub;
+    EXPECT_GT(j["nodes"]["total"].get<int>(), 800) << sub;  // 3,657 iTHOR items, 868 house items
     EXPECT_EQ(j["nodes"]["covered"], j["nodes"]["total"]) << sub;
     EXPECT_EQ(j["targets"]["covered"], j["targets"]["total"]) << sub;
     EXPECT_EQ(j["missing_categories_total"], 0) << sub;

@@ -30,10 +30,24 @@
 #include <string>
 
 #include "csg/io/json.hpp"
+#include "csg/io/roles.hpp"
 #include "csg/limits.hpp"
 #include "csg/scene.hpp"
 
 namespace csg::io {
+
+/// What the ProcTHOR importer does with an object whose assetId the asset database lacks
+/// (Objaverse assets; docs/importers.md, "Assets missing from the database").
+enum class UnknownAssets {
+  keep,   ///< import it (command line: "import") with the documented fallbacks; Object::asset_unknown is set
+  skip,   ///< leave it out; its children are kept, listed under its own parent
+  error,  ///< Error(invalid) naming the field
+};
+
+/// "import", "skip", "error".
+const char* to_string(UnknownAssets u) noexcept;
+/// Parses "import", "skip", "error"; false on anything else.
+bool parse_unknown_assets(std::string_view s, UnknownAssets& out) noexcept;
 
 /// Options shared by the AI2-THOR family of importers (iTHOR, ProcTHOR).
 struct ThorImportOptions {
@@ -41,6 +55,10 @@ struct ThorImportOptions {
   std::string scene_id;          ///< overrides the id derived from the file name ("FloorPlan1", "house_100")
   std::string room_type;         ///< overrides the room type (of every room)
   bool keep_structural = false;  ///< keep Floor (and any Wall / Ceiling entries) as stationary objects
+  UnknownAssets unknown_assets = UnknownAssets::keep;  ///< ProcTHOR: assets missing from the database
+  /// ProcTHOR: the usual role of a category, for Static assets of pickup-sized types and for
+  /// unknown assets; unset = default_category_role() (roles.hpp).
+  CategoryRole category_role;
 };
 
 /// Unity (x, y up, z) → library (x, y, z up): (x, z, y). Also converts sizes.

@@ -15,8 +15,17 @@
 /// kRoomSnapTolerance (objects touching a wall), else Error(invalid). Walls, doors and windows are
 /// not objects. The robot pose comes from metadata.agent when present.
 ///
-/// Errors name the file and field: an unknown assetId is Error(invalid) at
-/// `objects[3].children[1].assetId`; duplicate ids, non-finite numbers, Error(parse) for wrong types.
+/// A `Static` asset whose objectType is pickup-sized by opts.category_role (a Mug, Pen or Book in
+/// RoboTHOR's asset set) is movable. An assetId the database lacks follows opts.unknown_assets:
+/// by default the object is imported with category = its `objectType` without an "Obja" prefix, in
+/// words ("ObjaHeadboard" → "headboard"); role = stationary when `kinematic` is true or it has
+/// children, else the category's role when opts.category_role knows it, else movable for a child
+/// and stationary for a top-level object; a default box (kUnknownMovableBox / kUnknownStationaryBox
+/// metres, a cube centred on its position: house files give no size); and asset_unknown = true.
+///
+/// Errors name the file and field: an unknown assetId with UnknownAssets::error, or without an
+/// objectType to import it by, is Error(invalid) at `objects[3].children[1].assetId`; duplicate
+/// ids, non-finite numbers, Error(parse) for wrong types.
 
 #include <string>
 #include <string_view>
@@ -30,6 +39,21 @@ namespace csg::io {
 /// Largest distance (m) from a room's boundary at which an object outside every polygon is still
 /// assigned to that room.
 inline constexpr double kRoomSnapTolerance = 0.25;
+
+/// Side (m) of the cube given to an unknown asset that is movable / stationary.
+inline constexpr double kUnknownMovableBox = 0.2;
+inline constexpr double kUnknownStationaryBox = 0.5;
+
+/// What an import did beyond the scene itself.
+struct ProcthorImportStats {
+  std::size_t unknown_imported = 0;     ///< objects whose asset the database lacks, imported
+  std::size_t unknown_skipped = 0;      ///< the same, left out (UnknownAssets::skip)
+  std::size_t static_made_movable = 0;  ///< Static assets of a pickup-sized type, made movable
+};
+
+/// The category of an asset the database lacks, from the house's `objectType`: an "Obja" prefix
+/// (Objaverse) dropped, the rest in words ("ObjaMouseComputerEquipment" → "mouse computer equipment").
+std::string unknown_asset_category(std::string_view object_type);
 
 /// One asset of the ProcTHOR asset database.
 struct AssetInfo {
@@ -61,9 +85,10 @@ class AssetDatabase {
 Vec2 rotated_extents(const Vec2& size_xy, double yaw_deg);
 
 /// ProcTHOR / AI2-THOR house JSON joined with the asset database.
-Scene import_procthor(const std::string& house_path, const AssetDatabase& db, const ThorImportOptions& opts = {});
+Scene import_procthor(const std::string& house_path, const AssetDatabase& db, const ThorImportOptions& opts = {},
+                      ProcthorImportStats* stats = nullptr);
 /// The same from parsed JSON; `file` names the source in errors and gives the default scene id.
 Scene import_procthor_json(const json& house, const std::string& file, const AssetDatabase& db,
-                           const ThorImportOptions& opts = {});
+                           const ThorImportOptions& opts = {}, ProcthorImportStats* stats = nullptr);
 
 }  // namespace csg::io

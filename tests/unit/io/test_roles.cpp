@@ -1,9 +1,10 @@
-// The importers' built-in category roles (io/roles.hpp).
+// The importers' built-in category roles (io/roles.hpp) and the Objaverse category names.
 #include <gtest/gtest.h>
 
 #include <set>
 
 #include "csg/io/json.hpp"
+#include "csg/io/procthor.hpp"
 #include "csg/io/roles.hpp"
 #include "csg/words.hpp"
 #include "csg_test.hpp"
@@ -52,7 +53,14 @@ TEST(IoRoles, DefaultRuleSpellsNamesAsTheKnowledgeBase) {
   EXPECT_EQ(csg::io::category_role({}, "Mug"), Role::movable);
 }
 
-TEST(IoRoles, WordsOfNames) {
+TEST(IoRoles, ObjaverseCategories) {
+  using csg::io::unknown_asset_category;
+  EXPECT_EQ(unknown_asset_category("ObjaHeadboard"), "headboard");
+  EXPECT_EQ(unknown_asset_category("ObjaMouseComputerEquipment"), "mouse computer equipment");
+  EXPECT_EQ(unknown_asset_category("ObjaTV"), "tv");
+  EXPECT_EQ(unknown_asset_category("Objaverse"), "objaverse");  // no "Obja" + capital: a word of its own
+  EXPECT_EQ(unknown_asset_category("ArmChair"), "arm chair");
+  EXPECT_EQ(unknown_asset_category("Obja"), "obja");
   EXPECT_EQ(csg::words_of("TVStand"), "tv stand");
   EXPECT_EQ(csg::words_of("coffee machine's spout"), "coffee machine spout");
 }
