@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "csg/io/ithor.hpp"
 #include "csg/io/json.hpp"
+#include "csg/io/lines.hpp"
 #include "csg/io/procthor.hpp"
 #include "csg/io/rearrangement.hpp"
 #include "csg/io/scannet.hpp"
 #include "csg/io/scene_json.hpp"
+#include "csg/io/spark_dsg.hpp"
 
 namespace csg::io {
 
@@ -22,6 +25,7 @@ const char* to_string(InputFormat f) noexcept {
     case InputFormat::procthor: return "procthor";
     case InputFormat::rearrangement: return "rearrangement";
     case InputFormat::scannet: return "scannet";
+    case InputFormat::spark_dsg: return "spark-dsg";
     case InputFormat::automatic: break;
   }
   return "auto";
@@ -29,7 +33,7 @@ const char* to_string(InputFormat f) noexcept {
 
 bool parse_input_format(std::string_view s, InputFormat& out) noexcept {
   for (InputFormat f : {InputFormat::automatic, InputFormat::csg_scene, InputFormat::ithor, InputFormat::procthor,
-                        InputFormat::rearrangement, InputFormat::scannet})
+                        InputFormat::rearrangement, InputFormat::scannet, InputFormat::spark_dsg})
     if (s == to_string(f)) {
       out = f;
       return true;
@@ -54,6 +58,7 @@ bool is_thor_object(const json& o) { return o.is_object() && o.contains("objectT
 /// Format of an already-parsed JSON document, or automatic if unknown.
 InputFormat detect_json(const json& j) {
   if (is_scene_document(j)) return InputFormat::csg_scene;
+  if (is_spark_dsg_document(j)) return InputFormat::spark_dsg;
   if (j.is_array()) return (!j.empty() && is_thor_object(j.front())) ? InputFormat::ithor : InputFormat::automatic;
   if (!j.is_object() || j.empty()) return InputFormat::automatic;
   if (j.contains("rooms") && j.contains("objects") && j["objects"].is_array()) return InputFormat::procthor;
@@ -68,16 +73,34 @@ InputFormat detect_json(const json& j) {
 
 [[noreturn]] void unknown_format(const std::string& path) {
   throw Error(ErrorCode::unsupported, path, "",
-              "not a known scene format (csg-scene, AI2-THOR object metadata, ProcTHOR house, rearrangement "
-              "episodes, ScanNet scan folder); give --format to force one");
+              "not a known scene format (csg-scene, AI2-THOR object metadata, ProcTHOR house or JSON Lines of them, "
+              "rearrangement episodes, ScanNet scan folder, Spark-DSG graph); give --format to force one");
 }
 
-std::string find_upwards(const fs::path& start, const std::string& name) {
+/// `name` in `start` or a folder above it; with `procthor_sibling`, also in a `procthor/` folder
+/// beside one of those (the layout of the public data, where procthor_more/<set>/*.jsonl.gz use
+/// procthor/asset-database.json).
+std::string find_upwards(const fs::path& start, const std::string& name, bool procthor_sibling = false) {
   for (fs::path p = start; !p.empty(); p = p.parent_path()) {
     if (fs::exists(p / name)) return (p / name).string();
+    if (procthor_sibling && fs::exists(p / "procthor" / name)) return (p / "procthor" / name).string();
     if (p == p.parent_path()) break;
   }
   return {};
+}
+
+}  // namespace
+
+namespace {
+
+/// The first non-blank line of a JSON Lines file, parsed; nullopt if the file has none.
+std::optional<json> first_line(const std::string& path, const Limits& limits) {
+  LineReader in(path, limits.max_file_bytes);
+  std::string line;
+  while (in.next(line))
+    if (line.find_first_not_of(" \t") != std::string::npos)
+      return parse_json(line, path + ":" + std::to_string(in.line_number()));
+  return std::nullopt;
 }
 
 }  // namespace
@@ -88,9 +111,24 @@ InputFormat detect_format(const std::string& path, const Limits& limits) {
     if (is_scan_folder(path)) return InputFormat::scannet;
     unknown_format(path);
   }
-  const InputFormat f = detect_json(read_json_file(path, limits));
+  InputFormat f = InputFormat::automatic;
+  if (is_json_lines_path(path)) {
+    if (const auto j = first_line(path, limits)) f = detect_json(*j);
+  } else {
+    f = detect_json(read_json_file(path, limits));
+  }
   if (f == InputFormat::automatic) unknown_format(path);
   return f;
+}
+
+bool is_scene_lines(const std::string& path, const Limits& limits) {
+  if (!is_json_lines_path(path)) return false;
+  try {
+    const auto j = first_line(path, limits);
+    return j && detect_json(*j) != InputFormat::automatic;
+  } catch (const Error&) {
+    return false;  // unreadable or not JSON: not a scene list
+  }
 }
 
 std::vector<std::string> expand_inputs(const std::string& path) {
@@ -101,7 +139,8 @@ std::vector<std::string> expand_inputs(const std::string& path) {
   for (const auto& e : fs::directory_iterator(path, ec)) {
     const std::string name = e.path().filename().string();
     if (name.starts_with(".")) continue;  // hidden files and our own temporary outputs
-    if (e.is_directory() ? is_scan_folder(e.path()) : (name.ends_with(".json") || name.ends_with(".json.gz")))
+    if (e.is_directory() ? is_scan_folder(e.path())
+                         : (name.ends_with(".json") || name.ends_with(".json.gz") || is_json_lines_path(name)))
       out.push_back(e.path().string());
   }
   if (ec) throw Error(ErrorCode::io, path, "", "cannot list the folder: " + ec.message());
@@ -113,6 +152,7 @@ struct SceneLoader::Cache {
   std::map<std::string, AssetDatabase> asset_dbs;
   std::map<std::string, Scene> ithor_rooms;
   std::unique_ptr<ScanNetLabelMap> labels;
+  std::optional<LabelNames> spark_labels;
 };
 
 SceneLoader::SceneLoader(LoadOptions opts) : opts_(std::move(opts)), cache_(std::make_unique<Cache>()) {}
@@ -120,13 +160,127 @@ SceneLoader::~SceneLoader() = default;
 SceneLoader::SceneLoader(SceneLoader&&) noexcept = default;
 SceneLoader& SceneLoader::operator=(SceneLoader&&) noexcept = default;
 
-std::vector<Scene> SceneLoader::load(const std::string& path) {
-  std::error_code ec;
+namespace {
+
+/// The file name without folders and without ".jsonl.gz" / ".jsonl" / ".json.gz" / ".json".
+std::string file_stem(const std::string& path) {
+  std::string stem = fs::path(path).filename().string();
+  for (const char* ext : {".gz", ".jsonl", ".json"})
+    if (stem.ends_with(ext)) stem.resize(stem.size() - std::char_traits<char>::length(ext));
+  return stem;
+}
+
+/// A house's own id (a non-empty top-level "id" string), if it has one.
+std::string own_id(const json& doc, InputFormat fmt) {
+  if (fmt == InputFormat::csg_scene) {
+    const auto sc = doc.find("scene");
+    if (sc != doc.end() && sc->is_object()) {
+      const auto id = sc->find("id");
+      if (id != sc->end() && id->is_string()) return id->get<std::string>();
+    }
+    return {};
+  }
+  if (fmt != InputFormat::procthor || !doc.is_object()) return {};
+  const auto id = doc.find("id");
+  return id != doc.end() && id->is_string() ? id->get<std::string>() : std::string();
+}
+
+}  // namespace
+
+Scene SceneLoader::load_document(const json& doc, InputFormat fmt, const std::string& path, const std::string& name,
+                                 SceneInfo& info) {
   ThorImportOptions thor;
   thor.limits = opts_.limits;
   thor.room_type = opts_.room_type;
   thor.keep_structural = opts_.keep_structural;
+  thor.unknown_assets = opts_.unknown_assets;
+  thor.category_role = opts_.category_role;
+  switch (fmt) {
+    case InputFormat::csg_scene: return scene_from_json(doc, name, opts_.limits);
+    case InputFormat::ithor: {
+      thor.scene_id = thor_scene_id_from_path(path);
+      return import_ithor_json(doc, name, thor);
+    }
+    case InputFormat::procthor: {
+      std::string db_path = opts_.asset_db;
+      // Only ProcTHOR-10K's JSON Lines files are looked up in the public data's layout: a single
+      // JSON file may be a house only by the look of it (a csg-scene without its header).
+      if (db_path.empty())
+        db_path = find_upwards(fs::absolute(path).parent_path(), "asset-database.json", is_json_lines_path(path));
+      if (db_path.empty())
+        throw Error(ErrorCode::usage, path, "", "a ProcTHOR house needs the asset database: give --asset-db <asset-database.json>");
+      auto it = cache_->asset_dbs.find(db_path);
+      if (it == cache_->asset_dbs.end()) it = cache_->asset_dbs.emplace(db_path, AssetDatabase::load(db_path, opts_.limits)).first;
+      thor.scene_id = thor_scene_id_from_path(path);
+      ProcthorImportStats stats;
+      Scene s = import_procthor_json(doc, name, it->second, thor, &stats);
+      info.unknown_assets_imported = stats.unknown_imported;
+      info.unknown_assets_skipped = stats.unknown_skipped;
+      info.static_made_movable = stats.static_made_movable;
+      return s;
+    }
+    case InputFormat::spark_dsg: {
+      SparkDsgOptions so;
+      so.limits = opts_.limits;
+      so.category_role = opts_.category_role;
+      so.room_type = opts_.room_type;
+      if (!opts_.labels.empty()) {
+        if (!cache_->spark_labels) cache_->spark_labels = load_label_names(opts_.labels, opts_.limits);
+        so.object_labels = *cache_->spark_labels;
+      }
+      so.scene_id = file_stem(path);
+      return import_spark_dsg_json(doc, name, so);
+    }
+    case InputFormat::rearrangement:
+      throw Error(ErrorCode::usage, name, "", "rearrangement episodes are one JSON document, not a line of a JSON Lines file");
+    case InputFormat::scannet:
+      throw Error(ErrorCode::usage, name, "", "a ScanNet input is a scan folder, not a file");
+    case InputFormat::automatic: break;
+  }
+  unknown_format(name);
+}
 
+void SceneLoader::for_each_episode(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene) {
+  std::error_code ec;
+  std::string rooms = opts_.ithor_rooms;
+  if (rooms.empty()) {
+    const fs::path guess = fs::absolute(path).parent_path().parent_path() / "ithor" / "rooms";
+    if (fs::is_directory(guess, ec)) rooms = guess.string();
+  }
+  if (rooms.empty())
+    throw Error(ErrorCode::usage, path, "",
+                "rearrangement episodes need their base iTHOR rooms: give --ithor-rooms <folder of FloorPlan*_physics.json>");
+  std::vector<Scene> out;
+  ThorImportOptions thor;
+  thor.limits = opts_.limits;
+  thor.room_type = opts_.room_type;
+  thor.keep_structural = opts_.keep_structural;
+  for (const RearrangementEpisode& ep : load_rearrangement(path, opts_.limits)) {
+    if (ep.index < opts_.episode_first || (opts_.episode_last >= 0 && ep.index > opts_.episode_last)) continue;
+    auto it = cache_->ithor_rooms.find(ep.scene);
+    if (it == cache_->ithor_rooms.end()) {
+      const std::string room_file = (fs::path(rooms) / (ep.scene + "_physics.json")).string();
+      ThorImportOptions base = thor;
+      base.scene_id = ep.scene;
+      it = cache_->ithor_rooms.emplace(ep.scene, import_ithor(room_file, base)).first;
+    }
+    if (opts_.poses_start) out.push_back(apply_rearrangement(it->second, ep, PoseSet::start));
+    if (opts_.poses_target) out.push_back(apply_rearrangement(it->second, ep, PoseSet::target));
+  }
+  SceneInfo info;
+  info.count = out.size();
+  for (Scene& s : out) on_scene(std::move(s), info);
+}
+
+std::vector<Scene> SceneLoader::load(const std::string& path) {
+  std::vector<Scene> out;
+  for_each(path, [&](Scene&& s, const SceneInfo&) { out.push_back(std::move(s)); });
+  return out;
+}
+
+void SceneLoader::for_each(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene,
+                           const std::function<void(const Error&)>& on_line_error) {
+  std::error_code ec;
   InputFormat fmt = opts_.format;
   if (fs::is_directory(path, ec)) {
     if (fmt == InputFormat::automatic && is_scan_folder(path)) fmt = InputFormat::scannet;
@@ -139,60 +293,49 @@ std::vector<Scene> SceneLoader::load(const std::string& path) {
     Scene s = import_scannet(scannet_inputs_from_folder(path, opts_.scannet_labels), so);
     if (!opts_.room_type.empty())
       for (Room& r : s.rooms) r.type = canonical_room_type(opts_.room_type);
-    return {std::move(s)};
+    SceneInfo info;
+    info.count = 1;
+    on_scene(std::move(s), info);
+    return;
   }
 
-  json doc;
+  if (is_json_lines_path(path)) {
+    // One scene per line; the stem names the scenes that have no id of their own.
+    LineReader in(path, opts_.limits.max_file_bytes);
+    const std::string stem = file_stem(path);
+    std::string line;
+    while (in.next(line)) {
+      if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      const std::string name = path + ":" + std::to_string(in.line_number());
+      SceneInfo info;
+      info.line = in.line_number();
+      Scene s;
+      try {
+        const json doc = parse_json(line, name);
+        const InputFormat f = fmt == InputFormat::automatic ? detect_json(doc) : fmt;
+        s = load_document(doc, f, path, name, info);
+        const std::string own = own_id(doc, f);
+        s.id = own.empty() ? stem + ":" + std::to_string(in.line_number()) : own;
+      } catch (const Error& e) {
+        // A missing asset database or label map is about the command line, not this line.
+        if (!on_line_error || e.code() == ErrorCode::usage) throw;
+        on_line_error(e);
+        continue;
+      }
+      on_scene(std::move(s), info);
+    }
+    return;
+  }
+
   // A forced rearrangement input is not parsed here: the importer reads the (large) file itself.
-  if (fmt != InputFormat::rearrangement) {
-    doc = read_json_file(path, opts_.limits);
-    if (fmt == InputFormat::automatic) fmt = detect_json(doc);
-  }
-  switch (fmt) {
-    case InputFormat::csg_scene: return {scene_from_json(doc, path, opts_.limits)};
-    case InputFormat::ithor: {
-      thor.scene_id = thor_scene_id_from_path(path);
-      return {import_ithor_json(doc, path, thor)};
-    }
-    case InputFormat::procthor: {
-      std::string db_path = opts_.asset_db;
-      if (db_path.empty()) db_path = find_upwards(fs::absolute(path).parent_path(), "asset-database.json");
-      if (db_path.empty())
-        throw Error(ErrorCode::usage, path, "", "a ProcTHOR house needs the asset database: give --asset-db <asset-database.json>");
-      auto it = cache_->asset_dbs.find(db_path);
-      if (it == cache_->asset_dbs.end()) it = cache_->asset_dbs.emplace(db_path, AssetDatabase::load(db_path, opts_.limits)).first;
-      thor.scene_id = thor_scene_id_from_path(path);
-      return {import_procthor_json(doc, path, it->second, thor)};
-    }
-    case InputFormat::rearrangement: {
-      std::string rooms = opts_.ithor_rooms;
-      if (rooms.empty()) {
-        const fs::path guess = fs::absolute(path).parent_path().parent_path() / "ithor" / "rooms";
-        if (fs::is_directory(guess, ec)) rooms = guess.string();
-      }
-      if (rooms.empty())
-        throw Error(ErrorCode::usage, path, "",
-                    "rearrangement episodes need their base iTHOR rooms: give --ithor-rooms <folder of FloorPlan*_physics.json>");
-      std::vector<Scene> out;
-      for (const RearrangementEpisode& ep : load_rearrangement(path, opts_.limits)) {
-        if (ep.index < opts_.episode_first || (opts_.episode_last >= 0 && ep.index > opts_.episode_last)) continue;
-        auto it = cache_->ithor_rooms.find(ep.scene);
-        if (it == cache_->ithor_rooms.end()) {
-          const std::string room_file = (fs::path(rooms) / (ep.scene + "_physics.json")).string();
-          ThorImportOptions base = thor;
-          base.scene_id = ep.scene;
-          it = cache_->ithor_rooms.emplace(ep.scene, import_ithor(room_file, base)).first;
-        }
-        if (opts_.poses_start) out.push_back(apply_rearrangement(it->second, ep, PoseSet::start));
-        if (opts_.poses_target) out.push_back(apply_rearrangement(it->second, ep, PoseSet::target));
-      }
-      return out;
-    }
-    case InputFormat::scannet:
-      throw Error(ErrorCode::usage, path, "", "a ScanNet input is a scan folder, not a file");
-    case InputFormat::automatic: break;
-  }
-  unknown_format(path);
+  if (fmt == InputFormat::rearrangement) return for_each_episode(path, on_scene);
+
+  const json doc = read_json_file(path, opts_.limits);
+  if (fmt == InputFormat::automatic) fmt = detect_json(doc);
+  if (fmt == InputFormat::rearrangement) return for_each_episode(path, on_scene);
+  SceneInfo info;
+  info.count = 1;
+  on_scene(load_document(doc, fmt, path, path, info), info);
 }
 
 std::vector<Scene> load_scenes(const std::string& path, const LoadOptions& opts) { return SceneLoader(opts).load(path); }

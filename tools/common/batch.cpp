@@ -1,5 +1,6 @@
 #include "common/batch.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <exception>
 #include <iostream>
@@ -9,6 +10,17 @@
 #include "csg/error.hpp"
 
 namespace csg::tools {
+
+namespace {
+// The item the calling worker thread is running, for record_part.
+thread_local ItemResult* current_item = nullptr;
+}  // namespace
+
+void record_part(const csg::Error* error) {
+  if (!current_item) return;
+  ++current_item->parts;
+  if (error) current_item->part_failures.push_back({static_cast<int>(error->code()), error->what()});
+}
 
 std::vector<ItemResult> run_items(std::size_t n, unsigned threads, bool fail_fast,
                                   const std::function<std::string(std::size_t)>& work) {
@@ -20,6 +32,7 @@ std::vector<ItemResult> run_items(std::size_t n, unsigned threads, bool fail_fas
       const std::size_t i = next.fetch_add(1);
       if (i >= n || stop.load()) return;
       ItemResult& r = results[i];
+      current_item = &r;
       try {
         r.output = work(i);
         r.ok = true;
@@ -33,6 +46,7 @@ std::vector<ItemResult> run_items(std::size_t n, unsigned threads, bool fail_fas
         r.code = 70;
         r.message = std::string("internal error: ") + e.what();
       }
+      current_item = nullptr;
       if (!r.ok && fail_fast) stop = true;
     }
   };
@@ -49,25 +63,32 @@ std::vector<ItemResult> run_items(std::size_t n, unsigned threads, bool fail_fas
 }
 
 int report_items(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast) {
-  std::size_t failed = 0, done = 0;
+  std::size_t failed = 0, inputs = 0;
+  bool all_done = true;
   int first_code = 0;
   for (const ItemResult& r : results) {
+    inputs += std::max<std::size_t>(r.parts, 1);
+    for (const PartFailure& p : r.part_failures) {
+      ++failed;
+      if (!first_code) first_code = p.code;
+      std::cerr << tool << ": error: " << p.message << '\n';
+    }
     if (r.ok) {
-      ++done;
       std::cout << r.output;
     } else if (r.code != 0) {
-      ++done;
       ++failed;
       if (!first_code) first_code = r.code;
       std::cerr << tool << ": error: " << r.message << '\n';
+    } else {
+      all_done = false;
     }
   }
   std::cout.flush();
   if (failed == 0) return 0;
-  if (results.size() > 1)
-    std::cerr << tool << ": " << failed << " of " << results.size() << " inputs failed"
-              << (done < results.size() ? " (stopped early by --fail-fast)" : "") << '\n';
-  return (results.size() == 1 || fail_fast) ? first_code : 1;
+  if (inputs > 1)
+    std::cerr << tool << ": " << failed << " of " << inputs << " inputs failed"
+              << (!all_done ? " (stopped early by --fail-fast)" : "") << '\n';
+  return (inputs == 1 || fail_fast) ? first_code : 1;
 }
 
 std::string file_stem(const std::string& id) {

@@ -10,6 +10,7 @@
 
 #include "common/batch.hpp"
 #include "common/data_path.hpp"
+#include "common/scenes.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
 #include "csg/io/json.hpp"
@@ -30,14 +31,16 @@ struct SceneArgs {
   std::vector<std::string> inputs;
   std::string format = "auto", metric = "center-3d", poses = "both";
   io::LoadOptions load;
+  tools::SceneOptions scene;
   EdgeRuleOptions rule;
   bool no_nearest = false;
 };
 
 void add_scene_options(CLI::App* cmd, SceneArgs& a) {
   cmd->add_option("scenes", a.inputs, "scene files, folders of them, rearrangement files, ScanNet scan folders")->required();
-  cmd->add_option("--format", a.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet")
+  cmd->add_option("--format", a.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
       ->capture_default_str();
+  tools::add_scene_options(*cmd, a.scene);
   cmd->add_option("--asset-db", a.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
   cmd->add_option("--ithor-rooms", a.load.ithor_rooms, "folder of iTHOR FloorPlan*_physics.json (rearrangement base rooms)");
   cmd->add_option("--scannet-labels", a.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scans)");
@@ -55,6 +58,7 @@ void finish_scene_args(SceneArgs& a) {
   a.rule.nearest_fallback = !a.no_nearest;
   a.load.poses_start = a.poses != "target";
   a.load.poses_target = a.poses != "start";
+  tools::apply_scene_options(a.scene, a.load);
 }
 
 std::vector<std::string> expand_all(const std::vector<std::string>& inputs) {
@@ -76,7 +80,7 @@ int for_scenes(const SceneArgs& a, const tools::CommonOptions& common, Make make
     thread_local std::unique_ptr<io::SceneLoader> loader;
     if (!loader) loader = std::make_unique<io::SceneLoader>(a.load);
     auto acc = make();
-    for (const Scene& s : loader->load(files[i])) acc->add(s);
+    tools::for_each_scene(*loader, files[i], common.fail_fast, [&](const Scene& s, const io::SceneInfo&) { acc->add(s); });
     parts[i] = std::move(acc);
     return std::string();
   });

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/batch.hpp"
+#include "common/scenes.hpp"
 #include "common/data_path.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
@@ -103,8 +104,11 @@ int main(int argc, char** argv) {
   app.add_option("--top", top, "items and regions printed (0 = all)")->capture_default_str();
   app.add_option("-o,--output", out, "write the JSON (Lines) here instead of stdout (atomically)");
   app.add_option("--svg", svg, "draw the first localization (rooms, items, heat map, top-3 points, robot)");
-  app.add_option("--format", format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet")->capture_default_str();
+  app.add_option("--format", format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
+      ->capture_default_str();
   app.add_option("--asset-db", load.asset_db, "ProcTHOR asset-database.json");
+  tools::SceneOptions scene_opts;
+  tools::add_scene_options(app, scene_opts);
   app.add_flag("--llm", llm, "resolve free-form targets with the LLM configured by CSG_LLM_* (docs/llm.md)");
   app.add_option("--llm-config", llm_config, "LLM config JSON (docs/llm.md); implies --llm");
   app.add_flag("-q,--quiet", quiet, "no text summary on stderr");
@@ -127,7 +131,7 @@ int main(int argc, char** argv) {
 
     std::vector<Job> jobs;
     for (const auto& in : inputs) {
-      if (in.ends_with(".jsonl")) {
+      if (in.ends_with(".jsonl") && !io::is_scene_lines(in, load.limits)) {
         for (auto& j : read_list(in, targets, robot)) jobs.push_back(std::move(j));
         continue;
       }
@@ -136,6 +140,7 @@ int main(int argc, char** argv) {
     }
 
     if (knowledge.empty()) knowledge = {shipped("", "knowledge/categories.json"), shipped("", "knowledge/pairs.json")};
+    tools::apply_scene_options(scene_opts, load, knowledge);
     auto kn = Knowledge::load(shipped(vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge);
     const auto scorer = CsgTlScorer::load(kn, shipped(model_path, "models/csg-tl.csgm"));
     std::unique_ptr<llm::ChatClient> client;
@@ -152,7 +157,7 @@ int main(int argc, char** argv) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(load);
       std::ostringstream os, summary;
-      for (const Scene& scene : loader->load(jobs[i].input)) {
+      tools::for_each_scene(*loader, jobs[i].input, common.fail_fast, [&](const Scene& scene, const io::SceneInfo&) {
         LocalizeOptions o = lopt;
         if (preset == "auto")
           o.params.hyper = scene.rooms.size() > 1 ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{})
@@ -185,7 +190,7 @@ int main(int argc, char** argv) {
             }
           }
         }
-      }
+      });
       if (!quiet) std::cerr << summary.str();
       return os.str();
     });

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/batch.hpp"
+#include "common/scenes.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
@@ -80,9 +81,11 @@ int main(int argc, char** argv) {
   bool quiet = false;
 
   app.add_option("inputs", inputs, "scenes: files or folders (anything csg-build reads)")->required();
-  app.add_option("--format", format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet")
+  app.add_option("--format", format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
       ->capture_default_str();
   app.add_option("--asset-db", load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
+  tools::SceneOptions scene_opts;
+  tools::add_scene_options(app, scene_opts);
   app.add_option("--policies", policies_arg, "comma-separated: csg-os, csg-os-nocs, statistical, frontier, random")
       ->capture_default_str();
   app.add_option("--model", model_path, "CSG-TL weights for csg-os");
@@ -108,6 +111,7 @@ int main(int argc, char** argv) {
 
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     if (!io::parse_input_format(format, load.format)) throw Error(ErrorCode::usage, "", "--format", "unknown format '" + format + "'");
+    tools::apply_scene_options(scene_opts, load);
     const std::vector<std::string> policies = split_list(policies_arg);
     if (policies.empty()) throw Error(ErrorCode::usage, "", "--policies", "no policy given");
     for (const std::string& p : policies)
@@ -155,7 +159,7 @@ int main(int argc, char** argv) {
     const auto results = tools::run_items(files.size(), common.threads, common.fail_fast, [&](std::size_t i) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(load);
-      const std::vector<Scene> scenes = loader->load(files[i]);
+      const std::vector<Scene> scenes = tools::load_scenes(*loader, files[i], common.fail_fast);
       std::ostringstream lines;
       SceneOutput& so = outputs[i];
       for (std::size_t si = 0; si < scenes.size(); ++si) {
@@ -224,6 +228,11 @@ int main(int argc, char** argv) {
     std::vector<std::string> room_types;
     for (std::size_t i = 0; i < results.size(); ++i) {
       const tools::ItemResult& r = results[i];
+      for (const tools::PartFailure& p : r.part_failures) {  // bad houses of a JSON Lines input
+        ++failed;
+        if (code == 0) code = p.code;
+        std::cerr << "csg-search: error: " << p.message << '\n';
+      }
       if (!r.ok) {
         if (r.code == 0) continue;  // skipped after --fail-fast
         ++failed;

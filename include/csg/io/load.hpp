@@ -1,23 +1,29 @@
 #pragma once
 /// @file io/load.hpp
 /// One entry point for every scene input libcsg reads: format detection, folder expansion, and
-/// the importers behind it (csg-scene, AI2-THOR metadata, ProcTHOR houses, rearrangement
-/// episodes, ScanNet scan folders). csg-build, csg-localize and csg-search all read through it.
+/// the importers behind it (csg-scene, AI2-THOR metadata, ProcTHOR houses — also as JSON Lines,
+/// one house per line —, rearrangement episodes, ScanNet scan folders, Spark-DSG graphs).
+/// csg-build, csg-localize, csg-search and csg-knowledge all read through it.
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "csg/error.hpp"
+#include "csg/io/ithor.hpp"
+#include "csg/io/json.hpp"
+#include "csg/io/roles.hpp"
 #include "csg/limits.hpp"
 #include "csg/scene.hpp"
 
 namespace csg::io {
 
 /// The input formats. `automatic` detects from the content (and, for folders, their files).
-enum class InputFormat { automatic, csg_scene, ithor, procthor, rearrangement, scannet };
+enum class InputFormat { automatic, csg_scene, ithor, procthor, rearrangement, scannet, spark_dsg };
 
 const char* to_string(InputFormat f) noexcept;
-/// Parses "auto", "csg-scene", "ithor", "procthor", "rearrangement", "scannet".
+/// Parses "auto", "csg-scene", "ithor", "procthor", "rearrangement", "scannet", "spark-dsg".
 bool parse_input_format(std::string_view s, InputFormat& out) noexcept;
 
 /// What the loaders need beyond the input path.
@@ -33,19 +39,38 @@ struct LoadOptions {
   int episode_last = -1;       ///< rearrangement: last episode index per scene (inclusive; -1 = all)
   bool poses_start = true;     ///< rearrangement: emit the starting-pose scene of each episode
   bool poses_target = true;    ///< rearrangement: emit the target-pose scene of each episode
+  UnknownAssets unknown_assets = UnknownAssets::keep;  ///< ProcTHOR: assets missing from the database
+  /// The usual role of a category (ProcTHOR Static pickup-sized assets and unknown assets,
+  /// Spark-DSG labels); unset = default_category_role(). The tools fill it from the knowledge base.
+  CategoryRole category_role;
+  std::string labels;          ///< Spark-DSG: label file (Hydra label-space YAML or label,name CSV); empty = the file's own
 };
 
-/// Detects the format of a file or folder from its content. Throws csg::Error(unsupported) naming
-/// the path when it is none of the known formats, Error(io) when it cannot be read.
+/// Detects the format of a file or folder from its content (for a JSON Lines file, from its first
+/// line). Throws csg::Error(unsupported) naming the path when it is none of the known formats,
+/// Error(io) when it cannot be read.
 InputFormat detect_format(const std::string& path, const Limits& limits = {});
 
-/// The inputs inside a folder, sorted by name: scene files (*.json, *.json.gz) and ScanNet scan
-/// folders. A path that is a file or a scan folder expands to itself.
+/// True if `path` is a JSON Lines file (`*.jsonl`, `*.jsonl.gz`) whose first non-blank line is a
+/// scene of a known format, i.e. a scene list the loader reads (one scene per line).
+bool is_scene_lines(const std::string& path, const Limits& limits = {});
+
+/// The inputs inside a folder, sorted by name: scene files (*.json, *.json.gz, *.jsonl,
+/// *.jsonl.gz) and ScanNet scan folders. A path that is a file or a scan folder expands to itself.
 std::vector<std::string> expand_inputs(const std::string& path);
 
+/// What the loader reports about one scene beyond the scene itself.
+struct SceneInfo {
+  std::size_t line = 0;       ///< 1-based line of a JSON Lines input; 0 for other inputs
+  std::size_t count = 0;      ///< scenes of the input, when known before the first is delivered (0 when streamed)
+  std::size_t unknown_assets_imported = 0;  ///< ProcTHOR objects whose asset the database lacks, imported
+  std::size_t unknown_assets_skipped = 0;   ///< the same, left out (UnknownAssets::skip)
+  std::size_t static_made_movable = 0;      ///< ProcTHOR Static assets of pickup-sized types made movable
+};
+
 /// Loads scenes, caching what several inputs share (the ProcTHOR asset database, the iTHOR base
-/// rooms of rearrangement episodes). One input may give several scenes (a rearrangement file).
-/// Not thread-safe; use one loader per thread.
+/// rooms of rearrangement episodes, a label file). One input may give several scenes (a
+/// rearrangement file, a JSON Lines file). Not thread-safe; use one loader per thread.
 class SceneLoader {
  public:
   explicit SceneLoader(LoadOptions opts = {});
@@ -53,12 +78,24 @@ class SceneLoader {
   SceneLoader(SceneLoader&&) noexcept;
   SceneLoader& operator=(SceneLoader&&) noexcept;
 
-  /// All scenes of one input (file or scan folder). Throws csg::Error naming the file and field.
+  /// All scenes of one input (file or scan folder). Throws csg::Error naming the file and field;
+  /// for a JSON Lines input, the first bad line throws (its Error names `<path>:<line>`).
   std::vector<Scene> load(const std::string& path);
+
+  /// Streams the scenes of one input to `on_scene`, in order. A JSON Lines input (one scene per
+  /// line: ProcTHOR-10K's `*.jsonl.gz`) is read line by line, one inflated line in memory at a
+  /// time; a bad line is passed to `on_line_error` — its Error names `<path>:<line>` as the file
+  /// and the field — and reading goes on with the next line. Without `on_line_error` a bad line
+  /// throws. Errors about the input as a whole (it cannot be opened, a corrupt gzip stream) always
+  /// throw, also after some scenes were delivered.
+  void for_each(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene,
+                const std::function<void(const Error&)>& on_line_error = {});
   const LoadOptions& options() const noexcept { return opts_; }
 
  private:
   struct Cache;
+  Scene load_document(const json& doc, InputFormat fmt, const std::string& path, const std::string& name, SceneInfo& info);
+  void for_each_episode(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene);
   LoadOptions opts_;
   std::unique_ptr<Cache> cache_;
 };

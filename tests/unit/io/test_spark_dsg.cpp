@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "csg/io/json.hpp"
+#include "csg/io/load.hpp"
 #include "csg/io/scene_json.hpp"
 #include "csg/io/spark_dsg.hpp"
 #include "csg_test.hpp"
@@ -249,6 +250,20 @@ TEST(SparkDsg, LabelFiles) {
   e = catch_error([&] { parse_label_names("1,chair\n2,\n", "l.csv"); });
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.field(), "line 2.name");
+}
+
+TEST(SparkDsg, LoaderDetectsTheFormatAndUsesTheLabelFile) {
+  TempDir tmp;
+  write_text(tmp / "legacy_dsg.json", legacy_doc().dump());
+  write_text(tmp / "labels.csv", "16,table\n2,books\n");
+  EXPECT_EQ(csg::io::detect_format((tmp / "legacy_dsg.json").string()), csg::io::InputFormat::spark_dsg);
+  csg::io::LoadOptions opts;
+  opts.labels = (tmp / "labels.csv").string();
+  const auto scenes = csg::io::load_scenes((tmp / "legacy_dsg.json").string(), opts);
+  ASSERT_EQ(scenes.size(), 1u);
+  EXPECT_EQ(scenes[0].get_object("O(3)").category, "table");
+  opts.labels = (tmp / "missing.csv").string();
+  EXPECT_EQ(catch_error([&] { csg::io::load_scenes((tmp / "legacy_dsg.json").string(), opts); }).code(), ErrorCode::io);
 }
 
 // ---- the public examples ----------------------------------------------------------------------

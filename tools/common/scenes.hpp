@@ -1,0 +1,41 @@
+#pragma once
+// Reading scenes in the tools: the loading options every scene-reading tool shares (on top of its
+// own --format, --asset-db, ...), and streaming an input's scenes so that one bad house of a
+// JSON Lines file fails only that house.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "csg/io/load.hpp"
+
+namespace csg::tools {
+
+/// Scene-loading options shared by csg-build, csg-localize, csg-search and csg-knowledge.
+struct SceneOptions {
+  std::string unknown_assets = "import";  ///< ProcTHOR assets missing from the database: import, skip or error
+  std::string labels;                     ///< Spark-DSG label file (Hydra label-space YAML or label,name CSV)
+};
+
+/// Adds --unknown-assets and --labels to `app` (a tool or one of its subcommands).
+void add_scene_options(CLI::App& app, SceneOptions& opts);
+
+/// Completes `load` from `opts`: the unknown-asset policy, the label file, and the category roles
+/// of the knowledge base — the files `knowledge` when given, else the shipped
+/// knowledge/categories.json, else (not found) the built-in list of io/roles.hpp.
+/// Throws Error(usage) for a bad --unknown-assets value; the knowledge base's own errors as they are.
+void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const std::vector<std::string>& knowledge = {});
+
+/// Calls `f` for every scene of `path` as `loader` streams it. For a JSON Lines input each line is
+/// a part of the running item (record_part): a bad line, or a csg::Error that `f` throws for the
+/// scene of a line, fails only that line; so does an error of the whole file (a truncated gzip
+/// stream) once some lines were read, so that their output stays. With `fail_fast` such errors
+/// are thrown instead. Other errors are thrown (the item fails).
+void for_each_scene(io::SceneLoader& loader, const std::string& path, bool fail_fast,
+                    const std::function<void(const Scene&, const io::SceneInfo&)>& f);
+
+/// for_each_scene() collecting the scenes, for tools that need all scenes of an input at once.
+std::vector<Scene> load_scenes(io::SceneLoader& loader, const std::string& path, bool fail_fast);
+
+}  // namespace csg::tools
