@@ -162,7 +162,8 @@ TEST(BadInputs, CatalogueCoversEveryFormat) {
     }
     EXPECT_GE(e["message"].size(), 1u) << f;
   }
-  for (const char* k : {"scene", "ithor", "procthor", "rearrangement", "scannet", "knowledge", "vectors", "weights"})
+  for (const char* k : {"scene", "ithor", "procthor", "jsonl", "rearrangement", "scannet", "spark_dsg", "knowledge", "vectors",
+                        "weights"})
     EXPECT_TRUE(kinds.count(k)) << "no bad input of kind " << k;
 }
 

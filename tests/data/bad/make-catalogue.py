@@ -358,6 +358,91 @@ scan("scene0909_00", 3, ["scene0909_00_vh_clean_2.ply"], m_no_ply)
 scan("scene0910_00", 4, ["scene0910_00.txt", "axisAlignment", "16"], m_bad_alignment)
 scan("scene0911_00", 4, ["scene0911_00_vh_clean_2.0.010000.segs.json", "segIndices[3]", "got a string"], m_segs_string)
 
+# ---- JSON Lines of ProcTHOR houses (one house per line; the asset database of procthor/) ----------
+GOOD_HOUSE = house([pobj("d", "Dresser_1", 1, 1, [pobj("tp", "TP_1", 1, 1)])])
+
+
+def jsonl_entry(name, code, message, lines, extra=()):
+    rel = "jsonl/" + name
+    add(rel, "csg-build", list(extra) + ["--asset-db", "{dir}/procthor/asset-database.json", "{file}"], code,
+        message, data="".join(line + "\n" for line in lines))
+
+
+bad_house = copy.deepcopy(GOOD_HOUSE)
+bad_house["objects"][0]["position"]["x"] = "1.0"
+# In a batch only the bad house fails: exit 1, the other house is built.
+jsonl_entry("bad-line.jsonl", 1, ["bad-line.jsonl:2", "objects[0].position.x", "got a string", "1 of 2 inputs failed"],
+            [json.dumps(GOOD_HOUSE), json.dumps(bad_house)])
+jsonl_entry("bad-line-fail-fast.jsonl", 4, ["bad-line-fail-fast.jsonl:2", "objects[0].position.x", "got a string"],
+            [json.dumps(GOOD_HOUSE), json.dumps(bad_house)], extra=["--fail-fast"])
+jsonl_entry("truncated-line.jsonl", 4, ["truncated-line.jsonl:1", "malformed JSON"], [json.dumps(GOOD_HOUSE)[:60]])
+no_type = house([pobj("d", "Dresser_1", 1, 1, [pobj("x", "0123456789abcdef0123456789abcdef", 1, 1)])])
+jsonl_entry("unknown-asset-no-type.jsonl", 5,
+            ["unknown-asset-no-type.jsonl:1", "objects[0].children[0].assetId", "no objectType"], [json.dumps(no_type)])
+
+# ---- Spark-DSG graphs and label files ------------------------------------------------------------
+O, P, R = ord("O") << 56, ord("p") << 56, ord("R") << 56
+
+
+def dsg_node(nid, layer, attrs):
+    return {"id": nid, "layer": layer, "partition": 0, "attributes": attrs}
+
+
+def dsg_box(dims, centre):
+    return {"type": "AABB", "dimensions": dims, "world_P_center": centre,
+            "world_R_center": {"w": 1.0, "x": 0.0, "y": 0.0, "z": 0.0}}
+
+
+DSG = {"SPARK_DSG_header": {"project_name": "main", "version": {"major": 1, "minor": 1, "patch": 3}},
+       "directed": False, "multigraph": False,
+       "layer_keys": [{"layer": 2, "partition": 0}, {"layer": 3, "partition": 0}, {"layer": 4, "partition": 0}],
+       "metadata": {"labelspaces": {"_l2p0": [[1, "table"], [2, "mug"]], "_l4p0": [[0, "kitchen"]]}},
+       "nodes": [dsg_node(P + 0, 3, {"type": "PlaceNodeAttributes", "position": [0, 0, 1]}),
+                 dsg_node(P + 1, 3, {"type": "PlaceNodeAttributes", "position": [3, 0, 1]}),
+                 dsg_node(P + 2, 3, {"type": "PlaceNodeAttributes", "position": [3, 3, 1]}),
+                 dsg_node(R + 0, 4, {"type": "RoomNodeAttributes", "name": "kitchen", "position": [1.5, 1, 1.5],
+                                     "semantic_label": 0}),
+                 dsg_node(O + 0, 2, {"type": "ObjectNodeAttributes", "name": "table", "position": [2, 1, 0.4],
+                                     "semantic_label": 1, "bounding_box": dsg_box([1, 1, 0.8], [2, 1, 0.4])}),
+                 dsg_node(O + 1, 2, {"type": "ObjectNodeAttributes", "name": "mug", "position": [2, 1, 0.85],
+                                     "semantic_label": 2, "bounding_box": dsg_box([0.1, 0.1, 0.1], [2, 1, 0.85])})],
+       "edges": [{"source": R + 0, "target": P + k, "info": {"type": "EdgeAttributes"}} for k in range(3)] +
+                [{"source": O + k, "target": P + 0, "info": {"type": "EdgeAttributes"}} for k in range(2)]}
+write("spark_dsg/ok_dsg.json", dumps(DSG))
+
+
+def dsg_entry(name, code, message, mutate):
+    d = copy.deepcopy(DSG)
+    mutate(d)
+    add("spark_dsg/" + name, "csg-build", ["{file}"], code, [name] + message, data=dumps(d))
+
+
+dsg_entry("no-objects-layer.json", 5, ["layer_keys", "no objects layer"],
+          lambda d: d.update(layer_keys=[{"layer": 3, "partition": 0}, {"layer": 4, "partition": 0}]))
+dsg_entry("no-layers.json", 4, ["layer_keys", "required field is missing"], lambda d: d.pop("layer_keys"))
+dsg_entry("undeclared-layer.json", 5, ["nodes[0].layer", "not one of the graph's layers"],
+          lambda d: d["nodes"][0].update(layer=7))
+dsg_entry("negative-box.json", 5, ["nodes[4].attributes.bounding_box.dimensions", ">= 0"],
+          lambda d: d["nodes"][4]["attributes"]["bounding_box"].update(dimensions=[1, -1, 0.8]))
+dsg_entry("box-string.json", 4, ["nodes[5].attributes.bounding_box.dimensions", "expected an array of 3 numbers"],
+          lambda d: d["nodes"][5]["attributes"]["bounding_box"].update(dimensions="0.1x0.1x0.1"))
+dsg_entry("box-type.json", 5, ["nodes[4].attributes.bounding_box.type", "SPHERE"],
+          lambda d: d["nodes"][4]["attributes"]["bounding_box"].update(type="SPHERE"))
+dsg_entry("newer-major.json", 6, ["SPARK_DSG_header.version", "newer"],
+          lambda d: d["SPARK_DSG_header"]["version"].update(major=2))
+
+
+def labels_entry(name, code, message, text):
+    add("spark_dsg/" + name, "csg-build", ["--labels", "{file}", "{dir}/spark_dsg/ok_dsg.json"], code, [name] + message,
+        data=text)
+
+
+labels_entry("labels-bad-line.yaml", 4, ["line 4.label", "not an integer"],
+             "total_semantic_labels: 3\nlabel_names:\n  - {label: 1, name: table}\n  - {label: two, name: mug}\n")
+labels_entry("labels-conflict.yaml", 5, ["line 3.label", "named twice"],
+             "label_names:\n  - {label: 1, name: table}\n  - {label: 1, name: desk}\n")
+labels_entry("labels-bad-line.csv", 4, ["line 3", "two comma-separated fields"], "label,name\n1,table\n2;mug\n")
+
 # ---- knowledge base (no tool reads it alone yet: the test calls KnowledgeBase::load) -------------
 KB = {"format": "csg-knowledge", "version": 1, "provenance": "bad-input catalogue",
       "categories": {"mug": {"aliases": ["coffee mug"], "location": "Kitchen counters.", "usage": "Drinking."},
