@@ -109,6 +109,11 @@ json parse_json(std::string_view text, const std::string& file) {
 
 json read_json_file(const std::string& path, const Limits& limits) { return parse_json(read_file(path, limits), path); }
 
+void check_utf8(std::string_view text, const std::string& file) {
+  std::size_t bad = 0;
+  if (!valid_utf8(text, bad)) throw Error(ErrorCode::parse, file, "", "not valid UTF-8 at byte " + std::to_string(bad));
+}
+
 const char* type_name(const json& j) noexcept {
   switch (j.type()) {
     case json::value_t::null: return "null";

@@ -208,6 +208,7 @@ ScanNetLabelMap ScanNetLabelMap::load(const std::string& tsv_path, const Limits&
 }
 
 ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string& file, const Limits& limits) {
+  check_utf8(text, file);
   const auto lines = split(text, '\n');
   std::size_t first = 0;
   while (first < lines.size() && trim(lines[first]).empty()) ++first;

@@ -399,6 +399,7 @@ std::string label_name(const LabelNames& names, std::optional<std::int64_t> labe
 }  // namespace
 
 LabelNames parse_label_names(std::string_view text, const std::string& file, const Limits& limits) {
+  check_utf8(text, file);
   std::string lower = std::filesystem::path(file).extension().string();
   std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   bool yaml = lower == ".yaml" || lower == ".yml";

@@ -30,6 +30,10 @@ json parse_json(std::string_view text, const std::string& file);
 /// read_file + parse_json.
 json read_json_file(const std::string& path, const Limits& limits = {});
 
+/// Throws Error(parse) naming `file` and the byte offset when `text` is not valid UTF-8: the
+/// text formats (label maps, label spaces) end up in JSON output, which must be UTF-8.
+void check_utf8(std::string_view text, const std::string& file);
+
 /// Name of a JSON value's type for messages ("a string", "an object", ...).
 const char* type_name(const json& j) noexcept;
 

@@ -362,6 +362,7 @@ TEST(ScanNet, LabelMapErrors) {
       [&] { ScanNetLabelMap::parse(head + "1\tcup\tcup\t3\t40\t7\tcup\totherprop\n2\tcup\tmug\t1\t40\t7\tcup\totherprop\n", f); },
       ErrorCode::invalid, f, "line 3.raw_category");
   expect_error([&] { ScanNetLabelMap::parse("\n\n", f); }, ErrorCode::parse, f, "line 1");
+  expect_error([&] { ScanNetLabelMap::parse(head + "1\tcup\tcu\xffp\t3\t40\t7\tcup\totherprop\n", f); }, ErrorCode::parse, f, "");
   expect_error([&] { ScanNetLabelMap::load("/nonexistent/labels.tsv"); }, ErrorCode::io, "labels.tsv", "");
 }
 

@@ -250,6 +250,10 @@ TEST(SparkDsg, LabelFiles) {
   e = catch_error([&] { parse_label_names("1,chair\n2,\n", "l.csv"); });
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.field(), "line 2.name");
+  // Names end up in JSON output, which must be UTF-8 (a fuzzer's finding).
+  e = catch_error([&] { parse_label_names("label_names:\n  - {label: 1, name: mug\xff}\n", "s.yaml"); });
+  EXPECT_EQ(e.code(), ErrorCode::parse);
+  EXPECT_NE(e.problem().find("UTF-8"), std::string::npos);
 }
 
 TEST(SparkDsg, LoaderDetectsTheFormatAndUsesTheLabelFile) {
