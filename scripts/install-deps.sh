@@ -5,8 +5,10 @@
 #   scripts/install-deps.sh --fuzz     # build + run, and clang-14 with libFuzzer (scripts/fuzz.sh)
 set -euo pipefail
 
+# wordnet-base: the WordNet 3.0 database files (/usr/share/wordnet), read by libcsg's own reader to
+# resolve names the knowledge base lacks; optional at run time (docs/knowledge-format.md, "Resolution").
 packages=(build-essential cmake pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-          zlib1g-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev libcpp-httplib-dev)
+          zlib1g-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev libcpp-httplib-dev wordnet-base)
 if [[ "${1:-}" == "--test" ]]; then
   # python3-torch: the independent PyTorch reference of the model; clang-14 + libclang-rt-14-dev:
   # libFuzzer harnesses and sanitizer runtimes.
