@@ -87,7 +87,35 @@ std::string normalised_or_fail(const std::string& name, const std::string& file,
   return n;
 }
 
+// "lemma.n.NN": the spelling of a WordNet noun sense (lemma lower case, '_' between words).
+bool is_sense_name(std::string_view s) {
+  const std::size_t dot = s.rfind(".n.");
+  if (dot == std::string_view::npos || dot == 0 || dot + 3 >= s.size()) return false;
+  for (char c : s.substr(dot + 3))
+    if (c < '0' || c > '9') return false;
+  for (char c : s.substr(0, dot))
+    if (c == ' ' || (c >= 'A' && c <= 'Z') || static_cast<unsigned char>(c) < 0x20) return false;
+  return true;
+}
+
 }  // namespace
+
+const char* to_string(CategoryRole r) noexcept {
+  switch (r) {
+    case CategoryRole::movable: return "movable";
+    case CategoryRole::stationary: return "stationary";
+    case CategoryRole::both: break;
+  }
+  return "both";
+}
+
+bool parse_category_role(std::string_view s, CategoryRole& out) noexcept {
+  if (s == "both") out = CategoryRole::both;
+  else if (s == "movable") out = CategoryRole::movable;
+  else if (s == "stationary") out = CategoryRole::stationary;
+  else return false;
+  return true;
+}
 
 std::string KnowledgeBase::pair_key(const std::string& a, const std::string& b) {
   return a <= b ? a + '\n' + b : b + '\n' + a;
@@ -124,12 +152,31 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
     for (const auto& [key, value] : cats->raw().items()) {
       const JsonField c = (*cats)[key];
       if (!c.is_object()) c.expected("an object with location and usage");
-      reject_unknown(c, {"aliases", "location", "usage"});
+      reject_unknown(c, {"aliases", "role", "wordnet", "location", "usage"});
       CategoryKnowledge ck;
       ck.key = key;
       if (auto al = c.find("aliases")) {
         const std::size_t n = al->array_size(10'000);
         for (std::size_t i = 0; i < n; ++i) ck.aliases.push_back(al->at(i).string());
+      }
+      if (auto r = c.find("role")) {
+        CategoryRole role{};
+        if (!r->raw().is_string()) r->expected("a string (movable, stationary or both)");
+        if (!parse_category_role(r->raw().get<std::string>(), role))
+          r->fail(ErrorCode::invalid, "unknown role '" + r->raw().get<std::string>().substr(0, 40) +
+                                          "' (known: movable, stationary, both)");
+        ck.role = role;
+      }
+      if (auto w = c.find("wordnet")) {
+        const std::size_t n = w->array_size(100);
+        ck.wordnet.emplace();
+        for (std::size_t i = 0; i < n; ++i) {
+          std::string sense = w->at(i).string();
+          if (!is_sense_name(sense))
+            w->at(i).fail(ErrorCode::invalid, "\"" + sense.substr(0, 60) +
+                                                  "\" is not a WordNet noun sense; write lemma.n.NN, e.g. \"mouse.n.04\"");
+          ck.wordnet->push_back(std::move(sense));
+        }
       }
       ck.location = text_field(c["location"]);
       ck.usage = text_field(c["usage"]);
@@ -278,6 +325,8 @@ std::string KnowledgeBase::to_json() const {
   for (const auto& c : categories_) {
     io::ordered_json e;
     e["aliases"] = c.aliases;
+    if (c.role) e["role"] = to_string(*c.role);
+    if (c.wordnet) e["wordnet"] = *c.wordnet;
     e["location"] = c.location;
     e["usage"] = c.usage;
     cats[c.key] = std::move(e);

@@ -9,6 +9,7 @@
 /// "counter_top" and "counter top" are the same category) and resolves through aliases.
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,12 +24,33 @@ namespace csg::text {
 inline constexpr const char* kKnowledgeFormat = "csg-knowledge";
 inline constexpr int kKnowledgeVersion = 1;
 
+/// Whether things of a category are targets one searches for, furniture and fixtures, or either
+/// (docs/knowledge-format.md, `role`). The resolver never maps a movable target to a
+/// stationary-only category by similarity (text/resolver.hpp).
+enum class CategoryRole : std::uint8_t {
+  both,        ///< movable in some homes or data sets, stationary in others (the default)
+  movable,     ///< picked up and left elsewhere: a search target
+  stationary,  ///< furniture, fixtures, installed appliances: a graph node
+};
+/// "both", "movable", "stationary".
+const char* to_string(CategoryRole r) noexcept;
+/// Inverse of to_string(); false for any other text.
+bool parse_category_role(std::string_view s, CategoryRole& out) noexcept;
+
 /// Knowledge about one category.
 struct CategoryKnowledge {
   std::string key;                   ///< normalised name
   std::vector<std::string> aliases;  ///< normalised alternative names
   std::string location;              ///< rooms and surfaces where it is usually found
   std::string usage;                 ///< what it is used for
+  /// Movable, stationary or both; absent in files written before the field existed.
+  std::optional<CategoryRole> role;
+  /// The WordNet 3.0 noun senses the category stands for ("mouse.n.04"); absent: the resolver
+  /// picks them from the category's names and texts; empty: none (never reached via WordNet).
+  std::optional<std::vector<std::string>> wordnet;
+
+  /// role, or `both` when the file does not say.
+  CategoryRole effective_role() const noexcept { return role.value_or(CategoryRole::both); }
 };
 
 /// Knowledge about an unordered pair of categories (a, b are category keys; a may equal b).

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "csg/error.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg_test.hpp"
@@ -251,4 +253,55 @@ TEST(KnowledgeBase, ShippedKnowledgeLoads) {
   EXPECT_GT(kb.categories().size(), 100u);
   EXPECT_TRUE(kb.has_category("CounterTop"));
   EXPECT_TRUE(kb.has_category("TVStand"));
+}
+
+TEST(KnowledgeBase, RoleAndWordNetFields) {
+  const KnowledgeBase kb = KnowledgeBase::parse(doc(R"({
+    "mug": {"role": "movable", "wordnet": ["mug.n.04", "coffee_mug.n.01"], "location": "Kitchens.", "usage": "Drinking."},
+    "sink": {"role": "stationary", "wordnet": [], "location": "Kitchens.", "usage": "Washing."},
+    "box": {"location": "Closets.", "usage": "Storing."}})"),
+                                                "kb.json");
+  using csg::text::CategoryRole;
+  const auto& mug = kb.get_category("mug");
+  EXPECT_EQ(mug.role, CategoryRole::movable);
+  EXPECT_EQ(mug.wordnet, (std::vector<std::string>{"mug.n.04", "coffee_mug.n.01"}));
+  EXPECT_EQ(kb.get_category("sink").effective_role(), CategoryRole::stationary);
+  ASSERT_TRUE(kb.get_category("sink").wordnet);
+  EXPECT_TRUE(kb.get_category("sink").wordnet->empty());  // "none" is not "absent"
+  // A file written before the fields existed still loads; its categories may be either.
+  EXPECT_FALSE(kb.get_category("box").role);
+  EXPECT_FALSE(kb.get_category("box").wordnet);
+  EXPECT_EQ(kb.get_category("box").effective_role(), CategoryRole::both);
+  // Saving keeps what was there and adds nothing that was not.
+  const KnowledgeBase again = KnowledgeBase::parse(kb.to_json(), "again.json");
+  EXPECT_EQ(again.get_category("mug").wordnet, mug.wordnet);
+  EXPECT_EQ(again.get_category("sink").role, CategoryRole::stationary);
+  EXPECT_FALSE(again.get_category("box").role);
+  const auto saved = nlohmann::json::parse(kb.to_json());
+  EXPECT_FALSE(saved["categories"]["box"].contains("role"));
+  EXPECT_FALSE(saved["categories"]["box"].contains("wordnet"));
+  EXPECT_EQ(saved["categories"]["mug"]["role"], "movable");
+  for (const char* r : {"both", "movable", "stationary"}) {
+    CategoryRole x{};
+    ASSERT_TRUE(csg::text::parse_category_role(r, x));
+    EXPECT_STREQ(csg::text::to_string(x), r);
+  }
+}
+
+TEST(KnowledgeBase, BadRoleOrSenseNamesTheField) {
+  Failure f = parse_fail(doc(R"({"mug": {"role": "portable", "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.mug.role");
+  EXPECT_NE(f.problem.find("movable, stationary, both"), std::string::npos);
+  f = parse_fail(doc(R"({"mug": {"role": 1, "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  f = parse_fail(doc(R"({"mug": {"wordnet": ["mug"], "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.mug.wordnet[0]");
+  f = parse_fail(doc(R"({"mug": {"wordnet": ["Mug.n.04"], "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.field, "categories.mug.wordnet[0]");
+  f = parse_fail(doc(R"({"mug": {"wordnet": "mug.n.04", "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  f = parse_fail(doc(R"({"mug": {"rol": "movable", "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.field, "categories.mug.rol");
 }
