@@ -88,7 +88,7 @@ TargetQuery plain_query(const Scene& /*scene*/, const Object& target) {
   q.category = text::normalize_name(target.category);
   q.location = q.category;
   q.usage = q.category;
-  q.matched_by = "unknown";
+  q.matched_by = text::MatchKind::unknown;
   return q;
 }
 

@@ -6,11 +6,15 @@ namespace csg {
 
 std::shared_ptr<const Knowledge> Knowledge::load(const std::string& vectors_path,
                                                  const std::vector<std::string>& knowledge_paths,
-                                                 const Limits& limits) {
+                                                 const Limits& limits, const std::string& wordnet_dir,
+                                                 text::ResolverOptions resolver_options) {
   auto k = std::make_shared<Knowledge>();
   k->vectors = text::VectorTable::load(vectors_path, limits);
   k->encoder = std::make_unique<text::SentenceEncoder>(k->vectors);
   k->kb = text::KnowledgeBase::load(knowledge_paths, text::MergePolicy::override, limits);
+  if (!wordnet_dir.empty()) k->wordnet = text::WordNet::open(wordnet_dir, limits);
+  // The resolver points into *k, which make_shared never moves.
+  k->resolver = std::make_unique<text::Resolver>(k->kb, k->encoder.get(), k->wordnet, resolver_options);
   return k;
 }
 

@@ -54,22 +54,9 @@ FeatureOptions FeatureOptions::from_json(const nlohmann::json& j, const std::str
 }
 
 TargetQuery category_target(std::string_view category, const text::KnowledgeBase& kb) {
-  TargetQuery t;
-  t.request = std::string(category);
-  if (const auto* c = kb.find_category(category)) {
-    t.category = c->key;
-    t.location = c->location;
-    t.usage = c->usage;
-    t.known = true;
-    t.matched_by = text::normalize_name(category) == c->key ? "category" : "alias";
-  } else {
-    // Unknown everywhere: the name stands in for both texts (docs/knowledge-format.md, Fallbacks).
-    t.category = text::normalize_name(category);
-    t.location = t.category;
-    t.usage = t.category;
-    t.matched_by = "unknown";
-  }
-  return t;
+  // One resolver for every caller (pipeline/target.cpp); this one knows only the names.
+  const text::Resolver resolver(kb);
+  return category_target(category, resolver);
 }
 
 struct FeatureBuilder::Cache {

@@ -98,7 +98,10 @@ nlohmann::ordered_json to_json(const LocalizeResult& r, const PreparedScene& ps,
   ordered_json t;
   t["request"] = r.target.request;
   t["category"] = r.target.category;
-  t["matched_by"] = r.target.matched_by;
+  t["matched_by"] = text::to_string(r.target.matched_by);
+  t["confidence"] = r.target.confidence;
+  t["low_confidence"] = r.target.low_confidence;
+  if (!r.target.sense.empty()) t["wordnet_sense"] = r.target.sense;
   t["known"] = r.target.known;
   t["room_hints"] = r.target.room_hints;
   j["target"] = t;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
+#include <unordered_set>
 
 #include "csg/error.hpp"
 #include "csg/llm/client.hpp"
@@ -39,10 +41,12 @@ bool is_place_preposition(const std::string& w) {
 }
 
 bool is_filler(const std::string& w) {
-  static const std::array<const char*, 24> f = {"the", "a", "an", "my", "our", "your", "i", "we", "left", "put",
-                                                "where", "is", "was", "find", "it", "that", "which", "to", "of",
-                                                "last", "some", "me", "please", "there"};
-  return std::find(f.begin(), f.end(), w) != f.end();
+  static const std::unordered_set<std::string> f = {
+      "the",  "a",     "an",   "my",     "our",   "your",   "i",     "we",    "left",  "put",  "where", "is",
+      "was",  "find",  "it",   "that",   "which", "to",     "last",  "some",  "me",    "please", "there", "did",
+      "do",   "does",  "could",  "you",   "see",    "seen",  "look",  "looking", "get", "bring", "fetch",
+      "grab", "locate", "search", "think", "go",  "are"};
+  return f.count(w) > 0;
 }
 
 std::string join(const std::vector<std::string>& t, std::size_t b, std::size_t e) {
@@ -73,9 +77,8 @@ std::string room_phrase(const std::string& room) {
 struct Parsed {
   std::vector<std::string> rooms;       // canonical room types, no repeats, request order
   std::vector<std::string> surfaces;    // "on the sofa" -> "on the sofa" (KB key)
-  const text::CategoryKnowledge* category = nullptr;
-  std::string matched_by;
-  std::vector<std::string> rest;        // words not used by rooms / surfaces (for the embedding)
+  std::vector<std::string> chunks;      // runs of the remaining content words: the object phrase candidates
+  std::vector<std::string> rest;        // every remaining content word
 };
 
 Parsed parse(std::string_view request, const text::KnowledgeBase& kb) {
@@ -91,6 +94,7 @@ Parsed parse(std::string_view request, const text::KnowledgeBase& kb) {
       break;
     }
   }
+  // A category name after a preposition of place ("on the sofa") names where to look, not what.
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (used[i]) continue;
     for (std::size_t len = std::min<std::size_t>(4, t.size() - i); len >= 1; --len) {
@@ -99,41 +103,49 @@ Parsed parse(std::string_view request, const text::KnowledgeBase& kb) {
       if (!free) continue;
       const auto* c = find_phrase(kb, join(t, i, i + len));
       if (!c) continue;
-      // A phrase after a preposition of place ("on the sofa") names where to look, not what.
       std::size_t j = i;
       while (j > 0 && is_filler(t[j - 1]) && t[j - 1] != "to") --j;
       const bool surface = j > 0 && (is_place_preposition(t[j - 1]) || (t[j - 1] == "to" && j > 1 && t[j - 2] == "next"));
-      for (std::size_t k = i; k < i + len; ++k) used[k] = true;
       if (surface) {
+        for (std::size_t k = i; k < i + len; ++k) used[k] = true;
         const std::string prep = t[j - 1] == "to" ? "next to" : t[j - 1];
         p.surfaces.push_back(prep + " the " + c->key);
-      } else if (!p.category) {
-        p.category = c;
-        p.matched_by = join(t, i, i + len) == c->key ? "category" : "alias";
+        i += len - 1;
       }
-      i += len - 1;
       break;
     }
   }
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (!used[i] && !is_filler(t[i]) && !is_place_preposition(t[i])) p.rest.push_back(t[i]);
+  // Rooms, surfaces and prepositions of place end a run; fillers ("my", "I left") are dropped
+  // from it without ending it.
+  std::vector<std::string> run;
+  auto flush = [&] {
+    if (!run.empty()) p.chunks.push_back(join(run, 0, run.size()));
+    run.clear();
+  };
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (used[i] || is_place_preposition(t[i]) || (t[i] == "next" && i + 1 < t.size() && t[i + 1] == "to")) {
+      flush();
+      continue;
+    }
+    if (is_filler(t[i])) continue;
+    run.push_back(t[i]);
+    p.rest.push_back(t[i]);
+  }
+  flush();
   return p;
 }
 
-const text::CategoryKnowledge* nearest_category(const std::string& words, const text::KnowledgeBase& kb,
-                                                const text::SentenceEncoder& encoder) {
-  const Eigen::VectorXf q = encoder.encode(words);
-  if (q.squaredNorm() == 0.0f) return nullptr;
-  const text::CategoryKnowledge* best = nullptr;
-  float best_sim = -2.0f;
-  for (const auto& c : kb.categories()) {
-    const float s = text::cosine(q, encoder.encode(c.key));
-    if (s > best_sim) {  // strict: the first category in KB order wins ties
-      best_sim = s;
-      best = &c;
-    }
+int rank(text::MatchKind k) {
+  switch (k) {
+    case text::MatchKind::category:
+    case text::MatchKind::alias: return 0;
+    case text::MatchKind::wordnet: return 1;
+    case text::MatchKind::head_noun: return 2;
+    case text::MatchKind::embedding: return 3;
+    case text::MatchKind::llm: return 4;
+    case text::MatchKind::unknown: break;
   }
-  return best;
+  return 5;
 }
 
 std::string hint_text(const std::vector<std::string>& rooms, const std::vector<std::string>& surfaces) {
@@ -151,53 +163,80 @@ void check_request(std::string_view request) {
   if (text::tokenize(request).empty()) throw Error(ErrorCode::invalid, "", "target", "empty target request");
 }
 
-}  // namespace
-
-TargetQuery resolve_target(std::string_view request, const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder) {
-  check_request(request);
-  Parsed p = parse(request, kb);
+TargetQuery to_query(std::string_view request, const text::Resolution& r, const std::vector<std::string>& rooms,
+                     const std::vector<std::string>& surfaces) {
   TargetQuery q;
   q.request = std::string(request);
-  q.room_hints = p.rooms;
-  const text::CategoryKnowledge* c = p.category;
-  if (!c) {
-    c = nearest_category(join(p.rest, 0, p.rest.size()), kb, encoder);
-    q.matched_by = c ? "embedding" : "unknown";
-  } else {
-    q.matched_by = p.matched_by;
+  q.room_hints = rooms;
+  q.category = r.category;
+  q.location = hint_text(rooms, surfaces) + r.location;
+  q.usage = r.usage;
+  q.matched_by = r.kind;
+  q.confidence = r.confidence;
+  q.low_confidence = r.low_confidence;
+  q.matched = r.matched;
+  q.sense = r.sense;
+  q.known = r.known();
+  return q;
+}
+
+}  // namespace
+
+TargetQuery resolve_target(std::string_view request, const text::Resolver& resolver, text::ResolveRole role) {
+  check_request(request);
+  // A plain category name is the common case (csg-eval's targets, `-t mug`): it needs no hints.
+  text::Resolution whole = resolver.resolve(request, role);
+  if (whole.kind == text::MatchKind::category || whole.kind == text::MatchKind::alias) return to_query(request, whole, {}, {});
+  const Parsed p = parse(request, resolver.knowledge_base());
+  std::optional<text::Resolution> best;
+  for (const std::string& chunk : p.chunks) {
+    text::Resolution r = chunk == whole.name ? whole : resolver.resolve(chunk, role);
+    if (!best || rank(r.kind) < rank(best->kind)) best = std::move(r);
   }
-  if (c) {
-    q.category = c->key;
-    q.location = hint_text(p.rooms, p.surfaces) + c->location;
-    q.usage = c->usage;
-    q.known = true;
-  } else {
-    q.category = text::normalize_name(join(p.rest, 0, p.rest.size()));
-    if (q.category.empty()) q.category = text::normalize_name(request);
-    q.location = hint_text(p.rooms, p.surfaces) + q.category;
-    q.usage = q.category;
+  if (p.chunks.size() > 1 && (!best || best->kind == text::MatchKind::unknown)) {
+    text::Resolution r = resolver.resolve(join(p.rest, 0, p.rest.size()), role);
+    if (r.kind != text::MatchKind::unknown) best = std::move(r);
   }
+  if (!best) best = std::move(whole);
+  return to_query(request, *best, p.rooms, p.surfaces);
+}
+
+TargetQuery resolve_target(std::string_view request, const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder) {
+  const text::Resolver resolver(kb, &encoder);
+  return resolve_target(request, resolver);
+}
+
+TargetQuery category_target(std::string_view category, const text::Resolver& resolver) {
+  return resolve_target(category, resolver);
+}
+
+TargetQuery resolve_target_llm(std::string_view request, llm::ChatClient& client, const text::Resolver& resolver) {
+  check_request(request);
+  const text::KnowledgeBase& kb = resolver.knowledge_base();
+  std::vector<std::string> known;
+  known.reserve(kb.categories().size());
+  for (const auto& c : kb.categories()) known.push_back(c.key);
+  const llm::TargetRequest r = llm::ask_target(client, request, known);
+  const text::Resolution named = resolver.resolve(r.category);
+  TargetQuery q;
+  q.request = std::string(request);
+  for (const auto& room : r.room_hints) q.room_hints.push_back(canonical_room_type(room));
+  q.category = named.category;
+  q.known = named.known();
+  q.matched_by = text::MatchKind::llm;
+  q.confidence = named.known() ? named.confidence : 0.0;
+  q.low_confidence = named.low_confidence;
+  q.matched = named.matched;
+  q.sense = named.sense;
+  q.location = !r.location.empty() ? r.location : named.location;
+  q.usage = !r.usage.empty() ? r.usage : named.usage;
   return q;
 }
 
 TargetQuery resolve_target_llm(std::string_view request, llm::ChatClient& client, const text::KnowledgeBase& kb,
                                const text::SentenceEncoder& encoder) {
-  check_request(request);
-  std::vector<std::string> known;
-  known.reserve(kb.categories().size());
-  for (const auto& c : kb.categories()) known.push_back(c.key);
-  const llm::TargetRequest r = llm::ask_target(client, request, known);
-  TargetQuery q;
-  q.request = std::string(request);
-  for (const auto& room : r.room_hints) q.room_hints.push_back(canonical_room_type(room));
-  const text::CategoryKnowledge* c = find_phrase(kb, text::normalize_name(r.category));
-  if (!c) c = nearest_category(r.category, kb, encoder);
-  q.category = c ? c->key : text::normalize_name(r.category);
-  q.known = c != nullptr;
-  q.matched_by = "llm";
-  q.location = !r.location.empty() ? r.location : (c ? c->location : q.category);
-  q.usage = !r.usage.empty() ? r.usage : (c ? c->usage : q.category);
-  return q;
+  const text::Resolver resolver(kb, &encoder);
+  return resolve_target_llm(request, client, resolver);
 }
 
 }  // namespace csg

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <system_error>
 
+#include "csg/text/wordnet.hpp"
+
 namespace fs = std::filesystem;
 
 #ifndef CSG_SOURCE_DATA_DIR
@@ -33,6 +35,11 @@ std::string default_data_path(const std::string& relative) {
     if (fs::is_regular_file(p, ec)) return p.string();
   }
   return {};
+}
+
+std::string wordnet_dir(const std::string& option) {
+  if (option == "none") return {};
+  return text::locate_wordnet(option, data_search_dirs()).value_or("");
 }
 
 }  // namespace csg::tools

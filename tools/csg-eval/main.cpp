@@ -144,6 +144,9 @@ int main(int argc, char** argv) {
   links->add_option("--model-nocs", nocs_path, "no-commonsense CSG-TL weights: adds the csg-tl-nocs method");
   links->add_option("--vectors", vectors, "word vectors of the models (default: the shipped ones)");
   links->add_option("--knowledge", knowledge, "knowledge-base files, merged in order (default: the shipped ones)");
+  std::string wordnet;
+  links->add_option("--wordnet", wordnet,
+                    "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
   links->add_option("--asset-db", load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
   links->add_option("--d-thre", rule.d_thre, "Eq. 1 distance threshold in metres")->capture_default_str();
   links->add_option("--metric", metric, "Eq. 1 distance: center-3d, center-floor or box-gap")->capture_default_str();
@@ -224,7 +227,7 @@ int main(int argc, char** argv) {
       if (vectors.empty()) vectors = shipped("vectors/glove-wink-100d-q8.csgv", "--vectors");
       if (knowledge.empty())
         knowledge = {shipped("knowledge/categories.json", "--knowledge"), shipped("knowledge/pairs.json", "--knowledge")};
-      kb = Knowledge::load(vectors, knowledge, load.limits);
+      kb = Knowledge::load(vectors, knowledge, load.limits, tools::wordnet_dir(wordnet));
       if (!nocs_path.empty())
         scorers.push_back(std::make_unique<TimedScorer>(CsgTlScorer::load(kb, nocs_path, "csg-tl-nocs", load.limits)));
       if (!model_path.empty())
@@ -237,7 +240,7 @@ int main(int argc, char** argv) {
     opts.threads = common.threads;
     opts.limits = load.limits;
     if (kb)
-      opts.query = [kb](const Scene&, const Object& o) { return category_target(o.category, kb->kb); };
+      opts.query = [kb](const Scene&, const Object& o) { return category_target(o.category, *kb->resolver); };
     std::vector<const ItemScorer*> raw;
     for (const auto& s : scorers) raw.push_back(s.get());
     const eval::LinkEvaluation ev = eval::evaluate_links(datasets, raw, opts);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "common/batch.hpp"
+#include "common/data_path.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
@@ -90,6 +91,8 @@ int main(int argc, char** argv) {
   app.add_option("--stat-prior", stat_prior, "statistical prior file (csg-cooccurrence JSON) for the statistical policy");
   app.add_option("--vectors", vectors, "word vectors the models were trained with")->capture_default_str();
   app.add_option("--knowledge", knowledge, "knowledge-base files, merged in order")->capture_default_str();
+  std::string wordnet;
+  app.add_option("--wordnet", wordnet, "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
   app.add_option("--episodes-per-scene", per_scene, "episodes drawn per scene")->capture_default_str();
   app.add_option("--seed", seed, "seed of episodes, detector misses and the random walk")->capture_default_str();
   app.add_option("--max-steps", max_steps, "step limit in a single room")->capture_default_str();
@@ -128,7 +131,7 @@ int main(int argc, char** argv) {
 
     // Scorers are immutable and shared by all workers.
     std::shared_ptr<const Knowledge> kb;
-    if (wants("csg-os") || wants("csg-os-nocs") || wants("statistical")) kb = Knowledge::load(vectors, knowledge, load.limits);
+    if (wants("csg-os") || wants("csg-os-nocs") || wants("statistical")) kb = Knowledge::load(vectors, knowledge, load.limits, tools::wordnet_dir(wordnet));
     std::unique_ptr<ItemScorer> csg_scorer, nocs_scorer, stat_scorer;
     if (wants("csg-os")) csg_scorer = CsgTlScorer::load(kb, model_path, "csg-tl", load.limits);
     if (wants("csg-os-nocs")) nocs_scorer = CsgTlScorer::load(kb, nocs_path, "csg-tl-nocs", load.limits);
@@ -184,7 +187,7 @@ int main(int argc, char** argv) {
         for (const Episode& e : episodes) {
           TargetQuery q;
           if (kb) {
-            q = category_target(e.target, kb->kb);
+            q = category_target(e.target, *kb->resolver);
           } else {
             q.category = e.target;
           }

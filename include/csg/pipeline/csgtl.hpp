@@ -12,20 +12,27 @@
 #include "csg/pipeline/features.hpp"
 #include "csg/pipeline/scorer.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/resolver.hpp"
 #include "csg/text/vectors.hpp"
+#include "csg/text/wordnet.hpp"
 
 namespace csg {
 
-/// Word vectors, sentence encoder and knowledge base, loaded once and shared.
+/// Word vectors, sentence encoder, knowledge base, the optional WordNet database and the one
+/// resolver over them (text/resolver.hpp), loaded once and shared.
 struct Knowledge {
   text::VectorTable vectors;
   std::unique_ptr<text::SentenceEncoder> encoder;
   text::KnowledgeBase kb;
+  std::shared_ptr<const text::WordNet> wordnet;  ///< null when no database was given
+  std::unique_ptr<text::Resolver> resolver;      ///< over kb, encoder and wordnet
 
-  /// Loads the vector file and the knowledge files (merged in order, later ones override).
+  /// Loads the vector file and the knowledge files (merged in order, later ones override), and
+  /// the WordNet database in `wordnet_dir` if not empty (text::locate_wordnet() finds one).
   static std::shared_ptr<const Knowledge> load(const std::string& vectors_path,
                                                const std::vector<std::string>& knowledge_paths,
-                                               const Limits& limits = {});
+                                               const Limits& limits = {}, const std::string& wordnet_dir = {},
+                                               text::ResolverOptions resolver_options = {});
 };
 
 /// CSG-TL scorer. The feature configuration is read from the weights file.

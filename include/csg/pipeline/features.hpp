@@ -23,6 +23,7 @@
 #include "csg/model/model.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/resolver.hpp"
 
 namespace csg {
 
@@ -66,11 +67,21 @@ struct TargetQuery {
   std::string location;  ///< location text (the KB's, refined by hints)
   std::string usage;     ///< usage text
   std::vector<std::string> room_hints;  ///< canonical room types named by the request
-  std::string matched_by;  ///< "category", "alias", "phrase", "embedding", "llm" or "unknown"
-  bool known = false;      ///< the category has a KB entry
+  text::MatchKind matched_by = text::MatchKind::unknown;  ///< how the category was found
+  double confidence = 0;        ///< 1 for a name or alias, the similarity otherwise (text/resolver.hpp)
+  bool low_confidence = false;  ///< the match is a guess (confidence below the resolver's bar)
+  std::string matched;          ///< the words of the request that matched ("cabinet" of "bottom cabinet")
+  std::string sense;            ///< the WordNet sense used, if any ("ramekin.n.02")
+  bool known = false;           ///< a knowledge-base category was found
 };
 
-/// The query for a plain category name (KB texts, or the name itself as the fallback text).
+/// The query for a plain category name, resolved exactly as csg-localize resolves a request
+/// (resolve_target(), pipeline/target.hpp), so that csg-eval and csg-localize feed the model the
+/// same inputs for the same (scene, target). The texts are the category's, or the documented
+/// fallback (docs/knowledge-format.md, "Fallbacks").
+TargetQuery category_target(std::string_view category, const text::Resolver& resolver);
+/// The same with a resolver of `kb` alone (no word vectors, no WordNet): names, aliases, head
+/// nouns, else the fallback.
 TargetQuery category_target(std::string_view category, const text::KnowledgeBase& kb);
 
 /// How many features fell back, for reports (csg-knowledge check, csg-eval).

@@ -15,7 +15,7 @@ TEST(ResolveTarget, AliasAndRoomHint) {
   World w;
   const TargetQuery q = resolve_target("the remote I left in the living room", w.kb, w.enc);
   EXPECT_EQ(q.category, "remote control");
-  EXPECT_EQ(q.matched_by, "alias");
+  EXPECT_EQ(q.matched_by, text::MatchKind::alias);
   ASSERT_EQ(q.room_hints.size(), 1u);
   EXPECT_EQ(q.room_hints[0], "living_room");
   EXPECT_EQ(q.location, "in the living room. sofa table");
@@ -26,7 +26,7 @@ TEST(ResolveTarget, SurfaceAfterPrepositionIsAHintNotTheTarget) {
   World w;
   const TargetQuery q = resolve_target("my mug on the couch", w.kb, w.enc);
   EXPECT_EQ(q.category, "mug");
-  EXPECT_EQ(q.matched_by, "category");
+  EXPECT_EQ(q.matched_by, text::MatchKind::category);
   EXPECT_EQ(q.location, "on the sofa. kitchen counter top");
   const TargetQuery n = resolve_target("next to the countertop, the remote", w.kb, w.enc);
   EXPECT_EQ(n.category, "remote control");
@@ -37,7 +37,7 @@ TEST(ResolveTarget, PluralsAndMultiWordNames) {
   World w;
   EXPECT_EQ(resolve_target("mugs", w.kb, w.enc).category, "mug");
   EXPECT_EQ(resolve_target("CoffeeMug", w.kb, w.enc).category, "mug");
-  EXPECT_EQ(resolve_target("remote control", w.kb, w.enc).matched_by, "category");
+  EXPECT_EQ(resolve_target("remote control", w.kb, w.enc).matched_by, text::MatchKind::category);
 }
 
 TEST(ResolveTarget, NearestEmbeddingWhenNoNameMatches) {
@@ -45,7 +45,7 @@ TEST(ResolveTarget, NearestEmbeddingWhenNoNameMatches) {
   // "cup" is no category; its vector (0.9, 0.1) is nearest to "mug" (1, 0) among the category names.
   const TargetQuery q = resolve_target("a cup", w.kb, w.enc);
   EXPECT_EQ(q.category, "mug");
-  EXPECT_EQ(q.matched_by, "embedding");
+  EXPECT_EQ(q.matched_by, text::MatchKind::embedding);
   EXPECT_TRUE(q.known);
 }
 
@@ -64,7 +64,7 @@ TEST(ResolveTarget, UnknownEverywhereKeepsTheWords) {
   kb.add_category({"mug", {}, "mug", "mug"});
   // No word of "zorblax" is in the vocabulary: nothing to match by embedding.
   const TargetQuery q = resolve_target("zorblax", kb, enc);
-  EXPECT_EQ(q.matched_by, "unknown");
+  EXPECT_EQ(q.matched_by, text::MatchKind::unknown);
   EXPECT_FALSE(q.known);
   EXPECT_EQ(q.category, "zorblax");
 }
