@@ -2,6 +2,8 @@
 // output, determinism across --threads, and bad input with its exit code and message.
 #include <gtest/gtest.h>
 
+#include <sstream>
+
 #include "csg/io/json.hpp"
 #include "csg_test.hpp"
 
@@ -93,6 +95,58 @@ TEST(CsgLocalize, BadInputHasItsExitCodeAndNamesTheProblem) {
     EXPECT_NE(r.err.find("model.csgm"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
   }
+}
+
+// One target that names nothing must not cost the others their answers: it becomes an error
+// record in its place, and the run exits with the batch code 1 at the end.
+TEST(CsgLocalize, UnresolvableTargetIsAnErrorRecordAndTheOthersAreAnswered) {
+  const std::string scene = quote(kScene.string());
+  const RunResult r = run(loc(scene + " " + scene + " -t mug -t zorblax -t \"the remote in the living room\" --top 2 --threads 2"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  std::vector<csg::io::json> lines;
+  std::istringstream in(r.out);
+  for (std::string l; std::getline(in, l);) lines.push_back(csg::io::parse_json(l, "stdout"));
+  ASSERT_EQ(lines.size(), 6u) << r.out;  // 2 scenes x 3 targets, in input order
+  for (std::size_t s = 0; s < 2; ++s) {
+    EXPECT_EQ(lines[3 * s]["target"]["category"], "mug");
+    EXPECT_FALSE(lines[3 * s]["items"].empty());
+    const auto& e = lines[3 * s + 1];
+    EXPECT_FALSE(e.contains("items"));
+    EXPECT_EQ(e["scene"], "apartment");
+    EXPECT_EQ(e["error"]["code"], 5);
+    EXPECT_EQ(e["error"]["kind"], "invalid");
+    EXPECT_EQ(e["error"]["field"], "target");
+    EXPECT_EQ(e["error"]["request"], "zorblax");
+    EXPECT_EQ(lines[3 * s + 2]["target"]["category"], "remote control");
+  }
+  EXPECT_NE(r.err.find("'zorblax' names no known category"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 targets named no known category"), std::string::npos) << r.err;
+  // The same target alone is the scene's only query: its own exit code, no document.
+  const RunResult one = run(loc(scene + " -t zorblax -q"));
+  EXPECT_EQ(one.exit_code, 5);
+  EXPECT_TRUE(one.out.empty()) << one.out;
+  // --fail-fast stops at it.
+  EXPECT_EQ(run(loc(scene + " -t zorblax -t mug -q --fail-fast")).exit_code, 5);
+}
+
+// The output says how the target was matched and with what confidence.
+TEST(CsgLocalize, ReportsHowTheTargetWasMatched) {
+  const RunResult r = run(loc(quote(kScene.string()) + " -t \"my bottom cabinet\" -t mugs -q --wordnet none --top 1"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream in(r.out);
+  std::string a, b;
+  std::getline(in, a);
+  std::getline(in, b);
+  const auto ja = csg::io::parse_json(a, "a"), jb = csg::io::parse_json(b, "b");
+  // "bottom cabinet" names no category; its head noun does (a cabinet is stationary, and a target
+  // is movable, so with WordNet off the resolver falls back to the word vectors or nothing).
+  EXPECT_NE(ja["target"]["matched_by"], "category");
+  if (ja["target"]["known"] == true) EXPECT_EQ(ja["target"]["low_confidence"], true) << a;
+  EXPECT_EQ(jb["target"]["matched_by"], "category");
+  EXPECT_EQ(jb["target"]["category"], "mug");
+  EXPECT_EQ(jb["target"]["confidence"], 1.0);
+  EXPECT_EQ(jb["target"]["low_confidence"], false);
+  EXPECT_FALSE(jb["target"].contains("wordnet_sense"));
 }
 
 TEST(CsgTrain, TrainsAModelThatCsgLocalizeLoads) {

@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   tools::add_common_options(app, common, /*batch=*/true);
 
   std::vector<std::string> inputs, targets, knowledge;
-  std::string model_path, vectors, preset = "auto", out, svg, robot_s, format = "auto", llm_config;
+  std::string model_path, vectors, preset = "auto", out, svg, robot_s, format = "auto", llm_config, wordnet;
   io::LoadOptions load;
   LocalizeOptions lopt;
   std::size_t top = 5;
@@ -95,6 +95,9 @@ int main(int argc, char** argv) {
   app.add_option("--model", model_path, "csg-model weights (default: the shipped data/models/csg-tl.csgm)");
   app.add_option("--vectors", vectors, "word-vector file (default: the shipped one)");
   app.add_option("--knowledge", knowledge, "knowledge-base files (default: the shipped categories + pairs)");
+  app.add_option("--wordnet", wordnet,
+                 "WordNet 3.0 database folder for resolving names the knowledge base lacks, or none "
+                 "(default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
   app.add_option("--preset", preset, "Eq. 5-7 hyperparameters: auto, ai2thor, procthor, real_world")->capture_default_str();
   app.add_option("--radius", lopt.params.radius, "r of Eq. 5-6 (m)")->capture_default_str();
   app.add_option("--room-hint-factor", lopt.room_hint_factor,
@@ -136,7 +139,8 @@ int main(int argc, char** argv) {
     }
 
     if (knowledge.empty()) knowledge = {shipped("", "knowledge/categories.json"), shipped("", "knowledge/pairs.json")};
-    auto kn = Knowledge::load(shipped(vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge);
+    auto kn = Knowledge::load(shipped(vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge, load.limits,
+                              tools::wordnet_dir(wordnet));
     const auto scorer = CsgTlScorer::load(kn, shipped(model_path, "models/csg-tl.csgm"));
     std::unique_ptr<llm::ChatClient> client;
     if (llm || !llm_config.empty()) {
@@ -148,6 +152,9 @@ int main(int argc, char** argv) {
 
     std::string first_svg;
     const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1;
+    // Targets that named nothing, per job: reported after the run; the job's other targets and
+    // every other job are still answered (docs/localize-format.md, "Error records").
+    std::vector<std::vector<std::string>> unresolved(jobs.size());
     const auto results = tools::run_items(jobs.size(), common.threads, common.fail_fast, [&](std::size_t i) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(load);
@@ -163,18 +170,29 @@ int main(int argc, char** argv) {
         if (ps.graph.num_nodes() == 0)
           throw Error(ErrorCode::invalid, jobs[i].input, "objects", "the scene has no stationary item to search near");
         for (const auto& t : jobs[i].targets) {
-          const TargetQuery q = client ? resolve_target_llm(t, *client, kn->kb, *kn->encoder)
-                                       : resolve_target(t, kn->kb, *kn->encoder);
-          // Nothing of the request is known (no category, alias or vocabulary word): any ranking
-          // would be noise, so say so instead of guessing.
-          if (q.matched_by == "unknown")
-            throw Error(ErrorCode::invalid, jobs[i].input, "target",
-                        "'" + t + "' names no known category and has no word in the vocabulary to match one by");
+          const TargetQuery q = client ? resolve_target_llm(t, *client, *kn->resolver) : resolve_target(t, *kn->resolver);
+          // Nothing of the request names a category (no name, alias, WordNet neighbour or near
+          // word vector): any ranking would be noise, so say so instead of guessing.
+          if (!q.known) {
+            const Error e(ErrorCode::invalid, jobs[i].input, "target",
+                          "'" + t + "' names no known category (no name, alias, WordNet noun or word vector near one)");
+            if (single || common.fail_fast) throw e;
+            nlohmann::ordered_json rec;
+            rec["format"] = "csg-localization";
+            rec["version"] = 1;
+            rec["scene"] = scene.id;
+            rec["error"] = {{"code", static_cast<int>(e.code())}, {"kind", to_string(e.code())}, {"field", e.field()},
+                            {"message", e.problem()}, {"request", t}};
+            os << rec.dump() << '\n';
+            unresolved[i].push_back(e.what());
+            continue;
+          }
           const LocalizeResult r = localize(ps, *scorer, q, jobs[i].robot, o);
           os << to_json(r, ps, o).dump(single ? 2 : -1) << '\n';
           if (!svg.empty() && i == 0 && first_svg.empty()) first_svg = localization_svg(r, ps);
           if (!quiet) {
-            summary << scene.id << ": \"" << t << "\" -> " << q.category << " (" << q.matched_by << ")\n";
+            summary << scene.id << ": \"" << t << "\" -> " << q.category << " (" << text::to_string(q.matched_by)
+                    << (q.low_confidence ? ", low confidence" : "") << ")\n";
             for (std::size_t k = 0; k < std::min<std::size_t>(3, r.items.size()); ++k)
               summary << "  item " << k + 1 << ": " << r.items[k].id << " (" << r.items[k].category << ") p = "
                       << r.items[k].likelihood << '\n';
@@ -196,11 +214,19 @@ int main(int argc, char** argv) {
       io::write_file_atomic(out, all);
     }
     if (!svg.empty() && !first_svg.empty()) io::write_file_atomic(svg, first_svg);
-    if (!out.empty()) {
-      auto silent = results;
-      for (auto& r : silent) r.output.clear();
-      return tools::report_items("csg-localize", silent, common.fail_fast);
-    }
-    return tools::report_items("csg-localize", results, common.fail_fast);
+    auto printed = results;
+    if (!out.empty())
+      for (auto& r : printed) r.output.clear();
+    const int code = tools::report_items("csg-localize", printed, common.fail_fast);
+    std::size_t failed_targets = 0;
+    for (const auto& u : unresolved)
+      for (const auto& msg : u) {
+        std::cerr << "csg-localize: error: " << msg << '\n';
+        ++failed_targets;
+      }
+    if (failed_targets == 0) return code;
+    std::cerr << "csg-localize: " << failed_targets << " target" << (failed_targets == 1 ? "" : "s")
+              << " named no known category (error records in the output)\n";
+    return code != 0 ? code : 1;
   });
 }
