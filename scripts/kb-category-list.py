@@ -5,22 +5,29 @@ Sources (all under the public data folder, default ../shared/data relative to th
   1. iTHOR: the "objectType" of every object in ithor/rooms/*.json (118 types).
   2. ProcTHOR: the keys and objectTypes of procthor/asset-database.json, plus every objectType
      reachable from the assetIds of procthor/houses/*.json (objects, their children, doors, windows).
-  3. ScanNet: the N (default 200) most frequent raw_category values of
+  3. ProcTHOR-10K-style house lists: the objectType of every object (and child, door, window) of
+     every house of procthor_more/*/*.jsonl.gz (gzip JSON Lines, one house per line). Objaverse
+     types carry the prefix "Obja" ("ObjaChest"), which is dropped ("chest").
+  4. ScanNet: the N (default 200) most frequent raw_category values of
      scannet_meta/scanrefer/scannetv2-labels.combined.tsv, ranked by the column "count", ties kept in
      file order.
+  5. Spark-DSG: the label names of spark_dsg/label_spaces/*.yaml (uHumans2), except "unknown".
 
 Each name is normalised as data/knowledge format "csg-knowledge" v1 prescribes (kb-format):
 CamelCase and acronyms split, snake_case and hyphens become spaces, letters and digits split,
 lower case, single spaces. A name resolves if it equals a category key or an alias.
 
 The script also checks the knowledge base itself (format tag, normalised keys and aliases, no alias
-colliding with another key or alias, non-empty texts). Exit status: 0 all good, 1 missing names or
+colliding with another key or alias, non-empty texts, the optional role and wordnet fields).
+Per data set it prints how many of its names are entries; `csg-knowledge check --names` reports the
+same per data set and, for names that are not entries, how the resolver falls back. Exit status: 0 all good, 1 missing names or
 an invalid knowledge base, 2 usage / unreadable input. Python 3 standard library only.
 """
 
 import argparse
 import csv
 import glob
+import gzip
 import json
 import os
 import re
@@ -139,6 +146,62 @@ def procthor_types(data):
     return types
 
 
+def objaverse_type(t):
+    """An Objaverse objectType without its "Obja" prefix ("ObjaChest" -> "Chest")."""
+    return t[4:] if len(t) > 4 and t.startswith("Obja") and t[4].isupper() else t
+
+
+def procthor_more_types(data):
+    files = sorted(glob.glob(os.path.join(data, "procthor_more", "*", "*.jsonl.gz")))
+    if not files:
+        die("%s: no ProcTHOR house lists (*.jsonl.gz)" % os.path.join(data, "procthor_more"))
+    types = set()
+
+    def visit(obj, path, where):
+        if not isinstance(obj, dict):
+            die("%s: %s: expected an object" % (path, where))
+        t = obj.get("objectType")
+        if isinstance(t, str) and t:
+            types.add(objaverse_type(t))
+        for j, child in enumerate(obj.get("children") or []):
+            visit(child, path, "%s.children[%d]" % (where, j))
+
+    for path in files:
+        try:
+            with gzip.open(path, "rt", encoding="utf-8") as f:
+                for n, line in enumerate(f, 1):
+                    if not line.strip():
+                        continue
+                    try:
+                        house = json.loads(line)
+                    except json.JSONDecodeError as e:
+                        die("%s: line %d: malformed JSON: %s" % (path, n, e.msg))
+                    for section in ("objects", "doors", "windows"):
+                        for i, obj in enumerate(house.get(section) or []):
+                            visit(obj, path, "line %d.%s[%d]" % (n, section, i))
+        except OSError as e:
+            die("%s: cannot read: %s" % (path, e))
+    return types
+
+
+def spark_labels(data):
+    files = sorted(glob.glob(os.path.join(data, "spark_dsg", "label_spaces", "*.yaml")))
+    if not files:
+        die("%s: no label spaces (*.yaml)" % os.path.join(data, "spark_dsg", "label_spaces"))
+    names = set()
+    entry = re.compile(r"^\s*-\s*\{\s*label:\s*\d+\s*,\s*name:\s*([^}]+?)\s*\}\s*$")
+    for path in files:
+        try:
+            with open(path, encoding="utf-8") as f:
+                for line in f:
+                    m = entry.match(line)
+                    if m and m.group(1) != "unknown":
+                        names.add(m.group(1))
+        except OSError as e:
+            die("%s: cannot read: %s" % (path, e.strerror))
+    return names
+
+
 def scannet_top(data, n):
     path = os.path.join(data, "scannet_meta", "scanrefer", "scannetv2-labels.combined.tsv")
     try:
@@ -192,6 +255,16 @@ def check_kb(kb_path):
                 problems.append("%s.%s: missing or empty text" % (where, field))
             elif not text.isascii():
                 problems.append("%s.%s: not plain ASCII" % (where, field))
+        for field in entry:
+            if field not in ("aliases", "role", "wordnet", "location", "usage"):
+                problems.append("%s.%s: unknown field" % (where, field))
+        if "role" in entry and entry["role"] not in ("movable", "stationary", "both"):
+            problems.append("%s.role: %r is not movable, stationary or both" % (where, entry["role"]))
+        if "wordnet" in entry:
+            senses = entry["wordnet"]
+            if not isinstance(senses, list) or not all(
+                    isinstance(x, str) and re.fullmatch(r"[^ A-Z]+\.n\.[0-9]+", x) for x in senses):
+                problems.append("%s.wordnet: expected a list of WordNet noun senses lemma.n.NN" % where)
         aliases = entry.get("aliases", [])
         if not isinstance(aliases, list):
             problems.append("%s.aliases: expected a list" % where)
@@ -239,13 +312,19 @@ def main():
 
     it = ithor_types(args.data)
     pt = procthor_types(args.data)
+    pm = procthor_more_types(args.data)
     sn = scannet_top(args.data, args.scannet_top)
+    sp = spark_labels(args.data)
     for t in it:
         add("ithor", t)
     for t in pt:
         add("procthor", t)
+    for t in pm:
+        add("procthor_more", t)
     for t in sn:
         add("scannet", t)
+    for t in sp:
+        add("spark_dsg", t)
 
     resolve, problems = ({}, []) if args.no_check else check_kb(args.kb)
     names = sorted(sources)
@@ -260,12 +339,18 @@ def main():
     cats = kb.get("categories", {}) if isinstance(kb, dict) else {}
     n_alias = sum(len(e.get("aliases", [])) for e in cats.values() if isinstance(e, dict))
     covered = len(names) - len(missing)
-    print("required names: %d (iTHOR %d, ProcTHOR %d, ScanNet top %d: %d)"
-          % (len(names), len(it), len(pt), args.scannet_top, len(sn)), file=sys.stderr)
+    print("required names: %d (iTHOR %d, ProcTHOR %d, ProcTHOR house lists %d, ScanNet top %d: %d, "
+          "Spark-DSG %d)" % (len(names), len(it), len(pt), len(pm), args.scannet_top, len(sn), len(sp)),
+          file=sys.stderr)
     print("knowledge base: %d categories, %d aliases" % (len(cats), n_alias), file=sys.stderr)
     print("coverage: %d / %d = %.1f %%" % (covered, len(names),
                                             100.0 * covered / len(names) if names else 100.0),
           file=sys.stderr)
+    for src, raw in (("ithor", it), ("procthor", pt), ("procthor_more", pm), ("scannet", sn), ("spark_dsg", sp)):
+        ns = sorted({normalise(r) for r in raw})
+        hit = sum(1 for n in ns if n in resolve)
+        print("  %-14s %4d / %4d = %5.1f %%" % (src, hit, len(ns), 100.0 * hit / len(ns) if ns else 100.0),
+              file=sys.stderr)
     for p in problems:
         print("invalid: %s: %s" % (args.kb, p), file=sys.stderr)
     for n in missing:

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "csg/error.hpp"
+#include "csg/sha256.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg_test.hpp"
 
@@ -304,4 +306,30 @@ TEST(KnowledgeBase, BadRoleOrSenseNamesTheField) {
   EXPECT_EQ(f.code, ErrorCode::parse);
   f = parse_fail(doc(R"({"mug": {"rol": "movable", "location": "K.", "usage": "D."}})"));
   EXPECT_EQ(f.field, "categories.mug.rol");
+}
+
+TEST(KnowledgeBase, ShippedCategoriesHaveRolesAndTheTrainedTextsAreUnchanged) {
+  const auto src = csg::test::source_dir();
+  const auto cats = src / "data/knowledge/categories.json";
+  if (!std::filesystem::exists(cats)) GTEST_SKIP() << "no data/knowledge/categories.json";
+  const KnowledgeBase kb = KnowledgeBase::load(cats.string());
+  for (const auto& c : kb.categories()) EXPECT_TRUE(c.role) << c.key << " has no role";
+  // The shipped weights were trained on these texts (tests/data/knowledge/trained-texts.sha256,
+  // made from the file at the commit the weights were trained with): a new entry or alias must
+  // leave them as they were.
+  std::istringstream in(csg::test::read_text(src / "tests/data/knowledge/trained-texts.sha256"));
+  std::string line;
+  std::size_t checked = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    const std::string key = line.substr(0, tab);
+    const auto* c = kb.find_category(key);
+    ASSERT_NE(c, nullptr) << key << " was removed";
+    EXPECT_EQ(c->key, key);
+    EXPECT_EQ(csg::sha256_hex(c->location + "\n" + c->usage), line.substr(tab + 1)) << key << ": texts changed";
+    ++checked;
+  }
+  EXPECT_EQ(checked, 330u);
 }
