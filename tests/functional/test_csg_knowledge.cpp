@@ -146,6 +146,91 @@ TEST(CsgKnowledge, ShowPrintsEntriesAndFallbacks) {
   EXPECT_EQ(j["location"], "coffee mug");  // the documented fallback: the name itself
 }
 
+// Per data set: how many categories are entries, and how every other one resolves.
+TEST(CsgKnowledge, CheckReportsEveryDataSetsCategories) {
+  Files f;
+  const std::string list = (f.dir / "names.txt").string();
+  write_text(list, "# a hand-made list\nDiningTable\nchairs\nbottom table\nzorblax\nchairs\n");
+  const RunResult r = run(kn("check scenes=" + quote(f.scene) + " --names mine=" + quote(list) + " --knowledge " + quote(f.kb) +
+                             " --wordnet none --vectors none --json"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["datasets"].size(), 2u);
+  const json& scenes = j["datasets"][0];
+  EXPECT_EQ(scenes["dataset"], "scenes");
+  EXPECT_EQ(scenes["categories"], 3);  // Chair, DiningTable, Mug
+  EXPECT_EQ(scenes["entry"], 2);
+  EXPECT_EQ(scenes["fallback"]["unknown"], 1);
+  EXPECT_EQ(scenes["fallbacks"][0]["name"], "Mug");
+  const json& mine = j["datasets"][1];
+  EXPECT_EQ(mine["dataset"], "mine");
+  EXPECT_EQ(mine["categories"], 4);  // the repeated "chairs" once
+  EXPECT_EQ(mine["entry"], 2);       // "DiningTable", and "chairs" as the plural of a key
+  EXPECT_EQ(mine["fallback"]["head_noun"], 1);
+  EXPECT_EQ(mine["fallback"]["unknown"], 1);
+  bool head = false;
+  for (const auto& fb : mine["fallbacks"])
+    if (fb["name"] == "bottom table") {
+      head = true;
+      EXPECT_EQ(fb["category"], "dining table");  // its head noun "table" is an alias
+      EXPECT_EQ(fb["matched_by"], "head_noun");
+    }
+  EXPECT_TRUE(head);
+  // The text report has a row per data set.
+  const RunResult t = run(kn("check scenes=" + quote(f.scene) + " --names mine=" + quote(list) + " --knowledge " + quote(f.kb) +
+                             " --wordnet none --vectors none"));
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("categories per data set"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("bottom table -> dining table (head_noun"), std::string::npos) << t.out;
+  EXPECT_EQ(run(kn("check --wordnet none")).exit_code, 2);  // neither scenes nor names
+}
+
+// Every category of every shared data set has an entry (a key or an alias) in the shipped
+// knowledge base: nothing falls back.
+TEST(CsgKnowledge, EverySharedDataSetCategoryHasAnEntry) {
+  for (const char* sub : {"ithor/rooms", "procthor/houses", "procthor/asset-database.json", "procthor_more",
+                          "scannet_meta/scanrefer/scannetv2-labels.combined.tsv", "spark_dsg/label_spaces"})
+    CSG_REQUIRE_DATA(sub);
+  const fs::path d = data_dir();
+  std::string names = " --names assets=" + quote((d / "procthor/asset-database.json").string()) +
+                      " --names procthor_more=" + quote((d / "procthor_more").string()) +
+                      " --names scannet=" + quote((d / "scannet_meta/scanrefer/scannetv2-labels.combined.tsv").string());
+  for (const auto& e : fs::directory_iterator(d / "spark_dsg/label_spaces"))
+    if (e.path().extension() == ".yaml") names += " --names spark_dsg=" + quote(e.path().string());
+  const RunResult r = run(kn("check ithor=" + quote((d / "ithor/rooms").string()) + " procthor=" +
+                             quote((d / "procthor/houses").string()) + names + " --json --threads 2"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(r.out);
+  ASSERT_EQ(j["datasets"].size(), 6u);
+  std::map<std::string, int> want = {{"ithor", 118}, {"procthor", 50}, {"assets", 109}, {"procthor_more", 659},
+                                     {"scannet", 200}, {"spark_dsg", 19}};
+  for (const auto& ds : j["datasets"]) {
+    const std::string name = ds["dataset"];
+    EXPECT_EQ(ds["entry"], ds["categories"]) << name << ": " << ds["fallbacks"].dump();
+    if (name != "procthor" && name != "ithor") EXPECT_EQ(ds["categories"], want[name]) << name;
+  }
+}
+
+// csg-knowledge show and csg-localize use the one resolver: the same name (as a movable target,
+// which is what csg-localize resolves), the same category.
+TEST(CsgKnowledge, ShowAgreesWithCsgLocalize) {
+  for (const char* name : {"pressure cooker", "bottom cabinet", "ramekin", "mugs"}) {
+    const RunResult s = run(kn(std::string("show ") + quote(name) + " --role movable --json"));
+    ASSERT_EQ(s.exit_code, 0) << s.err;
+    const json js = json::parse(s.out);
+    const std::string shown = js["fallback"] == false ? js["category"].get<std::string>()
+                                                       : js["resolves_to"]["category"].get<std::string>();
+    const RunResult l = run(quote(tool("csg-localize").string()) + " " + quote((source_dir() / "data/scenes/apartment.json").string()) +
+                            " -t " + quote(name) + " -q --top 1");
+    if (shown.empty()) {  // nothing named: csg-localize refuses the target
+      EXPECT_EQ(l.exit_code, 5) << name;
+      continue;
+    }
+    ASSERT_EQ(l.exit_code, 0) << name << ": " << l.err;
+    EXPECT_EQ(json::parse(l.out)["target"]["category"], shown) << name;
+  }
+}
+
 /// Answers node and pair prompts with texts that name what was asked.
 void answer(int, const httplib::Request& req, httplib::Response& res) {
   const json body = json::parse(req.body);

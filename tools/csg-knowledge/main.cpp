@@ -18,7 +18,11 @@
 #include "csg/llm/knowledge.hpp"
 #include "csg/text/coverage.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/resolver.hpp"
 #include "csg/text/tokenize.hpp"
+#include "csg/text/vectors.hpp"
+#include "csg/text/wordnet.hpp"
+#include "names.hpp"
 
 using namespace csg;
 using io::ordered_json;
@@ -34,8 +38,9 @@ struct SceneArgs {
   bool no_nearest = false;
 };
 
-void add_scene_options(CLI::App* cmd, SceneArgs& a) {
-  cmd->add_option("scenes", a.inputs, "scene files, folders of them, rearrangement files, ScanNet scan folders")->required();
+void add_scene_options(CLI::App* cmd, SceneArgs& a, bool required = true) {
+  auto* o = cmd->add_option("scenes", a.inputs, "scene files, folders of them, rearrangement files, ScanNet scan folders");
+  if (required) o->required();
   cmd->add_option("--format", a.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet")
       ->capture_default_str();
   cmd->add_option("--asset-db", a.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
@@ -115,6 +120,118 @@ void print_share(std::ostream& out, const char* label, const text::Share& s) {
 
 std::string pair_name(const std::string& a, const std::string& b) { return a + " | " + b; }
 
+/// The word vectors, WordNet and resolver behind `check` and `show` (the same resolver the
+/// other tools use: text/resolver.hpp).
+struct ResolverSetup {
+  std::unique_ptr<text::VectorTable> vectors;
+  std::unique_ptr<text::SentenceEncoder> encoder;
+  std::shared_ptr<const text::WordNet> wordnet;
+  std::unique_ptr<text::Resolver> resolver;
+  ResolverSetup(const text::KnowledgeBase& kb, const std::string& vectors_path, const std::string& wordnet_option) {
+    std::string vp = vectors_path.empty() ? tools::default_data_path("vectors/glove-wink-100d-q8.csgv") : vectors_path;
+    if (vectors_path != "none" && !vp.empty()) {
+      vectors = std::make_unique<text::VectorTable>(text::VectorTable::load(vp));
+      encoder = std::make_unique<text::SentenceEncoder>(*vectors);
+    }
+    const std::string wd = tools::wordnet_dir(wordnet_option);
+    if (!wd.empty()) wordnet = text::WordNet::open(wd);
+    resolver = std::make_unique<text::Resolver>(kb, encoder.get(), wordnet);
+  }
+};
+
+/// How the categories of one data set resolve.
+struct DatasetNames {
+  std::string label;
+  std::string source;
+  struct Name {
+    std::string raw;
+    text::ResolveRole role = text::ResolveRole::any;
+  };
+  std::vector<Name> names;
+};
+
+/// Scene categories with the roles they occur in (an accumulator for for_scenes()).
+class SceneNames {
+ public:
+  void add(const Scene& s) {
+    for (const Object& o : s.objects) {
+      auto& r = roles_[o.category];
+      (o.role == Role::movable ? r.first : r.second) = true;
+    }
+  }
+  void merge(const SceneNames& o) {
+    for (const auto& [k, v] : o.roles_) {
+      auto& r = roles_[k];
+      r.first = r.first || v.first;
+      r.second = r.second || v.second;
+    }
+  }
+  std::vector<DatasetNames::Name> names() const {
+    std::vector<DatasetNames::Name> out;
+    for (const auto& [k, v] : roles_)
+      out.push_back({k, v.first && !v.second   ? text::ResolveRole::movable
+                        : v.second && !v.first ? text::ResolveRole::stationary
+                                               : text::ResolveRole::any});
+    return out;
+  }
+
+ private:
+  std::map<std::string, std::pair<bool, bool>> roles_;  // raw category -> (movable seen, stationary seen)
+};
+
+/// Coverage (Eq. 1 texts) and scene category names of one input set.
+class CheckAcc {
+ public:
+  CheckAcc(const text::KnowledgeBase& kb, const EdgeRuleOptions& rule, const Limits& limits) : cov(kb, rule, limits) {}
+  void add(const Scene& s) {
+    cov.add(s);
+    names.add(s);
+  }
+  void merge(const CheckAcc& o) {
+    cov.merge(o.cov);
+    names.merge(o.names);
+  }
+  text::CoverageCounter cov;
+  SceneNames names;
+};
+
+std::pair<std::string, std::string> split_label(const std::string& spec) {
+  if (const auto eq = spec.find('='); eq != std::string::npos && eq > 0 && spec.find('/') > eq) return {spec.substr(0, eq), spec.substr(eq + 1)};
+  std::string stem = spec;
+  while (stem.size() > 1 && stem.back() == '/') stem.pop_back();
+  if (const auto sl = stem.rfind('/'); sl != std::string::npos) stem = stem.substr(sl + 1);
+  return {stem, spec};
+}
+
+ordered_json resolution_json(const text::Resolution& r) {
+  ordered_json j = {{"category", r.known() ? r.category : ""},
+                    {"matched_by", text::to_string(r.kind)},
+                    {"confidence", r.confidence},
+                    {"low_confidence", r.low_confidence}};
+  if (!r.matched.empty() && r.matched != r.name) j["matched"] = r.matched;
+  if (!r.sense.empty()) j["wordnet_sense"] = r.sense;
+  if (!r.category_sense.empty()) j["category_sense"] = r.category_sense;
+  if (!r.gloss.empty()) j["gloss"] = r.gloss;
+  return j;
+}
+
+std::string resolution_text(const text::Resolution& r) {
+  std::ostringstream o;
+  if (r.known())
+    o << r.category;
+  else
+    o << "(none)";
+  char conf[32];
+  std::snprintf(conf, sizeof conf, "%.2f", r.confidence);
+  o << " (" << text::to_string(r.kind);
+  if (r.known()) o << ", " << conf;
+  if (r.low_confidence && r.known()) o << ", low confidence";
+  if (!r.matched.empty() && r.matched != r.name) o << ", via \"" << r.matched << "\"";
+  if (!r.sense.empty()) o << ", " << r.sense << (r.category_sense.empty() ? "" : " ~ " + r.category_sense);
+  o << ")";
+  return o.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -129,9 +246,19 @@ int main(int argc, char** argv) {
   bool as_json = false;
   std::size_t list_missing = 20;
 
-  auto* check = app.add_subcommand("check", "coverage of nodes, targets, edges and ground-truth links by real texts");
-  add_scene_options(check, scenes);
+  auto* check = app.add_subcommand(
+      "check", "coverage of nodes, targets, edges and ground-truth links by real texts, and of data sets' categories");
+  add_scene_options(check, scenes, /*required=*/false);
+  std::vector<std::string> name_lists;
+  std::size_t scannet_top = 200;
+  std::string vectors_path, wordnet_option;
+  check->add_option("--names", name_lists,
+                    "[LABEL=]PATH of category names: a ProcTHOR asset database (.json), house lists (.jsonl[.gz] or a "
+                    "folder of them), a ScanNet label map (.tsv), a Spark-DSG label space (.yaml), or a text list");
+  check->add_option("--scannet-top", scannet_top, "ScanNet label maps: the N most frequent raw categories")->capture_default_str();
   check->add_option("--knowledge", kb_files, "knowledge-base files, merged in order (default: the shipped ones)");
+  check->add_option("--vectors", vectors_path, "word vectors for the resolver's embedding step, or none (default: the shipped ones)");
+  check->add_option("--wordnet", wordnet_option, "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet)");
   check->add_flag("--json", as_json, "print the report as JSON");
   check->add_option("--missing", list_missing, "list at most N missing categories and pairs (0 = all)")->capture_default_str();
 
@@ -168,6 +295,12 @@ int main(int argc, char** argv) {
   auto* show = app.add_subcommand("show", "print a category entry (one name) or a pair entry (two names)");
   show->add_option("names", names, "category name, or two names for a pair")->required()->expected(1, 2);
   show->add_option("--knowledge", kb_files, "knowledge-base files (default: the shipped ones)");
+  show->add_option("--vectors", vectors_path, "word vectors for the resolver's embedding step, or none (default: the shipped ones)");
+  show->add_option("--wordnet", wordnet_option, "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet)");
+  std::string show_role = "any";
+  show->add_option("--role", show_role, "resolve the name as a movable target, a stationary item or any (csg-localize: movable)")
+      ->check(CLI::IsMember({"movable", "stationary", "any"}))
+      ->capture_default_str();
   show->add_flag("--json", as_json, "print JSON");
 
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
@@ -178,18 +311,41 @@ int main(int argc, char** argv) {
       if (names.size() == 1) {
         const std::string n = text::normalize_name(names[0]);
         if (n.empty()) throw Error(ErrorCode::usage, "", "names[0]", "empty category name");
-        if (const auto* c = kb.find_category(n)) {
-          j = {{"category", c->key}, {"aliases", c->aliases}, {"location", c->location}, {"usage", c->usage}, {"fallback", false}};
+        const ResolverSetup rs(kb, vectors_path, wordnet_option);
+        const text::ResolveRole role = show_role == "movable"      ? text::ResolveRole::movable
+                                       : show_role == "stationary" ? text::ResolveRole::stationary
+                                                                   : text::ResolveRole::any;
+        const text::Resolution r = rs.resolver->resolve(names[0], role);
+        const bool entry = r.kind == text::MatchKind::category || r.kind == text::MatchKind::alias;
+        if (entry) {
+          const auto* c = r.entry;
+          j = {{"category", c->key}, {"aliases", c->aliases}, {"role", to_string(c->effective_role())}};
+          if (rs.wordnet) j["wordnet"] = rs.resolver->category_senses(*c);
+          j["location"] = c->location;
+          j["usage"] = c->usage;
+          j["fallback"] = false;
           out << "category: " << c->key << "\n";
           if (!c->aliases.empty()) {
             out << "aliases:";
             for (const auto& al : c->aliases) out << (&al == &c->aliases.front() ? " " : ", ") << al;
             out << "\n";
           }
+          out << "role: " << to_string(c->effective_role()) << "\n";
+          if (rs.wordnet) {
+            out << "wordnet:";
+            for (const auto& sn : rs.resolver->category_senses(*c)) out << " " << sn;
+            out << (c->wordnet ? " (pinned)" : " (chosen from its names)") << "\n";
+          }
           out << "location: " << c->location << "\nusage: " << c->usage << "\n";
         } else {
-          j = {{"category", n}, {"location", n}, {"usage", n}, {"fallback", true}};
-          out << "category: " << n << " (fallback: not in the knowledge base)\nlocation: " << n << "\nusage: " << n << "\n";
+          // Not an entry: what every tool makes of the name (docs/knowledge-format.md, "Fallbacks").
+          j = {{"category", n}, {"fallback", true}, {"resolves_to", resolution_json(r)},
+               {"location", r.location}, {"usage", r.usage}};
+          out << "category: " << n << " (not in the knowledge base)\n"
+              << "resolves to: " << resolution_text(r) << "\n";
+          if (!r.gloss.empty()) out << "wordnet gloss: " << r.gloss << "\n";
+          out << "location: " << r.location << "\nusage: " << r.usage << "\n";
+          if (!rs.wordnet) out << "note: no WordNet database (install wordnet-base or pass --wordnet DIR)\n";
         }
       } else {
         const std::string a = text::normalize_name(names[0]), b = text::normalize_name(names[1]);
@@ -215,10 +371,64 @@ int main(int argc, char** argv) {
     finish_scene_args(scenes);
 
     if (*check) {
+      if (scenes.inputs.empty() && name_lists.empty())
+        throw Error(ErrorCode::usage, "", "scenes", "give scenes to check and/or --names lists");
       const text::KnowledgeBase kb = load_kb(kb_files);
       text::CoverageCounter total(kb, scenes.rule, scenes.load.limits);
-      const int code = for_scenes(
-          scenes, common, [&] { return std::make_unique<text::CoverageCounter>(kb, scenes.rule, scenes.load.limits); }, total);
+      // One data set per input ([LABEL=]PATH): scenes get Eq. 1 coverage and their categories,
+      // name lists their categories only.
+      std::vector<DatasetNames> datasets;
+      int code = 0;
+      for (const std::string& spec : scenes.inputs) {
+        const auto [label, path] = split_label(spec);
+        SceneArgs one = scenes;
+        one.inputs = {path};
+        CheckAcc acc(kb, scenes.rule, scenes.load.limits);
+        const int c = for_scenes(
+            one, common, [&] { return std::make_unique<CheckAcc>(kb, scenes.rule, scenes.load.limits); }, acc);
+        if (!code) code = c;
+        total.merge(acc.cov);
+        datasets.push_back({label, path, acc.names.names()});
+      }
+      for (const std::string& spec : name_lists) {
+        const auto [label, path] = split_label(spec);
+        DatasetNames d{label, path, {}};
+        for (auto& n : tools::dataset_names(path, scannet_top, scenes.load.limits)) d.names.push_back({std::move(n), text::ResolveRole::any});
+        datasets.push_back(std::move(d));
+      }
+      const ResolverSetup rs(kb, vectors_path, wordnet_option);
+      struct Row {
+        std::string label, source;
+        std::size_t categories = 0, entry = 0;
+        std::map<std::string, std::size_t> by_kind;
+        std::vector<std::pair<std::string, text::Resolution>> fallbacks;
+      };
+      std::vector<Row> rows;
+      Row all{"all", "", 0, 0, {}, {}};
+      std::map<std::string, bool> seen_all;
+      for (const DatasetNames& d : datasets) {
+        Row row{d.label, d.source, 0, 0, {}, {}};
+        std::map<std::string, bool> seen;
+        for (const auto& n : d.names) {
+          const std::string key = text::normalize_name(n.raw);
+          if (key.empty() || !seen.emplace(key, true).second) continue;
+          const text::Resolution r = rs.resolver->resolve(n.raw, n.role);
+          const bool entry = r.kind == text::MatchKind::category || r.kind == text::MatchKind::alias;
+          ++row.categories;
+          if (entry) ++row.entry;
+          else {
+            ++row.by_kind[text::to_string(r.kind)];
+            row.fallbacks.emplace_back(n.raw, r);
+          }
+          if (seen_all.emplace(key, true).second) {
+            ++all.categories;
+            if (entry) ++all.entry;
+            else ++all.by_kind[text::to_string(r.kind)];
+          }
+        }
+        rows.push_back(std::move(row));
+      }
+      const char* kinds[] = {"wordnet", "head_noun", "embedding", "unknown"};
       const text::CoverageReport r = total.report();
       const std::size_t nc = list_missing == 0 ? r.missing_categories.size() : std::min(list_missing, r.missing_categories.size());
       const std::size_t np = list_missing == 0 ? r.missing_pairs.size() : std::min(list_missing, r.missing_pairs.size());
@@ -227,8 +437,23 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < nc; ++i) mc.push_back({{"category", r.missing_categories[i].a}, {"count", r.missing_categories[i].count}});
         for (std::size_t i = 0; i < np; ++i)
           mp.push_back({{"a", r.missing_pairs[i].a}, {"b", r.missing_pairs[i].b}, {"count", r.missing_pairs[i].count}});
+        ordered_json ds = ordered_json::array();
+        for (const Row& row : rows) {
+          ordered_json fb = ordered_json::array();
+          for (const auto& [raw, res] : row.fallbacks) {
+            ordered_json e = resolution_json(res);
+            e["name"] = raw;
+            fb.push_back(std::move(e));
+          }
+          ordered_json kinds_j = ordered_json::object();
+          for (const char* k : kinds) kinds_j[k] = row.by_kind.count(k) ? row.by_kind.at(k) : 0;
+          ds.push_back({{"dataset", row.label}, {"source", row.source}, {"categories", row.categories},
+                        {"entry", row.entry}, {"percent", row.categories ? 100.0 * static_cast<double>(row.entry) / static_cast<double>(row.categories) : 100.0},
+                        {"fallback", kinds_j}, {"fallbacks", fb}});
+        }
         ordered_json j = {{"scenes", r.scenes},
                           {"knowledge", kb.source()},
+                          {"wordnet", rs.wordnet ? rs.wordnet->directory() : ""},
                           {"nodes", share_json(r.nodes)},
                           {"targets", share_json(r.targets)},
                           {"edges", share_json(r.edges)},
@@ -240,29 +465,52 @@ int main(int argc, char** argv) {
                           {"missing_categories_total", r.missing_categories.size()},
                           {"missing_categories", mc},
                           {"missing_pairs_total", r.missing_pairs.size()},
-                          {"missing_pairs", mp}};
+                          {"missing_pairs", mp},
+                          {"datasets", ds}};
         std::cout << j.dump(1) << "\n";
       } else {
         std::ostringstream out;
-        out << "scenes: " << r.scenes << "\nknowledge: " << kb.source() << "\n";
-        char head[160];
-        std::snprintf(head, sizeof head, "%-28s %10s %10s %10s\n", "real texts (else fallback)", "covered", "total", "share");
-        out << head;
-        print_share(out, "nodes (location+usage)", r.nodes);
-        print_share(out, "targets (location+usage)", r.targets);
-        print_share(out, "S-S edges (geo+fun)", r.edges);
-        print_share(out, "GT target-item pairs", r.links);
-        print_share(out, "node categories", r.node_categories);
-        print_share(out, "target categories", r.target_categories);
-        print_share(out, "distinct edge pairs", r.edge_pairs);
-        print_share(out, "distinct GT pairs", r.link_pairs);
-        out << "missing categories: " << r.missing_categories.size() << "\n";
-        for (std::size_t i = 0; i < nc; ++i) out << "  " << r.missing_categories[i].count << "  " << r.missing_categories[i].a << "\n";
-        if (nc < r.missing_categories.size()) out << "  ... (" << r.missing_categories.size() - nc << " more; --missing 0 lists all)\n";
-        out << "missing pairs: " << r.missing_pairs.size() << "\n";
-        for (std::size_t i = 0; i < np; ++i)
-          out << "  " << r.missing_pairs[i].count << "  " << pair_name(r.missing_pairs[i].a, r.missing_pairs[i].b) << "\n";
-        if (np < r.missing_pairs.size()) out << "  ... (" << r.missing_pairs.size() - np << " more; --missing 0 lists all)\n";
+        out << "knowledge: " << kb.source() << "\nwordnet: " << (rs.wordnet ? rs.wordnet->directory() : "none") << "\n";
+        if (r.scenes > 0) {
+          out << "scenes: " << r.scenes << "\n";
+          char head[160];
+          std::snprintf(head, sizeof head, "%-28s %10s %10s %10s\n", "real texts (else fallback)", "covered", "total", "share");
+          out << head;
+          print_share(out, "nodes (location+usage)", r.nodes);
+          print_share(out, "targets (location+usage)", r.targets);
+          print_share(out, "S-S edges (geo+fun)", r.edges);
+          print_share(out, "GT target-item pairs", r.links);
+          print_share(out, "node categories", r.node_categories);
+          print_share(out, "target categories", r.target_categories);
+          print_share(out, "distinct edge pairs", r.edge_pairs);
+          print_share(out, "distinct GT pairs", r.link_pairs);
+          out << "missing categories: " << r.missing_categories.size() << "\n";
+          for (std::size_t i = 0; i < nc; ++i) out << "  " << r.missing_categories[i].count << "  " << r.missing_categories[i].a << "\n";
+          if (nc < r.missing_categories.size()) out << "  ... (" << r.missing_categories.size() - nc << " more; --missing 0 lists all)\n";
+          out << "missing pairs: " << r.missing_pairs.size() << "\n";
+          for (std::size_t i = 0; i < np; ++i)
+            out << "  " << r.missing_pairs[i].count << "  " << pair_name(r.missing_pairs[i].a, r.missing_pairs[i].b) << "\n";
+          if (np < r.missing_pairs.size()) out << "  ... (" << r.missing_pairs.size() - np << " more; --missing 0 lists all)\n";
+        }
+        out << "categories per data set (entry: a key or alias; otherwise how the resolver falls back)\n";
+        char line[200];
+        std::snprintf(line, sizeof line, "%-22s %10s %8s %8s %8s %10s %10s %8s\n", "data set", "categories", "entry", "share",
+                      "wordnet", "head_noun", "embedding", "unknown");
+        out << line;
+        auto print_row = [&](const Row& row) {
+          auto k = [&](const char* kind) { return row.by_kind.count(kind) ? row.by_kind.at(kind) : std::size_t{0}; };
+          std::snprintf(line, sizeof line, "%-22s %10zu %8zu %7.1f%% %8zu %10zu %10zu %8zu\n", row.label.c_str(), row.categories,
+                        row.entry, row.categories ? 100.0 * static_cast<double>(row.entry) / static_cast<double>(row.categories) : 100.0,
+                        k("wordnet"), k("head_noun"), k("embedding"), k("unknown"));
+          out << line;
+        };
+        for (const Row& row : rows) print_row(row);
+        if (rows.size() > 1) print_row(all);
+        for (const Row& row : rows) {
+          if (row.fallbacks.empty()) continue;
+          out << "fallbacks of " << row.label << ":\n";
+          for (const auto& [raw, res] : row.fallbacks) out << "  " << raw << " -> " << resolution_text(res) << "\n";
+        }
         std::cout << out.str();
       }
       return code;
