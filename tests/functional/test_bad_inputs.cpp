@@ -162,7 +162,7 @@ TEST(BadInputs, CatalogueCoversEveryFormat) {
     }
     EXPECT_GE(e["message"].size(), 1u) << f;
   }
-  for (const char* k : {"scene", "ithor", "procthor", "rearrangement", "scannet", "knowledge", "vectors", "weights"})
+  for (const char* k : {"scene", "ithor", "procthor", "rearrangement", "scannet", "knowledge", "vectors", "weights", "wordnet"})
     EXPECT_TRUE(kinds.count(k)) << "no bad input of kind " << k;
 }
 

@@ -415,6 +415,57 @@ add("localize/list-bad-scene.jsonl", "csg-localize", ["{file}", "-t", "mug"], 4,
 add("localize/list-bad-robot.jsonl", "csg-localize", ["{file}", "-t", "mug"], 4,
     ["list-bad-robot.jsonl", "line 1.robot", "expected [x, y]"], data='{"scene": "unknown-target.json", "robot": [1]}\n')
 
+# ---- WordNet database folders (csg-localize --wordnet; handmade, not WordNet data) ---------------
+def wordnet_files(synsets, exceptions="gizmos gizmo\n", header="  1 WordNet-format test database (handmade)\n",
+                  break_pointer=None):
+    """index.noun, data.noun, noun.exc for (id, lexfile, words, [(symbol, target id)], gloss) tuples."""
+    def line(s, off, offs):
+        words = " ".join(w + " 0" for w in s[2])
+        ptrs = ""
+        for sym, target in s[3]:
+            o = "%08d" % offs.get(target, 0)
+            if break_pointer == s[0]:
+                o = o[:5]  # a pointer offset of five digits: the line is damaged
+            ptrs += " %s %s n 0000" % (sym, o)
+        return "%08d %02d n %02x %s %03d%s | %s  " % (off, s[1], len(s[2]), words, len(s[3]), ptrs, s[4])
+    offs, pos = {}, len(header)
+    for s in synsets:
+        offs[s[0]] = pos
+        pos += len(line(s, 0, {})) + 1
+    data = header + "".join(line(s, offs[s[0]], offs) + "\n" for s in synsets)
+    lemmas = {}
+    for s in synsets:
+        for w in s[2]:
+            lemmas.setdefault(w.lower(), []).append(offs[s[0]])
+    index = header + "".join("%s n %d 1 @ %d 0 %s  \n" % (l, len(o), len(o), " ".join("%08d" % x for x in o))
+                             for l, o in sorted(lemmas.items()))
+    return {"index.noun": index, "data.noun": data, "noun.exc": exceptions}
+
+
+WN = [("thing", 3, ["thing"], [], "a made-up root"),
+      ("gizmo", 6, ["gizmo", "widget"], [("@", "thing")], "a made-up device")]
+for rel, files in [("wordnet/bad-data-line", wordnet_files(WN, break_pointer="gizmo")),
+                   ("wordnet/no-header", dict(wordnet_files(WN), **{"index.noun": wordnet_files(WN)["index.noun"].split("\n", 1)[1]}))]:
+    for name, text in files.items():
+        write(rel + "/" + name, text)
+# A knowledge base that pins no sense, so that the damaged line is the first thing read.
+write("wordnet/kb.json", dumps({"format": "csg-knowledge", "version": 1, "categories": {
+    "mug": {"role": "movable", "location": "In kitchens on the counter.", "usage": "A cup with a handle."},
+    "table": {"role": "stationary", "location": "In kitchens and dining rooms.", "usage": "A flat top on legs."}}}))
+add("wordnet/bad-data-line", "csg-localize",
+    ["{dir}/localize/unknown-target.json", "-t", "gizmo", "--wordnet", "{file}", "--knowledge", "{dir}/wordnet/kb.json"], 4,
+    ["bad-data-line/data.noun", "pointers[0]", "expected an 8-digit synset offset"])
+for name, text in wordnet_files(WN).items():
+    write("wordnet/other-database/" + name, text)
+# The shipped knowledge base pins WordNet 3.0 senses; a database without them is refused on first use.
+add("wordnet/other-database", "csg-localize", ["{dir}/localize/unknown-target.json", "-t", "gizmo", "--wordnet", "{file}"], 5,
+    ["categories.json", "wordnet[0]", "is not a noun sense of the WordNet database"])
+add("wordnet/no-header", "csg-localize", ["{dir}/localize/unknown-target.json", "-t", "mug", "--wordnet", "{file}"], 6,
+    ["no-header/index.noun", "header", "not a WordNet index"])
+write("wordnet/no-data/index.noun", wordnet_files(WN)["index.noun"])
+add("wordnet/no-data", "csg-localize", ["{dir}/localize/unknown-target.json", "-t", "mug", "--wordnet", "{file}"], 3,
+    ["no-data", "--wordnet", "no WordNet database here"])
+
 with open(os.path.join(HERE, "catalogue.json"), "w") as f:
     json.dump({"format": "csg-bad-inputs", "version": 1,
                "about": "Malformed inputs and the error each must give; made by make-catalogue.py, walked by "
