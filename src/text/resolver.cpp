@@ -110,7 +110,7 @@ struct Resolver::Match {
   double confidence = 0;
   std::string sense, category_sense, gloss;
   bool not_a_thing = false;  // WordNet knows the phrase, and none of its senses is a physical thing
-  bool doubtful = false;     // a category the role rules out was clearly nearer
+  bool doubtful = false;     // a category the role rules out was nearer
 };
 
 struct Resolver::Index {
@@ -140,7 +140,7 @@ Resolver::Resolver(const KnowledgeBase& kb, const SentenceEncoder* encoder, std:
 Resolver::~Resolver() = default;
 
 // Built on first use: a run that only meets known names (training, csg-eval on iTHOR) never
-// pays for reading a thousand synsets.
+// pays for reading a thousand synsets. Without WordNet and word vectors it is empty.
 const Resolver::Index& Resolver::index() const {
   std::call_once(once_, [this] {
     auto ix = std::make_unique<Index>();
@@ -149,11 +149,11 @@ const Resolver::Index& Resolver::index() const {
     for (std::size_t i = 0; i < cats.size(); ++i) {
       const CategoryKnowledge& c = cats[i];
       Index::Category& ic = ix->categories[i];
-      std::vector<std::string> ctx = content_words(c.key + " " + c.location + " " + c.usage);
-      for (const auto& a : c.aliases)
-        for (auto& w : content_words(a)) ctx.push_back(std::move(w));
-      ic.context.insert(ctx.begin(), ctx.end());
       if (wordnet_) {
+        std::vector<std::string> ctx = content_words(c.key + " " + c.location + " " + c.usage);
+        for (const auto& a : c.aliases)
+          for (auto& w : content_words(a)) ctx.push_back(std::move(w));
+        ic.context.insert(ctx.begin(), ctx.end());
         std::vector<std::uint32_t> chosen;
         if (c.wordnet) {
           for (std::size_t k = 0; k < c.wordnet->size(); ++k) {
