@@ -1,4 +1,6 @@
-// Load time of the shipped word-vector file and sentence-encoding throughput (issue 3).
+// Load time of the shipped word-vector file, sentence-encoding throughput, and the WordNet reader
+// and target resolver: opening the database, the resolver's first (index-building) lookup, and a
+// lookup after that.
 // Run: build/bench/csg_bench_text [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
@@ -7,8 +9,11 @@
 #include <vector>
 
 #include "csg/text/encoder.hpp"
+#include "csg/text/knowledge.hpp"
+#include "csg/text/resolver.hpp"
 #include "csg/text/tokenize.hpp"
 #include "csg/text/vectors.hpp"
+#include "csg/text/wordnet.hpp"
 
 
 namespace {
@@ -46,6 +51,80 @@ void BM_LoadVectors(benchmark::State& state) {
   state.counters["MB"] = static_cast<double>(std::filesystem::file_size(path)) / 1e6;
 }
 BENCHMARK(BM_LoadVectors)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+std::string shipped_kb(const char* file) {
+  const std::filesystem::path here = std::filesystem::path(__FILE__).parent_path().parent_path();
+  return (here / "data/knowledge" / file).string();
+}
+
+// Opening maps index.noun and data.noun and reads noun.exc: what every tool pays at start-up.
+void BM_WordNetOpen(benchmark::State& state) {
+  const auto dir = csg::text::locate_wordnet();
+  if (!dir) {
+    state.SkipWithError("WordNet not installed (wordnet-base)");
+    return;
+  }
+  for (auto _ : state) {
+    auto wn = csg::text::WordNet::open(*dir);
+    benchmark::DoNotOptimize(wn);
+  }
+}
+BENCHMARK(BM_WordNetOpen)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+// A lemma lookup with morphology and its senses (binary search over the mapped index).
+void BM_WordNetSenses(benchmark::State& state) {
+  const auto dir = csg::text::locate_wordnet();
+  if (!dir) {
+    state.SkipWithError("WordNet not installed (wordnet-base)");
+    return;
+  }
+  const auto wn = csg::text::WordNet::open(*dir);
+  const std::vector<std::string> words = {"pressure cookers", "mice", "ramekin", "dutch oven", "tooth brush"};
+  for (auto _ : state)
+    for (const auto& w : words) benchmark::DoNotOptimize(wn->senses(w));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * words.size()));
+}
+BENCHMARK(BM_WordNetSenses)->Unit(benchmark::kMicrosecond);
+
+struct ResolverWorld {
+  csg::text::KnowledgeBase kb = csg::text::KnowledgeBase::load(std::vector<std::string>{shipped_kb("categories.json"), shipped_kb("pairs.json")});
+  csg::text::VectorTable vectors = csg::text::VectorTable::load(shipped());
+  csg::text::SentenceEncoder enc{vectors};
+  std::shared_ptr<const csg::text::WordNet> wn;
+  explicit ResolverWorld(const std::string& dir) : wn(csg::text::WordNet::open(dir)) {}
+};
+
+// The first lookup that needs WordNet builds the resolver's index (every category's senses and
+// hypernym paths, every name's encoding): paid once per process, only when a name is not an entry.
+void BM_ResolverFirstLookup(benchmark::State& state) {
+  const auto dir = csg::text::locate_wordnet();
+  if (!dir || !std::filesystem::exists(shipped())) {
+    state.SkipWithError("WordNet or the shipped data not found");
+    return;
+  }
+  const ResolverWorld w(*dir);
+  for (auto _ : state) {
+    const csg::text::Resolver r(w.kb, &w.enc, w.wn);
+    benchmark::DoNotOptimize(r.resolve("pressure cooker"));
+  }
+}
+BENCHMARK(BM_ResolverFirstLookup)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_ResolverLookup(benchmark::State& state) {
+  const auto dir = csg::text::locate_wordnet();
+  if (!dir || !std::filesystem::exists(shipped())) {
+    state.SkipWithError("WordNet or the shipped data not found");
+    return;
+  }
+  const ResolverWorld w(*dir);
+  const csg::text::Resolver r(w.kb, &w.enc, w.wn);
+  const std::vector<std::string> names = {"mug", "pressure cooker", "bottom cabinet", "ramekin", "the red stand mixer"};
+  r.resolve("warm-up");
+  for (auto _ : state)
+    for (const auto& n : names) benchmark::DoNotOptimize(r.resolve(n));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * names.size()));
+}
+BENCHMARK(BM_ResolverLookup)->Unit(benchmark::kMicrosecond);
 
 void BM_Tokenize(benchmark::State& state) {
   std::size_t n = 0;
