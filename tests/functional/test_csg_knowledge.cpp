@@ -207,7 +207,9 @@ TEST(CsgKnowledge, EverySharedDataSetCategoryHasAnEntry) {
   for (const auto& ds : j["datasets"]) {
     const std::string name = ds["dataset"];
     EXPECT_EQ(ds["entry"], ds["categories"]) << name << ": " << ds["fallbacks"].dump();
-    if (name != "procthor" && name != "ithor") EXPECT_EQ(ds["categories"], want[name]) << name;
+    if (name != "procthor" && name != "ithor") {
+      EXPECT_EQ(ds["categories"], want[name]) << name;
+    }
   }
 }
 

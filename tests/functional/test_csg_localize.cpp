@@ -141,7 +141,9 @@ TEST(CsgLocalize, ReportsHowTheTargetWasMatched) {
   // "bottom cabinet" names no category; its head noun does (a cabinet is stationary, and a target
   // is movable, so with WordNet off the resolver falls back to the word vectors or nothing).
   EXPECT_NE(ja["target"]["matched_by"], "category");
-  if (ja["target"]["known"] == true) EXPECT_EQ(ja["target"]["low_confidence"], true) << a;
+  if (ja["target"]["known"] == true) {
+    EXPECT_EQ(ja["target"]["low_confidence"], true) << a;
+  }
   EXPECT_EQ(jb["target"]["matched_by"], "category");
   EXPECT_EQ(jb["target"]["category"], "mug");
   EXPECT_EQ(jb["target"]["confidence"], 1.0);

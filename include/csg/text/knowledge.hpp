@@ -44,10 +44,10 @@ struct CategoryKnowledge {
   std::string location;              ///< rooms and surfaces where it is usually found
   std::string usage;                 ///< what it is used for
   /// Movable, stationary or both; absent in files written before the field existed.
-  std::optional<CategoryRole> role;
+  std::optional<CategoryRole> role = std::nullopt;
   /// The WordNet 3.0 noun senses the category stands for ("mouse.n.04"); absent: the resolver
   /// picks them from the category's names and texts; empty: none (never reached via WordNet).
-  std::optional<std::vector<std::string>> wordnet;
+  std::optional<std::vector<std::string>> wordnet = std::nullopt;
 
   /// role, or `both` when the file does not say.
   CategoryRole effective_role() const noexcept { return role.value_or(CategoryRole::both); }
