@@ -97,8 +97,8 @@ TEST(ResolutionSet, HouseholdNames) {
   const Score s = score(items, *kn);
   report("household-names.tsv", s);
   EXPECT_EQ(s.movable_to_stationary, 0u);
-  // The goal is 90 %; what the resolver reaches is asserted so that it cannot silently get
-  // worse (README, "Targets and resolution", discusses the gap).
+  // The goal is 90 %; the resolver reaches 67.4 % (188 / 279), and that is asserted so that it
+  // cannot silently get worse (README, "Targets and resolution", discusses the gap).
   EXPECT_GE(s.percent(), 67.0);
 }
 
@@ -109,6 +109,7 @@ TEST(ResolutionSet, HeldOutNames) {
   const Score s = score(read_set("household-names-heldout.tsv"), *kn);
   report("household-names-heldout.tsv", s);
   EXPECT_EQ(s.movable_to_stationary, 0u);
+  EXPECT_GE(s.percent(), 84.0);  // measured 84.7 % (116 / 137) when the set was first run
 }
 
 TEST(ResolutionSet, WithoutWordNetNothingMovableBecomesFurniture) {
