@@ -87,7 +87,35 @@ std::string normalised_or_fail(const std::string& name, const std::string& file,
   return n;
 }
 
+// "lemma.n.NN": the spelling of a WordNet noun sense (lemma lower case, '_' between words).
+bool is_sense_name(std::string_view s) {
+  const std::size_t dot = s.rfind(".n.");
+  if (dot == std::string_view::npos || dot == 0 || dot + 3 >= s.size()) return false;
+  for (char c : s.substr(dot + 3))
+    if (c < '0' || c > '9') return false;
+  for (char c : s.substr(0, dot))
+    if (c == ' ' || (c >= 'A' && c <= 'Z') || static_cast<unsigned char>(c) < 0x20) return false;
+  return true;
+}
+
 }  // namespace
+
+const char* to_string(CategoryRole r) noexcept {
+  switch (r) {
+    case CategoryRole::movable: return "movable";
+    case CategoryRole::stationary: return "stationary";
+    case CategoryRole::both: break;
+  }
+  return "both";
+}
+
+bool parse_category_role(std::string_view s, CategoryRole& out) noexcept {
+  if (s == "both") out = CategoryRole::both;
+  else if (s == "movable") out = CategoryRole::movable;
+  else if (s == "stationary") out = CategoryRole::stationary;
+  else return false;
+  return true;
+}
 
 std::string KnowledgeBase::pair_key(const std::string& a, const std::string& b) {
   return a <= b ? a + '\n' + b : b + '\n' + a;
@@ -124,20 +152,34 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
     for (const auto& [key, value] : cats->raw().items()) {
       const JsonField c = (*cats)[key];
       if (!c.is_object()) c.expected("an object with location and usage");
-      reject_unknown(c, {"aliases", "location", "usage", "role"});
+      reject_unknown(c, {"aliases", "role", "wordnet", "location", "usage"});
       CategoryKnowledge ck;
       ck.key = key;
       if (auto al = c.find("aliases")) {
         const std::size_t n = al->array_size(10'000);
         for (std::size_t i = 0; i < n; ++i) ck.aliases.push_back(al->at(i).string());
       }
-      ck.location = text_field(c["location"]);
-      ck.usage = text_field(c["usage"]);
       if (auto r = c.find("role")) {
-        Role role{};
-        if (!parse_role(r->string(), role)) r->fail(ErrorCode::invalid, "role must be 'movable' or 'stationary'");
+        CategoryRole role{};
+        if (!r->raw().is_string()) r->expected("a string (movable, stationary or both)");
+        if (!parse_category_role(r->raw().get<std::string>(), role))
+          r->fail(ErrorCode::invalid, "unknown role '" + r->raw().get<std::string>().substr(0, 40) +
+                                          "' (known: movable, stationary, both)");
         ck.role = role;
       }
+      if (auto w = c.find("wordnet")) {
+        const std::size_t n = w->array_size(100);
+        ck.wordnet.emplace();
+        for (std::size_t i = 0; i < n; ++i) {
+          std::string sense = w->at(i).string();
+          if (!is_sense_name(sense))
+            w->at(i).fail(ErrorCode::invalid, "\"" + sense.substr(0, 60) +
+                                                  "\" is not a WordNet noun sense; write lemma.n.NN, e.g. \"mouse.n.04\"");
+          ck.wordnet->push_back(std::move(sense));
+        }
+      }
+      ck.location = text_field(c["location"]);
+      ck.usage = text_field(c["usage"]);
       kb.add_category_at(std::move(ck), MergePolicy::error, file, c.path());
     }
   }
@@ -283,9 +325,10 @@ std::string KnowledgeBase::to_json() const {
   for (const auto& c : categories_) {
     io::ordered_json e;
     e["aliases"] = c.aliases;
+    if (c.role) e["role"] = to_string(*c.role);
+    if (c.wordnet) e["wordnet"] = *c.wordnet;
     e["location"] = c.location;
     e["usage"] = c.usage;
-    if (c.role) e["role"] = csg::to_string(*c.role);
     cats[c.key] = std::move(e);
   }
   doc["categories"] = std::move(cats);
@@ -325,7 +368,8 @@ const PairKnowledge* KnowledgeBase::find_pair(std::string_view a, std::string_vi
 io::CategoryRole category_role(std::shared_ptr<const KnowledgeBase> kb) {
   return [kb = std::move(kb)](std::string_view name) -> std::optional<Role> {
     if (kb)
-      if (const CategoryKnowledge* c = kb->find_category(name); c && c->role) return c->role;
+      if (const CategoryKnowledge* c = kb->find_category(name); c && c->role && *c->role != CategoryRole::both)
+        return *c->role == CategoryRole::movable ? Role::movable : Role::stationary;
     return io::default_category_role(name);
   };
 }

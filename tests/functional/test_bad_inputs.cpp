@@ -182,7 +182,7 @@ TEST(BadInputs, CatalogueCoversEveryFormat) {
     EXPECT_GE(e["message"].size(), 1u) << f;
   }
   for (const char* k : {"scene", "ithor", "procthor", "jsonl", "rearrangement", "scannet", "spark_dsg", "knowledge", "vectors",
-                        "weights"})
+                        "weights", "wordnet"})
     EXPECT_TRUE(kinds.count(k)) << "no bad input of kind " << k;
 }
 

@@ -29,6 +29,7 @@
 #include "csg/scene.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/resolver.hpp"
 
 namespace csg {
 
@@ -79,7 +80,13 @@ struct FeatureOptions {
   static FeatureOptions from_json(const nlohmann::json& j, const std::string& file);
 };
 
-/// The query for a plain category name (KB texts, or the name itself as the fallback text).
+/// The query for a plain category name, resolved exactly as csg-localize resolves a request
+/// (resolve_target(), pipeline/target.hpp), so that csg-eval and csg-localize feed the model the
+/// same inputs for the same (scene, target). The texts are the category's, or the documented
+/// fallback (docs/knowledge-format.md, "Fallbacks").
+TargetQuery category_target(std::string_view category, const text::Resolver& resolver);
+/// The same with a resolver of `kb` alone (no word vectors, no WordNet): names, aliases, head
+/// nouns, else the fallback.
 TargetQuery category_target(std::string_view category, const text::KnowledgeBase& kb);
 
 /// How many features fell back, for reports (csg-knowledge check, csg-eval).

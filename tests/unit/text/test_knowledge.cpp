@@ -1,6 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+#include <sstream>
+
 #include "csg/error.hpp"
+#include "csg/sha256.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg_test.hpp"
 
@@ -253,17 +257,17 @@ TEST(KnowledgeBase, ShippedKnowledgeLoads) {
   EXPECT_TRUE(kb.has_category("TVStand"));
 }
 
-TEST(KnowledgeBase, CategoryRoles) {
+TEST(KnowledgeBase, ImportersRuleFromTheRoles) {
   const std::string text = doc(R"({"mug": {"aliases": ["coffee mug"], "location": "Kitchens.", "usage": "Drinking.", "role": "movable"},
     "gizmo": {"location": "Workshops.", "usage": "Tinkering.", "role": "stationary"},
     "vase": {"location": "Tables.", "usage": "Flowers."}})");
   const KnowledgeBase kb = KnowledgeBase::parse(text, "kb.json");
-  EXPECT_EQ(kb.get_category("mug").role, csg::Role::movable);
-  EXPECT_EQ(kb.get_category("gizmo").role, csg::Role::stationary);
+  EXPECT_EQ(kb.get_category("mug").role, csg::text::CategoryRole::movable);
+  EXPECT_EQ(kb.get_category("gizmo").role, csg::text::CategoryRole::stationary);
   EXPECT_FALSE(kb.get_category("vase").role.has_value());
   // Written back only where set.
   const KnowledgeBase back = KnowledgeBase::parse(kb.to_json(), "back.json");
-  EXPECT_EQ(back.get_category("mug").role, csg::Role::movable);
+  EXPECT_EQ(back.get_category("mug").role, csg::text::CategoryRole::movable);
   EXPECT_FALSE(back.get_category("vase").role.has_value());
   EXPECT_EQ(back.to_json(), kb.to_json());
 
@@ -274,9 +278,6 @@ TEST(KnowledgeBase, CategoryRoles) {
   EXPECT_EQ(rule("vase"), csg::Role::movable);          // no role here: the built-in list knows vases
   EXPECT_EQ(rule("dining table"), std::nullopt);        // known to neither as movable
 
-  const Failure f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y", "role": "portable"}})"));
-  EXPECT_EQ(f.code, ErrorCode::invalid);
-  EXPECT_EQ(f.field, "categories.mug.role");
 }
 
 TEST(KnowledgeBase, ShippedRolesDecideRoboThorStaticTypes) {
@@ -285,6 +286,85 @@ TEST(KnowledgeBase, ShippedRolesDecideRoboThorStaticTypes) {
       csg::text::category_role(std::make_shared<const KnowledgeBase>(KnowledgeBase::load(path.string())));
   for (const char* t : {"Mug", "Pen", "Fork", "Book", "Pencil", "CellPhone", "ButterKnife", "SaltShaker", "Candle"})
     EXPECT_EQ(rule(t), csg::Role::movable) << t;
-  for (const char* t : {"Painting", "Television", "Sink", "Faucet", "Chair", "CounterTop", "DiningTable", "HousePlant"})
+  for (const char* t : {"Television", "Sink", "Faucet", "Chair", "CounterTop", "DiningTable"})
     EXPECT_EQ(rule(t), csg::Role::stationary) << t;
+  // Either role ("both" in the file): the importer keeps its own rule, which does not make them movable.
+  for (const char* t : {"Painting", "HousePlant"}) EXPECT_NE(rule(t), csg::Role::movable) << t;
+}
+
+TEST(KnowledgeBase, RoleAndWordNetFields) {
+  const KnowledgeBase kb = KnowledgeBase::parse(doc(R"({
+    "mug": {"role": "movable", "wordnet": ["mug.n.04", "coffee_mug.n.01"], "location": "Kitchens.", "usage": "Drinking."},
+    "sink": {"role": "stationary", "wordnet": [], "location": "Kitchens.", "usage": "Washing."},
+    "box": {"location": "Closets.", "usage": "Storing."}})"),
+                                                "kb.json");
+  using csg::text::CategoryRole;
+  const auto& mug = kb.get_category("mug");
+  EXPECT_EQ(mug.role, CategoryRole::movable);
+  EXPECT_EQ(mug.wordnet, (std::vector<std::string>{"mug.n.04", "coffee_mug.n.01"}));
+  EXPECT_EQ(kb.get_category("sink").effective_role(), CategoryRole::stationary);
+  ASSERT_TRUE(kb.get_category("sink").wordnet);
+  EXPECT_TRUE(kb.get_category("sink").wordnet->empty());  // "none" is not "absent"
+  // A file written before the fields existed still loads; its categories may be either.
+  EXPECT_FALSE(kb.get_category("box").role);
+  EXPECT_FALSE(kb.get_category("box").wordnet);
+  EXPECT_EQ(kb.get_category("box").effective_role(), CategoryRole::both);
+  // Saving keeps what was there and adds nothing that was not.
+  const KnowledgeBase again = KnowledgeBase::parse(kb.to_json(), "again.json");
+  EXPECT_EQ(again.get_category("mug").wordnet, mug.wordnet);
+  EXPECT_EQ(again.get_category("sink").role, CategoryRole::stationary);
+  EXPECT_FALSE(again.get_category("box").role);
+  const auto saved = nlohmann::json::parse(kb.to_json());
+  EXPECT_FALSE(saved["categories"]["box"].contains("role"));
+  EXPECT_FALSE(saved["categories"]["box"].contains("wordnet"));
+  EXPECT_EQ(saved["categories"]["mug"]["role"], "movable");
+  for (const char* r : {"both", "movable", "stationary"}) {
+    CategoryRole x{};
+    ASSERT_TRUE(csg::text::parse_category_role(r, x));
+    EXPECT_STREQ(csg::text::to_string(x), r);
+  }
+}
+
+TEST(KnowledgeBase, BadRoleOrSenseNamesTheField) {
+  Failure f = parse_fail(doc(R"({"mug": {"role": "portable", "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.mug.role");
+  EXPECT_NE(f.problem.find("movable, stationary, both"), std::string::npos);
+  f = parse_fail(doc(R"({"mug": {"role": 1, "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  f = parse_fail(doc(R"({"mug": {"wordnet": ["mug"], "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.code, ErrorCode::invalid);
+  EXPECT_EQ(f.field, "categories.mug.wordnet[0]");
+  f = parse_fail(doc(R"({"mug": {"wordnet": ["Mug.n.04"], "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.field, "categories.mug.wordnet[0]");
+  f = parse_fail(doc(R"({"mug": {"wordnet": "mug.n.04", "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  f = parse_fail(doc(R"({"mug": {"rol": "movable", "location": "K.", "usage": "D."}})"));
+  EXPECT_EQ(f.field, "categories.mug.rol");
+}
+
+TEST(KnowledgeBase, ShippedCategoriesHaveRolesAndTheTrainedTextsAreUnchanged) {
+  const auto src = csg::test::source_dir();
+  const auto cats = src / "data/knowledge/categories.json";
+  if (!std::filesystem::exists(cats)) GTEST_SKIP() << "no data/knowledge/categories.json";
+  const KnowledgeBase kb = KnowledgeBase::load(cats.string());
+  for (const auto& c : kb.categories()) EXPECT_TRUE(c.role) << c.key << " has no role";
+  // The shipped weights were trained on these texts (tests/data/knowledge/trained-texts.sha256,
+  // made from the file at the commit the weights were trained with): a new entry or alias must
+  // leave them as they were.
+  std::istringstream in(csg::test::read_text(src / "tests/data/knowledge/trained-texts.sha256"));
+  std::string line;
+  std::size_t checked = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    const std::string key = line.substr(0, tab);
+    const auto* c = kb.find_category(key);
+    ASSERT_NE(c, nullptr) << key << " was removed";
+    EXPECT_EQ(c->key, key);
+    EXPECT_EQ(csg::sha256_hex(c->location + "\n" + c->usage), line.substr(tab + 1)) << key << ": texts changed";
+    ++checked;
+  }
+  EXPECT_EQ(checked, 330u);
 }
