@@ -1,31 +1,44 @@
 #!/usr/bin/env bash
 # Trains the shipped CSG-TL weights from the public data (scripts/fetch-data.sh):
-#   data/models/csg-tl.csgm       full commonsense features (the default model)
-#   data/models/csg-tl-nocs.csgm  the "no commonsense" ablation (category encodings only)
-#   data/models/cooccurrence.json the statistical baseline's counts (csg-eval, csg-search --stat-prior)
-# Training graphs: iTHOR rooms x01-x20 plus the rearrangement placements of those rooms; validation
-# x21-x25 (and their placements); x26-x30 are never read. data/README.md records the figures.
-#   scripts/train-models.sh [build-folder] [--both-flows]   (--both-flows: also the into_target models, in out/)
-#   CSG_DATA_DIR (default ../shared/data) is the public data folder.
+#   data/models/csg-tl.csgm        the default model (commonsense features, map attributes, pair
+#                                  priors, bilinear head term, listwise + BCE loss; docs/results.md)
+#   data/models/csg-tl-nocs.csgm   the "no commonsense" ablation: the same with category encodings only
+#   data/models/csg-tl-paper.csgm  the paper's exact architecture and loss (paper_config, BCE only)
+#   data/models/cooccurrence.json  the statistical baseline's counts (csg-eval, csg-search --stat-prior)
+# One model serves rooms and houses. Training sources (docs/method.md §4):
+#   ithor     iTHOR rooms x01-x20 (x21-x25 validation; x26-x30 are never read)
+#   procthor  the ProcTHOR houses of procthor_more/: the train files (single-room ram81-1k and the
+#             multi-room roseh-ai2 houses); their val files are the validation set; the test files
+#             and the 27 houses of procthor/houses are never read.
+# Every setting below was chosen on those validation sets (docs/results.md, "Training"); none on a test set.
+#   scripts/train-models.sh [build-folder]
+#   CSG_DATA_DIR (default ../shared/data) is the public data folder; CSG_TRAIN_EPOCHS overrides the epochs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build}"
 data="${CSG_DATA_DIR:-../shared/data}"
-both=0
-[ "${2:-}" = "--both-flows" ] && both=1
+more="$data/procthor_more"
+for f in "$data/ithor/rooms" "$more/ram81-1k/train.jsonl.gz" "$more/roseh-ai2-tiny/tiny-train.jsonl.gz" \
+  "$more/roseh-ai2-objaverse-tiny/train.jsonl.gz"; do
+  [ -e "$f" ] || { echo "train-models.sh: $f is missing: run scripts/fetch-data.sh" >&2; exit 2; }
+done
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build" -j "$(nproc)" --target csg-train csg-eval >/dev/null
-common=("$data/ithor/rooms"
-  --rearrangement "$data/ithor_rearrangement/train.json.gz" "$data/ithor_rearrangement/val.json.gz"
-  --ithor-rooms "$data/ithor/rooms" --episodes "${CSG_TRAIN_EPISODES:-1}"
-  --epochs "${CSG_TRAIN_EPOCHS:-16}" --patience 5 --lr 3e-3 --seed 1 --init-seed 1 --threads "$(nproc)")
-mkdir -p data/models out
+sources=(--train "ithor=$data/ithor/rooms"
+  --train "procthor=$more/ram81-1k/train.jsonl.gz" --train "procthor=$more/roseh-ai2-tiny/tiny-train.jsonl.gz"
+  --train "procthor=$more/roseh-ai2-objaverse-tiny/train.jsonl.gz"
+  --val "procthor=$more/ram81-1k/val.jsonl.gz" --val "procthor=$more/roseh-ai2-tiny/tiny-val.jsonl.gz"
+  --val "procthor=$more/roseh-ai2-objaverse-tiny/val.jsonl.gz"
+  --seed 1 --init-seed 1 --threads "$(nproc)")
+shipped=(--attributes map --priors --prior-use node_input+target_edge+head+logit --bilinear 32
+  --listwise 1 --bce 0.3 --dropout 0.3 --attention-dropout 0.2 --context-dropout 0.5
+  --weight-decay 0.01 --ema 0.99 --lr 1e-3 --schedule cosine --epochs "${CSG_TRAIN_EPOCHS:-12}")
+mkdir -p data/models out/train
 "$build/tools/csg-eval" links --train "$data/ithor/rooms" --train-rooms 1-20 --test "ithor=$data/ithor/rooms" \
   --save-cooccurrence data/models/cooccurrence.json >/dev/null
-# both_ways is the shipped default: it validated better than into_target (README, "CSG-TL").
-time "$build/tools/csg-train" "${common[@]}" --features commonsense --flow both_ways -o data/models/csg-tl.csgm
-time "$build/tools/csg-train" "${common[@]}" --features category_only --flow both_ways -o data/models/csg-tl-nocs.csgm
-if [ "$both" = 1 ]; then
-  time "$build/tools/csg-train" "${common[@]}" --features commonsense --flow into_target -o out/csg-tl-into-target.csgm
-  time "$build/tools/csg-train" "${common[@]}" --features category_only --flow into_target -o out/csg-tl-nocs-into-target.csgm
-fi
+time "$build/tools/csg-train" "${sources[@]}" "${shipped[@]}" --features commonsense \
+  --log out/train/csg-tl.jsonl --curve out/train/csg-tl.svg -o data/models/csg-tl.csgm
+time "$build/tools/csg-train" "${sources[@]}" "${shipped[@]}" --features category_only \
+  --log out/train/csg-tl-nocs.jsonl --curve out/train/csg-tl-nocs.svg -o data/models/csg-tl-nocs.csgm
+time "$build/tools/csg-train" "${sources[@]}" --features commonsense --epochs "${CSG_TRAIN_EPOCHS:-6}" --patience 3 \
+  --log out/train/csg-tl-paper.jsonl --curve out/train/csg-tl-paper.svg -o data/models/csg-tl-paper.csgm

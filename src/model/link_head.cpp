@@ -40,7 +40,8 @@ void head_target(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const
   if (pl)
     for (Index i = 0; i < N; ++i)
       for (Index c = 0; c < Pn; ++c) logits(i, 0) += static_cast<S>(priors(i, c)) * P.prior_w(0, c);
-  const S sc = static_cast<S>(calib.scale), bs = static_cast<S>(calib.bias);
+  const S sc = static_cast<S>(calib.scale);
+  const S bs = static_cast<S>(calib.bias + (N > 0 ? calib.log_items * std::log(static_cast<double>(N)) : 0.0));
   for (Index i = 0; i < N; ++i) prob(i, 0) = sigmoid(sc * logits(i, 0) + bs);
 }
 

@@ -5,7 +5,7 @@
 //   z_i = w2 · ReLU(a_i) + b2
 //         + (Bt v̂_t) · (Bi v̂_i) / √R          (bilinear term, rank R > 0)
 //         + w_π · π_i                          (prior logit term, kPriorLogit)
-//   p_i = σ(scale · z_i + bias)                (Calibration; identity while training)
+//   p_i = σ(scale · z_i + bias + log_items · ln N)   (Calibration; identity while training)
 //
 // W1 splits into a target half, a node half and a prior part, so that the node half
 // A_i = W1[:, D:2D] v̂_i (and Bi v̂_i) can be computed once per scene.

@@ -141,7 +141,7 @@ const TensorInfo* BasicModel<S>::find_tensor(const std::string& name) const noex
 
 template <typename S>
 void BasicModel<S>::set_calibration(const Calibration& c) {
-  if (!(c.scale > 0 && std::isfinite(c.scale) && std::isfinite(c.bias)))
+  if (!(c.scale > 0 && std::isfinite(c.scale) && std::isfinite(c.bias) && std::isfinite(c.log_items)))
     throw Error(ErrorCode::invalid, "Calibration", "scale", "must be a positive finite number, and bias finite");
   calib_ = c;
 }

@@ -6,9 +6,12 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <mutex>
 #include <numbers>
 #include <thread>
+
+#include <Eigen/Dense>
 
 #include "csg/error.hpp"
 #include "kernels.hpp"
@@ -227,46 +230,60 @@ Calibration fit_calibration(const Model& model, const std::vector<TrainingExampl
     const auto z = model.last_logits(ws[t]);
     logits[k].assign(z.begin(), z.end());
   });
-  // Newton's method on the negative log-likelihood of σ(a z + b); it is convex in (a, b).
-  double a = 1, b = 0;
-  auto nll = [&](double sa, double sb) {
+  // Newton's method on the negative log-likelihood of σ(θ·x), x = (z, 1, ln N); it is convex in θ.
+  // When every graph has the same size, ln N is a multiple of the constant: it is left out.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const auto& z : logits)
+    if (!z.empty()) {
+      lo = std::min(lo, std::log(static_cast<double>(z.size())));
+      hi = std::max(hi, std::log(static_cast<double>(z.size())));
+    }
+  const int k = hi - lo > 1e-6 ? 3 : 2;
+  Eigen::Vector3d theta(1, 0, 0);
+  auto nll = [&](const Eigen::Vector3d& t) {
     double s = 0;
-    for (std::size_t k = 0; k < examples.size(); ++k)
-      for (std::size_t i = 0; i < logits[k].size(); ++i) {
-        const double u = sa * logits[k][i] + sb, y = examples[k].labels[i];
+    for (std::size_t e = 0; e < examples.size(); ++e) {
+      const double shift = t(1) + t(2) * std::log(static_cast<double>(std::max<std::size_t>(logits[e].size(), 1)));
+      for (std::size_t i = 0; i < logits[e].size(); ++i) {
+        const double u = t(0) * logits[e][i] + shift, y = examples[e].labels[i];
         s += y * detail::softplus(-u) + (1 - y) * detail::softplus(u);
       }
+    }
     return s;
   };
-  double cur = nll(a, b);
+  double cur = nll(theta);
   for (int it = 0; it < 100; ++it) {
-    double ga = 0, gb = 0, haa = 0, hab = 0, hbb = 0;
-    for (std::size_t k = 0; k < examples.size(); ++k)
-      for (std::size_t i = 0; i < logits[k].size(); ++i) {
-        const double z = logits[k][i], p = detail::sigmoid(a * z + b), r = p - examples[k].labels[i], w = p * (1 - p);
-        ga += r * z;
-        gb += r;
-        haa += w * z * z;
-        hab += w * z;
-        hbb += w;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d H = Eigen::Matrix3d::Zero();
+    for (std::size_t e = 0; e < examples.size(); ++e) {
+      const Eigen::Vector3d x0(0, 1, std::log(static_cast<double>(std::max<std::size_t>(logits[e].size(), 1))));
+      for (std::size_t i = 0; i < logits[e].size(); ++i) {
+        Eigen::Vector3d x = x0;
+        x(0) = logits[e][i];
+        const double p = detail::sigmoid(theta.dot(x)), r = p - examples[e].labels[i];
+        g += r * x;
+        H += p * (1 - p) * x * x.transpose();
       }
-    const double det = haa * hbb - hab * hab;
-    if (!(det > 1e-12)) break;
-    double da = (hbb * ga - hab * gb) / det, db = (haa * gb - hab * ga) / det;
+    }
+    Eigen::Vector3d d = Eigen::Vector3d::Zero();
+    const auto sol = H.topLeftCorner(k, k).ldlt();
+    if (sol.info() != Eigen::Success || !(sol.vectorD().minCoeff() > 1e-12)) break;
+    d.head(k) = sol.solve(g.head(k));
     double step = 1;
     bool moved = false;
     for (int h = 0; h < 30; ++h, step *= 0.5) {
-      const double na = a - step * da, nb = b - step * db, v = nll(na, nb);
+      const Eigen::Vector3d next = theta - step * d;
+      const double v = nll(next);
       if (v < cur) {
-        a = na, b = nb, cur = v, moved = true;
+        theta = next, cur = v, moved = true;
         break;
       }
     }
-    if (!moved || (std::abs(step * da) < 1e-9 && std::abs(step * db) < 1e-9)) break;
+    if (!moved || (step * d).cwiseAbs().maxCoeff() < 1e-9) break;
   }
   Calibration c;
   // A non-positive slope would reverse the ranking; that means no usable signal: keep identity.
-  if (a > 1e-6 && std::isfinite(a) && std::isfinite(b)) c = {a, b};
+  if (theta(0) > 1e-6 && theta.allFinite()) c = {theta(0), theta(1), theta(2)};
   return c;
 }
 

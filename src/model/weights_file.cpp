@@ -269,7 +269,9 @@ void save_model(const std::string& path, const Model& model, const ojson& featur
   h["format"] = "csg-model";
   h["version"] = kWeightsFormatVersion;
   h["architecture"] = architecture_json(model.config());
-  h["calibration"] = {{"scale", model.calibration().scale}, {"bias", model.calibration().bias}};
+  h["calibration"] = {{"scale", model.calibration().scale},
+                      {"bias", model.calibration().bias},
+                      {"log_items", model.calibration().log_items}};
   h["features"] = features;
   ojson tensors = ojson::array();
   for (const auto& t : model.tensors())
@@ -355,6 +357,7 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
     Calibration c;
     c.scale = (*cal)["scale"].number();
     c.bias = (*cal)["bias"].number();
+    if (const auto li = cal->find("log_items")) c.log_items = li->number();
     if (!(c.scale > 0)) (*cal)["scale"].fail(ErrorCode::invalid, "must be > 0");
     lm.model.set_calibration(c);
   }

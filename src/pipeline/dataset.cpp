@@ -117,8 +117,9 @@ std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scen
       if (opts.skip_unlinked && gt.num_linked() == 0) continue;
       model::TrainingExample ex;
       ex.input = bases[jobs[j].scene];
-      model::TargetInput ti = features.add_target(g, category_target(obj.category, features.knowledge_base()), ex.input,
-                                                  excluded[jobs[j].scene]);
+      const TargetQuery query = opts.resolver ? category_target(obj.category, *opts.resolver)
+                                              : category_target(obj.category, features.knowledge_base());
+      model::TargetInput ti = features.add_target(g, query, ex.input, excluded[jobs[j].scene]);
       ex.input.target_features = std::move(ti.features);
       ex.input.target_edge_feature = std::move(ti.edge_feature);
       ex.input.pair_priors = std::move(ti.pair_priors);

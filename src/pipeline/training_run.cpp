@@ -33,6 +33,7 @@ TrainingOutcome run_training(const text::KnowledgeBase& kb, const text::Sentence
     ExampleOptions eo;
     eo.edges = spec.edges;
     eo.threads = spec.threads;
+    eo.resolver = spec.resolver;
     eo.weight = s.weight;
     eo.deduplicate = s.deduplicate;
     if (spec.priors)

@@ -171,9 +171,11 @@ def forward(header, T, g):
 
 
 def probabilities(header, logits):
-    """The calibrated likelihoods sigmoid(scale * z + bias) (identity calibration in version 1)."""
+    """The calibrated likelihoods sigmoid(scale * z + bias + log_items * ln N), N the number of
+    scored items (identity calibration in version 1)."""
     c = header.get("calibration", {"scale": 1.0, "bias": 0.0})
-    return torch.sigmoid(c["scale"] * logits + c["bias"])
+    n = logits.shape[-1]
+    return torch.sigmoid(c["scale"] * logits + c["bias"] + c.get("log_items", 0.0) * math.log(max(n, 1)))
 
 
 def bce_loss(logits, labels, pos_weight=1.0):

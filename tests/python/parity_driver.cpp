@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
     for (const auto& [label, c] : configs) {
       Model m(c);
       m.init_random(1000 + static_cast<std::uint64_t>(id));
-      if (label != "paper" && id % 2 == 0) m.set_calibration({0.7, -0.3});
+      if (label != "paper" && id % 2 == 0) m.set_calibration({0.7, -0.3, id % 4 == 0 ? -0.4 : 0.0});
       const std::string name = "case" + std::to_string(id);
       save_model((dir / (name + ".csgmodel")).string(), m, {{"driver", "parity"}}, {});
       nlohmann::ordered_json inputs = nlohmann::ordered_json::array();

@@ -70,6 +70,8 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", out, "weights file to write");
   app.add_option("--vectors", vectors, "word-vector file (default: the shipped one)");
   app.add_option("--knowledge", knowledge, "knowledge-base files (default: the shipped categories + pairs)");
+  std::string wordnet;
+  app.add_option("--wordnet", wordnet, "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet)");
   app.add_option("--features", mode, "commonsense or category_only (the no-commonsense ablation)")->capture_default_str();
   app.add_option("--edge-numeric", numeric, "numeric scene-edge attributes: geometry or none")->capture_default_str();
   app.add_option("--text-scale", text_scale, "factor on the unit-norm text encodings")->capture_default_str();
@@ -166,7 +168,8 @@ int main(int argc, char** argv) {
     for (const auto& n : order) spec.sources.push_back(std::move(sources[n]));
     if (knowledge.empty()) knowledge = {shipped("", "knowledge/categories.json"), shipped("", "knowledge/pairs.json")};
     const std::string vec_path = shipped(vectors, "vectors/glove-wink-100d-q8.csgv");
-    auto kn = Knowledge::load(vec_path, knowledge);
+    auto kn = Knowledge::load(vec_path, knowledge, {}, tools::wordnet_dir(wordnet));
+    spec.resolver = kn->resolver.get();
     std::ofstream log;
     if (!log_path.empty()) log.open(log_path);
     std::vector<nlohmann::json> records;
@@ -191,7 +194,8 @@ int main(int argc, char** argv) {
     if (!curve_path.empty()) io::write_file_atomic(curve_path, learning_curve_svg(records, out));
     std::cout << "wrote " << out << ": best epoch " << res.result.best_epoch << " of " << res.result.history.size()
               << " (" << t.select << " " << res.result.best.criterion(t.select) << "), calibration scale "
-              << res.result.calibration.scale << " bias " << res.result.calibration.bias << ", "
+              << res.result.calibration.scale << " bias " << res.result.calibration.bias << " log_items "
+              << res.result.calibration.log_items << ", "
               << res.result.seconds << " s\n";
     return 0;
   });

@@ -88,11 +88,16 @@ struct ModelConfig {
 ModelConfig paper_config(int node_features, int edge_text_features, int edge_numeric_features,
                          TargetFlow flow = TargetFlow::both_ways);
 
-/// An affine map of the logit before the sigmoid, p = σ(scale·z + bias) (Platt scaling; a pure
-/// temperature when bias = 0), fitted on validation data after training. Identity by default.
+/// An affine map of the logit before the sigmoid, p = σ(scale·z + bias + log_items·ln N), with N
+/// the number of scored items of the graph (Platt scaling with the scene size as a second input;
+/// a pure temperature when bias = log_items = 0), fitted on validation data after training.
+/// Identity by default. The ln N term is there because a ranking (listwise) loss fixes the logits
+/// only up to a per-graph shift: the chance that one given item holds the target falls with the
+/// number of items, so one (scale, bias) cannot fit a 20-item room and a 150-item house at once.
 struct Calibration {
   double scale = 1.0;
   double bias = 0.0;
+  double log_items = 0.0;
   bool operator==(const Calibration&) const = default;
 };
 

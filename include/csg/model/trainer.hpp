@@ -133,7 +133,8 @@ SetFigures evaluate_set(const Model& model, const std::vector<TrainingExample>& 
                         int threads = 1);
 
 /// The calibration that maximises the likelihood of the labels of `examples` under
-/// p = σ(scale·z + bias), z the model's logits (Newton's method on the two parameters).
+/// p = σ(scale·z + bias + log_items·ln N), z the model's logits and N the graph's item count
+/// (Newton's method on the three parameters; log_items stays 0 when every graph has one size).
 Calibration fit_calibration(const Model& model, const std::vector<TrainingExample>& examples, int threads = 1);
 
 /// The auto positive-class weight of TrainOptions::pos_weight for these examples.

@@ -41,6 +41,9 @@ struct ExampleOptions {
   /// fallback on).
   bool skip_unlinked = true;
   float weight = 1.0f;  ///< TrainingExample::weight of every example
+  /// Resolves each target's category exactly as csg-eval and csg-localize do (the same
+  /// resolver, with WordNet and word vectors); null = a resolver of the knowledge base alone.
+  const text::Resolver* resolver = nullptr;
   /// The prior counts a scene's graphs leave out of their pair priors (one entry per prior
   /// table, see FeatureBuilder::add_target); empty = none.
   std::function<std::vector<const CooccurrenceTable*>(const Scene&)> exclude;

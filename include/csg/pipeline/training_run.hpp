@@ -40,6 +40,8 @@ struct TrainingSpec {
   std::uint64_t init_seed = 1;
   EdgeRuleOptions edges;
   int threads = 1;                  ///< example building and counting
+  /// The resolver of the targets' categories (ExampleOptions::resolver); null = the knowledge base's.
+  const text::Resolver* resolver = nullptr;
 };
 
 /// What a run produced.

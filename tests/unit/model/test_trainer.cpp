@@ -389,6 +389,44 @@ TEST(Trainer, CalibrationFitRecoversAKnownScaling) {
   const Calibration c = fit_calibration(m, ex, 2);
   EXPECT_NEAR(c.scale, 0.5, 0.1);
   EXPECT_NEAR(c.bias, -1.0, 0.15);
+  EXPECT_EQ(c.log_items, 0.0);  // one graph size: the ln N term is not identifiable and stays off
+}
+
+TEST(Trainer, CalibrationFitRecoversTheItemCountTerm) {
+  // Graphs of 6 to 60 items, labels drawn with p = σ(0.5·z + 1 − 0.8·ln N).
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
+  Model m(cfg);
+  m.init_random(17);
+  std::mt19937_64 rng(9);
+  std::vector<TrainingExample> ex;
+  Workspace<float> ws;
+  for (int k = 0; k < 3000; ++k) {
+    RandomGraphOptions o;
+    o.num_nodes = 6 + (k % 10) * 6;
+    o.scale = 3.0f;
+    TrainingExample e;
+    e.input = random_graph_input(cfg, o, 5000 + static_cast<std::uint64_t>(k));
+    m.forward(e.input, ws);
+    const auto z = m.last_logits(ws);
+    const double shift = 1.0 - 0.8 * std::log(static_cast<double>(z.size()));
+    for (const float zi : z) {
+      const double p = 1 / (1 + std::exp(-(0.5 * zi + shift)));
+      e.labels.push_back(static_cast<double>(rng() >> 11) * 0x1.0p-53 < p ? 1.0f : 0.0f);
+    }
+    ex.push_back(std::move(e));
+  }
+  const Calibration c = fit_calibration(m, ex, 2);
+  EXPECT_NEAR(c.scale, 0.5, 0.1);
+  EXPECT_NEAR(c.log_items, -0.8, 0.2) << "bias " << c.bias;
+  // bias and log_items are correlated estimates: check the shift they give at both ends of the sizes.
+  for (const double n : {6.0, 60.0}) EXPECT_NEAR(c.bias + c.log_items * std::log(n), 1.0 - 0.8 * std::log(n), 0.2) << n;
+  // The fitted map is what forward() applies: p = σ(scale·z + bias + log_items·ln N).
+  m.set_calibration(c);
+  const auto p = m.forward(ex[7].input, ws);
+  const auto z = m.last_logits(ws);
+  const double n = static_cast<double>(z.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    EXPECT_NEAR(p[i], 1 / (1 + std::exp(-(c.scale * z[i] + c.bias + c.log_items * std::log(n)))), 1e-6);
 }
 
 }  // namespace

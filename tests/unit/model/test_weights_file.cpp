@@ -113,9 +113,9 @@ TEST(WeightsFile, RoundTripAndSelfTest) {
   EXPECT_EQ(std::memcmp(bytes.data(), "csg-model\n\x1a", 12), 0);
   EXPECT_EQ(static_cast<unsigned char>(bytes[12]), kWeightsFormatVersion);
   // A calibration survives the round trip.
-  m.set_calibration({0.8, -0.25});
+  m.set_calibration({0.8, -0.25, -0.5});
   save_model(path, m, feats, cases());
-  EXPECT_EQ(load_model(path).model.calibration(), (Calibration{0.8, -0.25}));
+  EXPECT_EQ(load_model(path).model.calibration(), (Calibration{0.8, -0.25, -0.5}));
 }
 
 TEST(WeightsFile, ReadsVersionOneFiles) {

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Reproduces the link-prediction tables of docs/results.md with the shipped weights:
+#   out/eval/test.md       test sets: iTHOR rooms x26-x30, the 27 ProcTHOR houses (zero-shot), the
+#                          procthor_more test houses (roseh-ai2-tiny, roseh-ai2-objaverse-tiny)
+#   out/eval/train.md      iTHOR training rooms x01-x20 and the rearrangement test placements
+#   out/eval/paper.md      the paper preset on the test sets
+# (and the JSON of each next to it). About a minute on 2 cores.
+#   scripts/eval-models.sh [build-folder]       CSG_DATA_DIR (default ../shared/data): the public data
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build="${1:-build}"
+data="${CSG_DATA_DIR:-../shared/data}"
+more="$data/procthor_more"
+for f in "$data/ithor/rooms" "$data/procthor/houses" "$more/roseh-ai2-tiny/tiny-test.jsonl.gz" \
+  "$more/roseh-ai2-objaverse-tiny/test.jsonl.gz" "$data/ithor_rearrangement/test.json.gz"; do
+  [ -e "$f" ] || { echo "eval-models.sh: $f is missing: run scripts/fetch-data.sh" >&2; exit 2; }
+done
+eval=("$build/tools/csg-eval" --threads "$(nproc)" links)
+tests=(--test "ithor-test=$data/ithor/rooms" --test "procthor-houses=$data/procthor/houses"
+  --test "tiny-test=$more/roseh-ai2-tiny/tiny-test.jsonl.gz"
+  --test "objaverse-test=$more/roseh-ai2-objaverse-tiny/test.jsonl.gz"
+  --receptacles "$data/procthor/receptacles.json")
+mkdir -p out/eval
+"${eval[@]}" --train "$data/ithor/rooms" "${tests[@]}" --model data/models/csg-tl.csgm \
+  --model-nocs data/models/csg-tl-nocs.csgm --json out/eval/test.json > out/eval/test.md
+# The training rooms are in the counts on purpose here (how well each method fits what it saw), so
+# the counts come from the saved file rather than --train, which refuses a test scene it trained on.
+"${eval[@]}" --cooccurrence data/models/cooccurrence.json --test "ithor-train=$data/ithor/rooms" --test-rooms 1-20 \
+  --test "rearrangement-test=$data/ithor_rearrangement/test.json.gz" --model data/models/csg-tl.csgm \
+  --model-nocs data/models/csg-tl-nocs.csgm --json out/eval/train.json > out/eval/train.md
+"${eval[@]}" --train "$data/ithor/rooms" "${tests[@]}" --model data/models/csg-tl-paper.csgm \
+  --json out/eval/paper.json > out/eval/paper.md
+grep -h -E '\| all \||\| house \|' out/eval/test.md out/eval/train.md
+echo "eval-models.sh: tables in out/eval/ (paper preset: out/eval/paper.md, its csg-tl rows)"
