@@ -1,5 +1,5 @@
 // CSG-TL forward pass vs graph size, many targets per scene, the dense products alone and the
-// machine's float32 FMA peak (issue 6). Widths: F = 300 node features (3 x 100-d text vectors),
+// machine's float32 FMA peak. Widths: F = 300 node features (3 x 100-d text vectors),
 // D_text = 200 edge text features, G = 4 numeric edge attributes, the default layers (GAT 4 x 32
 // twice, TC 4 x 32, MLP 64). Graphs have the in-degree distribution of the real iTHOR + ProcTHOR
 // Eq. 1 graphs (bench/synthetic_graph.hpp). One thread.

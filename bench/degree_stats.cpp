@@ -1,4 +1,4 @@
-// In-degree distribution of the Eq. 1 graphs of real scenes (issue 6): the numbers that
+// In-degree distribution of the Eq. 1 graphs of real scenes: the numbers that
 // bench/synthetic_graph.hpp reproduces for the model benchmarks.
 //   csg_bench_degrees [DATA_DIR]      (default: CSG_DATA_DIR, i.e. ../shared/data)
 // Prints one Markdown table (per data set: scenes, N, directed E, in-degree mean / std / max,

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""CSG-TL inference, libcsg vs PyTorch eager, side by side (issue 6).
+"""CSG-TL inference, libcsg vs PyTorch eager, side by side.
 
   /usr/bin/python3 bench/pytorch_compare.py [--driver BUILD/bench/csg_bench_compare] [--sizes 10 50 200 1000]
 

@@ -104,7 +104,7 @@ TEST(CsgKnowledge, CheckWithTheShippedKnowledgeBase) {
   EXPECT_EQ(j["targets"]["covered"], j["targets"]["total"]);
 }
 
-// Issue 3: every node and every target of the public iTHOR rooms and ProcTHOR houses has real
+// Every node and every target of the public iTHOR rooms and ProcTHOR houses has real
 // location and usage texts in the shipped knowledge base.
 TEST(CsgKnowledge, ShippedKnowledgeCoversThePublicScenes) {
   CSG_REQUIRE_DATA("ithor/rooms");

@@ -1,6 +1,6 @@
 #pragma once
 /// @file io/scannet.hpp
-/// Importer for ScanNet v2 scan exports (issue 2, importer 4): one csg::Object per aggregated
+/// Importer for ScanNet v2 scan exports: one csg::Object per aggregated
 /// instance, its centroid and axis-aligned box computed from the instance's mesh vertices after
 /// the scan's axis alignment, its category through `scannetv2-labels.combined.tsv`, its role from
 /// a documented class list (data/scannet/roles.json) and support relations inferred from the boxes.

@@ -313,7 +313,7 @@ TEST(SimilarityError, ZeroForScaledCopiesPositiveOtherwise) {
   EXPECT_NEAR(diff.mean_abs, 1.0 / 3.0, 0.03);
 }
 
-// The trimmed file must cover the words of the shipped knowledge base (issue 3): texts whose words
+// The trimmed file must cover the words of the shipped knowledge base: texts whose words
 // were dropped would silently lose meaning.
 TEST(ShippedVectors, CoverTheKnowledgeBaseWords) {
   if (!std::filesystem::exists(kShipped)) GTEST_SKIP() << kShipped << " not found; run scripts/make-vectors.sh";
