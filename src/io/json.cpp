@@ -1,8 +1,13 @@
 #include "csg/io/json.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -16,8 +21,18 @@ bool ends_with(std::string_view s, std::string_view suffix) {
 }
 
 std::string read_gzip(const std::string& path, const Limits& limits) {
+  std::error_code ec;
+  const auto packed = std::filesystem::file_size(path, ec);
   gzFile f = gzopen(path.c_str(), "rb");
   if (!f) throw Error(ErrorCode::io, path, "", "cannot open gzip file for reading");
+  // The inflated size is capped by a ratio to the compressed size, so that a small gzip bomb is
+  // refused early instead of filling memory up to max_file_bytes.
+  std::size_t cap = limits.max_file_bytes;
+  if (!ec && limits.max_inflate_ratio > 0) {
+    const double by_ratio = static_cast<double>(packed) * static_cast<double>(limits.max_inflate_ratio);
+    const double floor = static_cast<double>(std::size_t{64} << 20);
+    cap = static_cast<std::size_t>(std::min(static_cast<double>(cap), std::max(by_ratio, floor)));
+  }
   std::string out;
   char buf[1 << 16];
   for (;;) {
@@ -30,10 +45,13 @@ std::string read_gzip(const std::string& path, const Limits& limits) {
     }
     if (n == 0) break;
     out.append(buf, static_cast<std::size_t>(n));
-    if (out.size() > limits.max_file_bytes) {
+    if (out.size() > cap) {
       gzclose(f);
       throw Error(ErrorCode::limit, path, "",
-                  "inflated size exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+                  cap < limits.max_file_bytes
+                      ? "inflates to more than " + std::to_string(cap) + " bytes, " + std::to_string(limits.max_inflate_ratio) +
+                            " times its compressed size of " + std::to_string(packed) + " bytes (a gzip bomb?)"
+                      : "inflated size exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
     }
   }
   // gzread returns 0 both at a clean end and at a truncated stream; gzclose_r reports the latter.
@@ -84,7 +102,91 @@ std::string read_file(const std::string& path, const Limits& limits) {
   return out;
 }
 
-json parse_json(std::string_view text, const std::string& file) {
+namespace {
+
+// Depth check and node count in one pass; the count feeds the memory estimate of the tree.
+std::size_t scan_json(std::string_view text, const std::string& file, std::size_t max_depth) {
+  std::size_t depth = 0, nodes = 1;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      ++nodes;
+      if (++depth > max_depth)
+        throw Error(ErrorCode::limit, file, "",
+                    "JSON nested more than " + std::to_string(max_depth) + " levels deep (at byte " + std::to_string(i) + ")");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    } else if (c == ',' || c == ':') {
+      ++nodes;
+    }
+  }
+  return nodes;
+}
+
+// Bytes this process may still allocate: what is left of its address-space limit (ulimit -v)
+// and the system's available memory, whichever is smaller; 0 when unknown.
+double available_memory() {
+  double avail = 0;
+  struct rlimit rl {};
+  if (::getrlimit(RLIMIT_AS, &rl) == 0 && rl.rlim_cur != RLIM_INFINITY) {
+    long pages = 0;
+    if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+      if (std::fscanf(f, "%ld", &pages) != 1) pages = 0;
+      std::fclose(f);
+    }
+    const double used = static_cast<double>(pages) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+    avail = std::max(0.0, static_cast<double>(rl.rlim_cur) - used);
+  }
+  if (std::FILE* f = std::fopen("/proc/meminfo", "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof line, f)) {
+      unsigned long long kb = 0;
+      if (std::sscanf(line, "MemAvailable: %llu kB", &kb) == 1) {
+        const double m = static_cast<double>(kb) * 1024.0;
+        avail = avail > 0 ? std::min(avail, m) : m;
+        break;
+      }
+    }
+    std::fclose(f);
+  }
+  return avail;
+}
+
+}  // namespace
+
+void check_json_depth(std::string_view text, const std::string& file, std::size_t max_depth) {
+  (void)scan_json(text, file, max_depth);
+}
+
+json parse_json(std::string_view text, const std::string& file, const Limits& limits) {
+  if (text.size() > limits.max_file_bytes)
+    throw Error(ErrorCode::limit, file, "",
+                "JSON text of " + std::to_string(text.size()) + " bytes exceeds the limit of " +
+                    std::to_string(limits.max_file_bytes) + " bytes");
+  // The tree costs about 48 bytes per value (nodes, vector slack, and the stack nlohmann's
+  // destructor needs: allocating that inside a noexcept destructor is std::terminate, so the
+  // tree must never be built where it cannot be freed).
+  const std::size_t nodes = scan_json(text, file, limits.max_json_depth);
+  const double need = 48.0 * static_cast<double>(nodes) + static_cast<double>(text.size());
+  if (need > 64.0 * (1 << 20)) {
+    const double avail = available_memory();
+    const double budget = avail > 0 ? std::min(avail, static_cast<double>(limits.max_work_bytes))
+                                    : static_cast<double>(limits.max_work_bytes);
+    if (need > budget)
+      throw Error(ErrorCode::limit, file, "",
+                  "parsing this JSON (" + std::to_string(nodes) + " values) needs about " +
+                      std::to_string(static_cast<long long>(need / (1 << 20))) + " MiB, more than the " +
+                      std::to_string(static_cast<long long>(budget / (1 << 20))) +
+                      " MiB available (memory left to this process, max_work_bytes)");
+  }
   std::size_t bad = 0;
   if (!valid_utf8(text, bad))
     throw Error(ErrorCode::parse, file, "", "not valid UTF-8 at byte " + std::to_string(bad));
@@ -107,7 +209,9 @@ json parse_json(std::string_view text, const std::string& file) {
   }
 }
 
-json read_json_file(const std::string& path, const Limits& limits) { return parse_json(read_file(path, limits), path); }
+json read_json_file(const std::string& path, const Limits& limits) {
+  return parse_json(read_file(path, limits), path, limits);
+}
 
 void check_utf8(std::string_view text, const std::string& file) {
   std::size_t bad = 0;

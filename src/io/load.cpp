@@ -131,7 +131,7 @@ bool is_scene_lines(const std::string& path, const Limits& limits) {
   }
 }
 
-std::vector<std::string> expand_inputs(const std::string& path) {
+std::vector<std::string> expand_inputs(const std::string& path, std::vector<std::string>* skipped) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw Error(ErrorCode::io, path, "", "no such file or folder");
   if (!fs::is_directory(path, ec) || is_scan_folder(path)) return {path};
@@ -139,9 +139,14 @@ std::vector<std::string> expand_inputs(const std::string& path) {
   for (const auto& e : fs::directory_iterator(path, ec)) {
     const std::string name = e.path().filename().string();
     if (name.starts_with(".")) continue;  // hidden files and our own temporary outputs
-    if (e.is_directory() ? is_scan_folder(e.path())
-                         : (name.ends_with(".json") || name.ends_with(".json.gz") || is_json_lines_path(name)))
-      out.push_back(e.path().string());
+    std::error_code type_ec;
+    const bool dir = e.is_directory(type_ec);
+    const bool scene_name = name.ends_with(".json") || name.ends_with(".json.gz") || is_json_lines_path(name);
+    if (!dir && scene_name && !e.is_regular_file(type_ec)) {
+      if (skipped) skipped->push_back(e.path().string());
+      continue;
+    }
+    if (dir ? is_scan_folder(e.path()) : scene_name) out.push_back(e.path().string());
   }
   if (ec) throw Error(ErrorCode::io, path, "", "cannot list the folder: " + ec.message());
   std::sort(out.begin(), out.end());

@@ -338,7 +338,7 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
   }
   const auto hlen = get_le<std::uint64_t>(body, 16);
   if (hlen > body.size() - kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
-  const nlohmann::json hj = io::parse_json(body.substr(kPrefix, hlen), path);
+  const nlohmann::json hj = io::parse_json(body.substr(kPrefix, hlen), path, limits);
   const JsonField h(hj, path, "", &limits);
   if (h["format"].string() != "csg-model") h["format"].fail(ErrorCode::version, "expected \"csg-model\"");
   if (h["version"].integer() != version) h["version"].fail(ErrorCode::version, "header version differs");

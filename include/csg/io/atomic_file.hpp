@@ -10,6 +10,12 @@ namespace csg::io {
 /// Writes `content` to a temporary file in the same folder as `path`, flushes it to disk, then
 /// renames it over `path` (atomic on POSIX file systems). On any failure the temporary file is
 /// removed, `path` is untouched, and csg::Error(io) names `path`.
+///
+/// What is never replaced: `-` is stdout; an existing device, FIFO or socket (/dev/null,
+/// /dev/full, a named pipe) is opened and written directly, since renaming over it would turn it
+/// into a regular file; a symbolic link is followed and the file it names (even through a
+/// chain of links, or not existing yet) is written atomically, the link itself stays. A folder is
+/// Error(io).
 void write_file_atomic(const std::string& path, std::string_view content);
 
 /// Builds an output in memory piece by piece and commits it atomically; if the object is

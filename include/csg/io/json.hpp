@@ -23,11 +23,18 @@ using ordered_json = nlohmann::ordered_json;
 /// read, Error(limit) if it (or its inflated content) exceeds `limits.max_file_bytes`.
 std::string read_file(const std::string& path, const Limits& limits = {});
 
-/// Parses JSON text. Throws Error(parse) naming `file` and the byte offset on a syntax error,
-/// and Error(parse) for text that is not valid UTF-8.
-json parse_json(std::string_view text, const std::string& file);
+/// Parses JSON text: the one entry point for every JSON document libcsg reads. Throws
+/// Error(parse) naming `file` and the byte offset on a syntax error, Error(parse) for text that
+/// is not valid UTF-8, and Error(limit) for text longer than `limits.max_file_bytes` or nested
+/// deeper than `limits.max_json_depth` (checked before anything is built, so that a document of
+/// 200,000 brackets cannot overflow the stack of code that walks it).
+json parse_json(std::string_view text, const std::string& file, const Limits& limits = {});
 
-/// read_file + parse_json.
+/// Throws Error(limit) when `text` nests arrays / objects deeper than `max_depth` (strings are
+/// skipped; the text need not be well-formed). For SAX parsers, which build no tree.
+void check_json_depth(std::string_view text, const std::string& file, std::size_t max_depth);
+
+/// read_file + parse_json (with the same limits).
 json read_json_file(const std::string& path, const Limits& limits = {});
 
 /// Throws Error(parse) naming `file` and the byte offset when `text` is not valid UTF-8: the

@@ -57,7 +57,9 @@ bool is_scene_lines(const std::string& path, const Limits& limits = {});
 
 /// The inputs inside a folder, sorted by name: scene files (*.json, *.json.gz, *.jsonl,
 /// *.jsonl.gz) and ScanNet scan folders. A path that is a file or a scan folder expands to itself.
-std::vector<std::string> expand_inputs(const std::string& path);
+/// Entries of a folder that are not regular files (a FIFO or device named *.json, which would
+/// block or never end) are left out and, when `skipped` is given, appended to it.
+std::vector<std::string> expand_inputs(const std::string& path, std::vector<std::string>* skipped = nullptr);
 
 /// What the loader reports about one scene beyond the scene itself.
 struct SceneInfo {
