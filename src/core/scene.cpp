@@ -118,6 +118,10 @@ void validate(const Scene& s, const std::string& file) {
     for (std::size_t k = 0; k < r.polygon.size(); ++k)
       if (!r.polygon[k].allFinite())
         throw Error(ErrorCode::invalid, file, f + ".polygon[" + std::to_string(k) + "]", "coordinate is not finite");
+    // A room of no area contains no point: nothing could be placed in it or searched there.
+    if (r.polygon.size() >= 3 && !(std::abs(polygon_area(r.polygon)) > 1e-9))
+      throw Error(ErrorCode::invalid, file, f + ".polygon",
+                  "encloses no area (its vertices are collinear or repeated); room '" + r.id + "'");
   }
   std::unordered_map<std::string, std::size_t> ids;
   for (std::size_t i = 0; i < s.objects.size(); ++i) {

@@ -50,6 +50,19 @@ std::vector<RearrangementEpisode> load_rearrangement(const std::string& path, co
   for (auto it = root.begin(); it != root.end(); ++it) {
     if (!scene.empty() && it.key() != scene) continue;
     const JsonField eps(it.value(), path, it.key(), &limits);
+    // The key names the base room file <key>_physics.json in --ithor-rooms: it must be a plain
+    // name (FloorPlan1), never a path ("../../x" would read outside that folder).
+    const std::string& key = it.key();
+    const bool plain = !key.empty() && key.size() <= 128 && key != "." && key != ".." &&
+                       std::all_of(key.begin(), key.end(), [](char c) {
+                         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                                c == '-' || c == '.';
+                       }) &&
+                       key.find("..") == std::string::npos;
+    if (!plain)
+      throw Error(ErrorCode::invalid, path, key.size() > 80 ? key.substr(0, 80) + "..." : key,
+                  "is not a room name (letters, digits, '_', '-', '.'; no folders): the key names the base room file "
+                  "<key>_physics.json in --ithor-rooms");
     const std::size_t n = eps.array_size(limits.max_objects);
     for (std::size_t i = 0; i < n; ++i) {
       const JsonField e = eps.at(i);

@@ -102,6 +102,17 @@ std::size_t on_header(char* data, std::size_t size, std::size_t count, void* use
   return n;
 }
 
+// The URL as messages may show it: user:password@ in the authority becomes ***@.
+std::string redact_url(const std::string& url) {
+  const auto scheme = url.find("://");
+  if (scheme == std::string::npos) return url;
+  const std::size_t host = scheme + 3;
+  const std::size_t end = std::min(url.find_first_of("/?#", host), url.size());
+  const auto at = url.rfind('@', end == 0 ? 0 : end - 1);
+  if (at == std::string::npos || at < host) return url;
+  return url.substr(0, host) + "***" + url.substr(at);
+}
+
 bool retryable_status(long status) { return status == 408 || status == 429 || (status >= 500 && status <= 599); }
 
 bool retryable_transport(CURLcode code) {
@@ -221,7 +232,7 @@ void validate(const LlmConfig& c, const std::string& file) {
     throw Error(ErrorCode::invalid, file, field, problem);
   };
   if (!starts_with(c.base_url, "http://") && !starts_with(c.base_url, "https://"))
-    bad("base_url", "must start with http:// or https://, got '" + excerpt(c.base_url, 80) + "'");
+    bad("base_url", "must start with http:// or https://, got '" + excerpt(redact_url(c.base_url), 80) + "'");
   if (c.base_url.find_first_of(" \t\r\n") != std::string::npos) bad("base_url", "must not contain white space");
   if (trim(c.model).empty()) bad("model", "must not be empty");
   if (!(c.connect_timeout_s > 0 && c.connect_timeout_s <= 3600)) bad("connect_timeout_s", "must be in (0, 3600] s");
@@ -256,7 +267,8 @@ json validate_reply_content(std::string_view content, const ReplySchema& schema,
   try {
     parsed = io::parse_json(text, file);
   } catch (const Error& e) {
-    throw Error(ErrorCode::parse, file, path,
+    // A reply nested too deep is refused as a limit (the parser never builds it).
+    throw Error(e.code() == ErrorCode::limit ? ErrorCode::limit : ErrorCode::parse, file, path,
                 "the reply content is not JSON (" + e.problem() + "); it starts with '" + excerpt(text, 80) + "'");
   }
   const io::JsonField root(parsed, file, path);
@@ -287,11 +299,13 @@ json validate_reply_content(std::string_view content, const ReplySchema& schema,
 struct ChatClient::Impl {
   LlmConfig config;
   std::string url;
+  std::string shown;  // url with any credentials redacted: what messages name
   CURL* curl = nullptr;
   std::mt19937_64 rng;
   CallInfo last;
 
-  explicit Impl(LlmConfig c) : config(std::move(c)), url(chat_completions_url(config)), rng(config.jitter_seed) {}
+  explicit Impl(LlmConfig c)
+      : config(std::move(c)), url(chat_completions_url(config)), shown(redact_url(url)), rng(config.jitter_seed) {}
   ~Impl() {
     if (curl) curl_easy_cleanup(curl);
   }
@@ -308,7 +322,7 @@ struct ChatClient::Impl {
     global_curl_init();
     if (!curl) {
       curl = curl_easy_init();
-      if (!curl) throw Error(ErrorCode::network, url, "", "libcurl could not create a handle");
+      if (!curl) throw Error(ErrorCode::network, shown, "", "libcurl could not create a handle");
     } else {
       curl_easy_reset(curl);  // keeps the connection cache, drops the options
     }
@@ -379,7 +393,7 @@ struct ChatClient::Impl {
       HttpResult r = post_once(body);
       last.http_status = static_cast<int>(r.status);
       if (r.too_big)
-        throw Error(ErrorCode::limit, url, "", "the reply exceeds max_reply_bytes = " +
+        throw Error(ErrorCode::limit, shown, "", "the reply exceeds max_reply_bytes = " +
                                                    std::to_string(config.max_reply_bytes) + " bytes");
       std::string failure;
       bool retry = false;
@@ -397,7 +411,7 @@ struct ChatClient::Impl {
         return parse_chat_reply(r.body);
       }
       if (!retry || attempt >= config.max_attempts)
-        throw Error(ErrorCode::network, url, "",
+        throw Error(ErrorCode::network, shown, "",
                     failure + " (after " + std::to_string(attempt) + (attempt == 1 ? " attempt)" : " attempts)"));
       const double d = delay_before(attempt + 1, r.retry_after_s);
       last.slept_s += d;
@@ -408,11 +422,12 @@ struct ChatClient::Impl {
   std::string parse_chat_reply(const std::string& body) const {
     json j;
     try {
-      j = io::parse_json(body, url);
+      j = io::parse_json(body, shown);
     } catch (const Error& e) {
-      throw Error(ErrorCode::parse, url, "", "the reply body is not JSON (" + e.problem() + "): " + excerpt(body));
+      throw Error(e.code() == ErrorCode::limit ? ErrorCode::limit : ErrorCode::parse, shown, "",
+                  "the reply body is not JSON (" + e.problem() + "): " + excerpt(body));
     }
-    const io::JsonField root(j, url);
+    const io::JsonField root(j, shown);
     if (!root.is_object()) root.expected("a chat-completions object");
     if (auto err = root.find("error"))
       root.fail(ErrorCode::network, "the server reported an error: " + excerpt(err->raw().dump()));
@@ -476,10 +491,10 @@ json ChatClient::complete_json(const std::vector<ChatMessage>& messages, const R
     return validate_reply_content(reply.raw().dump(), schema, path, "reply");
   }
   if (m.config.offline)
-    throw Error(ErrorCode::network, m.url, "",
+    throw Error(ErrorCode::network, m.shown, "",
                 "offline mode and no cached reply (key " + key + ") in " + m.config.cache_dir);
   const std::string content = m.complete(messages);
-  json reply = validate_reply_content(content, schema, m.url, "choices[0].message.content");
+  json reply = validate_reply_content(content, schema, m.shown, "choices[0].message.content");
   if (!path.empty()) {
     const json entry = {{"format", kCacheFormat},
                         {"version", kCacheVersion},

@@ -41,15 +41,40 @@ std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const Knowledge> 
                                                const std::string& weights_path, std::string name, const Limits& limits) {
   auto m = model::load_model(weights_path, model::Verify::checksum, limits);
   try {
-    return std::make_unique<CsgTlScorer>(std::move(knowledge), std::move(m), std::move(name));
+    auto s = std::make_unique<CsgTlScorer>(std::move(knowledge), std::move(m), std::move(name));
+    s->limits_ = limits;
+    return s;
   } catch (Error& e) {
     if (e.file() == "weights file") throw Error(e.code(), weights_path, e.field(), e.problem());
     throw;
   }
 }
 
+double CsgTlScorer::work_bytes(const SceneGraph& graph) const noexcept {
+  const model::ModelConfig& c = model_.model.config();
+  // Per directed edge: its inputs (ids, table index, numeric features), the TransformerConv's
+  // edge embedding, message and attention, and every GATConv layer's attention. Measured with the
+  // shipped model: 1 M edges take about 0.95 GB, this estimates 1.4 GB.
+  const double per_edge = 4.0 * (4 + c.edge_numeric_features + c.tc_edge_width() + c.tc_width() + 2.0 * c.tc_heads +
+                                 c.gat_layers * 2.0 * c.gat_heads);
+  const double per_node = 4.0 * (c.input_width() + c.gat_layers * 3.0 * c.gat_width() + 4.0 * c.tc_width() +
+                                 2.0 * c.fused_width() + c.mlp_hidden);
+  return per_edge * static_cast<double>(graph.num_edges()) + per_node * static_cast<double>(graph.num_nodes());
+}
+
+void CsgTlScorer::check_work(const Scene& scene, const SceneGraph& graph) const {
+  const double need = work_bytes(graph);
+  if (need > static_cast<double>(limits_.max_work_bytes))
+    throw Error(ErrorCode::limit, scene.id, "edges",
+                "scoring the graph's " + std::to_string(graph.num_edges()) + " directed edges (" +
+                    std::to_string(graph.num_nodes()) + " stationary items) needs about " +
+                    std::to_string(static_cast<long long>(need / (1 << 20))) + " MiB, more than max_work_bytes (" +
+                    std::to_string(limits_.max_work_bytes >> 20) + " MiB); items this close together make every pair an edge");
+}
+
 std::vector<double> CsgTlScorer::score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const {
   if (graph.num_nodes() == 0) return {};
+  check_work(scene, graph);
   const model::GraphInput in = features_->build(scene, graph, target);
   model::Workspace<float> ws;
   const auto p = model_.model.forward(in, ws);
@@ -60,6 +85,7 @@ std::vector<std::vector<double>> CsgTlScorer::score_many(const Scene& scene, con
                                                          const std::vector<TargetQuery>& targets) const {
   if (!model_.model.config().scene_cacheable() || targets.size() < 2 || graph.num_nodes() == 0)
     return ItemScorer::score_many(scene, graph, targets);
+  check_work(scene, graph);
   // Scene node states do not depend on the target: compute them once, then one cheap pass per target.
   model::GraphInput in = features_->build_scene(scene, graph);
   std::vector<model::TargetInput> inputs;

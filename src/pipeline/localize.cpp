@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <stdexcept>
 
@@ -34,6 +35,24 @@ Vec2 default_robot(const nav::OccupancyGrid& grid) {
   const Vec2 mid = sum / static_cast<double>(n);
   if (auto c = grid.nearest_free(mid)) return grid.cell_center(*c);
   return mid;
+}
+
+// A robot that stands far outside the map is a wrong pose (swapped axes, another scene, mm
+// instead of m), not one to snap silently to the nearest free cell.
+void check_robot_in_map(const nav::OccupancyGrid& grid, const Vec2& robot, const std::string& scene, bool from_scene) {
+  constexpr double kMargin = 1.0;  // m beyond the map's edge still accepted (a robot at a door)
+  if (grid.size() == 0) return;
+  const Vec2 lo = grid.origin();
+  const Vec2 hi = lo + Vec2(grid.width() * grid.cell_size(), grid.height() * grid.cell_size());
+  const double dx = std::max({lo.x() - robot.x(), robot.x() - hi.x(), 0.0});
+  const double dy = std::max({lo.y() - robot.y(), robot.y() - hi.y(), 0.0});
+  const double d = std::hypot(dx, dy);
+  if (!(d <= kMargin)) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "(%g, %g) is %.3g m outside the map, which spans x %.3g..%.3g and y %.3g..%.3g m",
+                  robot.x(), robot.y(), d, lo.x(), hi.x(), lo.y(), hi.y());
+    throw Error(ErrorCode::invalid, scene, from_scene ? "robot.position" : "robot", buf);
+  }
 }
 
 }  // namespace
@@ -85,6 +104,7 @@ LocalizeResult localize(const PreparedScene& ps, const ItemScorer& scorer, const
   } else {
     r.robot = default_robot(ps.grid);
   }
+  if (r.robot_given) check_robot_in_map(ps.grid, r.robot, scene.id, !robot);
   if (!items.empty()) r.localization = nav::localize_regions(items, ps.grid, r.robot, opts.params);
   return r;
 }

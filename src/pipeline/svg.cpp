@@ -23,7 +23,10 @@ std::string escape(std::string_view s) {
       case '<': o += "&lt;"; break;
       case '>': o += "&gt;"; break;
       case '"': o += "&quot;"; break;
-      default: o += c;
+      case '\t': case '\n': case '\r': o += ' '; break;
+      default:
+        // XML 1.0 has no way to write other control characters (NUL, U+0001, ESC): drop them.
+        if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7f) o += c;
     }
   }
   return o;

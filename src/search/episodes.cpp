@@ -180,7 +180,10 @@ std::string xml_escape(std::string_view s) {
       case '<': o += "&lt;"; break;
       case '>': o += "&gt;"; break;
       case '"': o += "&quot;"; break;
-      default: o.push_back(ch);
+      case '\t': case '\n': case '\r': o.push_back(' '); break;
+      default:
+        // XML 1.0 has no way to write other control characters (NUL, U+0001, ESC): drop them.
+        if (static_cast<unsigned char>(ch) >= 0x20 && ch != 0x7f) o.push_back(ch);
     }
   }
   return o;

@@ -15,8 +15,10 @@ namespace csg::io {
 inline constexpr std::string_view kGraphFormat = "csg-graph";
 inline constexpr int kGraphFormatVersion = 1;
 
-/// Serialises a graph (each undirected pair once, src < dst) and the targets' links.
+/// Serialises a graph (each undirected pair once, src < dst) and the targets' links. Throws
+/// Error(limit) before building anything when the document's estimated memory (about 700 bytes
+/// per edge in the JSON tree) exceeds `limits.max_work_bytes`.
 ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const std::vector<TargetLinks>& targets,
-                           const EdgeRuleOptions& rule);
+                           const EdgeRuleOptions& rule, const Limits& limits = {});
 
 }  // namespace csg::io

@@ -39,7 +39,8 @@ struct Knowledge {
 class CsgTlScorer final : public ItemScorer {
  public:
   CsgTlScorer(std::shared_ptr<const Knowledge> knowledge, model::LoadedModel model, std::string name = "csg-tl");
-  /// Loads and verifies `weights_path`.
+  /// Loads and verifies `weights_path`; `limits.max_work_bytes` bounds the memory of scoring
+  /// one scene (score() throws Error(limit) before allocating for a graph that needs more).
   static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const Knowledge> knowledge, const std::string& weights_path,
                                            std::string name = "csg-tl", const Limits& limits = {});
 
@@ -52,7 +53,13 @@ class CsgTlScorer final : public ItemScorer {
   const FeatureBuilder& features() const noexcept { return *features_; }
   const Knowledge& knowledge() const noexcept { return *knowledge_; }
 
+  /// Estimated bytes of one forward pass over `graph` (edges times the model's per-edge width
+  /// of features and activations, plus the nodes'); what max_work_bytes is compared with.
+  double work_bytes(const SceneGraph& graph) const noexcept;
+
  private:
+  void check_work(const Scene& scene, const SceneGraph& graph) const;
+  Limits limits_;
   std::shared_ptr<const Knowledge> knowledge_;
   model::LoadedModel model_;
   std::unique_ptr<FeatureBuilder> features_;

@@ -378,3 +378,59 @@ TEST(LlmKnowledge, TargetRequestIsNormalised) {
 }
 
 }  // namespace
+
+namespace {
+
+// Hostile replies and cache entries: deep nesting is a limit (never a stack overflow), and a
+// base URL's credentials never appear in a message.
+TEST(ChatClientHostile, DeeplyNestedRepliesAreRefusedAsALimit) {
+  const std::string deep = std::string(200'000, '[') + std::string(200'000, ']');
+  FakeLlmServer server(always(200, chat_body(deep)));
+  LlmConfig c = fast_config(server.base_url());
+  c.max_attempts = 1;
+  ChatClient client(c);
+  const Error e = catch_error([&] { (void)csg::llm::ask_node(client, "mug"); });
+  EXPECT_EQ(e.code(), ErrorCode::limit) << e.what();
+  EXPECT_NE(e.problem().find("nested more than"), std::string::npos) << e.what();
+  // The body itself nested too deep.
+  FakeLlmServer body(always(200, "{\"choices\": " + deep + "}"));
+  ChatClient client2([&] {
+    LlmConfig c2 = fast_config(body.base_url());
+    c2.max_attempts = 1;
+    return c2;
+  }());
+  EXPECT_EQ(catch_error([&] { (void)csg::llm::ask_node(client2, "mug"); }).code(), ErrorCode::limit);
+}
+
+TEST(ChatClientHostile, DeeplyNestedCacheEntriesAreRefusedAsALimit) {
+  csg::test::TempDir tmp;
+  LlmConfig c = fast_config("http://127.0.0.1:1");
+  c.cache_dir = (tmp / "cache").string();
+  c.offline = true;
+  ChatClient client(c);
+  const auto p = csg::llm::node_prompt("mug");
+  const std::string path = client.cache_path(client.cache_key(p.messages));
+  fs::create_directories(fs::path(path).parent_path());
+  csg::test::write_text(path, std::string(200'000, '{') + std::string(200'000, '}'));
+  const Error e = catch_error([&] { (void)client.complete_json(p.messages, p.schema); });
+  EXPECT_EQ(e.code(), ErrorCode::limit) << e.what();
+  EXPECT_EQ(e.file(), path);
+}
+
+TEST(ChatClientHostile, CredentialsInTheBaseUrlAreRedacted) {
+  LlmConfig c = fast_config("http://alice:s3cret@127.0.0.1:1/v1");
+  c.max_attempts = 1;
+  ChatClient client(c);
+  const Error e = catch_error([&] { (void)csg::llm::ask_node(client, "mug"); });
+  EXPECT_EQ(e.code(), ErrorCode::network);
+  const std::string all = e.what();
+  EXPECT_EQ(all.find("s3cret"), std::string::npos) << all;
+  EXPECT_EQ(all.find("alice"), std::string::npos) << all;
+  EXPECT_NE(all.find("http://***@127.0.0.1:1/v1/chat/completions"), std::string::npos) << all;
+  LlmConfig bad = c;
+  bad.base_url = "ftp://bob:hunter2@example.org";
+  const Error v = catch_error([&] { csg::llm::validate(bad); });
+  EXPECT_EQ(std::string(v.what()).find("hunter2"), std::string::npos) << v.what();
+}
+
+}  // namespace
