@@ -3,7 +3,11 @@
 // and the run's exit code says what happened (README.md, "Exit codes").
 
 #include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "csg/error.hpp"
@@ -45,5 +49,51 @@ int report_items(const std::string& tool, const std::vector<ItemResult>& results
 
 /// A file name made from a scene id ("FloorPlan1/ep3/start" -> "FloorPlan1_ep3_start").
 std::string file_stem(const std::string& id);
+
+/// Whether a run's combined outputs (csg-localize -o, csg-search --out / --summary) may be
+/// written: some input succeeded and --fail-fast did not stop the run. A run in which every
+/// input failed leaves the previous output as it was.
+bool batch_output_wanted(const std::vector<ItemResult>& results, bool fail_fast);
+
+/// io::expand_inputs() that warns (spdlog) about the folder entries it skipped (FIFOs, devices).
+std::vector<std::string> expand_inputs_noted(const std::string& tool, const std::string& path);
+
+/// `s` with control characters (ANSI escapes, newlines, NUL, DEL) shown as \xNN, so that an id
+/// or message from an input cannot drive the terminal; valid UTF-8 text stays as it is.
+std::string printable(std::string_view s);
+
+/// The output files of a batch, claimed before each is written, so that two scenes whose ids
+/// give the same file name (room/1, room_1, room?1), two inputs with the same id, or an output
+/// that is one of the inputs are reported instead of silently overwriting each other. Which
+/// scene keeps the file does not depend on --threads: the first in input order (input index,
+/// then scene within the input); every other claimant is reported by report().
+class OutputClaims {
+ public:
+  /// Marks `path` as an input: claiming it fails (an output would overwrite its input).
+  void add_input(const std::string& path);
+  /// Claims `path` for scene `id` of input `input` at input-order position (`item`, `scene`)
+  /// and, if the caller is the earliest claimant so far, calls `write` (serialised with other
+  /// writes of the same path) and returns true. False: an earlier scene owns it, or it is an
+  /// input; the collision is recorded and nothing is written.
+  bool write(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
+             const std::string& input, const std::function<void()>& write);
+  /// Prints every collision ("<tool>: error: ...") in input order and returns how many there were.
+  std::size_t report(const std::string& tool) const;
+
+ private:
+  struct Claim {
+    std::size_t item, scene;
+    std::string id, input;
+    std::shared_ptr<std::mutex> writing;
+  };
+  struct Collision {
+    std::size_t item, scene;
+    std::string message;
+  };
+  mutable std::mutex mutex_;
+  std::map<std::string, Claim> claims_;
+  std::map<std::string, std::string> inputs_;
+  std::vector<Collision> collisions_;
+};
 
 }  // namespace csg::tools

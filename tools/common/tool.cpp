@@ -3,13 +3,39 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
+
+#include "common/batch.hpp"
 
 #include "csg/error.hpp"
 #include "csg/version.hpp"
 
 namespace csg::tools {
+
+namespace {
+
+// What was printed must have arrived: a full disk or a closed pipe behind stdout is an I/O
+// failure, not a success (stdio reports it at the flush). Returns the exit code to use.
+int check_stdout(const std::string& name, int code) {
+  std::cout.flush();
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int err = errno;
+  if (!flushed || std::ferror(stdout) || !std::cout.good()) {
+    std::cerr << name << ": error: stdout: write failed" << (err != 0 ? std::string(": ") + std::strerror(err) : std::string())
+              << '\n';
+    std::clearerr(stdout);
+    std::cout.clear();
+    if (code == 0 || code == 1) code = static_cast<int>(csg::ErrorCode::io);
+  }
+  return code;
+}
+
+}  // namespace
 
 void add_common_options(CLI::App& app, CommonOptions& opts, bool batch) {
   app.set_version_flag("--version", std::string(app.get_name()) + " (libcsg) " + csg::version_string());
@@ -27,7 +53,7 @@ int run_tool(CLI::App& app, int argc, char** argv, const CommonOptions& opts, co
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : static_cast<int>(csg::ErrorCode::usage);
+    return check_stdout(name, app.exit(e) == 0 ? 0 : static_cast<int>(csg::ErrorCode::usage));
   }
   try {
     auto logger = spdlog::stderr_color_st(name);
@@ -37,18 +63,20 @@ int run_tool(CLI::App& app, int argc, char** argv, const CommonOptions& opts, co
   } catch (const std::exception&) {
     // A second logger of the same name (in tests that call run_tool twice) is harmless.
   }
+  int code = 0;
   try {
-    return body();
+    code = body();
   } catch (const csg::Error& e) {
-    std::cerr << name << ": error: " << e.what() << '\n';
-    return static_cast<int>(e.code());
+    std::cerr << name << ": error: " << printable(e.what()) << '\n';
+    code = static_cast<int>(e.code());
   } catch (const std::bad_alloc&) {
-    std::cerr << name << ": error: out of memory\n";
-    return 70;
+    std::cerr << name << ": error: out of memory (the input needs more memory than is available)\n";
+    code = static_cast<int>(csg::ErrorCode::limit);
   } catch (const std::exception& e) {
-    std::cerr << name << ": internal error: " << e.what() << '\n';
-    return 70;
+    std::cerr << name << ": internal error: " << printable(e.what()) << '\n';
+    code = 70;
   }
+  return check_stdout(name, code);
 }
 
 }  // namespace csg::tools

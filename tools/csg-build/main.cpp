@@ -85,10 +85,21 @@ int main(int argc, char** argv) {
     load.poses_target = poses != "start";
     tools::apply_scene_options(scene_opts, load);
 
+    if (!output.empty() && output == graph_out)
+      throw Error(ErrorCode::usage, "", "--graph", "-o and --graph name the same path '" + output + "'; give them different ones");
     std::vector<std::string> files;
     for (const std::string& in : inputs)
-      for (std::string& f : io::expand_inputs(in)) files.push_back(std::move(f));
+      for (std::string& f : tools::expand_inputs_noted("csg-build", in)) files.push_back(std::move(f));
     if (files.empty()) throw Error(ErrorCode::usage, inputs.front(), "", "no scene files found");
+    // Every output file is claimed before it is written: an output that is an input, or two
+    // scenes whose outputs share a name, are reported, never silently overwritten.
+    tools::OutputClaims claims;
+    for (const std::string& f : files) {
+      claims.add_input(f);
+      for (const std::string& o : {output, graph_out})
+        if (!o.empty() && o.ends_with(".json") && fs::exists(o) && fs::exists(f) && fs::equivalent(o, f))
+          throw Error(ErrorCode::usage, f, "", "is also the output '" + o + "'; writing it would overwrite the input");
+    }
     for (const std::string& f : files)
       if (io::is_json_lines_path(f) && output.ends_with(".json"))
         throw Error(ErrorCode::usage, f, "", "a JSON Lines file gives one scene per line; pass a folder, not a .json file, as the output");
@@ -99,7 +110,9 @@ int main(int argc, char** argv) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(load);
       std::ostringstream out;
+      std::size_t scene_no = 0;
       tools::for_each_scene(*loader, files[i], common.fail_fast, [&](const Scene& s, const io::SceneInfo& info) {
+        const std::size_t seq = scene_no++;
         // A graph without nodes leaves the localizer nothing to rank (issue 7): refuse it by name.
         if (s.count(Role::stationary) == 0)
           throw Error(ErrorCode::invalid, files[i], "objects",
@@ -110,12 +123,15 @@ int main(int argc, char** argv) {
         const std::size_t n_scenes = info.count == 0 ? 2 : info.count;
         if (!output.empty()) {
           const std::string at = output_path(output, s.id, ".json", n_scenes, files[i]);
-          if (to == "spark-dsg") io::save_spark_dsg(s, at);
-          else io::save_scene(s, at);
+          claims.write(at, i, seq, s.id, files[i], [&] {
+            if (to == "spark-dsg") io::save_spark_dsg(s, at);
+            else io::save_scene(s, at);
+          });
         }
         if (!graph_out.empty()) {
-          const auto doc = io::graph_to_json(s, g, ground_truth_all(s, g, rule), rule);
-          io::write_file_atomic(output_path(graph_out, s.id, ".graph.json", n_scenes, files[i]), doc.dump(1) + "\n");
+          const auto doc = io::graph_to_json(s, g, ground_truth_all(s, g, rule), rule, load.limits);
+          const std::string at = output_path(graph_out, s.id, ".graph.json", n_scenes, files[i]);
+          claims.write(at, i, seq, s.id, files[i], [&] { io::write_file_atomic(at, doc.dump(1) + "\n"); });
         }
         const std::size_t unknown = info.unknown_assets_imported, skipped = info.unknown_assets_skipped;
         Totals& t = totals[i];
@@ -130,7 +146,7 @@ int main(int argc, char** argv) {
         t.unknown_imported += unknown;
         t.unknown_skipped += skipped;
         if (summary == "text") {
-          out << s.id << ": rooms " << s.rooms.size() << ", stationary " << g.num_nodes() << ", movable "
+          out << tools::printable(s.id) << ": rooms " << s.rooms.size() << ", stationary " << g.num_nodes() << ", movable "
               << s.count(Role::movable) << ", edges " << g.num_edges() / 2 << " (distance " << rc.distance
               << ", receptacle " << rc.receptacle << ", nearest " << rc.nearest << ")";
           // Only houses with assets the database lacks say so, so other summaries keep their form.
@@ -148,7 +164,15 @@ int main(int argc, char** argv) {
       });
       return out.str();
     });
-    const int code = tools::report_items("csg-build", results, common.fail_fast);
+    int code = tools::report_items("csg-build", results, common.fail_fast);
+    if (const std::size_t collided = claims.report("csg-build"); collided > 0) {
+      std::cerr << "csg-build: " << collided << " output" << (collided == 1 ? "" : "s")
+                << " not written: name collision or an input as output\n";
+      std::size_t scenes = 0;
+      for (const auto& r : results) scenes += std::max<std::size_t>(r.parts, 1);
+      // Like any failed input: its own code alone or with --fail-fast, else 1 (the batch went on).
+      if (code == 0) code = (common.fail_fast || scenes <= 1) ? static_cast<int>(ErrorCode::invalid) : 1;
+    }
     Totals sum;
     for (const Totals& t : totals) {
       sum.scenes += t.scenes; sum.rooms += t.rooms; sum.stationary += t.stationary; sum.movable += t.movable;

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common/batch.hpp"
 #include "common/data_path.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
@@ -67,7 +68,7 @@ std::vector<Scene> load_all(const std::vector<std::string>& inputs, const io::Lo
                             const char* option) {
   std::vector<std::string> files;
   for (const std::string& in : inputs)
-    for (std::string& f : io::expand_inputs(in)) files.push_back(std::move(f));
+    for (std::string& f : tools::expand_inputs_noted("csg-eval", in)) files.push_back(std::move(f));
   if (files.empty()) throw Error(ErrorCode::usage, inputs.empty() ? "" : inputs.front(), option, "no scene files found");
   io::SceneLoader loader(load);
   std::vector<Scene> scenes;

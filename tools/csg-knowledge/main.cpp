@@ -69,7 +69,7 @@ void finish_scene_args(SceneArgs& a) {
 std::vector<std::string> expand_all(const std::vector<std::string>& inputs) {
   std::vector<std::string> files;
   for (const std::string& in : inputs)
-    for (std::string& f : io::expand_inputs(in)) files.push_back(std::move(f));
+    for (std::string& f : tools::expand_inputs_noted("csg-knowledge", in)) files.push_back(std::move(f));
   if (files.empty()) throw Error(ErrorCode::usage, inputs.empty() ? "" : inputs.front(), "", "no scene files found");
   return files;
 }

@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
   std::string model_path, vectors, preset = "auto", out, svg, robot_s, format = "auto", llm_config, wordnet;
   io::LoadOptions load;
   LocalizeOptions lopt;
-  std::size_t top = 5;
+  long long top = 5;
   bool quiet = false, llm = false;
   app.add_option("inputs", inputs, "scene files, folders of them, or a .jsonl list of {scene, targets, robot}")->required();
   app.add_option("-t,--target", targets, "a category (\"mug\") or a free-form request (\"the remote I left in the living room\")");
@@ -129,8 +129,16 @@ int main(int argc, char** argv) {
     }
     if (preset != "auto" && !nav::preset_by_name(preset))
       throw Error(ErrorCode::usage, "", "--preset", "unknown preset '" + preset + "'");
-    lopt.top_items = top;
-    lopt.top_regions = top;
+    if (top < 0) throw Error(ErrorCode::usage, "", "--top", "must be 0 (all) or a positive count, got " + std::to_string(top));
+    // r sets the size of the ranked squares: below a grid cell or beyond a house it is a typo.
+    if (!(lopt.params.radius >= 0.05 && lopt.params.radius <= 100.0))
+      throw Error(ErrorCode::usage, "", "--radius", "must be in [0.05, 100] m, got " + std::to_string(lopt.params.radius));
+    if (!(lopt.room_hint_factor >= 0.0 && lopt.room_hint_factor <= 1.0))
+      throw Error(ErrorCode::usage, "", "--room-hint-factor",
+                  "must be in [0, 1] (a factor on the likelihood of items outside the named rooms), got " +
+                      std::to_string(lopt.room_hint_factor));
+    lopt.top_items = static_cast<std::size_t>(top);
+    lopt.top_regions = static_cast<std::size_t>(top);
 
     std::vector<Job> jobs;
     for (const auto& in : inputs) {
@@ -139,20 +147,21 @@ int main(int argc, char** argv) {
         continue;
       }
       if (targets.empty()) throw Error(ErrorCode::usage, "", "--target", "no target given");
-      for (const auto& f : io::expand_inputs(in)) jobs.push_back({f, targets, robot});
+      for (const auto& f : tools::expand_inputs_noted("csg-localize", in)) jobs.push_back({f, targets, robot});
     }
 
     if (knowledge.empty()) knowledge = {shipped("", "knowledge/categories.json"), shipped("", "knowledge/pairs.json")};
     tools::apply_scene_options(scene_opts, load, knowledge);
     auto kn = Knowledge::load(shipped(vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge, load.limits,
                               tools::wordnet_dir(wordnet));
-    const auto scorer = CsgTlScorer::load(kn, shipped(model_path, "models/csg-tl.csgm"));
-    std::unique_ptr<llm::ChatClient> client;
+    const auto scorer = CsgTlScorer::load(kn, shipped(model_path, "models/csg-tl.csgm"), "csg-tl", load.limits);
+    // A ChatClient (its libcurl handle) serves one thread at a time: each worker makes its own.
+    std::optional<llm::LlmConfig> llm_cfg;
     if (llm || !llm_config.empty()) {
       llm::LlmConfig cfg = llm_config.empty() ? llm::LlmConfig{} : llm::load_llm_config(llm_config);
       llm::apply_llm_env(cfg);
       llm::validate(cfg);
-      client = std::make_unique<llm::ChatClient>(cfg);
+      llm_cfg = cfg;
     }
 
     std::string first_svg;
@@ -163,6 +172,8 @@ int main(int argc, char** argv) {
     const auto results = tools::run_items(jobs.size(), common.threads, common.fail_fast, [&](std::size_t i) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(load);
+      thread_local std::unique_ptr<llm::ChatClient> client;
+      if (llm_cfg && !client) client = std::make_unique<llm::ChatClient>(*llm_cfg);
       std::ostringstream os, summary;
       tools::for_each_scene(*loader, jobs[i].input, common.fail_fast, [&](const Scene& scene, const io::SceneInfo&) {
         LocalizeOptions o = lopt;
@@ -196,10 +207,11 @@ int main(int argc, char** argv) {
           os << to_json(r, ps, o).dump(single ? 2 : -1) << '\n';
           if (!svg.empty() && i == 0 && first_svg.empty()) first_svg = localization_svg(r, ps);
           if (!quiet) {
-            summary << scene.id << ": \"" << t << "\" -> " << q.category << " (" << text::to_string(q.matched_by)
+            summary << tools::printable(scene.id) << ": \"" << tools::printable(t) << "\" -> " << tools::printable(q.category) << " (" << text::to_string(q.matched_by)
                     << (q.low_confidence ? ", low confidence" : "") << ")\n";
             for (std::size_t k = 0; k < std::min<std::size_t>(3, r.items.size()); ++k)
-              summary << "  item " << k + 1 << ": " << r.items[k].id << " (" << r.items[k].category << ") p = "
+              summary << "  item " << k + 1 << ": " << tools::printable(r.items[k].id) << " ("
+                      << tools::printable(r.items[k].category) << ") p = "
                       << r.items[k].likelihood << '\n';
             for (std::size_t k = 0; k < std::min<std::size_t>(3, r.localization.regions.size()); ++k) {
               const auto& g = r.localization.regions[k];
@@ -212,13 +224,16 @@ int main(int argc, char** argv) {
       if (!quiet) std::cerr << summary.str();
       return os.str();
     });
-    if (!out.empty()) {
+    // The output file is replaced only by a run that produced something: when every input failed
+    // (or --fail-fast stopped the run) the previous output stays as it was.
+    const bool write_outputs = tools::batch_output_wanted(results, common.fail_fast);
+    if (!out.empty() && write_outputs) {
       std::string all;
       for (const auto& r : results)
         if (r.ok) all += r.output;
       io::write_file_atomic(out, all);
     }
-    if (!svg.empty() && !first_svg.empty()) io::write_file_atomic(svg, first_svg);
+    if (!svg.empty() && !first_svg.empty() && write_outputs) io::write_file_atomic(svg, first_svg);
     auto printed = results;
     if (!out.empty())
       for (auto& r : printed) r.output.clear();
@@ -226,7 +241,7 @@ int main(int argc, char** argv) {
     std::size_t failed_targets = 0;
     for (const auto& u : unresolved)
       for (const auto& msg : u) {
-        std::cerr << "csg-localize: error: " << msg << '\n';
+        std::cerr << "csg-localize: error: " << tools::printable(msg) << '\n';
         ++failed_targets;
       }
     if (failed_targets == 0) return code;

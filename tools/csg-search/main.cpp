@@ -73,8 +73,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> inputs;
   std::string format = "auto", policies_arg = "csg-os,csg-os-nocs,statistical,frontier,random";
   std::string model_path, nocs_path, stat_prior, out_path, summary_path, svg_path, svg_scene, svg_policy;
-  std::string vectors = "data/vectors/glove-wink-100d-q8.csgv";
-  std::vector<std::string> knowledge = {"data/knowledge/categories.json", "data/knowledge/pairs.json"};
+  // Default: the shipped files, found like every other tool finds them (tools/common/data_path.hpp).
+  std::string vectors;
+  std::vector<std::string> knowledge;
   int per_scene = 20, svg_episode = 0, max_steps = 100, max_steps_house = 500;
   std::uint64_t seed = 1;
   double radius = 0.75, miss = 0.0, visibility = 1.5, cell = 0.05;
@@ -92,8 +93,8 @@ int main(int argc, char** argv) {
   app.add_option("--model", model_path, "CSG-TL weights for csg-os");
   app.add_option("--model-nocs", nocs_path, "no-commonsense CSG-TL weights for csg-os-nocs");
   app.add_option("--stat-prior", stat_prior, "statistical prior file (csg-cooccurrence JSON) for the statistical policy");
-  app.add_option("--vectors", vectors, "word vectors the models were trained with")->capture_default_str();
-  app.add_option("--knowledge", knowledge, "knowledge-base files, merged in order")->capture_default_str();
+  app.add_option("--vectors", vectors, "word vectors the models were trained with (default: the shipped ones)");
+  app.add_option("--knowledge", knowledge, "knowledge-base files, merged in order (default: the shipped categories + pairs)");
   std::string wordnet;
   app.add_option("--wordnet", wordnet, "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
   app.add_option("--episodes-per-scene", per_scene, "episodes drawn per scene")->capture_default_str();
@@ -135,7 +136,17 @@ int main(int argc, char** argv) {
 
     // Scorers are immutable and shared by all workers.
     std::shared_ptr<const Knowledge> kb;
-    if (wants("csg-os") || wants("csg-os-nocs") || wants("statistical")) kb = Knowledge::load(vectors, knowledge, load.limits, tools::wordnet_dir(wordnet));
+    auto shipped = [](const char* rel) {
+      std::string p = tools::default_data_path(rel);
+      if (p.empty())
+        throw Error(ErrorCode::io, rel, "", "shipped data file not found; pass its path explicitly or set CSG_SHARE_DIR");
+      return p;
+    };
+    if (wants("csg-os") || wants("csg-os-nocs") || wants("statistical")) {
+      if (vectors.empty()) vectors = shipped("vectors/glove-wink-100d-q8.csgv");
+      if (knowledge.empty()) knowledge = {shipped("knowledge/categories.json"), shipped("knowledge/pairs.json")};
+      kb = Knowledge::load(vectors, knowledge, load.limits, tools::wordnet_dir(wordnet));
+    }
     std::unique_ptr<ItemScorer> csg_scorer, nocs_scorer, stat_scorer;
     if (wants("csg-os")) csg_scorer = CsgTlScorer::load(kb, model_path, "csg-tl", load.limits);
     if (wants("csg-os-nocs")) nocs_scorer = CsgTlScorer::load(kb, nocs_path, "csg-tl-nocs", load.limits);
@@ -150,7 +161,7 @@ int main(int argc, char** argv) {
 
     std::vector<std::string> files;
     for (const std::string& in : inputs)
-      for (std::string& f : io::expand_inputs(in)) files.push_back(std::move(f));
+      for (std::string& f : tools::expand_inputs_noted("csg-search", in)) files.push_back(std::move(f));
     if (files.empty()) throw Error(ErrorCode::usage, inputs.front(), "", "no scene files found");
     if (svg_policy.empty()) svg_policy = policies.front();
     if (!svg_path.empty() && std::find(policies.begin(), policies.end(), svg_policy) == policies.end())
@@ -216,7 +227,7 @@ int main(int argc, char** argv) {
         so.episodes += episodes.size();
         if (!quiet) {
           const std::lock_guard<std::mutex> lock(err_mutex);
-          std::cerr << "csg-search: [" << done.load() + 1 << "/" << files.size() << "] " << truth.id << ": "
+          std::cerr << "csg-search: [" << done.load() + 1 << "/" << files.size() << "] " << tools::printable(truth.id) << ": "
                     << episodes.size() << " episodes x " << policies.size() << " policies\n";
         }
       }
@@ -234,13 +245,13 @@ int main(int argc, char** argv) {
       for (const tools::PartFailure& p : r.part_failures) {  // bad houses of a JSON Lines input
         ++failed;
         if (code == 0) code = p.code;
-        std::cerr << "csg-search: error: " << p.message << '\n';
+        std::cerr << "csg-search: error: " << tools::printable(p.message) << '\n';
       }
       if (!r.ok) {
         if (r.code == 0) continue;  // skipped after --fail-fast
         ++failed;
         code = r.code;
-        std::cerr << "csg-search: error: " << r.message << '\n';
+        std::cerr << "csg-search: error: " << tools::printable(r.message) << '\n';
         continue;
       }
       jsonl += r.output;
@@ -276,9 +287,12 @@ int main(int argc, char** argv) {
       md << '\n';
     }
     std::cout << md.str();
-    if (!out_path.empty()) io::write_file_atomic(out_path, jsonl);
-    if (!summary_path.empty()) io::write_file_atomic(summary_path, md.str());
-    if (!svg_path.empty()) {
+    // Files are replaced only by a run that produced episodes: a run in which every scene failed
+    // (or that --fail-fast stopped) leaves the previous --out / --summary / --svg as they were.
+    const bool write_outputs = tools::batch_output_wanted(results, common.fail_fast);
+    if (!out_path.empty() && write_outputs) io::write_file_atomic(out_path, jsonl);
+    if (!summary_path.empty() && write_outputs) io::write_file_atomic(summary_path, md.str());
+    if (!svg_path.empty() && write_outputs) {
       if (svg.empty()) {
         std::cerr << "csg-search: error: --svg: no episode " << svg_episode << " of policy " << svg_policy
                   << (svg_scene.empty() ? std::string(" in the first scene") : " in scene " + svg_scene) << '\n';

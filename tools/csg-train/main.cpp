@@ -4,6 +4,7 @@
 #include <iostream>
 #include <map>
 
+#include "common/batch.hpp"
 #include "common/data_path.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
@@ -22,7 +23,7 @@ namespace {
 std::vector<Scene> load_all(const std::string& path, const io::LoadOptions& opts) {
   io::SceneLoader loader(opts);
   std::vector<Scene> out;
-  for (const auto& p : io::expand_inputs(path))
+  for (const auto& p : tools::expand_inputs_noted("csg-train", path))
     for (auto& s : loader.load(p)) out.push_back(std::move(s));
   return out;
 }

@@ -1,0 +1,321 @@
+// What the tools promise about outputs and hostile inputs (docs/reliability.md): outputs never
+// replace devices, FIFOs or symbolic links; a failed run leaves the previous output intact; a
+// full stdout is an I/O failure; output names never collide silently; options out of range are
+// usage errors; a batch goes on past an input that runs out of memory; LLM clients are per thread;
+// ids cannot drive the terminal and control characters never reach an SVG.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <fstream>
+#include <set>
+#include <thread>
+
+#include "csg/io/json.hpp"
+#include "csg_test.hpp"
+// Last: <resolv.h> defines _res, which Eigen's headers use as a name.
+#include "../unit/llm/fake_llm_server.hpp"
+
+namespace {
+
+using namespace csg::test;
+using csg::io::json;
+
+const fs::path kScene = source_dir() / "data/scenes/apartment.json";
+
+std::string cmd(const std::string& t, const std::string& args) { return quote(tool(t).string()) + " " + args; }
+
+std::string scene_with_id(const std::string& id_json) {
+  return R"({"header": {"format": "csg-scene", "version": 1}, "scene": {"id": )" + id_json + R"(},
+  "objects": [
+    {"id": "t", "category": "DiningTable", "role": "stationary", "box": {"center": [0, 0, 0.4], "size": [1, 1, 0.8]}},
+    {"id": "c", "category": "Chair", "role": "stationary", "box": {"center": [0.8, 0, 0.45], "size": [0.4, 0.4, 0.9]}},
+    {"id": "m", "category": "Mug", "role": "movable", "parent": "t", "relation": "on",
+     "box": {"center": [0, 0, 0.85], "size": [0.1, 0.1, 0.1]}}]})";
+}
+
+bool is_link(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_symlink(fs::symlink_status(p, ec));
+}
+
+// ---- 1: outputs never replace what is not a regular file --------------------------------------
+
+TEST(Reliability, OutputToDevNullStaysADevice) {
+  const RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q -o /dev/null"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_EQ(r.out, "");  // the output went to /dev/null, not stdout
+}
+
+TEST(Reliability, OutputToDevFullIsAnIoError) {
+  const RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q -o /dev/full"));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("/dev/full"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("write failed"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/full"));
+}
+
+TEST(Reliability, OutputToAFifoIsStreamedAndTheFifoStays) {
+  TempDir tmp;
+  const fs::path fifo = tmp / "out.json", got = tmp / "got.json";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::thread reader([&] { (void)run("cat " + quote(fifo.string()) + " > " + quote(got.string())); });
+  const RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q -o " + quote(fifo.string())));
+  reader.join();
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  const json j = csg::io::parse_json(read_text(got), got.string());
+  EXPECT_EQ(j["format"], "csg-localization");
+}
+
+TEST(Reliability, OutputThroughASymlinkWritesItsTargetAndKeepsTheLink) {
+  TempDir tmp;
+  const fs::path real = tmp / "real.json", link = tmp / "link.json", link2 = tmp / "link2.json";
+  write_text(real, "old\n");
+  fs::create_symlink("real.json", link);
+  fs::create_symlink("link.json", link2);  // a chain of two links
+  const RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q -o " + quote(link2.string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(is_link(link));
+  EXPECT_TRUE(is_link(link2));
+  EXPECT_EQ(csg::io::parse_json(read_text(real), real.string())["format"], "csg-localization");
+  // A dangling link: the file it names is created, the link stays.
+  const fs::path dangling = tmp / "dangling.json";
+  fs::create_symlink("made.json", dangling);
+  const RunResult d = run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q -o " + quote(dangling.string())));
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_TRUE(is_link(dangling));
+  EXPECT_TRUE(fs::is_regular_file(tmp / "made.json"));
+}
+
+TEST(Reliability, OutputDashIsStdout) {
+  const RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q -o -"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(csg::io::parse_json(r.out, "stdout")["format"], "csg-localization");
+  EXPECT_FALSE(fs::exists("-"));
+}
+
+// ---- 7: a failed run leaves the previous output intact ----------------------------------------
+
+TEST(Reliability, FailedLocalizeKeepsThePreviousOutput) {
+  TempDir tmp;
+  const fs::path out = tmp / "loc.json", bad = tmp / "bad.json";
+  write_text(out, "previous good output\n");
+  write_text(bad, "{ truncated");
+  const RunResult r = run(cmd("csg-localize", quote(bad.string()) + " -t mug -q -o " + quote(out.string())));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_EQ(read_text(out), "previous good output\n");
+  const RunResult u = run(cmd("csg-localize", quote(kScene.string()) + " -t zorblax -q -o " + quote(out.string())));
+  EXPECT_EQ(u.exit_code, 5) << u.err;
+  EXPECT_EQ(read_text(out), "previous good output\n");
+  // A batch with one good input still writes (the good part), as documented.
+  const RunResult b = run(cmd("csg-localize", quote(bad.string()) + " " + quote(kScene.string()) + " -t mug -q -o " +
+                                                  quote(out.string())));
+  EXPECT_EQ(b.exit_code, 1) << b.err;
+  EXPECT_EQ(csg::io::parse_json(read_text(out), out.string())["format"], "csg-localization");
+}
+
+TEST(Reliability, FailedSearchKeepsThePreviousOutAndSummary) {
+  TempDir tmp;
+  const fs::path out = tmp / "ep.jsonl", sum = tmp / "sum.md", bad = tmp / "bad.json";
+  write_text(out, "old episodes\n");
+  write_text(sum, "old summary\n");
+  write_text(bad, "{ truncated");
+  const RunResult r = run(cmd("csg-search", quote(bad.string()) + " --policies frontier --quiet --out " +
+                                                quote(out.string()) + " --summary " + quote(sum.string())));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_EQ(read_text(out), "old episodes\n");
+  EXPECT_EQ(read_text(sum), "old summary\n");
+}
+
+// ---- 8: a full stdout is an I/O failure -------------------------------------------------------
+
+TEST(Reliability, EveryToolFailsWhenStdoutIsFull) {
+  const std::string scene = quote(kScene.string());
+  const fs::path vectors = source_dir() / "data/vectors/glove-wink-100d-q8.csgv";
+  for (const std::string& c : {cmd("csg-build", scene), cmd("csg-localize", scene + " -t mug -q"),
+                               cmd("csg-vectors", "info " + quote(vectors.string())),
+                               cmd("csg-knowledge", "check " + scene), cmd("csg-build", "--version")}) {
+    SCOPED_TRACE(c);
+    const RunResult r = run(c + " > /dev/full");
+    EXPECT_EQ(r.exit_code, 3) << r.err;
+    EXPECT_NE(r.err.find("stdout"), std::string::npos) << r.err;
+  }
+}
+
+// ---- 6 and 10: output names never collide silently; an output is never an input ---------------
+
+TEST(Reliability, CollidingOutputNamesAreReportedAndTheFirstInInputOrderWins) {
+  std::set<std::string> contents;
+  for (const char* threads : {"1", "2"}) {
+    TempDir tmp;
+    fs::create_directories(tmp / "in");
+    write_text(tmp / "in/a.json", scene_with_id(R"("room/1")"));
+    write_text(tmp / "in/b.json", scene_with_id(R"("room_1")"));
+    write_text(tmp / "in/c.json", scene_with_id(R"("room?1")"));
+    write_text(tmp / "in/d.json", scene_with_id(R"("room/1")"));  // the same id as a.json
+    const RunResult r = run(cmd("csg-build", quote((tmp / "in").string()) + " -o " + quote((tmp / "out").string()) +
+                                                 " --summary none --threads " + threads));
+    SCOPED_TRACE(threads);
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find("output name collision"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("b.json: scene 'room_1'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("c.json: scene 'room?1'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("d.json: scene 'room/1'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("(the same scene id)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("3 outputs not written"), std::string::npos) << r.err;
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(tmp / "out")) files += e.is_regular_file();
+    EXPECT_EQ(files, 1u);
+    const std::string kept = read_text(tmp / "out/room_1.json");
+    EXPECT_NE(kept.find("\"room/1\""), std::string::npos);  // a.json, the first in input order
+    contents.insert(kept);
+  }
+  EXPECT_EQ(contents.size(), 1u);  // the same survivor for any --threads
+}
+
+TEST(Reliability, BuildNeverOverwritesItsInput) {
+  TempDir tmp;
+  const fs::path in = tmp / "x.json";
+  const std::string scene = scene_with_id(R"("x")");
+  write_text(in, scene);
+  const RunResult r = run(cmd("csg-build", quote(in.string()) + " -o " + quote(in.string())));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("overwrite the input"), std::string::npos) << r.err;
+  EXPECT_EQ(read_text(in), scene);
+  // A folder as its own output: the scene's output file is the input itself.
+  const RunResult f = run(cmd("csg-build", quote(tmp.path().string()) + " -o " + quote(tmp.path().string())));
+  EXPECT_EQ(f.exit_code, 5) << f.err;
+  EXPECT_NE(f.err.find("is an input of this run"), std::string::npos) << f.err;
+  EXPECT_EQ(read_text(in), scene);
+  const RunResult g = run(cmd("csg-build", quote(in.string()) + " -o " + quote((tmp / "o.json").string()) + " --graph " +
+                                               quote((tmp / "o.json").string())));
+  EXPECT_EQ(g.exit_code, 2) << g.err;
+  EXPECT_NE(g.err.find("the same path"), std::string::npos) << g.err;
+  EXPECT_FALSE(fs::exists(tmp / "o.json"));
+}
+
+TEST(Reliability, AFifoInAnInputFolderIsSkippedNotWaitedFor) {
+  TempDir tmp;
+  write_text(tmp / "good.json", scene_with_id(R"("good")"));
+  ASSERT_EQ(::mkfifo((tmp / "hang.json").c_str(), 0600), 0);
+  const RunResult r = run("timeout 60 " + cmd("csg-build", quote(tmp.path().string()) + " --log-level warn"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("good: rooms"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("hang.json: not a regular file"), std::string::npos) << r.err;
+}
+
+// ---- 4: out of memory fails one input, the batch goes on ---------------------------------------
+
+TEST(Reliability, AnInputThatRunsOutOfMemoryFailsAloneWithTheLimitsCode) {
+  TempDir tmp;
+  write_text(tmp / "a.json", scene_with_id(R"("a")"));
+  write_text(tmp / "c.json", scene_with_id(R"("c")"));
+  {
+    // 40 MB of JSON: small numbers, each of them a 16-byte tree node and more.
+    std::ofstream big(tmp / "b.json");
+    big << R"({"header": {"format": "csg-scene", "version": 1}, "objects": [], "extra": [)";
+    for (int i = 0; i < 20'000'000; ++i) big << (i ? ",0" : "0");
+    big << "]}";
+  }
+  const RunResult r = run("ulimit -v 900000; " + cmd("csg-build", quote((tmp / "a.json").string()) + " " +
+                                                                      quote((tmp / "b.json").string()) + " " +
+                                                                      quote((tmp / "c.json").string())));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  // Refused by the memory estimate before the tree is built, or caught as std::bad_alloc.
+  EXPECT_NE(r.err.find("b.json"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.err.find("MiB available") != std::string::npos || r.err.find("out of memory") != std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("1 of 3 inputs failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("a: rooms"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("c: rooms"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+  const RunResult one = run("ulimit -v 900000; " + cmd("csg-build", quote((tmp / "b.json").string())));
+  EXPECT_EQ(one.exit_code, 7) << one.err;
+}
+
+// ---- 11: hygiene --------------------------------------------------------------------------------
+
+TEST(Reliability, ControlCharactersInIdsNeverReachTheTerminal) {
+  TempDir tmp;
+  // An id with an ANSI colour escape and a newline, in a scene with a missing parent.
+  std::string s = scene_with_id(R"("evil\u001b[31mred\nfake: line")");
+  s.replace(s.find(R"("parent": "t")"), 13, R"("parent": "\u001b[2Jgone")");
+  write_text(tmp / "evil.json", s);
+  const RunResult r = run(cmd("csg-build", quote((tmp / "evil.json").string())));
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("\\x1b[2Jgone"), std::string::npos) << r.err;
+  // A good scene with such an id: the summary line escapes it too.
+  write_text(tmp / "evil.json", scene_with_id(R"("evil\u001b[31mred\nfake: line")"));
+  const RunResult ok = run(cmd("csg-build", quote((tmp / "evil.json").string())));
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_EQ(ok.out.find('\x1b'), std::string::npos) << ok.out;
+  EXPECT_NE(ok.out.find("evil\\x1b[31mred\\x0afake: line: rooms"), std::string::npos) << ok.out;
+}
+
+TEST(Reliability, ControlCharactersInACategoryNeverReachTheSvg) {
+  TempDir tmp;
+  std::string s = read_text(kScene);
+  const auto at = s.find("\"category\": \"");
+  ASSERT_NE(at, std::string::npos);
+  s.insert(at + 13, "\\u0000\\u0001\\u001b");
+  write_text(tmp / "scene.json", s);
+  const RunResult r = run(cmd("csg-localize", quote((tmp / "scene.json").string()) + " -t mug -q --svg " +
+                                                  quote((tmp / "a.svg").string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string svg = read_text(tmp / "a.svg");
+  ASSERT_FALSE(svg.empty());
+  for (const char c : svg) {
+    const auto u = static_cast<unsigned char>(c);
+    ASSERT_TRUE(u >= 0x20 || c == '\n' || c == '\t' || c == '\r') << "control character " << int(u) << " in the SVG";
+  }
+}
+
+TEST(Reliability, SearchFindsItsShippedDataFromAnyFolder) {
+  TempDir tmp;
+  const fs::path model = source_dir() / "data/models/csg-tl.csgm";
+  const RunResult r = run("cd " + quote(tmp.path().string()) + " && " +
+                          cmd("csg-search", quote(kScene.string()) + " --policies csg-os --model " + quote(model.string()) +
+                                                " --episodes-per-scene 1 --quiet"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("csg-os SR %"), std::string::npos) << r.out;
+}
+
+// ---- 2: one LLM client per thread ------------------------------------------------------------------
+
+TEST(Reliability, LlmTargetsWithThreadsUseOneClientPerThread) {
+  FakeLlmServer server([](int, const httplib::Request&, httplib::Response& res) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));  // overlap the threads' requests
+    res.set_content(chat_body(R"({"category": "mug", "room_hints": ["kitchen"], "location": "on the counter", )"
+                              R"("usage": "drinking"})"),
+                    "application/json");
+  });
+  TempDir tmp;
+  std::string list;
+  for (int i = 0; i < 8; ++i)
+    list += R"({"scene": ")" + kScene.string() + R"(", "targets": ["the cup I drink from number )" + std::to_string(i) +
+            R"("]})" + "\n";
+  write_text(tmp / "jobs.jsonl", list);
+  const std::string env = "CSG_LLM_BASE_URL=" + server.base_url() + " CSG_LLM_MAX_ATTEMPTS=1 ";
+  const RunResult two = run(env + cmd("csg-localize", quote((tmp / "jobs.jsonl").string()) + " --llm -q --threads 2"));
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(server.calls(), 8);
+  const RunResult one = run(env + cmd("csg-localize", quote((tmp / "jobs.jsonl").string()) + " --llm -q --threads 1"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(two.out, one.out);
+  std::size_t lines = 0;
+  for (const char c : two.out) lines += c == '\n';
+  EXPECT_EQ(lines, 8u);
+}
+
+TEST(Reliability, CredentialsInTheLlmUrlAreNeverPrinted) {
+  const RunResult r = run("CSG_LLM_BASE_URL=http://alice:s3cret@127.0.0.1:1 CSG_LLM_MAX_ATTEMPTS=1 " +
+                          cmd("csg-localize", quote(kScene.string()) + " -t 'the cup I drink from' --llm -q"));
+  EXPECT_EQ(r.exit_code, 9) << r.err;
+  EXPECT_EQ(r.err.find("s3cret"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("alice"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("http://***@127.0.0.1:1"), std::string::npos) << r.err;
+}
+
+}  // namespace
