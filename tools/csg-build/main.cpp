@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
     load.poses_target = poses != "start";
     tools::apply_scene_options(scene_opts, load);
 
-    if (!output.empty() && output == graph_out)
+    // The same folder for both is fine (X.json and X.graph.json); the same file is not.
+    if (!output.empty() && output == graph_out && output.ends_with(".json"))
       throw Error(ErrorCode::usage, "", "--graph", "-o and --graph name the same path '" + output + "'; give them different ones");
     std::vector<std::string> files;
     for (const std::string& in : inputs)

@@ -385,7 +385,9 @@ namespace {
 // base URL's credentials never appear in a message.
 TEST(ChatClientHostile, DeeplyNestedRepliesAreRefusedAsALimit) {
   const std::string deep = std::string(200'000, '[') + std::string(200'000, ']');
-  FakeLlmServer server(always(200, chat_body(deep)));
+  // The content is one string field (at most 64 KiB): as deep as fits in it.
+  const std::string deep_content = std::string(30'000, '[') + std::string(30'000, ']');
+  FakeLlmServer server(always(200, chat_body(deep_content)));
   LlmConfig c = fast_config(server.base_url());
   c.max_attempts = 1;
   ChatClient client(c);
