@@ -70,7 +70,7 @@ std::string good_weights(const TempDir& tmp) {
   opt.num_nodes = 3;
   opt.table_rows = 2;
   const fs::path p = tmp / "good.csgm";
-  csg::model::save_model(p.string(), model, {{"encoder", "catalogue"}}, {csg::model::random_graph_input(cfg, opt, 7)});
+  csg::model::save_model(p.string(), model, {{"encoder", "catalogue"}, {"text_scale", 1}}, {csg::model::random_graph_input(cfg, opt, 7)});
   return read_bytes(p);
 }
 
@@ -103,8 +103,50 @@ std::string rewrite_weights_header(const std::string& file, const std::function<
   return reseal_weights(out + file.substr(data_at, file.size() - kTrailer - data_at));
 }
 
-// Makes the binary input of a "generate" recipe.
+// The weights file with its JSON header text edited by `edit` (no JSON tree: the edit may make
+// text no tree could be dumped from) and the trailer recomputed.
+std::string rewrite_weights_header_text(const std::string& file, const std::function<void(std::string&)>& edit) {
+  constexpr std::size_t kPrefix = 24, kAlign = 64, kTrailer = 48;
+  const std::size_t hlen = get_u64(file, 16);
+  const std::size_t data_at = (kPrefix + hlen + kAlign - 1) / kAlign * kAlign;
+  std::string header = file.substr(kPrefix, hlen);
+  edit(header);
+  std::string out = file.substr(0, 16);
+  for (int i = 0; i < 8; ++i) out += static_cast<char>((header.size() >> (8 * i)) & 0xff);
+  out += header;
+  out.append((kAlign - out.size() % kAlign) % kAlign, '\0');
+  return reseal_weights(out + file.substr(data_at, file.size() - kTrailer - data_at));
+}
+
+constexpr std::size_t kDeep = 200'000;  // brackets: far beyond any stack's recursion
+
+std::string deep_brackets() { return std::string(kDeep, '[') + std::string(kDeep, ']'); }
+
+// A csg-scene whose objects are 3000 stationary tables at one point: every pair is an edge.
+std::string crowded_scene(int n) {
+  std::string s = R"({"header": {"format": "csg-scene", "version": 1}, "rooms": [{"id": "room", "type": "kitchen", )"
+                  R"("polygon": [[-2, -2], [2, -2], [2, 2], [-2, 2]]}], "objects": [)";
+  for (int i = 0; i < n; ++i) {
+    if (i) s += ',';
+    s += R"({"id": "t)" + std::to_string(i) +
+         R"(", "category": "DiningTable", "role": "stationary", "box": {"center": [0, 0, 0.4], "size": [0.5, 0.5, 0.8]}})";
+  }
+  s += R"(, {"id": "mug", "category": "Mug", "role": "movable", "box": {"center": [1, 1, 0.05], "size": [0.1, 0.1, 0.1]}}]})";
+  return s;
+}
+
+// Makes the input of a "generate" recipe (binary, or too large to commit).
 std::string generate(const std::string& recipe, const TempDir& tmp) {
+  if (recipe == "json:deep") return deep_brackets();
+  if (recipe == "json:deep-scene")
+    return R"({"header": {"format": "csg-scene", "version": 1}, "objects": )" + deep_brackets() + "}";
+  if (recipe.rfind("scene:crowded=", 0) == 0) return crowded_scene(std::stoi(recipe.substr(14)));
+  if (recipe == "gzip:bomb") {
+    const fs::path p = tmp / "bomb.gz";
+    const RunResult r = run("head -c 104857600 /dev/zero | gzip -c > " + quote(p.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_bytes(p);
+  }
   if (recipe.rfind("vectors:", 0) == 0) {
     std::string v = good_vectors();
     if (recipe == "vectors:magic") v[0] = 'X';
@@ -132,6 +174,18 @@ std::string generate(const std::string& recipe, const TempDir& tmp) {
     const auto at = w.find("\"catalogue\"");
     if (at == std::string::npos) ADD_FAILURE() << "no feature option to flip";
     else w[at + 1] ^= 0x01;
+  } else if (recipe == "weights:flip-text-scale") {
+    // One bit of the text scale's first digit: 1 -> 3, a number the loader would take as it is.
+    const auto at = w.find("\"text_scale\":");
+    if (at == std::string::npos) ADD_FAILURE() << "no text_scale in the header";
+    else w[at + 13] ^= 0x02;
+  } else if (recipe == "weights:deep-shape") {
+    return rewrite_weights_header_text(w, [](std::string& h) {
+      const auto at = h.find("\"shape\":[");
+      const auto end = h.find(']', at);
+      if (at == std::string::npos || end == std::string::npos) ADD_FAILURE() << "no tensor shape in the header";
+      else h.replace(at + 8, end + 1 - (at + 8), deep_brackets());
+    });
   } else if (recipe == "weights:version=9") {
     put_u32(w, 12, 9);
   } else if (recipe == "weights:truncate") {
