@@ -130,12 +130,15 @@ TEST(Reliability, FailedSearchKeepsThePreviousOutAndSummary) {
 
 // ---- 8: a full stdout is an I/O failure -------------------------------------------------------
 
+// csg-eval and csg-train print to stdout through the same run_tool exit path (--help shows it).
 TEST(Reliability, EveryToolFailsWhenStdoutIsFull) {
   const std::string scene = quote(kScene.string());
   const fs::path vectors = source_dir() / "data/vectors/glove-wink-100d-q8.csgv";
   for (const std::string& c : {cmd("csg-build", scene), cmd("csg-localize", scene + " -t mug -q"),
                                cmd("csg-vectors", "info " + quote(vectors.string())),
-                               cmd("csg-knowledge", "check " + scene), cmd("csg-build", "--version")}) {
+                               cmd("csg-knowledge", "check " + scene),
+                               cmd("csg-search", scene + " --policies frontier --episodes-per-scene 1 --quiet"),
+                               cmd("csg-build", "--version"), cmd("csg-eval", "--help"), cmd("csg-train", "--help")}) {
     SCOPED_TRACE(c);
     const RunResult r = run(c + " > /dev/full");
     EXPECT_EQ(r.exit_code, 3) << r.err;
