@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# ThreadSanitizer run of the multi-threaded paths only (issue 7): the tools' worker pool
+# ThreadSanitizer run of the multi-threaded paths only: the tools' worker pool
 # (csg-build --threads over a folder of good and bad inputs), concurrent model forward passes and
 # the threaded trainer, batch localization and batch search. Fails on any data race or other TSan report.
 #   scripts/tsan.sh [build-folder]        (default build-tsan)

@@ -4,20 +4,20 @@ set(CSG_COMPONENTS)
 
 csg_add_component(core DIRS core io
   PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
-# Word vectors, sentence encoder, knowledge base, node / edge features (issue 3).
+# Word vectors, sentence encoder, knowledge base, node / edge features.
 csg_add_component(text DIRS text DEPS csg_core)
-# The CSG-TL model: layers, forward / backward passes, weights file, training (issue 4).
+# The CSG-TL model: layers, forward / backward passes, weights file, training.
 csg_add_component(model DIRS model DEPS csg_core)
-# Occupancy grid, A*, Dijkstra, likelihood map, regions and costs (Eq. 5-7, issue 5).
+# Occupancy grid, A*, Dijkstra, likelihood map, regions and costs (Eq. 5-7).
 csg_add_component(nav DIRS nav DEPS csg_core)
-# OpenAI-compatible chat-completions client, prompts, reply cache (issue 3, "LLM client").
+# OpenAI-compatible chat-completions client, prompts, reply cache.
 find_package(CURL REQUIRED)
 csg_add_component(llm DIRS llm DEPS csg_core PUBLIC_LIBS CURL::libcurl)
-# Features, scorers and the localization pipeline: scene -> graph -> model -> Eq. 5-7 (issues 3-5).
+# Features, scorers and the localization pipeline: scene -> graph -> model -> Eq. 5-7.
 csg_add_component(pipeline DIRS pipeline DEPS csg_text csg_model csg_nav csg_llm)
-# Link-prediction evaluation: metrics, evaluate_links() behind csg-eval (issue 4).
+# Link-prediction evaluation: metrics, evaluate_links() behind csg-eval.
 csg_add_component(eval DIRS eval DEPS csg_pipeline)
-# Search simulator, the CSG-OS loop, policies, episodes and SR / SPL (issue 5).
+# Search simulator, the CSG-OS loop, policies, episodes and SR / SPL.
 if(TARGET csg_pipeline)
   csg_add_component(search DIRS search DEPS csg_pipeline csg_nav)
 endif()

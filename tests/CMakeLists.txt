@@ -66,7 +66,7 @@ foreach(_t csg_test_llm csg_test_functional)
   endif()
 endforeach()
 
-# --- CSG-TL parity with a plain-PyTorch reference (task E / issue 4; owned by the model part) ----
+# --- CSG-TL parity with a plain-PyTorch reference ----
 # The driver writes random models + inputs + C++ outputs; the script recomputes them in PyTorch.
 # The script exits 77 (skipped) when torch cannot be imported.
 set(CSG_PYTHON /usr/bin/python3 CACHE FILEPATH "Python interpreter with torch, for the model parity test")

@@ -1,4 +1,4 @@
-// The bad-input catalogue (issue 7): every malformed input in tests/data/bad/catalogue.json is run
+// The bad-input catalogue: every malformed input in tests/data/bad/catalogue.json is run
 // through the tool that reads it; the exit code must be the documented one and the message must
 // name the file, the field and the problem. Formats no tool reads on its own yet ("lib:<loader>")
 // go through the library loader, reported as the tools report a csg::Error. Binary inputs

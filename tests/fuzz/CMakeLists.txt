@@ -1,4 +1,4 @@
-# libFuzzer harnesses, one per parser (issue 7). A separate configure with Clang:
+# libFuzzer harnesses, one per parser. A separate configure with Clang:
 #   cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DCSG_BUILD_FUZZERS=ON -DCSG_SANITIZE=address,undefined
 # scripts/fuzz.sh does this, builds and runs every harness on its seed corpus (corpus/<harness>/).
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       std::size_t scene_no = 0;
       tools::for_each_scene(*loader, files[i], common.fail_fast, [&](const Scene& s, const io::SceneInfo& info) {
         const std::size_t seq = scene_no++;
-        // A graph without nodes leaves the localizer nothing to rank (issue 7): refuse it by name.
+        // A graph without nodes leaves the localizer nothing to rank: refuse it by name.
         if (s.count(Role::stationary) == 0)
           throw Error(ErrorCode::invalid, files[i], "objects",
                       s.objects.empty() ? "the scene has no objects" : "the scene has no stationary item (the graph would have no nodes)");
