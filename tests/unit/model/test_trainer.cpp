@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "csg/error.hpp"
@@ -364,28 +365,37 @@ TEST(Trainer, ProgressPrinterWritesOneLine) {
   EXPECT_TRUE(j["val"]["top1"].is_null());
 }
 
-TEST(Trainer, CalibrationFitRecoversAKnownScaling) {
-  // Labels drawn with p = σ(0.5·z − 1) from a model's own logits z: the fit must find the map.
-  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
-  Model m(cfg);
-  m.init_random(17);
-  std::mt19937_64 rng(5);
+/// `count` random graphs with `nodes(k)` items each, labelled with p = σ(0.5·z + shift(N)) from
+/// the model's own logits z (N = the graph's item count).
+std::vector<TrainingExample> labelled_by_map(const Model& m, int count, std::uint64_t seed,
+                                             const std::function<int(int)>& nodes,
+                                             const std::function<double(double)>& shift) {
+  std::mt19937_64 rng(seed);
   std::vector<TrainingExample> ex;
   Workspace<float> ws;
-  for (int k = 0; k < 400; ++k) {
+  for (int k = 0; k < count; ++k) {
     RandomGraphOptions o;
-    o.num_nodes = 12;
+    o.num_nodes = nodes(k);
     o.scale = 3.0f;
     TrainingExample e;
-    e.input = random_graph_input(cfg, o, 1000 + static_cast<std::uint64_t>(k));
+    e.input = random_graph_input(m.config(), o, seed * 1000 + static_cast<std::uint64_t>(k));
     m.forward(e.input, ws);
     const auto z = m.last_logits(ws);
+    const double b = shift(static_cast<double>(z.size()));
     for (const float zi : z) {
-      const double p = 1 / (1 + std::exp(-(0.5 * zi - 1.0)));
+      const double p = 1 / (1 + std::exp(-(0.5 * zi + b)));
       e.labels.push_back(static_cast<double>(rng() >> 11) * 0x1.0p-53 < p ? 1.0f : 0.0f);
     }
     ex.push_back(std::move(e));
   }
+  return ex;
+}
+
+TEST(Trainer, CalibrationFitRecoversAKnownScaling) {
+  // Labels drawn with p = σ(0.5·z − 1) from a model's own logits z: the fit must find the map.
+  Model m(csg::test::gradient_config(false, TargetFlow::into_target, 0));
+  m.init_random(17);
+  const auto ex = labelled_by_map(m, 400, 1, [](int) { return 12; }, [](double) { return -1.0; });
   const Calibration c = fit_calibration(m, ex, 2);
   EXPECT_NEAR(c.scale, 0.5, 0.1);
   EXPECT_NEAR(c.bias, -1.0, 0.15);
@@ -394,27 +404,11 @@ TEST(Trainer, CalibrationFitRecoversAKnownScaling) {
 
 TEST(Trainer, CalibrationFitRecoversTheItemCountTerm) {
   // Graphs of 6 to 60 items, labels drawn with p = σ(0.5·z + 1 − 0.8·ln N).
-  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
-  Model m(cfg);
+  Model m(csg::test::gradient_config(false, TargetFlow::into_target, 0));
   m.init_random(17);
-  std::mt19937_64 rng(9);
-  std::vector<TrainingExample> ex;
+  const auto ex = labelled_by_map(
+      m, 3000, 5, [](int k) { return 6 + (k % 10) * 6; }, [](double n) { return 1.0 - 0.8 * std::log(n); });
   Workspace<float> ws;
-  for (int k = 0; k < 3000; ++k) {
-    RandomGraphOptions o;
-    o.num_nodes = 6 + (k % 10) * 6;
-    o.scale = 3.0f;
-    TrainingExample e;
-    e.input = random_graph_input(cfg, o, 5000 + static_cast<std::uint64_t>(k));
-    m.forward(e.input, ws);
-    const auto z = m.last_logits(ws);
-    const double shift = 1.0 - 0.8 * std::log(static_cast<double>(z.size()));
-    for (const float zi : z) {
-      const double p = 1 / (1 + std::exp(-(0.5 * zi + shift)));
-      e.labels.push_back(static_cast<double>(rng() >> 11) * 0x1.0p-53 < p ? 1.0f : 0.0f);
-    }
-    ex.push_back(std::move(e));
-  }
   const Calibration c = fit_calibration(m, ex, 2);
   EXPECT_NEAR(c.scale, 0.5, 0.1);
   EXPECT_NEAR(c.log_items, -0.8, 0.2) << "bias " << c.bias;
