@@ -211,6 +211,10 @@ TEST(Reliability, AFifoInAnInputFolderIsSkippedNotWaitedFor) {
 // ---- 4: out of memory fails one input, the batch goes on ---------------------------------------
 
 TEST(Reliability, AnInputThatRunsOutOfMemoryFailsAloneWithTheLimitsCode) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "a sanitizer maps terabytes of shadow memory at start, which ulimit -v forbids; "
+                  "the Release build runs this test";
+#endif
   TempDir tmp;
   write_text(tmp / "a.json", scene_with_id(R"("a")"));
   write_text(tmp / "c.json", scene_with_id(R"("c")"));
@@ -224,6 +228,9 @@ TEST(Reliability, AnInputThatRunsOutOfMemoryFailsAloneWithTheLimitsCode) {
   const RunResult r = run("ulimit -v 900000; " + cmd("csg-build", quote((tmp / "a.json").string()) + " " +
                                                                       quote((tmp / "b.json").string()) + " " +
                                                                       quote((tmp / "c.json").string())));
+  // The tools of a sanitized build cannot start under ulimit -v (their shadow memory), whatever
+  // flags this test was compiled with.
+  if (r.err.find("ReserveShadowMemoryRange") != std::string::npos) GTEST_SKIP() << "sanitized tools: " << r.err;
   EXPECT_EQ(r.exit_code, 1) << r.err;
   // Refused by the memory estimate before the tree is built, or caught as std::bad_alloc.
   EXPECT_NE(r.err.find("b.json"), std::string::npos) << r.err;
