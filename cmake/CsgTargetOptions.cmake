@@ -47,6 +47,9 @@ function(csg_target_sanitize target)
   if(CSG_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${CSG_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
     target_link_options(${target} PUBLIC -fsanitize=${CSG_SANITIZE})
+    # Clang 14 defines no __SANITIZE_ADDRESS__ / __SANITIZE_THREAD__: code that must know (malloc
+    # hooks, address-space limits) tests this instead, whichever compiler built it.
+    target_compile_definitions(${target} PRIVATE CSG_SANITIZED=1)
   endif()
 endfunction()
 
@@ -71,5 +74,35 @@ function(csg_add_component name)
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(csg_${name} PUBLIC ${ARG_DEPS} ${ARG_PUBLIC_LIBS})
   csg_target_options(csg_${name})
+  # All components compile with the same flags, so they share csg_core's precompiled header.
+  if(name STREQUAL "core")
+    csg_precompile_headers(csg_${name} LIBRARY)
+  else()
+    csg_precompile_headers(csg_${name} REUSE csg_core)
+  endif()
   set(CSG_COMPONENTS ${CSG_COMPONENTS} csg_${name} PARENT_SCOPE)
+endfunction()
+
+# csg_precompile_headers(target LIBRARY|TEST | REUSE owner), with -DCSG_PRECOMPILE_HEADERS=ON only:
+# the standard, Eigen, nlohmann-json (and, for tests, GoogleTest) headers that nearly every
+# translation unit includes, parsed once per group of targets with identical flags instead of
+# once per file. A build-time option only (CI and scripts/test.sh turn it on): the sources include
+# what they use and compile the same without it. -Winvalid-pch: a header that cannot be used
+# (flags differ from its owner's) is reported rather than silently reparsed.
+set(_csg_pch_std <algorithm> <cmath> <cstdint> <filesystem> <functional> <map> <memory> <optional> <set>
+                 <string> <string_view> <unordered_map> <vector> <Eigen/Core> <nlohmann/json.hpp>)
+function(csg_precompile_headers target kind)
+  if(NOT CSG_PRECOMPILE_HEADERS)
+    return()
+  endif()
+  if(kind STREQUAL "REUSE")
+    target_precompile_headers(${target} REUSE_FROM ${ARGV2})
+  elseif(kind STREQUAL "TEST")
+    target_precompile_headers(${target} PRIVATE ${_csg_pch_std} <gtest/gtest.h>)
+  else()
+    target_precompile_headers(${target} PRIVATE ${_csg_pch_std})
+  endif()
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Winvalid-pch)
+  endif()
 endfunction()

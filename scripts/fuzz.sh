@@ -3,6 +3,8 @@
 # its seed corpus for a bounded time. Fails on any crash, sanitizer report, leak, timeout or
 # out-of-memory; prints executions per second of each harness.
 #   scripts/fuzz.sh [--seconds N] [--build DIR] [--only NAME]
+# A DIR already configured with -DCSG_BUILD_FUZZERS=ON (as .ci/run's sanitizer build is: clang-14,
+# ASan + UBSan, tests and harnesses from one instrumented library) is built as it is, not reconfigured.
 # A finding is written to DIR/findings/<harness>/crash-* (or leak-, timeout-, oom-); once the bug is
 # fixed, copy the file into tests/fuzz/corpus/<harness>/ as a regression input.
 set -euo pipefail
@@ -20,10 +22,12 @@ while (($#)); do
 done
 
 scripts/install-deps.sh --fuzz
-# -O1 -g: fast enough to fuzz, and reports keep their stack traces.
-CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" \
-  -DCMAKE_CXX_COMPILER=clang++-14 -DCSG_BUILD_FUZZERS=ON -DCSG_SANITIZE=address,undefined \
-  -DCSG_BUILD_TESTS=OFF -DCSG_BUILD_TOOLS=OFF -DCSG_BUILD_BENCH=OFF -DCSG_INSTALL=OFF >/dev/null
+if ! grep -qs '^CSG_BUILD_FUZZERS:BOOL=ON' "$build/CMakeCache.txt"; then
+  # -O1 -g: fast enough to fuzz, and reports keep their stack traces.
+  CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" \
+    -DCMAKE_CXX_COMPILER=clang++-14 -DCSG_BUILD_FUZZERS=ON -DCSG_SANITIZE=address,undefined \
+    -DCSG_BUILD_TESTS=OFF -DCSG_BUILD_TOOLS=OFF -DCSG_BUILD_BENCH=OFF -DCSG_INSTALL=OFF >/dev/null
+fi
 cmake --build "$build" -j "$(nproc)" --target csg_fuzzers
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1

@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build}"
 scripts/install-deps.sh --test
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCSG_BUILD_TESTS=ON -DCSG_BUILD_BENCH=ON -DCSG_BUILD_TOOLS=ON
+cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCSG_BUILD_TESTS=ON -DCSG_BUILD_BENCH=ON -DCSG_BUILD_TOOLS=ON \
+  -DCSG_PRECOMPILE_HEADERS=ON
 cmake --build "$build" -j "$(nproc)"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)"

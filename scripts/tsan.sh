@@ -7,8 +7,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build-tsan}"
 start=$(date +%s)
-cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" -DCSG_SANITIZE=thread \
-  -DCSG_BUILD_BENCH=OFF -DCSG_INSTALL=OFF >/dev/null
+# clang-14 -g1: compiles the instrumented library about 1.5-2x faster than GCC 12 with -g, and the
+# reports still carry file:line stack traces.
+scripts/install-deps.sh --fuzz
+CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" \
+  -DCSG_SANITIZE=thread -DCSG_BUILD_BENCH=OFF -DCSG_INSTALL=OFF -DCSG_PRECOMPILE_HEADERS=ON >/dev/null
 targets=(csg-build csg-localize csg-search csg_test_model)
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 echo "tsan: built in $(( $(date +%s) - start )) s"

@@ -12,6 +12,7 @@ target_compile_definitions(csg_test_support PUBLIC
   CSG_BINARY_DIR="${PROJECT_BINARY_DIR}"
   CSG_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")
 csg_aux_target_options(csg_test_support)
+csg_precompile_headers(csg_test_support TEST)
 
 # csg_add_test_suite(NAME DIRS dir... [LIBS lib...]): one gtest binary per folder set,
 # each TEST registered with CTest on its own (label = NAME).
@@ -28,6 +29,12 @@ function(csg_add_test_suite name)
   add_executable(csg_test_${name} ${_sources})
   target_link_libraries(csg_test_${name} PRIVATE csg_test_support GTest::gtest_main ${ARG_LIBS})
   csg_aux_target_options(csg_test_${name})
+  # The suites that also use cpp-httplib compile with its definitions, so they need their own header.
+  if(name MATCHES "^(functional|llm)$")
+    csg_precompile_headers(csg_test_${name} TEST)
+  else()
+    csg_precompile_headers(csg_test_${name} REUSE csg_test_support)
+  endif()
   gtest_discover_tests(csg_test_${name} PROPERTIES LABELS "${name};${ARG_LABELS}" DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -211,7 +211,7 @@ TEST(Reliability, AFifoInAnInputFolderIsSkippedNotWaitedFor) {
 // ---- 4: out of memory fails one input, the batch goes on ---------------------------------------
 
 TEST(Reliability, AnInputThatRunsOutOfMemoryFailsAloneWithTheLimitsCode) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(CSG_SANITIZED)
   GTEST_SKIP() << "a sanitizer maps terabytes of shadow memory at start, which ulimit -v forbids; "
                   "the Release build runs this test";
 #endif

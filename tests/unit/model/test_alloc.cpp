@@ -36,7 +36,7 @@ void* operator new(std::size_t n) {
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && !defined(CSG_NO_MALLOC_HOOK)
+#if defined(__GLIBC__) && !defined(CSG_SANITIZED) && !defined(CSG_NO_MALLOC_HOOK)
 #define CSG_COUNT_MALLOC 1
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* malloc(std::size_t n) {
