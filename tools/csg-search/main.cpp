@@ -17,6 +17,7 @@
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/search/episodes.hpp"
 #include "csg/search/policies.hpp"
+#include "csg/search/run.hpp"
 #if __has_include("csg/pipeline/statistical.hpp")
 #include "csg/pipeline/statistical.hpp"
 #define CSG_SEARCH_HAVE_STATISTICAL 1
@@ -176,59 +177,42 @@ int main(int argc, char** argv) {
       const std::vector<Scene> scenes = tools::load_scenes(*loader, files[i], common.fail_fast);
       std::ostringstream lines;
       SceneOutput& so = outputs[i];
+      // Policies in the given order; the scorers are shared, read-only, by every worker.
+      std::vector<PolicySpec> specs;
+      for (const std::string& pname : policies)
+        specs.push_back({pname, pname == "csg-os" ? csg_scorer.get()
+                                : pname == "csg-os-nocs" ? nocs_scorer.get()
+                                : pname == "statistical" ? stat_scorer.get() : nullptr});
+      SceneSearchOptions sopt;
+      sopt.per_scene = per_scene;
+      sopt.seed = seed;
+      sopt.max_steps = max_steps;
+      sopt.max_steps_house = max_steps_house;
+      sopt.radius = radius;
+      sopt.miss_probability = miss;
+      sopt.visibility = visibility;
+      sopt.cell_size = cell;
+      sopt.limits = load.limits;
       for (std::size_t si = 0; si < scenes.size(); ++si) {
         const Scene& truth = scenes[si];
-        nav::GridOptions gopt;
-        gopt.cell_size = cell;
-        gopt.limits = load.limits;
-        const nav::OccupancyGrid grid = nav::OccupancyGrid::from_scene(truth, gopt, files[i]);
-        const Visibility vis(truth, grid);
-        EpisodeOptions eo;
-        eo.per_scene = per_scene;
-        const std::vector<Episode> episodes = make_episodes(truth, vis, eo, seed);
-        const bool house = room_type_of(truth) == "house";
-        SensorOptions sensor;
-        sensor.visibility = visibility;
-        sensor.miss_probability = miss;
-        SearchOptions so_opts;
-        so_opts.max_steps = house ? max_steps_house : max_steps;
-        so_opts.sensor = sensor;
-        so_opts.sensor.miss_probability = 0.0;
-        LocalizeOptions lo;
-        lo.grid = gopt;
-        lo.params.radius = radius;
-        lo.params.hyper = house ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{}) : nav::Hyperparameters(nav::Ai2thorPreset{});
-        const Scene known = known_map(truth);
-        for (const Episode& e : episodes) {
-          TargetQuery q;
-          if (kb) {
-            q = category_target(e.target, *kb->resolver);
-          } else {
-            q.category = e.target;
-          }
-          q.request = e.target;
-          for (const std::string& pname : policies) {
-            std::unique_ptr<Policy> policy;
-            if (pname == "frontier") policy = std::make_unique<FrontierPolicy>();
-            else if (pname == "random") policy = std::make_unique<RandomWalkPolicy>(so_opts.motion);
-            else if (pname == "csg-os") policy = std::make_unique<RankingPolicy>(csg_scorer.get(), pname, lo);
-            else if (pname == "csg-os-nocs") policy = std::make_unique<RankingPolicy>(nocs_scorer.get(), pname, lo);
-            else policy = std::make_unique<RankingPolicy>(stat_scorer.get(), pname, lo);
-            Simulator sim(truth, grid, e.start, sensor, so_opts.motion, e.seed);
-            SearchLoop loop(known, grid, so_opts);
-            const SearchResult r = loop.run(sim, sim, *policy, q, mix_seed(e.seed, 2));
-            lines << episode_json(e, pname, r).dump() << '\n';
-            so.rows.push_back(Row{e.room_type, pname, r.success, e.shortest_path, r.path_length});
-            const bool draw_scene = svg_scene.empty() ? (i == 0 && si == 0) : truth.id == svg_scene;
-            if (!svg_path.empty() && draw_scene && e.index == svg_episode && pname == svg_policy)
-              so.svg = trajectory_svg(truth, grid, e, pname, r);
-          }
+        const bool draw_scene = svg_scene.empty() ? (i == 0 && si == 0) : truth.id == svg_scene;
+        const std::vector<EpisodeRun> runs = run_scene_episodes(
+            truth, specs, sopt, kb ? kb->resolver.get() : nullptr, files[i],
+            [&](const EpisodeRun& run, const nav::OccupancyGrid& grid) {
+              if (!svg_path.empty() && draw_scene && run.episode.index == svg_episode && run.policy == svg_policy)
+                so.svg = trajectory_svg(truth, grid, run.episode, run.policy, run.result);
+            });
+        const std::size_t episodes = runs.size() / specs.size();
+        for (const EpisodeRun& run : runs) {
+          lines << episode_json(run.episode, run.policy, run.result).dump() << '\n';
+          so.rows.push_back(Row{run.episode.room_type, run.policy, run.result.success, run.episode.shortest_path,
+                                run.result.path_length});
         }
-        so.episodes += episodes.size();
+        so.episodes += episodes;
         if (!quiet) {
           const std::lock_guard<std::mutex> lock(err_mutex);
           std::cerr << "csg-search: [" << done.load() + 1 << "/" << files.size() << "] " << tools::printable(truth.id) << ": "
-                    << episodes.size() << " episodes x " << policies.size() << " policies\n";
+                    << episodes << " episodes x " << policies.size() << " policies\n";
         }
       }
       ++done;
