@@ -1,0 +1,80 @@
+"""The Python localizer gives the numbers csg-localize prints for the same scene and target."""
+import json
+
+import numpy as np
+import pytest
+
+import csg
+from conftest import APARTMENT, tool
+
+REQUESTS = [
+    ("mug", []),
+    ("the remote I left in the living room", []),
+    ("towel", ["--robot", "1.0,1.5", "--top", "0"]),
+    ("mug", ["--preset", "real_world", "--radius", "0.5", "--room-hint-factor", "1"]),
+]
+
+
+def python_options(args):
+    opts = {}
+    it = iter(args)
+    for a in it:
+        v = next(it)
+        if a == "--robot":
+            opts["robot"] = tuple(float(x) for x in v.split(","))
+        elif a == "--top":
+            opts["top"] = int(v)
+        elif a == "--preset":
+            opts["preset"] = v
+        elif a == "--radius":
+            opts["radius"] = float(v)
+        elif a == "--room-hint-factor":
+            opts["room_hint_factor"] = float(v)
+    return opts
+
+
+@pytest.mark.parametrize("target,args", REQUESTS)
+def test_same_document_as_csg_localize(localizer, target, args):
+    p = tool("csg-localize", APARTMENT, "-t", target, "-q", *args)
+    expected = json.loads(p.stdout)
+    scene = csg.load_scene(APARTMENT)
+    r = localizer.localize(scene, target, **python_options(args))
+    # The same text (csg-localize prints one document with indent 2) and so the same numbers.
+    assert r.to_json(2) + "\n" == p.stdout
+    assert r.as_dict() == expected
+    assert r.goal == expected["goal"]
+    assert [i["id"] for i in r.items] == [i["id"] for i in expected["items"]]
+
+
+def test_numpy_views_agree_with_the_document(localizer):
+    scene = csg.load_scene(APARTMENT)
+    r = localizer.localize(scene, "mug", top=0)
+    lk = r.likelihoods
+    assert isinstance(lk, np.ndarray) and lk.shape == (len(r.node_ids),)
+    assert r.node_ids == csg.build_graph(scene).node_ids
+    for item in r.items:  # every item, top=0
+        assert lk[r.node_ids.index(item["id"])] == pytest.approx(item["likelihood"], rel=0, abs=0)
+    # Items are sorted by likelihood; the array is in node order.
+    assert [i["likelihood"] for i in r.items] == sorted(lk.tolist(), reverse=True)
+    m = r.likelihood_map
+    assert m.ndim == 2 and m.min() >= 0.0 and m.max() > 0.0
+    # The goal's square carries likelihood: its weight W is the map summed over the square (Eq. 6).
+    g = r.regions[0]
+    assert g["weight"] > 0.0
+
+
+def test_scorer_scores_match_the_localization(localizer):
+    scene = csg.load_scene(APARTMENT)
+    g = csg.build_graph(scene)
+    raw = localizer.scorer.score(scene, g, localizer.resolve("mug"))
+    r = localizer.localize(scene, "mug", room_hint_factor=1.0)  # no hint: likelihood = Eq. 2 score
+    assert np.array_equal(raw, r.likelihoods)
+    assert localizer.resolve("the remote I left in the living room").room_hints == ["living_room"]
+
+
+def test_unknown_target_is_an_error(localizer):
+    with pytest.raises(csg.Error):
+        localizer.localize(csg.load_scene(APARTMENT), "xqzzyv")
+    with pytest.raises(csg.Error) as e:
+        localizer.localize(csg.load_scene(APARTMENT), "mug", preset="mars")
+    assert e.value.code == 2
