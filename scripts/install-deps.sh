@@ -7,12 +7,15 @@ set -euo pipefail
 
 # wordnet-base: the WordNet 3.0 database files (/usr/share/wordnet), read by libcsg's own reader to
 # resolve names the knowledge base lacks; optional at run time (docs/knowledge-format.md, "Resolution").
+# pybind11-dev + python3-dev + python3-numpy: the Python module csg (docs/python.md).
 packages=(build-essential cmake pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-          zlib1g-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev libcpp-httplib-dev wordnet-base)
+          zlib1g-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev libcpp-httplib-dev wordnet-base
+          pybind11-dev python3-dev python3-numpy)
 if [[ "${1:-}" == "--test" ]]; then
   # python3-torch: the independent PyTorch reference of the model; clang-14 + libclang-rt-14-dev:
-  # libFuzzer harnesses and sanitizer runtimes.
-  packages+=(python3 python3-numpy python3-torch clang-14 libclang-rt-14-dev)
+  # libFuzzer harnesses and sanitizer runtimes; python3-pytest + python3-distributed: the Python
+  # module's tests and its Dask scale-out test.
+  packages+=(python3 python3-numpy python3-torch python3-pytest python3-distributed clang-14 libclang-rt-14-dev)
 fi
 if [[ "${1:-}" == "--fuzz" ]]; then
   # scripts/fuzz.sh: clang-14 and its libFuzzer / sanitizer runtimes.
