@@ -6,6 +6,7 @@
 
 #include "common/batch.hpp"
 #include "common/scenes.hpp"
+#include "common/shard.hpp"
 #include "common/tool.hpp"
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
@@ -76,6 +77,8 @@ int main(int argc, char** argv) {
   app.add_flag("--no-nearest", no_nearest, "disable Eq. 1's nearest-item fallback (clause 3)");
   app.add_option("--summary", summary, "summary format: text, json or none")->check(CLI::IsMember({"text", "json", "none"}));
   tools::add_scene_options(app, scene_opts);
+  tools::Shard shard;
+  tools::add_shard_option(app, shard);
 
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     if (!io::parse_input_format(format, load.format)) throw Error(ErrorCode::usage, "", "--format", "unknown format '" + format + "'");
@@ -114,6 +117,7 @@ int main(int argc, char** argv) {
       std::size_t scene_no = 0;
       tools::for_each_scene(*loader, files[i], common.fail_fast, [&](const Scene& s, const io::SceneInfo& info) {
         const std::size_t seq = scene_no++;
+        if (!shard.keeps(i, seq)) return;  // another --shard's scene
         // A graph without nodes leaves the localizer nothing to rank: refuse it by name.
         if (s.count(Role::stationary) == 0)
           throw Error(ErrorCode::invalid, files[i], "objects",

@@ -7,6 +7,7 @@
 
 #include "common/batch.hpp"
 #include "common/scenes.hpp"
+#include "common/shard.hpp"
 #include "common/data_path.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
@@ -112,6 +113,8 @@ int main(int argc, char** argv) {
   app.add_option("--asset-db", load.asset_db, "ProcTHOR asset-database.json");
   tools::SceneOptions scene_opts;
   tools::add_scene_options(app, scene_opts);
+  tools::Shard shard;
+  tools::add_shard_option(app, shard);
   app.add_flag("--llm", llm, "resolve free-form targets with the LLM configured by CSG_LLM_* (docs/llm.md)");
   app.add_option("--llm-config", llm_config, "LLM config JSON (docs/llm.md); implies --llm");
   app.add_flag("-q,--quiet", quiet, "no text summary on stderr");
@@ -175,7 +178,9 @@ int main(int argc, char** argv) {
       thread_local std::unique_ptr<llm::ChatClient> client;
       if (llm_cfg && !client) client = std::make_unique<llm::ChatClient>(*llm_cfg);
       std::ostringstream os, summary;
+      std::size_t scene_no = 0;
       tools::for_each_scene(*loader, jobs[i].input, common.fail_fast, [&](const Scene& scene, const io::SceneInfo&) {
+        if (!shard.keeps(i, scene_no++)) return;  // another --shard's scene
         LocalizeOptions o = lopt;
         if (preset == "auto")
           o.params.hyper = scene.rooms.size() > 1 ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{})

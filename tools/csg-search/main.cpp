@@ -9,6 +9,7 @@
 
 #include "common/batch.hpp"
 #include "common/scenes.hpp"
+#include "common/shard.hpp"
 #include "common/data_path.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
@@ -47,7 +48,7 @@ std::vector<std::string> split_list(const std::string& s) {
 struct Row {
   std::string room_type, policy;
   bool success = false;
-  double shortest = 0.0, path = 0.0;
+  double spl = 0.0;  ///< the episode's SPL term S·ℓ/max(p, ℓ)
 };
 
 struct SceneOutput {
@@ -62,6 +63,80 @@ std::string pct(double v) {
   s.precision(1);
   s << 100.0 * v;
   return s.str();
+}
+
+/// The Markdown table of SR / SPL (%) per room type (paper order, then others, then all) × policy.
+std::string summary_table(const std::vector<std::string>& policies, const std::vector<Row>& rows) {
+  struct Cell {
+    std::size_t episodes = 0, successes = 0;
+    double spl = 0.0;
+  };
+  std::map<std::pair<std::string, std::string>, Cell> cells;
+  std::vector<std::string> room_types;
+  for (const Row& row : rows) {
+    for (const std::string& t : {row.room_type, std::string("all")}) {
+      Cell& c = cells[{t, row.policy}];
+      ++c.episodes;
+      c.successes += row.success ? 1 : 0;
+      c.spl += row.spl;
+    }
+    if (std::find(room_types.begin(), room_types.end(), row.room_type) == room_types.end())
+      room_types.push_back(row.room_type);
+  }
+  std::vector<std::string> order;
+  for (const char* t : {"kitchen", "living_room", "bedroom", "bathroom", "house"})
+    if (std::find(room_types.begin(), room_types.end(), t) != room_types.end()) order.push_back(t);
+  for (const std::string& t : room_types)
+    if (std::find(order.begin(), order.end(), t) == order.end()) order.push_back(t);
+  if (!order.empty()) order.push_back("all");
+
+  std::ostringstream md;
+  md << "| room type | episodes |";
+  for (const std::string& p : policies) md << ' ' << p << " SR % | " << p << " SPL % |";
+  md << "\n|---|---:|";
+  for (std::size_t k = 0; k < policies.size(); ++k) md << "---:|---:|";
+  md << '\n';
+  auto ratio = [](double v, std::size_t n) { return n == 0 ? 0.0 : v / static_cast<double>(n); };
+  for (const std::string& t : order) {
+    md << "| " << t << " | " << cells[{t, policies.front()}].episodes << " |";
+    for (const std::string& p : policies) {
+      const Cell& c = cells[{t, p}];
+      md << ' ' << pct(ratio(static_cast<double>(c.successes), c.episodes)) << " | " << pct(ratio(c.spl, c.episodes)) << " |";
+    }
+    md << '\n';
+  }
+  return md.str();
+}
+
+/// --summarize: the rows of episode files that csg-search --out wrote (shards of one run), in
+/// file order; policies in order of first appearance. Error(parse) names the file:line and field.
+std::vector<Row> read_episode_rows(const std::vector<std::string>& files, std::vector<std::string>& policies,
+                                   const Limits& limits) {
+  std::vector<Row> rows;
+  for (const std::string& f : files) {
+    std::istringstream in(io::read_file(f, limits));
+    std::string line;
+    for (std::size_t n = 1; std::getline(in, line); ++n) {
+      if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      const std::string at = f + ":" + std::to_string(n);
+      const nlohmann::json j = io::parse_json(line, at, limits);
+      auto need = [&](const char* key, bool ok) {
+        if (!j.is_object() || !j.contains(key) || !ok)
+          throw Error(ErrorCode::parse, at, key, "not an episode line of csg-search --out (missing or mistyped field)");
+      };
+      need("room_type", j.is_object() && j.contains("room_type") && j["room_type"].is_string());
+      need("policy", j.contains("policy") && j["policy"].is_string());
+      need("success", j.contains("success") && j["success"].is_boolean());
+      need("spl", j.contains("spl") && j["spl"].is_number());
+      Row r{j["room_type"].get<std::string>(), j["policy"].get<std::string>(), j["success"].get<bool>(),
+            j["spl"].get<double>()};
+      if (!(r.spl >= 0.0 && r.spl <= 1.0)) throw Error(ErrorCode::invalid, at, "spl", "must be in [0, 1]");
+      if (std::find(policies.begin(), policies.end(), r.policy) == policies.end()) policies.push_back(r.policy);
+      rows.push_back(std::move(r));
+    }
+  }
+  if (rows.empty()) throw Error(ErrorCode::invalid, files.front(), "", "no episode lines to summarize");
+  return rows;
 }
 
 }  // namespace
@@ -83,12 +158,18 @@ int main(int argc, char** argv) {
   io::LoadOptions load;
   bool quiet = false;
 
-  app.add_option("inputs", inputs, "scenes: files or folders (anything csg-build reads)")->required();
+  app.add_option("inputs", inputs, "scenes: files or folders (anything csg-build reads)");
+  std::vector<std::string> summarize;
+  app.add_option("--summarize", summarize,
+                 "print the table of episode files written by --out (e.g. the --shard runs of one search) and exit")
+      ->excludes("inputs");
   app.add_option("--format", format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
       ->capture_default_str();
   app.add_option("--asset-db", load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
   tools::SceneOptions scene_opts;
   tools::add_scene_options(app, scene_opts);
+  tools::Shard shard;
+  tools::add_shard_option(app, shard);
   app.add_option("--policies", policies_arg, "comma-separated: csg-os, csg-os-nocs, statistical, frontier, random")
       ->capture_default_str();
   app.add_option("--model", model_path, "CSG-TL weights for csg-os");
@@ -116,6 +197,15 @@ int main(int argc, char** argv) {
 
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     if (!io::parse_input_format(format, load.format)) throw Error(ErrorCode::usage, "", "--format", "unknown format '" + format + "'");
+    if (!summarize.empty()) {
+      std::vector<std::string> found;
+      const std::vector<Row> rows = read_episode_rows(summarize, found, load.limits);
+      const std::string md = summary_table(found, rows);
+      std::cout << md;
+      if (!summary_path.empty()) io::write_file_atomic(summary_path, md);
+      return 0;
+    }
+    if (inputs.empty()) throw Error(ErrorCode::usage, "", "inputs", "no scene input given (or --summarize FILES)");
     tools::apply_scene_options(scene_opts, load);
     const std::vector<std::string> policies = split_list(policies_arg);
     if (policies.empty()) throw Error(ErrorCode::usage, "", "--policies", "no policy given");
@@ -194,6 +284,7 @@ int main(int argc, char** argv) {
       sopt.cell_size = cell;
       sopt.limits = load.limits;
       for (std::size_t si = 0; si < scenes.size(); ++si) {
+        if (!shard.keeps(i, si)) continue;  // another --shard's scene
         const Scene& truth = scenes[si];
         const bool draw_scene = svg_scene.empty() ? (i == 0 && si == 0) : truth.id == svg_scene;
         const std::vector<EpisodeRun> runs = run_scene_episodes(
@@ -205,8 +296,8 @@ int main(int argc, char** argv) {
         const std::size_t episodes = runs.size() / specs.size();
         for (const EpisodeRun& run : runs) {
           lines << episode_json(run.episode, run.policy, run.result).dump() << '\n';
-          so.rows.push_back(Row{run.episode.room_type, run.policy, run.result.success, run.episode.shortest_path,
-                                run.result.path_length});
+          so.rows.push_back(Row{run.episode.room_type, run.policy, run.result.success,
+                                spl_term(run.result.success, run.episode.shortest_path, run.result.path_length)});
         }
         so.episodes += episodes;
         if (!quiet) {
@@ -222,8 +313,7 @@ int main(int argc, char** argv) {
     std::size_t failed = 0;
     int code = 0;
     std::string jsonl, svg;
-    std::map<std::pair<std::string, std::string>, MetricsAccumulator> cells;
-    std::vector<std::string> room_types;
+    std::vector<Row> rows;
     for (std::size_t i = 0; i < results.size(); ++i) {
       const tools::ItemResult& r = results[i];
       for (const tools::PartFailure& p : r.part_failures) {  // bad houses of a JSON Lines input
@@ -240,42 +330,15 @@ int main(int argc, char** argv) {
       }
       jsonl += r.output;
       if (svg.empty()) svg = outputs[i].svg;
-      for (const Row& row : outputs[i].rows) {
-        cells[{row.room_type, row.policy}].add(row.success, row.shortest, row.path);
-        cells[{"all", row.policy}].add(row.success, row.shortest, row.path);
-        if (std::find(room_types.begin(), room_types.end(), row.room_type) == room_types.end())
-          room_types.push_back(row.room_type);
-      }
+      rows.insert(rows.end(), outputs[i].rows.begin(), outputs[i].rows.end());
     }
-    // Paper order first, then anything else, then all.
-    std::vector<std::string> order;
-    for (const char* t : {"kitchen", "living_room", "bedroom", "bathroom", "house"})
-      if (std::find(room_types.begin(), room_types.end(), t) != room_types.end()) order.push_back(t);
-    for (const std::string& t : room_types)
-      if (std::find(order.begin(), order.end(), t) == order.end()) order.push_back(t);
-    if (!order.empty()) order.push_back("all");
-
-    std::ostringstream md;
-    md << "| room type | episodes |";
-    for (const std::string& p : policies) md << ' ' << p << " SR % | " << p << " SPL % |";
-    md << "\n|---|---:|";
-    for (std::size_t k = 0; k < policies.size(); ++k) md << "---:|---:|";
-    md << '\n';
-    for (const std::string& t : order) {
-      const Metrics first = cells[{t, policies.front()}].result();
-      md << "| " << t << " | " << first.episodes << " |";
-      for (const std::string& p : policies) {
-        const Metrics m = cells[{t, p}].result();
-        md << ' ' << pct(m.sr) << " | " << pct(m.spl) << " |";
-      }
-      md << '\n';
-    }
-    std::cout << md.str();
+    const std::string md = summary_table(policies, rows);
+    std::cout << md;
     // Files are replaced only by a run that produced episodes: a run in which every scene failed
     // (or that --fail-fast stopped) leaves the previous --out / --summary / --svg as they were.
     const bool write_outputs = tools::batch_output_wanted(results, common.fail_fast);
     if (!out_path.empty() && write_outputs) io::write_file_atomic(out_path, jsonl);
-    if (!summary_path.empty() && write_outputs) io::write_file_atomic(summary_path, md.str());
+    if (!summary_path.empty() && write_outputs) io::write_file_atomic(summary_path, md);
     if (!svg_path.empty() && write_outputs) {
       if (svg.empty()) {
         std::cerr << "csg-search: error: --svg: no episode " << svg_episode << " of policy " << svg_policy
