@@ -54,7 +54,7 @@ if(CSG_BUILD_TESTS)
       add_test(NAME python_${_name}
                COMMAND "${Python_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${_t}"
                WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
-      set_tests_properties(python_${_name} PROPERTIES LABELS python SKIP_RETURN_CODE 5
+      set_tests_properties(python_${_name} PROPERTIES LABELS python SKIP_RETURN_CODE 5 TIMEOUT 180
         ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};CSG_TOOLS_DIR=${PROJECT_BINARY_DIR}/tools;CSG_SOURCE_DIR=${PROJECT_SOURCE_DIR};CSG_DATA_DIR=${CSG_DATA_DIR}")
     endforeach()
   endif()
