@@ -64,7 +64,8 @@ def shipped(relative: str) -> str:
         p = Path(d) / relative
         if p.is_file():
             return str(p)
-    raise Error(f"{relative}: shipped data file not found in {share_dirs()}; pass its path or set CSG_SHARE_DIR")
+    problem = f"shipped data file not found in {share_dirs()}; pass its path or set CSG_SHARE_DIR"
+    raise _error(f"{relative}: {problem}", 3, relative, "", problem)
 
 
 def _wordnet_dir(wordnet: str | None) -> str:
@@ -129,7 +130,8 @@ def load_scene(path: str | os.PathLike, **options) -> Scene:
     """The one scene of an input (csg.Error if it has several or none)."""
     scenes = load_scenes(path, **options)
     if len(scenes) != 1:
-        raise Error(f"{os.fspath(path)}: expected one scene, found {len(scenes)}; use load_scenes")
+        problem = f"expected one scene, found {len(scenes)}; use load_scenes"
+        raise _error(f"{os.fspath(path)}: {problem}", 2, os.fspath(path), "", problem)
     return scenes[0]
 
 
@@ -240,10 +242,12 @@ class Localizer:
                  top: int = 5) -> Localization:
         """csg-localize for one (scene, target): the same options and defaults, the same numbers."""
         q = target if isinstance(target, TargetQuery) else self._impl.resolve(target)
-        if not q.known:
-            raise Error(f"'{q.request}' names no known category (no name, alias, WordNet noun or word vector near one)")
+        if not q.known:  # as csg-localize: exit code 5, invalid
+            problem = f"'{q.request}' names no known category (no name, alias, WordNet noun or word vector near one)"
+            raise _error(f"{scene.id}: target: {problem}", 5, scene.id, "target", problem)
         if top < 0:
-            raise Error(f"top: must be 0 (all) or a positive count, got {top}")
+            problem = f"must be 0 (all) or a positive count, got {top}"
+            raise _error(f"top: {problem}", 2, "", "top", problem)
         r = None if robot is None else (float(robot[0]), float(robot[1]))
         return Localization(self._impl._localize(scene, q, r, preset, radius, room_hint_factor, top))
 
@@ -291,7 +295,8 @@ def search_scene(scene: Scene, policies: Mapping[str, Scorer | None] | Sequence[
             elif p == "csg-os" and localizer is not None:
                 named[p] = localizer.scorer
             else:
-                raise Error(f"policies: '{p}' needs a scorer; pass a mapping {{name: scorer}}")
+                problem = f"'{p}' needs a scorer; pass a mapping {{name: scorer}}"
+                raise _error(f"policies: {problem}", 2, "", "policies", problem)
         policies = named
     lines = _csg._search_scene(scene, list(policies.items()), localizer._impl if localizer else None,
                                episodes_per_scene, seed, max_steps, max_steps_house, radius, miss_prob, visibility,

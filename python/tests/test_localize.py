@@ -73,8 +73,11 @@ def test_scorer_scores_match_the_localization(localizer):
 
 
 def test_unknown_target_is_an_error(localizer):
-    with pytest.raises(csg.Error):
+    with pytest.raises(csg.Error) as e:
         localizer.localize(csg.load_scene(APARTMENT), "xqzzyv")
+    # The code csg-localize exits with for the same request.
+    assert e.value.code == tool("csg-localize", APARTMENT, "-t", "xqzzyv", "-q", check=False).returncode == 5
+    assert e.value.field == "target"
     with pytest.raises(csg.Error) as e:
         localizer.localize(csg.load_scene(APARTMENT), "mug", preset="mars")
     assert e.value.code == 2

@@ -27,8 +27,9 @@ def test_policy_mapping_and_errors(localizer):
     scene = csg.load_scene(APARTMENT)
     a = csg.search_scene(scene, {"mine": localizer.scorer, "frontier": None}, episodes_per_scene=1, as_json=True)
     assert [json.loads(s)["policy"] for s in a] == ["mine", "frontier"]
-    with pytest.raises(csg.Error):
+    with pytest.raises(csg.Error) as e:
         csg.search_scene(scene, ["statistical"])
+    assert e.value.code == 2 and e.value.field == "policies"
     with pytest.raises(csg.Error) as e:
         csg.search_scene(scene, ["frontier"], episodes_per_scene=0)
     assert e.value.code == 2
