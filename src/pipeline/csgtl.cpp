@@ -81,6 +81,36 @@ std::vector<double> CsgTlScorer::score(const Scene& scene, const SceneGraph& gra
   return {p.begin(), p.end()};
 }
 
+namespace {
+
+class CsgTlSceneScorer final : public SceneScorer {
+ public:
+  CsgTlSceneScorer(const CsgTlScorer& owner, std::shared_ptr<const Scene> scene, const SceneGraph& graph)
+      : owner_(owner), scene_(std::move(scene)), graph_(graph) {}
+  void score(const TargetQuery& target, std::vector<double>& out) override {
+    out.clear();
+    if (graph_.num_nodes() == 0) return;
+    // The same input and model pass as CsgTlScorer::score(), so the two agree to the bit.
+    const model::GraphInput in = owner_.features().build(*scene_, graph_, target);
+    const auto p = owner_.model().forward(in, ws_);
+    out.assign(p.begin(), p.end());
+  }
+
+ private:
+  const CsgTlScorer& owner_;
+  std::shared_ptr<const Scene> scene_;
+  const SceneGraph& graph_;
+  model::Workspace<float> ws_;
+};
+
+}  // namespace
+
+std::unique_ptr<SceneScorer> CsgTlScorer::prepare(std::shared_ptr<const Scene> scene, const SceneGraph& graph) const {
+  if (!scene) throw Error(ErrorCode::usage, "", "scene", "no scene to prepare");
+  check_work(*scene, graph);
+  return std::make_unique<CsgTlSceneScorer>(*this, std::move(scene), graph);
+}
+
 std::vector<std::vector<double>> CsgTlScorer::score_many(const Scene& scene, const SceneGraph& graph,
                                                          const std::vector<TargetQuery>& targets) const {
   if (!model_.model.config().scene_cacheable() || targets.size() < 2 || graph.num_nodes() == 0)

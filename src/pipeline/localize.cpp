@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
-#include <stdexcept>
 
 #include "csg/error.hpp"
 
@@ -12,9 +11,19 @@ namespace csg {
 
 PreparedScene PreparedScene::make(const Scene& scene, const LocalizeOptions& opts, const Limits& limits) {
   PreparedScene p;
-  p.scene = &scene;
+  p.scene = std::make_shared<const Scene>(scene);
   p.graph = build_graph(scene, opts.edges, limits);
   p.grid = nav::OccupancyGrid::from_scene(scene, opts.grid, scene.id);
+  return p;
+}
+
+PreparedScene PreparedScene::make(std::shared_ptr<const Scene> scene, nav::OccupancyGrid grid,
+                                  const LocalizeOptions& opts, const Limits& limits) {
+  if (!scene) throw Error(ErrorCode::usage, "", "scene", "no scene to prepare");
+  PreparedScene p;
+  p.graph = build_graph(*scene, opts.edges, limits);
+  p.grid = std::move(grid);
+  p.scene = std::move(scene);
   return p;
 }
 
@@ -60,14 +69,23 @@ void check_robot_in_map(const nav::OccupancyGrid& grid, const Vec2& robot, const
 LocalizeResult localize(const PreparedScene& ps, const ItemScorer& scorer, const TargetQuery& target,
                         const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
   if (!ps.scene) throw Error(ErrorCode::usage, "", "scene", "PreparedScene without a scene");
+  const std::vector<double> p = scorer.score(*ps.scene, ps.graph, target);
+  if (p.size() != ps.graph.num_nodes())
+    throw Error(ErrorCode::invalid, ps.scene->id, "scores",
+                "scorer '" + scorer.name() + "' returned " + std::to_string(p.size()) + " scores for " +
+                    std::to_string(ps.graph.num_nodes()) + " items");
+  return localize_scored(ps, p, target, robot, opts);
+}
+
+LocalizeResult localize_scored(const PreparedScene& ps, std::span<const double> p, const TargetQuery& target,
+                               const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
+  if (!ps.scene) throw Error(ErrorCode::usage, "", "scene", "PreparedScene without a scene");
   const Scene& scene = *ps.scene;
+  if (p.size() != ps.graph.num_nodes())
+    throw Error(ErrorCode::invalid, scene.id, "scores",
+                std::to_string(p.size()) + " likelihoods for " + std::to_string(ps.graph.num_nodes()) + " items");
   LocalizeResult r;
   r.target = target;
-  const std::vector<double> p = scorer.score(scene, ps.graph, target);
-  if (p.size() != ps.graph.num_nodes())
-    throw std::logic_error(scene.id + ": scorer '" + scorer.name() + "' returned " +
-                                                             std::to_string(p.size()) + " scores for " +
-                                                             std::to_string(ps.graph.num_nodes()) + " items");
   // Room hints: a user who says where the object was expects the search to start there.
   std::vector<double> factor(p.size(), 1.0);
   if (!target.room_hints.empty() && opts.room_hint_factor != 1.0) {

@@ -48,6 +48,8 @@ class CsgTlScorer final : public ItemScorer {
   std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const override;
   std::vector<std::vector<double>> score_many(const Scene& scene, const SceneGraph& graph,
                                               const std::vector<TargetQuery>& targets) const override;
+  /// Keeps one model workspace for the scene, so that scoring allocates only the features.
+  std::unique_ptr<SceneScorer> prepare(std::shared_ptr<const Scene> scene, const SceneGraph& graph) const override;
 
   const model::Model& model() const noexcept { return model_.model; }
   const FeatureBuilder& features() const noexcept { return *features_; }

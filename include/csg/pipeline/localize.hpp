@@ -2,9 +2,11 @@
 /// @file pipeline/localize.hpp
 /// One CSG-TL → CSG-OS localization (paper Sec. IV-B): score the scene's items for a target,
 /// turn the scores into the likelihood map and ranked regions (Eq. 5–7), pick the next goal.
-/// csg-localize and the search loop call this.
+/// csg::Localizer (csg/localizer.hpp) runs these steps with per-scene caches for a robot.
 
+#include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,12 +33,17 @@ struct LocalizeOptions {
   double room_hint_factor = 0.25;
 };
 
-/// A scene prepared once for many localizations: its graph and occupancy grid.
+/// A scene prepared once for many localizations: the scene (shared, so that the prepared scene
+/// never outlives it), its Eq. 1 graph and its occupancy grid.
 struct PreparedScene {
-  const Scene* scene = nullptr;
+  std::shared_ptr<const Scene> scene;
   SceneGraph graph;
   nav::OccupancyGrid grid;
+  /// Copies `scene`; builds the graph with `opts.edges` and the grid with `opts.grid`.
   static PreparedScene make(const Scene& scene, const LocalizeOptions& opts, const Limits& limits = {});
+  /// Shares `scene`; the grid is given (a robot's own map, the search loop's grid).
+  static PreparedScene make(std::shared_ptr<const Scene> scene, nav::OccupancyGrid grid, const LocalizeOptions& opts,
+                            const Limits& limits = {});
 };
 
 /// One item's score.
@@ -58,8 +65,17 @@ struct LocalizeResult {
 };
 
 /// Localizes `target` in a prepared scene. `robot` overrides the scene's robot pose.
+/// Scores the items with `scorer`, then localize_scored(). csg::Localizer (csg/localizer.hpp) is
+/// the cached form of this for a robot.
 LocalizeResult localize(const PreparedScene& scene, const ItemScorer& scorer, const TargetQuery& target,
                         const std::optional<Vec2>& robot, const LocalizeOptions& opts);
+
+/// The part of localize() after scoring: `likelihoods` (p_i of Eq. 2 per graph node, in node
+/// order) times the room-hint factor, ranked, then the Eq. 5 map, Eq. 6 regions and Eq. 7 goal
+/// (nav::localize_regions; docs/method.md). Error(invalid) if there is not one value per node.
+LocalizeResult localize_scored(const PreparedScene& scene, std::span<const double> likelihoods,
+                               const TargetQuery& target, const std::optional<Vec2>& robot,
+                               const LocalizeOptions& opts);
 
 /// The JSON document csg-localize prints for one result (docs/localize-format.md).
 nlohmann::ordered_json to_json(const LocalizeResult& r, const PreparedScene& scene, const LocalizeOptions& opts);

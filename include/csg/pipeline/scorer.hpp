@@ -14,6 +14,17 @@
 
 namespace csg {
 
+/// One scene's scores for any number of targets (ItemScorer::prepare()): the scorer's per-scene
+/// work and scratch memory (model workspaces) are kept between calls. Not thread-safe: one per
+/// thread, like csg::Localizer, which holds one.
+class SceneScorer {
+ public:
+  virtual ~SceneScorer() = default;
+  /// p_i in [0, 1] for every node of the prepared graph, in node order, written into `out`
+  /// (resized to the node count; equal to ItemScorer::score() on the same scene and target).
+  virtual void score(const TargetQuery& target, std::vector<double>& out) = 0;
+};
+
 /// Scores how likely a target is linked to (on or near) each stationary item of a scene.
 ///
 /// Implementations are immutable after construction and thread-safe: score() may be called
@@ -30,6 +41,10 @@ class ItemScorer {
   /// can share per-scene work (CSG-TL with TargetFlow::into_target) override it.
   virtual std::vector<std::vector<double>> score_many(const Scene& scene, const SceneGraph& graph,
                                                       const std::vector<TargetQuery>& targets) const;
+  /// A SceneScorer for `scene` and its graph; `graph` must outlive it, and may only change by
+  /// building a new SceneScorer. The default calls score() per target; CSG-TL reuses its model
+  /// workspace.
+  virtual std::unique_ptr<SceneScorer> prepare(std::shared_ptr<const Scene> scene, const SceneGraph& graph) const;
 };
 
 }  // namespace csg

@@ -1,14 +1,17 @@
 // The hot path allocates nothing after warm-up: a counting global operator new (and, on glibc
-// without sanitizers, a counting malloc, because Eigen's GEMM blocking buffers use malloc).
+// without sanitizers, a counting malloc, because Eigen's GEMM blocking buffers use malloc). Covers
+// the model's forward passes and csg::Localizer's likelihoods on a prepared scene.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <new>
 #include <string>
 
+#include "csg/localizer.hpp"
 #include "csg/model/model.hpp"
 #include "csg/model/weights_file.hpp"
 
@@ -109,3 +112,43 @@ TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
 }
 
 }  // namespace
+
+// A robot's repeated localizations of one target on a prepared scene: the link likelihoods come
+// from the Localizer's cache, so after the first call the model side allocates nothing.
+TEST(ModelAlloc, LocalizerLikelihoodsDoNotAllocateAfterWarmUp) {
+  const std::string share = std::string(CSG_SOURCE_DIR) + "/data";
+  if (!std::filesystem::exists(share + "/models/csg-tl.csgm")) GTEST_SKIP() << "no shipped model";
+  csg::LocalizerFiles files = csg::LocalizerFiles::in_share(share);
+  files.wordnet.clear();
+  csg::Localizer loc = csg::Localizer::load(files);
+  csg::Scene s;
+  s.id = "alloc";
+  s.rooms.push_back({"room", "kitchen", {{0, 0}, {4, 0}, {4, 3}, {0, 3}}});
+  auto add = [&](const char* id, const char* cat, double x, double y) {
+    csg::Object o;
+    o.id = id;
+    o.category = cat;
+    o.role = csg::Role::stationary;
+    o.box = csg::Box{csg::Vec3(x, y, 0.45), csg::Vec3(0.6, 0.6, 0.9)};
+    o.position = o.box.center;
+    s.objects.push_back(o);
+  };
+  add("counter", "CounterTop", 0.5, 1.5);
+  add("sofa", "Sofa", 3.5, 1.5);
+  add("table", "DiningTable", 2.0, 0.6);
+  s.reindex();
+  loc.prepare(s);
+  const csg::TargetQuery mug = loc.resolve("mug"), remote = loc.resolve("remote control");
+  const double warm = loc.likelihoods(mug)[0] + loc.likelihoods(remote)[0];  // warm-up: one model pass each
+  ASSERT_EQ(loc.scorer_calls(), 2u);
+  g_allocs = 0;
+  g_counting = true;
+  double sink = warm;
+  for (int rep = 0; rep < 3; ++rep) {
+    sink += loc.likelihoods(mug)[1];
+    sink += loc.likelihoods(remote)[2];
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocs.load(), 0) << "sink " << sink;
+  EXPECT_EQ(loc.scorer_calls(), 2u);
+}

@@ -1,0 +1,160 @@
+#include "csg/localizer.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "csg/edge_rule.hpp"
+#include "csg/error.hpp"
+#include "csg/pipeline/csgtl.hpp"
+#include "csg/pipeline/target.hpp"
+#include "csg/text/wordnet.hpp"
+
+namespace csg {
+
+struct Localizer::Cached {
+  TargetQuery target;
+  std::vector<double> p;
+};
+
+namespace {
+
+// Every field a scorer may read: two queries equal here get the same likelihoods.
+bool same_query(const TargetQuery& a, const TargetQuery& b) noexcept {
+  return a.category == b.category && a.request == b.request && a.location == b.location && a.usage == b.usage &&
+         a.room_hints == b.room_hints && a.matched_by == b.matched_by && a.confidence == b.confidence &&
+         a.low_confidence == b.low_confidence && a.matched == b.matched && a.sense == b.sense && a.known == b.known;
+}
+
+}  // namespace
+
+LocalizerFiles LocalizerFiles::in_share(const std::string& share_dir) {
+  LocalizerFiles f;
+  const std::string d = share_dir.empty() ? std::string(".") : share_dir;
+  f.model = d + "/models/csg-tl.csgm";
+  f.vectors = d + "/vectors/glove-wink-100d-q8.csgv";
+  f.knowledge = {d + "/knowledge/categories.json", d + "/knowledge/pairs.json"};
+  std::error_code ec;
+  for (const std::string* p : {&f.model, &f.vectors, &f.knowledge[0], &f.knowledge[1]})
+    if (!std::filesystem::is_regular_file(*p, ec))
+      throw Error(ErrorCode::io, *p, "", "not found in the share folder '" + d + "' (is libcsg's data installed there?)");
+  f.wordnet = text::locate_wordnet({}, {d}).value_or("");
+  return f;
+}
+
+Localizer::Localizer(std::shared_ptr<const ItemScorer> scorer, std::shared_ptr<const Knowledge> knowledge,
+                     LocalizeOptions options, Limits limits)
+    : scorer_(std::move(scorer)), knowledge_(std::move(knowledge)), opts_(std::move(options)), limits_(limits) {
+  if (!scorer_) throw Error(ErrorCode::usage, "", "scorer", "a Localizer needs a scorer");
+}
+
+Localizer::~Localizer() = default;
+Localizer::Localizer(Localizer&&) noexcept = default;
+Localizer& Localizer::operator=(Localizer&&) noexcept = default;
+
+Localizer Localizer::load(const LocalizerFiles& files, const Limits& limits) {
+  std::shared_ptr<const Knowledge> kn = Knowledge::load(files.vectors, files.knowledge, limits, files.wordnet);
+  std::shared_ptr<const ItemScorer> scorer = CsgTlScorer::load(kn, files.model, files.model_name, limits);
+  return Localizer(std::move(scorer), std::move(kn), LocalizeOptions{}, limits);
+}
+
+Localizer Localizer::load(const std::string& share_dir, const Limits& limits) {
+  return load(LocalizerFiles::in_share(share_dir), limits);
+}
+
+Localizer Localizer::fork() const { return Localizer(scorer_, knowledge_, opts_, limits_); }
+
+void Localizer::prepare(Scene scene) {
+  nav::OccupancyGrid grid = nav::OccupancyGrid::from_scene(scene, opts_.grid, scene.id);
+  prepare(std::move(scene), std::move(grid));
+}
+
+void Localizer::prepare(Scene scene, nav::OccupancyGrid grid) {
+  session_.reset();
+  prepared_.reset();
+  scene_ = std::make_shared<Scene>(std::move(scene));
+  scene_->reindex();
+  prepared_ = std::make_unique<PreparedScene>(PreparedScene::make(scene_, std::move(grid), opts_, limits_));
+  checked_ids_.clear();
+  mark_checked();
+  cache_.clear();
+  session_ = scorer_->prepare(scene_, prepared_->graph);
+  ++version_;
+}
+
+void Localizer::rebuild_graph() {
+  session_.reset();
+  prepared_->graph = build_graph(*scene_, opts_.edges, limits_);
+  mark_checked();
+  cache_.clear();
+  session_ = scorer_->prepare(scene_, prepared_->graph);
+  ++version_;
+}
+
+// Node order may change when the graph is rebuilt: the checked items are kept by id.
+void Localizer::mark_checked() {
+  const auto& nodes = prepared_->graph.nodes();
+  checked_.assign(nodes.size(), 0);
+  for (std::size_t i = 0; i < nodes.size(); ++i)
+    if (std::find(checked_ids_.begin(), checked_ids_.end(), nodes[i].id) != checked_ids_.end()) checked_[i] = 1;
+}
+
+const PreparedScene& Localizer::scene() const {
+  if (!prepared_) throw Error(ErrorCode::usage, "", "scene", "Localizer::prepare() was not called");
+  return *prepared_;
+}
+
+TargetQuery Localizer::resolve(std::string_view request) const {
+  if (!knowledge_ || !knowledge_->resolver)
+    throw Error(ErrorCode::usage, "", "knowledge", "this Localizer has no knowledge base to resolve requests with");
+  return resolve_target(request, *knowledge_->resolver);
+}
+
+const Localizer::Cached& Localizer::score_cached(const TargetQuery& target) {
+  scene();  // throws before prepare()
+  for (const auto& c : cache_)
+    if (same_query(c->target, target)) return *c;
+  auto c = std::make_unique<Cached>();
+  c->target = target;
+  session_->score(target, c->p);
+  ++scorer_calls_;
+  if (c->p.size() != prepared_->graph.num_nodes())
+    throw Error(ErrorCode::invalid, scene_->id, "scores",
+                "scorer '" + scorer_->name() + "' returned " + std::to_string(c->p.size()) + " scores for " +
+                    std::to_string(prepared_->graph.num_nodes()) + " items");
+  cache_.push_back(std::move(c));
+  return *cache_.back();
+}
+
+std::span<const double> Localizer::likelihoods(const TargetQuery& target) { return score_cached(target).p; }
+
+LocalizeResult Localizer::localize(const TargetQuery& target, const std::optional<Vec2>& robot) {
+  const Cached& c = score_cached(target);
+  if (std::none_of(checked_.begin(), checked_.end(), [](std::uint8_t f) { return f != 0; }))
+    return localize_scored(*prepared_, c.p, target, robot, opts_);
+  work_.assign(c.p.begin(), c.p.end());
+  for (std::size_t i = 0; i < work_.size(); ++i)
+    if (checked_[i]) work_[i] = 0.0;
+  return localize_scored(*prepared_, work_, target, robot, opts_);
+}
+
+LocalizeResult Localizer::localize(std::string_view request, const std::optional<Vec2>& robot) {
+  return localize(resolve(request), robot);
+}
+
+void Localizer::update(const Observations& seen) {
+  scene();  // throws before prepare()
+  bool graph_changed = false;
+  for (const Object& o : seen.objects) {
+    if (o.id.empty()) throw Error(ErrorCode::invalid, scene_->id, "observations.objects.id", "an observed object needs an id");
+    if (scene_->has_object(o.id)) continue;
+    scene_->objects.push_back(o);
+    scene_->reindex();
+    graph_changed = graph_changed || o.role == Role::stationary;
+  }
+  if (graph_changed) rebuild_graph();
+  for (const std::string& id : seen.checked)
+    if (std::find(checked_ids_.begin(), checked_ids_.end(), id) == checked_ids_.end()) checked_ids_.push_back(id);
+  if (!seen.checked.empty()) mark_checked();
+}
+
+}  // namespace csg
