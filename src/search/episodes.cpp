@@ -157,7 +157,7 @@ nlohmann::ordered_json episode_json(const Episode& e, const std::string& policy,
   j["shortest_path_length"] = std::round(e.shortest_path * 1e4) / 1e4;
   j["spl"] = std::round(spl_term(r.success, e.shortest_path, r.path_length) * 1e6) / 1e6;
   j["start"] = {{"cell", {e.start.cell.x, e.start.cell.y}}, {"heading_deg", e.start.heading * 45}};
-  j["end"] = r.end;
+  j["end"] = to_string(r.end);
   if (!r.found_id.empty()) j["found"] = r.found_id;
   return j;
 }
@@ -205,7 +205,7 @@ std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, c
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(W) << "\" height=\"" << fmt(H) << "\">\n";
   s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   s << "<text x=\"" << margin << "\" y=\"16\" font-family=\"sans-serif\" font-size=\"13\">"
-    << xml_escape(e.scene + " · " + policy + " · target " + e.target + " · " + (r.success ? "success" : r.end))
+    << xml_escape(e.scene + " · " + policy + " · target " + e.target + " · " + (r.success ? "success" : to_string(r.end)))
     << "</text>\n<text x=\"" << margin << "\" y=\"34\" font-family=\"sans-serif\" font-size=\"12\">"
     << xml_escape(std::to_string(r.steps) + " steps, path " + fmt(r.path_length) + " m, shortest " +
                   fmt(e.shortest_path) + " m; green start, blue path, magenta goals, red target")

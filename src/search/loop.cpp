@@ -34,6 +34,17 @@ std::string normalize_category(std::string_view s) {
 
 }  // namespace
 
+const char* to_string(EndReason end) noexcept {
+  switch (end) {
+    case EndReason::none: return "none";
+    case EndReason::success: return "success";
+    case EndReason::step_limit: return "step_limit";
+    case EndReason::policy_stop: return "policy_stop";
+    case EndReason::stuck: return "stuck";
+  }
+  return "?";
+}
+
 bool same_category(std::string_view a, std::string_view b) {
   const std::string na = normalize_category(a);
   return !na.empty() && na == normalize_category(b);
@@ -303,7 +314,7 @@ SearchResult SearchLoop::run(Perception& perception, Motion& motion, Policy& pol
   sync_pose();
   if (opt_.record_trajectory) res.trajectory.push_back(st.pose);
   if (observe()) {
-    res.end = "success";
+    res.end = EndReason::success;
     return res;
   }
   int idle = 0;
@@ -317,7 +328,7 @@ SearchResult SearchLoop::run(Perception& perception, Motion& motion, Policy& pol
       const Decision dec = policy.decide(st);
       ++res.decisions;
       if (dec.kind == Decision::Kind::stop) {
-        res.end = "policy_stop";
+        res.end = EndReason::policy_stop;
         break;
       }
       switch (dec.kind) {
@@ -339,7 +350,7 @@ SearchResult SearchLoop::run(Perception& perception, Motion& motion, Policy& pol
     }
     if (res.steps == before) {
       if (++idle > opt_.max_idle_decisions) {
-        res.end = "stuck";
+        res.end = EndReason::stuck;
         break;
       }
     } else {
@@ -347,9 +358,9 @@ SearchResult SearchLoop::run(Perception& perception, Motion& motion, Policy& pol
     }
   }
   if (res.success)
-    res.end = "success";
-  else if (res.end.empty())
-    res.end = "step_limit";
+    res.end = EndReason::success;
+  else if (res.end == EndReason::none)
+    res.end = EndReason::step_limit;
   return res;
 }
 

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "csg/edge_rule.hpp"
 #include "csg/nav/planner.hpp"
 
 namespace csg::search {
@@ -82,17 +81,22 @@ std::string RankingPolicy::square_tag(const nav::Region& r) {
 
 Decision RankingPolicy::decide(const SearchState& state) {
   if (!scorer_) return fallback_.decide(state);
-  // The graph has only stationary nodes and the loop appends movable objects at the end of the
-  // known scene, so it is built once; the grid is the loop's own.
-  if (!prepared_ || prepared_scene_ != state.known) {
-    PreparedScene p;
-    p.scene = state.known;
-    p.graph = build_graph(*state.known, opts_.edges);
-    p.grid = *state.grid;
-    prepared_ = std::move(p);
-    prepared_scene_ = state.known;
+  // The loop appends the objects it sees at the end of the known scene: the localizer gets the
+  // new ones, and keeps its likelihoods unless one of them is a graph (stationary) item.
+  if (!localizer_ || prepared_for_ != state.known) {
+    // Non-owning: the caller keeps the scorer alive for the policy's lifetime.
+    localizer_.emplace(std::shared_ptr<const ItemScorer>(std::shared_ptr<const ItemScorer>(), scorer_), nullptr, opts_);
+    localizer_->prepare(*state.known, *state.grid);
+    prepared_for_ = state.known;
+    objects_passed_ = state.known->objects.size();
+  } else if (state.known->objects.size() > objects_passed_) {
+    Observations seen;
+    seen.objects.assign(state.known->objects.begin() + static_cast<std::ptrdiff_t>(objects_passed_),
+                        state.known->objects.end());
+    localizer_->update(seen);
+    objects_passed_ = state.known->objects.size();
   }
-  last_ = localize(*prepared_, *scorer_, *state.target, state.position, opts_);
+  last_ = localizer_->localize(*state.target, state.position);
   const nav::Localization& loc = last_->localization;
 
   std::vector<const nav::Region*> left;

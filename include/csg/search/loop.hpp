@@ -134,12 +134,23 @@ struct SearchOptions {
   bool record_trajectory = true;
 };
 
+/// Why an episode ended.
+enum class EndReason : std::uint8_t {
+  none,         ///< still running (never in a returned result)
+  success,      ///< the target was detected within the success distance
+  step_limit,   ///< SearchOptions::max_steps reached
+  policy_stop,  ///< the policy stopped
+  stuck,        ///< max_idle_decisions step-free decisions in a row
+};
+/// "success", "step_limit", "policy_stop", "stuck" (the spelling of episode_json()); "none".
+const char* to_string(EndReason end) noexcept;
+
 /// One episode's outcome.
 struct SearchResult {
   bool success = false;
   int steps = 0;
   double path_length = 0.0;        ///< metres actually travelled
-  std::string end;                 ///< "success", "step_limit", "policy_stop", "stuck"
+  EndReason end = EndReason::none;
   std::string found_id;            ///< the detected target instance
   std::vector<GridPose> trajectory;  ///< pose after every step (first: the start)
   std::vector<nav::Cell> goals;      ///< navigation goals in order

@@ -3,12 +3,14 @@
 /// The search policies compared in csg-search, all driving the same loop (search/loop.hpp):
 ///  - RankingPolicy: CSG-OS (method.md §5–6). Scores the known scene's items with an ItemScorer
 ///    (CSG-TL → "csg-os", the no-commonsense model → "csg-os-nocs", the statistical prior →
-///    "statistical"), builds the Eq. 5 map and Eq. 6 squares with csg::localize(), drops the
-///    squares already visited (or found unreachable, or within 1 m of a place where the robot
-///    looked around), recomputes Eq. 7 over the rest and goes to
-///    the cheapest one's candidate point, then looks around. Re-localizes at every decision, so
-///    newly seen objects are taken into account. When every square with W_R > 0 has been
-///    visited it falls back to frontier exploration (below).
+///    "statistical") through a csg::Localizer (csg/localizer.hpp), builds the Eq. 5 map and
+///    Eq. 6 squares, drops the squares already visited (or found unreachable, or within 1 m of a
+///    place where the robot looked around), recomputes Eq. 7 over the rest and goes to the
+///    cheapest one's candidate point, then looks around. Re-localizes at every decision from the
+///    robot's new position; the objects the loop adds to the known scene are passed to
+///    Localizer::update(), and the items are scored once per scene state (once per episode
+///    unless a stationary item appears). When every square with W_R > 0 has been visited it falls
+///    back to frontier exploration (below).
 ///  - FrontierPolicy: greedy nearest-frontier exploration: look around at the start, then go to
 ///    the nearest (path length) free, unseen cell next to a seen free cell, skipping cells within
 ///    `revisit_radius` of earlier goals, and look around; stops when no frontier is left.
@@ -19,6 +21,7 @@
 #include <optional>
 #include <string>
 
+#include "csg/localizer.hpp"
 #include "csg/pipeline/localize.hpp"
 #include "csg/pipeline/scorer.hpp"
 #include "csg/search/loop.hpp"
@@ -62,14 +65,17 @@ class RankingPolicy final : public Policy {
   static std::string square_tag(const nav::Region& r);
   /// The last localization (for drawings and tests); nullopt before the first decision.
   const std::optional<LocalizeResult>& last() const noexcept { return last_; }
+  /// The localizer of the episode (null before the first decision).
+  const Localizer* localizer() const noexcept { return localizer_ ? &*localizer_ : nullptr; }
 
  private:
   const ItemScorer* scorer_;
   std::string name_;
   LocalizeOptions opts_;
   double revisit_;
-  const Scene* prepared_scene_ = nullptr;
-  std::optional<PreparedScene> prepared_;
+  const Scene* prepared_for_ = nullptr;    // the loop's known scene the localizer was prepared from
+  std::size_t objects_passed_ = 0;          // its objects the localizer has
+  std::optional<Localizer> localizer_;
   std::optional<LocalizeResult> last_;
   FrontierPolicy fallback_;
 };

@@ -136,7 +136,7 @@ TEST(SearchEpisodes, JsonLineAndSvg) {
   r.success = true;
   r.steps = 12;
   r.path_length = 2.5;
-  r.end = "success";
+  r.end = EndReason::success;
   const auto j = episode_json(e, "csg-os", r);
   EXPECT_EQ(j["policy"], "csg-os");
   EXPECT_EQ(j["steps"], 12);

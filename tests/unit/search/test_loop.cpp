@@ -109,7 +109,7 @@ TEST(SearchLoopTest, SuccessAtTheStartCostsNoStep) {
   EXPECT_TRUE(r.success);
   EXPECT_EQ(r.steps, 0);
   EXPECT_EQ(r.found_id, "a");
-  EXPECT_EQ(r.end, "success");
+  EXPECT_EQ(r.end, EndReason::success);
 }
 
 TEST(SearchLoopTest, ApproachesATargetSeenBeyondTheSuccessDistance) {
@@ -140,7 +140,7 @@ TEST(SearchLoopTest, AddsSeenMovablesToTheKnownScene) {
   const SearchResult r = loop.run(sim, sim, walk, query("Apple"));
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.steps, 3);
-  EXPECT_EQ(r.end, "step_limit");
+  EXPECT_EQ(r.end, EndReason::step_limit);
   EXPECT_TRUE(loop.known().has_object("m"));
   EXPECT_GE(r.objects_added, 1u);
 }
@@ -154,7 +154,7 @@ TEST(SearchLoopTest, TerminatesOnStopStuckAndStepLimit) {
     SearchLoop loop(known_map(truth), g);
     StopPolicy stop;
     const SearchResult r = loop.run(sim, sim, stop, query("Apple"));
-    EXPECT_EQ(r.end, "policy_stop");
+    EXPECT_EQ(r.end, EndReason::policy_stop);
     EXPECT_EQ(r.steps, 0);
   }
   {
@@ -165,7 +165,7 @@ TEST(SearchLoopTest, TerminatesOnStopStuckAndStepLimit) {
     SearchLoop loop(known_map(truth), g, o);
     FixedGoalPolicy fixed({60, 40});
     const SearchResult r = loop.run(sim, sim, fixed, query("Apple"));
-    EXPECT_EQ(r.end, "stuck");
+    EXPECT_EQ(r.end, EndReason::stuck);
     EXPECT_EQ(r.decisions, 6u);
   }
   {
@@ -177,7 +177,7 @@ TEST(SearchLoopTest, TerminatesOnStopStuckAndStepLimit) {
     const SearchResult r = loop.run(sim, sim, frontier, query("Apple"));
     EXPECT_FALSE(r.success);
     EXPECT_LE(r.steps, 40);
-    EXPECT_TRUE(r.end == "step_limit" || r.end == "policy_stop") << r.end;
+    EXPECT_TRUE(r.end == EndReason::step_limit || r.end == EndReason::policy_stop) << to_string(r.end);
   }
 }
 
@@ -188,7 +188,7 @@ TEST(SearchLoopTest, FrontierExplorationFindsAnObjectInAnOpenRoom) {
   SearchLoop loop(known_map(truth), g);
   FrontierPolicy frontier;
   const SearchResult r = loop.run(sim, sim, frontier, query("Apple"));
-  EXPECT_TRUE(r.success) << r.end << " after " << r.steps;
+  EXPECT_TRUE(r.success) << to_string(r.end) << " after " << r.steps;
   EXPECT_LE(r.steps, 100);
   // Every recorded pose follows from the previous one by one action.
   const MotionModel m;

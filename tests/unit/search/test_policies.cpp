@@ -1,6 +1,7 @@
 // The CSG-OS ranking policy with a fake scorer, visited-square suppression, and the baselines.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "csg/edge_rule.hpp"
@@ -27,6 +28,21 @@ class CategoryScorer final : public ItemScorer {
 
  private:
   std::string category_;
+};
+
+// CategoryScorer's likelihoods, counting how often the items were scored.
+class CountingScorer final : public ItemScorer {
+ public:
+  explicit CountingScorer(std::string category) : inner_(std::move(category)) {}
+  std::string name() const override { return "counting"; }
+  std::vector<double> score(const Scene& s, const SceneGraph& graph, const TargetQuery& t) const override {
+    ++calls;
+    return inner_.score(s, graph, t);
+  }
+  mutable std::atomic<int> calls{0};
+
+ private:
+  CategoryScorer inner_;
 };
 
 TargetQuery query(const std::string& category) {
@@ -115,7 +131,7 @@ TEST(SearchRanking, GoodScorerFindsTheApple) {
     return loop.run(sim, sim, policy, query("Apple"));
   };
   const SearchResult r_good = run(good);
-  EXPECT_TRUE(r_good.success) << r_good.end;
+  EXPECT_TRUE(r_good.success) << to_string(r_good.end);
   EXPECT_EQ(r_good.found_id, "apple");
   const SearchResult r_bad = run(bad);
   // Misled to the sofa first, the robot needs more steps if it succeeds at all.
@@ -175,4 +191,21 @@ TEST(SearchFrontier, GoesToTheNearestFrontier) {
     }
   const int dx = std::abs(d.goal.x - 10), dy = std::abs(d.goal.y - 20);
   EXPECT_NEAR(0.05 * (std::max(dx, dy) + (std::sqrt(2.0) - 1) * std::min(dx, dy)), best, 1e-9);
+}
+
+// The items are scored once per episode: the objects seen on the way are movable, so the scene
+// state the likelihoods depend on never changes, and every later decision reuses them.
+TEST(SearchRanking, ScoresOncePerEpisode) {
+  const Scene truth = kitchen();
+  const nav::OccupancyGrid g = nav::OccupancyGrid::from_scene(truth);
+  const CountingScorer scorer("Sofa");  // misleads: the robot must decide many times
+  Simulator sim(truth, g, GridPose{*g.nearest_free(Vec2(1.5, 3.0)), 0});
+  SearchLoop loop(known_map(truth), g);
+  RankingPolicy policy(&scorer, "csg-os", LocalizeOptions{});
+  const SearchResult r = loop.run(sim, sim, policy, query("Apple"));
+  EXPECT_GT(r.decisions, 2u);
+  EXPECT_GT(r.objects_added, 0u);
+  EXPECT_EQ(scorer.calls.load(), 1);
+  ASSERT_NE(policy.localizer(), nullptr);
+  EXPECT_EQ(policy.localizer()->scorer_calls(), 1u);
 }
