@@ -1,0 +1,28 @@
+#pragma once
+/// @file io/localize_jobs.hpp
+/// csg-localize's job lists: a `.jsonl` file with one `{"scene": path, "targets": [...],
+/// "robot": [x, y]}` per line (docs/localize-format.md).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "csg/geometry.hpp"
+
+namespace csg::io {
+
+/// One scene and the targets to localize in it.
+struct LocalizeJob {
+  std::string scene;                 ///< scene file (or folder); relative paths are relative to the list's folder
+  std::vector<std::string> targets;  ///< categories or free-form requests
+  std::optional<Vec2> robot;         ///< the robot position (m); nullopt: the scene's own
+};
+
+/// Reads a job list. Lines without "targets" get `default_targets`, without "robot"
+/// `default_robot`; blank lines are skipped. Error(io) when the file cannot be read; Error(parse)
+/// naming "line N.<field>" for a line that is not such an object; Error(usage) for a line with
+/// no target at all.
+std::vector<LocalizeJob> read_localize_jobs(const std::string& path, const std::vector<std::string>& default_targets = {},
+                                            const std::optional<Vec2>& default_robot = std::nullopt);
+
+}  // namespace csg::io
