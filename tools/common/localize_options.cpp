@@ -1,0 +1,169 @@
+#include "common/localize_options.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <sstream>
+
+#include "common/batch.hpp"
+#include "common/data_path.hpp"
+#include "csg/error.hpp"
+#include "csg/pipeline/csgtl.hpp"
+
+namespace csg::tools {
+
+std::string shipped_file(const std::string& given, const char* relative) {
+  if (!given.empty()) return given;
+  std::string p = default_data_path(relative);
+  if (p.empty())
+    throw Error(ErrorCode::io, relative, "", "shipped data file not found; pass its path explicitly or set CSG_SHARE_DIR");
+  return p;
+}
+
+void add_knowledge_file_options(CLI::App& app, KnowledgeFileOptions& o) {
+  app.add_option("--vectors", o.vectors, "word vectors the models were trained with (default: the shipped ones)");
+  app.add_option("--knowledge", o.knowledge, "knowledge-base files, merged in order (default: the shipped categories + pairs)");
+  app.add_option("--wordnet", o.wordnet,
+                 "WordNet 3.0 database folder for resolving names the knowledge base lacks, or none "
+                 "(default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
+}
+
+std::vector<std::string> knowledge_files(const KnowledgeFileOptions& o) {
+  if (!o.knowledge.empty()) return o.knowledge;
+  return {shipped_file("", "knowledge/categories.json"), shipped_file("", "knowledge/pairs.json")};
+}
+
+std::shared_ptr<const Knowledge> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits) {
+  return Knowledge::load(shipped_file(o.vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge_files(o), limits,
+                         wordnet_dir(o.wordnet));
+}
+
+void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
+  app.add_option("inputs", o.inputs, "scene files, folders of them, or a .jsonl list of {scene, targets, robot}")->required();
+  app.add_option("-t,--target", o.targets, "a category (\"mug\") or a free-form request (\"the remote I left in the living room\")");
+  app.add_option("--robot", o.robot_text, "robot position x,y in metres (default: the scene's robot, else the middle of free space)");
+  app.add_option("--model", o.model, "csg-model weights (default: the shipped data/models/csg-tl.csgm)");
+  add_knowledge_file_options(app, o.files);
+  app.add_option("--preset", o.preset, "Eq. 5-7 hyperparameters: auto, ai2thor, procthor, real_world")->capture_default_str();
+  app.add_option("--radius", o.localize.params.radius, "r of Eq. 5-6 (m)")->capture_default_str();
+  app.add_option("--room-hint-factor", o.localize.room_hint_factor,
+                 "likelihood factor for items outside the rooms a request names (1 = hints refine the text only)")
+      ->capture_default_str();
+  app.add_option("--top", o.top, "items and regions printed (0 = all)")->capture_default_str();
+  app.add_option("-o,--output", o.out, "write the JSON (Lines) here instead of stdout (atomically)");
+  app.add_option("--svg", o.svg, "draw the first localization (rooms, items, heat map, top-3 points, robot)");
+  app.add_option("--format", o.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
+      ->capture_default_str();
+  app.add_option("--asset-db", o.load.asset_db, "ProcTHOR asset-database.json");
+  add_scene_options(app, o.scene);
+  app.add_flag("--llm", o.llm, "resolve free-form targets with the LLM configured by CSG_LLM_* (docs/llm.md)");
+  app.add_option("--llm-config", o.llm_config, "LLM config JSON (docs/llm.md); implies --llm");
+  app.add_flag("-q,--quiet", o.quiet, "no text summary on stderr");
+}
+
+void check_localize_options(LocalizeToolOptions& o) {
+  if (!io::parse_input_format(o.format, o.load.format))
+    throw Error(ErrorCode::usage, "", "--format", "unknown format '" + o.format + "'");
+  if (!o.robot_text.empty()) {
+    double x = 0, y = 0;
+    char comma = 0;
+    std::istringstream rs(o.robot_text);
+    if (!(rs >> x >> comma >> y) || comma != ',' || !std::isfinite(x) || !std::isfinite(y))
+      throw Error(ErrorCode::usage, "", "--robot", "expected x,y in metres, got '" + o.robot_text + "'");
+    o.robot = Vec2(x, y);
+  }
+  if (o.preset != "auto" && !nav::preset_by_name(o.preset))
+    throw Error(ErrorCode::usage, "", "--preset", "unknown preset '" + o.preset + "'");
+  if (o.top < 0) throw Error(ErrorCode::usage, "", "--top", "must be 0 (all) or a positive count, got " + std::to_string(o.top));
+  // r sets the size of the ranked squares: below a grid cell or beyond a house it is a typo.
+  const double r = o.localize.params.radius;
+  if (!(r >= 0.05 && r <= 100.0))
+    throw Error(ErrorCode::usage, "", "--radius", "must be in [0.05, 100] m, got " + std::to_string(r));
+  const double f = o.localize.room_hint_factor;
+  if (!(f >= 0.0 && f <= 1.0))
+    throw Error(ErrorCode::usage, "", "--room-hint-factor",
+                "must be in [0, 1] (a factor on the likelihood of items outside the named rooms), got " + std::to_string(f));
+  o.localize.top_items = static_cast<std::size_t>(o.top);
+  o.localize.top_regions = static_cast<std::size_t>(o.top);
+}
+
+std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const std::string& tool) {
+  std::vector<io::LocalizeJob> jobs;
+  for (const auto& in : o.inputs) {
+    if (in.ends_with(".jsonl") && !io::is_scene_lines(in, o.load.limits)) {
+      for (auto& j : io::read_localize_jobs(in, o.targets, o.robot)) jobs.push_back(std::move(j));
+      continue;
+    }
+    if (o.targets.empty()) throw Error(ErrorCode::usage, "", "--target", "no target given");
+    for (const auto& f : expand_inputs_noted(tool, in)) jobs.push_back({f, o.targets, o.robot});
+  }
+  return jobs;
+}
+
+Localizer load_localizer(LocalizeToolOptions& o) {
+  KnowledgeFileOptions files = o.files;
+  files.knowledge = knowledge_files(o.files);
+  apply_scene_options(o.scene, o.load, files.knowledge);
+  std::shared_ptr<const Knowledge> kn = load_knowledge(files, o.load.limits);
+  std::shared_ptr<const ItemScorer> scorer =
+      CsgTlScorer::load(kn, shipped_file(o.model, "models/csg-tl.csgm"), "csg-tl", o.load.limits);
+  return Localizer(std::move(scorer), std::move(kn), o.localize, o.load.limits);
+}
+
+std::optional<llm::LlmConfig> llm_config(const LocalizeToolOptions& o) {
+  if (!o.llm && o.llm_config.empty()) return std::nullopt;
+  llm::LlmConfig cfg = o.llm_config.empty() ? llm::LlmConfig{} : llm::load_llm_config(o.llm_config);
+  llm::apply_llm_env(cfg);
+  llm::validate(cfg);
+  return cfg;
+}
+
+LocalizeOptions localize_options_for(const LocalizeToolOptions& o, const Scene& scene) {
+  LocalizeOptions lo = o.localize;
+  if (o.preset == "auto")
+    lo.params.hyper = scene.rooms.size() > 1 ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{})
+                                             : nav::Hyperparameters(nav::Ai2thorPreset{});
+  else
+    lo.params.hyper = *nav::preset_by_name(o.preset);
+  return lo;
+}
+
+nlohmann::ordered_json unresolved_record(const std::string& scene_id, const std::string& request, const Error& e) {
+  nlohmann::ordered_json rec;
+  rec["format"] = "csg-localization";
+  rec["version"] = 1;
+  rec["scene"] = scene_id;
+  rec["error"] = {{"code", static_cast<int>(e.code())}, {"kind", to_string(e.code())}, {"field", e.field()},
+                  {"message", e.problem()}, {"request", request}};
+  return rec;
+}
+
+std::string localize_summary(const std::string& scene_id, const std::string& request, const LocalizeResult& r) {
+  std::ostringstream s;
+  const TargetQuery& q = r.target;
+  s << printable(scene_id) << ": \"" << printable(request) << "\" -> " << printable(q.category) << " ("
+    << text::to_string(q.matched_by) << (q.low_confidence ? ", low confidence" : "") << ")\n";
+  for (std::size_t k = 0; k < std::min<std::size_t>(3, r.items.size()); ++k)
+    s << "  item " << k + 1 << ": " << printable(r.items[k].id) << " (" << printable(r.items[k].category)
+      << ") p = " << r.items[k].likelihood << '\n';
+  for (std::size_t k = 0; k < std::min<std::size_t>(3, r.localization.regions.size()); ++k) {
+    const auto& g = r.localization.regions[k];
+    s << "  goal " << k + 1 << ": (" << g.point_world.x() << ", " << g.point_world.y() << ") W = " << g.weight
+      << " D = " << g.distance << " m  C = " << g.cost << '\n';
+  }
+  return s.str();
+}
+
+int report_unresolved(const std::string& tool, const std::vector<std::vector<std::string>>& unresolved, int code) {
+  std::size_t failed = 0;
+  for (const auto& u : unresolved)
+    for (const auto& msg : u) {
+      std::cerr << tool << ": error: " << printable(msg) << '\n';
+      ++failed;
+    }
+  if (failed == 0) return code;
+  std::cerr << tool << ": " << failed << " target" << (failed == 1 ? "" : "s")
+            << " named no known category (error records in the output)\n";
+  return code != 0 ? code : 1;
+}
+
+}  // namespace csg::tools

@@ -1,0 +1,76 @@
+#pragma once
+// The option groups of csg-localize (and the model / knowledge files csg-search shares), their
+// checks, and what they load: the Localizer, the job list, the LLM configuration.
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/scenes.hpp"
+#include "csg/io/load.hpp"
+#include "csg/io/localize_jobs.hpp"
+#include "csg/llm/client.hpp"
+#include "csg/localizer.hpp"
+
+namespace csg {
+struct Knowledge;
+}
+
+namespace csg::tools {
+
+/// `given` if not empty, else the shipped data file `relative` (data_path.hpp); Error(io) when
+/// it is not found.
+std::string shipped_file(const std::string& given, const char* relative);
+
+/// --vectors, --knowledge, --wordnet: the knowledge the models were trained with.
+struct KnowledgeFileOptions {
+  std::string vectors;                 ///< empty: the shipped vectors
+  std::vector<std::string> knowledge;  ///< empty: the shipped categories + pairs
+  std::string wordnet;                 ///< folder, "none", or empty (found as wordnet_dir() finds it)
+};
+void add_knowledge_file_options(CLI::App& app, KnowledgeFileOptions& o);
+/// The knowledge-base files with the shipped defaults filled in.
+std::vector<std::string> knowledge_files(const KnowledgeFileOptions& o);
+/// Loads the vectors, the knowledge base and WordNet.
+std::shared_ptr<const Knowledge> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits);
+
+/// Everything csg-localize takes besides the common options.
+struct LocalizeToolOptions {
+  std::vector<std::string> inputs, targets;
+  std::string model, preset = "auto", out, svg, robot_text, format = "auto", llm_config;
+  KnowledgeFileOptions files;
+  io::LoadOptions load;
+  SceneOptions scene;
+  LocalizeOptions localize;
+  long long top = 5;
+  bool quiet = false, llm = false;
+  std::optional<Vec2> robot;  ///< --robot, parsed by check_localize_options()
+};
+void add_localize_options(CLI::App& app, LocalizeToolOptions& o);
+/// Error(usage) naming the option for a bad value; parses --robot, --format and --top into
+/// `robot`, `load` and `localize`.
+void check_localize_options(LocalizeToolOptions& o);
+/// The jobs of the inputs: `.jsonl` lists (io::read_localize_jobs) and scene files / folders
+/// with --target; Error(usage) when a scene input has no target.
+std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const std::string& tool);
+/// The Localizer of --model and the knowledge files (also completes `o.load` from the scene options).
+Localizer load_localizer(LocalizeToolOptions& o);
+/// The LLM configuration of --llm / --llm-config and CSG_LLM_* (docs/llm.md), validated; nullopt without --llm.
+std::optional<llm::LlmConfig> llm_config(const LocalizeToolOptions& o);
+/// The options of one scene: --preset "auto" picks the ProcTHOR multi-room preset for a scene
+/// with several rooms, else the AI2-THOR one.
+LocalizeOptions localize_options_for(const LocalizeToolOptions& o, const Scene& scene);
+
+/// The record csg-localize prints in place of a target that names no category.
+nlohmann::ordered_json unresolved_record(const std::string& scene_id, const std::string& request, const Error& e);
+/// The text summary of one localization on stderr (request, category, top-3 items and goals).
+std::string localize_summary(const std::string& scene_id, const std::string& request, const LocalizeResult& r);
+/// Reports the targets that named nothing (one error line each, then a count) and returns the
+/// exit code given `code` of the batch.
+int report_unresolved(const std::string& tool, const std::vector<std::vector<std::string>>& unresolved, int code);
+
+}  // namespace csg::tools
