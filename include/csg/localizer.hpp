@@ -1,7 +1,7 @@
 #pragma once
 /// @file localizer.hpp
 /// The robot-facing seam of libcsg: from "scene + robot pose + request" to "goal" in one object
-/// (paper Sec. IV; docs/method.md §3–5). A robot stack includes this header only.
+/// (paper Sec. IV; docs/method.md §1–5). A robot stack includes this header only.
 ///
 ///     csg::Localizer loc = csg::Localizer::load("/usr/share/csg");   // model, knowledge, vectors
 ///     loc.prepare(scene);                                              // graph, grid, scorer state
