@@ -285,8 +285,8 @@ def search_scene(scene: Scene, policies: Mapping[str, Scorer | None] | Sequence[
                  visibility: float = 1.5, cell_size: float = 0.05, as_json: bool = False) -> list:
     """The search episodes of one scene for each policy, as csg-search runs them: one dict per
     (episode, policy) — or with as_json the exact JSON line csg-search --out writes. `policies` maps
-    a name to its scorer ("frontier" and "random" need none); a list of names takes "csg-os" from
-    `localizer`."""
+    csg-search's policy names to their scorers ("csg-os", "csg-os-nocs" and "statistical" rank with
+    one; "frontier" and "random" need none); a list of names takes "csg-os" from `localizer`."""
     if not isinstance(policies, Mapping):
         named = {}
         for p in policies:

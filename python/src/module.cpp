@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,7 +25,7 @@
 #include "csg/pipeline/localize.hpp"
 #include "csg/pipeline/statistical.hpp"
 #include "csg/pipeline/target.hpp"
-#include "csg/search/run.hpp"
+#include "csg/search/runner.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg/version.hpp"
 
@@ -429,9 +430,19 @@ PYBIND11_MODULE(_csg, m) {
         if (!(miss >= 0.0 && miss <= 1.0)) throw Error(ErrorCode::usage, "", "miss_prob", "must be in [0, 1]");
         if (!(visibility > 0.0 && visibility < 100.0)) throw Error(ErrorCode::usage, "", "visibility", "must be in (0, 100) m");
         if (!(cell >= 0.01 && cell <= 0.25)) throw Error(ErrorCode::usage, "", "cell_size", "must be in [0.01, 0.25] m");
-        std::vector<search::PolicySpec> specs;
-        for (const auto& [name, scorer] : policies) specs.push_back({name, scorer.get()});
-        search::SceneSearchOptions o;
+        std::vector<search::PolicyKind> kinds;
+        search::PolicyScorers scorers;
+        for (const auto& [name, scorer] : policies) {
+          const auto kind = search::parse_policy_kind(name);
+          if (!kind) throw Error(ErrorCode::usage, "", "policies", "unknown policy '" + name + "'");
+          kinds.push_back(*kind);
+          if (!search::uses_scorer(*kind)) continue;
+          std::shared_ptr<const ItemScorer>& slot = *kind == search::PolicyKind::csg_os ? scorers.csg_os
+                                                    : *kind == search::PolicyKind::csg_os_nocs ? scorers.csg_os_nocs
+                                                                                                : scorers.statistical;
+          slot = scorer;
+        }
+        search::RunOptions o;
         o.per_scene = per_scene;
         o.seed = seed;
         o.max_steps = max_steps;
@@ -440,10 +451,12 @@ PYBIND11_MODULE(_csg, m) {
         o.miss_probability = miss;
         o.visibility = visibility;
         o.cell_size = cell;
-        const auto runs = search::run_scene_episodes(scene, specs, o, knowledge ? knowledge->knowledge().resolver.get() : nullptr,
-                                                     scene.id);
+        const search::SceneRun run = search::run_scene_episodes(
+            scene, kinds, scorers, knowledge ? knowledge->knowledge().resolver.get() : nullptr, o, {}, scene.id);
         std::vector<std::string> lines;
-        for (const auto& r : runs) lines.push_back(search::episode_json(r.episode, r.policy, r.result).dump());
+        std::istringstream in(run.jsonl);
+        for (std::string line; std::getline(in, line);)
+          if (!line.empty()) lines.push_back(std::move(line));
         return lines;
       },
       py::arg("scene"), py::arg("policies"), py::arg("knowledge"), py::arg("episodes_per_scene"), py::arg("seed"),

@@ -69,6 +69,6 @@ def test_bad_shard_is_a_usage_error(bad):
 
 def test_summarize_names_the_bad_line(tmp_path):
     f = tmp_path / "e.jsonl"
-    f.write_text('{"room_type": "kitchen", "policy": "frontier", "success": true, "spl": 0.5}\n{"policy": 1}\n')
+    f.write_text('{"room_type": "kitchen", "policy": "frontier", "success": true, "shortest_path_length": 2.0, "path_length": 4.0}\n{"policy": 1}\n')
     p = tool("csg-search", "--summarize", f, check=False)
     assert p.returncode == 4 and f"{f}:2" in p.stderr
