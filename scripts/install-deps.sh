@@ -14,8 +14,9 @@ packages=(build-essential cmake pkg-config libeigen3-dev nlohmann-json3-dev libc
 if [[ "${1:-}" == "--test" ]]; then
   # python3-torch: the independent PyTorch reference of the model; clang-14 + libclang-rt-14-dev:
   # libFuzzer harnesses and sanitizer runtimes; python3-pytest + python3-distributed: the Python
-  # module's tests and its Dask scale-out test.
-  packages+=(python3 python3-numpy python3-torch python3-pytest python3-distributed clang-14 libclang-rt-14-dev)
+  # module's tests and its Dask scale-out test; clang-format-14: the format check (scripts/format.sh).
+  packages+=(python3 python3-numpy python3-torch python3-pytest python3-distributed clang-14 libclang-rt-14-dev
+             clang-format-14)
 fi
 if [[ "${1:-}" == "--fuzz" ]]; then
   # scripts/fuzz.sh: clang-14 and its libFuzzer / sanitizer runtimes.
