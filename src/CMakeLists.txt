@@ -8,6 +8,13 @@ csg_add_component(core DIRS core io
 csg_add_component(text DIRS text DEPS csg_core)
 # The CSG-TL model: layers, forward / backward passes, weights file, training.
 csg_add_component(model DIRS model DEPS csg_core)
+# The model's hot kernels are compiled once per x86-64 instruction set and chosen at run time
+# (src/model/dispatch.hpp), so the portable build runs them at the CPU's vector width.
+if(TARGET csg_model AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set_source_files_properties(model/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(model/kernels_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512vl;-mavx512dq;-mavx512bw;-mavx2;-mfma")
+endif()
 # Occupancy grid, A*, Dijkstra, likelihood map, regions and costs (Eq. 5-7).
 csg_add_component(nav DIRS nav DEPS csg_core)
 # OpenAI-compatible chat-completions client, prompts, reply cache.

@@ -47,6 +47,10 @@ foreach(_comp text model nav llm pipeline search eval)
     csg_add_test_suite(${_comp} DIRS unit/${_comp} LABELS unit)
   endif()
 endforeach()
+# The dispatch tests call the model's internal kernel table (src/model/dispatch.hpp).
+if(TARGET csg_test_model)
+  target_include_directories(csg_test_model PRIVATE "${PROJECT_SOURCE_DIR}/src/model")
+endif()
 
 # The llm tests run a real HTTP server on loopback (cpp-httplib). Debian's libcpp-httplib-dev has
 # no CMake package, only pkg-config (and a compiled library whose ABI depends on its -D flags).

@@ -5,9 +5,15 @@ namespace csg::model::detail {
 template <typename S>
 void gat_forward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st,
                  const S* amask) noexcept {
-  const Index n = g.n, H = P.att_src.rows(), C = P.att_src.cols(), HC = H * C;
-  auto h = st.h.mat(n, HC);
+  auto h = st.h.mat(g.n, P.w.rows());
   gemm_nt(h, X, P.w, false);
+  gat_attend_all(P, g, st, amask);
+}
+
+template <typename S>
+void gat_attend_all(const GatTensors<CMatMap<S>>& P, const Graph& g, GatState<S>& st, const S* amask) noexcept {
+  const Index n = g.n, H = P.att_src.rows(), C = P.att_src.cols(), HC = H * C;
+  const auto h = st.h.view(n, HC);
   auto ss = st.ssrc.mat(n, H);
   auto sd = st.sdst.mat(n, H);
   for (Index i = 0; i < n; ++i)
@@ -21,6 +27,12 @@ void gat_forward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Grap
   auto x = st.x.mat(n, HC);
   for (Index i = 0; i < n; ++i) {
     const Index b = g.goff[static_cast<std::size_t>(i)], e = g.goff[static_cast<std::size_t>(i) + 1];
+    if constexpr (std::is_same_v<S, float>) {
+      kernels().gat_attend(H, C, ss.data(), sd.row(i).data(), h.data(), HC, g.gsrc.data() + b, e - b,
+                           P.bias.data(), al.data() + b * H, amask ? amask + b * H : nullptr, z.row(i).data(),
+                           x.row(i).data());
+      continue;
+    }
     for (Index hh = 0; hh < H; ++hh) {
       for (Index k = b; k < e; ++k) al(k, hh) = leaky(ss(g.gsrc[static_cast<std::size_t>(k)], hh) + sd(i, hh));
       softmax_group(al, b, e, hh);
@@ -105,10 +117,14 @@ void gat_backward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& Xin, const G
       G.att_dst.row(hh) += dsd(j, hh) * h.row(j).segment(hh * C, C);
       dh.row(j).segment(hh * C, C) += dss(j, hh) * P.att_src.row(hh) + dsd(j, hh) * P.att_dst.row(hh);
     }
-  G.w.noalias() += dh.transpose() * Xin;
-  if (dXin) dXin->noalias() = dh * P.w;
+  gemm(G.w, dh.transpose(), Xin, true);
+  if (dXin) gemm(*dXin, dh, P.w, false);
 }
 
+template void gat_attend_all<float>(const GatTensors<CMatMap<float>>&, const Graph&, GatState<float>&,
+                                    const float*) noexcept;
+template void gat_attend_all<double>(const GatTensors<CMatMap<double>>&, const Graph&, GatState<double>&,
+                                     const double*) noexcept;
 template void gat_forward<float>(const GatTensors<CMatMap<float>>&, const MatMap<float>&, const Graph&,
                                  GatState<float>&, const float*) noexcept;
 template void gat_forward<double>(const GatTensors<CMatMap<double>>&, const MatMap<double>&, const Graph&,

@@ -39,6 +39,11 @@ template <typename S>
 void gat_forward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st,
                  const S* amask = nullptr) noexcept;
 
+/// gat_forward after its projection: st.h (n x HC) must hold W x already (the batched forward
+/// assembles it from cached parts).
+template <typename S>
+void gat_attend_all(const GatTensors<CMatMap<S>>& P, const Graph& g, GatState<S>& st, const S* amask = nullptr) noexcept;
+
 /// The target's row of the layer when the scene nodes do not depend on the target
 /// (TargetFlow::into_target): its incoming list is itself and every scene node, whose projected
 /// states h_j and source scores come from `scene` (computed by gat_forward over the N scene

@@ -7,7 +7,10 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
+
+#include "dispatch.hpp"
 
 namespace csg::model::detail {
 
@@ -36,11 +39,54 @@ struct Buf {
   }
 };
 
-/// Y (+)= X * W^T for row-major X (n x K) and W (M x K), in blocks small enough that Eigen's GEMM
-/// keeps its packing buffers on the stack (EIGEN_STACK_ALLOCATION_LIMIT, 128 KiB): without this
-/// the hot path would malloc for N or K beyond a few hundred.
+/// Row pointer and strides of a float Eigen expression with direct access, for the dispatched
+/// kernels; false when the expression must be evaluated by Eigen (a cast, a column-major matrix
+/// with an inner stride, double precision).
+template <typename E>
+bool strides_of(const E& e, const float*& p, Index& rs, Index& cs) noexcept {
+  using T = std::decay_t<E>;
+  if constexpr (std::is_same_v<typename T::Scalar, float> && (int(T::Flags) & Eigen::DirectAccessBit) != 0) {
+    p = e.data();
+    if constexpr ((int(T::Flags) & Eigen::RowMajorBit) != 0) {
+      rs = e.outerStride();
+      cs = e.innerStride();
+    } else {
+      rs = e.innerStride();
+      cs = e.outerStride();
+    }
+    return true;
+  } else {
+    (void)e, (void)p, (void)rs, (void)cs;
+    return false;
+  }
+}
+
+/// Y (n x M, row-major, rows contiguous) (+)= A * B through the dispatched float kernel when all
+/// three allow direct access; false otherwise (the caller falls back to Eigen).
+template <typename Y, typename A, typename B>
+bool gemm_dispatch(Y& y, const A& a, const B& b, bool accumulate) noexcept {
+  using TY = std::decay_t<Y>;
+  if constexpr (std::is_same_v<typename TY::Scalar, float> && (int(TY::Flags) & Eigen::RowMajorBit) != 0 &&
+                (int(TY::Flags) & Eigen::DirectAccessBit) != 0) {
+    const float *pa = nullptr, *pb = nullptr;
+    Index ars = 0, acs = 0, brs = 0, bcs = 0;
+    if (y.innerStride() != 1 || !strides_of(a, pa, ars, acs) || !strides_of(b, pb, brs, bcs)) return false;
+    kernels().gemm(y.rows(), y.cols(), a.cols(), pa, ars, acs, pb, brs, bcs, y.data(), y.outerStride(), accumulate);
+    return true;
+  } else {
+    (void)y, (void)a, (void)b, (void)accumulate;
+    return false;
+  }
+}
+
+/// Y (+)= X * W^T for row-major X (n x K) and W (M x K): the layers' projections with PyTorch's
+/// [out, in] weights. Float goes to the dispatched kernel; double (gradient checks) and
+/// expressions without direct access go to Eigen, in blocks small enough that its GEMM keeps
+/// its packing buffers on the stack (EIGEN_STACK_ALLOCATION_LIMIT, 128 KiB), so that the hot
+/// path does not allocate.
 template <typename Y, typename X, typename W>
 void gemm_nt(Y&& y, const X& x, const W& w, bool accumulate) noexcept {
+  if (gemm_dispatch(y, x, w.transpose(), accumulate)) return;
   constexpr Index kRows = 96, kDepth = 128, kCols = 128;
   const Index n = x.rows(), K = x.cols(), M = w.rows();
   if (!accumulate) y.setZero();
@@ -54,6 +100,15 @@ void gemm_nt(Y&& y, const X& x, const W& w, bool accumulate) noexcept {
       }
     }
   }
+}
+
+/// Y (+)= A * B for any of the operand layouts above (the backward pass's A^T B and A B): the
+/// dispatched kernel for float, Eigen's product otherwise.
+template <typename Y, typename A, typename B>
+void gemm(Y&& y, const A& a, const B& b, bool accumulate) noexcept {
+  if (gemm_dispatch(y, a, b, accumulate)) return;
+  if (accumulate) y.noalias() += a * b;
+  else y.noalias() = a * b;
 }
 
 template <typename S> inline S leaky(S x) noexcept { return x > S(0) ? x : S(0.2) * x; }

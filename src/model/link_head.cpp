@@ -18,22 +18,32 @@ template <typename S>
 void head_target(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
                  const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
                  HeadState<S>& st) noexcept {
+  head_target_rows(cfg, P, vhat_t, nodes.a.view(N, cfg.mlp_hidden).data(),
+                   cfg.bilinear_rank > 0 ? nodes.bi.view(N, cfg.bilinear_rank).data() : nullptr, N, priors, calib, st);
+}
+
+template <typename S>
+void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
+                      const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors,
+                      const Calibration& calib, HeadState<S>& st) noexcept {
   const Index D = cfg.fused_width(), M = cfg.mlp_hidden, R = cfg.bilinear_rank, Pn = cfg.pair_priors;
   const bool ph = cfg.uses(kPriorHead), pl = cfg.uses(kPriorLogit);
   auto at = st.at.mat(1, M);
   at.noalias() = vhat_t * P.w1.leftCols(D).transpose();
   at += P.b1;
-  const auto a = nodes.a.view(N, M);
+  const CMatMap<S> a(a_rows, N, M);
   auto hz = st.hz.mat(N, M);
   for (Index i = 0; i < N; ++i) hz.row(i) = a.row(i) + at.row(0);
   if (ph) gemm_nt(hz, priors.template cast<S>(), P.w1.rightCols(Pn), true);
   auto logits = st.logits.mat(N, 1), prob = st.prob.mat(N, 1);
   const S b2 = P.b2(0, 0);
-  for (Index i = 0; i < N; ++i) logits(i, 0) = hz.row(i).cwiseMax(S(0)).dot(P.w2.row(0)) + b2;
+  if constexpr (std::is_same_v<S, float>) kernels().relu_dot(N, M, hz.data(), M, P.w2.data(), b2, logits.data());
+  else
+    for (Index i = 0; i < N; ++i) logits(i, 0) = hz.row(i).cwiseMax(S(0)).dot(P.w2.row(0)) + b2;
   if (R > 0) {
     auto bt = st.bt.mat(1, R);
     bt.noalias() = vhat_t * P.bt.transpose();
-    const auto bi = nodes.bi.view(N, R);
+    const CMatMap<S> bi(bi_rows, N, R);
     const S inv = S(1) / std::sqrt(static_cast<S>(R));
     for (Index i = 0; i < N; ++i) logits(i, 0) += bi.row(i).dot(bt.row(0)) * inv;
   }
@@ -64,10 +74,16 @@ void head_backward(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, con
   G.b1.row(0) += dat.row(0);
   const auto vn = vhat.topRows(N);
   const auto vt = vhat.row(N);
-  G.w1.middleCols(D, D).noalias() += dhz.transpose() * vn;
+  {
+    auto gn = G.w1.middleCols(D, D);
+    gemm(gn, dhz.transpose(), vn, true);
+  }
   G.w1.leftCols(D).noalias() += dat.transpose() * vt;
   if (ph) G.w1.rightCols(Pn).noalias() += dhz.transpose() * priors.template cast<S>();
-  dvhat.topRows(N).noalias() = dhz * P.w1.middleCols(D, D);
+  {
+    auto dn = dvhat.topRows(N);
+    gemm(dn, dhz, P.w1.middleCols(D, D), false);
+  }
   dvhat.row(N).noalias() = dat * P.w1.leftCols(D);
   if (R > 0) {
     // z_i += (bt · bi_i)/√R with bt = Bt v̂_t, bi_i = Bi v̂_i.
@@ -81,9 +97,10 @@ void head_backward(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, con
       dbi.row(i) = d * bt.row(0);
     }
     G.bt.noalias() += dbt.transpose() * vt;
-    G.bi.noalias() += dbi.transpose() * vn;
+    gemm(G.bi, dbi.transpose(), vn, true);
     dvhat.row(N).noalias() += dbt * P.bt;
-    dvhat.topRows(N).noalias() += dbi * P.bi;
+    auto dn = dvhat.topRows(N);
+    gemm(dn, dbi, P.bi, true);
   }
   if (pl)
     for (Index i = 0; i < N; ++i)
@@ -96,6 +113,9 @@ void head_backward(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, con
   template void head_target<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&,                 \
                                const HeadState<S>&, Index, const Eigen::MatrixXf&, const Calibration&,               \
                                HeadState<S>&) noexcept;                                                              \
+  template void head_target_rows<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&,           \
+                                    const S*, const S*, Index, const Eigen::MatrixXf&, const Calibration&,           \
+                                    HeadState<S>&) noexcept;                                                         \
   template void head_backward<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&, Index,        \
                                  const Eigen::MatrixXf&, const HeadState<S>&, std::span<const S>,                    \
                                  HeadTensors<MatMap<S>>&, HeadScratch<S>&, MatMap<S>&) noexcept;

@@ -81,20 +81,25 @@ void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const Ma
   const S scale = S(1) / std::sqrt(static_cast<S>(C));
   for (Index i = 0; i < n; ++i) {
     const Index b = g.off[static_cast<std::size_t>(i)], e = g.off[static_cast<std::size_t>(i) + 1];
-    for (Index kk = b; kk < e; ++kk) {
-      const auto j = g.src[static_cast<std::size_t>(kk)];
-      for (Index h = 0; h < H; ++h) {
-        const auto qh = q.row(i).segment(h * C, C);
-        al(kk, h) = (qh.dot(k.row(j).segment(h * C, C)) + qh.dot(eall.row(kk).segment(h * C, C))) * scale;
+    if constexpr (std::is_same_v<S, float>) {
+      kernels().tc_attend(H, C, q.row(i).data(), k.data(), T, v.data(), T, g.src.data() + b, eall.data() + b * T, T,
+                          e - b, scale, al.data() + b * H, amask ? amask + b * H : nullptr, m.row(i).data());
+    } else {
+      for (Index kk = b; kk < e; ++kk) {
+        const auto j = g.src[static_cast<std::size_t>(kk)];
+        for (Index h = 0; h < H; ++h) {
+          const auto qh = q.row(i).segment(h * C, C);
+          al(kk, h) = (qh.dot(k.row(j).segment(h * C, C)) + qh.dot(eall.row(kk).segment(h * C, C))) * scale;
+        }
       }
-    }
-    for (Index h = 0; h < H; ++h) softmax_group(al, b, e, h);
-    m.row(i).setZero();
-    for (Index kk = b; kk < e; ++kk) {
-      const auto j = g.src[static_cast<std::size_t>(kk)];
-      for (Index h = 0; h < H; ++h) {
-        const S a = amask ? al(kk, h) * amask[kk * H + h] : al(kk, h);
-        m.row(i).segment(h * C, C) += a * (v.row(j).segment(h * C, C) + eall.row(kk).segment(h * C, C));
+      for (Index h = 0; h < H; ++h) softmax_group(al, b, e, h);
+      m.row(i).setZero();
+      for (Index kk = b; kk < e; ++kk) {
+        const auto j = g.src[static_cast<std::size_t>(kk)];
+        for (Index h = 0; h < H; ++h) {
+          const S a = amask ? al(kk, h) * amask[kk * H + h] : al(kk, h);
+          m.row(i).segment(h * C, C) += a * (v.row(j).segment(h * C, C) + eall.row(kk).segment(h * C, C));
+        }
       }
     }
     if (cfg.beta) beta(i, 0) = beta_gate<S>(m.row(i), s.row(i), P.beta_w.row(0), out.row(i), T);
@@ -201,21 +206,30 @@ void tc_backward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const M
     if (nu >= 0 && G > 0) den.row(nu) += deall.row(kk);
     if (pi >= 0 && Pe > 0) dep.row(pi) += deall.row(kk);
   }
-  Gd.e_w.leftCols(Dt).noalias() += dptab.transpose() * st.table.view(st.U, Dt);
-  if (G > 0) Gd.e_w.middleCols(Dt, G).noalias() += den.transpose() * st.numeric.view(st.E, G);
-  if (Pe > 0) Gd.e_w.middleCols(Dt + G, Pe).noalias() += dep.transpose() * st.priors.view(st.N, Pe);
-  Gd.q_w.noalias() += dq.transpose() * X;
-  Gd.k_w.noalias() += dk.transpose() * X;
-  Gd.v_w.noalias() += dv.transpose() * X;
-  Gd.skip_w.noalias() += ds.transpose() * X;
+  {
+    auto ge = Gd.e_w.leftCols(Dt);
+    gemm(ge, dptab.transpose(), st.table.view(st.U, Dt), true);
+  }
+  if (G > 0) {
+    auto ge = Gd.e_w.middleCols(Dt, G);
+    gemm(ge, den.transpose(), st.numeric.view(st.E, G), true);
+  }
+  if (Pe > 0) {
+    auto ge = Gd.e_w.middleCols(Dt + G, Pe);
+    gemm(ge, dep.transpose(), st.priors.view(st.N, Pe), true);
+  }
+  gemm(Gd.q_w, dq.transpose(), X, true);
+  gemm(Gd.k_w, dk.transpose(), X, true);
+  gemm(Gd.v_w, dv.transpose(), X, true);
+  gemm(Gd.skip_w, ds.transpose(), X, true);
   Gd.q_b.row(0) += dq.colwise().sum();
   Gd.k_b.row(0) += dk.colwise().sum();
   Gd.v_b.row(0) += dv.colwise().sum();
   Gd.skip_b.row(0) += ds.colwise().sum();
-  dX.noalias() = dq * P.q_w;
-  dX.noalias() += dk * P.k_w;
-  dX.noalias() += dv * P.v_w;
-  dX.noalias() += ds * P.skip_w;
+  gemm(dX, dq, P.q_w, false);
+  gemm(dX, dk, P.k_w, true);
+  gemm(dX, dv, P.v_w, true);
+  gemm(dX, ds, P.skip_w, true);
 }
 
 #define CSG_TC_INSTANTIATE(S)                                                                                      \
