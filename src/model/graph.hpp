@@ -2,6 +2,7 @@
 // Internal to the model component: the message-passing graph of one query as incoming-edge lists.
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "csg/model/graph_input.hpp"
@@ -23,5 +24,13 @@ struct Graph {
 
 /// Builds `g` for `in`; with_target adds node N and its links as `flow` says.
 void build_graph(const GraphInput& in, bool with_target, TargetFlow flow, Graph& g);
+/// The same with the target links' table rows taken from `target_edge_feature` (N entries).
+void build_graph(const GraphInput& in, bool with_target, TargetFlow flow, Graph& g,
+                 std::span<const std::int32_t> target_edge_feature);
+
+/// Appends `one` to `g` as a disjoint copy whose nodes start at `node_base` (= g.n before the
+/// call) and whose target links read pair-prior rows from `prior_base` on; table and numeric
+/// rows stay shared. Start from a Graph with n = 0 and empty lists.
+void append_graph(const Graph& one, Index node_base, std::int32_t prior_base, Graph& g);
 
 }  // namespace csg::model::detail

@@ -248,6 +248,36 @@ void load_x0(const ModelConfig& cfg, const GraphInput& in, bool with_target, det
   w.N = N;
 }
 
+void validate_target(const ModelConfig& cfg, const TargetInput& t, Index N, Index U, const std::string& file) {
+  if (t.features.size() != cfg.node_features)
+    throw Error(ErrorCode::invalid, file, "features",
+                "has " + std::to_string(t.features.size()) + " entries, the model expects " +
+                    std::to_string(cfg.node_features));
+  if (!t.features.allFinite()) throw Error(ErrorCode::invalid, file, "features", "contains NaN or infinity");
+  if (static_cast<Index>(t.edge_feature.size()) != N)
+    throw Error(ErrorCode::invalid, file, "edge_feature", "must have one entry per scene node");
+  for (Index i = 0; i < N; ++i)
+    if (t.edge_feature[static_cast<std::size_t>(i)] < 0 || t.edge_feature[static_cast<std::size_t>(i)] >= U)
+      throw Error(ErrorCode::invalid, file, "edge_feature[" + std::to_string(i) + "]", "table row out of range");
+  if (cfg.pair_priors > 0 && (t.pair_priors.rows() != N || t.pair_priors.cols() != cfg.pair_priors))
+    throw Error(ErrorCode::invalid, file, "pair_priors", "must be N x " + std::to_string(cfg.pair_priors));
+  if (!t.pair_priors.allFinite()) throw Error(ErrorCode::invalid, file, "pair_priors", "contains NaN or infinity");
+}
+
+/// `in` itself if its target fields fit `cfg`, else `copy` = `in` with a stand-in target, so that
+/// a scene-only input can be validated.
+const GraphInput& with_stand_in_target(const ModelConfig& cfg, const GraphInput& in, GraphInput& copy) {
+  if (in.target_features.size() == cfg.node_features &&
+      static_cast<Index>(in.target_edge_feature.size()) == in.node_features.rows() &&
+      (cfg.pair_priors == 0 || in.pair_priors.rows() == in.node_features.rows()))
+    return in;
+  copy = in;
+  copy.target_features = Eigen::RowVectorXf::Zero(cfg.node_features);
+  copy.target_edge_feature.assign(static_cast<std::size_t>(in.node_features.rows()), 0);
+  if (cfg.pair_priors > 0) copy.pair_priors = Eigen::MatrixXf::Zero(in.node_features.rows(), cfg.pair_priors);
+  return copy;
+}
+
 /// v̂ = [v*, x, attributes] for the first `rows` rows.
 template <typename S>
 void fuse(const ModelConfig& cfg, detail::WorkspaceImpl<S>& w, Index rows) noexcept {
@@ -346,17 +376,8 @@ void BasicModel<S>::prepare_scene(const GraphInput& in, SceneCache<S>& cache) co
   cache.impl().ready = false;
   // The target fields are ignored; if they do not fit (a scene-only input), a stand-in target is
   // used for validation.
-  const GraphInput* src = &in;
   GraphInput copy;
-  if (in.target_features.size() != cfg_.node_features ||
-      static_cast<Index>(in.target_edge_feature.size()) != in.node_features.rows() ||
-      (cfg_.pair_priors > 0 && in.pair_priors.rows() != in.node_features.rows())) {
-    copy = in;
-    copy.target_features = Eigen::RowVectorXf::Zero(cfg_.node_features);
-    copy.target_edge_feature.assign(static_cast<std::size_t>(in.node_features.rows()), 0);
-    if (cfg_.pair_priors > 0) copy.pair_priors = Eigen::MatrixXf::Zero(in.node_features.rows(), cfg_.pair_priors);
-    src = &copy;
-  }
+  const GraphInput* src = &with_stand_in_target(cfg_, in, copy);
   validate(*src);
   const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data());
   load_x0(cfg_, *src, false, w);
@@ -381,20 +402,7 @@ std::span<const S> BasicModel<S>::forward_target(const SceneCache<S>& cache, con
   const auto& c = cache.impl();
   if (!c.ready) throw Error(ErrorCode::invalid, "SceneCache", "", "not prepared; call prepare_scene first");
   const Index N = c.ws.N, U = c.ws.tc.U;
-  const std::string file = "TargetInput";
-  if (t.features.size() != cfg_.node_features)
-    throw Error(ErrorCode::invalid, file, "features",
-                "has " + std::to_string(t.features.size()) + " entries, the model expects " +
-                    std::to_string(cfg_.node_features));
-  if (!t.features.allFinite()) throw Error(ErrorCode::invalid, file, "features", "contains NaN or infinity");
-  if (static_cast<Index>(t.edge_feature.size()) != N)
-    throw Error(ErrorCode::invalid, file, "edge_feature", "must have one entry per scene node");
-  for (Index i = 0; i < N; ++i)
-    if (t.edge_feature[static_cast<std::size_t>(i)] < 0 || t.edge_feature[static_cast<std::size_t>(i)] >= U)
-      throw Error(ErrorCode::invalid, file, "edge_feature[" + std::to_string(i) + "]", "table row out of range");
-  if (cfg_.pair_priors > 0 && (t.pair_priors.rows() != N || t.pair_priors.cols() != cfg_.pair_priors))
-    throw Error(ErrorCode::invalid, file, "pair_priors", "must be N x " + std::to_string(cfg_.pair_priors));
-  if (!t.pair_priors.allFinite()) throw Error(ErrorCode::invalid, file, "pair_priors", "contains NaN or infinity");
+  validate_target(cfg_, t, N, U, "TargetInput");
   auto& w = ws.impl();
   const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data());
   const Index F = cfg_.node_features, FA = F + cfg_.node_attributes, G1 = cfg_.gat_width(), T = cfg_.tc_width();
@@ -415,6 +423,97 @@ std::span<const S> BasicModel<S>::forward_target(const SceneCache<S>& cache, con
   vt.rightCols(FA) = x0.leftCols(FA);
   detail::head_target(cfg_, P.head, vt, c.ws.head, N, t.pair_priors, calib_, w.head);
   return {w.head.prob.v.data(), static_cast<std::size_t>(N)};
+}
+
+template <typename S>
+std::span<const S> BasicModel<S>::forward_many(const GraphInput& scene, std::span<const TargetInput> targets,
+                                               Workspace<S>& ws) const {
+  GraphInput copy;
+  validate(with_stand_in_target(cfg_, scene, copy));
+  const Index N = scene.node_features.rows(), U = scene.edge_table.rows();
+  const Index Tn = static_cast<Index>(targets.size());
+  for (Index t = 0; t < Tn; ++t)
+    validate_target(cfg_, targets[static_cast<std::size_t>(t)], N, U, "targets[" + std::to_string(t) + "]");
+  auto& w = ws.impl();
+  w.N = N;
+  auto out = w.b_out.mat(Tn, N);
+  if (Tn == 0 || N == 0) return {out.data(), static_cast<std::size_t>(Tn * N)};
+  const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data());
+  const Index n1 = N + 1, n = Tn * n1;
+  const Index F = cfg_.node_features, A = cfg_.node_attributes, FA = F + A, T = cfg_.tc_width(), D = cfg_.fused_width();
+  const Index M = cfg_.mlp_hidden, R = cfg_.bilinear_rank, Pr = cfg_.pair_priors, G1 = cfg_.gat_width();
+  const Index Pn = cfg_.uses(kPriorNodeInput) ? Pr : 0, Pe = cfg_.uses(kPriorTargetEdge) ? Pr : 0;
+
+  // One disjoint copy of the query graph per target; table and numeric rows are shared, so
+  // their projections run once.
+  auto& g = w.g;
+  g.n = 0;
+  for (auto* v : {&g.off, &g.src, &g.row, &g.num, &g.pri, &g.goff, &g.gsrc}) v->clear();
+  for (Index t = 0; t < Tn; ++t) {
+    detail::build_graph(scene, true, cfg_.flow, w.g1, targets[static_cast<std::size_t>(t)].edge_feature);
+    detail::append_graph(w.g1, t * n1, static_cast<std::int32_t>(t * N), g);
+  }
+  detail::tc_load(cfg_, scene, w.tc);
+  w.tc.N = Tn * N;
+  if (Pe > 0) {
+    auto pr = w.tc.priors.mat(Tn * N, Pe);
+    for (Index t = 0; t < Tn; ++t) pr.middleRows(t * N, N) = targets[static_cast<std::size_t>(t)].pair_priors.template cast<S>();
+  }
+  auto x0 = w.x0.mat(n, cfg_.input_width());
+  for (Index t = 0; t < Tn; ++t) {
+    const TargetInput& tg = targets[static_cast<std::size_t>(t)];
+    auto rows = x0.middleRows(t * n1, N);
+    rows.leftCols(F) = scene.node_features.template cast<S>();
+    if (A > 0) rows.middleCols(F, A) = scene.node_attributes.template cast<S>();
+    if (Pn > 0) rows.rightCols(Pn) = tg.pair_priors.template cast<S>();
+    x0.row(t * n1 + N).leftCols(F) = tg.features.template cast<S>();
+    x0.row(t * n1 + N).tail(A + Pn).setZero();
+  }
+  MatMap<S> X = x0;
+  for (int l = 0; l < cfg_.gat_layers; ++l) {
+    auto& st = w.gat[static_cast<std::size_t>(l)];
+    const auto& L = P.gat[static_cast<std::size_t>(l)];
+    if (l == 0) {
+      // The first projection of the scene rows splits into [x, attributes] (the same for every
+      // target: once) and the target's priors.
+      auto hs = w.b_hs.mat(N, G1);
+      detail::gemm_nt(hs, x0.topRows(N).leftCols(FA), L.w.leftCols(FA), false);
+      auto h = st.h.mat(n, G1);
+      for (Index t = 0; t < Tn; ++t) {
+        auto hb = h.middleRows(t * n1, N);
+        hb = hs;
+        if (Pn > 0) detail::gemm_nt(hb, x0.middleRows(t * n1, N).rightCols(Pn), L.w.rightCols(Pn), true);
+        detail::gemm_nt(h.row(t * n1 + N), x0.row(t * n1 + N).leftCols(F), L.w.leftCols(F), false);
+      }
+      detail::gat_attend_all(L, g, st);
+    } else {
+      detail::gat_forward(L, X, g, st);
+    }
+    new (&X) MatMap<S>(st.x.view(n, G1));
+  }
+  detail::tc_forward(cfg_, P.tc, X, g, w.tc);
+  fuse(cfg_, w, n);
+  const auto vhat = w.vhat.view(n, D);
+  // The head's node half: v* rows of every copy, plus the [x, attributes] share once.
+  auto a = w.head.a.mat(n, M);
+  detail::gemm_nt(a, vhat.leftCols(T), P.head.w1.middleCols(D, T), false);
+  auto ax = w.b_ax.mat(N, M);
+  detail::gemm_nt(ax, vhat.topRows(N).rightCols(FA), P.head.w1.middleCols(D + T, FA), false);
+  for (Index t = 0; t < Tn; ++t) a.middleRows(t * n1, N) += ax;
+  if (R > 0) {
+    auto bi = w.head.bi.mat(n, R);
+    detail::gemm_nt(bi, vhat.leftCols(T), P.head.bi.leftCols(T), false);
+    auto bx = w.b_bx.mat(N, R);
+    detail::gemm_nt(bx, vhat.topRows(N).rightCols(FA), P.head.bi.rightCols(FA), false);
+    for (Index t = 0; t < Tn; ++t) bi.middleRows(t * n1, N) += bx;
+  }
+  for (Index t = 0; t < Tn; ++t) {
+    const auto vt = MatMap<S>(const_cast<S*>(vhat.data()) + (t * n1 + N) * D, 1, D);
+    detail::head_target_rows(cfg_, P.head, vt, a.data() + t * n1 * M, R > 0 ? w.head.bi.v.data() + t * n1 * R : nullptr,
+                             N, targets[static_cast<std::size_t>(t)].pair_priors, calib_, w.head);
+    out.row(t) = w.head.prob.view(N, 1).transpose();
+  }
+  return {out.data(), static_cast<std::size_t>(Tn * N)};
 }
 
 template class BasicModel<float>;

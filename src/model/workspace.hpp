@@ -29,6 +29,10 @@ struct WorkspaceImpl {
   std::array<Buf<S>, kMaxGatLayers> t_x;
   GatRowScratch<S> t_gat;
   TcRowScratch<S> t_tc;
+  // forward_many: one query graph, the cached [x, attributes] shares of the first projection
+  // and of the head's node half, and the T x N probabilities
+  Graph g1;
+  Buf<S> b_hs, b_ax, b_bx, b_out;
   // training noise of the last forward_graph: which dropouts ran and their masks
   bool drop_in = false, drop_att = false, drop_feat = false, drop_out = false;  // drop_out: v* has a mask
   Buf<S> x0_mask, out_mask;

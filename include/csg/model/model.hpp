@@ -205,6 +205,19 @@ class BasicModel {
   std::span<const Scalar> forward_target(const SceneCache<Scalar>& cache, const TargetInput& target,
                                          Workspace<Scalar>& ws) const;
 
+  /// Several targets of one scene in one pass, for any configuration (with TargetFlow::both_ways
+  /// the scene nodes depend on the target, so prepare_scene() does not apply): row t of the
+  /// returned T x N row-major block holds p_i of targets[t] (Eq. 2), equal to forward() on the
+  /// full input of that target up to float rounding (the same products, summed in other
+  /// groupings). The work that does not depend on the target runs once (the edge-table and
+  /// numeric edge projections, the [x, attributes] shares of the first layer's projection and of
+  /// the head's node half); the rest runs for all targets together through the same products
+  /// (docs/method.md §3). The target fields of `scene` are ignored. The span points into `ws`;
+  /// last_logits() does not apply. Memory grows with T x (N + 1) nodes: batch large target
+  /// lists in groups.
+  std::span<const Scalar> forward_many(const GraphInput& scene, std::span<const TargetInput> targets,
+                                       Workspace<Scalar>& ws) const;
+
  private:
   ModelConfig cfg_;
   std::vector<TensorInfo> layout_;
