@@ -2,6 +2,9 @@
 
 #include "csg/error.hpp"
 
+#include <algorithm>
+#include <span>
+
 namespace csg {
 
 std::shared_ptr<const Knowledge> Knowledge::load(const std::string& vectors_path,
@@ -83,19 +86,33 @@ std::vector<double> CsgTlScorer::score(const Scene& scene, const SceneGraph& gra
 
 std::vector<std::vector<double>> CsgTlScorer::score_many(const Scene& scene, const SceneGraph& graph,
                                                          const std::vector<TargetQuery>& targets) const {
-  if (!model_.model.config().scene_cacheable() || targets.size() < 2 || graph.num_nodes() == 0)
-    return ItemScorer::score_many(scene, graph, targets);
+  if (targets.size() < 2 || graph.num_nodes() == 0) return ItemScorer::score_many(scene, graph, targets);
   check_work(scene, graph);
-  // Scene node states do not depend on the target: compute them once, then one cheap pass per target.
   model::GraphInput in = features_->build_scene(scene, graph);
   std::vector<model::TargetInput> inputs;
   inputs.reserve(targets.size());
   for (const TargetQuery& t : targets) inputs.push_back(features_->add_target(graph, t, in));
+  std::vector<std::vector<double>> out;
+  out.reserve(targets.size());
+  if (!model_.model.config().scene_cacheable()) {
+    // Scene nodes depend on the target: the targets go through the layers together, in groups
+    // whose memory stays within max_work_bytes (a group of g costs about g queries).
+    const double one = std::max(work_bytes(graph), 1.0);
+    const std::size_t kGroup = static_cast<std::size_t>(
+        std::clamp(static_cast<double>(limits_.max_work_bytes) / one, 1.0, 16.0));
+    model::Workspace<float> ws;
+    const auto N = static_cast<std::size_t>(in.num_nodes());
+    for (std::size_t b = 0; b < inputs.size(); b += kGroup) {
+      const auto group = std::span(inputs).subspan(b, std::min(kGroup, inputs.size() - b));
+      const auto p = model_.model.forward_many(in, group, ws);
+      for (std::size_t t = 0; t < group.size(); ++t) out.emplace_back(p.begin() + t * N, p.begin() + (t + 1) * N);
+    }
+    return out;
+  }
+  // Scene node states do not depend on the target: compute them once, then one cheap pass per target.
   model::SceneCache<float> cache;
   model_.model.prepare_scene(in, cache);
   model::Workspace<float> ws;
-  std::vector<std::vector<double>> out;
-  out.reserve(targets.size());
   for (const model::TargetInput& t : inputs) {
     const auto p = model_.model.forward_target(cache, t, ws);
     out.emplace_back(p.begin(), p.end());
