@@ -11,10 +11,15 @@
 
 #include <algorithm>
 #include <ctime>
+#include <random>
 #include <cstring>
 #include <immintrin.h>
+#include <thread>
 
+#include "csg/model/cpu.hpp"
 #include "csg/model/model.hpp"
+#include "csg/model/training.hpp"
+#include "csg/model/weights_file.hpp"
 #include "kernels.hpp"  // src/model: the model's own blocked GEMM
 #include "synthetic_graph.hpp"
 
@@ -227,6 +232,69 @@ void BM_PrepareScene(benchmark::State& st) {
 }
 BENCHMARK(BM_PrepareScene)->Arg(50)->Arg(1000)->Unit(benchmark::kMicrosecond);
 
+// The shipped model (data/models/csg-tl.csgm: both_ways target flow, attributes, pair priors
+// everywhere, bilinear head) on synthetic scenes of its widths: T targets of one N-node scene
+// by one forward() each (Loop) and by one forward_many() (Batch). per_target_us is the time per
+// target; compare Batch/N/T with Loop/N/1 (one target) for the cost of T targets in units of one.
+const Model& shipped_model() {
+  static const Model m = load_model(CSG_BENCH_SOURCE_DIR "/data/models/csg-tl.csgm").model;
+  return m;
+}
+
+GraphInput shipped_query(int N, std::uint64_t seed) {
+  const ModelConfig& c = shipped_model().config();
+  GraphInput in = synthetic_query(c, N, kRealProfile, seed);
+  std::mt19937_64 rng(seed + 17);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  in.node_attributes = Eigen::MatrixXf::NullaryExpr(N, c.node_attributes, [&] { return u(rng); });
+  in.pair_priors = Eigen::MatrixXf::NullaryExpr(N, c.pair_priors, [&] { return u(rng); });
+  return in;
+}
+
+std::vector<TargetInput> shipped_targets(const GraphInput& scene, int count) {
+  std::vector<TargetInput> out;
+  for (int t = 0; t < count; ++t) {
+    const GraphInput other = shipped_query(scene.num_nodes(), 99 + static_cast<std::uint64_t>(t));
+    TargetInput ti{other.target_features, scene.target_edge_feature, other.pair_priors};
+    out.push_back(std::move(ti));
+  }
+  return out;
+}
+
+void BM_ShippedTargetsLoop(benchmark::State& st) {
+  const Model& m = shipped_model();
+  const int N = static_cast<int>(st.range(0)), targets = static_cast<int>(st.range(1));
+  GraphInput in = shipped_query(N, 1234);
+  const auto tq = shipped_targets(in, targets);
+  std::vector<GraphInput> full(tq.size(), in);
+  for (std::size_t t = 0; t < tq.size(); ++t) {
+    full[t].target_features = tq[t].features;
+    full[t].pair_priors = tq[t].pair_priors;
+  }
+  Workspace<float> ws;
+  for (auto _ : st)
+    for (const GraphInput& q : full) benchmark::DoNotOptimize(m.forward(q, ws).data());
+  st.counters["nodes"] = N;
+  st.counters["targets"] = targets;
+  st.counters["per_target_us"] = benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate |
+                                                                        benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ShippedTargetsLoop)->ArgsProduct({{50, 1000}, {1, 30}})->Unit(benchmark::kMicrosecond);
+
+void BM_ShippedTargetsBatch(benchmark::State& st) {
+  const Model& m = shipped_model();
+  const int N = static_cast<int>(st.range(0)), targets = static_cast<int>(st.range(1));
+  const GraphInput in = shipped_query(N, 1234);
+  const auto tq = shipped_targets(in, targets);
+  Workspace<float> ws;
+  for (auto _ : st) benchmark::DoNotOptimize(m.forward_many(in, tq, ws).data());
+  st.counters["nodes"] = N;
+  st.counters["targets"] = targets;
+  st.counters["per_target_us"] = benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate |
+                                                                        benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ShippedTargetsBatch)->ArgsProduct({{50, 1000}, {1, 30}})->Unit(benchmark::kMicrosecond);
+
 // The dense products of one forward() alone, with the model's GEMM helper and the same shapes
 // (row-major activations times [out, in] weights): what "half of peak" is judged on.
 void BM_DenseProducts(benchmark::State& st) {
@@ -258,6 +326,49 @@ void BM_DenseProducts(benchmark::State& st) {
 }
 BENCHMARK(BM_DenseProducts)->Arg(50)->Arg(1000)->Arg(5000)->Unit(benchmark::kMicrosecond);
 
+// Training throughput: forward + backward (loss_and_gradient, with the trainer's dropout rates)
+// over a batch of 32 graphs of N scene nodes, split over range(1) threads as the trainer does
+// (one Workspace and one gradient buffer per thread; the calling thread is thread 0).
+// graphs_per_s is on wall-clock time (UseRealTime), so it shows what the second thread adds.
+void BM_TrainStep(benchmark::State& st) {
+  const ModelConfig c = bench_config(TargetFlow::both_ways);
+  Model m(c);
+  m.init_random(1);
+  const int N = static_cast<int>(st.range(0)), threads = static_cast<int>(st.range(1));
+  constexpr int kBatch = 32;
+  std::vector<GraphInput> batch;
+  std::vector<std::vector<float>> labels;
+  for (int b = 0; b < kBatch; ++b) {
+    batch.push_back(synthetic_query(c, N, kRealProfile, 1234 + static_cast<std::uint64_t>(b)));
+    std::vector<float> y(static_cast<std::size_t>(N), 0.0f);
+    for (int i = 0; i < N; i += 7) y[static_cast<std::size_t>(i)] = 1.0f;
+    labels.push_back(std::move(y));
+  }
+  const LossOptions loss{2.0, 0.3, 1.0};
+  std::vector<Workspace<float>> ws(static_cast<std::size_t>(threads));
+  std::vector<std::vector<float>> grad(static_cast<std::size_t>(threads), std::vector<float>(m.num_parameters()));
+  auto work = [&](int t) {
+    for (int b = t; b < kBatch; b += threads) {
+      const TrainingNoise noise{static_cast<std::uint64_t>(b), 0.2f, 0.3f, 0.0f, 0.5f};
+      benchmark::DoNotOptimize(loss_and_gradient(m, batch[static_cast<std::size_t>(b)],
+                                                 labels[static_cast<std::size_t>(b)], loss,
+                                                 ws[static_cast<std::size_t>(t)], grad[static_cast<std::size_t>(t)],
+                                                 noise));
+    }
+  };
+  work(0);
+  for (auto _ : st) {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (auto& th : pool) th.join();
+  }
+  st.counters["nodes"] = N;
+  st.counters["threads"] = threads;
+  st.counters["graphs_per_s"] = benchmark::Counter(kBatch, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_TrainStep)->ArgsProduct({{50, 200}, {1, 2}})->UseRealTime()->Unit(benchmark::kMillisecond);
+
 // The generator's degree statistics at each size (compare with csg_bench_degrees).
 void BM_SyntheticDegrees(benchmark::State& st) {
   const ModelConfig c = bench_config();
@@ -279,4 +390,12 @@ BENCHMARK(BM_SyntheticDegrees)->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Arg(5000)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  // Which kernel variant ran (CSG_CPU caps it; see csg/model/cpu.hpp).
+  benchmark::AddCustomContext("csg_cpu_level", csg::model::to_string(csg::model::active_cpu_level()));
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
