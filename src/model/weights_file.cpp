@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -303,6 +304,67 @@ void save_model(const std::string& path, const Model& model, const ojson& featur
   io::write_file_atomic(path, out);
 }
 
+namespace {
+
+/// The byte range [first, second) of the value of key `key` of the top-level object `json`, or
+/// nullopt (not an object, no such key, or malformed: the JSON parser then reports it). Strings
+/// are skipped with their escapes, so a key or bracket inside a string does not count.
+std::optional<std::pair<std::size_t, std::size_t>> top_level_value(std::string_view json, std::string_view key) noexcept {
+  int depth = 0;
+  std::size_t i = 0;
+  const std::size_t n = json.size();
+  auto skip_string = [&](std::size_t at) {  // at: the opening quote; returns one past the closing one
+    for (std::size_t k = at + 1; k < n; ++k) {
+      if (json[k] == '\\') ++k;
+      else if (json[k] == '"') return k + 1;
+    }
+    return n;
+  };
+  auto skip_ws = [&](std::size_t at) {
+    while (at < n && (json[at] == ' ' || json[at] == '\n' || json[at] == '\r' || json[at] == '\t')) ++at;
+    return at;
+  };
+  while (i < n) {
+    const char c = json[i];
+    if (c == '"') {
+      const std::size_t end = skip_string(i);
+      if (depth == 1 && end - i == key.size() + 2 && json.substr(i + 1, key.size()) == key) {
+        std::size_t v = skip_ws(end);
+        if (v >= n || json[v] != ':') return std::nullopt;
+        v = skip_ws(v + 1);
+        // The value ends where depth returns to 1 at a ',' or '}'.
+        int d = 0;
+        std::size_t k = v;
+        while (k < n) {
+          const char ck = json[k];
+          if (ck == '"') {
+            k = skip_string(k);
+            continue;
+          }
+          if (ck == '[' || ck == '{') ++d;
+          else if (ck == ']' || ck == '}') {
+            if (d == 0) break;
+            --d;
+          } else if (ck == ',' && d == 0) break;
+          ++k;
+        }
+        if (k >= n || d != 0) return std::nullopt;
+        std::size_t e = k;
+        while (e > v && (json[e - 1] == ' ' || json[e - 1] == '\n' || json[e - 1] == '\r' || json[e - 1] == '\t')) --e;
+        return std::make_pair(v, e);
+      }
+      i = end;
+      continue;
+    }
+    if (c == '{' || c == '[') ++depth;
+    else if (c == '}' || c == ']') --depth;
+    ++i;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 LoadedModel load_model(const std::string& path, Verify verify, const Limits& limits) {
   return parse_model(io::read_file(path, limits), path, verify, limits);
 }
@@ -340,7 +402,18 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
   }
   const auto hlen = get_le<std::uint64_t>(body, 16);
   if (hlen > body.size() - kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
-  const nlohmann::json hj = io::parse_json(body.substr(kPrefix, hlen), path, limits);
+  std::string_view header = body.substr(kPrefix, hlen);
+  std::string trimmed;
+  if (verify == Verify::integrity) {
+    // The self-test inputs are most of the header (whole validation graphs as JSON numbers);
+    // without the self-tests they are not parsed at all. The checksum still covers their bytes.
+    if (const auto range = top_level_value(header, "test_cases")) {
+      trimmed.reserve(header.size() - (range->second - range->first) + 2);
+      trimmed.append(header.substr(0, range->first)).append("[]").append(header.substr(range->second));
+      header = trimmed;
+    }
+  }
+  const nlohmann::json hj = io::parse_json(header, path, limits);
   const JsonField h(hj, path, "", &limits);
   if (h["format"].string() != "csg-model") h["format"].fail(ErrorCode::version, "expected \"csg-model\"");
   if (h["version"].integer() != version) h["version"].fail(ErrorCode::version, "header version differs");
@@ -419,7 +492,7 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
     for (std::size_t k = 0; k < n; ++k) tc.expected.push_back(static_cast<float>(out.at(k).number()));
     lm.tests.push_back(std::move(tc));
   }
-  if (verify != Verify::none) {
+  if (verify == Verify::checksum || verify == Verify::sha256) {
     Workspace<float> ws;
     for (std::size_t i = 0; i < lm.tests.size(); ++i) {
       const std::string at = "test_cases[" + std::to_string(i) + "]";

@@ -42,7 +42,7 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const Knowledge> knowledge, model::Load
 
 std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const Knowledge> knowledge,
                                                const std::string& weights_path, std::string name, const Limits& limits) {
-  auto m = model::load_model(weights_path, model::Verify::checksum, limits);
+  auto m = model::load_model(weights_path, model::Verify::integrity, limits);
   try {
     auto s = std::make_unique<CsgTlScorer>(std::move(knowledge), std::move(m), std::move(name));
     s->limits_ = limits;

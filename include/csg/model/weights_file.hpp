@@ -37,9 +37,11 @@ struct LoadedModel {
 
 /// How much load_model() checks.
 enum class Verify : std::uint8_t {
-  none,      ///< structure only
-  checksum,  ///< + the trailer's 64-bit checksum of the whole file and the self-test cases (fast)
-  sha256,    ///< + the SHA-256 of the whole file (csg tools' --verify)
+  none,       ///< structure only
+  integrity,  ///< the trailer's 64-bit checksum of the whole file; the self-test cases are not
+              ///< even parsed (LoadedModel::tests stays empty): the start-up path of the tools
+  checksum,   ///< + the self-test cases, parsed and re-run
+  sha256,     ///< + the SHA-256 of the whole file (csg tools' --verify)
 };
 
 /// Writes `model` to `path` atomically (temp file + rename). The outputs of `tests` are computed

@@ -249,6 +249,46 @@ TEST(WeightsFile, TestCaseMismatchNamesCaseAndPosition) {
   }
 }
 
+// Verify::integrity (the tools' start-up) checks the checksum but neither parses nor runs the
+// self-tests: the same file whose test cases fail under Verify::checksum loads, with the same
+// tensors and features; a damaged byte inside the skipped test cases still fails the checksum.
+TEST(WeightsFile, IntegrityLoadSkipsTheSelfTestsButNotTheChecksum) {
+  TempDir dir;
+  const std::string path = (dir / "m.csgmodel").string();
+  Model m(cfg());
+  m.init_random(9);
+  nlohmann::ordered_json feats = {{"text_encoder", "test"}, {"note", "a \"test_cases\": [ in a string"}};
+  save_model(path, m, feats, cases());
+  std::string a = slurp(path);
+  Model m2(cfg());
+  m2.init_random(10);
+  const std::string other = (dir / "o.csgmodel").string();
+  save_model(other, m2, nlohmann::ordered_json::object(), {});
+  const std::string b = slurp(other);
+  const std::size_t nbytes = m.num_parameters() * 4;
+  a.replace(a.size() - kTrailer - nbytes, nbytes, b.substr(b.size() - kTrailer - nbytes, nbytes));
+  reseal(a);
+  spit(path, a);
+  EXPECT_THROW(load_model(path, Verify::checksum), csg::Error);
+  const LoadedModel lm = load_model(path, Verify::integrity);
+  EXPECT_TRUE(lm.tests.empty());
+  EXPECT_EQ(lm.features, feats);
+  for (std::size_t i = 0; i < m2.num_parameters(); ++i) ASSERT_EQ(lm.model.parameters()[i], m2.parameters()[i]);
+  // One byte of a test case's input changed (a digit for another digit): the checksum fails.
+  const std::size_t at = a.find("\"test_cases\"");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t digit = a.find_first_of("123456789", at + 40);
+  a[digit] = a[digit] == '9' ? '8' : static_cast<char>(a[digit] + 1);
+  spit(path, a);
+  try {
+    load_model(path, Verify::integrity);
+    ADD_FAILURE() << "no error";
+  } catch (const csg::Error& e) {
+    EXPECT_EQ(e.code(), csg::ErrorCode::verify);
+    EXPECT_EQ(e.field(), "trailer");
+  }
+}
+
 TEST(WeightsFile, RejectsNonObjectFeatures) {
   TempDir dir;
   Model m(cfg());
