@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
@@ -11,10 +12,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <random>
 
 #if defined(__linux__)
+#include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #endif
 
 #include "csg/error.hpp"
@@ -156,6 +161,29 @@ void* large_alloc(std::size_t bytes) {
 
 void large_free(void* p) noexcept { std::free(p); }
 
+struct LazyVectors {
+  std::shared_ptr<const void> owner;  // keeps scales / codes alive (the mapping or a copy)
+  const unsigned char* scales = nullptr;
+  const std::int8_t* codes = nullptr;
+  std::size_t n = 0, dim = 0;
+  std::unique_ptr<float[]> values;  // n x dim, not initialised: pages are touched only when decoded
+  std::unique_ptr<std::atomic<std::uint8_t>[]> ready;
+  std::mutex mu;
+
+  const float* get(std::size_t i) {
+    float* out = values.get() + i * dim;
+    if (ready[i].load(std::memory_order_acquire)) return out;
+    const std::lock_guard<std::mutex> lock(mu);
+    if (!ready[i].load(std::memory_order_relaxed)) {
+      const float s = get_f32(scales + 4 * i);
+      const std::int8_t* c = codes + i * dim;
+      for (std::size_t d = 0; d < dim; ++d) out[d] = s * static_cast<float>(c[d]);
+      ready[i].store(1, std::memory_order_release);
+    }
+    return out;
+  }
+};
+
 }  // namespace detail
 
 const char* to_string(Quantization q) noexcept {
@@ -180,6 +208,7 @@ void VectorTable::add(std::string word, std::uint32_t rank, std::span<const floa
   if (!ranks_.empty() && rank <= ranks_.back())
     throw Error(ErrorCode::invalid, "", word, "words must be added in increasing rank");
   if (lookup(word)) throw Error(ErrorCode::invalid, "", word, "duplicate word");
+  materialize();
   for (const float x : v)
     if (!std::isfinite(x)) throw Error(ErrorCode::invalid, "", word, "vector has a non-finite value");
   if (pool_.size() + word.size() > std::numeric_limits<std::uint32_t>::max())
@@ -231,21 +260,24 @@ std::string VectorTable::serialize(Quantization q) const {
     std::vector<float> scales(n);
     for (std::size_t i = 0; i < n; ++i) {
       float m = 0;
-      for (std::size_t d = 0; d < dim_; ++d) m = std::max(m, std::fabs(values_[i * dim_ + d]));
+      const float* v = vector_at(i);
+      for (std::size_t d = 0; d < dim_; ++d) m = std::max(m, std::fabs(v[d]));
       // Symmetric max-abs scaling: 0 stays exactly 0 and the sign is kept.
       scales[i] = m / 127.0f;
       put_f32(vecs, scales[i]);
     }
     for (std::size_t i = 0; i < n; ++i) {
       const float inv = scales[i] > 0 ? 1.0f / scales[i] : 0.0f;
+      const float* v = vector_at(i);
       for (std::size_t d = 0; d < dim_; ++d) {
-        const float c = std::clamp(std::nearbyint(values_[i * dim_ + d] * inv), -127.0f, 127.0f);
+        const float c = std::clamp(std::nearbyint(v[d] * inv), -127.0f, 127.0f);
         vecs.push_back(static_cast<char>(static_cast<std::int8_t>(c)));
       }
     }
   } else {
     vecs.reserve(n * dim_ * 4);
-    for (const float x : values_) put_f32(vecs, x);
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t d = 0; d < dim_; ++d) put_f32(vecs, vector_at(i)[d]);
   }
   std::string out;
   out.reserve(kHeaderBytes + vocab.size() + vecs.size());
@@ -285,6 +317,30 @@ VectorFileInfo VectorTable::read_info(const std::string& path) {
 }
 
 VectorTable VectorTable::load(const std::string& path, const Limits& limits) {
+#if defined(__linux__)
+  // Memory-mapped: the parse reads the page cache directly instead of a copy of the file.
+  if (const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+    struct stat sb {};
+    if (::fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size > 0) {
+      const auto size = static_cast<std::uint64_t>(sb.st_size);
+      if (size > limits.max_file_bytes) {
+        ::close(fd);
+        throw Error(ErrorCode::limit, path, "", "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+      }
+      void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      ::close(fd);
+      if (map != MAP_FAILED) {
+        // The table keeps the mapping while it decodes int8 vectors on demand.
+        const auto bytes = static_cast<std::size_t>(size);
+        std::shared_ptr<const void> owner(map, [bytes](const void* p) { ::munmap(const_cast<void*>(p), bytes); });
+        return parse_owned(std::string_view(static_cast<const char*>(map), bytes), path, limits, std::move(owner));
+      }
+    } else {
+      ::close(fd);
+    }
+  }
+  // Not mappable (a pipe, an empty file, mmap refused): read it.
+#endif
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw Error(ErrorCode::io, path, "", "cannot open for reading");
   const std::streamoff size = in.tellg();
@@ -298,6 +354,20 @@ VectorTable VectorTable::load(const std::string& path, const Limits& limits) {
 }
 
 VectorTable VectorTable::parse(std::string_view bytes, const std::string& name, const Limits& limits) {
+  return parse_owned(bytes, name, limits, nullptr);
+}
+
+const float* VectorTable::lazy_vector(std::size_t i) const { return lazy_->get(i); }
+
+void VectorTable::materialize() {
+  if (!lazy_) return;
+  values_.resize(lazy_->n * dim_);
+  for (std::size_t i = 0; i < lazy_->n; ++i) std::memcpy(values_.data() + i * dim_, lazy_->get(i), dim_ * sizeof(float));
+  lazy_.reset();
+}
+
+VectorTable VectorTable::parse_owned(std::string_view bytes, const std::string& name, const Limits& limits,
+                                     std::shared_ptr<const void> owner) {
   if (bytes.size() > limits.max_file_bytes)
     throw Error(ErrorCode::limit, name, "", "input exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
   const VectorFileInfo info = parse_header(bytes, name);
@@ -345,19 +415,31 @@ VectorTable VectorTable::parse(std::string_view bytes, const std::string& name, 
     t.insert_slot(static_cast<std::uint32_t>(i));
   }
 
-  t.values_.resize(n * dim);
   const unsigned char* v = p + vocab_end;
   if (info.quantization == Quantization::int8) {
-    const unsigned char* codes = v + 4 * n;
     for (std::size_t i = 0; i < n; ++i) {
       const float s = get_f32(v + 4 * i);
       if (!std::isfinite(s) || s < 0)
         throw Error(ErrorCode::parse, name, "scales[" + std::to_string(i) + "]", "not a finite non-negative number");
-      const auto* c = reinterpret_cast<const std::int8_t*>(codes + i * dim);
-      float* out = t.values_.data() + i * dim;
-      for (std::size_t d = 0; d < dim; ++d) out[d] = s * static_cast<float>(c[d]);
     }
+    auto lazy = std::make_shared<detail::LazyVectors>();
+    const std::size_t section = n * (4 + dim);
+    if (!owner) {  // parse() of bytes the caller keeps: copy the scales and codes
+      auto copy = std::shared_ptr<unsigned char[]>(new unsigned char[std::max<std::size_t>(section, 1)]);
+      std::memcpy(copy.get(), v, section);
+      v = copy.get();
+      owner = std::move(copy);
+    }
+    lazy->owner = std::move(owner);
+    lazy->scales = v;
+    lazy->codes = reinterpret_cast<const std::int8_t*>(v + 4 * n);
+    lazy->n = n;
+    lazy->dim = dim;
+    lazy->values.reset(new float[std::max<std::size_t>(n * dim, 1)]);
+    lazy->ready.reset(new std::atomic<std::uint8_t>[std::max<std::size_t>(n, 1)]());
+    t.lazy_ = std::move(lazy);
   } else {
+    t.values_.resize(n * dim);
     for (std::size_t k = 0; k < n * dim; ++k) {
       const float x = get_f32(v + 4 * k);
       if (!std::isfinite(x))

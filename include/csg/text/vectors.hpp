@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -36,6 +37,7 @@ struct LargeAllocator {
   void deallocate(T* p, std::size_t) noexcept { large_free(p); }
   friend bool operator==(const LargeAllocator&, const LargeAllocator&) noexcept { return true; }
 };
+struct LazyVectors;
 }  // namespace detail
 
 /// How the vectors are stored in a file.
@@ -104,7 +106,9 @@ class VectorTable {
     return std::string_view(pool_).substr(offsets_[i], offsets_[i + 1] - offsets_[i]);
   }
   std::uint32_t rank_at(std::size_t i) const { return ranks_[i]; }
-  const float* vector_at(std::size_t i) const { return values_.data() + i * dim_; }
+  /// The vector of word i. For an int8 file the codes are decoded on first use of each word
+  /// (thread-safe): loading touches no per-vector memory, most words are never looked up.
+  const float* vector_at(std::size_t i) const { return lazy_ ? lazy_vector(i) : values_.data() + i * dim_; }
 
   /// The `k` words most cosine-similar to `v` (brute force), best first; `skip` is excluded.
   std::vector<std::pair<std::string, float>> nearest(const float* v, std::size_t k,
@@ -120,6 +124,13 @@ class VectorTable {
   std::vector<std::uint32_t> offsets_{0};  // word i is pool_[offsets_[i], offsets_[i + 1])
   std::vector<std::uint32_t> ranks_;
   std::vector<float, detail::LargeAllocator<float>> values_;
+  // int8 files: the codes (in the memory-mapped file or a copy) and the per-word decode state,
+  // shared by copies of the table (decoded values never change).
+  std::shared_ptr<detail::LazyVectors> lazy_;
+  const float* lazy_vector(std::size_t i) const;
+  void materialize();  // decode every word into values_ (before add())
+  static VectorTable parse_owned(std::string_view bytes, const std::string& name, const Limits& limits,
+                                 std::shared_ptr<const void> owner);
   std::vector<std::uint32_t> slots_;  // index + 1 of the word hashed there, 0 = empty; size 2^k
   std::optional<std::size_t> lookup(std::string_view word) const noexcept;
   void insert_slot(std::uint32_t i);

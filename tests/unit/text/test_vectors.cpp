@@ -9,6 +9,7 @@
 #include <fstream>
 #include <random>
 #include <set>
+#include <thread>
 
 #include "csg/error.hpp"
 #include "csg/text/tokenize.hpp"
@@ -22,6 +23,11 @@ using csg::text::VectorTable;
 namespace {
 
 const std::filesystem::path kShipped = csg::test::source_dir() / "data/vectors/glove-wink-100d-q8.csgv";
+
+std::string slurp_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 VectorTable small_table() {
   VectorTable t(3, 10);
@@ -133,6 +139,55 @@ TEST(VectorTable, SaveAndLoadFile) {
   EXPECT_EQ(info.quantization, Quantization::int8);
   EXPECT_EQ(info.file_bytes, std::filesystem::file_size(path));
   EXPECT_EQ(VectorTable::load(path).size(), 3u);
+}
+
+// int8 vectors are decoded on first lookup: the memory-mapped load and the in-memory parse give
+// the same values as decoding by hand (scale x code), from two threads at once and in copies of
+// the table; re-saving a lazily decoded table gives the same bytes, and add() still works.
+TEST(VectorTable, Int8DecodedOnDemandEqualsTheCodesTimesTheScale) {
+  csg::test::TempDir dir;
+  const auto path = (dir / "v.csgv").string();
+  VectorTable big(8, 1000);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  for (std::uint32_t i = 0; i < 500; ++i) {
+    std::vector<float> v(8);
+    for (float& x : v) x = u(rng);
+    big.add("w" + std::to_string(i), i, v);
+  }
+  big.save(path, Quantization::int8);
+  const std::string bytes = slurp_file(path);
+  const VectorTable loaded = VectorTable::load(path), parsed = VectorTable::parse(bytes, "mem");
+  // By hand from the file layout: header, vocabulary, then n scales and n x dim codes.
+  std::uint64_t vocab = 0;
+  std::memcpy(&vocab, bytes.data() + 32, 8);
+  const char* scales = bytes.data() + 64 + vocab;
+  const char* codes = scales + 4 * 500;
+  std::vector<const float*> a(500), b(500);
+  std::thread other([&] {
+    for (std::size_t i = 0; i < 500; ++i) a[i] = loaded.vector_at(499 - i);
+  });
+  for (std::size_t i = 0; i < 500; ++i) b[i] = loaded.vector_at(i);
+  other.join();
+  const VectorTable copy = parsed;
+  for (std::size_t i = 0; i < 500; ++i) {
+    float s;
+    std::memcpy(&s, scales + 4 * i, 4);
+    for (std::size_t d = 0; d < 8; ++d) {
+      const float want = s * static_cast<float>(static_cast<std::int8_t>(codes[i * 8 + d]));
+      ASSERT_EQ(loaded.vector_at(i)[d], want);
+      ASSERT_EQ(a[499 - i][d], want);
+      ASSERT_EQ(b[i][d], want);
+      ASSERT_EQ(parsed.vector_at(i)[d], want);
+      ASSERT_EQ(copy.vector_at(i)[d], want);
+    }
+  }
+  EXPECT_EQ(loaded.serialize(Quantization::int8), bytes);
+  VectorTable grown = VectorTable::load(path);
+  grown.add("extra", 999, std::vector<float>(8, 0.5f));
+  EXPECT_EQ(grown.size(), 501u);
+  EXPECT_EQ(grown.find("w7")[3], loaded.find("w7")[3]);
+  EXPECT_EQ(grown.find("extra")[0], 0.5f);
 }
 
 TEST(VectorTable, RejectsBadFiles) {
