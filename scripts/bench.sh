@@ -31,6 +31,12 @@ for b in model nav graph text; do
   "$bench/csg_bench_$b" "${args[@]}"
 done
 echo
+# The same forward passes and products on the baseline kernels (what the portable build ran
+# before the run-time dispatch; csg/model/cpu.hpp), for the ratio in the same run.
+echo "baseline kernels (CSG_CPU=baseline):"
+CSG_CPU=baseline "$bench/csg_bench_model" "${args[@]}" \
+  --benchmark_filter='BM_Forward/both_ways/(50|1000)$|BM_DenseProducts/1000$|BM_TrainStep/50/'
+echo
 py=/usr/bin/python3
 [[ -x $py ]] || py=python3
 if (( quick )); then
@@ -58,6 +64,15 @@ if [[ -x $loc ]] && command -v hyperfine >/dev/null; then
     -n "csg-localize start-up + 1 query" "$loc $tmp/apartment1.json -q -t mug" >/dev/null
   echo "end-to-end (per query = (batch - start-up) / 384):"
   cat "$tmp/e2e.md"
+  # Start-up to the first answer on the shipped data: min and median of repeated runs.
+  starts=30; (( quick )) && starts=3
+  hyperfine -N --warmup 3 --runs "$starts" --style none --export-json "$tmp/start.json" \
+    "$loc $root/data/scenes/apartment.json -q -t mug" >/dev/null
+  "$py" - "$tmp/start.json" <<'PY'
+import json, statistics, sys
+t = json.load(open(sys.argv[1]))["results"][0]["times"]
+print(f"csg-localize start to first answer ({len(t)} runs): min {min(t) * 1e3:.1f} ms, median {statistics.median(t) * 1e3:.1f} ms")
+PY
 else
   echo "end-to-end: skipped (needs $loc built and hyperfine installed)"
 fi

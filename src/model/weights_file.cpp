@@ -436,8 +436,12 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
   }
   const auto feats = h["features"];
   if (!feats.is_object()) feats.expected("an object");
-  // parse again preserving the caller's key order
-  lm.features = nlohmann::ordered_json::parse(body.substr(kPrefix, hlen))["features"];
+  // Parse the features again, alone, preserving the caller's key order (not the whole header
+  // a second time: with the self-test inputs that was the largest start-up cost).
+  if (const auto fr = top_level_value(header, "features"))
+    lm.features = nlohmann::ordered_json::parse(header.substr(fr->first, fr->second - fr->first));
+  else
+    lm.features = nlohmann::ordered_json::parse(header)["features"];
   // Tensors: the same names, shapes and offsets as this build's layout.
   const auto& layout = lm.model.tensors();
   const auto tj = h["tensors"];
