@@ -31,6 +31,11 @@ void note(void* where) {
 }
 }  // namespace
 
+// Clang links its sanitizer runtimes statically, each with its own operator new, so the counting
+// one cannot replace it there (a duplicate definition at link time); those builds skip the tests.
+#if defined(__clang__) && defined(CSG_SANITIZED)
+#define CSG_NO_NEW_HOOK 1
+#else
 void* operator new(std::size_t n) {
   if (g_counting.load(std::memory_order_relaxed)) note(__builtin_return_address(0));
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -38,6 +43,7 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 #if defined(__GLIBC__) && !defined(CSG_SANITIZED) && !defined(CSG_NO_MALLOC_HOOK)
 #define CSG_COUNT_MALLOC 1
@@ -57,6 +63,9 @@ namespace {
 using namespace csg::model;
 
 TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
+#ifdef CSG_NO_NEW_HOOK
+  GTEST_SKIP() << "operator new cannot be counted under Clang's sanitizer runtimes; the Release build runs this";
+#endif
   ModelConfig c;
   c.node_features = 300;
   c.edge_text_features = 200;
@@ -116,6 +125,9 @@ TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
 // A robot's repeated localizations of one target on a prepared scene: the link likelihoods come
 // from the Localizer's cache, so after the first call the model side allocates nothing.
 TEST(ModelAlloc, LocalizerLikelihoodsDoNotAllocateAfterWarmUp) {
+#ifdef CSG_NO_NEW_HOOK
+  GTEST_SKIP() << "operator new cannot be counted under Clang's sanitizer runtimes; the Release build runs this";
+#endif
   const std::string share = std::string(CSG_SOURCE_DIR) + "/data";
   if (!std::filesystem::exists(share + "/models/csg-tl.csgm")) GTEST_SKIP() << "no shipped model";
   csg::LocalizerFiles files = csg::LocalizerFiles::in_share(share);
