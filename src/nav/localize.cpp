@@ -86,6 +86,13 @@ LikelihoodMap likelihood_map(const std::vector<ItemLikelihood>& items, const Occ
   return m;
 }
 
+double navigation_cost(double weight, double distance, double max_weight, double max_distance, double alpha,
+                       double beta) noexcept {
+  const double wt = max_weight > 0.0 ? 1.0 - weight / max_weight : 1.0;
+  const double dt = max_distance > 0.0 ? distance / max_distance : 0.0;
+  return alpha * wt + beta * dt;
+}
+
 Localization localize_regions(const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid, const Vec2& robot,
                               const LocalizeParams& params) {
   Localization out;
@@ -144,11 +151,7 @@ Localization localize_regions(const std::vector<ItemLikelihood>& items, const Oc
     max_w = std::max(max_w, r.weight);
     max_d = std::max(max_d, r.distance);
   }
-  for (Region& r : out.regions) {
-    const double wt = max_w > 0.0 ? 1.0 - r.weight / max_w : 1.0;
-    const double dt = max_d > 0.0 ? r.distance / max_d : 0.0;
-    r.cost = params.hyper.alpha * wt + params.hyper.beta * dt;
-  }
+  for (Region& r : out.regions) r.cost = navigation_cost(r.weight, r.distance, max_w, max_d, params.hyper.alpha, params.hyper.beta);
 
   std::vector<std::size_t> order(out.regions.size());
   std::iota(order.begin(), order.end(), std::size_t{0});

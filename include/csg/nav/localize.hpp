@@ -126,6 +126,13 @@ struct Localization {
   }
 };
 
+/// **Eq. 7** for one candidate: α (1 − W / max W) + β · D / max D over the candidates still in
+/// play (max W, max D), with 1 for the weight term when max W = 0 (every candidate then costs α)
+/// and 0 for the distance term when max D = 0. What localize_regions() ranks by, and what a
+/// search policy re-evaluates over the squares it has not visited.
+double navigation_cost(double weight, double distance, double max_weight, double max_distance, double alpha,
+                       double beta) noexcept;
+
 /// Eq. 5–7 in one call: map, candidate regions with W, D and C, and the next goal.
 Localization localize_regions(const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid,
                               const Vec2& robot, const LocalizeParams& params = {});

@@ -201,3 +201,11 @@ TEST(NavLocalize, BadInputIsAnError) {
   EXPECT_THROW((void)likelihood_map({}, g, params(0.0)), csg::Error);
   EXPECT_THROW((void)localize_regions({}, g, Vec2(std::nan(""), 0), params(0.25)), csg::Error);
 }
+
+TEST(NavLocalize, Eq7CostWorkedByHand) {
+  // alpha 0.6, beta 0.4; W = 2 of max 8, D = 3 of max 12: 0.6 * (1 - 0.25) + 0.4 * 0.25 = 0.55.
+  EXPECT_NEAR(csg::nav::navigation_cost(2.0, 3.0, 8.0, 12.0, 0.6, 0.4), 0.55, 1e-12);
+  // The best square by weight and distance costs 0; zero maxima make the terms alpha and 0.
+  EXPECT_DOUBLE_EQ(csg::nav::navigation_cost(8.0, 0.0, 8.0, 12.0, 0.6, 0.4), 0.0);
+  EXPECT_DOUBLE_EQ(csg::nav::navigation_cost(0.0, 5.0, 0.0, 0.0, 0.6, 0.4), 0.6);
+}
