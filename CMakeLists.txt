@@ -22,6 +22,7 @@ option(CSG_BUILD_TESTS "Build libcsg's tests" ${CSG_MASTER_PROJECT})
 option(CSG_BUILD_BENCH "Build libcsg's benchmarks" ${CSG_MASTER_PROJECT})
 option(CSG_BUILD_TOOLS "Build the csg-* command-line tools" ${CSG_MASTER_PROJECT})
 option(CSG_INSTALL "Generate install rules" ${CSG_MASTER_PROJECT})
+option(CSG_WITH_LLM "Build the LLM component (libcurl): LLM request resolution and csg-knowledge fill" ON)
 option(CSG_BUILD_FUZZERS "Build the libFuzzer harnesses in tests/fuzz (Clang only; see scripts/fuzz.sh)" OFF)
 option(CSG_WARNINGS_AS_ERRORS "Treat warnings as errors on libcsg's own targets" OFF)
 option(CSG_NATIVE "Optimise for this machine's CPU (-march=native); the binaries may not run on other CPUs" OFF)
@@ -51,6 +52,12 @@ add_library(csg INTERFACE)
 add_library(csg::csg ALIAS csg)
 target_link_libraries(csg INTERFACE ${CSG_COMPONENTS})
 target_compile_features(csg INTERFACE cxx_std_20)
+# Consumers (the tools, the tests, an installed project) see whether the LLM component is there.
+if(CSG_WITH_LLM)
+  target_compile_definitions(csg INTERFACE CSG_WITH_LLM=1)
+else()
+  target_compile_definitions(csg INTERFACE CSG_WITH_LLM=0)
+endif()
 
 if(CSG_BUILD_TOOLS)
   add_subdirectory(tools)
@@ -71,7 +78,11 @@ endif()
 
 if(CSG_INSTALL)
   include(CMakePackageConfigHelpers)
-  install(DIRECTORY include/csg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(CSG_WITH_LLM)
+    install(DIRECTORY include/csg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  else()
+    install(DIRECTORY include/csg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN llm EXCLUDE)
+  endif()
   install(TARGETS csg ${CSG_COMPONENTS} EXPORT csgTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -5,21 +5,30 @@ set(CSG_COMPONENTS)
 csg_add_component(core DIRS core io
   PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 # Word vectors, sentence encoder, knowledge base, node / edge features.
+# Word vectors, sentence encoder, knowledge base and its bundle, request resolution (rule-based).
 csg_add_component(text DIRS text DEPS csg_core)
-# The CSG-TL model: layers, forward / backward passes, weights file, training.
-csg_add_component(model DIRS model DEPS csg_core)
+# The CSG-TL model: its input adapter (features, pair priors, co-occurrence counts), layers,
+# forward / backward passes, weights file, trainer.
+csg_add_component(model DIRS model DEPS csg_text)
 # Occupancy grid, A*, Dijkstra, likelihood map, regions and costs (Eq. 5-7).
 csg_add_component(nav DIRS nav DEPS csg_core)
-# OpenAI-compatible chat-completions client, prompts, reply cache.
-find_package(CURL REQUIRED)
-csg_add_component(llm DIRS llm DEPS csg_core PUBLIC_LIBS CURL::libcurl)
-# Features, scorers and the localization pipeline: scene -> graph -> model -> Eq. 5-7.
-csg_add_component(pipeline DIRS pipeline DEPS csg_text csg_model csg_nav csg_llm)
-# Link-prediction evaluation: metrics, evaluate_links() behind csg-eval.
+# OpenAI-compatible chat-completions client, prompts, reply cache, LLM request resolution. The
+# only component that links libcurl; nothing else includes its headers.
+if(CSG_WITH_LLM)
+  find_package(CURL REQUIRED)
+  csg_add_component(llm DIRS llm DEPS csg_text PUBLIC_LIBS CURL::libcurl)
+endif()
+# Scorers and the localization pipeline: scene -> graph -> model -> Eq. 5-7.
+csg_add_component(pipeline DIRS pipeline DEPS csg_text csg_model csg_nav)
+# Training-set assembly (iTHOR splits, prior counting) and training runs.
+csg_add_component(train DIRS train DEPS csg_model)
+# Link-prediction evaluation: metrics, the statistical baselines, evaluate_links() behind csg-eval.
 csg_add_component(eval DIRS eval DEPS csg_pipeline)
+# Pictures: the one SVG canvas, localization figures, learning curves.
+csg_add_component(viz DIRS viz DEPS csg_pipeline)
 # Search simulator, the CSG-OS loop, policies, episodes and SR / SPL.
 if(TARGET csg_pipeline)
-  csg_add_component(search DIRS search DEPS csg_pipeline csg_nav)
+  csg_add_component(search DIRS search DEPS csg_pipeline csg_nav csg_viz)
 endif()
 
 set(CSG_COMPONENTS ${CSG_COMPONENTS} PARENT_SCOPE)

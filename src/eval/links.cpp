@@ -249,4 +249,44 @@ std::string LinkEvaluation::to_markdown() const {
   return out.str();
 }
 
+void check_disjoint(const std::vector<Scene>& train, const std::vector<LinkDataset>& tests, const std::string& field) {
+  for (const LinkDataset& ds : tests)
+    for (const Scene& t : ds.scenes)
+      for (const Scene& s : train)
+        if (s.id == t.id && s.source == t.source)
+          throw Error(ErrorCode::usage, s.id, field, "scene is in both the training set and test set '" + ds.name + "'");
+}
+
+TimedScorer::TimedScorer(std::unique_ptr<ItemScorer> inner) : inner_(std::move(inner)) {
+  if (!inner_) throw Error(ErrorCode::usage, "", "scorer", "no scorer to time");
+}
+
+std::vector<double> TimedScorer::score(const Scene& scene, const SceneGraph& graph, const TargetQuery& t) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = inner_->score(scene, graph, t);
+  add(t0, 1);
+  return r;
+}
+
+std::vector<std::vector<double>> TimedScorer::score_many(const Scene& scene, const SceneGraph& graph,
+                                                         const std::vector<TargetQuery>& targets) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto r = inner_->score_many(scene, graph, targets);
+  add(t0, targets.size());
+  return r;
+}
+
+void TimedScorer::add(std::chrono::steady_clock::time_point t0, std::size_t n) const {
+  ns_ += static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - t0).count());
+  graphs_ += n;
+}
+
+std::string TimedScorer::report() const {
+  char line[200];
+  std::snprintf(line, sizeof line, "%s: %zu graphs scored in %.3f s (%.1f us per graph, summed over threads)",
+                name().c_str(), graphs(), seconds(), graphs() ? 1e6 * seconds() / static_cast<double>(graphs()) : 0.0);
+  return line;
+}
+
 }  // namespace csg::eval

@@ -1,4 +1,4 @@
-#include "names.hpp"
+#include "csg/io/category_names.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -8,7 +8,7 @@
 #include "csg/error.hpp"
 #include "csg/io/json.hpp"
 
-namespace csg::tools {
+namespace csg::io {
 
 namespace fs = std::filesystem;
 
@@ -179,4 +179,4 @@ std::vector<std::string> dataset_names(const std::string& path, std::size_t scan
   return out.take();
 }
 
-}  // namespace csg::tools
+}  // namespace csg::io

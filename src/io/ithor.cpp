@@ -1,10 +1,13 @@
 #include "csg/io/ithor.hpp"
 
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <optional>
 #include <unordered_map>
 
+#include "csg/error.hpp"
 #include "csg/support.hpp"
 
 namespace csg::io {
@@ -15,12 +18,79 @@ double unity_yaw_to_library(double theta_deg) {
   return y;
 }
 
+std::optional<int> ithor_floorplan(std::string_view id, bool derived) {
+  constexpr std::string_view kPrefix = "FloorPlan";
+  if (!id.starts_with(kPrefix)) return std::nullopt;
+  id.remove_prefix(kPrefix.size());
+  int n = 0;
+  const auto [p, ec] = std::from_chars(id.data(), id.data() + id.size(), n);
+  if (ec != std::errc{} || p == id.data() || *id.data() == '+' || *id.data() == '-') return std::nullopt;
+  const bool whole = p == id.data() + id.size();
+  if (!whole && (!derived || (*p != '_' && *p != '/' && *p != '-'))) return std::nullopt;
+  const int type = n / 100, k = n % 100;
+  if (type == 1 || type > 4 || k < 1 || k > 30) return std::nullopt;
+  return n;
+}
+
 std::string ithor_room_type(int n) {
   if (n >= 1 && n <= 30) return "kitchen";
   if (n >= 201 && n <= 230) return "living_room";
   if (n >= 301 && n <= 330) return "bedroom";
   if (n >= 401 && n <= 430) return "bathroom";
   return {};
+}
+
+std::string ithor_room_type(std::string_view scene_id) {
+  const auto n = ithor_floorplan(scene_id);
+  return n ? ithor_room_type(*n) : std::string();
+}
+
+const char* to_string(IthorSplit s) noexcept {
+  switch (s) {
+    case IthorSplit::train: return "train";
+    case IthorSplit::val: return "val";
+    case IthorSplit::test: return "test";
+  }
+  return "?";
+}
+
+bool parse_ithor_split(std::string_view s, IthorSplit& out) noexcept {
+  if (s == "train") out = IthorSplit::train;
+  else if (s == "val") out = IthorSplit::val;
+  else if (s == "test") out = IthorSplit::test;
+  else return false;
+  return true;
+}
+
+std::optional<IthorSplit> ithor_split(std::string_view scene_id) {
+  const auto n = ithor_floorplan(scene_id);
+  if (!n) return std::nullopt;
+  const int k = *n % 100;
+  if (k <= 20) return IthorSplit::train;
+  if (k <= 25) return IthorSplit::val;
+  return IthorSplit::test;
+}
+
+IthorRoomRange IthorRoomRange::parse(const std::string& s, const char* option) {
+  IthorRoomRange r;
+  if (s == "all") {
+    r.all = true;
+    return r;
+  }
+  int a = 0, b = 0;
+  char dash = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &a, &dash, &b, &extra) != 3 || dash != '-' || a < 1 || b > 99 || a > b)
+    throw Error(ErrorCode::usage, "", option, "expected FIRST-LAST with 1 <= FIRST <= LAST <= 99, or 'all'; got '" + s + "'");
+  r.first = a;
+  r.last = b;
+  return r;
+}
+
+bool IthorRoomRange::keeps(std::string_view scene_id) const {
+  const auto n = ithor_floorplan(scene_id, /*derived=*/false);
+  if (all || !n) return true;
+  const int k = *n % 100;
+  return k >= first && k <= last;
 }
 
 bool is_structural_type(std::string_view t) { return t == "Floor" || t == "Wall" || t == "Ceiling"; }
@@ -53,18 +123,6 @@ std::string thor_scene_id_from_path(const std::string& path) {
 }
 
 namespace {
-
-/// FloorPlan number of "FloorPlan201" (-1 if the id has another form).
-int floorplan_number(const std::string& id) {
-  constexpr std::string_view prefix = "FloorPlan";
-  if (id.rfind(prefix, 0) != 0 || id.size() == prefix.size() || id.size() > prefix.size() + 6) return -1;
-  int n = 0;
-  for (std::size_t i = prefix.size(); i < id.size(); ++i) {
-    if (id[i] < '0' || id[i] > '9') return -1;
-    n = n * 10 + (id[i] - '0');
-  }
-  return n;
-}
 
 struct Parsed {
   Object obj;
@@ -213,7 +271,7 @@ Scene import_ithor_json(const json& root, const std::string& file, const ThorImp
   scene.source = "ithor";
   Room room;
   room.id = "room";
-  room.type = opts.room_type.empty() ? ithor_room_type(floorplan_number(scene.id)) : canonical_room_type(opts.room_type);
+  room.type = opts.room_type.empty() ? ithor_room_type(std::string_view(scene.id)) : canonical_room_type(opts.room_type);
   if (room.type.empty()) room.type = "unknown";
   std::optional<Box> floor, everything;
   for (const Parsed& p : all) {

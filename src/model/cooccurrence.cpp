@@ -1,4 +1,4 @@
-#include "csg/pipeline/statistical.hpp"
+#include "csg/model/cooccurrence.hpp"
 
 #include <algorithm>
 #include <initializer_list>
@@ -10,7 +10,7 @@
 #include "csg/io/json.hpp"
 #include "csg/text/tokenize.hpp"
 
-namespace csg {
+namespace csg::model {
 
 namespace {
 
@@ -268,44 +268,4 @@ double ReceptaclePrior::probability(std::string_view target_category, std::strin
   return 0.5 + 0.5 * static_cast<double>(r->second) / static_cast<double>(o->second.max_count);
 }
 
-// --- StatisticalScorer ---------------------------------------------------------------------------
-
-StatisticalScorer::StatisticalScorer(CooccurrenceTable table, Unseen unseen, std::string name)
-    : table_(std::move(table)), unseen_(unseen), name_(std::move(name)) {}
-
-StatisticalScorer::StatisticalScorer(ReceptaclePrior prior, std::string name)
-    : receptacles_(true), prior_(std::move(prior)), name_(std::move(name)) {}
-
-std::unique_ptr<StatisticalScorer> StatisticalScorer::load(const std::string& path, Unseen unseen,
-                                                          const Limits& limits) {
-  const std::string text = io::read_file(path, limits);
-  const io::json doc = io::parse_json(text, path);
-  if (doc.is_object() && doc.contains("format"))
-    return std::make_unique<StatisticalScorer>(CooccurrenceTable::parse(text, path, limits), unseen);
-  return std::make_unique<StatisticalScorer>(ReceptaclePrior::parse(text, path, limits));
-}
-
-std::string StatisticalScorer::resolve_target(const TargetQuery& target) const {
-  // The tables are keyed by the sources' own names; a query's category may be a knowledge-base
-  // key reached through an alias, while a plain-category request still carries the source name.
-  const auto known = [&](const std::string& c) {
-    return receptacles_ ? prior_.has_object(c) : table_.targets().count(c) > 0;
-  };
-  if (!target.request.empty()) {
-    std::string req = normalize_name(target.request);
-    if (known(req)) return req;
-  }
-  return normalize_name(target.category);
-}
-
-std::vector<double> StatisticalScorer::score(const Scene& /*scene*/, const SceneGraph& graph,
-                                             const TargetQuery& target) const {
-  const std::string cat = resolve_target(target);
-  std::vector<double> p;
-  p.reserve(graph.num_nodes());
-  for (const GraphNode& n : graph.nodes())
-    p.push_back(receptacles_ ? prior_.probability(cat, n.category) : table_.probability(cat, n.category, unseen_));
-  return p;
-}
-
-}  // namespace csg
+}  // namespace csg::model

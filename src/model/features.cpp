@@ -1,4 +1,4 @@
-#include "csg/pipeline/features.hpp"
+#include "csg/model/features.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include "csg/io/json.hpp"
 #include "csg/text/tokenize.hpp"
 
-namespace csg {
+namespace csg::model {
 
 const char* to_string(FeatureMode m) noexcept {
   return m == FeatureMode::commonsense ? "commonsense" : "category_only";
@@ -85,12 +85,6 @@ FeatureOptions FeatureOptions::from_json(const nlohmann::json& j, const std::str
   if (auto it = j.find("priors"); it != j.end())
     o.priors = std::make_shared<const PriorTables>(PriorTables::from_json(*it, file));
   return o;
-}
-
-TargetQuery category_target(std::string_view category, const text::KnowledgeBase& kb) {
-  // One resolver for every caller (pipeline/target.cpp); this one knows only the names.
-  const text::Resolver resolver(kb);
-  return category_target(category, resolver);
 }
 
 struct FeatureBuilder::Cache {
@@ -408,4 +402,4 @@ FeatureStats FeatureBuilder::stats() const {
   return s;
 }
 
-}  // namespace csg
+}  // namespace csg::model

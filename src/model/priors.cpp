@@ -1,11 +1,11 @@
-#include "csg/pipeline/priors.hpp"
+#include "csg/model/priors.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "csg/error.hpp"
 
-namespace csg {
+namespace csg::model {
 
 PriorTables::PriorTables(std::vector<Table> tables, double smoothing) : tables_(std::move(tables)), smoothing_(smoothing) {
   if (!(smoothing_ > 0 && std::isfinite(smoothing_)))
@@ -86,4 +86,4 @@ PriorTables PriorTables::from_json(const nlohmann::json& j, const std::string& f
   return PriorTables(std::move(tables), a);
 }
 
-}  // namespace csg
+}  // namespace csg::model

@@ -4,25 +4,11 @@
 
 namespace csg {
 
-std::shared_ptr<const Knowledge> Knowledge::load(const std::string& vectors_path,
-                                                 const std::vector<std::string>& knowledge_paths,
-                                                 const Limits& limits, const std::string& wordnet_dir,
-                                                 text::ResolverOptions resolver_options) {
-  auto k = std::make_shared<Knowledge>();
-  k->vectors = text::VectorTable::load(vectors_path, limits);
-  k->encoder = std::make_unique<text::SentenceEncoder>(k->vectors);
-  k->kb = text::KnowledgeBase::load(knowledge_paths, text::MergePolicy::override, limits);
-  if (!wordnet_dir.empty()) k->wordnet = text::WordNet::open(wordnet_dir, limits);
-  // The resolver points into *k, which make_shared never moves.
-  k->resolver = std::make_unique<text::Resolver>(k->kb, k->encoder.get(), k->wordnet, resolver_options);
-  return k;
-}
-
-CsgTlScorer::CsgTlScorer(std::shared_ptr<const Knowledge> knowledge, model::LoadedModel model, std::string name)
+CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name)
     : knowledge_(std::move(knowledge)), model_(std::move(model)), name_(std::move(name)) {
   if (!knowledge_ || !knowledge_->encoder) throw Error(ErrorCode::usage, "", "knowledge", "no knowledge loaded");
-  const FeatureOptions fo = FeatureOptions::from_json(model_.features, "weights file");
-  features_ = std::make_unique<FeatureBuilder>(knowledge_->kb, *knowledge_->encoder, fo);
+  const model::FeatureOptions fo = model::FeatureOptions::from_json(model_.features, "weights file");
+  features_ = std::make_unique<model::FeatureBuilder>(knowledge_->kb, *knowledge_->encoder, fo);
   const auto& cfg = model_.model.config();
   auto check = [&](const char* field, int want, int have) {
     if (want != have)
@@ -37,7 +23,7 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const Knowledge> knowledge, model::Load
   check("pair_priors", cfg.pair_priors, features_->prior_width());
 }
 
-std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const Knowledge> knowledge,
+std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const text::KnowledgeBundle> knowledge,
                                                const std::string& weights_path, std::string name, const Limits& limits) {
   auto m = model::load_model(weights_path, model::Verify::checksum, limits);
   try {

@@ -7,25 +7,14 @@
 #include <limits>
 #include <sstream>
 
+#include "csg/io/ithor.hpp"
 #include "csg/nav/planner.hpp"
+#include "csg/viz/svg.hpp"
 
 namespace csg::search {
 
 std::string room_type_of(const Scene& scene) {
-  const std::string_view id = scene.id;
-  constexpr std::string_view kPrefix = "FloorPlan";
-  if (id.starts_with(kPrefix)) {
-    int n = 0;
-    const char* b = id.data() + kPrefix.size();
-    const char* e = id.data() + id.size();
-    const auto [ptr, ec] = std::from_chars(b, e, n);
-    if (ec == std::errc{} && ptr != b && (ptr == e || *ptr == '_' || *ptr == '/' || *ptr == '-')) {
-      if (n >= 1 && n <= 30) return "kitchen";
-      if (n >= 201 && n <= 230) return "living_room";
-      if (n >= 301 && n <= 330) return "bedroom";
-      if (n >= 401 && n <= 430) return "bathroom";
-    }
-  }
+  if (std::string t = io::ithor_room_type(std::string_view(scene.id)); !t.empty()) return t;
   if (scene.source == "procthor" || scene.rooms.size() > 1) return "house";
   if (scene.rooms.size() == 1 && !scene.rooms.front().type.empty()) return canonical_room_type(scene.rooms.front().type);
   return "other";
@@ -164,33 +153,6 @@ nlohmann::ordered_json episode_json(const Episode& e, const std::string& policy,
 
 // --- SVG --------------------------------------------------------------------------------------
 
-namespace {
-
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
-
-std::string xml_escape(std::string_view s) {
-  std::string o;
-  for (const char ch : s) {
-    switch (ch) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\t': case '\n': case '\r': o.push_back(' '); break;
-      default:
-        // XML 1.0 has no way to write other control characters (NUL, U+0001, ESC): drop them.
-        if (static_cast<unsigned char>(ch) >= 0x20 && ch != 0x7f) o.push_back(ch);
-    }
-  }
-  return o;
-}
-
-}  // namespace
-
 std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, const Episode& e,
                            const std::string& policy, const SearchResult& r) {
   const double c = grid.cell_size();
@@ -198,15 +160,16 @@ std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, c
   const double scale = std::clamp(1400.0 / std::max(wm, hm), 10.0, 120.0);  // px per metre
   const double margin = 30.0;
   const double W = std::max(wm * scale + 2 * margin, 520.0), H = hm * scale + 2 * margin + 30;
-  // Map y up -> SVG y down.
-  auto X = [&](double x) { return margin + (x - grid.origin().x()) * scale; };
-  auto Y = [&](double y) { return margin + 30 + (grid.origin().y() + hm - y) * scale; };
+  const Vec2 lo = grid.origin(), hi = grid.origin() + Vec2(wm, hm);
+  viz::SvgCanvas cv(lo, hi, scale, Vec2(margin, margin + 30), /*decimals=*/2);
+  auto X = [&](double x) { return cv.x(x); };
+  auto Y = [&](double y) { return cv.y(y); };
+  auto fmt = [&](double v) { return cv.num(v); };
+  using viz::xml_escape;
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << fmt(W) << "\" height=\"" << fmt(H) << "\">\n";
-  s << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s << "<text x=\"" << margin << "\" y=\"16\" font-family=\"sans-serif\" font-size=\"13\">"
+  s << "<text x=\"" << margin << "\" y=\"16\" font-size=\"13\">"
     << xml_escape(e.scene + " · " + policy + " · target " + e.target + " · " + (r.success ? "success" : r.end))
-    << "</text>\n<text x=\"" << margin << "\" y=\"34\" font-family=\"sans-serif\" font-size=\"12\">"
+    << "</text>\n<text x=\"" << margin << "\" y=\"34\" font-size=\"12\">"
     << xml_escape(std::to_string(r.steps) + " steps, path " + fmt(r.path_length) + " m, shortest " +
                   fmt(e.shortest_path) + " m; green start, blue path, magenta goals, red target")
     << "</text>\n";
@@ -263,8 +226,8 @@ std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, c
       << "\" y2=\"" << fmt(Y(b.y() + 0.3 * std::sin(yaw))) << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
     s << "<circle cx=\"" << fmt(X(b.x())) << "\" cy=\"" << fmt(Y(b.y())) << "\" r=\"5\" fill=\"#1f78b4\"/>\n";
   }
-  s << "</svg>\n";
-  return s.str();
+  cv += s.str();
+  return cv.finish(W, H);
 }
 
 }  // namespace csg::search

@@ -1,4 +1,4 @@
-#include "csg/pipeline/target.hpp"
+#include "csg/text/target.hpp"
 
 #include <algorithm>
 #include <array>
@@ -6,12 +6,10 @@
 #include <unordered_set>
 
 #include "csg/error.hpp"
-#include "csg/llm/client.hpp"
-#include "csg/llm/knowledge.hpp"
 #include "csg/scene.hpp"
 #include "csg/text/tokenize.hpp"
 
-namespace csg {
+namespace csg::text {
 namespace {
 
 constexpr std::size_t kMaxRequestBytes = 1000;
@@ -59,7 +57,7 @@ std::string join(const std::vector<std::string>& t, std::size_t b, std::size_t e
 }
 
 // The KB key of a phrase, trying the plural-stripped forms too.
-const text::CategoryKnowledge* find_phrase(const text::KnowledgeBase& kb, const std::string& phrase) {
+const CategoryKnowledge* find_phrase(const KnowledgeBase& kb, const std::string& phrase) {
   if (const auto* c = kb.find_category(phrase)) return c;
   if (phrase.size() > 3 && phrase.ends_with("es"))
     if (const auto* c = kb.find_category(phrase.substr(0, phrase.size() - 2))) return c;
@@ -81,9 +79,9 @@ struct Parsed {
   std::vector<std::string> rest;        // every remaining content word
 };
 
-Parsed parse(std::string_view request, const text::KnowledgeBase& kb) {
+Parsed parse(std::string_view request, const KnowledgeBase& kb) {
   Parsed p;
-  const std::vector<std::string> t = text::tokenize(request);
+  const std::vector<std::string> t = tokenize(request);
   std::vector<bool> used(t.size(), false);
   for (std::size_t i = 0; i < t.size(); ++i) {
     for (const auto& rw : room_words()) {
@@ -135,15 +133,15 @@ Parsed parse(std::string_view request, const text::KnowledgeBase& kb) {
   return p;
 }
 
-int rank(text::MatchKind k) {
+int rank(MatchKind k) {
   switch (k) {
-    case text::MatchKind::category:
-    case text::MatchKind::alias: return 0;
-    case text::MatchKind::wordnet: return 1;
-    case text::MatchKind::head_noun: return 2;
-    case text::MatchKind::embedding: return 3;
-    case text::MatchKind::llm: return 4;
-    case text::MatchKind::unknown: break;
+    case MatchKind::category:
+    case MatchKind::alias: return 0;
+    case MatchKind::wordnet: return 1;
+    case MatchKind::head_noun: return 2;
+    case MatchKind::embedding: return 3;
+    case MatchKind::llm: return 4;
+    case MatchKind::unknown: break;
   }
   return 5;
 }
@@ -156,14 +154,8 @@ std::string hint_text(const std::vector<std::string>& rooms, const std::vector<s
   return s;
 }
 
-void check_request(std::string_view request) {
-  if (request.size() > kMaxRequestBytes)
-    throw Error(ErrorCode::limit, "", "target", "request of " + std::to_string(request.size()) + " bytes (limit " +
-                                                    std::to_string(kMaxRequestBytes) + ")");
-  if (text::tokenize(request).empty()) throw Error(ErrorCode::invalid, "", "target", "empty target request");
-}
 
-TargetQuery to_query(std::string_view request, const text::Resolution& r, const std::vector<std::string>& rooms,
+TargetQuery to_query(std::string_view request, const Resolution& r, const std::vector<std::string>& rooms,
                      const std::vector<std::string>& surfaces) {
   TargetQuery q;
   q.request = std::string(request);
@@ -182,61 +174,45 @@ TargetQuery to_query(std::string_view request, const text::Resolution& r, const 
 
 }  // namespace
 
-TargetQuery resolve_target(std::string_view request, const text::Resolver& resolver, text::ResolveRole role) {
+void check_request(std::string_view request) {
+  if (request.size() > kMaxRequestBytes)
+    throw Error(ErrorCode::limit, "", "target", "request of " + std::to_string(request.size()) + " bytes (limit " +
+                                                    std::to_string(kMaxRequestBytes) + ")");
+  if (tokenize(request).empty()) throw Error(ErrorCode::invalid, "", "target", "empty target request");
+}
+
+TargetQuery resolve_target(std::string_view request, const Resolver& resolver, ResolveRole role) {
   check_request(request);
   // A plain category name is the common case (csg-eval's targets, `-t mug`): it needs no hints.
-  text::Resolution whole = resolver.resolve(request, role);
-  if (whole.kind == text::MatchKind::category || whole.kind == text::MatchKind::alias) return to_query(request, whole, {}, {});
+  Resolution whole = resolver.resolve(request, role);
+  if (whole.kind == MatchKind::category || whole.kind == MatchKind::alias) return to_query(request, whole, {}, {});
   const Parsed p = parse(request, resolver.knowledge_base());
-  std::optional<text::Resolution> best;
+  std::optional<Resolution> best;
   for (const std::string& chunk : p.chunks) {
-    text::Resolution r = chunk == whole.name ? whole : resolver.resolve(chunk, role);
+    Resolution r = chunk == whole.name ? whole : resolver.resolve(chunk, role);
     if (!best || rank(r.kind) < rank(best->kind)) best = std::move(r);
   }
-  if (p.chunks.size() > 1 && (!best || best->kind == text::MatchKind::unknown)) {
-    text::Resolution r = resolver.resolve(join(p.rest, 0, p.rest.size()), role);
-    if (r.kind != text::MatchKind::unknown) best = std::move(r);
+  if (p.chunks.size() > 1 && (!best || best->kind == MatchKind::unknown)) {
+    Resolution r = resolver.resolve(join(p.rest, 0, p.rest.size()), role);
+    if (r.kind != MatchKind::unknown) best = std::move(r);
   }
   if (!best) best = std::move(whole);
   return to_query(request, *best, p.rooms, p.surfaces);
 }
 
-TargetQuery resolve_target(std::string_view request, const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder) {
-  const text::Resolver resolver(kb, &encoder);
+TargetQuery resolve_target(std::string_view request, const KnowledgeBase& kb, const SentenceEncoder& encoder) {
+  const Resolver resolver(kb, &encoder);
   return resolve_target(request, resolver);
 }
 
-TargetQuery category_target(std::string_view category, const text::Resolver& resolver) {
+TargetQuery category_target(std::string_view category, const Resolver& resolver) {
   return resolve_target(category, resolver);
 }
 
-TargetQuery resolve_target_llm(std::string_view request, llm::ChatClient& client, const text::Resolver& resolver) {
-  check_request(request);
-  const text::KnowledgeBase& kb = resolver.knowledge_base();
-  std::vector<std::string> known;
-  known.reserve(kb.categories().size());
-  for (const auto& c : kb.categories()) known.push_back(c.key);
-  const llm::TargetRequest r = llm::ask_target(client, request, known);
-  const text::Resolution named = resolver.resolve(r.category);
-  TargetQuery q;
-  q.request = std::string(request);
-  for (const auto& room : r.room_hints) q.room_hints.push_back(canonical_room_type(room));
-  q.category = named.category;
-  q.known = named.known();
-  q.matched_by = text::MatchKind::llm;
-  q.confidence = named.known() ? named.confidence : 0.0;
-  q.low_confidence = named.low_confidence;
-  q.matched = named.matched;
-  q.sense = named.sense;
-  q.location = !r.location.empty() ? r.location : named.location;
-  q.usage = !r.usage.empty() ? r.usage : named.usage;
-  return q;
+TargetQuery category_target(std::string_view category, const KnowledgeBase& kb) {
+  // One resolver for every caller; this one knows only the names.
+  const Resolver resolver(kb);
+  return category_target(category, resolver);
 }
 
-TargetQuery resolve_target_llm(std::string_view request, llm::ChatClient& client, const text::KnowledgeBase& kb,
-                               const text::SentenceEncoder& encoder) {
-  const text::Resolver resolver(kb, &encoder);
-  return resolve_target_llm(request, client, resolver);
-}
-
-}  // namespace csg
+}  // namespace csg::text

@@ -1,4 +1,4 @@
-#include "csg/pipeline/dataset.hpp"
+#include "csg/train/dataset.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -8,62 +8,9 @@
 #include <algorithm>
 
 #include "csg/error.hpp"
+#include "csg/text/target.hpp"
 
-namespace csg {
-
-const char* to_string(Split s) noexcept {
-  switch (s) {
-    case Split::train: return "train";
-    case Split::val: return "val";
-    case Split::test: return "test";
-  }
-  return "?";
-}
-
-bool parse_split(std::string_view s, Split& out) noexcept {
-  if (s == "train") out = Split::train;
-  else if (s == "val") out = Split::val;
-  else if (s == "test") out = Split::test;
-  else return false;
-  return true;
-}
-
-namespace {
-
-std::optional<int> floorplan_number(std::string_view id) {
-  constexpr std::string_view prefix = "FloorPlan";
-  if (!id.starts_with(prefix)) return std::nullopt;
-  id.remove_prefix(prefix.size());
-  int n = 0;
-  const auto [p, ec] = std::from_chars(id.data(), id.data() + id.size(), n);
-  if (ec != std::errc{} || p == id.data()) return std::nullopt;
-  if (p != id.data() + id.size() && *p != '/' && *p != '_') return std::nullopt;
-  if (n < 1 || n > 430 || n % 100 < 1 || n % 100 > 30) return std::nullopt;
-  return n;
-}
-
-}  // namespace
-
-std::optional<Split> ithor_split(std::string_view scene_id) {
-  const auto n = floorplan_number(scene_id);
-  if (!n) return std::nullopt;
-  const int k = *n % 100;
-  if (k <= 20) return Split::train;
-  if (k <= 25) return Split::val;
-  return Split::test;
-}
-
-std::string ithor_room_type(std::string_view scene_id) {
-  const auto n = floorplan_number(scene_id);
-  if (!n) return {};
-  switch (*n / 100) {
-    case 0: return "kitchen";
-    case 2: return "living_room";
-    case 3: return "bedroom";
-    case 4: return "bathroom";
-    default: return {};
-  }
-}
+namespace csg::train {
 
 namespace {
 
@@ -81,7 +28,7 @@ struct Job {
 
 }  // namespace
 
-std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scenes, const FeatureBuilder& features,
+std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scenes, const model::FeatureBuilder& features,
                                                   const ExampleOptions& opts) {
   if (opts.threads < 1 || opts.threads > 256)
     throw Error(ErrorCode::usage, "", "threads", "must be in 1..256, got " + std::to_string(opts.threads));
@@ -98,7 +45,7 @@ std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scen
 
   std::vector<SceneGraph> graphs(scenes.size());
   std::vector<model::GraphInput> bases(scenes.size());
-  std::vector<std::vector<const CooccurrenceTable*>> excluded(scenes.size());
+  std::vector<std::vector<const model::CooccurrenceTable*>> excluded(scenes.size());
   std::vector<std::optional<model::TrainingExample>> out(jobs.size());
   auto work = [&](unsigned t, unsigned nt) {
     for (std::size_t s = t; s < scenes.size(); s += nt) {
@@ -117,8 +64,8 @@ std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scen
       if (opts.skip_unlinked && gt.num_linked() == 0) continue;
       model::TrainingExample ex;
       ex.input = bases[jobs[j].scene];
-      const TargetQuery query = opts.resolver ? category_target(obj.category, *opts.resolver)
-                                              : category_target(obj.category, features.knowledge_base());
+      const TargetQuery query = opts.resolver ? text::category_target(obj.category, *opts.resolver)
+                                              : text::category_target(obj.category, features.knowledge_base());
       model::TargetInput ti = features.add_target(g, query, ex.input, excluded[jobs[j].scene]);
       ex.input.target_features = std::move(ti.features);
       ex.input.target_edge_feature = std::move(ti.edge_feature);
@@ -157,7 +104,7 @@ std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scen
   return result;
 }
 
-PriorCounter::PriorCounter(const FeatureBuilder& keys, EdgeRuleOptions edges) : keys_(&keys), edges_(edges) {}
+PriorCounter::PriorCounter(const model::FeatureBuilder& keys, EdgeRuleOptions edges) : keys_(&keys), edges_(edges) {}
 
 void PriorCounter::add(const std::string& table, const std::vector<Scene>& scenes, int threads) {
   if (threads < 1 || threads > 256)
@@ -169,7 +116,7 @@ void PriorCounter::add(const std::string& table, const std::vector<Scene>& scene
   }
   const auto key = [this](std::string_view c) { return keys_->category_key(c); };
   // Per-scene tables in parallel, then merged in scene order: the same sums for any thread count.
-  std::vector<CooccurrenceTable> per(scenes.size());
+  std::vector<model::CooccurrenceTable> per(scenes.size());
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
   auto count = [&](unsigned t) {
     try {
@@ -194,14 +141,14 @@ void PriorCounter::add(const std::string& table, const std::vector<Scene>& scene
   it->all.set_edge_rule(edges_);
 }
 
-PriorTables PriorCounter::tables(double smoothing) const {
-  std::vector<PriorTables::Table> t;
+model::PriorTables PriorCounter::tables(double smoothing) const {
+  std::vector<model::PriorTables::Table> t;
   for (const Source& s : sources_) t.push_back({s.name, s.all});
-  return PriorTables(std::move(t), smoothing);
+  return model::PriorTables(std::move(t), smoothing);
 }
 
-std::vector<const CooccurrenceTable*> PriorCounter::exclusion(const std::string& table, const Scene& scene) const {
-  std::vector<const CooccurrenceTable*> out(sources_.size(), nullptr);
+std::vector<const model::CooccurrenceTable*> PriorCounter::exclusion(const std::string& table, const Scene& scene) const {
+  std::vector<const model::CooccurrenceTable*> out(sources_.size(), nullptr);
   for (std::size_t k = 0; k < sources_.size(); ++k) {
     if (sources_[k].name != table) continue;
     const auto it = sources_[k].own.find(base_id(scene.id));
@@ -210,4 +157,4 @@ std::vector<const CooccurrenceTable*> PriorCounter::exclusion(const std::string&
   return out;
 }
 
-}  // namespace csg
+}  // namespace csg::train

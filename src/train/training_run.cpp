@@ -1,32 +1,33 @@
-#include "csg/pipeline/training_run.hpp"
+#include "csg/train/training_run.hpp"
 
 #include <algorithm>
 #include <iterator>
+#include <sstream>
 #include <tuple>
 
 #include "csg/error.hpp"
 
-namespace csg {
+namespace csg::train {
 
 TrainingOutcome run_training(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, const TrainingSpec& spec) {
   TrainingOutcome out;
   out.features = spec.features;
-  if (out.features.attributes != NodeAttributes::none) {
+  if (out.features.attributes != model::NodeAttributes::none) {
     std::vector<Scene> all;
     for (const TrainingSource& s : spec.sources) all.insert(all.end(), s.train.begin(), s.train.end());
-    std::tie(out.features.attribute_mean, out.features.attribute_scale) = FeatureBuilder::attribute_statistics(all);
+    std::tie(out.features.attribute_mean, out.features.attribute_scale) = model::FeatureBuilder::attribute_statistics(all);
   }
   // Priors are counted with the keys of a builder that has no priors yet.
-  const FeatureBuilder keys(kb, encoder, out.features);
+  const model::FeatureBuilder keys(kb, encoder, out.features);
   PriorCounter prior(keys, spec.edges);
   if (spec.priors) {
     for (const TrainingSource& s : spec.sources)
       if (s.count_priors && !s.train.empty()) prior.add(s.name, s.train, spec.threads);
-    out.features.priors = std::make_shared<const PriorTables>(prior.tables(spec.prior_smoothing));
+    out.features.priors = std::make_shared<const model::PriorTables>(prior.tables(spec.prior_smoothing));
     if (out.features.priors->empty())
       throw Error(ErrorCode::usage, "", "priors", "no source counts priors (every source has count_priors off)");
   }
-  const FeatureBuilder fb(kb, encoder, out.features);
+  const model::FeatureBuilder fb(kb, encoder, out.features);
   std::vector<model::TrainingExample> train, val;
   out.sources = nlohmann::ordered_json::array();
   for (const TrainingSource& s : spec.sources) {
@@ -63,4 +64,55 @@ TrainingOutcome run_training(const text::KnowledgeBase& kb, const text::Sentence
   return out;
 }
 
-}  // namespace csg
+TrainingSource& source(TrainingSpec& spec, const std::string& name) {
+  for (TrainingSource& s : spec.sources)
+    if (s.name == name) return s;
+  spec.sources.push_back({});
+  spec.sources.back().name = name;
+  return spec.sources.back();
+}
+
+std::size_t add_split_scenes(TrainingSource& source, std::vector<Scene> scenes, bool train_only) {
+  std::size_t added = 0;
+  for (Scene& sc : scenes) {
+    const auto sp = io::ithor_split(sc.id);
+    if (train_only ? (sp && *sp == io::IthorSplit::train) : (!sp || *sp == io::IthorSplit::train)) {
+      source.train.push_back(std::move(sc));
+      ++added;
+    } else if (!train_only && *sp == io::IthorSplit::val) {
+      source.val.push_back(std::move(sc));
+      ++added;
+    }
+  }
+  return added;
+}
+
+nlohmann::ordered_json weights_metadata(const TrainingOutcome& res, const TrainingSpec& spec,
+                                        const std::string& vectors_path, int vectors_dim, const std::string& tool) {
+  nlohmann::ordered_json feat = res.features.to_json();
+  feat["vectors"] = vectors_path.substr(vectors_path.find_last_of('/') + 1);
+  feat["vectors_dim"] = vectors_dim;
+  const model::TrainOptions& t = spec.train;
+  feat["training"] = {{"tool", tool},
+                      {"sources", res.sources},
+                      {"epochs_run", res.result.history.size()},
+                      {"best_epoch", res.result.best_epoch},
+                      {"pos_weight", res.result.pos_weight},
+                      {"seed", t.seed},
+                      {"init_seed", spec.init_seed},
+                      {"select", t.select},
+                      {"validation", res.result.best.links.to_json()},
+                      {"seconds", res.result.seconds}};
+  return feat;
+}
+
+std::string summary_line(const TrainingOutcome& res, const TrainingSpec& spec, const std::string& output) {
+  std::ostringstream o;
+  o << "wrote " << output << ": best epoch " << res.result.best_epoch << " of " << res.result.history.size() << " ("
+    << spec.train.select << " " << res.result.best.criterion(spec.train.select) << "), calibration scale "
+    << res.result.calibration.scale << " bias " << res.result.calibration.bias << " log_items "
+    << res.result.calibration.log_items << ", " << res.result.seconds << " s";
+  return o.str();
+}
+
+}  // namespace csg::train

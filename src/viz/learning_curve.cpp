@@ -1,4 +1,4 @@
-#include "csg/pipeline/learning_curve.hpp"
+#include "csg/viz/learning_curve.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,27 +8,13 @@
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
 #include "csg/io/json.hpp"
+#include "csg/viz/svg.hpp"
 
-namespace csg {
+namespace csg::viz {
 
 namespace {
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", v);
-  return b;
-}
-
-std::string esc(const std::string& s) {
-  std::string o;
-  for (const char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (static_cast<unsigned char>(c) >= 0x20) o += c;
-  }
-  return o;
-}
+std::string fmt(double v) { return svg_number(v, 1); }
 
 struct Series {
   std::string label, colour;
@@ -50,7 +36,7 @@ void panel(std::ostringstream& o, double x0, double y0, double w, double h, cons
   const double e0 = epochs.empty() ? 0 : epochs.front(), e1 = epochs.empty() ? 1 : std::max(epochs.back(), e0 + 1);
   auto X = [&](double e) { return x0 + (e - e0) / (e1 - e0) * w; };
   auto Y = [&](double v) { return y0 + h - (v - lo) / (hi - lo) * h; };
-  o << "<text x='" << fmt(x0) << "' y='" << fmt(y0 - 8) << "' font-size='13' font-weight='bold'>" << esc(title) << "</text>\n";
+  o << "<text x='" << fmt(x0) << "' y='" << fmt(y0 - 8) << "' font-size='13' font-weight='bold'>" << xml_escape(title) << "</text>\n";
   o << "<rect x='" << fmt(x0) << "' y='" << fmt(y0) << "' width='" << fmt(w) << "' height='" << fmt(h)
     << "' fill='none' stroke='#888'/>\n";
   for (int k = 0; k <= 4; ++k) {
@@ -74,7 +60,7 @@ void panel(std::ostringstream& o, double x0, double y0, double w, double h, cons
     const double ly = y0 + 12 + 14 * row++;
     o << "<line x1='" << fmt(x0 + w + 10) << "' x2='" << fmt(x0 + w + 34) << "' y1='" << fmt(ly) << "' y2='" << fmt(ly)
       << "' stroke='" << s.colour << "' stroke-width='2'" << (s.dashed ? " stroke-dasharray='6,4'" : "")
-      << "/><text x='" << fmt(x0 + w + 38) << "' y='" << fmt(ly + 4) << "' font-size='11'>" << esc(s.label) << "</text>\n";
+      << "/><text x='" << fmt(x0 + w + 38) << "' y='" << fmt(ly + 4) << "' font-size='11'>" << xml_escape(s.label) << "</text>\n";
   }
 }
 
@@ -118,7 +104,7 @@ std::string learning_curve_svg(const std::vector<nlohmann::json>& records, const
   std::ostringstream o;
   o << "<svg xmlns='http://www.w3.org/2000/svg' width='1100' height='360' font-family='sans-serif'>\n";
   o << "<rect width='1100' height='360' fill='white'/>\n";
-  o << "<text x='20' y='22' font-size='15' font-weight='bold'>" << esc(title) << "</text>\n";
+  o << "<text x='20' y='22' font-size='15' font-weight='bold'>" << xml_escape(title) << "</text>\n";
   panel(o, 60, 60, 330, 240, "loss", ep, {step, tl, vl}, false);
   panel(o, 620, 60, 300, 240, "ranking (docs/eval.md)", ep, {t1, t3, v1, v3, va, vf}, true);
   o << "</svg>\n";
@@ -145,4 +131,4 @@ std::vector<nlohmann::json> read_training_log(const std::string& path) {
   return out;
 }
 
-}  // namespace csg
+}  // namespace csg::viz

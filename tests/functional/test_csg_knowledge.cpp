@@ -233,6 +233,7 @@ TEST(CsgKnowledge, ShowAgreesWithCsgLocalize) {
   }
 }
 
+#if CSG_WITH_LLM
 /// Answers node and pair prompts with texts that name what was asked.
 void answer(int, const httplib::Request& req, httplib::Response& res) {
   const json body = json::parse(req.body);
@@ -296,6 +297,16 @@ TEST(CsgKnowledge, FillFailsCleanlyWhenTheServerFails) {
   EXPECT_EQ(r.exit_code, static_cast<int>(csg::ErrorCode::parse)) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
+#else
+TEST(CsgKnowledge, FillSaysTheBuildHasNoLlm) {
+  Files f;
+  const std::string out = (f.dir / "filled.json").string();
+  const RunResult r = run(kn("fill " + quote(f.scene) + " --knowledge " + quote(f.kb) + " --out " + quote(out)));
+  EXPECT_EQ(r.exit_code, static_cast<int>(csg::ErrorCode::unsupported)) << r.err;
+  EXPECT_NE(r.err.find("CSG_WITH_LLM=OFF"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+#endif  // CSG_WITH_LLM
 
 TEST(CsgKnowledge, BadInputExitCodes) {
   Files f;

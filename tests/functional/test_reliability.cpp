@@ -294,6 +294,7 @@ TEST(Reliability, SearchFindsItsShippedDataFromAnyFolder) {
 
 // ---- 2: one LLM client per thread ------------------------------------------------------------------
 
+#if CSG_WITH_LLM
 TEST(Reliability, LlmTargetsWithThreadsUseOneClientPerThread) {
   FakeLlmServer server([](int, const httplib::Request&, httplib::Response& res) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // overlap the threads' requests
@@ -327,5 +328,6 @@ TEST(Reliability, CredentialsInTheLlmUrlAreNeverPrinted) {
   EXPECT_EQ(r.err.find("alice"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("http://***@127.0.0.1:1"), std::string::npos) << r.err;
 }
+#endif  // CSG_WITH_LLM
 
 }  // namespace

@@ -21,6 +21,9 @@ file(GLOB _harnesses CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz_*.cpp")
 set(CSG_FUZZERS)
 foreach(_src IN LISTS _harnesses)
   get_filename_component(_name "${_src}" NAME_WE)
+  if(_name STREQUAL "fuzz_llm_reply" AND NOT TARGET csg_llm)
+    continue()  # a build without the LLM component (CSG_WITH_LLM=OFF) has no reply parser to fuzz
+  endif()
   add_executable(${_name} "${_src}")
   # Only the components with parsers: the others (nav, search, ...) need not be built for fuzzing.
   target_link_libraries(${_name} PRIVATE ${CSG_FUZZ_LIBS})

@@ -3,7 +3,7 @@
 #include <csg/csg.hpp>
 #include <csg/pipeline/csgtl.hpp>
 #include <csg/pipeline/localize.hpp>
-#include <csg/pipeline/target.hpp>
+#include <csg/text/target.hpp>
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -15,13 +15,13 @@ int main(int argc, char** argv) {
     const std::string share = argv[2];
     const csg::Scene scene = csg::io::load_scene(argv[1]);
     // WordNet is optional: locate_wordnet() finds Debian's wordnet-base if installed.
-    const auto knowledge = csg::Knowledge::load(share + "/vectors/glove-wink-100d-q8.csgv",
-                                                {share + "/knowledge/categories.json", share + "/knowledge/pairs.json"},
-                                                {}, csg::text::locate_wordnet({}, {share}).value_or(""));
+    const auto knowledge = csg::text::KnowledgeBundle::load(share + "/vectors/glove-wink-100d-q8.csgv",
+                                                            {share + "/knowledge/categories.json", share + "/knowledge/pairs.json"},
+                                                            {}, csg::text::locate_wordnet({}, {share}).value_or(""));
     const auto scorer = csg::CsgTlScorer::load(knowledge, share + "/models/csg-tl.csgm");
     const csg::LocalizeOptions opts;
     const csg::PreparedScene prepared = csg::PreparedScene::make(scene, opts);
-    const csg::TargetQuery target = csg::resolve_target(argv[3], *knowledge->resolver);
+    const csg::TargetQuery target = csg::text::resolve_target(argv[3], *knowledge->resolver);
     const csg::LocalizeResult r = csg::localize(prepared, *scorer, target, csg::Vec2(1.0, 1.0), opts);
     const auto goal = r.localization.goal();
     if (!goal) {

@@ -80,4 +80,18 @@ std::vector<Scene> load_scenes(io::SceneLoader& loader, const std::string& path,
   return out;
 }
 
+std::vector<Scene> load_all(const char* tool, const std::vector<std::string>& inputs, const io::LoadOptions& load,
+                            const char* option, const std::function<bool(const Scene&)>& keep) {
+  std::vector<std::string> files;
+  for (const std::string& in : inputs)
+    for (std::string& f : expand_inputs_noted(tool, in)) files.push_back(std::move(f));
+  if (files.empty()) throw Error(ErrorCode::usage, inputs.empty() ? "" : inputs.front(), option, "no scene files found");
+  io::SceneLoader loader(load);
+  std::vector<Scene> scenes;
+  for (const std::string& f : files)
+    for (Scene& s : loader.load(f))
+      if (!keep || keep(s)) scenes.push_back(std::move(s));
+  return scenes;
+}
+
 }  // namespace csg::tools

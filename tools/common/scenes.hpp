@@ -5,9 +5,11 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "common/batch.hpp"
 #include "csg/io/load.hpp"
 
 namespace csg::tools {
@@ -35,7 +37,32 @@ void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const 
 void for_each_scene(io::SceneLoader& loader, const std::string& path, bool fail_fast,
                     const std::function<void(const Scene&, const io::SceneInfo&)>& f);
 
+/// Every scene of the files of `inputs` (expand_inputs_noted() for `tool`) that `keep` accepts
+/// (all when empty). Error(usage) naming the first input and `option` when no file is found.
+std::vector<Scene> load_all(const char* tool, const std::vector<std::string>& inputs, const io::LoadOptions& load,
+                            const char* option, const std::function<bool(const Scene&)>& keep = {});
+
 /// for_each_scene() collecting the scenes, for tools that need all scenes of an input at once.
 std::vector<Scene> load_scenes(io::SceneLoader& loader, const std::string& path, bool fail_fast);
+
+/// Runs `acc.add(scene)` over every scene of `files` on `threads` workers; each file gets its own
+/// accumulator (made by `make`), merged into `total` in file order so that the result does not
+/// depend on the thread count. Returns the batch exit code (report_items() for `tool`).
+template <class Acc, class Make>
+int accumulate_scenes(const char* tool, const std::vector<std::string>& files, const io::LoadOptions& load,
+                      unsigned threads, bool fail_fast, Make make, Acc& total) {
+  std::vector<std::unique_ptr<Acc>> parts(files.size());
+  const auto results = run_items(files.size(), threads, fail_fast, [&](std::size_t i) {
+    thread_local std::unique_ptr<io::SceneLoader> loader;
+    if (!loader) loader = std::make_unique<io::SceneLoader>(load);
+    auto acc = make();
+    for_each_scene(*loader, files[i], fail_fast, [&](const Scene& s, const io::SceneInfo&) { acc->add(s); });
+    parts[i] = std::move(acc);
+    return std::string();
+  });
+  for (auto& p : parts)
+    if (p) total.merge(*p);
+  return report_items(tool, results, fail_fast);
+}
 
 }  // namespace csg::tools

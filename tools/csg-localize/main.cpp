@@ -8,16 +8,20 @@
 #include "common/batch.hpp"
 #include "common/scenes.hpp"
 #include "common/data_path.hpp"
+#include "common/options.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
 #include "csg/io/json.hpp"
 #include "csg/io/load.hpp"
-#include "csg/llm/client.hpp"
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/pipeline/localize.hpp"
-#include "csg/pipeline/svg.hpp"
-#include "csg/pipeline/target.hpp"
+#include "csg/text/target.hpp"
+#include "csg/viz/localization.hpp"
+
+#if CSG_WITH_LLM
+#include "csg/llm/target.hpp"
+#endif
 
 using namespace csg;
 
@@ -152,10 +156,11 @@ int main(int argc, char** argv) {
 
     if (knowledge.empty()) knowledge = {shipped("", "knowledge/categories.json"), shipped("", "knowledge/pairs.json")};
     tools::apply_scene_options(scene_opts, load, knowledge);
-    auto kn = Knowledge::load(shipped(vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge, load.limits,
+    auto kn = text::KnowledgeBundle::load(shipped(vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge, load.limits,
                               tools::wordnet_dir(wordnet));
     const auto scorer = CsgTlScorer::load(kn, shipped(model_path, "models/csg-tl.csgm"), "csg-tl", load.limits);
     // A ChatClient (its libcurl handle) serves one thread at a time: each worker makes its own.
+#if CSG_WITH_LLM
     std::optional<llm::LlmConfig> llm_cfg;
     if (llm || !llm_config.empty()) {
       llm::LlmConfig cfg = llm_config.empty() ? llm::LlmConfig{} : llm::load_llm_config(llm_config);
@@ -163,6 +168,9 @@ int main(int argc, char** argv) {
       llm::validate(cfg);
       llm_cfg = cfg;
     }
+#else
+    if (llm || !llm_config.empty()) tools::require_llm(llm ? "--llm" : "--llm-config");
+#endif
 
     std::string first_svg;
     const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1;
@@ -172,8 +180,10 @@ int main(int argc, char** argv) {
     const auto results = tools::run_items(jobs.size(), common.threads, common.fail_fast, [&](std::size_t i) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(load);
+#if CSG_WITH_LLM
       thread_local std::unique_ptr<llm::ChatClient> client;
       if (llm_cfg && !client) client = std::make_unique<llm::ChatClient>(*llm_cfg);
+#endif
       std::ostringstream os, summary;
       tools::for_each_scene(*loader, jobs[i].input, common.fail_fast, [&](const Scene& scene, const io::SceneInfo&) {
         LocalizeOptions o = lopt;
@@ -186,7 +196,11 @@ int main(int argc, char** argv) {
         if (ps.graph.num_nodes() == 0)
           throw Error(ErrorCode::invalid, jobs[i].input, "objects", "the scene has no stationary item to search near");
         for (const auto& t : jobs[i].targets) {
-          const TargetQuery q = client ? resolve_target_llm(t, *client, *kn->resolver) : resolve_target(t, *kn->resolver);
+#if CSG_WITH_LLM
+          const TargetQuery q = client ? llm::resolve_target(t, *client, *kn->resolver) : text::resolve_target(t, *kn->resolver);
+#else
+          const TargetQuery q = text::resolve_target(t, *kn->resolver);
+#endif
           // Nothing of the request names a category (no name, alias, WordNet neighbour or near
           // word vector): any ranking would be noise, so say so instead of guessing.
           if (!q.known) {
@@ -205,7 +219,7 @@ int main(int argc, char** argv) {
           }
           const LocalizeResult r = localize(ps, *scorer, q, jobs[i].robot, o);
           os << to_json(r, ps, o).dump(single ? 2 : -1) << '\n';
-          if (!svg.empty() && i == 0 && first_svg.empty()) first_svg = localization_svg(r, ps);
+          if (!svg.empty() && i == 0 && first_svg.empty()) first_svg = viz::localization_svg(r, ps);
           if (!quiet) {
             summary << tools::printable(scene.id) << ": \"" << tools::printable(t) << "\" -> " << tools::printable(q.category) << " (" << text::to_string(q.matched_by)
                     << (q.low_confidence ? ", low confidence" : "") << ")\n";

@@ -17,8 +17,9 @@
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/search/episodes.hpp"
 #include "csg/search/policies.hpp"
-#if __has_include("csg/pipeline/statistical.hpp")
-#include "csg/pipeline/statistical.hpp"
+#if __has_include("csg/eval/statistical.hpp")
+#include "csg/eval/statistical.hpp"
+#include "csg/text/target.hpp"
 #define CSG_SEARCH_HAVE_STATISTICAL 1
 #endif
 
@@ -135,7 +136,7 @@ int main(int argc, char** argv) {
       throw Error(ErrorCode::usage, "", "--stat-prior", "the statistical policy needs --stat-prior FILE");
 
     // Scorers are immutable and shared by all workers.
-    std::shared_ptr<const Knowledge> kb;
+    std::shared_ptr<const text::KnowledgeBundle> kb;
     auto shipped = [](const char* rel) {
       std::string p = tools::default_data_path(rel);
       if (p.empty())
@@ -145,17 +146,17 @@ int main(int argc, char** argv) {
     if (wants("csg-os") || wants("csg-os-nocs") || wants("statistical")) {
       if (vectors.empty()) vectors = shipped("vectors/glove-wink-100d-q8.csgv");
       if (knowledge.empty()) knowledge = {shipped("knowledge/categories.json"), shipped("knowledge/pairs.json")};
-      kb = Knowledge::load(vectors, knowledge, load.limits, tools::wordnet_dir(wordnet));
+      kb = text::KnowledgeBundle::load(vectors, knowledge, load.limits, tools::wordnet_dir(wordnet));
     }
     std::unique_ptr<ItemScorer> csg_scorer, nocs_scorer, stat_scorer;
     if (wants("csg-os")) csg_scorer = CsgTlScorer::load(kb, model_path, "csg-tl", load.limits);
     if (wants("csg-os-nocs")) nocs_scorer = CsgTlScorer::load(kb, nocs_path, "csg-tl-nocs", load.limits);
     if (wants("statistical")) {
 #ifdef CSG_SEARCH_HAVE_STATISTICAL
-      stat_scorer = StatisticalScorer::load(stat_prior);
+      stat_scorer = eval::StatisticalScorer::load(stat_prior);
 #else
       throw Error(ErrorCode::unsupported, stat_prior, "--stat-prior",
-                  "this build has no StatisticalScorer (include/csg/pipeline/statistical.hpp); drop 'statistical' from --policies");
+                  "this build has no eval::StatisticalScorer (include/csg/eval/statistical.hpp); drop 'statistical' from --policies");
 #endif
     }
 
@@ -202,7 +203,7 @@ int main(int argc, char** argv) {
         for (const Episode& e : episodes) {
           TargetQuery q;
           if (kb) {
-            q = category_target(e.target, *kb->resolver);
+            q = text::category_target(e.target, *kb->resolver);
           } else {
             q.category = e.target;
           }

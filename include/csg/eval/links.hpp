@@ -4,8 +4,12 @@
 /// stationary items of a scene for a movable target, and is compared with the target's Eq. (1)
 /// ground truth (ground_truth_links). One graph = one (scene, target object) pair.
 
+#include <atomic>
+#include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -82,5 +86,34 @@ struct LinkEvaluation {
 /// range or not movable, Error(usage) for duplicate method names or no method.
 LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const std::vector<const ItemScorer*>& scorers,
                               const LinkEvalOptions& opts = {});
+
+/// Refuses an evaluation that would score a method on scenes it was counted on: Error(usage)
+/// naming the first scene of `train` that is also a scene (same id and source) of a test
+/// dataset, with `field` as the field (e.g. the option that gave the training scenes).
+void check_disjoint(const std::vector<Scene>& train, const std::vector<LinkDataset>& tests,
+                    const std::string& field = "train");
+
+/// Forwards to a scorer and adds up the wall time spent in it, for timing reports. Thread-safe
+/// as the scorer it wraps.
+class TimedScorer final : public ItemScorer {
+ public:
+  explicit TimedScorer(std::unique_ptr<ItemScorer> inner);
+  std::string name() const override { return inner_->name(); }
+  std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& t) const override;
+  std::vector<std::vector<double>> score_many(const Scene& scene, const SceneGraph& graph,
+                                              const std::vector<TargetQuery>& targets) const override;
+  /// Seconds spent scoring, summed over threads.
+  double seconds() const noexcept { return static_cast<double>(ns_.load()) * 1e-9; }
+  /// Graphs (targets) scored.
+  std::size_t graphs() const noexcept { return graphs_.load(); }
+  /// "NAME: N graphs scored in S s (U us per graph, summed over threads)".
+  std::string report() const;
+
+ private:
+  void add(std::chrono::steady_clock::time_point t0, std::size_t n) const;
+  std::unique_ptr<ItemScorer> inner_;
+  mutable std::atomic<std::uint64_t> ns_{0};
+  mutable std::atomic<std::size_t> graphs_{0};
+};
 
 }  // namespace csg::eval

@@ -1,7 +1,8 @@
 #pragma once
-// Category names of data sets that are not scenes csg-build can load: the ProcTHOR asset
-// database, ProcTHOR-10K-style house lists (gzip JSON Lines), the ScanNet label map and
-// Spark-DSG label spaces. `csg-knowledge check --names` reports how each one resolves.
+/// @file io/category_names.hpp
+/// Category names of data sets that are not scenes csg-build can load: the ProcTHOR asset
+/// database, ProcTHOR-10K-style house lists (gzip JSON Lines), the ScanNet label map and
+/// Spark-DSG label spaces. `csg-knowledge check --names` reports how each one resolves.
 
 #include <cstddef>
 #include <string>
@@ -9,7 +10,7 @@
 
 #include "csg/limits.hpp"
 
-namespace csg::tools {
+namespace csg::io {
 
 /// The category names of `path`, by its kind:
 ///  - a folder: every *.jsonl / *.jsonl.gz below it (house lists);
@@ -27,4 +28,4 @@ std::vector<std::string> dataset_names(const std::string& path, std::size_t scan
 /// "ObjaChest" -> "Chest"; any other name unchanged.
 std::string strip_objaverse_prefix(const std::string& type);
 
-}  // namespace csg::tools
+}  // namespace csg::io

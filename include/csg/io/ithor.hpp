@@ -27,7 +27,10 @@
 /// or a parent cycle left after the rule above; each names the file and the field
 /// (`[3].parentReceptacles[1]`, `["Mug|+00.1|..."].objectId`, `objects[2].axisAlignedBoundingBox`).
 
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "csg/io/json.hpp"
 #include "csg/io/roles.hpp"
@@ -67,9 +70,39 @@ inline Vec3 unity_to_library(const Vec3& u) { return Vec3(u.x(), u.z(), u.y()); 
 /// (radians, counter-clockwise from +x, wrapped to (-π, π]).
 double unity_yaw_to_library(double theta_deg);
 
+// --- iTHOR's rooms and their standard split: the one home of these rules -------------------
+
+/// The FloorPlan number of an iTHOR scene id: "FloorPlan226" -> 226. With `derived`, also of the
+/// ids of scenes made from a room ("FloorPlan226_physics", "FloorPlan226/ep3/start",
+/// "FloorPlan226-layout"). nullopt for any other id and for numbers iTHOR does not have
+/// (x01-x30 of the kitchens 1-30, living rooms 201-230, bedrooms 301-330, bathrooms 401-430).
+std::optional<int> ithor_floorplan(std::string_view scene_id, bool derived = true);
+
 /// Room type of an iTHOR FloorPlan number (1-30 kitchen, 201-230 living_room, 301-330 bedroom,
 /// 401-430 bathroom); empty if none.
 std::string ithor_room_type(int floorplan);
+/// Room type of an iTHOR scene id or of a scene made from one (ithor_floorplan); empty if none.
+std::string ithor_room_type(std::string_view scene_id);
+
+/// iTHOR's standard split by the room's number within its type: x01-x20 train, x21-x25
+/// validation, x26-x30 test.
+enum class IthorSplit : std::uint8_t { train, val, test };
+const char* to_string(IthorSplit s) noexcept;
+bool parse_ithor_split(std::string_view s, IthorSplit& out) noexcept;
+/// The split of an iTHOR scene id or of a scene made from one; nullopt for other scenes.
+std::optional<IthorSplit> ithor_split(std::string_view scene_id);
+
+/// An inclusive range of room numbers within their type (FloorPlan 226 -> 26), or all rooms:
+/// which iTHOR rooms a data set keeps (csg-eval --train-rooms / --test-rooms).
+struct IthorRoomRange {
+  int first = 1, last = 30;
+  bool all = false;
+  /// "FIRST-LAST" with 1 <= FIRST <= LAST <= 99, or "all"; Error(usage) naming `option` otherwise.
+  static IthorRoomRange parse(const std::string& text, const char* option);
+  /// True for a scene that is not an iTHOR room itself (ProcTHOR houses, rearrangement
+  /// placements, csg-scene files: always kept) and for a room within the range.
+  bool keeps(std::string_view scene_id) const;
+};
 
 /// True for the objectTypes treated as structure, not furniture: Floor, Wall, Ceiling.
 bool is_structural_type(std::string_view object_type);

@@ -1,5 +1,5 @@
 #pragma once
-/// @file pipeline/features.hpp
+/// @file model/features.hpp
 /// Node and edge features of the commonsense scene graph (paper Sec. IV-A): a node is
 /// `[x_cat, x_loc, x_usage]`, the sentence encodings of its category name, its location text and
 /// its usage text; an edge is `[e_geo, e_fun]`, the encodings of the pair's geometric and
@@ -24,14 +24,14 @@
 #include "csg/graph.hpp"
 #include "csg/model/graph_input.hpp"
 #include "csg/model/model.hpp"
+#include "csg/model/priors.hpp"
 #include "csg/pipeline/query.hpp"
-#include "csg/pipeline/priors.hpp"
 #include "csg/scene.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg/text/resolver.hpp"
 
-namespace csg {
+namespace csg::model {
 
 /// What the features carry.
 enum class FeatureMode : std::uint8_t {
@@ -79,15 +79,6 @@ struct FeatureOptions {
   /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field.
   static FeatureOptions from_json(const nlohmann::json& j, const std::string& file);
 };
-
-/// The query for a plain category name, resolved exactly as csg-localize resolves a request
-/// (resolve_target(), pipeline/target.hpp), so that csg-eval and csg-localize feed the model the
-/// same inputs for the same (scene, target). The texts are the category's, or the documented
-/// fallback (docs/knowledge-format.md, "Fallbacks").
-TargetQuery category_target(std::string_view category, const text::Resolver& resolver);
-/// The same with a resolver of `kb` alone (no word vectors, no WordNet): names, aliases, head
-/// nouns, else the fallback.
-TargetQuery category_target(std::string_view category, const text::KnowledgeBase& kb);
 
 /// How many features fell back, for reports (csg-knowledge check, csg-eval).
 struct FeatureStats {
@@ -157,4 +148,4 @@ class FeatureBuilder {
   std::unique_ptr<Cache> cache_;
 };
 
-}  // namespace csg
+}  // namespace csg::model

@@ -1,5 +1,5 @@
 #pragma once
-/// @file pipeline/priors.hpp
+/// @file model/priors.hpp
 /// Pair priors of CSG-TL (docs/method.md §2.3): for a target category t and an item category i,
 /// statistics of the training scenes that a model may use without knowing where the target is —
 /// per prior table (a named set of training scenes), the smoothed log-odds that an item of
@@ -14,9 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "csg/pipeline/statistical.hpp"
+#include "csg/model/cooccurrence.hpp"
 
-namespace csg {
+namespace csg::model {
 
 /// Prior tables and the feature they give. Immutable after construction; thread-safe to read.
 class PriorTables {
@@ -55,4 +55,4 @@ class PriorTables {
   double smoothing_ = 2.0;
 };
 
-}  // namespace csg
+}  // namespace csg::model

@@ -9,39 +9,19 @@
 
 #include "csg/limits.hpp"
 #include "csg/model/weights_file.hpp"
-#include "csg/pipeline/features.hpp"
+#include "csg/model/features.hpp"
 #include "csg/pipeline/scorer.hpp"
-#include "csg/text/knowledge.hpp"
-#include "csg/text/resolver.hpp"
-#include "csg/text/vectors.hpp"
-#include "csg/text/wordnet.hpp"
+#include "csg/text/bundle.hpp"
 
 namespace csg {
-
-/// Word vectors, sentence encoder, knowledge base, the optional WordNet database and the one
-/// resolver over them (text/resolver.hpp), loaded once and shared.
-struct Knowledge {
-  text::VectorTable vectors;
-  std::unique_ptr<text::SentenceEncoder> encoder;
-  text::KnowledgeBase kb;
-  std::shared_ptr<const text::WordNet> wordnet;  ///< null when no database was given
-  std::unique_ptr<text::Resolver> resolver;      ///< over kb, encoder and wordnet
-
-  /// Loads the vector file and the knowledge files (merged in order, later ones override), and
-  /// the WordNet database in `wordnet_dir` if not empty (text::locate_wordnet() finds one).
-  static std::shared_ptr<const Knowledge> load(const std::string& vectors_path,
-                                               const std::vector<std::string>& knowledge_paths,
-                                               const Limits& limits = {}, const std::string& wordnet_dir = {},
-                                               text::ResolverOptions resolver_options = {});
-};
 
 /// CSG-TL scorer. The feature configuration is read from the weights file.
 class CsgTlScorer final : public ItemScorer {
  public:
-  CsgTlScorer(std::shared_ptr<const Knowledge> knowledge, model::LoadedModel model, std::string name = "csg-tl");
+  CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name = "csg-tl");
   /// Loads and verifies `weights_path`; `limits.max_work_bytes` bounds the memory of scoring
   /// one scene (score() throws Error(limit) before allocating for a graph that needs more).
-  static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const Knowledge> knowledge, const std::string& weights_path,
+  static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const text::KnowledgeBundle> knowledge, const std::string& weights_path,
                                            std::string name = "csg-tl", const Limits& limits = {});
 
   std::string name() const override { return name_; }
@@ -50,8 +30,8 @@ class CsgTlScorer final : public ItemScorer {
                                               const std::vector<TargetQuery>& targets) const override;
 
   const model::Model& model() const noexcept { return model_.model; }
-  const FeatureBuilder& features() const noexcept { return *features_; }
-  const Knowledge& knowledge() const noexcept { return *knowledge_; }
+  const model::FeatureBuilder& features() const noexcept { return *features_; }
+  const text::KnowledgeBundle& knowledge() const noexcept { return *knowledge_; }
 
   /// Estimated bytes of one forward pass over `graph` (edges times the model's per-edge width
   /// of features and activations, plus the nodes'); what max_work_bytes is compared with.
@@ -60,9 +40,9 @@ class CsgTlScorer final : public ItemScorer {
  private:
   void check_work(const Scene& scene, const SceneGraph& graph) const;
   Limits limits_;
-  std::shared_ptr<const Knowledge> knowledge_;
+  std::shared_ptr<const text::KnowledgeBundle> knowledge_;
   model::LoadedModel model_;
-  std::unique_ptr<FeatureBuilder> features_;
+  std::unique_ptr<model::FeatureBuilder> features_;
   std::string name_;
 };
 

@@ -11,7 +11,7 @@
 namespace csg {
 
 /// A target as the model sees it: a category and its location / usage texts, possibly refined
-/// by a free-form request (pipeline/target.hpp).
+/// by a free-form request (text/target.hpp, llm/target.hpp).
 struct TargetQuery {
   std::string request;   ///< what the user asked ("the cup I left in the living room"), or the category
   std::string category;  ///< knowledge-base key, or the normalised name when the KB lacks it

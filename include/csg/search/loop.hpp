@@ -36,7 +36,7 @@
 #include <vector>
 
 #include "csg/nav/grid.hpp"
-#include "csg/pipeline/features.hpp"
+#include "csg/model/features.hpp"
 #include "csg/scene.hpp"
 #include "csg/search/simulator.hpp"
 

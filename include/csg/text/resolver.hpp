@@ -2,7 +2,7 @@
 /// @file text/resolver.hpp
 /// The one resolver from a name ("pressure cooker", "CoffeeMug", "bottom cabinet") to a
 /// knowledge-base category, with the texts the model then sees. Every tool and the library API
-/// resolve through it (pipeline/target.hpp adds free-form requests on top), so csg-eval,
+/// resolve through it (text/target.hpp adds free-form requests on top), so csg-eval,
 /// csg-localize, csg-search and csg-knowledge always agree. docs/knowledge-format.md
 /// ("Resolution") states the rules; in order:
 ///
@@ -47,7 +47,7 @@ enum class MatchKind : std::uint8_t {
   wordnet,    ///< the whole name is a WordNet noun; nearest category by Wu–Palmer similarity
   head_noun,  ///< a head of the phrase matched by name or through WordNet
   embedding,  ///< nearest category name by word-vector cosine
-  llm,        ///< an LLM named the category (pipeline/target.hpp)
+  llm,        ///< an LLM named the category (llm/target.hpp)
   unknown,    ///< nothing matched
 };
 /// "category", "alias", "wordnet", "head_noun", "embedding", "llm", "unknown".

@@ -1,22 +1,19 @@
 #pragma once
-/// @file pipeline/target.hpp
+/// @file text/target.hpp
 /// Free-form target requests ("the remote I left in the living room") become target nodes
 /// (paper Sec. IV-B and its Table "Commonsense knowledge for various inputs"). Offline, a
 /// rule-based reader finds the hints and the object phrase and the resolver (text/resolver.hpp)
-/// names its category; with an LLM, the LLM does.
+/// names its category; with an LLM, llm/target.hpp does.
 
 #include <string_view>
 #include <vector>
 
-#include "csg/pipeline/features.hpp"
+#include "csg/pipeline/query.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg/text/resolver.hpp"
 
-namespace csg {
-namespace llm {
-class ChatClient;
-}
+namespace csg::text {
 
 /// Rule-based resolution, in order:
 ///  1. a request that is itself a category name or alias (or its plural: "Mug", "mugs") is that
@@ -32,17 +29,22 @@ class ChatClient;
 ///  5. the location text is the resolution's, preceded by the hints ("in the living room, on the
 ///     sofa."); the usage text is the resolution's.
 /// Throws Error(invalid) for an empty request, Error(limit) beyond 1,000 bytes.
-TargetQuery resolve_target(std::string_view request, const text::Resolver& resolver,
-                           text::ResolveRole role = text::ResolveRole::movable);
+TargetQuery resolve_target(std::string_view request, const Resolver& resolver,
+                           ResolveRole role = ResolveRole::movable);
 /// resolve_target() with a resolver of `kb` and `encoder` (no WordNet).
-TargetQuery resolve_target(std::string_view request, const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder);
+TargetQuery resolve_target(std::string_view request, const KnowledgeBase& kb, const SentenceEncoder& encoder);
 
-/// The same through an LLM (csg::llm::ask_target): the model names the category and writes the
-/// refined texts; a category it names that the knowledge base does not know is resolved by
-/// `resolver` (matched_by stays `llm`; known says whether a category was found).
-TargetQuery resolve_target_llm(std::string_view request, llm::ChatClient& client, const text::Resolver& resolver);
-/// resolve_target_llm() with a resolver of `kb` and `encoder` (no WordNet).
-TargetQuery resolve_target_llm(std::string_view request, llm::ChatClient& client, const text::KnowledgeBase& kb,
-                               const text::SentenceEncoder& encoder);
+/// The query for a plain category name, resolved exactly as csg-localize resolves a request
+/// (resolve_target()), so that csg-eval and csg-localize feed the model the
+/// same inputs for the same (scene, target). The texts are the category's, or the documented
+/// fallback (docs/knowledge-format.md, "Fallbacks").
+TargetQuery category_target(std::string_view category, const Resolver& resolver);
+/// The same with a resolver of `kb` alone (no word vectors, no WordNet): names, aliases, head
+/// nouns, else the fallback.
+TargetQuery category_target(std::string_view category, const KnowledgeBase& kb);
 
-}  // namespace csg
+/// Error(invalid) for an empty request (no word), Error(limit) beyond 1,000 bytes: the checks
+/// every resolution of a request makes first (llm/target.hpp too).
+void check_request(std::string_view request);
+
+}  // namespace csg::text

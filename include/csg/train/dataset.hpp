@@ -1,5 +1,5 @@
 #pragma once
-/// @file pipeline/dataset.hpp
+/// @file train/dataset.hpp
 /// Link-prediction examples (paper Sec. IV-A, method.md §4): one graph per (scene, movable
 /// object) — the scene's stationary items plus that target — labelled by Eq. 1, and the iTHOR
 /// room splits.
@@ -12,23 +12,13 @@
 #include <vector>
 
 #include "csg/edge_rule.hpp"
+#include "csg/io/ithor.hpp"
 #include "csg/model/trainer.hpp"
-#include "csg/pipeline/features.hpp"
-#include "csg/pipeline/priors.hpp"
+#include "csg/model/features.hpp"
+#include "csg/model/priors.hpp"
 #include "csg/scene.hpp"
 
-namespace csg {
-
-/// The standard iTHOR split (per room type x01–x20 train, x21–x25 val, x26–x30 test).
-enum class Split : std::uint8_t { train, val, test };
-const char* to_string(Split s) noexcept;
-bool parse_split(std::string_view s, Split& out) noexcept;
-
-/// The split of an iTHOR scene id ("FloorPlan207", "FloorPlan207/ep3/start"); nullopt for
-/// anything else (ProcTHOR houses, ScanNet scans).
-std::optional<Split> ithor_split(std::string_view scene_id);
-/// "kitchen", "living_room", "bedroom", "bathroom" for an iTHOR scene id; "" otherwise.
-std::string ithor_room_type(std::string_view scene_id);
+namespace csg::train {
 
 /// Options of make_examples().
 struct ExampleOptions {
@@ -46,13 +36,13 @@ struct ExampleOptions {
   const text::Resolver* resolver = nullptr;
   /// The prior counts a scene's graphs leave out of their pair priors (one entry per prior
   /// table, see FeatureBuilder::add_target); empty = none.
-  std::function<std::vector<const CooccurrenceTable*>(const Scene&)> exclude;
+  std::function<std::vector<const model::CooccurrenceTable*>(const Scene&)> exclude;
   int threads = 1;
 };
 
 /// One example per kept (scene, movable object), in scene order then object order; names
 /// "<scene id>/<object id>". Deterministic for any `threads`.
-std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scenes, const FeatureBuilder& features,
+std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scenes, const model::FeatureBuilder& features,
                                                   const ExampleOptions& opts = {});
 
 /// Prior tables counted on named sets of training scenes, one table per set, keyed by the
@@ -61,24 +51,24 @@ std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scen
 /// "FloorPlan1") can leave them out: a training graph then sees the priors an unseen scene would.
 class PriorCounter {
  public:
-  PriorCounter(const FeatureBuilder& keys, EdgeRuleOptions edges = {});
+  PriorCounter(const model::FeatureBuilder& keys, EdgeRuleOptions edges = {});
   /// Counts `scenes` into the table `table` (created on first use; tables keep their first-use order).
   void add(const std::string& table, const std::vector<Scene>& scenes, int threads = 1);
   /// The tables counted so far.
-  PriorTables tables(double smoothing = 2.0) const;
+  model::PriorTables tables(double smoothing = 2.0) const;
   /// For a scene of source `table`: one entry per table, its own counts in `table` (by the id up
   /// to the first '/') or null.
-  std::vector<const CooccurrenceTable*> exclusion(const std::string& table, const Scene& scene) const;
+  std::vector<const model::CooccurrenceTable*> exclusion(const std::string& table, const Scene& scene) const;
 
  private:
   struct Source {
     std::string name;
-    CooccurrenceTable all;
-    std::unordered_map<std::string, CooccurrenceTable> own;  // by base scene id
+    model::CooccurrenceTable all;
+    std::unordered_map<std::string, model::CooccurrenceTable> own;  // by base scene id
   };
-  const FeatureBuilder* keys_;
+  const model::FeatureBuilder* keys_;
   EdgeRuleOptions edges_;
   std::vector<Source> sources_;
 };
 
-}  // namespace csg
+}  // namespace csg::train

@@ -1,5 +1,5 @@
 #pragma once
-/// @file pipeline/training_run.hpp
+/// @file train/training_run.hpp
 /// One CSG-TL training run from scenes to a trained model (docs/method.md §4): named sources of
 /// training and validation scenes, the map-attribute statistics, the prior tables (one per source
 /// that counts, each scene's own counts left out of its graphs' priors), the examples, the
@@ -11,11 +11,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "csg/model/features.hpp"
 #include "csg/model/trainer.hpp"
-#include "csg/pipeline/dataset.hpp"
-#include "csg/pipeline/features.hpp"
+#include "csg/train/dataset.hpp"
 
-namespace csg {
+namespace csg::train {
 
 /// A named set of training (and validation) scenes.
 struct TrainingSource {
@@ -32,7 +32,7 @@ struct TrainingSource {
 /// What to train.
 struct TrainingSpec {
   std::vector<TrainingSource> sources;
-  FeatureOptions features;          ///< mode, numeric, text scale, attributes; statistics and priors are filled in
+  model::FeatureOptions features;          ///< mode, numeric, text scale, attributes; statistics and priors are filled in
   bool priors = false;              ///< pair priors from the counting sources
   double prior_smoothing = 2.0;
   model::ModelConfig model;         ///< architecture; the widths are filled in from the features
@@ -47,7 +47,7 @@ struct TrainingSpec {
 /// What a run produced.
 struct TrainingOutcome {
   std::unique_ptr<model::Model> model;
-  FeatureOptions features;          ///< as trained (statistics and prior tables included)
+  model::FeatureOptions features;          ///< as trained (statistics and prior tables included)
   model::TrainResult result;
   std::size_t train_graphs = 0, val_graphs = 0, train_scenes = 0, val_scenes = 0;
   nlohmann::ordered_json sources;   ///< per source: scenes and graphs (for the weights file's provenance)
@@ -57,4 +57,24 @@ struct TrainingOutcome {
 /// Runs the whole pipeline. Throws Error(invalid) when there is no training graph.
 TrainingOutcome run_training(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, const TrainingSpec& spec);
 
-}  // namespace csg
+/// The source called `name` of `spec`, added (with default settings) if it has none yet; sources
+/// keep the order in which they were first named.
+TrainingSource& source(TrainingSpec& spec, const std::string& name);
+
+/// Adds training scenes to `source` by iTHOR's standard split (io::ithor_split): rooms x01-x20
+/// and every scene that is not iTHOR's go to training, x21-x25 to validation, x26-x30 are left
+/// out (the test rooms). With `train_only`, only the training rooms are kept (rearrangement
+/// placements: their validation and test rooms are never trained on). Returns how many scenes
+/// were added.
+std::size_t add_split_scenes(TrainingSource& source, std::vector<Scene> scenes, bool train_only = false);
+
+/// The weights file's "features" record of a run: the feature options as trained, the word
+/// vectors (file name and width) and the "training" provenance (tool, sources, epochs, best
+/// epoch, seeds, selection criterion, validation figures, seconds).
+nlohmann::ordered_json weights_metadata(const TrainingOutcome& outcome, const TrainingSpec& spec,
+                                        const std::string& vectors_path, int vectors_dim, const std::string& tool);
+
+/// One line for the user: the best epoch, its criterion, the calibration and the run time.
+std::string summary_line(const TrainingOutcome& outcome, const TrainingSpec& spec, const std::string& output);
+
+}  // namespace csg::train

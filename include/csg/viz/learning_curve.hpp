@@ -1,5 +1,5 @@
 #pragma once
-/// @file pipeline/learning_curve.hpp
+/// @file viz/learning_curve.hpp
 /// The learning-curve picture of a training run: loss (training steps, training set, validation)
 /// and ranking metrics (top-1, top-3, AUROC; training dashed, validation solid) per epoch.
 
@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace csg {
+namespace csg::viz {
 
 /// An SVG document from the records of csg-train's --log (model::EpochRecord::to_json()).
 /// Throws Error(parse) naming `file` and the record when a record lacks a field it plots.
@@ -18,4 +18,4 @@ std::string learning_curve_svg(const std::vector<nlohmann::json>& records, const
 /// The records of a JSON Lines training log. Errors name `path` and the line.
 std::vector<nlohmann::json> read_training_log(const std::string& path);
 
-}  // namespace csg
+}  // namespace csg::viz

@@ -1,5 +1,5 @@
 #pragma once
-/// @file pipeline/svg.hpp
+/// @file viz/localization.hpp
 /// Pictures of a localization, as in the paper's localization figure: rooms, stationary items,
 /// the likelihood map (Eq. 5) as a heat map, the top-1 / top-2 / top-3 candidate points
 /// (magenta, orange, yellow), the robot, and the target's true position when the scene has it.
@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "csg/geometry.hpp"
 #include "csg/pipeline/localize.hpp"
+#include "csg/viz/svg.hpp"
 
-namespace csg {
+namespace csg::viz {
 
 /// Drawing options.
 struct SvgOptions {
@@ -20,31 +20,10 @@ struct SvgOptions {
   std::size_t candidates = 3;
 };
 
-/// Builds an SVG document incrementally (used by localization and search pictures).
-class SvgCanvas {
- public:
-  /// A canvas covering the scene's rooms and objects plus a margin.
-  SvgCanvas(const Scene& scene, const SvgOptions& opts);
-  void scene(const Scene& scene);                  ///< rooms, then stationary items
-  void heat_map(const nav::LikelihoodMap& map);    ///< the map's values, max-normalised
-  void candidates(const std::vector<nav::Region>& regions, std::size_t n);
-  void robot(const Vec2& p, double yaw);
-  void target(const Vec3& p);                      ///< a true target position (green ring)
-  void polyline(const std::vector<Vec2>& points, const std::string& colour, double width_m);
-  void legend(const std::vector<std::pair<std::string, std::string>>& entries);  ///< (colour, text)
-  std::string finish() const;
-
- private:
-  double sx(double x) const { return (x - min_.x()) * ppm_; }
-  double sy(double y) const { return (max_.y() - y) * ppm_; }  // SVG y grows downwards
-  SvgOptions opts_;
-  double ppm_;
-  Vec2 min_, max_;
-  std::string body_;
-  int legend_rows_ = 0;
-};
+/// A canvas over the scene's rooms and objects (and robot) plus a 0.5 m margin.
+SvgCanvas scene_canvas(const Scene& scene, double pixels_per_metre);
 
 /// The localization figure for `r` (a whole SVG document).
 std::string localization_svg(const LocalizeResult& r, const PreparedScene& scene, const SvgOptions& opts = {});
 
-}  // namespace csg
+}  // namespace csg::viz

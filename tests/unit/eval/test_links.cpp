@@ -6,7 +6,7 @@
 #include "csg/error.hpp"
 #include "csg/eval/links.hpp"
 #include "csg/io/load.hpp"
-#include "csg/pipeline/statistical.hpp"
+#include "csg/eval/statistical.hpp"
 #include "csg_test.hpp"
 
 namespace {
@@ -165,9 +165,9 @@ TEST(EvaluateLinks, SameResultsOnAnyNumberOfThreads) {
   for (const char* room : {"FloorPlan1", "FloorPlan201", "FloorPlan301", "FloorPlan401", "FloorPlan2"})
     for (Scene& s : io::load_scenes((csg::test::data_dir() / "ithor/rooms" / (std::string(room) + "_physics.json")).string()))
       ds[0].scenes.push_back(std::move(s));
-  CooccurrenceTable table;
+  model::CooccurrenceTable table;
   for (const Scene& s : ds[0].scenes) table.add_scene(s);
-  const StatisticalScorer stat(table);
+  const eval::StatisticalScorer stat(table);
   const ConstScorer half("half", 0.5);
   LinkEvalOptions one;
   one.threads = 1;
@@ -204,3 +204,38 @@ TEST(EvaluateLinks, RejectsBadScorers) {
 }
 
 }  // namespace
+
+TEST(EvaluateLinks, RefusesTestScenesThatWereCountedOn) {
+  std::vector<eval::LinkDataset> tests(1);
+  tests[0].name = "ithor-test";
+  tests[0].scenes = {line_scene("FloorPlan26", {}, 2, 1), line_scene("FloorPlan27", {}, 2, 1)};
+  std::vector<Scene> train = {line_scene("FloorPlan1", {}, 2, 1)};
+  EXPECT_NO_THROW(eval::check_disjoint(train, tests, "--train"));
+  Scene other_source = line_scene("FloorPlan27", {}, 2, 1);
+  other_source.source = "rearrangement";  // the same id from another data set is another scene
+  train.push_back(other_source);
+  EXPECT_NO_THROW(eval::check_disjoint(train, tests, "--train"));
+  train.push_back(line_scene("FloorPlan27", {}, 2, 1));
+  try {
+    eval::check_disjoint(train, tests, "--train");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::usage);
+    EXPECT_EQ(e.file(), "FloorPlan27");
+    EXPECT_EQ(e.field(), "--train");
+    EXPECT_NE(std::string(e.what()).find("test set 'ithor-test'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(EvaluateLinks, TimedScorerForwardsAndCounts) {
+  const Scene s = line_scene("FloorPlan26", {}, 3, 2);
+  const SceneGraph g = build_graph(s, EdgeRuleOptions{});
+  eval::TimedScorer timed(std::make_unique<ConstScorer>("const", 0.25));
+  EXPECT_EQ(timed.name(), "const");
+  EXPECT_EQ(timed.score(s, g, TargetQuery{}), std::vector<double>(3, 0.25));
+  EXPECT_EQ(timed.score_many(s, g, std::vector<TargetQuery>(2)).size(), 2u);
+  EXPECT_EQ(timed.graphs(), 3u);
+  EXPECT_GE(timed.seconds(), 0.0);
+  EXPECT_EQ(timed.report().rfind("const: 3 graphs scored in ", 0), 0u) << timed.report();
+  EXPECT_THROW(eval::TimedScorer(nullptr), Error);
+}

@@ -8,7 +8,7 @@
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
 #include "csg/io/json.hpp"
-#include "csg/pipeline/statistical.hpp"
+#include "csg/eval/statistical.hpp"
 #include "csg_test.hpp"
 
 namespace {
@@ -61,24 +61,24 @@ Scene scene_b() {
   return scene_of("B", o);
 }
 
-CooccurrenceTable trained() {
-  CooccurrenceTable t;
+model::CooccurrenceTable trained() {
+  model::CooccurrenceTable t;
   t.add_scene(scene_a());
   t.add_scene(scene_b());
   return t;
 }
 
 TEST(Cooccurrence, CountsPairsOfTrainingScenes) {
-  const CooccurrenceTable t = trained();
+  const model::CooccurrenceTable t = trained();
   EXPECT_EQ(t.scenes(), 2u);
   ASSERT_EQ(t.targets().size(), 2u);
-  const TargetCounts& mug = t.targets().at("mug");
+  const model::TargetCounts& mug = t.targets().at("mug");
   EXPECT_EQ(mug.all.linked, 3u);  // A: table, chair; B: sofa
   EXPECT_EQ(mug.all.total, 6u);
   EXPECT_EQ(mug.items.at("dining table").linked, 1u);
   EXPECT_EQ(mug.items.at("dining table").total, 2u);
   EXPECT_EQ(mug.items.at("sofa").linked, 1u);
-  const TargetCounts& book = t.targets().at("book");
+  const model::TargetCounts& book = t.targets().at("book");
   EXPECT_EQ(book.all.linked, 2u);
   EXPECT_EQ(book.all.total, 3u);
   EXPECT_EQ(t.overall().linked, 5u);
@@ -90,12 +90,12 @@ TEST(Cooccurrence, CountsPairsOfTrainingScenes) {
   // Unseen pair: the target's marginal rate; unseen target: the overall rate.
   EXPECT_DOUBLE_EQ(t.probability("Book", "Bed"), 2.0 / 3.0);
   EXPECT_DOUBLE_EQ(t.probability("Pen", "Chair"), 5.0 / 9.0);
-  EXPECT_DOUBLE_EQ(t.probability("Book", "Bed", Unseen::zero), 0.0);
-  EXPECT_DOUBLE_EQ(t.probability("Pen", "Chair", Unseen::zero), 0.0);
+  EXPECT_DOUBLE_EQ(t.probability("Book", "Bed", model::Unseen::zero), 0.0);
+  EXPECT_DOUBLE_EQ(t.probability("Pen", "Chair", model::Unseen::zero), 0.0);
 }
 
 TEST(Cooccurrence, ScorerScoresNodesInGraphOrder) {
-  const StatisticalScorer scorer(trained());
+  const eval::StatisticalScorer scorer(trained());
   EXPECT_EQ(scorer.name(), "statistical");
   const Scene s = scene_a();
   const SceneGraph g = build_graph(s);
@@ -119,7 +119,7 @@ TEST(Cooccurrence, ScorerScoresNodesInGraphOrder) {
 TEST(Cooccurrence, SavesAndLoadsTheSameTable) {
   csg::test::TempDir tmp;
   const std::string path = (tmp / "co.json").string();
-  CooccurrenceTable t = trained();
+  model::CooccurrenceTable t = trained();
   EdgeRuleOptions rule;
   rule.d_thre = 1.5;
   rule.metric = DistanceMetric::box_gap;
@@ -127,7 +127,7 @@ TEST(Cooccurrence, SavesAndLoadsTheSameTable) {
   t.save(path);
   for (const auto& e : std::filesystem::directory_iterator(tmp.path()))
     EXPECT_EQ(e.path().filename(), "co.json");  // no temporary left behind
-  const CooccurrenceTable back = CooccurrenceTable::load(path);
+  const model::CooccurrenceTable back = model::CooccurrenceTable::load(path);
   EXPECT_EQ(back.to_json(), t.to_json());
   EXPECT_EQ(back.edge_rule().metric, DistanceMetric::box_gap);
   EXPECT_DOUBLE_EQ(back.edge_rule().d_thre, 1.5);
@@ -136,7 +136,7 @@ TEST(Cooccurrence, SavesAndLoadsTheSameTable) {
   EXPECT_EQ(doc["format"], "csg-cooccurrence");
   EXPECT_EQ(doc["version"], 1);
 
-  const auto loaded = StatisticalScorer::load(path, Unseen::zero);
+  const auto loaded = eval::StatisticalScorer::load(path, model::Unseen::zero);
   EXPECT_FALSE(loaded->uses_receptacles());
   EXPECT_EQ(loaded->name(), "statistical");
 }
@@ -144,7 +144,7 @@ TEST(Cooccurrence, SavesAndLoadsTheSameTable) {
 TEST(Cooccurrence, RejectsBadDocuments) {
   const std::string good = trained().to_json();
   auto parse_err = [](const std::string& text) {
-    return catch_error([&] { CooccurrenceTable::parse(text, "co.json"); });
+    return catch_error([&] { model::CooccurrenceTable::parse(text, "co.json"); });
   };
   auto edited = [&](const std::function<void(io::json&)>& edit) {
     io::json j = io::json::parse(good);
@@ -181,7 +181,7 @@ TEST(Cooccurrence, RejectsBadDocuments) {
             ErrorCode::invalid);
   EXPECT_EQ(parse_err("{\"format\": ").code(), ErrorCode::parse);
   EXPECT_EQ(parse_err("[]").code(), ErrorCode::parse);
-  EXPECT_EQ(catch_error([] { CooccurrenceTable::load("/nonexistent/co.json"); }).code(), ErrorCode::io);
+  EXPECT_EQ(catch_error([] { model::CooccurrenceTable::load("/nonexistent/co.json"); }).code(), ErrorCode::io);
 }
 
 const char* kReceptacles = R"({
@@ -190,8 +190,8 @@ const char* kReceptacles = R"({
   "Sofa": {"Book": {"count": 2, "p": 0.5}, "Pillow": {"count": 0, "p": 0}}
 })";
 
-TEST(ReceptaclePrior, ListedReceptaclesScoreAboveHalfByFrequency) {
-  const ReceptaclePrior prior = ReceptaclePrior::parse(kReceptacles, "rec.json");
+TEST(model::ReceptaclePrior, ListedReceptaclesScoreAboveHalfByFrequency) {
+  const model::ReceptaclePrior prior = model::ReceptaclePrior::parse(kReceptacles, "rec.json");
   // Mug: counter top 8 (the most), dining table 4 -> 0.5 + 0.5 * 4 / 8.
   EXPECT_DOUBLE_EQ(prior.probability("Mug", "CounterTop"), 1.0);
   EXPECT_DOUBLE_EQ(prior.probability("mug", "dining_table"), 0.75);
@@ -201,7 +201,7 @@ TEST(ReceptaclePrior, ListedReceptaclesScoreAboveHalfByFrequency) {
   EXPECT_DOUBLE_EQ(prior.probability("Pillow", "Sofa"), 0.0);  // count 0 is not listed
   EXPECT_DOUBLE_EQ(prior.probability("Pen", "Sofa"), 0.0);
 
-  const StatisticalScorer scorer(prior);
+  const eval::StatisticalScorer scorer(prior);
   EXPECT_EQ(scorer.name(), "receptacles");
   const Scene s = scene_a();
   const SceneGraph g = build_graph(s);
@@ -214,8 +214,8 @@ TEST(ReceptaclePrior, ListedReceptaclesScoreAboveHalfByFrequency) {
     EXPECT_DOUBLE_EQ(p[i], g.nodes()[i].category == "DiningTable" ? 0.75 : 0.0) << g.nodes()[i].category;
 }
 
-TEST(ReceptaclePrior, RejectsBadDocuments) {
-  auto err = [](const std::string& text) { return catch_error([&] { ReceptaclePrior::parse(text, "rec.json"); }); };
+TEST(model::ReceptaclePrior, RejectsBadDocuments) {
+  auto err = [](const std::string& text) { return catch_error([&] { model::ReceptaclePrior::parse(text, "rec.json"); }); };
   {
     const Error e = err(R"({"Sofa": {"Book": {"count": -2}}})");
     EXPECT_EQ(e.code(), ErrorCode::invalid);
@@ -227,10 +227,10 @@ TEST(ReceptaclePrior, RejectsBadDocuments) {
   EXPECT_EQ(err(R"([1, 2])").code(), ErrorCode::parse);
 }
 
-TEST(ReceptaclePrior, ReadsProcthorReceptacles) {
+TEST(model::ReceptaclePrior, ReadsProcthorReceptacles) {
   CSG_REQUIRE_DATA("procthor/receptacles.json");
   const std::string path = (csg::test::data_dir() / "procthor/receptacles.json").string();
-  const ReceptaclePrior prior = ReceptaclePrior::load(path);
+  const model::ReceptaclePrior prior = model::ReceptaclePrior::load(path);
   EXPECT_GT(prior.num_object_types(), 20u);
   const io::json raw = io::read_json_file(path);
   // Every listed pair with a positive count scores in [0.5, 1], and 1 for its most frequent one.
@@ -241,7 +241,7 @@ TEST(ReceptaclePrior, ReadsProcthorReceptacles) {
         EXPECT_GE(p, 0.5) << obj << " on " << rec;
         EXPECT_LE(p, 1.0) << obj << " on " << rec;
       }
-  const auto scorer = StatisticalScorer::load(path);
+  const auto scorer = eval::StatisticalScorer::load(path);
   EXPECT_TRUE(scorer->uses_receptacles());
 }
 

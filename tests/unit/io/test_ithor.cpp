@@ -349,3 +349,64 @@ TEST(IthorData, HandCheckedParents) {
 }
 
 }  // namespace
+
+// --- iTHOR's room numbers, types and split: the one home of these rules -----------------------
+
+TEST(IthorRooms, FloorplanNumbersOfRoomsAndDerivedScenes) {
+  using csg::io::ithor_floorplan;
+  EXPECT_EQ(ithor_floorplan("FloorPlan226"), 226);
+  EXPECT_EQ(ithor_floorplan("FloorPlan1_physics"), 1);
+  EXPECT_EQ(ithor_floorplan("FloorPlan312/ep4/target"), 312);
+  EXPECT_EQ(ithor_floorplan("FloorPlan5-layout"), 5);
+  // Only the room itself without `derived`.
+  EXPECT_EQ(ithor_floorplan("FloorPlan312/ep4/target", false), std::nullopt);
+  EXPECT_EQ(ithor_floorplan("FloorPlan312", false), 312);
+  // Numbers iTHOR does not have, and other ids.
+  for (const char* id : {"FloorPlan0", "FloorPlan31", "FloorPlan101", "FloorPlan530", "FloorPlan", "FloorPlan-5",
+                         "FloorPlan+5", "FloorPlan1x", "house_3", "scene0000_00"})
+    EXPECT_EQ(ithor_floorplan(id), std::nullopt) << id;
+}
+
+TEST(IthorRooms, StandardSplitAndRoomType) {
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan1"), csg::io::IthorSplit::train);
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan20"), csg::io::IthorSplit::train);
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan21"), csg::io::IthorSplit::val);
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan225"), csg::io::IthorSplit::val);
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan226"), csg::io::IthorSplit::test);
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan430"), csg::io::IthorSplit::test);
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan312/ep4/target"), csg::io::IthorSplit::train);
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan31"), std::nullopt);
+  EXPECT_EQ(csg::io::ithor_split("FloorPlan1x"), std::nullopt);
+  EXPECT_EQ(csg::io::ithor_split("house_3"), std::nullopt);
+  EXPECT_EQ(csg::io::ithor_room_type("FloorPlan7"), "kitchen");
+  EXPECT_EQ(csg::io::ithor_room_type("FloorPlan207"), "living_room");
+  EXPECT_EQ(csg::io::ithor_room_type("FloorPlan307/ep0/start"), "bedroom");
+  EXPECT_EQ(csg::io::ithor_room_type("FloorPlan407"), "bathroom");
+  EXPECT_EQ(csg::io::ithor_room_type("scene0000_00"), "");
+}
+
+
+TEST(IthorRooms, RoomRangesKeepRoomsByNumberWithinTheirType) {
+  using csg::io::IthorRoomRange;
+  const IthorRoomRange test = IthorRoomRange::parse("26-30", "--test-rooms");
+  EXPECT_TRUE(test.keeps("FloorPlan226"));
+  EXPECT_TRUE(test.keeps("FloorPlan30"));
+  EXPECT_FALSE(test.keeps("FloorPlan225"));
+  EXPECT_FALSE(test.keeps("FloorPlan401"));
+  // Scenes that are not iTHOR rooms themselves are always kept.
+  EXPECT_TRUE(test.keeps("FloorPlan401/ep0/start"));
+  EXPECT_TRUE(test.keeps("house_7"));
+  const IthorRoomRange all = IthorRoomRange::parse("all", "--train-rooms");
+  EXPECT_TRUE(all.all);
+  EXPECT_TRUE(all.keeps("FloorPlan401"));
+  for (const char* bad : {"5-3", "0-4", "1-100", "1-", "x", "1-2-3", ""}) {
+    try {
+      IthorRoomRange::parse(bad, "--test-rooms");
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.code(), ErrorCode::usage) << bad;
+      EXPECT_EQ(e.field(), "--test-rooms") << bad;
+    }
+  }
+}
+

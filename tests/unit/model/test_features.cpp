@@ -4,9 +4,10 @@
 
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
-#include "csg/pipeline/features.hpp"
+#include "csg/model/features.hpp"
+#include "csg/text/target.hpp"
 #include "csg_test.hpp"
-#include "pipeline_fixture.hpp"
+#include "../pipeline/pipeline_fixture.hpp"
 
 using namespace csg;
 
@@ -25,7 +26,7 @@ void expect_row(const Eigen::RowVectorXf& got, Eigen::Index at, const Eigen::Vec
 
 TEST(Features, NodeRowIsCategoryLocationUsage) {
   World w;
-  const FeatureBuilder fb(w.kb, w.enc);
+  const model::FeatureBuilder fb(w.kb, w.enc);
   ASSERT_EQ(fb.node_width(), 6);
   const auto row = fb.node_feature("CounterTop");
   expect_row(row, 0, w.enc.encode("counter top"));
@@ -35,7 +36,7 @@ TEST(Features, NodeRowIsCategoryLocationUsage) {
 
 TEST(Features, UnknownCategoryFallsBackToItsName) {
   World w;
-  const FeatureBuilder fb(w.kb, w.enc);
+  const model::FeatureBuilder fb(w.kb, w.enc);
   const auto row = fb.node_feature("CoffeeTable");  // not in the KB
   const auto name = w.enc.encode("coffee table");
   expect_row(row, 0, name);
@@ -50,7 +51,7 @@ TEST(Features, SceneEdgesCarryPairTextsAndGeometry) {
   // Counter and sofa are 3 m apart, so the only Eq. 1 edge is the nearest-item fallback.
   ASSERT_EQ(w.graph.num_nodes(), 2u);
   ASSERT_EQ(w.graph.num_edges(), 2u);
-  const FeatureBuilder fb(w.kb, w.enc);
+  const model::FeatureBuilder fb(w.kb, w.enc);
   const model::GraphInput in = fb.build_scene(w.scene, w.graph);
   ASSERT_EQ(in.edge_table.rows(), 1);  // one unordered pair, one row for both directions
   EXPECT_EQ(in.edge_feature[0], in.edge_feature[1]);
@@ -78,7 +79,7 @@ TEST(Features, OnRelationIsSigned) {
   w.scene.objects.back().relation = Relation::on;
   w.scene.reindex();
   const SceneGraph g = build_graph(w.scene);
-  const FeatureBuilder fb(w.kb, w.enc);
+  const model::FeatureBuilder fb(w.kb, w.enc);
   const model::GraphInput in = fb.build_scene(w.scene, g);
   int on = 0, supports = 0;
   for (std::size_t k = 0; k < g.num_edges(); ++k) {
@@ -97,8 +98,8 @@ TEST(Features, OnRelationIsSigned) {
 
 TEST(Features, TargetPairsUseTheirTexts) {
   World w;
-  const FeatureBuilder fb(w.kb, w.enc);
-  const TargetQuery mug = category_target("Mug", w.kb);
+  const model::FeatureBuilder fb(w.kb, w.enc);
+  const TargetQuery mug = text::category_target("Mug", w.kb);
   EXPECT_TRUE(mug.known);
   const model::GraphInput in = fb.build(w.scene, w.graph, mug);
   ASSERT_EQ(in.target_edge_feature.size(), 2u);
@@ -121,10 +122,10 @@ TEST(Features, TargetPairsUseTheirTexts) {
 
 TEST(Features, CategoryOnlyModeHasNoTexts) {
   World w;
-  const FeatureBuilder fb(w.kb, w.enc, {FeatureMode::category_only, EdgeNumeric::none});
+  const model::FeatureBuilder fb(w.kb, w.enc, {model::FeatureMode::category_only, model::EdgeNumeric::none});
   EXPECT_EQ(fb.node_width(), 2);
   EXPECT_EQ(fb.edge_numeric_width(), 0);
-  const model::GraphInput in = fb.build(w.scene, w.graph, category_target("mug", w.kb));
+  const model::GraphInput in = fb.build(w.scene, w.graph, text::category_target("mug", w.kb));
   // Ordered pairs: (counter, sofa) and (sofa, counter) are two rows.
   ASSERT_EQ(in.edge_table.rows(), 2 + 2);
   const auto& e0 = w.graph.edges()[0];
@@ -136,17 +137,17 @@ TEST(Features, CategoryOnlyModeHasNoTexts) {
 }
 
 TEST(Features, OptionsRoundTripAndRejectUnknownValues) {
-  FeatureOptions o{FeatureMode::category_only, EdgeNumeric::none};
-  o.attributes = NodeAttributes::map;
-  o.attribute_mean.assign(kMapAttributes, 0.5f);
-  o.attribute_scale.assign(kMapAttributes, 2.0f);
-  CooccurrenceTable t;
+  model::FeatureOptions o{model::FeatureMode::category_only, model::EdgeNumeric::none};
+  o.attributes = model::NodeAttributes::map;
+  o.attribute_mean.assign(model::kMapAttributes, 0.5f);
+  o.attribute_scale.assign(model::kMapAttributes, 2.0f);
+  model::CooccurrenceTable t;
   t.add("mug", "counter top", true);
-  o.priors = std::make_shared<const PriorTables>(std::vector<PriorTables::Table>{{"ithor", t}}, 3.0);
-  EXPECT_EQ(FeatureOptions::from_json(o.to_json(), "f").to_json(), o.to_json());
+  o.priors = std::make_shared<const model::PriorTables>(std::vector<model::PriorTables::Table>{{"ithor", t}}, 3.0);
+  EXPECT_EQ(model::FeatureOptions::from_json(o.to_json(), "f").to_json(), o.to_json());
   nlohmann::json bad = o.to_json();
   bad["mode"] = "telepathy";
-  const Error e = test::catch_error([&] { FeatureOptions::from_json(bad, "model.csgm"); });
+  const Error e = test::catch_error([&] { model::FeatureOptions::from_json(bad, "model.csgm"); });
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.file(), "model.csgm");
   EXPECT_EQ(e.field(), "features.mode");
@@ -154,38 +155,38 @@ TEST(Features, OptionsRoundTripAndRejectUnknownValues) {
 
 TEST(Features, MapAttributesFromTheBoxes) {
   World w;
-  FeatureOptions o;
-  o.attributes = NodeAttributes::map;
-  const FeatureBuilder raw(w.kb, w.enc, o);
-  EXPECT_EQ(raw.model_config().node_attributes, kMapAttributes);
+  model::FeatureOptions o;
+  o.attributes = model::NodeAttributes::map;
+  const model::FeatureBuilder raw(w.kb, w.enc, o);
+  EXPECT_EQ(raw.model_config().node_attributes, model::kMapAttributes);
   const model::GraphInput in = raw.build_scene(w.scene, w.graph);
   ASSERT_EQ(in.node_attributes.rows(), 2);
   // The counter: centre (0.5, 1.5, 0.45), size (0.6, 2.0, 0.9), in the kitchen.
   const std::vector<float> want = {std::log(0.6f), std::log(2.0f), std::log(0.9f), 0.9f, 0.0f, std::log(1.2f), 0.0f,
                                    1.0f, 0.0f, 0.0f, 0.0f};
   const Eigen::Index counter = w.graph.node_index("counter");
-  for (int k = 0; k < kMapAttributes; ++k) EXPECT_NEAR(in.node_attributes(counter, k), want[static_cast<std::size_t>(k)], 1e-5) << k;
+  for (int k = 0; k < model::kMapAttributes; ++k) EXPECT_NEAR(in.node_attributes(counter, k), want[static_cast<std::size_t>(k)], 1e-5) << k;
   // Standardised with the training statistics: (a - mean) / scale.
-  const auto [mean, scale] = FeatureBuilder::attribute_statistics({w.scene});
+  const auto [mean, scale] = model::FeatureBuilder::attribute_statistics({w.scene});
   EXPECT_NEAR(mean[0], (std::log(0.6f) + std::log(w.scene.get_object("sofa").box.size.x())) / 2, 1e-5);
   o.attribute_mean = mean;
   o.attribute_scale = scale;
-  const FeatureBuilder std_fb(w.kb, w.enc, o);
+  const model::FeatureBuilder std_fb(w.kb, w.enc, o);
   const model::GraphInput s2 = std_fb.build_scene(w.scene, w.graph);
-  for (int k = 0; k < kMapAttributes; ++k)
+  for (int k = 0; k < model::kMapAttributes; ++k)
     EXPECT_NEAR(s2.node_attributes(counter, k), (want[static_cast<std::size_t>(k)] - mean[static_cast<std::size_t>(k)]) / scale[static_cast<std::size_t>(k)], 1e-4);
 }
 
 TEST(Features, PairPriorsAreSmoothedLogOddsWithOwnCountsLeftOut) {
   World w;
   // A table: mug linked to the counter top 3 of 4 times, to the sofa 0 of 4; overall 3 of 8.
-  CooccurrenceTable t;
+  model::CooccurrenceTable t;
   for (int k = 0; k < 4; ++k) t.add("mug", "counter top", k < 3), t.add("mug", "sofa", false);
-  FeatureOptions o;
-  o.priors = std::make_shared<const PriorTables>(std::vector<PriorTables::Table>{{"train", t}}, 2.0);
-  const FeatureBuilder fb(w.kb, w.enc, o);
+  model::FeatureOptions o;
+  o.priors = std::make_shared<const model::PriorTables>(std::vector<model::PriorTables::Table>{{"train", t}}, 2.0);
+  const model::FeatureBuilder fb(w.kb, w.enc, o);
   EXPECT_EQ(fb.prior_width(), 3);
-  const TargetQuery mug = category_target("Mug", w.kb);
+  const TargetQuery mug = text::category_target("Mug", w.kb);
   model::GraphInput in = fb.build(w.scene, w.graph, mug);
   ASSERT_EQ(in.pair_priors.rows(), 2);
   // By hand: p_all = 3/8; p_mug = (3 + 2·3/8) / (8 + 2) = 0.375; p = (3 + 2·0.375) / (4 + 2) = 0.625.
@@ -197,9 +198,9 @@ TEST(Features, PairPriorsAreSmoothedLogOddsWithOwnCountsLeftOut) {
   EXPECT_NEAR(in.pair_priors(sofa, 0), std::log(0.125 / 0.875), 1e-5);
   // Leaving out one's own counts (1 link of 1 trial on the counter, 1 trial on the sofa):
   // p_all = 2/6, p_mug = (2 + 2/3) / 8 = 1/3, p = (2 + 2/3) / (3 + 2) = 8/15.
-  CooccurrenceTable own;
+  model::CooccurrenceTable own;
   own.add("mug", "counter top", true), own.add("mug", "sofa", false);
-  const CooccurrenceTable* ex[1] = {&own};
+  const model::CooccurrenceTable* ex[1] = {&own};
   model::GraphInput scene = fb.build_scene(w.scene, w.graph);
   const model::TargetInput ti = fb.add_target(w.graph, mug, scene, ex);
   EXPECT_NEAR(ti.pair_priors(counter, 0), std::log((8.0 / 15) / (7.0 / 15)), 1e-5);

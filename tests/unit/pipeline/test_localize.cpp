@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "csg/pipeline/localize.hpp"
-#include "csg/pipeline/svg.hpp"
+#include "csg/viz/localization.hpp"
 #include "pipeline_fixture.hpp"
 
 using namespace csg;
@@ -58,7 +58,7 @@ TEST(Localize, JsonAndSvgNameTheTarget) {
   EXPECT_EQ(j["target"]["category"], "remote control");
   EXPECT_EQ(j["items"].size(), 2u);
   EXPECT_FALSE(j["goal"].is_null());
-  const std::string svg = localization_svg(r, ps);
+  const std::string svg = viz::localization_svg(r, ps);
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("#ff00ff"), std::string::npos);  // the top-1 point
   EXPECT_NE(svg.find("</svg>"), std::string::npos);

@@ -10,8 +10,8 @@
 #include "csg/edge_rule.hpp"
 #include "csg/io/load.hpp"
 #include "csg/pipeline/csgtl.hpp"
-#include "csg/pipeline/features.hpp"
-#include "csg/pipeline/target.hpp"
+#include "csg/model/features.hpp"
+#include "csg/text/target.hpp"
 #include "csg_test.hpp"
 #include "pipeline_fixture.hpp"
 
@@ -46,7 +46,7 @@ TEST(SameInputs, TinyWorldEveryResolverStep) {
   const text::Resolver resolver(w.kb, &w.enc, text::WordNet::open(dir.path().string()));
   const Scene scene = test::tiny_scene();
   const SceneGraph graph = build_graph(scene);
-  const FeatureBuilder fb(w.kb, w.enc);
+  const model::FeatureBuilder fb(w.kb, w.enc);
   // A name, an alias, a plural, a WordNet collocation, a head noun, an embedding match and an
   // unknown name (one of each kind the resolver has).
   const std::vector<std::pair<std::string, text::MatchKind>> names = {
@@ -55,8 +55,8 @@ TEST(SameInputs, TinyWorldEveryResolverStep) {
       {"red pressure cooker", text::MatchKind::head_noun}, {"cup", text::MatchKind::embedding},
       {"zorblax", text::MatchKind::unknown}};
   for (const auto& [name, kind] : names) {
-    const TargetQuery eval_q = category_target(name, resolver);
-    const TargetQuery loc_q = resolve_target(name, resolver);
+    const TargetQuery eval_q = text::category_target(name, resolver);
+    const TargetQuery loc_q = text::resolve_target(name, resolver);
     EXPECT_EQ(loc_q.matched_by, kind) << name;
     expect_same_query(eval_q, loc_q, name);
     expect_same_input(fb.build(scene, graph, eval_q), fb.build(scene, graph, loc_q), name);
@@ -68,7 +68,7 @@ TEST(SameInputs, KnownCategoriesKeepTheirKnowledgeBaseTexts) {
   test::TinyKnowledge w;
   for (const auto& c : w.kb.categories()) {
     for (const std::string& name : std::vector<std::string>{c.key}) {
-      const TargetQuery q = category_target(name, w.kb);
+      const TargetQuery q = text::category_target(name, w.kb);
       EXPECT_EQ(q.category, c.key);
       EXPECT_EQ(q.location, c.location);
       EXPECT_EQ(q.usage, c.usage);
@@ -81,12 +81,12 @@ TEST(SameInputs, ShippedKnowledgeOnRealScenes) {
   CSG_REQUIRE_DATA("ithor/rooms");
   const auto src = test::source_dir();
   const auto wn_dir = text::locate_wordnet();
-  const auto kn = Knowledge::load((src / "data/vectors/glove-wink-100d-q8.csgv").string(),
+  const auto kn = text::KnowledgeBundle::load((src / "data/vectors/glove-wink-100d-q8.csgv").string(),
                                   {(src / "data/knowledge/categories.json").string(), (src / "data/knowledge/pairs.json").string()},
                                   {}, wn_dir.value_or(""));
-  FeatureOptions fo;
+  model::FeatureOptions fo;
   fo.text_scale = 10.0f;
-  const FeatureBuilder fb(kn->kb, *kn->encoder, fo);
+  const model::FeatureBuilder fb(kn->kb, *kn->encoder, fo);
   // The test rooms of every room type, and every movable category in them; plus the names of the
   // resolution test set, none of which the knowledge base has.
   std::vector<std::string> names;
@@ -106,8 +106,8 @@ TEST(SameInputs, ShippedKnowledgeOnRealScenes) {
   for (const Scene& scene : scenes) {
     const SceneGraph graph = build_graph(scene);
     for (const std::string& name : names) {
-      const TargetQuery eval_q = category_target(name, *kn->resolver);
-      const TargetQuery loc_q = resolve_target(name, *kn->resolver);
+      const TargetQuery eval_q = text::category_target(name, *kn->resolver);
+      const TargetQuery loc_q = text::resolve_target(name, *kn->resolver);
       expect_same_query(eval_q, loc_q, name);
       expect_same_input(fb.build(scene, graph, eval_q), fb.build(scene, graph, loc_q), scene.id + " / " + name);
       if (!kn->kb.has_category(name)) ++fallbacks;
@@ -118,7 +118,7 @@ TEST(SameInputs, ShippedKnowledgeOnRealScenes) {
   for (const auto& scene : scenes)
     for (const auto& o : scene.objects) {
       if (o.role != Role::movable) continue;
-      const TargetQuery q = category_target(o.category, *kn->resolver);
+      const TargetQuery q = text::category_target(o.category, *kn->resolver);
       const auto* c = kn->kb.find_category(o.category);
       ASSERT_NE(c, nullptr) << o.category;
       EXPECT_EQ(q.location, c->location) << o.category;

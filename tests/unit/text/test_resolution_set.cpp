@@ -9,7 +9,7 @@
 #include <sstream>
 
 #include "csg/pipeline/csgtl.hpp"
-#include "csg/pipeline/target.hpp"
+#include "csg/text/target.hpp"
 #include "csg_test.hpp"
 
 using namespace csg;
@@ -44,14 +44,14 @@ struct Score {
   double percent() const { return total ? 100.0 * static_cast<double>(correct) / static_cast<double>(total) : 0.0; }
 };
 
-std::shared_ptr<const Knowledge> shipped_knowledge(const std::string& wordnet_dir) {
+std::shared_ptr<const text::KnowledgeBundle> shipped_knowledge(const std::string& wordnet_dir) {
   const auto src = test::source_dir();
-  return Knowledge::load((src / "data/vectors/glove-wink-100d-q8.csgv").string(),
+  return text::KnowledgeBundle::load((src / "data/vectors/glove-wink-100d-q8.csgv").string(),
                          {(src / "data/knowledge/categories.json").string(), (src / "data/knowledge/pairs.json").string()},
                          {}, wordnet_dir);
 }
 
-Score score(const std::vector<Item>& items, const Knowledge& kn) {
+Score score(const std::vector<Item>& items, const text::KnowledgeBundle& kn) {
   Score s;
   for (const Item& it : items) {
     EXPECT_FALSE(kn.kb.has_category(it.name)) << it.name << " is a knowledge-base name: it does not belong in the set";
@@ -59,7 +59,7 @@ Score score(const std::vector<Item>& items, const Knowledge& kn) {
       EXPECT_TRUE(kn.kb.has_category(it.expected)) << it.name << ": expected category " << it.expected << " does not exist";
     }
     const bool movable = it.kind == "movable";
-    const TargetQuery q = resolve_target(it.name, *kn.resolver, movable ? text::ResolveRole::movable : text::ResolveRole::stationary);
+    const TargetQuery q = text::resolve_target(it.name, *kn.resolver, movable ? text::ResolveRole::movable : text::ResolveRole::stationary);
     const std::string got = q.known ? q.category : "unknown";
     const bool ok = got == it.expected;
     ++s.total;

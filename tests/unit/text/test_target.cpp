@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include "csg/error.hpp"
-#include "csg/pipeline/target.hpp"
+#include "csg/text/target.hpp"
 #include "csg_test.hpp"
-#include "pipeline_fixture.hpp"
+#include "../pipeline/pipeline_fixture.hpp"
 
 using namespace csg;
 
@@ -13,7 +13,7 @@ using World = test::TinyKnowledge;
 
 TEST(ResolveTarget, AliasAndRoomHint) {
   World w;
-  const TargetQuery q = resolve_target("the remote I left in the living room", w.kb, w.enc);
+  const TargetQuery q = text::resolve_target("the remote I left in the living room", w.kb, w.enc);
   EXPECT_EQ(q.category, "remote control");
   EXPECT_EQ(q.matched_by, text::MatchKind::alias);
   ASSERT_EQ(q.room_hints.size(), 1u);
@@ -24,26 +24,26 @@ TEST(ResolveTarget, AliasAndRoomHint) {
 
 TEST(ResolveTarget, SurfaceAfterPrepositionIsAHintNotTheTarget) {
   World w;
-  const TargetQuery q = resolve_target("my mug on the couch", w.kb, w.enc);
+  const TargetQuery q = text::resolve_target("my mug on the couch", w.kb, w.enc);
   EXPECT_EQ(q.category, "mug");
   EXPECT_EQ(q.matched_by, text::MatchKind::category);
   EXPECT_EQ(q.location, "on the sofa. kitchen counter top");
-  const TargetQuery n = resolve_target("next to the countertop, the remote", w.kb, w.enc);
+  const TargetQuery n = text::resolve_target("next to the countertop, the remote", w.kb, w.enc);
   EXPECT_EQ(n.category, "remote control");
   EXPECT_EQ(n.location, "next to the counter top. sofa table");
 }
 
 TEST(ResolveTarget, PluralsAndMultiWordNames) {
   World w;
-  EXPECT_EQ(resolve_target("mugs", w.kb, w.enc).category, "mug");
-  EXPECT_EQ(resolve_target("CoffeeMug", w.kb, w.enc).category, "mug");
-  EXPECT_EQ(resolve_target("remote control", w.kb, w.enc).matched_by, text::MatchKind::category);
+  EXPECT_EQ(text::resolve_target("mugs", w.kb, w.enc).category, "mug");
+  EXPECT_EQ(text::resolve_target("CoffeeMug", w.kb, w.enc).category, "mug");
+  EXPECT_EQ(text::resolve_target("remote control", w.kb, w.enc).matched_by, text::MatchKind::category);
 }
 
 TEST(ResolveTarget, NearestEmbeddingWhenNoNameMatches) {
   World w;
   // "cup" is no category; its vector (0.9, 0.1) is nearest to "mug" (1, 0) among the category names.
-  const TargetQuery q = resolve_target("a cup", w.kb, w.enc);
+  const TargetQuery q = text::resolve_target("a cup", w.kb, w.enc);
   EXPECT_EQ(q.category, "mug");
   EXPECT_EQ(q.matched_by, text::MatchKind::embedding);
   EXPECT_TRUE(q.known);
@@ -51,8 +51,8 @@ TEST(ResolveTarget, NearestEmbeddingWhenNoNameMatches) {
 
 TEST(ResolveTarget, RejectsEmptyAndHugeRequests) {
   World w;
-  EXPECT_EQ(test::catch_error([&] { resolve_target("  ", w.kb, w.enc); }).code(), ErrorCode::invalid);
-  EXPECT_EQ(test::catch_error([&] { resolve_target(std::string(2000, 'a'), w.kb, w.enc); }).code(), ErrorCode::limit);
+  EXPECT_EQ(test::catch_error([&] { text::resolve_target("  ", w.kb, w.enc); }).code(), ErrorCode::invalid);
+  EXPECT_EQ(test::catch_error([&] { text::resolve_target(std::string(2000, 'a'), w.kb, w.enc); }).code(), ErrorCode::limit);
 }
 
 TEST(ResolveTarget, UnknownEverywhereKeepsTheWords) {
@@ -63,7 +63,7 @@ TEST(ResolveTarget, UnknownEverywhereKeepsTheWords) {
   text::KnowledgeBase kb;
   kb.add_category({"mug", {}, "mug", "mug"});
   // No word of "zorblax" is in the vocabulary: nothing to match by embedding.
-  const TargetQuery q = resolve_target("zorblax", kb, enc);
+  const TargetQuery q = text::resolve_target("zorblax", kb, enc);
   EXPECT_EQ(q.matched_by, text::MatchKind::unknown);
   EXPECT_FALSE(q.known);
   EXPECT_EQ(q.category, "zorblax");

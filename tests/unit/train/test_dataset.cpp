@@ -1,27 +1,10 @@
 #include <gtest/gtest.h>
 
-#include "csg/pipeline/dataset.hpp"
-#include "pipeline_fixture.hpp"
+#include "csg/train/dataset.hpp"
+#include "csg/train/training_run.hpp"
+#include "../pipeline/pipeline_fixture.hpp"
 
 using namespace csg;
-
-TEST(Splits, StandardIthorRule) {
-  EXPECT_EQ(ithor_split("FloorPlan1"), Split::train);
-  EXPECT_EQ(ithor_split("FloorPlan20"), Split::train);
-  EXPECT_EQ(ithor_split("FloorPlan21"), Split::val);
-  EXPECT_EQ(ithor_split("FloorPlan225"), Split::val);
-  EXPECT_EQ(ithor_split("FloorPlan226"), Split::test);
-  EXPECT_EQ(ithor_split("FloorPlan430"), Split::test);
-  EXPECT_EQ(ithor_split("FloorPlan312/ep4/target"), Split::train);
-  EXPECT_EQ(ithor_split("FloorPlan31"), std::nullopt);
-  EXPECT_EQ(ithor_split("FloorPlan1x"), std::nullopt);
-  EXPECT_EQ(ithor_split("house_3"), std::nullopt);
-  EXPECT_EQ(ithor_room_type("FloorPlan7"), "kitchen");
-  EXPECT_EQ(ithor_room_type("FloorPlan207"), "living_room");
-  EXPECT_EQ(ithor_room_type("FloorPlan307/ep0/start"), "bedroom");
-  EXPECT_EQ(ithor_room_type("FloorPlan407"), "bathroom");
-  EXPECT_EQ(ithor_room_type("scene0000_00"), "");
-}
 
 namespace {
 using World = test::TinyKnowledge;
@@ -29,9 +12,9 @@ using World = test::TinyKnowledge;
 
 TEST(Examples, OnePerMovableObjectLabelledByEq1) {
   World w;
-  const FeatureBuilder fb(w.kb, w.enc);
+  const model::FeatureBuilder fb(w.kb, w.enc);
   const Scene s = test::tiny_scene();
-  const auto ex = make_examples({s}, fb);
+  const auto ex = train::make_examples({s}, fb);
   ASSERT_EQ(ex.size(), 2u);
   EXPECT_EQ(ex[0].name, "FloorPlan1/mug");
   EXPECT_EQ(ex[1].name, "FloorPlan1/remote");
@@ -43,7 +26,7 @@ TEST(Examples, OnePerMovableObjectLabelledByEq1) {
 
 TEST(Examples, RepeatedPlacementsAreUsedOnce) {
   World w;
-  const FeatureBuilder fb(w.kb, w.enc);
+  const model::FeatureBuilder fb(w.kb, w.enc);
   const Scene base = test::tiny_scene("FloorPlan1");
   Scene moved = test::tiny_scene("FloorPlan1/ep0/start");
   // The episode moves the mug to the sofa; the remote stays: only the mug is a new placement.
@@ -51,23 +34,23 @@ TEST(Examples, RepeatedPlacementsAreUsedOnce) {
   mug->box.center = Vec3(3.4, 1.2, 0.85);
   mug->position = mug->box.center;
   mug->parent = "sofa";
-  const auto ex = make_examples({base, moved}, fb);
+  const auto ex = train::make_examples({base, moved}, fb);
   ASSERT_EQ(ex.size(), 3u);
   EXPECT_EQ(ex[2].name, "FloorPlan1/ep0/start/mug");
   EXPECT_EQ(ex[2].labels, (std::vector<float>{0, 1}));
-  ExampleOptions all;
+  train::ExampleOptions all;
   all.deduplicate = false;
-  EXPECT_EQ(make_examples({base, moved}, fb, all).size(), 4u);
+  EXPECT_EQ(train::make_examples({base, moved}, fb, all).size(), 4u);
 }
 
 TEST(Examples, SameForAnyThreadCount) {
   World w;
-  const FeatureBuilder fb(w.kb, w.enc);
+  const model::FeatureBuilder fb(w.kb, w.enc);
   std::vector<Scene> scenes;
   for (int i = 1; i <= 7; ++i) scenes.push_back(test::tiny_scene("FloorPlan" + std::to_string(i)));
-  ExampleOptions one, three;
+  train::ExampleOptions one, three;
   three.threads = 3;
-  const auto a = make_examples(scenes, fb, one), b = make_examples(scenes, fb, three);
+  const auto a = train::make_examples(scenes, fb, one), b = train::make_examples(scenes, fb, three);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].name, b[i].name);
@@ -75,4 +58,33 @@ TEST(Examples, SameForAnyThreadCount) {
     EXPECT_TRUE(a[i].input.node_features == b[i].input.node_features);
     EXPECT_TRUE(a[i].input.edge_table == b[i].input.edge_table);
   }
+}
+
+TEST(TrainingSources, NamedOnceInTheOrderFirstNamed) {
+  train::TrainingSpec spec;
+  train::source(spec, "ithor").weight = 2.0f;
+  train::source(spec, "procthor");
+  EXPECT_EQ(train::source(spec, "ithor").weight, 2.0f);
+  ASSERT_EQ(spec.sources.size(), 2u);
+  EXPECT_EQ(spec.sources[0].name, "ithor");
+  EXPECT_EQ(spec.sources[1].name, "procthor");
+}
+
+TEST(TrainingSources, IthorRoomsFollowTheStandardSplit) {
+  std::vector<Scene> scenes;
+  for (const char* id : {"FloorPlan1", "FloorPlan221", "FloorPlan330", "house_4", "FloorPlan415/ep0/start"})
+    scenes.push_back(test::tiny_scene(id));
+  train::TrainingSource all;
+  EXPECT_EQ(train::add_split_scenes(all, scenes), 4u);  // x30 is a test room
+  ASSERT_EQ(all.train.size(), 3u);
+  EXPECT_EQ(all.train[0].id, "FloorPlan1");
+  EXPECT_EQ(all.train[1].id, "house_4");
+  EXPECT_EQ(all.train[2].id, "FloorPlan415/ep0/start");
+  ASSERT_EQ(all.val.size(), 1u);
+  EXPECT_EQ(all.val[0].id, "FloorPlan221");
+  // Placements: only those of training rooms, and no scene that is not iTHOR's.
+  train::TrainingSource placements;
+  EXPECT_EQ(train::add_split_scenes(placements, scenes, /*train_only=*/true), 2u);
+  EXPECT_EQ(placements.val.size(), 0u);
+  EXPECT_EQ(placements.train[1].id, "FloorPlan415/ep0/start");
 }
