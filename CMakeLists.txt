@@ -52,11 +52,12 @@ add_library(csg INTERFACE)
 add_library(csg::csg ALIAS csg)
 target_link_libraries(csg INTERFACE ${CSG_COMPONENTS})
 target_compile_features(csg INTERFACE cxx_std_20)
-# Consumers (the tools, the tests, an installed project) see whether the LLM component is there.
+# Whether the LLM component is there: the CMake variable CSG_WITH_LLM and the target csg::llm
+# (find_package(csg) sets both); the tools and the functional tests get it as a definition.
 if(CSG_WITH_LLM)
-  target_compile_definitions(csg INTERFACE CSG_WITH_LLM=1)
+  set(CSG_WITH_LLM_DEFINE CSG_WITH_LLM=1)
 else()
-  target_compile_definitions(csg INTERFACE CSG_WITH_LLM=0)
+  set(CSG_WITH_LLM_DEFINE CSG_WITH_LLM=0)
 endif()
 
 if(CSG_BUILD_TOOLS)

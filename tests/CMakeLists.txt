@@ -36,6 +36,7 @@ csg_add_test_suite(io DIRS unit/io LABELS unit)
 csg_add_test_suite(functional DIRS functional LABELS functional)
 # The functional tests run every tool.
 if(TARGET csg_test_functional)
+  target_compile_definitions(csg_test_functional PRIVATE ${CSG_WITH_LLM_DEFINE})
   foreach(_tool csg-build csg-vectors csg-knowledge csg-eval csg-search csg-localize csg-train)
     if(TARGET ${_tool})
       add_dependencies(csg_test_functional ${_tool})

@@ -6,6 +6,7 @@ file(GLOB _common CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp")
 add_library(csg_tools_common STATIC ${_common})
 target_include_directories(csg_tools_common PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(csg_tools_common PUBLIC csg::csg CLI11::CLI11 spdlog::spdlog)
+target_compile_definitions(csg_tools_common PUBLIC ${CSG_WITH_LLM_DEFINE})
 csg_aux_target_options(csg_tools_common)
 # Where default_data_path() looks for the shipped data (tools/common/data_path.hpp).
 set_source_files_properties("${CMAKE_CURRENT_SOURCE_DIR}/common/data_path.cpp" PROPERTIES COMPILE_DEFINITIONS
