@@ -17,9 +17,9 @@
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/search/episodes.hpp"
 #include "csg/search/policies.hpp"
+#include "csg/text/target.hpp"
 #if __has_include("csg/eval/statistical.hpp")
 #include "csg/eval/statistical.hpp"
-#include "csg/text/target.hpp"
 #define CSG_SEARCH_HAVE_STATISTICAL 1
 #endif
 

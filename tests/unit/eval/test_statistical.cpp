@@ -190,7 +190,7 @@ const char* kReceptacles = R"({
   "Sofa": {"Book": {"count": 2, "p": 0.5}, "Pillow": {"count": 0, "p": 0}}
 })";
 
-TEST(model::ReceptaclePrior, ListedReceptaclesScoreAboveHalfByFrequency) {
+TEST(ReceptaclePrior, ListedReceptaclesScoreAboveHalfByFrequency) {
   const model::ReceptaclePrior prior = model::ReceptaclePrior::parse(kReceptacles, "rec.json");
   // Mug: counter top 8 (the most), dining table 4 -> 0.5 + 0.5 * 4 / 8.
   EXPECT_DOUBLE_EQ(prior.probability("Mug", "CounterTop"), 1.0);
@@ -214,7 +214,7 @@ TEST(model::ReceptaclePrior, ListedReceptaclesScoreAboveHalfByFrequency) {
     EXPECT_DOUBLE_EQ(p[i], g.nodes()[i].category == "DiningTable" ? 0.75 : 0.0) << g.nodes()[i].category;
 }
 
-TEST(model::ReceptaclePrior, RejectsBadDocuments) {
+TEST(ReceptaclePrior, RejectsBadDocuments) {
   auto err = [](const std::string& text) { return catch_error([&] { model::ReceptaclePrior::parse(text, "rec.json"); }); };
   {
     const Error e = err(R"({"Sofa": {"Book": {"count": -2}}})");
@@ -227,7 +227,7 @@ TEST(model::ReceptaclePrior, RejectsBadDocuments) {
   EXPECT_EQ(err(R"([1, 2])").code(), ErrorCode::parse);
 }
 
-TEST(model::ReceptaclePrior, ReadsProcthorReceptacles) {
+TEST(ReceptaclePrior, ReadsProcthorReceptacles) {
   CSG_REQUIRE_DATA("procthor/receptacles.json");
   const std::string path = (csg::test::data_dir() / "procthor/receptacles.json").string();
   const model::ReceptaclePrior prior = model::ReceptaclePrior::load(path);
