@@ -119,14 +119,14 @@ TEST(CsgEval, RunsCsgTlWeights) {
   const fs::path vectors = source_dir() / "data/vectors/glove-wink-100d-q8.csgv";
   const fs::path cats = source_dir() / "data/knowledge/categories.json";
   const fs::path pairs = source_dir() / "data/knowledge/pairs.json";
-  const auto kb = text::KnowledgeBundle::load(vectors.string(), {cats.string(), pairs.string()});
+  const auto kb = csg::text::KnowledgeBundle::load(vectors.string(), {cats.string(), pairs.string()});
   for (const auto mode : {csg::model::FeatureMode::commonsense, csg::model::FeatureMode::category_only}) {
     csg::model::FeatureOptions fo;
     fo.mode = mode;
     const csg::model::FeatureBuilder fb(kb->kb, *kb->encoder, fo);
     csg::model::Model m(fb.model_config());
     m.init_random(mode == csg::model::FeatureMode::commonsense ? 1 : 2);
-    csg::model::save_model((f.tmp / (std::string(csg::to_string(mode)) + ".csgm")).string(), m, fo.to_json(),
+    csg::model::save_model((f.tmp / (std::string(csg::model::to_string(mode)) + ".csgm")).string(), m, fo.to_json(),
                            {csg::model::random_graph_input(m.config(), {}, 3)});
   }
   const std::string common = " --vectors " + quote(vectors.string()) + " --knowledge " + quote(cats.string()) + " " +

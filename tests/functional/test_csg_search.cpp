@@ -96,7 +96,7 @@ TEST(CsgSearch, CsgOsRunsWithARandomModel) {
   const fs::path cats = source_dir() / "data/knowledge/categories.json", pairs = source_dir() / "data/knowledge/pairs.json";
   if (!fs::exists(vectors) || !fs::exists(cats) || !fs::exists(pairs)) GTEST_SKIP() << "shipped vectors / knowledge missing";
   TempDir tmp;
-  const auto kb = text::KnowledgeBundle::load(vectors.string(), {cats.string(), pairs.string()});
+  const auto kb = csg::text::KnowledgeBundle::load(vectors.string(), {cats.string(), pairs.string()});
   const csg::model::FeatureOptions fo;
   const csg::model::FeatureBuilder fb(kb->kb, *kb->encoder, fo);
   csg::model::Model m(fb.model_config());
