@@ -23,6 +23,7 @@ option(CSG_BUILD_BENCH "Build libcsg's benchmarks" ${CSG_MASTER_PROJECT})
 option(CSG_BUILD_TOOLS "Build the csg-* command-line tools" ${CSG_MASTER_PROJECT})
 option(CSG_INSTALL "Generate install rules" ${CSG_MASTER_PROJECT})
 option(CSG_PRECOMPILE_HEADERS "Precompile the common standard / Eigen / json / gtest headers (faster builds)" OFF)
+option(CSG_WITH_LLM "Build the LLM component (libcurl): LLM request resolution and csg-knowledge fill" ON)
 option(CSG_BUILD_FUZZERS "Build the libFuzzer harnesses in tests/fuzz (Clang only; see scripts/fuzz.sh)" OFF)
 option(CSG_WARNINGS_AS_ERRORS "Treat warnings as errors on libcsg's own targets" OFF)
 option(CSG_NATIVE "Optimise for this machine's CPU (-march=native); the binaries may not run on other CPUs" OFF)
@@ -52,6 +53,13 @@ add_library(csg INTERFACE)
 add_library(csg::csg ALIAS csg)
 target_link_libraries(csg INTERFACE ${CSG_COMPONENTS})
 target_compile_features(csg INTERFACE cxx_std_20)
+# Whether the LLM component is there: the CMake variable CSG_WITH_LLM and the target csg::llm
+# (find_package(csg) sets both); the tools and the functional tests get it as a definition.
+if(CSG_WITH_LLM)
+  set(CSG_WITH_LLM_DEFINE CSG_WITH_LLM=1)
+else()
+  set(CSG_WITH_LLM_DEFINE CSG_WITH_LLM=0)
+endif()
 
 if(CSG_BUILD_TOOLS)
   add_subdirectory(tools)
@@ -98,7 +106,11 @@ endif()
 
 if(CSG_INSTALL)
   include(CMakePackageConfigHelpers)
-  install(DIRECTORY include/csg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(CSG_WITH_LLM)
+    install(DIRECTORY include/csg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  else()
+    install(DIRECTORY include/csg DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN llm EXCLUDE)
+  endif()
   install(TARGETS csg ${CSG_COMPONENTS} EXPORT csgTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

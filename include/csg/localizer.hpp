@@ -34,7 +34,9 @@
 
 namespace csg {
 
-struct Knowledge;
+namespace text {
+struct KnowledgeBundle;
+}
 
 /// The files a Localizer loads. in_share() fills them from an installed share folder
 /// (share/csg: models/csg-tl.csgm, vectors/glove-wink-100d-q8.csgv, knowledge/categories.json
@@ -64,7 +66,7 @@ class Localizer {
  public:
   /// Localizes with any scorer (CSG-TL, its ablation, a statistical prior). `knowledge` (may be
   /// null) resolves requests in resolve() / localize(string_view).
-  Localizer(std::shared_ptr<const ItemScorer> scorer, std::shared_ptr<const Knowledge> knowledge = nullptr,
+  Localizer(std::shared_ptr<const ItemScorer> scorer, std::shared_ptr<const text::KnowledgeBundle> knowledge = nullptr,
             LocalizeOptions options = {}, Limits limits = {});
   ~Localizer();
   Localizer(Localizer&&) noexcept;
@@ -117,7 +119,7 @@ class Localizer {
 
   const ItemScorer& scorer() const noexcept { return *scorer_; }
   /// The knowledge the requests are resolved with; null if none was given.
-  const std::shared_ptr<const Knowledge>& knowledge() const noexcept { return knowledge_; }
+  const std::shared_ptr<const text::KnowledgeBundle>& knowledge() const noexcept { return knowledge_; }
 
  private:
   struct Cached;
@@ -126,7 +128,7 @@ class Localizer {
   const Cached& score_cached(const TargetQuery& target);
 
   std::shared_ptr<const ItemScorer> scorer_;
-  std::shared_ptr<const Knowledge> knowledge_;
+  std::shared_ptr<const text::KnowledgeBundle> knowledge_;
   LocalizeOptions opts_;
   Limits limits_;
   std::shared_ptr<Scene> scene_;               // owned, grows with update()

@@ -21,10 +21,10 @@
 #include "csg/io/scene_json.hpp"
 #include "csg/io/spark_dsg.hpp"
 #include "csg/pipeline/csgtl.hpp"
-#include "csg/pipeline/features.hpp"
+#include "csg/model/features.hpp"
 #include "csg/pipeline/localize.hpp"
-#include "csg/pipeline/statistical.hpp"
-#include "csg/pipeline/target.hpp"
+#include "csg/eval/statistical.hpp"
+#include "csg/text/target.hpp"
 #include "csg/search/runner.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg/version.hpp"
@@ -83,15 +83,15 @@ class Localizer {
  public:
   Localizer(const std::string& vectors, const std::vector<std::string>& knowledge, const std::string& model,
             const std::string& wordnet, const std::string& name) {
-    knowledge_ = Knowledge::load(vectors, knowledge, {}, wordnet);
+    knowledge_ = text::KnowledgeBundle::load(vectors, knowledge, {}, wordnet);
     scorer_ = CsgTlScorer::load(knowledge_, model, name);
   }
-  const Knowledge& knowledge() const { return *knowledge_; }
+  const text::KnowledgeBundle& knowledge() const { return *knowledge_; }
   ScorerPtr scorer() const { return scorer_; }
-  std::shared_ptr<const Knowledge> knowledge_ptr() const { return knowledge_; }
+  std::shared_ptr<const text::KnowledgeBundle> knowledge_ptr() const { return knowledge_; }
 
  private:
-  std::shared_ptr<const Knowledge> knowledge_;
+  std::shared_ptr<const text::KnowledgeBundle> knowledge_;
   std::shared_ptr<CsgTlScorer> scorer_;
 };
 
@@ -297,15 +297,15 @@ PYBIND11_MODULE(_csg, m) {
   m.def(
       "cooccurrence_scorer",
       [](const std::string& path, const std::string& unseen) -> ScorerPtr {
-        Unseen u = Unseen::marginal;
-        if (!parse_unseen(unseen, u)) throw Error(ErrorCode::usage, "", "unseen", "expected marginal or zero, got '" + unseen + "'");
-        return StatisticalScorer::load(path, u);
+        model::Unseen u = model::Unseen::marginal;
+        if (!model::parse_unseen(unseen, u)) throw Error(ErrorCode::usage, "", "unseen", "expected marginal or zero, got '" + unseen + "'");
+        return eval::StatisticalScorer::load(path, u);
       },
       py::arg("path"), py::arg("unseen") = "marginal",
       "The statistical baseline from a csg-cooccurrence (or receptacles) file, as csg-eval --cooccurrence");
   m.def(
       "receptacle_scorer", [](const std::string& path) -> ScorerPtr {
-        return std::make_shared<StatisticalScorer>(ReceptaclePrior::load(path));
+        return std::make_shared<eval::StatisticalScorer>(model::ReceptaclePrior::load(path));
       },
       py::arg("path"), "The receptacle prior of ProcTHOR's receptacles.json, as csg-eval --receptacles");
 
@@ -407,7 +407,7 @@ PYBIND11_MODULE(_csg, m) {
         opts.threads = threads;
         // As csg-eval: with a knowledge base the targets go through the resolver, else plain names.
         if (knowledge) {
-          std::shared_ptr<const Knowledge> kb = knowledge->knowledge_ptr();
+          std::shared_ptr<const text::KnowledgeBundle> kb = knowledge->knowledge_ptr();
           opts.query = [kb](const Scene&, const Object& o) { return category_target(o.category, *kb->resolver); };
         }
         std::vector<const ItemScorer*> raw;

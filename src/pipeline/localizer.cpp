@@ -6,7 +6,8 @@
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
 #include "csg/pipeline/csgtl.hpp"
-#include "csg/pipeline/target.hpp"
+#include "csg/text/bundle.hpp"
+#include "csg/text/target.hpp"
 #include "csg/text/wordnet.hpp"
 
 namespace csg {
@@ -41,7 +42,7 @@ LocalizerFiles LocalizerFiles::in_share(const std::string& share_dir) {
   return f;
 }
 
-Localizer::Localizer(std::shared_ptr<const ItemScorer> scorer, std::shared_ptr<const Knowledge> knowledge,
+Localizer::Localizer(std::shared_ptr<const ItemScorer> scorer, std::shared_ptr<const text::KnowledgeBundle> knowledge,
                      LocalizeOptions options, Limits limits)
     : scorer_(std::move(scorer)), knowledge_(std::move(knowledge)), opts_(std::move(options)), limits_(limits) {
   if (!scorer_) throw Error(ErrorCode::usage, "", "scorer", "a Localizer needs a scorer");
@@ -52,7 +53,7 @@ Localizer::Localizer(Localizer&&) noexcept = default;
 Localizer& Localizer::operator=(Localizer&&) noexcept = default;
 
 Localizer Localizer::load(const LocalizerFiles& files, const Limits& limits) {
-  std::shared_ptr<const Knowledge> kn = Knowledge::load(files.vectors, files.knowledge, limits, files.wordnet);
+  std::shared_ptr<const text::KnowledgeBundle> kn = text::KnowledgeBundle::load(files.vectors, files.knowledge, limits, files.wordnet);
   std::shared_ptr<const ItemScorer> scorer = CsgTlScorer::load(kn, files.model, files.model_name, limits);
   return Localizer(std::move(scorer), std::move(kn), LocalizeOptions{}, limits);
 }
@@ -106,7 +107,7 @@ const PreparedScene& Localizer::scene() const {
 TargetQuery Localizer::resolve(std::string_view request) const {
   if (!knowledge_ || !knowledge_->resolver)
     throw Error(ErrorCode::usage, "", "knowledge", "this Localizer has no knowledge base to resolve requests with");
-  return resolve_target(request, *knowledge_->resolver);
+  return text::resolve_target(request, *knowledge_->resolver);
 }
 
 const Localizer::Cached& Localizer::score_cached(const TargetQuery& target) {

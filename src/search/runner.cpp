@@ -7,7 +7,8 @@
 
 #include "csg/error.hpp"
 #include "csg/io/json.hpp"
-#include "csg/pipeline/features.hpp"
+#include "csg/model/features.hpp"
+#include "csg/text/target.hpp"
 #include "csg/search/policies.hpp"
 #include "csg/search/simulator.hpp"
 
@@ -116,7 +117,7 @@ SceneRun run_scene_episodes(const Scene& truth, const std::vector<PolicyKind>& p
   std::ostringstream lines;
   for (const Episode& e : episodes) {
     TargetQuery q;
-    if (resolver) q = category_target(e.target, *resolver);
+    if (resolver) q = text::category_target(e.target, *resolver);
     else q.category = e.target;
     q.request = e.target;
     for (const PolicyKind kind : policies) {

@@ -7,7 +7,13 @@
 #include "common/batch.hpp"
 #include "common/data_path.hpp"
 #include "csg/error.hpp"
+#include "common/options.hpp"
 #include "csg/pipeline/csgtl.hpp"
+#include "csg/text/bundle.hpp"
+#if CSG_WITH_LLM
+#include "csg/llm/client.hpp"
+#include "csg/llm/target.hpp"
+#endif
 
 namespace csg::tools {
 
@@ -32,8 +38,8 @@ std::vector<std::string> knowledge_files(const KnowledgeFileOptions& o) {
   return {shipped_file("", "knowledge/categories.json"), shipped_file("", "knowledge/pairs.json")};
 }
 
-std::shared_ptr<const Knowledge> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits) {
-  return Knowledge::load(shipped_file(o.vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge_files(o), limits,
+std::shared_ptr<const text::KnowledgeBundle> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits) {
+  return text::KnowledgeBundle::load(shipped_file(o.vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge_files(o), limits,
                          wordnet_dir(o.wordnet));
 }
 
@@ -103,18 +109,42 @@ Localizer load_localizer(LocalizeToolOptions& o) {
   KnowledgeFileOptions files = o.files;
   files.knowledge = knowledge_files(o.files);
   apply_scene_options(o.scene, o.load, files.knowledge);
-  std::shared_ptr<const Knowledge> kn = load_knowledge(files, o.load.limits);
+  std::shared_ptr<const text::KnowledgeBundle> kn = load_knowledge(files, o.load.limits);
   std::shared_ptr<const ItemScorer> scorer =
       CsgTlScorer::load(kn, shipped_file(o.model, "models/csg-tl.csgm"), "csg-tl", o.load.limits);
   return Localizer(std::move(scorer), std::move(kn), o.localize, o.load.limits);
 }
 
-std::optional<llm::LlmConfig> llm_config(const LocalizeToolOptions& o) {
-  if (!o.llm && o.llm_config.empty()) return std::nullopt;
+#if CSG_WITH_LLM
+namespace {
+llm::LlmConfig llm_config(const LocalizeToolOptions& o) {
   llm::LlmConfig cfg = o.llm_config.empty() ? llm::LlmConfig{} : llm::load_llm_config(o.llm_config);
   llm::apply_llm_env(cfg);
   llm::validate(cfg);
   return cfg;
+}
+}  // namespace
+#endif
+
+void check_llm_options(const LocalizeToolOptions& o) {
+  if (!o.llm && o.llm_config.empty()) return;
+#if CSG_WITH_LLM
+  (void)llm_config(o);
+#else
+  require_llm(o.llm ? "--llm" : "--llm-config");
+#endif
+}
+
+TargetQuery resolve_request(const LocalizeToolOptions& o, const Localizer& loc, const std::string& request) {
+#if CSG_WITH_LLM
+  if (o.llm || !o.llm_config.empty()) {
+    // A ChatClient (its libcurl handle) serves one thread at a time: each worker makes its own.
+    thread_local std::unique_ptr<llm::ChatClient> client;
+    if (!client) client = std::make_unique<llm::ChatClient>(llm_config(o));
+    return llm::resolve_target(request, *client, *loc.knowledge()->resolver);
+  }
+#endif
+  return loc.resolve(request);
 }
 
 LocalizeOptions localize_options_for(const LocalizeToolOptions& o, const Scene& scene) {

@@ -13,11 +13,10 @@
 #include "common/scenes.hpp"
 #include "csg/io/load.hpp"
 #include "csg/io/localize_jobs.hpp"
-#include "csg/llm/client.hpp"
 #include "csg/localizer.hpp"
 
-namespace csg {
-struct Knowledge;
+namespace csg::text {
+struct KnowledgeBundle;
 }
 
 namespace csg::tools {
@@ -36,7 +35,7 @@ void add_knowledge_file_options(CLI::App& app, KnowledgeFileOptions& o);
 /// The knowledge-base files with the shipped defaults filled in.
 std::vector<std::string> knowledge_files(const KnowledgeFileOptions& o);
 /// Loads the vectors, the knowledge base and WordNet.
-std::shared_ptr<const Knowledge> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits);
+std::shared_ptr<const text::KnowledgeBundle> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits);
 
 /// Everything csg-localize takes besides the common options.
 struct LocalizeToolOptions {
@@ -59,8 +58,12 @@ void check_localize_options(LocalizeToolOptions& o);
 std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const std::string& tool);
 /// The Localizer of --model and the knowledge files (also completes `o.load` from the scene options).
 Localizer load_localizer(LocalizeToolOptions& o);
-/// The LLM configuration of --llm / --llm-config and CSG_LLM_* (docs/llm.md), validated; nullopt without --llm.
-std::optional<llm::LlmConfig> llm_config(const LocalizeToolOptions& o);
+/// Checks --llm / --llm-config and CSG_LLM_* (docs/llm.md) once, before the workers start;
+/// Error(unsupported) for either option in a build without the LLM component.
+void check_llm_options(const LocalizeToolOptions& o);
+/// `request` as csg-localize resolves it: with --llm, by the LLM (one client per thread), else
+/// by the Localizer's rule-based resolver.
+TargetQuery resolve_request(const LocalizeToolOptions& o, const Localizer& loc, const std::string& request);
 /// The options of one scene: --preset "auto" picks the ProcTHOR multi-room preset for a scene
 /// with several rooms, else the AI2-THOR one.
 LocalizeOptions localize_options_for(const LocalizeToolOptions& o, const Scene& scene);

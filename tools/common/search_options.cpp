@@ -6,10 +6,7 @@
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
 #include "csg/pipeline/csgtl.hpp"
-#if __has_include("csg/pipeline/statistical.hpp")
-#include "csg/pipeline/statistical.hpp"
-#define CSG_SEARCH_HAVE_STATISTICAL 1
-#endif
+#include "csg/eval/statistical.hpp"
 
 namespace csg::tools {
 
@@ -71,7 +68,7 @@ void check_search_options(SearchToolOptions& o) {
   o.run.limits = o.load.limits;
 }
 
-search::PolicyScorers load_scorers(const SearchToolOptions& o, std::shared_ptr<const Knowledge>& knowledge) {
+search::PolicyScorers load_scorers(const SearchToolOptions& o, std::shared_ptr<const text::KnowledgeBundle>& knowledge) {
   auto wants = [&](PolicyKind k) { return std::find(o.kinds.begin(), o.kinds.end(), k) != o.kinds.end(); };
   search::PolicyScorers s;
   if (std::any_of(o.kinds.begin(), o.kinds.end(), search::uses_scorer)) knowledge = load_knowledge(o.files, o.load.limits);
@@ -79,12 +76,7 @@ search::PolicyScorers load_scorers(const SearchToolOptions& o, std::shared_ptr<c
   if (wants(PolicyKind::csg_os)) s.csg_os = CsgTlScorer::load(knowledge, o.model, "csg-tl", o.load.limits);
   if (wants(PolicyKind::csg_os_nocs)) s.csg_os_nocs = CsgTlScorer::load(knowledge, o.model_nocs, "csg-tl-nocs", o.load.limits);
   if (wants(PolicyKind::statistical)) {
-#ifdef CSG_SEARCH_HAVE_STATISTICAL
-    s.statistical = StatisticalScorer::load(o.stat_prior);
-#else
-    throw Error(ErrorCode::unsupported, o.stat_prior, "--stat-prior",
-                "this build has no StatisticalScorer; drop 'statistical' from --policies");
-#endif
+    s.statistical = eval::StatisticalScorer::load(o.stat_prior);
   }
   return s;
 }

@@ -34,7 +34,7 @@ void add_search_options(CLI::App& app, SearchToolOptions& o);
 void check_search_options(SearchToolOptions& o);
 /// The scorers of the policies asked for (csg-os: --model, csg-os-nocs: --model-nocs,
 /// statistical: --stat-prior), and the knowledge they share (null when no policy needs it).
-search::PolicyScorers load_scorers(const SearchToolOptions& o, std::shared_ptr<const Knowledge>& knowledge);
+search::PolicyScorers load_scorers(const SearchToolOptions& o, std::shared_ptr<const text::KnowledgeBundle>& knowledge);
 
 /// --summarize: prints (and writes --summary / --summary-json) the table of the episode files
 /// that csg-search --out wrote, for instance the --shard runs of one search; returns the exit code.

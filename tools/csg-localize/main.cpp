@@ -12,8 +12,7 @@
 #include "csg/io/atomic_file.hpp"
 #include "csg/localizer.hpp"
 #include "csg/pipeline/csgtl.hpp"
-#include "csg/pipeline/svg.hpp"
-#include "csg/pipeline/target.hpp"
+#include "csg/viz/localization.hpp"
 
 using namespace csg;
 
@@ -30,9 +29,7 @@ int main(int argc, char** argv) {
     tools::check_localize_options(opt);
     const std::vector<io::LocalizeJob> jobs = tools::localize_jobs(opt, "csg-localize");
     const Localizer base = tools::load_localizer(opt);
-    const text::Resolver& resolver = *base.knowledge()->resolver;
-    // A ChatClient (its libcurl handle) serves one thread at a time: each worker makes its own.
-    const std::optional<llm::LlmConfig> llm_cfg = tools::llm_config(opt);
+    tools::check_llm_options(opt);
 
     std::string first_svg;
     const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1;
@@ -42,8 +39,6 @@ int main(int argc, char** argv) {
     const auto results = tools::run_items(jobs.size(), common.threads, common.fail_fast, [&](std::size_t i) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(opt.load);
-      thread_local std::unique_ptr<llm::ChatClient> client;
-      if (llm_cfg && !client) client = std::make_unique<llm::ChatClient>(*llm_cfg);
       thread_local std::unique_ptr<Localizer> loc;  // shares the loaded model; own scene and workspace
       if (!loc) loc = std::make_unique<Localizer>(base.fork());
       std::ostringstream os, summary;
@@ -55,7 +50,7 @@ int main(int argc, char** argv) {
         if (loc->scene().graph.num_nodes() == 0)
           throw Error(ErrorCode::invalid, jobs[i].scene, "objects", "the scene has no stationary item to search near");
         for (const auto& t : jobs[i].targets) {
-          const TargetQuery q = client ? resolve_target_llm(t, *client, resolver) : loc->resolve(t);
+          const TargetQuery q = tools::resolve_request(opt, *loc, t);
           // Nothing of the request names a category (no name, alias, WordNet neighbour or near
           // word vector): any ranking would be noise, so say so instead of guessing.
           if (!q.known) {
@@ -68,7 +63,7 @@ int main(int argc, char** argv) {
           }
           const LocalizeResult r = loc->localize(q, jobs[i].robot);
           os << to_json(r, loc->scene(), loc->options()).dump(single ? 2 : -1) << '\n';
-          if (!opt.svg.empty() && i == 0 && first_svg.empty()) first_svg = localization_svg(r, loc->scene());
+          if (!opt.svg.empty() && i == 0 && first_svg.empty()) first_svg = viz::localization_svg(r, loc->scene());
           if (!opt.quiet) summary << tools::localize_summary(scene.id, t, r);
         }
       });

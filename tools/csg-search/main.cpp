@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
     if (!opt.summarize.empty()) return tools::summarize_search(opt);
     if (opt.inputs.empty()) throw Error(ErrorCode::usage, "", "inputs", "no scene input given (or --summarize FILES)");
     tools::check_search_options(opt);
-    std::shared_ptr<const Knowledge> kb;
+    std::shared_ptr<const text::KnowledgeBundle> kb;
     const search::PolicyScorers scorers = tools::load_scorers(opt, kb);
     std::vector<std::string> files;
     for (const std::string& in : opt.inputs)

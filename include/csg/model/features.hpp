@@ -1,0 +1,151 @@
+#pragma once
+/// @file model/features.hpp
+/// Node and edge features of the commonsense scene graph (paper Sec. IV-A): a node is
+/// `[x_cat, x_loc, x_usage]`, the sentence encodings of its category name, its location text and
+/// its usage text; an edge is `[e_geo, e_fun]`, the encodings of the pair's geometric and
+/// functional texts, optionally followed by numeric geometric attributes on scene
+/// (stationary–stationary) edges. Texts come from the knowledge base; what happens when one is
+/// missing is fixed here and documented in docs/knowledge-format.md ("Fallbacks").
+
+#include <Eigen/Core>
+#include <array>
+#include <span>
+#include <utility>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "csg/graph.hpp"
+#include "csg/model/graph_input.hpp"
+#include "csg/model/model.hpp"
+#include "csg/model/priors.hpp"
+#include "csg/pipeline/query.hpp"
+#include "csg/scene.hpp"
+#include "csg/text/encoder.hpp"
+#include "csg/text/knowledge.hpp"
+#include "csg/text/resolver.hpp"
+
+namespace csg::model {
+
+/// What the features carry.
+enum class FeatureMode : std::uint8_t {
+  commonsense,    ///< [x_cat, x_loc, x_usage] and [e_geo, e_fun] (the paper's CSG)
+  category_only,  ///< the "no commonsense" ablation: x = [x_cat], e = [x_cat(a), x_cat(b)]
+};
+const char* to_string(FeatureMode m) noexcept;
+bool parse_feature_mode(std::string_view s, FeatureMode& out) noexcept;
+
+/// Numeric geometric attributes appended to scene edges (never to target edges, which must
+/// not reveal where the target is: method.md §2).
+enum class EdgeNumeric : std::uint8_t {
+  none,      ///< G = 0
+  geometry,  ///< G = 4: [distance (m), dz (m), on (+1 src on dst, -1 dst on src), in (+1 / -1)]
+};
+const char* to_string(EdgeNumeric m) noexcept;
+bool parse_edge_numeric(std::string_view s, EdgeNumeric& out) noexcept;
+
+/// Map attributes of each stationary item (GraphInput::node_attributes; never of the target).
+enum class NodeAttributes : std::uint8_t {
+  none,  ///< A = 0
+  map,   ///< A = 11: log box size x, y, z (m); top and bottom height (m); log footprint area (m²);
+         ///< openable; room type one-hot (kitchen, living_room, bedroom, bathroom)
+};
+const char* to_string(NodeAttributes a) noexcept;
+bool parse_node_attributes(std::string_view s, NodeAttributes& out) noexcept;
+inline constexpr int kMapAttributes = 11;
+
+/// The feature configuration; recorded in the weights file so that inference builds the
+/// features the model was trained on.
+struct FeatureOptions {
+  FeatureMode mode = FeatureMode::commonsense;
+  EdgeNumeric numeric = EdgeNumeric::geometry;
+  /// Every text encoding (unit L2 norm) is multiplied by this, so that feature entries are of
+  /// order 1 (√dim makes them unit variance) rather than 1/√dim; it speeds up training.
+  float text_scale = 1.0f;
+  NodeAttributes attributes = NodeAttributes::none;
+  /// Standardisation of the raw attributes, (a − mean) / scale, measured on the training scenes
+  /// (FeatureBuilder::attribute_statistics); empty = identity.
+  std::vector<float> attribute_mean, attribute_scale;
+  /// Pair priors (GraphInput::pair_priors); null = none.
+  std::shared_ptr<const PriorTables> priors;
+
+  nlohmann::ordered_json to_json() const;
+  /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field.
+  static FeatureOptions from_json(const nlohmann::json& j, const std::string& file);
+};
+
+/// How many features fell back, for reports (csg-knowledge check, csg-eval).
+struct FeatureStats {
+  std::size_t nodes = 0, nodes_fallback = 0;
+  std::size_t pairs = 0, pairs_fallback = 0;  ///< distinct category pairs encoded
+};
+
+/// Builds model inputs from scene graphs. Encodings of categories and pairs are computed once
+/// and cached; the builder is safe to use from several threads.
+class FeatureBuilder {
+ public:
+  /// `kb` and `encoder` must outlive the builder.
+  FeatureBuilder(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, FeatureOptions opts = {});
+  ~FeatureBuilder();
+
+  const FeatureOptions& options() const noexcept { return opts_; }
+  /// F: 3·dim (commonsense) or dim (category_only).
+  int node_width() const noexcept;
+  /// D_text: 2·dim.
+  int edge_text_width() const noexcept;
+  /// G: 0 or 4.
+  int edge_numeric_width() const noexcept;
+  /// A: 0 or kMapAttributes.
+  int attribute_width() const noexcept;
+  /// P: the prior tables' width (0 without priors).
+  int prior_width() const noexcept;
+  /// `base` with the five widths above filled in.
+  model::ModelConfig model_config(model::ModelConfig base = {}) const;
+
+  /// The key a category has in the knowledge base and the prior tables: its knowledge-base key,
+  /// or its normalised name when the knowledge base lacks it.
+  std::string category_key(std::string_view category) const;
+  /// The feature row of a stationary item's category.
+  Eigen::RowVectorXf node_feature(std::string_view category) const;
+  /// The feature row of a target.
+  Eigen::RowVectorXf target_feature(const TargetQuery& target) const;
+
+  /// The raw (unstandardised) map attributes of a stationary item of `scene`.
+  static std::array<float, kMapAttributes> raw_attributes(const Scene& scene, const Object& item);
+  /// Mean and scale (standard deviation, at least 1e-3) of the raw attributes over every
+  /// stationary item of `scenes`.
+  static std::pair<std::vector<float>, std::vector<float>> attribute_statistics(const std::vector<Scene>& scenes);
+
+  /// The model input for `target` against the stationary items of `graph` (built from `scene`):
+  /// node rows in graph order, scene edges as in the graph, one edge-table row per distinct
+  /// category pair (scene pairs first, then the target's pairs). `exclude`: see add_target().
+  model::GraphInput build(const Scene& scene, const SceneGraph& graph, const TargetQuery& target,
+                          std::span<const CooccurrenceTable* const> exclude = {}) const;
+  /// The scene part only (target fields empty): for model::BasicModel::prepare_scene().
+  model::GraphInput build_scene(const Scene& scene, const SceneGraph& graph) const;
+  /// The target part against `scene_in` (built by build_scene() from `graph`): appends the
+  /// target's edge-table rows to `scene_in` and returns the target row, its N edge rows and its
+  /// pair priors. `exclude` (one entry per prior table, each null or counts to subtract) leaves a
+  /// training scene's own counts out of its priors (PriorTables::features).
+  model::TargetInput add_target(const SceneGraph& graph, const TargetQuery& target, model::GraphInput& scene_in,
+                                std::span<const CooccurrenceTable* const> exclude = {}) const;
+
+  FeatureStats stats() const;
+  const text::KnowledgeBase& knowledge_base() const noexcept { return *kb_; }
+  const text::SentenceEncoder& encoder() const noexcept { return *enc_; }
+
+ private:
+  struct Cache;
+  const text::KnowledgeBase* kb_;
+  const text::SentenceEncoder* enc_;
+  FeatureOptions opts_;
+  std::unique_ptr<Cache> cache_;
+};
+
+}  // namespace csg::model
