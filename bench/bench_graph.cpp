@@ -43,9 +43,7 @@ void BM_BuildGraph(benchmark::State& state) {
   state.counters["edges"] = static_cast<double>(edges / 2);
   state.SetLabel(csg::to_string(opts.metric));
 }
-BENCHMARK(BM_BuildGraph)
-    ->ArgsProduct({{100, 1000, 10000}, {0, 1, 2}})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BuildGraph)->ArgsProduct({{100, 1000, 10000}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 // Baseline for the ratio: the naive all-pairs distance test of clause (1) alone.
 void BM_AllPairsBaseline(benchmark::State& state) {

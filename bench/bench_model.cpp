@@ -9,11 +9,11 @@
 // scene edges, per_target_us = time per target.
 #include <benchmark/benchmark.h>
 
+#include <immintrin.h>
 #include <algorithm>
+#include <cstring>
 #include <ctime>
 #include <random>
-#include <cstring>
-#include <immintrin.h>
 #include <thread>
 
 #include "csg/model/cpu.hpp"
@@ -79,8 +79,9 @@ __attribute__((noinline)) float muladd_sse(long iters) {
     for (int k = 0; k < 6; ++k) a[k] = _mm_mul_ps(a[k], b);
 #pragma GCC unroll 6
     for (int k = 6; k < 12; ++k) a[k] = _mm_add_ps(a[k], c);
-    __asm__ volatile("" : "+x"(a[0]), "+x"(a[1]), "+x"(a[2]), "+x"(a[3]), "+x"(a[4]), "+x"(a[5]), "+x"(a[6]),
-                     "+x"(a[7]), "+x"(a[8]), "+x"(a[9]), "+x"(a[10]), "+x"(a[11]));  // keep the chains
+    __asm__ volatile(""
+                     : "+x"(a[0]), "+x"(a[1]), "+x"(a[2]), "+x"(a[3]), "+x"(a[4]), "+x"(a[5]), "+x"(a[6]), "+x"(a[7]),
+                     "+x"(a[8]), "+x"(a[9]), "+x"(a[10]), "+x"(a[11]));  // keep the chains
   }
   __m128 s = a[0];
   for (int k = 1; k < 12; ++k) s = _mm_add_ps(s, a[k]);
@@ -138,8 +139,8 @@ void BM_FmaPeak(benchmark::State& st, Isa isa) {
   }
   const long iters = 1'000'000;
   for (auto _ : st) benchmark::DoNotOptimize(run_kernel(isa, iters));
-  st.counters["GFLOP/s"] = benchmark::Counter(flop_per_iter(isa) * static_cast<double>(iters) / 1e9,
-                                              benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["GFLOP/s"] = benchmark::Counter(
+      flop_per_iter(isa) * static_cast<double>(iters) / 1e9, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK_CAPTURE(BM_FmaPeak, avx512_fma, Isa::avx512)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_FmaPeak, avx2_fma, Isa::avx2)->Unit(benchmark::kMillisecond);
@@ -149,9 +150,10 @@ BENCHMARK_CAPTURE(BM_FmaPeak, sse2_mul_add, Isa::sse)->Unit(benchmark::kMillisec
 
 void flop_counters(benchmark::State& st, double flop, double per_iteration_queries = 1) {
   st.counters["FLOP"] = flop;
-  st.counters["GFLOP/s"] = benchmark::Counter(flop * per_iteration_queries / 1e9, benchmark::Counter::kIsIterationInvariantRate);
-  st.counters["of_peak"] = benchmark::Counter(flop * per_iteration_queries / 1e9 / peak_gflops(),
-                                              benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["GFLOP/s"] =
+      benchmark::Counter(flop * per_iteration_queries / 1e9, benchmark::Counter::kIsIterationInvariantRate);
+  st.counters["of_peak"] = benchmark::Counter(
+      flop * per_iteration_queries / 1e9 / peak_gflops(), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void graph_counters(benchmark::State& st, const GraphInput& in) {
@@ -159,8 +161,7 @@ void graph_counters(benchmark::State& st, const GraphInput& in) {
   st.counters["edges"] = in.num_edges();
   st.counters["rows"] = static_cast<double>(in.edge_table.rows());
   st.counters["ns_per_edge"] = benchmark::Counter(1e-9 * static_cast<double>(std::max(in.num_edges(), 1)),
-                                                  benchmark::Counter::kIsIterationInvariantRate |
-                                                      benchmark::Counter::kInvert);
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_Forward(benchmark::State& st, TargetFlow flow) {
@@ -175,9 +176,18 @@ void BM_Forward(benchmark::State& st, TargetFlow flow) {
   flop_counters(st, flops(c, in.num_nodes(), in.num_edges(), static_cast<double>(in.edge_table.rows())).total());
 }
 BENCHMARK_CAPTURE(BM_Forward, into_target, TargetFlow::into_target)
-    ->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Arg(5000)->Unit(benchmark::kMicrosecond);
+    ->Arg(10)
+    ->Arg(50)
+    ->Arg(200)
+    ->Arg(1000)
+    ->Arg(5000)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_Forward, both_ways, TargetFlow::both_ways)
-    ->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
+    ->Arg(10)
+    ->Arg(50)
+    ->Arg(200)
+    ->Arg(1000)
+    ->Unit(benchmark::kMicrosecond);
 
 // Many targets in one scene (range(1) of them, e.g. every movable category of the scene): one
 // prepare_scene, then forward_target per target. per_target_us includes the amortised prepare.
@@ -201,8 +211,8 @@ void BM_ManyTargets(benchmark::State& st) {
   }
   st.counters["nodes"] = N;
   st.counters["targets"] = targets;
-  st.counters["per_target_us"] = benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate |
-                                                                        benchmark::Counter::kInvert);
+  st.counters["per_target_us"] =
+      benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ManyTargets)->ArgsProduct({{50, 200, 1000}, {15, 60}})->Unit(benchmark::kMicrosecond);
 
@@ -215,8 +225,7 @@ void BM_TargetWithSceneCache(benchmark::State& st) {
   SceneCache<float> cache;
   m.prepare_scene(in, cache);
   Workspace<float> ws;
-  for (auto _ : st)
-    benchmark::DoNotOptimize(m.forward_target(cache, target_input(in), ws).data());
+  for (auto _ : st) benchmark::DoNotOptimize(m.forward_target(cache, target_input(in), ws).data());
   graph_counters(st, in);
 }
 BENCHMARK(BM_TargetWithSceneCache)->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Unit(benchmark::kMicrosecond);
@@ -276,8 +285,8 @@ void BM_ShippedTargetsLoop(benchmark::State& st) {
     for (const GraphInput& q : full) benchmark::DoNotOptimize(m.forward(q, ws).data());
   st.counters["nodes"] = N;
   st.counters["targets"] = targets;
-  st.counters["per_target_us"] = benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate |
-                                                                        benchmark::Counter::kInvert);
+  st.counters["per_target_us"] =
+      benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ShippedTargetsLoop)->ArgsProduct({{50, 1000}, {1, 30}})->Unit(benchmark::kMicrosecond);
 
@@ -290,8 +299,8 @@ void BM_ShippedTargetsBatch(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(m.forward_many(in, tq, ws).data());
   st.counters["nodes"] = N;
   st.counters["targets"] = targets;
-  st.counters["per_target_us"] = benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate |
-                                                                        benchmark::Counter::kInvert);
+  st.counters["per_target_us"] =
+      benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ShippedTargetsBatch)->ArgsProduct({{50, 1000}, {1, 30}})->Unit(benchmark::kMicrosecond);
 
@@ -304,7 +313,8 @@ void BM_DenseProducts(benchmark::State& st) {
   const GraphInput in = synthetic_query(c, N, kRealProfile, 1234);
   const Eigen::Index n = N + 1, U = in.edge_table.rows(), F = c.node_features, G1 = c.gat_width(), T = c.tc_width();
   const Eigen::Index Dt = c.edge_text_features, Ef = c.tc_edge_width(), M = c.mlp_hidden, D = c.fused_width();
-  const RowMat<float> x0 = RowMat<float>::Random(n, F), x1 = RowMat<float>::Random(n, G1), x3 = RowMat<float>::Random(n, T);
+  const RowMat<float> x0 = RowMat<float>::Random(n, F), x1 = RowMat<float>::Random(n, G1),
+                      x3 = RowMat<float>::Random(n, T);
   const RowMat<float> table = RowMat<float>::Random(U, Dt);
   const RowMat<float> w1 = RowMat<float>::Random(G1, F), w2 = RowMat<float>::Random(G1, G1);
   const RowMat<float> wq = RowMat<float>::Random(4 * T, G1), we = RowMat<float>::Random(T, Ef);
@@ -350,10 +360,9 @@ void BM_TrainStep(benchmark::State& st) {
   auto work = [&](int t) {
     for (int b = t; b < kBatch; b += threads) {
       const TrainingNoise noise{static_cast<std::uint64_t>(b), 0.2f, 0.3f, 0.0f, 0.5f};
-      benchmark::DoNotOptimize(loss_and_gradient(m, batch[static_cast<std::size_t>(b)],
-                                                 labels[static_cast<std::size_t>(b)], loss,
-                                                 ws[static_cast<std::size_t>(t)], grad[static_cast<std::size_t>(t)],
-                                                 noise));
+      benchmark::DoNotOptimize(
+          loss_and_gradient(m, batch[static_cast<std::size_t>(b)], labels[static_cast<std::size_t>(b)], loss,
+              ws[static_cast<std::size_t>(t)], grad[static_cast<std::size_t>(t)], noise));
     }
   };
   work(0);
@@ -386,7 +395,14 @@ void BM_SyntheticDegrees(benchmark::State& st) {
   st.counters["rows"] = static_cast<double>(in.edge_table.rows());
   st.counters["edges"] = in.num_edges();
 }
-BENCHMARK(BM_SyntheticDegrees)->Arg(10)->Arg(50)->Arg(200)->Arg(1000)->Arg(5000)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SyntheticDegrees)
+    ->Arg(10)
+    ->Arg(50)
+    ->Arg(200)
+    ->Arg(1000)
+    ->Arg(5000)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -15,7 +15,6 @@
 #include "csg/text/vectors.hpp"
 #include "csg/text/wordnet.hpp"
 
-
 namespace {
 
 std::string shipped() {
@@ -27,13 +26,10 @@ std::string shipped() {
 const std::vector<std::string> kSentences = {
     "Kitchens on countertops, shelves and in cabinets; also on desks and coffee tables.",
     "A handled cup for drinking hot drinks such as coffee or tea.",
-    "A mug sits under the coffee machine's spout or beside it on the counter.",
-    "PaperTowelRoll",
+    "A mug sits under the coffee machine's spout or beside it on the counter.", "PaperTowelRoll",
     "In bathrooms next to the toilet, on the wall-mounted ToiletPaperHanger.",
-    "A low table in front of the sofa in the living room, often under the TV.",
-    "the cup I left in the living room",
-    "Used to heat and cook food quickly with microwaves.",
-};
+    "A low table in front of the sofa in the living room, often under the TV.", "the cup I left in the living room",
+    "Used to heat and cook food quickly with microwaves."};
 
 void BM_LoadVectors(benchmark::State& state) {
   const std::string path = shipped();
@@ -87,7 +83,8 @@ void BM_WordNetSenses(benchmark::State& state) {
 BENCHMARK(BM_WordNetSenses)->Unit(benchmark::kMicrosecond);
 
 struct ResolverWorld {
-  csg::text::KnowledgeBase kb = csg::text::KnowledgeBase::load(std::vector<std::string>{shipped_kb("categories.json"), shipped_kb("pairs.json")});
+  csg::text::KnowledgeBase kb =
+      csg::text::KnowledgeBase::load(std::vector<std::string>{shipped_kb("categories.json"), shipped_kb("pairs.json")});
   csg::text::VectorTable vectors = csg::text::VectorTable::load(shipped());
   csg::text::SentenceEncoder enc{vectors};
   std::shared_ptr<const csg::text::WordNet> wn;

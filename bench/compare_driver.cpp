@@ -70,7 +70,8 @@ int gen(const std::string& dir, const std::vector<int>& sizes) {
   m.init_random(2026);
   save_model(dir + "/model.csgmodel", m, {{"driver", "bench-compare"}}, {});
   for (int N : sizes) {
-    const GraphInput in = csg::bench::synthetic_query(c, N, csg::bench::kRealProfile, 1000 + static_cast<std::uint64_t>(N));
+    const GraphInput in =
+        csg::bench::synthetic_query(c, N, csg::bench::kRealProfile, 1000 + static_cast<std::uint64_t>(N));
     std::ofstream(dir + "/input_" + std::to_string(N) + ".json") << graph_input_to_json(in).dump();
   }
   std::printf("%s: model (%zu parameters) and %zu inputs\n", dir.c_str(), m.num_parameters(), sizes.size());
@@ -78,7 +79,7 @@ int gen(const std::string& dir, const std::vector<int>& sizes) {
 }
 
 int time_it(const std::string& model_path, const std::string& input_path, int threads, int batch, double min_time,
-            int targets) {
+    int targets) {
   const LoadedModel lm = load_model(model_path);
   const Model& m = lm.model;
   const GraphInput in = graph_input_from_json(csg::io::read_json_file(input_path), input_path, "");
@@ -97,7 +98,8 @@ int time_it(const std::string& model_path, const std::string& input_path, int th
   out["min_us"] = one.front() * 1e6;
   out["reps"] = one.size();
   out["median_cpu_us"] = one_cpu[one_cpu.size() / 2] * 1e6;
-  const auto fl = csg::bench::flops(m.config(), in.num_nodes(), in.num_edges(), static_cast<double>(in.edge_table.rows()));
+  const auto fl =
+      csg::bench::flops(m.config(), in.num_nodes(), in.num_edges(), static_cast<double>(in.edge_table.rows()));
   out["flop"] = fl.total();
   out["gflops"] = fl.total() / one_cpu[one_cpu.size() / 2] / 1e9;
 
@@ -117,7 +119,11 @@ int time_it(const std::string& model_path, const std::string& input_path, int th
     out["batch"] = batch;
     out["batch_per_query_us"] = tb[tb.size() / 2] * 1e6 / batch;
     // the same batch on one thread, for the scaling factor
-    const std::vector<double> t1 = repeat([&] { for (int q = 0; q < batch; ++q) m.forward(in, ws); }, min_time);
+    const std::vector<double> t1 = repeat(
+        [&] {
+          for (int q = 0; q < batch; ++q) m.forward(in, ws);
+        },
+        min_time);
     out["batch_1thread_per_query_us"] = t1[t1.size() / 2] * 1e6 / batch;
   }
   if (targets > 0 && m.config().flow == TargetFlow::into_target) {
@@ -170,10 +176,10 @@ int mem(int N, const std::string& vectors) {
 
 int usage(const char* argv0) {
   std::fprintf(stderr,
-               "usage: %s gen DIR N...\n"
-               "       %s time MODEL INPUT [--threads T] [--batch B] [--min-time S] [--targets K]\n"
-               "       %s mem N [VECTORS.csgv]\n",
-               argv0, argv0, argv0);
+      "usage: %s gen DIR N...\n"
+      "       %s time MODEL INPUT [--threads T] [--batch B] [--min-time S] [--targets K]\n"
+      "       %s mem N [VECTORS.csgv]\n",
+      argv0, argv0, argv0);
   return 2;
 }
 
@@ -201,11 +207,16 @@ int main(int argc, char** argv) {
         if (i + 1 >= a.size()) return usage(argv[0]);
         const std::string& k = a[i];
         const std::string& v = a[i + 1];
-        if (k == "--threads") threads = std::clamp(std::atoi(v.c_str()), 1, 256);
-        else if (k == "--batch") batch = std::clamp(std::atoi(v.c_str()), 1, 1'000'000);
-        else if (k == "--min-time") min_time = std::clamp(std::atof(v.c_str()), 0.0, 600.0);
-        else if (k == "--targets") targets = std::clamp(std::atoi(v.c_str()), 0, 100'000);
-        else return usage(argv[0]);
+        if (k == "--threads")
+          threads = std::clamp(std::atoi(v.c_str()), 1, 256);
+        else if (k == "--batch")
+          batch = std::clamp(std::atoi(v.c_str()), 1, 1'000'000);
+        else if (k == "--min-time")
+          min_time = std::clamp(std::atof(v.c_str()), 0.0, 600.0);
+        else if (k == "--targets")
+          targets = std::clamp(std::atoi(v.c_str()), 0, 100'000);
+        else
+          return usage(argv[0]);
       }
       return time_it(a[1], a[2], threads, batch, min_time, targets);
     }

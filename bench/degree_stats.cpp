@@ -22,7 +22,8 @@ namespace {
 
 struct Stats {
   std::string name;
-  std::size_t scenes = 0, nodes = 0, edges = 0, max_deg = 0, isolated = 0, pairs = 0, max_n = 0, min_n = ~std::size_t{0};
+  std::size_t scenes = 0, nodes = 0, edges = 0, max_deg = 0, isolated = 0, pairs = 0, max_n = 0,
+              min_n = ~std::size_t{0};
   double sum = 0, sum2 = 0, sum_edge_ratio = 0;
   std::map<std::size_t, std::size_t> hist;
 
@@ -46,7 +47,8 @@ struct Stats {
         cat_pairs.emplace(g.nodes()[static_cast<std::size_t>(e.src)].category, g.nodes()[i].category);
     }
     pairs += cat_pairs.size();
-    sum_edge_ratio += static_cast<double>(cat_pairs.size()) / static_cast<double>(std::max<std::size_t>(g.num_edges(), 1));
+    sum_edge_ratio +=
+        static_cast<double>(cat_pairs.size()) / static_cast<double>(std::max<std::size_t>(g.num_edges(), 1));
   }
 };
 
@@ -54,9 +56,9 @@ void print(const Stats& s) {
   const double n = static_cast<double>(s.nodes);
   const double mean = s.sum / n, sd = std::sqrt(std::max(0.0, s.sum2 / n - mean * mean));
   std::printf("| %s | %zu | %.1f (%zu–%zu) | %.1f | %.2f | %.2f | %zu | %.1f%% | %.2f |\n", s.name.c_str(), s.scenes,
-              n / static_cast<double>(s.scenes), s.min_n, s.max_n,
-              static_cast<double>(s.edges) / static_cast<double>(s.scenes), mean, sd, s.max_deg,
-              100.0 * static_cast<double>(s.isolated) / n, s.sum_edge_ratio / static_cast<double>(s.scenes));
+      n / static_cast<double>(s.scenes), s.min_n, s.max_n, static_cast<double>(s.edges) / static_cast<double>(s.scenes),
+      mean, sd, s.max_deg, 100.0 * static_cast<double>(s.isolated) / n,
+      s.sum_edge_ratio / static_cast<double>(s.scenes));
 }
 
 void print_hist(const Stats& s) {
@@ -77,8 +79,10 @@ int main(int argc, char** argv) {
   // absent data as a pass (a smoke run) rather than as "skipped".
   bool smoke = false;
   for (int i = 1; i < argc; ++i) {
-    if (std::string(argv[i]).starts_with("--benchmark")) smoke = true;
-    else data = argv[i];
+    if (std::string(argv[i]).starts_with("--benchmark"))
+      smoke = true;
+    else
+      data = argv[i];
   }
   const std::vector<std::pair<std::string, std::filesystem::path>> sets = {
       {"iTHOR rooms", data / "ithor" / "rooms"}, {"ProcTHOR houses", data / "procthor" / "houses"}};
@@ -89,7 +93,8 @@ int main(int argc, char** argv) {
     }
   try {
     std::printf("Eq. 1 graphs (d_thre = 1 m, centre-3d, nearest fallback), directed edges; in-degree = out-degree\n\n");
-    std::printf("| data | scenes | N mean (min–max) | E mean | in-degree mean | std | max | isolated | category pairs / E |\n");
+    std::printf(
+        "| data | scenes | N mean (min–max) | E mean | in-degree mean | std | max | isolated | category pairs / E |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
     std::vector<Stats> all;
     for (const auto& [name, dir] : sets) {

@@ -64,8 +64,9 @@ inline std::vector<std::pair<int, int>> synthetic_edges(int N, const DegreeProfi
   };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cell(a) < cell(b); });
   std::vector<double> xs(x), ys(y);
-  for (int k = 0; k < N; ++k) xs[static_cast<std::size_t>(k)] = x[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])],
-                              ys[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+  for (int k = 0; k < N; ++k)
+    xs[static_cast<std::size_t>(k)] = x[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])],
+    ys[static_cast<std::size_t>(k)] = y[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
   std::vector<int> have(static_cast<std::size_t>(N), 0);
   std::set<std::pair<int, int>> edges;
   std::vector<std::pair<double, int>> cand;
@@ -110,8 +111,8 @@ inline std::vector<std::pair<int, int>> synthetic_edges(int N, const DegreeProfi
 /// K = clamp(N / 3, 4, 150) with one edge-table row per distinct (source category, destination
 /// category) pair on the scene edges and per (target category, node category) pair, as the
 /// feature builder makes them.
-inline model::GraphInput synthetic_query(const model::ModelConfig& c, int N, const DegreeProfile& p,
-                                         std::uint64_t seed) {
+inline model::GraphInput synthetic_query(
+    const model::ModelConfig& c, int N, const DegreeProfile& p, std::uint64_t seed) {
   model::GraphInput in;
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -123,7 +124,9 @@ inline model::GraphInput synthetic_query(const model::ModelConfig& c, int N, con
   in.node_features = Eigen::MatrixXf::NullaryExpr(N, c.node_features, [&] { return u(rng); });
   in.target_features = Eigen::RowVectorXf::NullaryExpr(c.node_features, [&] { return u(rng); });
   std::map<std::pair<int, int>, int> rows;
-  auto row = [&](int a, int b) { return rows.emplace(std::make_pair(a, b), static_cast<int>(rows.size())).first->second; };
+  auto row = [&](int a, int b) {
+    return rows.emplace(std::make_pair(a, b), static_cast<int>(rows.size())).first->second;
+  };
   for (const auto& [i, j] : synthetic_edges(N, p, seed)) {
     for (const auto& [s, d] : {std::make_pair(i, j), std::make_pair(j, i)}) {
       in.edge_src.push_back(s);
@@ -132,10 +135,10 @@ inline model::GraphInput synthetic_query(const model::ModelConfig& c, int N, con
     }
   }
   for (int i = 0; i < N; ++i) in.target_edge_feature.push_back(row(target_cat, category[static_cast<std::size_t>(i)]));
-  in.edge_table = Eigen::MatrixXf::NullaryExpr(static_cast<Eigen::Index>(rows.size()), c.edge_text_features,
-                                               [&] { return u(rng); });
-  in.edge_numeric = Eigen::MatrixXf::NullaryExpr(c.edge_numeric_features > 0 ? in.num_edges() : 0,
-                                                 c.edge_numeric_features, [&] { return u(rng); });
+  in.edge_table = Eigen::MatrixXf::NullaryExpr(
+      static_cast<Eigen::Index>(rows.size()), c.edge_text_features, [&] { return u(rng); });
+  in.edge_numeric = Eigen::MatrixXf::NullaryExpr(
+      c.edge_numeric_features > 0 ? in.num_edges() : 0, c.edge_numeric_features, [&] { return u(rng); });
   return in;
 }
 
@@ -153,16 +156,16 @@ inline model::ModelConfig bench_config(model::TargetFlow flow = model::TargetFlo
 
 /// Floating-point operations of one forward() (a multiply-add counts 2), from the layer shapes.
 struct FlopCount {
-  double dense = 0;    ///< the dense products (node and edge-table projections, link-head node half)
-  double sparse = 0;   ///< per-edge attention and aggregation, per-node head tail
+  double dense = 0;   ///< the dense products (node and edge-table projections, link-head node half)
+  double sparse = 0;  ///< per-edge attention and aggregation, per-node head tail
   double total() const noexcept { return dense + sparse; }
 };
 
 /// `N` scene nodes, `E` directed scene edges, `U` edge-table rows; flow as in `c`.
 inline FlopCount flops(const model::ModelConfig& c, double N, double E, double U) {
-  const double n = N + 1;  // + target
+  const double n = N + 1;                                                      // + target
   const double Et = E + N + (c.flow == model::TargetFlow::both_ways ? N : 0);  // TC edges
-  const double Eg = Et + n;                                                      // + self-loops
+  const double Eg = Et + n;                                                    // + self-loops
   const double F = c.node_features, G1 = c.gat_width(), H = c.gat_heads, T = c.tc_width(), Ht = c.tc_heads;
   const double Dt = c.edge_text_features, G = c.edge_numeric_features, M = c.mlp_hidden, D = c.fused_width();
   FlopCount f;

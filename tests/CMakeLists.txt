@@ -92,3 +92,7 @@ if(TARGET csg_model)
                    --shipped "${PROJECT_SOURCE_DIR}/data/models/csg-tl.csgm" "${PROJECT_SOURCE_DIR}/data/models/csg-tl-nocs.csgm")
   set_tests_properties(model_pytorch_parity PROPERTIES SKIP_RETURN_CODE 77 LABELS "model;parity" TIMEOUT 300)
 endif()
+
+# The sources follow .clang-format (clang-format 14; skipped when it is not installed).
+add_test(NAME format_check COMMAND "${PROJECT_SOURCE_DIR}/scripts/format.sh" --check)
+set_tests_properties(format_check PROPERTIES SKIP_RETURN_CODE 77 LABELS "style")

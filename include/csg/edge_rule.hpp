@@ -54,10 +54,11 @@ struct TargetLinks {
 
 /// Eq. (1) between a movable target and every node of `graph` (built from the same scene with the
 /// same options): the ground truth that link prediction learns and is evaluated on.
-TargetLinks ground_truth_links(const Scene& scene, const SceneGraph& graph, std::size_t target,
-                               const EdgeRuleOptions& opts = {});
+TargetLinks ground_truth_links(
+    const Scene& scene, const SceneGraph& graph, std::size_t target, const EdgeRuleOptions& opts = {});
 
 /// ground_truth_links for every movable object of the scene, in scene order.
-std::vector<TargetLinks> ground_truth_all(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts = {});
+std::vector<TargetLinks> ground_truth_all(
+    const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts = {});
 
 }  // namespace csg

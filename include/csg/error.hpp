@@ -15,15 +15,15 @@ namespace csg {
 /// What kind of failure an Error reports. The numeric value is the tools' exit code
 /// (documented in README.md, "Exit codes").
 enum class ErrorCode : int {
-  usage = 2,        ///< bad command line
-  io = 3,           ///< a file cannot be opened, read or written
-  parse = 4,        ///< a file is not well-formed (truncated JSON, wrong type, bad PLY header)
-  invalid = 5,      ///< well-formed but wrong content (NaN, duplicate id, missing parent, cycle)
-  version = 6,      ///< a file of another format or format version
-  limit = 7,        ///< a size limit (nodes, edges, cells, text length) was exceeded
-  verify = 8,       ///< a self-check failed (model test cases, hash)
-  network = 9,      ///< an HTTP request failed or its reply was unusable
-  unsupported = 10, ///< a feature that this build or input format does not provide
+  usage = 2,         ///< bad command line
+  io = 3,            ///< a file cannot be opened, read or written
+  parse = 4,         ///< a file is not well-formed (truncated JSON, wrong type, bad PLY header)
+  invalid = 5,       ///< well-formed but wrong content (NaN, duplicate id, missing parent, cycle)
+  version = 6,       ///< a file of another format or format version
+  limit = 7,         ///< a size limit (nodes, edges, cells, text length) was exceeded
+  verify = 8,        ///< a self-check failed (model test cases, hash)
+  network = 9,       ///< an HTTP request failed or its reply was unusable
+  unsupported = 10,  ///< a feature that this build or input format does not provide
 };
 
 /// Returns a short lower-case name of the code ("parse", "invalid", ...).

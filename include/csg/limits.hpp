@@ -21,7 +21,7 @@ struct Limits {
   /// A .gz input may inflate to at most this many times its own size (at least 64 MiB, at most
   /// max_file_bytes): real JSON inflates 5-20x; a gzip bomb is refused after a few MB, not at 1 GiB.
   std::size_t max_inflate_ratio = 100;
-  std::size_t max_json_depth = 512;                   ///< nesting of arrays / objects in one JSON document
+  std::size_t max_json_depth = 512;  ///< nesting of arrays / objects in one JSON document
   /// Memory a scene's work may need, estimated before it is allocated (graph edges times the
   /// per-edge width of the model's features and activations; 2 GiB).
   std::size_t max_work_bytes = std::size_t{2} << 30;

@@ -67,7 +67,7 @@ class Localizer {
   /// Localizes with any scorer (CSG-TL, its ablation, a statistical prior). `knowledge` (may be
   /// null) resolves requests in resolve() / localize(string_view).
   Localizer(std::shared_ptr<const ItemScorer> scorer, std::shared_ptr<const text::KnowledgeBundle> knowledge = nullptr,
-            LocalizeOptions options = {}, Limits limits = {});
+      LocalizeOptions options = {}, Limits limits = {});
   ~Localizer();
   Localizer(Localizer&&) noexcept;
   Localizer& operator=(Localizer&&) noexcept;
@@ -131,8 +131,8 @@ class Localizer {
   std::shared_ptr<const text::KnowledgeBundle> knowledge_;
   LocalizeOptions opts_;
   Limits limits_;
-  std::shared_ptr<Scene> scene_;               // owned, grows with update()
-  std::unique_ptr<PreparedScene> prepared_;    // stable address: the SceneScorer refers to its graph
+  std::shared_ptr<Scene> scene_;             // owned, grows with update()
+  std::unique_ptr<PreparedScene> prepared_;  // stable address: the SceneScorer refers to its graph
   std::unique_ptr<SceneScorer> session_;
   std::vector<std::unique_ptr<Cached>> cache_;  // one entry per target scored in this scene state
   std::vector<std::string> checked_ids_;        // Observations::checked so far

@@ -27,19 +27,19 @@ struct Room {
 
 /// One object of a scene.
 struct Object {
-  std::string id;        ///< unique within the scene
-  std::string category;  ///< category name as the source spells it ("CounterTop", "kitchen counter")
+  std::string id;                ///< unique within the scene
+  std::string category;          ///< category name as the source spells it ("CounterTop", "kitchen counter")
   Vec3 position = Vec3::Zero();  ///< reference point (AI2-THOR pivot, ScanNet centroid)
   Box box;                       ///< axis-aligned bounding box; the edge rule uses its centre
   std::optional<double> yaw;     ///< heading about +z in radians, counter-clockwise from +x
   Role role = Role::stationary;
-  std::string parent;            ///< id of the receptacle it rests on / in; empty if none
+  std::string parent;                  ///< id of the receptacle it rests on / in; empty if none
   Relation relation = Relation::none;  ///< relation to `parent` (none iff parent is empty)
-  std::string room;              ///< id of the room it is in; empty if unknown
-  bool openable = false;         ///< a receptacle that can be closed (fridge, drawer, cabinet)
-  bool is_open = false;          ///< current state of an openable receptacle
-  std::string asset;             ///< source asset id, informational
-  std::string name;              ///< source instance name (AI2-THOR "Bowl_21eb5c01"), informational; may be empty
+  std::string room;                    ///< id of the room it is in; empty if unknown
+  bool openable = false;               ///< a receptacle that can be closed (fridge, drawer, cabinet)
+  bool is_open = false;                ///< current state of an openable receptacle
+  std::string asset;                   ///< source asset id, informational
+  std::string name;                    ///< source instance name (AI2-THOR "Bowl_21eb5c01"), informational; may be empty
   /// The source's asset database did not know `asset`: category, role and box were derived by the
   /// importer's documented fallback (docs/importers.md, "Assets missing from the database").
   bool asset_unknown = false;

@@ -40,12 +40,12 @@ namespace csg {
 
 /// Options of infer_support().
 struct SupportOptions {
-  double on_tolerance = 0.05;      ///< max |object bottom - supporter top| for "on", metres
-  double footprint_margin = 0.02;  ///< slack of the footprint containment test for "on", metres
-  bool movable_only = true;        ///< infer only for movable objects (else for every object without a parent)
-  bool scan_noise = false;         ///< boxes from real perception: the tolerant rule of this file's header
+  double on_tolerance = 0.05;          ///< max |object bottom - supporter top| for "on", metres
+  double footprint_margin = 0.02;      ///< slack of the footprint containment test for "on", metres
+  bool movable_only = true;            ///< infer only for movable objects (else for every object without a parent)
+  bool scan_noise = false;             ///< boxes from real perception: the tolerant rule of this file's header
   double min_footprint_overlap = 0.5;  ///< scan noise: share of the object's footprint that must lie over the supporter
-  double centre_margin = 0.25;     ///< scan noise: how far (× the object's box height) its centre may lie below the top
+  double centre_margin = 0.25;  ///< scan noise: how far (× the object's box height) its centre may lie below the top
 };
 
 /// "in" if `object`'s centre lies inside `parent` (1 mm slack), else "on".

@@ -16,17 +16,17 @@
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
 #include "csg/eval/links.hpp"
+#include "csg/eval/statistical.hpp"
 #include "csg/io/graph_json.hpp"
 #include "csg/io/load.hpp"
 #include "csg/io/scene_json.hpp"
 #include "csg/io/spark_dsg.hpp"
-#include "csg/pipeline/csgtl.hpp"
 #include "csg/model/features.hpp"
+#include "csg/pipeline/csgtl.hpp"
 #include "csg/pipeline/localize.hpp"
-#include "csg/eval/statistical.hpp"
-#include "csg/text/target.hpp"
 #include "csg/search/runner.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/target.hpp"
 #include "csg/version.hpp"
 
 namespace py = pybind11;
@@ -38,10 +38,11 @@ namespace {
 using ScorerPtr = std::shared_ptr<ItemScorer>;  // pybind11 holders cannot be of const types
 
 io::LoadOptions load_options(const std::string& format, const std::string& asset_db, const std::string& ithor_rooms,
-                             const std::string& scannet_labels, const std::string& unknown_assets,
-                             const std::string& labels, const std::vector<std::string>& knowledge) {
+    const std::string& scannet_labels, const std::string& unknown_assets, const std::string& labels,
+    const std::vector<std::string>& knowledge) {
   io::LoadOptions o;
-  if (!io::parse_input_format(format, o.format)) throw Error(ErrorCode::usage, "", "format", "unknown format '" + format + "'");
+  if (!io::parse_input_format(format, o.format))
+    throw Error(ErrorCode::usage, "", "format", "unknown format '" + format + "'");
   if (!io::parse_unknown_assets(unknown_assets, o.unknown_assets))
     throw Error(ErrorCode::usage, "", "unknown_assets", "expected import, skip or error, got '" + unknown_assets + "'");
   o.asset_db = asset_db;
@@ -58,7 +59,8 @@ io::LoadOptions load_options(const std::string& format, const std::string& asset
 
 EdgeRuleOptions edge_options(double d_thre, const std::string& metric, bool nearest) {
   EdgeRuleOptions e;
-  if (!parse_distance_metric(metric, e.metric)) throw Error(ErrorCode::usage, "", "metric", "unknown metric '" + metric + "'");
+  if (!parse_distance_metric(metric, e.metric))
+    throw Error(ErrorCode::usage, "", "metric", "unknown metric '" + metric + "'");
   if (!(d_thre > 0.0 && d_thre < 1000.0)) throw Error(ErrorCode::usage, "", "d_thre", "must be in (0, 1000) m");
   e.d_thre = d_thre;
   e.nearest_fallback = nearest;
@@ -82,7 +84,7 @@ py::dict query_dict(const TargetQuery& q) {
 class Localizer {
  public:
   Localizer(const std::string& vectors, const std::vector<std::string>& knowledge, const std::string& model,
-            const std::string& wordnet, const std::string& name) {
+      const std::string& wordnet, const std::string& name) {
     knowledge_ = text::KnowledgeBundle::load(vectors, knowledge, {}, wordnet);
     scorer_ = CsgTlScorer::load(knowledge_, model, name);
   }
@@ -171,30 +173,34 @@ PYBIND11_MODULE(_csg, m) {
       .def_readonly("is_open", &Object::is_open)
       .def_readonly("asset", &Object::asset)
       .def_readonly("asset_unknown", &Object::asset_unknown)
-      .def("__repr__", [](const Object& o) { return "<csg.Object " + o.id + " (" + o.category + ", " + to_string(o.role) + ")>"; });
+      .def("__repr__",
+          [](const Object& o) { return "<csg.Object " + o.id + " (" + o.category + ", " + to_string(o.role) + ")>"; });
   py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene")
       .def_readonly("id", &Scene::id)
       .def_readonly("source", &Scene::source)
       .def_readonly("rooms", &Scene::rooms)
       .def_readonly("objects", &Scene::objects)
-      .def_property_readonly("robot", [](const Scene& s) -> std::optional<std::pair<Vec2, double>> {
-        if (!s.robot) return std::nullopt;
-        return std::make_pair(s.robot->position, s.robot->yaw);
-      })
-      .def("to_json", [](const Scene& s, int indent) { return io::scene_to_json(s).dump(indent); }, py::arg("indent") = -1,
-           "The scene as csg-scene JSON text (docs/scene-format.md)")
-      .def("to_spark_dsg", [](const Scene& s, int indent) { return io::spark_dsg_to_json(s).dump(indent); },
-           py::arg("indent") = -1, "The scene as a Spark-DSG JSON graph")
+      .def_property_readonly("robot",
+          [](const Scene& s) -> std::optional<std::pair<Vec2, double>> {
+            if (!s.robot) return std::nullopt;
+            return std::make_pair(s.robot->position, s.robot->yaw);
+          })
+      .def(
+          "to_json", [](const Scene& s, int indent) { return io::scene_to_json(s).dump(indent); },
+          py::arg("indent") = -1, "The scene as csg-scene JSON text (docs/scene-format.md)")
+      .def(
+          "to_spark_dsg", [](const Scene& s, int indent) { return io::spark_dsg_to_json(s).dump(indent); },
+          py::arg("indent") = -1, "The scene as a Spark-DSG JSON graph")
       .def("__repr__", [](const Scene& s) {
-        return "<csg.Scene " + s.id + ": " + std::to_string(s.rooms.size()) + " rooms, " + std::to_string(s.objects.size()) +
-               " objects>";
+        return "<csg.Scene " + s.id + ": " + std::to_string(s.rooms.size()) + " rooms, " +
+               std::to_string(s.objects.size()) + " objects>";
       });
 
   m.def(
       "_load_scenes",
-      [](const std::string& path, const std::string& format, const std::string& asset_db, const std::string& ithor_rooms,
-         const std::string& scannet_labels, const std::string& unknown_assets, const std::string& labels,
-         const std::vector<std::string>& knowledge) {
+      [](const std::string& path, const std::string& format, const std::string& asset_db,
+          const std::string& ithor_rooms, const std::string& scannet_labels, const std::string& unknown_assets,
+          const std::string& labels, const std::vector<std::string>& knowledge) {
         io::SceneLoader loader(
             load_options(format, asset_db, ithor_rooms, scannet_labels, unknown_assets, labels, knowledge));
         std::vector<std::shared_ptr<Scene>> out;
@@ -206,11 +212,11 @@ PYBIND11_MODULE(_csg, m) {
   m.def(
       "_for_each_scene",
       [](const std::string& path, const std::function<void(std::shared_ptr<Scene>, std::size_t)>& f,
-         const std::function<void(const std::string&, int, const std::string&, const std::string&, const std::string&)>&
-             on_line_error,
-         const std::string& format, const std::string& asset_db, const std::string& ithor_rooms,
-         const std::string& scannet_labels, const std::string& unknown_assets, const std::string& labels,
-         const std::vector<std::string>& knowledge) {
+          const std::function<void(
+              const std::string&, int, const std::string&, const std::string&, const std::string&)>& on_line_error,
+          const std::string& format, const std::string& asset_db, const std::string& ithor_rooms,
+          const std::string& scannet_labels, const std::string& unknown_assets, const std::string& labels,
+          const std::vector<std::string>& knowledge) {
         io::SceneLoader loader(
             load_options(format, asset_db, ithor_rooms, scannet_labels, unknown_assets, labels, knowledge));
         std::function<void(const Error&)> line_error;
@@ -222,8 +228,9 @@ PYBIND11_MODULE(_csg, m) {
             path, [&](Scene&& s, const io::SceneInfo& info) { f(std::make_shared<Scene>(std::move(s)), info.line); },
             line_error);
       },
-      py::arg("path"), py::arg("callback"), py::arg("on_line_error"), py::arg("format"), py::arg("asset_db"), py::arg("ithor_rooms"),
-      py::arg("scannet_labels"), py::arg("unknown_assets"), py::arg("labels"), py::arg("knowledge"));
+      py::arg("path"), py::arg("callback"), py::arg("on_line_error"), py::arg("format"), py::arg("asset_db"),
+      py::arg("ithor_rooms"), py::arg("scannet_labels"), py::arg("unknown_assets"), py::arg("labels"),
+      py::arg("knowledge"));
   m.def(
       "scene_from_json",
       [](const std::string& text, const std::string& name) {
@@ -231,41 +238,51 @@ PYBIND11_MODULE(_csg, m) {
       },
       py::arg("text"), py::arg("name") = "<string>", "A scene from csg-scene JSON text");
   m.def("save_scene", &io::save_scene, py::arg("scene"), py::arg("path"), "Writes csg-scene JSON (atomically)");
-  m.def("save_spark_dsg", &io::save_spark_dsg, py::arg("scene"), py::arg("path"), "Writes a Spark-DSG JSON graph (atomically)");
+  m.def("save_spark_dsg", &io::save_spark_dsg, py::arg("scene"), py::arg("path"),
+      "Writes a Spark-DSG JSON graph (atomically)");
 
   // --- graphs (Eq. 1) --------------------------------------------------------------------------
   py::class_<SceneGraph, std::shared_ptr<SceneGraph>>(m, "SceneGraph")
       .def_property_readonly("num_nodes", &SceneGraph::num_nodes)
       .def_property_readonly("num_edges", &SceneGraph::num_edges)
-      .def_property_readonly("node_ids", [](const SceneGraph& g) {
-        std::vector<std::string> ids;
-        for (const GraphNode& n : g.nodes()) ids.push_back(n.id);
-        return ids;
-      })
-      .def_property_readonly("node_objects", [](const SceneGraph& g) {
-        std::vector<std::size_t> idx;
-        for (const GraphNode& n : g.nodes()) idx.push_back(n.object);
-        return idx;
-      })
-      .def_property_readonly("edge_index", [](const SceneGraph& g) {
-        py::array_t<std::int64_t> a({py::ssize_t{2}, static_cast<py::ssize_t>(g.num_edges())});
-        auto w = a.mutable_unchecked<2>();
-        for (std::size_t e = 0; e < g.num_edges(); ++e) {
-          w(0, static_cast<py::ssize_t>(e)) = static_cast<std::int64_t>(g.edges()[e].src);
-          w(1, static_cast<py::ssize_t>(e)) = static_cast<std::int64_t>(g.edges()[e].dst);
-        }
-        return a;
-      }, "(2, E) source / destination node indices, both directions of every Eq. 1 pair")
-      .def_property_readonly("edge_distance", [](const SceneGraph& g) {
-        py::array_t<float> a(static_cast<py::ssize_t>(g.num_edges()));
-        for (std::size_t e = 0; e < g.num_edges(); ++e) a.mutable_data()[e] = g.edges()[e].distance;
-        return a;
-      })
-      .def_property_readonly("edge_reasons", [](const SceneGraph& g) {
-        py::array_t<std::uint8_t> a(static_cast<py::ssize_t>(g.num_edges()));
-        for (std::size_t e = 0; e < g.num_edges(); ++e) a.mutable_data()[e] = g.edges()[e].reasons;
-        return a;
-      }, "bit set per edge: 1 distance, 2 receptacle, 4 nearest (Eq. 1 clauses)");
+      .def_property_readonly("node_ids",
+          [](const SceneGraph& g) {
+            std::vector<std::string> ids;
+            for (const GraphNode& n : g.nodes()) ids.push_back(n.id);
+            return ids;
+          })
+      .def_property_readonly("node_objects",
+          [](const SceneGraph& g) {
+            std::vector<std::size_t> idx;
+            for (const GraphNode& n : g.nodes()) idx.push_back(n.object);
+            return idx;
+          })
+      .def_property_readonly(
+          "edge_index",
+          [](const SceneGraph& g) {
+            py::array_t<std::int64_t> a({py::ssize_t{2}, static_cast<py::ssize_t>(g.num_edges())});
+            auto w = a.mutable_unchecked<2>();
+            for (std::size_t e = 0; e < g.num_edges(); ++e) {
+              w(0, static_cast<py::ssize_t>(e)) = static_cast<std::int64_t>(g.edges()[e].src);
+              w(1, static_cast<py::ssize_t>(e)) = static_cast<std::int64_t>(g.edges()[e].dst);
+            }
+            return a;
+          },
+          "(2, E) source / destination node indices, both directions of every Eq. 1 pair")
+      .def_property_readonly("edge_distance",
+          [](const SceneGraph& g) {
+            py::array_t<float> a(static_cast<py::ssize_t>(g.num_edges()));
+            for (std::size_t e = 0; e < g.num_edges(); ++e) a.mutable_data()[e] = g.edges()[e].distance;
+            return a;
+          })
+      .def_property_readonly(
+          "edge_reasons",
+          [](const SceneGraph& g) {
+            py::array_t<std::uint8_t> a(static_cast<py::ssize_t>(g.num_edges()));
+            for (std::size_t e = 0; e < g.num_edges(); ++e) a.mutable_data()[e] = g.edges()[e].reasons;
+            return a;
+          },
+          "bit set per edge: 1 distance, 2 receptacle, 4 nearest (Eq. 1 clauses)");
   m.def(
       "_build_graph",
       [](const Scene& scene, double d_thre, const std::string& metric, bool nearest) {
@@ -274,7 +291,8 @@ PYBIND11_MODULE(_csg, m) {
       py::arg("scene"), py::arg("d_thre"), py::arg("metric"), py::arg("nearest"));
   m.def(
       "_graph_json",
-      [](const Scene& scene, const SceneGraph& graph, double d_thre, const std::string& metric, bool nearest, int indent) {
+      [](const Scene& scene, const SceneGraph& graph, double d_thre, const std::string& metric, bool nearest,
+          int indent) {
         const EdgeRuleOptions e = edge_options(d_thre, metric, nearest);
         return io::graph_to_json(scene, graph, ground_truth_all(scene, graph, e), e).dump(indent);
       },
@@ -298,13 +316,15 @@ PYBIND11_MODULE(_csg, m) {
       "cooccurrence_scorer",
       [](const std::string& path, const std::string& unseen) -> ScorerPtr {
         model::Unseen u = model::Unseen::marginal;
-        if (!model::parse_unseen(unseen, u)) throw Error(ErrorCode::usage, "", "unseen", "expected marginal or zero, got '" + unseen + "'");
+        if (!model::parse_unseen(unseen, u))
+          throw Error(ErrorCode::usage, "", "unseen", "expected marginal or zero, got '" + unseen + "'");
         return eval::StatisticalScorer::load(path, u);
       },
       py::arg("path"), py::arg("unseen") = "marginal",
       "The statistical baseline from a csg-cooccurrence (or receptacles) file, as csg-eval --cooccurrence");
   m.def(
-      "receptacle_scorer", [](const std::string& path) -> ScorerPtr {
+      "receptacle_scorer",
+      [](const std::string& path) -> ScorerPtr {
         return std::make_shared<eval::StatisticalScorer>(model::ReceptaclePrior::load(path));
       },
       py::arg("path"), "The receptacle prior of ProcTHOR's receptacles.json, as csg-eval --receptacles");
@@ -316,49 +336,62 @@ PYBIND11_MODULE(_csg, m) {
       .def_readonly("low_confidence", &TargetQuery::low_confidence)
       .def_readonly("confidence", &TargetQuery::confidence)
       .def_readonly("room_hints", &TargetQuery::room_hints)
-      .def_property_readonly("matched_by", [](const TargetQuery& q) { return std::string(text::to_string(q.matched_by)); })
+      .def_property_readonly(
+          "matched_by", [](const TargetQuery& q) { return std::string(text::to_string(q.matched_by)); })
       .def("as_dict", &query_dict);
 
   py::class_<Localized>(m, "Localization")
       .def_property_readonly("target", [](const Localized& l) { return query_dict(l.full.target); })
-      .def_property_readonly("likelihoods", [](const Localized& l) {
-        std::vector<double> v(l.full.items.size());
-        for (const ScoredItem& it : l.full.items) v[it.node] = it.likelihood;
-        return to_array(v);
-      }, "likelihood per graph node (node order of build_graph), room hints applied")
-      .def_property_readonly("node_ids", [](const Localized& l) {
-        std::vector<std::string> ids;
-        for (const GraphNode& n : l.prepared->graph.nodes()) ids.push_back(n.id);
-        return ids;
-      })
-      .def_property_readonly("likelihood_map", [](const Localized& l) {
-        const nav::LikelihoodMap& mp = l.full.localization.map;
-        py::array_t<double> a({static_cast<py::ssize_t>(mp.height), static_cast<py::ssize_t>(mp.width)});
-        std::copy(mp.values.begin(), mp.values.end(), a.mutable_data());
-        return a;
-      }, "the Eq. 5 map, shape (height, width), row y = 0 at map_origin")
+      .def_property_readonly(
+          "likelihoods",
+          [](const Localized& l) {
+            std::vector<double> v(l.full.items.size());
+            for (const ScoredItem& it : l.full.items) v[it.node] = it.likelihood;
+            return to_array(v);
+          },
+          "likelihood per graph node (node order of build_graph), room hints applied")
+      .def_property_readonly("node_ids",
+          [](const Localized& l) {
+            std::vector<std::string> ids;
+            for (const GraphNode& n : l.prepared->graph.nodes()) ids.push_back(n.id);
+            return ids;
+          })
+      .def_property_readonly(
+          "likelihood_map",
+          [](const Localized& l) {
+            const nav::LikelihoodMap& mp = l.full.localization.map;
+            py::array_t<double> a({static_cast<py::ssize_t>(mp.height), static_cast<py::ssize_t>(mp.width)});
+            std::copy(mp.values.begin(), mp.values.end(), a.mutable_data());
+            return a;
+          },
+          "the Eq. 5 map, shape (height, width), row y = 0 at map_origin")
       .def_property_readonly("map_origin", [](const Localized& l) { return Vec2(l.full.localization.map.origin); })
       .def_property_readonly("map_cell_size", [](const Localized& l) { return l.full.localization.map.cell_size; })
       .def("to_json", &Localized::to_json, py::arg("indent") = -1,
-           "the csg-localization document csg-localize prints (docs/localize-format.md)");
+          "the csg-localization document csg-localize prints (docs/localize-format.md)");
 
   py::class_<Localizer, std::shared_ptr<Localizer>>(m, "_Localizer")
       .def(py::init<const std::string&, const std::vector<std::string>&, const std::string&, const std::string&,
-                    const std::string&>(),
-           py::arg("vectors"), py::arg("knowledge"), py::arg("model"), py::arg("wordnet"), py::arg("name"),
-           py::call_guard<py::gil_scoped_release>())
+               const std::string&>(),
+          py::arg("vectors"), py::arg("knowledge"), py::arg("model"), py::arg("wordnet"), py::arg("name"),
+          py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("scorer", &Localizer::scorer)
       .def(
-          "resolve", [](const Localizer& l, const std::string& request) { return resolve_target(request, *l.knowledge().resolver); },
+          "resolve",
+          [](const Localizer& l, const std::string& request) {
+            return resolve_target(request, *l.knowledge().resolver);
+          },
           py::arg("request"), "a category or free-form request -> the target the model sees (the one resolver)")
       .def(
           "category_target",
-          [](const Localizer& l, const std::string& category) { return category_target(category, *l.knowledge().resolver); },
+          [](const Localizer& l, const std::string& category) {
+            return category_target(category, *l.knowledge().resolver);
+          },
           py::arg("category"))
       .def(
           "_localize",
           [](const Localizer& l, std::shared_ptr<Scene> scene, const TargetQuery& q, std::optional<Vec2> robot,
-             const std::string& preset, double radius, double room_hint_factor, std::size_t top) {
+              const std::string& preset, double radius, double room_hint_factor, std::size_t top) {
             Localized out;
             out.scene = scene;
             out.top = top;
@@ -375,7 +408,8 @@ PYBIND11_MODULE(_csg, m) {
             if (!(radius >= 0.05 && radius <= 100.0))
               throw Error(ErrorCode::usage, "", "radius", "must be in [0.05, 100] m, got " + std::to_string(radius));
             if (!(room_hint_factor >= 0.0 && room_hint_factor <= 1.0))
-              throw Error(ErrorCode::usage, "", "room_hint_factor", "must be in [0, 1], got " + std::to_string(room_hint_factor));
+              throw Error(ErrorCode::usage, "", "room_hint_factor",
+                  "must be in [0, 1], got " + std::to_string(room_hint_factor));
             out.opts.top_items = 0;
             out.opts.top_regions = 0;
             out.prepared = std::make_shared<PreparedScene>(PreparedScene::make(*scene, out.opts));
@@ -391,8 +425,8 @@ PYBIND11_MODULE(_csg, m) {
   m.def(
       "_evaluate_links",
       [](const std::vector<std::pair<std::string, std::vector<std::shared_ptr<Scene>>>>& sets,
-         const std::vector<ScorerPtr>& scorers, std::shared_ptr<Localizer> knowledge, double d_thre,
-         const std::string& metric, bool nearest, double threshold, unsigned threads) {
+          const std::vector<ScorerPtr>& scorers, std::shared_ptr<Localizer> knowledge, double d_thre,
+          const std::string& metric, bool nearest, double threshold, unsigned threads) {
         if (!(threshold > 0.0 && threshold <= 1.0)) throw Error(ErrorCode::usage, "", "threshold", "must be in (0, 1]");
         std::vector<eval::LinkDataset> datasets;
         for (const auto& [name, scenes] : sets) {
@@ -422,14 +456,17 @@ PYBIND11_MODULE(_csg, m) {
   m.def(
       "_search_scene",
       [](const Scene& scene, const std::vector<std::pair<std::string, ScorerPtr>>& policies,
-         std::shared_ptr<Localizer> knowledge, int per_scene, std::uint64_t seed, int max_steps, int max_steps_house,
-         double radius, double miss, double visibility, double cell) {
-        if (per_scene < 1 || per_scene > 100000) throw Error(ErrorCode::usage, "", "episodes_per_scene", "must be in 1..100000");
+          std::shared_ptr<Localizer> knowledge, int per_scene, std::uint64_t seed, int max_steps, int max_steps_house,
+          double radius, double miss, double visibility, double cell) {
+        if (per_scene < 1 || per_scene > 100000)
+          throw Error(ErrorCode::usage, "", "episodes_per_scene", "must be in 1..100000");
         if (max_steps < 1 || max_steps_house < 1) throw Error(ErrorCode::usage, "", "max_steps", "must be positive");
         if (!(radius > 0.0 && radius < 100.0)) throw Error(ErrorCode::usage, "", "radius", "must be in (0, 100) m");
         if (!(miss >= 0.0 && miss <= 1.0)) throw Error(ErrorCode::usage, "", "miss_prob", "must be in [0, 1]");
-        if (!(visibility > 0.0 && visibility < 100.0)) throw Error(ErrorCode::usage, "", "visibility", "must be in (0, 100) m");
-        if (!(cell >= 0.01 && cell <= 0.25)) throw Error(ErrorCode::usage, "", "cell_size", "must be in [0.01, 0.25] m");
+        if (!(visibility > 0.0 && visibility < 100.0))
+          throw Error(ErrorCode::usage, "", "visibility", "must be in (0, 100) m");
+        if (!(cell >= 0.01 && cell <= 0.25))
+          throw Error(ErrorCode::usage, "", "cell_size", "must be in [0.01, 0.25] m");
         std::vector<search::PolicyKind> kinds;
         search::PolicyScorers scorers;
         for (const auto& [name, scorer] : policies) {
@@ -437,9 +474,9 @@ PYBIND11_MODULE(_csg, m) {
           if (!kind) throw Error(ErrorCode::usage, "", "policies", "unknown policy '" + name + "'");
           kinds.push_back(*kind);
           if (!search::uses_scorer(*kind)) continue;
-          std::shared_ptr<const ItemScorer>& slot = *kind == search::PolicyKind::csg_os ? scorers.csg_os
+          std::shared_ptr<const ItemScorer>& slot = *kind == search::PolicyKind::csg_os        ? scorers.csg_os
                                                     : *kind == search::PolicyKind::csg_os_nocs ? scorers.csg_os_nocs
-                                                                                                : scorers.statistical;
+                                                                                               : scorers.statistical;
           slot = scorer;
         }
         search::RunOptions o;

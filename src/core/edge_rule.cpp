@@ -18,9 +18,18 @@ const char* to_string(DistanceMetric m) noexcept {
 }
 
 bool parse_distance_metric(std::string_view s, DistanceMetric& out) noexcept {
-  if (s == "center-3d") { out = DistanceMetric::center_3d; return true; }
-  if (s == "center-floor") { out = DistanceMetric::center_floor; return true; }
-  if (s == "box-gap") { out = DistanceMetric::box_gap; return true; }
+  if (s == "center-3d") {
+    out = DistanceMetric::center_3d;
+    return true;
+  }
+  if (s == "center-floor") {
+    out = DistanceMetric::center_floor;
+    return true;
+  }
+  if (s == "box-gap") {
+    out = DistanceMetric::box_gap;
+    return true;
+  }
   return false;
 }
 
@@ -89,8 +98,10 @@ class SpatialIndex {
         for (long y = y0; y <= y1; ++y)
           for (long x = x0; x <= x1; ++x) {
             const auto c = static_cast<std::size_t>(y * nx_ + x);
-            if (pass == 0) ++start_[c + 1];
-            else items_[fill[c]++] = static_cast<std::int32_t>(i);
+            if (pass == 0)
+              ++start_[c + 1];
+            else
+              items_[fill[c]++] = static_cast<std::int32_t>(i);
           }
       }
     }
@@ -165,8 +176,12 @@ class SpatialIndex {
     hi = c + h;
   }
   void cell_range(const Vec2& lo, const Vec2& hi, double grow, long& x0, long& y0, long& x1, long& y1) const {
-    auto cx = [&](double v) { return std::clamp(static_cast<long>(std::floor((v - origin_.x()) / cell_)), 0L, nx_ - 1); };
-    auto cy = [&](double v) { return std::clamp(static_cast<long>(std::floor((v - origin_.y()) / cell_)), 0L, ny_ - 1); };
+    auto cx = [&](double v) {
+      return std::clamp(static_cast<long>(std::floor((v - origin_.x()) / cell_)), 0L, nx_ - 1);
+    };
+    auto cy = [&](double v) {
+      return std::clamp(static_cast<long>(std::floor((v - origin_.y()) / cell_)), 0L, ny_ - 1);
+    };
     x0 = cx(lo.x() - grow);
     x1 = cx(hi.x() + grow);
     y0 = cy(lo.y() - grow);
@@ -189,7 +204,7 @@ class SpatialIndex {
 void check_indexed(const Scene& scene) {
   if (!scene.objects.empty() && scene.object_index(scene.objects.front().id) != 0)
     throw Error(ErrorCode::invalid, scene.id, "objects",
-                "the scene's id index is stale; call Scene::reindex() after editing its objects");
+        "the scene's id index is stale; call Scene::reindex() after editing its objects");
 }
 
 void check_options(const EdgeRuleOptions& opts) {
@@ -198,8 +213,8 @@ void check_options(const EdgeRuleOptions& opts) {
 }
 
 struct NodeSet {
-  std::vector<std::size_t> object_of;    // node -> object index
-  std::vector<std::ptrdiff_t> node_of;   // object index -> node or -1
+  std::vector<std::size_t> object_of;   // node -> object index
+  std::vector<std::ptrdiff_t> node_of;  // object index -> node or -1
   std::vector<Box> boxes;
 };
 
@@ -253,10 +268,11 @@ SceneGraph build_graph(const Scene& scene, const EdgeRuleOptions& opts, const Li
       std::swap(i, j);
       rel_ij = reverse(rel_ij);
     }
-    pairs.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), reason, rel_ij, static_cast<float>(dist)});
+    pairs.push_back(
+        {static_cast<std::int32_t>(i), static_cast<std::int32_t>(j), reason, rel_ij, static_cast<float>(dist)});
     if (2 * pairs.size() > limits.max_edges)
       throw Error(ErrorCode::limit, scene.id, "edges",
-                  "the graph exceeds the limit of " + std::to_string(limits.max_edges) + " directed edges");
+          "the graph exceeds the limit of " + std::to_string(limits.max_edges) + " directed edges");
   };
 
   std::vector<bool> linked(n, false);
@@ -271,7 +287,7 @@ SceneGraph build_graph(const Scene& scene, const EdgeRuleOptions& opts, const Li
       if (j != i) {
         linked[i] = linked[j] = true;
         add_pair(i, j, kReasonReceptacle, relation_of(scene.objects[ns.object_of[i]].relation),
-                 rule_distance(ns.boxes[i], ns.boxes[j], opts.metric));
+            rule_distance(ns.boxes[i], ns.boxes[j], opts.metric));
       }
     }
   }
@@ -284,7 +300,8 @@ SceneGraph build_graph(const Scene& scene, const EdgeRuleOptions& opts, const Li
     }
   }
 
-  std::sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+  std::sort(
+      pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
   std::vector<GraphEdge> edges;
   edges.reserve(2 * pairs.size());
   for (std::size_t k = 0; k < pairs.size();) {
@@ -312,8 +329,8 @@ SceneGraph build_graph(const Scene& scene, const EdgeRuleOptions& opts, const Li
 
 namespace {
 
-TargetLinks links_with_index(const Scene& scene, const SceneGraph& graph, std::size_t target,
-                             const EdgeRuleOptions& opts, SpatialIndex& index) {
+TargetLinks links_with_index(
+    const Scene& scene, const SceneGraph& graph, std::size_t target, const EdgeRuleOptions& opts, SpatialIndex& index) {
   if (target >= scene.objects.size())
     throw Error(ErrorCode::invalid, scene.id, "target", "target index " + std::to_string(target) + " out of range");
   const Object& t = scene.objects[target];
@@ -358,8 +375,8 @@ std::vector<Box> node_boxes(const Scene& scene, const SceneGraph& graph) {
 
 }  // namespace
 
-TargetLinks ground_truth_links(const Scene& scene, const SceneGraph& graph, std::size_t target,
-                               const EdgeRuleOptions& opts) {
+TargetLinks ground_truth_links(
+    const Scene& scene, const SceneGraph& graph, std::size_t target, const EdgeRuleOptions& opts) {
   check_options(opts);
   check_indexed(scene);
   const std::vector<Box> boxes = node_boxes(scene, graph);

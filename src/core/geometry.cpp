@@ -46,9 +46,8 @@ double polygon_boundary_distance(const Polygon& poly, const Vec2& p) {
 }
 
 Polygon convex_hull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
+  std::sort(pts.begin(), pts.end(),
+      [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
   pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
   if (pts.size() < 3) return {};
   // A turn counts only if it is more than 1e-6 rad: mesh vertices are float32, and the rounding

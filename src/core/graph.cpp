@@ -32,9 +32,8 @@ std::string reasons_to_string(std::uint8_t reasons) {
 
 SceneGraph::SceneGraph(std::vector<GraphNode> nodes, std::vector<GraphEdge> edges)
     : nodes_(std::move(nodes)), edges_(std::move(edges)) {
-  std::sort(edges_.begin(), edges_.end(), [](const GraphEdge& a, const GraphEdge& b) {
-    return a.dst != b.dst ? a.dst < b.dst : a.src < b.src;
-  });
+  std::sort(edges_.begin(), edges_.end(),
+      [](const GraphEdge& a, const GraphEdge& b) { return a.dst != b.dst ? a.dst < b.dst : a.src < b.src; });
   offsets_.assign(nodes_.size() + 1, 0);
   for (const GraphEdge& e : edges_) ++offsets_[static_cast<std::size_t>(e.dst) + 1];
   for (std::size_t i = 0; i < nodes_.size(); ++i) offsets_[i + 1] += offsets_[i];
@@ -63,14 +62,14 @@ const GraphEdge* SceneGraph::find_edge(std::size_t src, std::size_t dst) const {
   if (dst >= nodes_.size()) return nullptr;
   const auto in = in_edges(dst);
   const auto it = std::lower_bound(in.begin(), in.end(), static_cast<std::int32_t>(src),
-                                   [](const GraphEdge& e, std::int32_t s) { return e.src < s; });
+      [](const GraphEdge& e, std::int32_t s) { return e.src < s; });
   return (it != in.end() && it->src == static_cast<std::int32_t>(src)) ? &*it : nullptr;
 }
 
 const GraphEdge& SceneGraph::get_edge(std::size_t src, std::size_t dst) const {
   if (const GraphEdge* e = find_edge(src, dst)) return *e;
   throw Error(ErrorCode::invalid, "", "edge",
-              "no edge " + std::to_string(src) + " -> " + std::to_string(dst) + " in the graph");
+      "no edge " + std::to_string(src) + " -> " + std::to_string(dst) + " in the graph");
 }
 
 ReasonCounts SceneGraph::reason_counts() const {

@@ -16,7 +16,7 @@ namespace {
 void check_sizes(std::span<const double> scores, std::span<const std::uint8_t> truth) {
   if (scores.size() != truth.size())
     throw Error(ErrorCode::invalid, "link metrics", "scores",
-                std::to_string(scores.size()) + " scores for " + std::to_string(truth.size()) + " ground-truth entries");
+        std::to_string(scores.size()) + " scores for " + std::to_string(truth.size()) + " ground-truth entries");
   for (const double s : scores)
     if (!std::isfinite(s)) throw Error(ErrorCode::invalid, "link metrics", "scores", "a score is not finite");
 }
@@ -60,8 +60,8 @@ std::optional<double> top_k_hit(std::span<const double> scores, std::span<const 
   if (k >= n) return 1.0;
 
   std::vector<double> sorted(scores.begin(), scores.end());
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k - 1), sorted.end(),
-                   std::greater<double>());
+  std::nth_element(
+      sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(k - 1), sorted.end(), std::greater<double>());
   const double kth = sorted[k - 1];
   std::size_t above = 0, tied = 0, tied_pos = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -80,8 +80,7 @@ std::optional<double> top_k_hit(std::span<const double> scores, std::span<const 
   if (tied_pos == 0) return 0.0;
   if (tied_neg < places) return 1.0;
   double miss = 1.0;
-  for (std::size_t j = 0; j < places; ++j)
-    miss *= static_cast<double>(tied_neg - j) / static_cast<double>(tied - j);
+  for (std::size_t j = 0; j < places; ++j) miss *= static_cast<double>(tied_neg - j) / static_cast<double>(tied - j);
   return 1.0 - miss;
 }
 
@@ -175,7 +174,7 @@ void LinkSummary::merge(const LinkSummary& o) noexcept {
   nodes += o.nodes;
   calibration.merge(o.calibration);
   for (auto [a, b] : {std::pair{&recall, &o.recall}, std::pair{&precision, &o.precision}, std::pair{&f1, &o.f1},
-                      std::pair{&auroc, &o.auroc}, std::pair{&top1, &o.top1}, std::pair{&top3, &o.top3}}) {
+           std::pair{&auroc, &o.auroc}, std::pair{&top1, &o.top1}, std::pair{&top3, &o.top3}}) {
     a->sum += b->sum;
     a->count += b->count;
   }
@@ -201,12 +200,8 @@ nlohmann::ordered_json LinkSummary::to_json() const {
   j["brier"] = num(calibration.brier());
   j["ece"] = num(calibration.ece());
   j["counts"] = {{"graphs_without_positives", graphs_without_positives},
-                 {"graphs_without_predictions", graphs_without_predictions},
-                 {"auroc_graphs", auroc.count},
-                 {"nodes", nodes},
-                 {"positives", positives},
-                 {"predicted", predicted},
-                 {"true_positives", true_positives}};
+      {"graphs_without_predictions", graphs_without_predictions}, {"auroc_graphs", auroc.count}, {"nodes", nodes},
+      {"positives", positives}, {"predicted", predicted}, {"true_positives", true_positives}};
   return j;
 }
 

@@ -21,15 +21,30 @@ const char* to_string(Relation r) noexcept {
 }
 
 bool parse_role(std::string_view s, Role& out) noexcept {
-  if (s == "stationary") { out = Role::stationary; return true; }
-  if (s == "movable") { out = Role::movable; return true; }
+  if (s == "stationary") {
+    out = Role::stationary;
+    return true;
+  }
+  if (s == "movable") {
+    out = Role::movable;
+    return true;
+  }
   return false;
 }
 
 bool parse_relation(std::string_view s, Relation& out) noexcept {
-  if (s == "none") { out = Relation::none; return true; }
-  if (s == "on") { out = Relation::on; return true; }
-  if (s == "in") { out = Relation::in; return true; }
+  if (s == "none") {
+    out = Relation::none;
+    return true;
+  }
+  if (s == "on") {
+    out = Relation::on;
+    return true;
+  }
+  if (s == "in") {
+    out = Relation::in;
+    return true;
+  }
   return false;
 }
 
@@ -40,12 +55,12 @@ void Scene::reindex() {
   for (std::size_t i = 0; i < objects.size(); ++i) {
     if (!object_index_.emplace(objects[i].id, i).second)
       throw Error(ErrorCode::invalid, "", "objects[" + std::to_string(i) + "].id",
-                  "duplicate object id '" + objects[i].id + "'; ids must be unique within a scene");
+          "duplicate object id '" + objects[i].id + "'; ids must be unique within a scene");
   }
   for (std::size_t i = 0; i < rooms.size(); ++i) {
     if (!room_index_.emplace(rooms[i].id, i).second)
       throw Error(ErrorCode::invalid, "", "rooms[" + std::to_string(i) + "].id",
-                  "duplicate room id '" + rooms[i].id + "'; ids must be unique within a scene");
+          "duplicate room id '" + rooms[i].id + "'; ids must be unique within a scene");
   }
 }
 
@@ -89,7 +104,10 @@ const Room* Scene::room_at(const Vec2& p) const {
   for (const Room& r : rooms) {
     if (!polygon_contains(r.polygon, p, 1e-6)) continue;
     const double a = std::abs(polygon_area(r.polygon));
-    if (a < best_area) { best = &r; best_area = a; }
+    if (a < best_area) {
+      best = &r;
+      best_area = a;
+    }
   }
   return best;
 }
@@ -121,7 +139,7 @@ void validate(const Scene& s, const std::string& file) {
     // A room of no area contains no point: nothing could be placed in it or searched there.
     if (r.polygon.size() >= 3 && !(std::abs(polygon_area(r.polygon)) > 1e-9))
       throw Error(ErrorCode::invalid, file, f + ".polygon",
-                  "encloses no area (its vertices are collinear or repeated); room '" + r.id + "'");
+          "encloses no area (its vertices are collinear or repeated); room '" + r.id + "'");
   }
   std::unordered_map<std::string, std::size_t> ids;
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
@@ -140,20 +158,23 @@ void validate(const Scene& s, const std::string& file) {
     // The box first: a scene file's position defaults to the box centre, so naming position would
     // point the user at a field they never wrote.
     const auto beyond = [&](const Vec3& v) { return (v.cwiseAbs().array() > kMaxCoord).any(); };
-    const char* far = beyond(o.box.center) ? ".box.center" : beyond(o.box.size) ? ".box.size"
-                      : beyond(o.position) ? ".position" : nullptr;
+    const char* far = beyond(o.box.center) ? ".box.center"
+                      : beyond(o.box.size) ? ".box.size"
+                      : beyond(o.position) ? ".position"
+                                           : nullptr;
     if (far) throw Error(ErrorCode::invalid, file, at(i) + far, "coordinate beyond 1e5 m; the format is in metres");
     if (o.yaw && !std::isfinite(*o.yaw)) throw Error(ErrorCode::invalid, file, at(i) + ".yaw", "yaw is not finite");
     if (o.parent.empty() != (o.relation == Relation::none))
       throw Error(ErrorCode::invalid, file, at(i) + ".relation",
-                  "relation must be 'on' or 'in' when a parent is given, and absent otherwise");
+          "relation must be 'on' or 'in' when a parent is given, and absent otherwise");
     if (!o.room.empty() && !room_ids.count(o.room))
       throw Error(ErrorCode::invalid, file, at(i) + ".room", "room '" + o.room + "' does not exist");
   }
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const Object& o = s.objects[i];
     if (o.parent.empty()) continue;
-    if (o.parent == o.id) throw Error(ErrorCode::invalid, file, at(i) + ".parent", "an object cannot be its own parent");
+    if (o.parent == o.id)
+      throw Error(ErrorCode::invalid, file, at(i) + ".parent", "an object cannot be its own parent");
     if (!ids.count(o.parent))
       throw Error(ErrorCode::invalid, file, at(i) + ".parent", "parent '" + o.parent + "' does not exist");
   }
@@ -170,7 +191,7 @@ void validate(const Scene& s, const std::string& file) {
       cur = ids.at(o.parent);
       if (state[cur] == 1)
         throw Error(ErrorCode::invalid, file, at(cur) + ".parent",
-                    "parent cycle through '" + s.objects[cur].id + "'; a receptacle chain must end");
+            "parent cycle through '" + s.objects[cur].id + "'; a receptacle chain must end");
     }
     for (std::size_t k : path) state[k] = 2;
   }

@@ -33,18 +33,20 @@ Relation fit_of(const Box& o, const Box& s, const SupportOptions& opts) {
   const bool centre_inside = s.contains(o.center, 1e-3);
   if (!opts.scan_noise) {
     if (centre_inside) return Relation::in;
-    if (std::abs(bottom - s_top) <= opts.on_tolerance && footprint_inside(o, s, opts.footprint_margin)) return Relation::on;
+    if (std::abs(bottom - s_top) <= opts.on_tolerance && footprint_inside(o, s, opts.footprint_margin))
+      return Relation::on;
     return Relation::none;
   }
   const bool centre_high = o.center.z() >= s_top - opts.centre_margin * o.size.z();
   // With its centre in S's top band, O rises out of S: it stands on it; deeper, it is inside.
   if (centre_inside) return centre_high ? Relation::on : Relation::in;
-  if (std::abs(bottom - s_top) <= opts.on_tolerance && footprint_inside(o, s, opts.footprint_margin)) return Relation::on;
+  if (std::abs(bottom - s_top) <= opts.on_tolerance && footprint_inside(o, s, opts.footprint_margin))
+    return Relation::on;
   if (bottom > s_top + opts.on_tolerance || !centre_high) return Relation::none;
   const double area = footprint_area(o);
   const bool over = area > 0.0 ? footprint_overlap(o, s) >= opts.min_footprint_overlap * area
                                : ((o.center.head<2>() - s.center.head<2>()).cwiseAbs().array() <=
-                                  0.5 * s.size.head<2>().array() + opts.footprint_margin)
+                                     0.5 * s.size.head<2>().array() + opts.footprint_margin)
                                      .all();
   return over ? Relation::on : Relation::none;
 }

@@ -20,9 +20,7 @@ bool plural_s(std::string_view text, std::size_t i) noexcept {
   return text[i] == 's' && (i + 1 == text.size() || kind_of(static_cast<unsigned char>(text[i + 1])) != Kind::lower);
 }
 
-char lower(unsigned char c) noexcept {
-  return static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
-}
+char lower(unsigned char c) noexcept { return static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c); }
 
 }  // namespace
 

@@ -29,8 +29,7 @@ std::string case_name(const Scene& s, const Object& o) { return s.id + "/" + o.i
 
 /// All cases of one scene, scored by every method.
 std::vector<CaseResult> run_scene(const Scene& scene, const std::vector<std::size_t>& targets,
-                                  const std::vector<const ItemScorer*>& scorers, const LinkEvalOptions& opts,
-                                  const QueryFn& query) {
+    const std::vector<const ItemScorer*>& scorers, const LinkEvalOptions& opts, const QueryFn& query) {
   const SceneGraph graph = build_graph(scene, opts.edges, opts.limits);
   const std::string group = link_group(scene);
   std::vector<TargetQuery> queries;
@@ -53,19 +52,19 @@ std::vector<CaseResult> run_scene(const Scene& scene, const std::vector<std::siz
     const std::vector<std::vector<double>> scores = scorers[m]->score_many(scene, graph, queries);
     if (scores.size() != targets.size())
       throw Error(ErrorCode::invalid, scorers[m]->name(), scene.id,
-                  "returned " + std::to_string(scores.size()) + " score lists for " + std::to_string(targets.size()) +
-                      " targets");
+          "returned " + std::to_string(scores.size()) + " score lists for " + std::to_string(targets.size()) +
+              " targets");
     for (std::size_t c = 0; c < targets.size(); ++c) {
       const Object& target = scene.objects[targets[c]];
       const std::vector<double>& p = scores[c];
       if (p.size() != graph.num_nodes())
         throw Error(ErrorCode::invalid, scorers[m]->name(), case_name(scene, target),
-                    "returned " + std::to_string(p.size()) + " likelihoods for " + std::to_string(graph.num_nodes()) +
-                        " items");
+            "returned " + std::to_string(p.size()) + " likelihoods for " + std::to_string(graph.num_nodes()) +
+                " items");
       for (std::size_t i = 0; i < p.size(); ++i)
         if (!(p[i] >= 0.0 && p[i] <= 1.0))
           throw Error(ErrorCode::invalid, scorers[m]->name(), case_name(scene, target) + "[" + std::to_string(i) + "]",
-                      "likelihood " + std::to_string(p[i]) + " is not in [0, 1]");
+              "likelihood " + std::to_string(p[i]) + " is not in [0, 1]");
       for (std::size_t i = 0; i < gt.size(); ++i) gt[i] = truth[c].reasons[i] != kReasonNone ? 1 : 0;
       out[c].metrics[m] = link_metrics(p, gt, opts.threshold);
     }
@@ -99,15 +98,15 @@ std::string link_group(const Scene& scene) {
   return t.empty() ? "scene" : t;
 }
 
-const LinkGroupResult* LinkEvaluation::find(const std::string& method, const std::string& dataset,
-                                            const std::string& group) const {
+const LinkGroupResult* LinkEvaluation::find(
+    const std::string& method, const std::string& dataset, const std::string& group) const {
   for (const LinkGroupResult& r : results)
     if (r.method == method && r.dataset == dataset && r.group == group) return &r;
   return nullptr;
 }
 
 LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const std::vector<const ItemScorer*>& scorers,
-                              const LinkEvalOptions& opts) {
+    const LinkEvalOptions& opts) {
   if (scorers.empty()) throw Error(ErrorCode::usage, "", "methods", "no method to evaluate");
   LinkEvaluation ev;
   ev.edges = opts.edges;
@@ -142,11 +141,11 @@ LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const st
           throw Error(ErrorCode::invalid, ds.name, field + ".scene", "no scene " + std::to_string(lc.scene));
         const Scene& s = ds.scenes[lc.scene];
         if (lc.target >= s.objects.size())
-          throw Error(ErrorCode::invalid, ds.name, field + ".target", "scene " + s.id + " has no object " +
-                                                                          std::to_string(lc.target));
+          throw Error(ErrorCode::invalid, ds.name, field + ".target",
+              "scene " + s.id + " has no object " + std::to_string(lc.target));
         if (s.objects[lc.target].role != Role::movable)
           throw Error(ErrorCode::invalid, ds.name, field + ".target",
-                      "object " + s.objects[lc.target].id + " of " + s.id + " is not movable");
+              "object " + s.objects[lc.target].id + " of " + s.id + " is not movable");
         order.emplace_back(lc.scene, targets[lc.scene].size());
         targets[lc.scene].push_back(lc.target);
       }
@@ -199,8 +198,7 @@ LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const st
       }
     }
     auto emit = [&](const std::string& group, const std::vector<LinkSummary>& sums) {
-      for (std::size_t m = 0; m < scorers.size(); ++m)
-        ev.results.push_back({ev.methods[m], ds.name, group, sums[m]});
+      for (std::size_t m = 0; m < scorers.size(); ++m) ev.results.push_back({ev.methods[m], ds.name, group, sums[m]});
     };
     for (const auto& [name, sums] : groups) emit(name, sums);
     if (groups.size() != 1) emit("all", all);
@@ -213,8 +211,8 @@ nlohmann::ordered_json LinkEvaluation::to_json() const {
   doc["format"] = "csg-eval-links";
   doc["version"] = 1;
   doc["threshold"] = threshold;
-  doc["edge_rule"] = {{"d_thre", edges.d_thre}, {"metric", to_string(edges.metric)},
-                      {"nearest_fallback", edges.nearest_fallback}};
+  doc["edge_rule"] = {
+      {"d_thre", edges.d_thre}, {"metric", to_string(edges.metric)}, {"nearest_fallback", edges.nearest_fallback}};
   doc["methods"] = methods;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const LinkGroupResult& r : results) {
@@ -254,7 +252,8 @@ void check_disjoint(const std::vector<Scene>& train, const std::vector<LinkDatas
     for (const Scene& t : ds.scenes)
       for (const Scene& s : train)
         if (s.id == t.id && s.source == t.source)
-          throw Error(ErrorCode::usage, s.id, field, "scene is in both the training set and test set '" + ds.name + "'");
+          throw Error(
+              ErrorCode::usage, s.id, field, "scene is in both the training set and test set '" + ds.name + "'");
 }
 
 TimedScorer::TimedScorer(std::unique_ptr<ItemScorer> inner) : inner_(std::move(inner)) {
@@ -268,8 +267,8 @@ std::vector<double> TimedScorer::score(const Scene& scene, const SceneGraph& gra
   return r;
 }
 
-std::vector<std::vector<double>> TimedScorer::score_many(const Scene& scene, const SceneGraph& graph,
-                                                         const std::vector<TargetQuery>& targets) const {
+std::vector<std::vector<double>> TimedScorer::score_many(
+    const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const {
   const auto t0 = std::chrono::steady_clock::now();
   auto r = inner_->score_many(scene, graph, targets);
   add(t0, targets.size());
@@ -285,7 +284,7 @@ void TimedScorer::add(std::chrono::steady_clock::time_point t0, std::size_t n) c
 std::string TimedScorer::report() const {
   char line[200];
   std::snprintf(line, sizeof line, "%s: %zu graphs scored in %.3f s (%.1f us per graph, summed over threads)",
-                name().c_str(), graphs(), seconds(), graphs() ? 1e6 * seconds() / static_cast<double>(graphs()) : 0.0);
+      name().c_str(), graphs(), seconds(), graphs() ? 1e6 * seconds() / static_cast<double>(graphs()) : 0.0);
   return line;
 }
 

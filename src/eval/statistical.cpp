@@ -13,8 +13,8 @@ StatisticalScorer::StatisticalScorer(model::CooccurrenceTable table, model::Unse
 StatisticalScorer::StatisticalScorer(model::ReceptaclePrior prior, std::string name)
     : receptacles_(true), prior_(std::move(prior)), name_(std::move(name)) {}
 
-std::unique_ptr<StatisticalScorer> StatisticalScorer::load(const std::string& path, model::Unseen unseen,
-                                                          const Limits& limits) {
+std::unique_ptr<StatisticalScorer> StatisticalScorer::load(
+    const std::string& path, model::Unseen unseen, const Limits& limits) {
   const std::string text = io::read_file(path, limits);
   const io::json doc = io::parse_json(text, path);
   if (doc.is_object() && doc.contains("format"))
@@ -35,8 +35,8 @@ std::string StatisticalScorer::resolve_target(const TargetQuery& target) const {
   return normalize_name(target.category);
 }
 
-std::vector<double> StatisticalScorer::score(const Scene& /*scene*/, const SceneGraph& graph,
-                                             const TargetQuery& target) const {
+std::vector<double> StatisticalScorer::score(
+    const Scene& /*scene*/, const SceneGraph& graph, const TargetQuery& target) const {
   const std::string cat = resolve_target(target);
   std::vector<double> p;
   p.reserve(graph.num_nodes());

@@ -95,7 +95,8 @@ void scannet_labels(const std::string& path, std::size_t top, const Limits& limi
       c = std::stoll(f[count], &used);
       if (used != f[count].size()) throw std::invalid_argument("trailing");
     } catch (const std::exception&) {
-      throw Error(ErrorCode::parse, path, field + ".count", "expected an integer, got '" + f[count].substr(0, 40) + "'");
+      throw Error(
+          ErrorCode::parse, path, field + ".count", "expected an integer, got '" + f[count].substr(0, 40) + "'");
     }
     rows.push_back({c, n, f[raw]});
   }
@@ -115,7 +116,8 @@ void label_space(const std::string& path, const Limits& limits, Collector& out) 
     const std::size_t e = v.find_first_of("},#");
     if (e != std::string::npos) v.resize(e);
     v.erase(0, v.find_first_not_of(" \t\"'"));
-    while (!v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '"' || v.back() == '\'' || v.back() == '\r'))
+    while (
+        !v.empty() && (v.back() == ' ' || v.back() == '\t' || v.back() == '"' || v.back() == '\'' || v.back() == '\r'))
       v.pop_back();
     if (v.empty()) throw Error(ErrorCode::parse, path, "line " + std::to_string(n) + ".name", "empty label name");
     if (v != "unknown") out.add(v);
@@ -162,7 +164,8 @@ std::vector<std::string> dataset_names(const std::string& path, std::size_t scan
       if (e.is_regular_file() && (ends_with(p, ".jsonl") || ends_with(p, ".jsonl.gz"))) files.push_back(p);
     }
     if (ec) throw Error(ErrorCode::io, path, "", "cannot list the folder: " + ec.message());
-    if (files.empty()) throw Error(ErrorCode::usage, path, "--names", "no house lists (*.jsonl, *.jsonl.gz) in this folder");
+    if (files.empty())
+      throw Error(ErrorCode::usage, path, "--names", "no house lists (*.jsonl, *.jsonl.gz) in this folder");
     std::sort(files.begin(), files.end());
     for (const auto& f : files) house_list(f, limits, out);
   } else if (ends_with(path, ".jsonl") || ends_with(path, ".jsonl.gz")) {

@@ -13,20 +13,21 @@ ordered_json reason_list(std::uint8_t r) {
 }  // namespace
 
 ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const std::vector<TargetLinks>& targets,
-                           const EdgeRuleOptions& rule, const Limits& limits) {
+    const EdgeRuleOptions& rule, const Limits& limits) {
   // An ordered_json object of an edge (5-6 members, a reason array) takes about 700 bytes.
   constexpr double kBytesPerEdge = 700.0;
   const double need = kBytesPerEdge * static_cast<double>(graph.num_edges() / 2);
   if (need > static_cast<double>(limits.max_work_bytes))
     throw Error(ErrorCode::limit, scene.id, "edges",
-                "the graph's " + std::to_string(graph.num_edges() / 2) + " edges need about " +
-                    std::to_string(static_cast<long long>(need / (1 << 20))) + " MiB as JSON, more than max_work_bytes (" +
-                    std::to_string(limits.max_work_bytes >> 20) + " MiB); items this close together (" +
-                    std::to_string(graph.num_nodes()) + " stationary items) make every pair an edge");
+        "the graph's " + std::to_string(graph.num_edges() / 2) + " edges need about " +
+            std::to_string(static_cast<long long>(need / (1 << 20))) + " MiB as JSON, more than max_work_bytes (" +
+            std::to_string(limits.max_work_bytes >> 20) + " MiB); items this close together (" +
+            std::to_string(graph.num_nodes()) + " stationary items) make every pair an edge");
   ordered_json doc;
   doc["header"] = {{"format", kGraphFormat}, {"version", kGraphFormatVersion}};
   doc["scene"] = scene.id;
-  doc["edge_rule"] = {{"d_thre", rule.d_thre}, {"metric", to_string(rule.metric)}, {"nearest_fallback", rule.nearest_fallback}};
+  doc["edge_rule"] = {
+      {"d_thre", rule.d_thre}, {"metric", to_string(rule.metric)}, {"nearest_fallback", rule.nearest_fallback}};
   ordered_json nodes = ordered_json::array();
   for (const GraphNode& n : graph.nodes())
     nodes.push_back({{"id", n.id}, {"category", n.category}, {"center", to_json_array(n.center)}});
@@ -34,8 +35,8 @@ ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const st
   ordered_json edges = ordered_json::array();
   for (const GraphEdge& e : graph.edges()) {
     if (e.src > e.dst) continue;
-    ordered_json j = {{"src", e.src}, {"dst", e.dst}, {"reasons", reason_list(e.reasons)},
-                      {"distance", e.distance}, {"dz", e.dz}};
+    ordered_json j = {
+        {"src", e.src}, {"dst", e.dst}, {"reasons", reason_list(e.reasons)}, {"distance", e.distance}, {"dz", e.dz}};
     if (e.relation != EdgeRelation::none) j["relation"] = to_string(e.relation);
     edges.push_back(std::move(j));
   }

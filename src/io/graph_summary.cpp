@@ -23,9 +23,8 @@ GraphSummary GraphSummary::of(const Scene& s, const SceneGraph& g, const SceneIn
 
 GraphSummary& GraphSummary::operator+=(const GraphSummary& o) noexcept {
   for (std::size_t GraphSummary::*f : {&GraphSummary::scenes, &GraphSummary::rooms, &GraphSummary::stationary,
-                                       &GraphSummary::movable, &GraphSummary::edges, &GraphSummary::distance,
-                                       &GraphSummary::receptacle, &GraphSummary::nearest, &GraphSummary::unknown_imported,
-                                       &GraphSummary::unknown_skipped})
+           &GraphSummary::movable, &GraphSummary::edges, &GraphSummary::distance, &GraphSummary::receptacle,
+           &GraphSummary::nearest, &GraphSummary::unknown_imported, &GraphSummary::unknown_skipped})
     this->*f += o.*f;
   return *this;
 }
@@ -41,11 +40,12 @@ std::string GraphSummary::text() const {
 }
 
 ordered_json GraphSummary::to_json(const std::string& scene, const std::string& input, std::size_t line) const {
-  ordered_json j = {{"scene", scene},       {"input", input},        {"rooms", rooms},
-                    {"stationary", stationary}, {"movable", movable}, {"edges", edges},
-                    {"reasons", {{"distance", distance}, {"receptacle", receptacle}, {"nearest", nearest}}}};
+  ordered_json j = {{"scene", scene}, {"input", input}, {"rooms", rooms}, {"stationary", stationary},
+      {"movable", movable}, {"edges", edges},
+      {"reasons", {{"distance", distance}, {"receptacle", receptacle}, {"nearest", nearest}}}};
   if (line > 0) j["line"] = line;
-  if (unknown_imported + unknown_skipped > 0) j["unknown_assets"] = {{"imported", unknown_imported}, {"skipped", unknown_skipped}};
+  if (unknown_imported + unknown_skipped > 0)
+    j["unknown_assets"] = {{"imported", unknown_imported}, {"skipped", unknown_skipped}};
   return j;
 }
 

@@ -55,10 +55,14 @@ const char* to_string(IthorSplit s) noexcept {
 }
 
 bool parse_ithor_split(std::string_view s, IthorSplit& out) noexcept {
-  if (s == "train") out = IthorSplit::train;
-  else if (s == "val") out = IthorSplit::val;
-  else if (s == "test") out = IthorSplit::test;
-  else return false;
+  if (s == "train")
+    out = IthorSplit::train;
+  else if (s == "val")
+    out = IthorSplit::val;
+  else if (s == "test")
+    out = IthorSplit::test;
+  else
+    return false;
   return true;
 }
 
@@ -80,7 +84,8 @@ IthorRoomRange IthorRoomRange::parse(const std::string& s, const char* option) {
   int a = 0, b = 0;
   char dash = 0, extra = 0;
   if (std::sscanf(s.c_str(), "%d%c%d%c", &a, &dash, &b, &extra) != 3 || dash != '-' || a < 1 || b > 99 || a > b)
-    throw Error(ErrorCode::usage, "", option, "expected FIRST-LAST with 1 <= FIRST <= LAST <= 99, or 'all'; got '" + s + "'");
+    throw Error(
+        ErrorCode::usage, "", option, "expected FIRST-LAST with 1 <= FIRST <= LAST <= 99, or 'all'; got '" + s + "'");
   r.first = a;
   r.last = b;
   return r;
@@ -208,7 +213,7 @@ Scene import_ithor_json(const json& root, const std::string& file, const ThorImp
     const auto [it, fresh] = by_id.emplace(all[i].obj.id, i);
     if (!fresh)
       throw Error(ErrorCode::invalid, file, all[i].path + ".objectId",
-                  "duplicate objectId '" + all[i].obj.id + "' (first at " + all[it->second].path + ")");
+          "duplicate objectId '" + all[i].obj.id + "' (first at " + all[it->second].path + ")");
   }
 
   // Primary parent: the rule documented in ithor.hpp.
@@ -224,7 +229,7 @@ Scene import_ithor_json(const json& root, const std::string& file, const ThorImp
       const auto it = by_id.find(p.parents[k]);
       if (it == by_id.end())
         throw Error(ErrorCode::invalid, file, p.path + ".parentReceptacles[" + std::to_string(k) + "]",
-                    "parent '" + p.parents[k] + "' is not an object of this file");
+            "parent '" + p.parents[k] + "' is not an object of this file");
       const std::size_t j = it->second;
       if (j == i || all[j].structural) continue;
       // Something one can pick up cannot hold up furniture (FloorPlan8 lists a mug as a cabinet's parent).
@@ -258,8 +263,8 @@ Scene import_ithor_json(const json& root, const std::string& file, const ThorImp
         const std::size_t nxt = by_id.at(all[cur].obj.parent);
         if (state[nxt] == 1)
           throw Error(ErrorCode::invalid, file, all[cur].path + ".parentReceptacles",
-                      "parent cycle through '" + all[cur].obj.id + "' and '" + all[nxt].obj.id +
-                          "': each would hold the other up");
+              "parent cycle through '" + all[cur].obj.id + "' and '" + all[nxt].obj.id +
+                  "': each would hold the other up");
         cur = nxt;
       }
       for (std::size_t k : walk) state[k] = 2;
@@ -271,15 +276,18 @@ Scene import_ithor_json(const json& root, const std::string& file, const ThorImp
   scene.source = "ithor";
   Room room;
   room.id = "room";
-  room.type = opts.room_type.empty() ? ithor_room_type(std::string_view(scene.id)) : canonical_room_type(opts.room_type);
+  room.type =
+      opts.room_type.empty() ? ithor_room_type(std::string_view(scene.id)) : canonical_room_type(opts.room_type);
   if (room.type.empty()) room.type = "unknown";
   std::optional<Box> floor, everything;
   for (const Parsed& p : all) {
     everything = everything ? Box::merge(*everything, p.obj.box) : p.obj.box;
     if (p.obj.category == "Floor") floor = floor ? Box::merge(*floor, p.obj.box) : p.obj.box;
   }
-  if (floor) room.polygon = footprint_rectangle(*floor);
-  else if (everything) room.polygon = footprint_rectangle(*everything);
+  if (floor)
+    room.polygon = footprint_rectangle(*floor);
+  else if (everything)
+    room.polygon = footprint_rectangle(*everything);
   scene.rooms.push_back(std::move(room));
 
   scene.objects.reserve(all.size());

@@ -48,10 +48,10 @@ std::string read_gzip(const std::string& path, const Limits& limits) {
     if (out.size() > cap) {
       gzclose(f);
       throw Error(ErrorCode::limit, path, "",
-                  cap < limits.max_file_bytes
-                      ? "inflates to more than " + std::to_string(cap) + " bytes, " + std::to_string(limits.max_inflate_ratio) +
-                            " times its compressed size of " + std::to_string(packed) + " bytes (a gzip bomb?)"
-                      : "inflated size exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+          cap < limits.max_file_bytes
+              ? "inflates to more than " + std::to_string(cap) + " bytes, " + std::to_string(limits.max_inflate_ratio) +
+                    " times its compressed size of " + std::to_string(packed) + " bytes (a gzip bomb?)"
+              : "inflated size exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
     }
   }
   // gzread returns 0 both at a clean end and at a truncated stream; gzclose_r reports the latter.
@@ -70,14 +70,27 @@ bool valid_utf8(std::string_view s, std::size_t& bad_at) {
   for (std::size_t i = 0; i < n;) {
     const unsigned char c = p[i];
     std::size_t len = 0;
-    if (c < 0x80) len = 1;
-    else if ((c >> 5) == 0x6) len = 2;
-    else if ((c >> 4) == 0xE) len = 3;
-    else if ((c >> 3) == 0x1E) len = 4;
-    else { bad_at = i; return false; }
-    if (i + len > n) { bad_at = i; return false; }
+    if (c < 0x80)
+      len = 1;
+    else if ((c >> 5) == 0x6)
+      len = 2;
+    else if ((c >> 4) == 0xE)
+      len = 3;
+    else if ((c >> 3) == 0x1E)
+      len = 4;
+    else {
+      bad_at = i;
+      return false;
+    }
+    if (i + len > n) {
+      bad_at = i;
+      return false;
+    }
     for (std::size_t k = 1; k < len; ++k)
-      if ((p[i + k] >> 6) != 0x2) { bad_at = i; return false; }
+      if ((p[i + k] >> 6) != 0x2) {
+        bad_at = i;
+        return false;
+      }
     i += len;
   }
   return true;
@@ -94,8 +107,8 @@ std::string read_file(const std::string& path, const Limits& limits) {
   if (size < 0) throw Error(ErrorCode::io, path, "", "cannot determine file size (is it a directory?)");
   if (static_cast<unsigned long long>(size) > limits.max_file_bytes)
     throw Error(ErrorCode::limit, path, "",
-                "file size " + std::to_string(size) + " exceeds the limit of " + std::to_string(limits.max_file_bytes) +
-                    " bytes");
+        "file size " + std::to_string(size) + " exceeds the limit of " + std::to_string(limits.max_file_bytes) +
+            " bytes");
   in.seekg(0, std::ios::beg);
   std::string out(static_cast<std::size_t>(size), '\0');
   if (size > 0 && !in.read(out.data(), size)) throw Error(ErrorCode::io, path, "", "read failed");
@@ -111,8 +124,10 @@ std::size_t scan_json(std::string_view text, const std::string& file, std::size_
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
     if (c == '"') {
@@ -121,7 +136,7 @@ std::size_t scan_json(std::string_view text, const std::string& file, std::size_
       ++nodes;
       if (++depth > max_depth)
         throw Error(ErrorCode::limit, file, "",
-                    "JSON nested more than " + std::to_string(max_depth) + " levels deep (at byte " + std::to_string(i) + ")");
+            "JSON nested more than " + std::to_string(max_depth) + " levels deep (at byte " + std::to_string(i) + ")");
     } else if ((c == ']' || c == '}') && depth > 0) {
       --depth;
     } else if (c == ',' || c == ':') {
@@ -169,8 +184,8 @@ void check_json_depth(std::string_view text, const std::string& file, std::size_
 json parse_json(std::string_view text, const std::string& file, const Limits& limits) {
   if (text.size() > limits.max_file_bytes)
     throw Error(ErrorCode::limit, file, "",
-                "JSON text of " + std::to_string(text.size()) + " bytes exceeds the limit of " +
-                    std::to_string(limits.max_file_bytes) + " bytes");
+        "JSON text of " + std::to_string(text.size()) + " bytes exceeds the limit of " +
+            std::to_string(limits.max_file_bytes) + " bytes");
   // The tree costs about 48 bytes per value (nodes, vector slack, and the stack nlohmann's
   // destructor needs: allocating that inside a noexcept destructor is std::terminate, so the
   // tree must never be built where it cannot be freed).
@@ -182,14 +197,13 @@ json parse_json(std::string_view text, const std::string& file, const Limits& li
                                     : static_cast<double>(limits.max_work_bytes);
     if (need > budget)
       throw Error(ErrorCode::limit, file, "",
-                  "parsing this JSON (" + std::to_string(nodes) + " values) needs about " +
-                      std::to_string(static_cast<long long>(need / (1 << 20))) + " MiB, more than the " +
-                      std::to_string(static_cast<long long>(budget / (1 << 20))) +
-                      " MiB available (memory left to this process, max_work_bytes)");
+          "parsing this JSON (" + std::to_string(nodes) + " values) needs about " +
+              std::to_string(static_cast<long long>(need / (1 << 20))) + " MiB, more than the " +
+              std::to_string(static_cast<long long>(budget / (1 << 20))) +
+              " MiB available (memory left to this process, max_work_bytes)");
   }
   std::size_t bad = 0;
-  if (!valid_utf8(text, bad))
-    throw Error(ErrorCode::parse, file, "", "not valid UTF-8 at byte " + std::to_string(bad));
+  if (!valid_utf8(text, bad)) throw Error(ErrorCode::parse, file, "", "not valid UTF-8 at byte " + std::to_string(bad));
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
@@ -270,8 +284,8 @@ JsonField JsonField::at(std::size_t i) const {
 std::size_t JsonField::array_size(std::size_t max) const {
   if (!j_->is_array()) expected("an array");
   if (j_->size() > max)
-    fail(ErrorCode::limit, "array of " + std::to_string(j_->size()) + " elements exceeds the limit of " +
-                               std::to_string(max));
+    fail(ErrorCode::limit,
+        "array of " + std::to_string(j_->size()) + " elements exceeds the limit of " + std::to_string(max));
   return j_->size();
 }
 
@@ -287,7 +301,8 @@ long long JsonField::integer() const {
   if (j_->is_number_integer()) return j_->get<long long>();
   if (j_->is_number_unsigned()) {
     const auto u = j_->get<unsigned long long>();
-    if (u > static_cast<unsigned long long>(std::numeric_limits<long long>::max())) fail(ErrorCode::invalid, "integer too large");
+    if (u > static_cast<unsigned long long>(std::numeric_limits<long long>::max()))
+      fail(ErrorCode::invalid, "integer too large");
     return static_cast<long long>(u);
   }
   const double v = j_->get<double>();
@@ -305,7 +320,8 @@ std::string JsonField::string() const {
   const auto& s = j_->get_ref<const std::string&>();
   const std::size_t max = limits_ ? limits_->max_text_bytes : Limits{}.max_text_bytes;
   if (s.size() > max)
-    fail(ErrorCode::limit, "string of " + std::to_string(s.size()) + " bytes exceeds the limit of " + std::to_string(max));
+    fail(ErrorCode::limit,
+        "string of " + std::to_string(s.size()) + " bytes exceeds the limit of " + std::to_string(max));
   return s;
 }
 

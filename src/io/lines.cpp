@@ -29,14 +29,15 @@ void LineReader::fill() {
     int err = 0;
     const std::string msg = gzerror(f, &err);
     throw Error(err == Z_ERRNO ? ErrorCode::io : ErrorCode::parse, path_, "",
-                (err == Z_ERRNO ? "read failed: " : "corrupt gzip stream: ") + msg);
+        (err == Z_ERRNO ? "read failed: " : "corrupt gzip stream: ") + msg);
   }
   if (n == 0) {
     // gzread gives 0 both at a clean end and at a truncated stream; gzerror tells them apart.
     int err = 0;
     const char* msg = gzerror(f, &err);
     if (err != Z_OK && err != Z_STREAM_END)
-      throw Error(ErrorCode::parse, path_, "", std::string("truncated gzip stream") + (msg ? std::string(": ") + msg : ""));
+      throw Error(
+          ErrorCode::parse, path_, "", std::string("truncated gzip stream") + (msg ? std::string(": ") + msg : ""));
     eof_ = true;
     return;
   }
@@ -66,7 +67,7 @@ bool LineReader::next(std::string& line) {
     fill();
   }
   throw Error(ErrorCode::limit, path_ + ":" + std::to_string(line_ + 1), "",
-              "line longer than the limit of " + std::to_string(max_line_) + " bytes");
+      "line longer than the limit of " + std::to_string(max_line_) + " bytes");
 }
 
 bool is_json_lines_path(const std::string& path) { return path.ends_with(".jsonl") || path.ends_with(".jsonl.gz"); }

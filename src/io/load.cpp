@@ -33,7 +33,7 @@ const char* to_string(InputFormat f) noexcept {
 
 bool parse_input_format(std::string_view s, InputFormat& out) noexcept {
   for (InputFormat f : {InputFormat::automatic, InputFormat::csg_scene, InputFormat::ithor, InputFormat::procthor,
-                        InputFormat::rearrangement, InputFormat::scannet, InputFormat::spark_dsg})
+           InputFormat::rearrangement, InputFormat::scannet, InputFormat::spark_dsg})
     if (s == to_string(f)) {
       out = f;
       return true;
@@ -73,8 +73,8 @@ InputFormat detect_json(const json& j) {
 
 [[noreturn]] void unknown_format(const std::string& path) {
   throw Error(ErrorCode::unsupported, path, "",
-              "not a known scene format (csg-scene, AI2-THOR object metadata, ProcTHOR house or JSON Lines of them, "
-              "rearrangement episodes, ScanNet scan folder, Spark-DSG graph); give --format to force one");
+      "not a known scene format (csg-scene, AI2-THOR object metadata, ProcTHOR house or JSON Lines of them, "
+      "rearrangement episodes, ScanNet scan folder, Spark-DSG graph); give --format to force one");
 }
 
 /// `name` in `start` or a folder above it; with `procthor_sibling`, also in a `procthor/` folder
@@ -192,8 +192,8 @@ std::string own_id(const json& doc, InputFormat fmt) {
 
 }  // namespace
 
-Scene SceneLoader::load_document(const json& doc, InputFormat fmt, const std::string& path, const std::string& name,
-                                 SceneInfo& info) {
+Scene SceneLoader::load_document(
+    const json& doc, InputFormat fmt, const std::string& path, const std::string& name, SceneInfo& info) {
   ThorImportOptions thor;
   thor.limits = opts_.limits;
   thor.room_type = opts_.room_type;
@@ -213,9 +213,11 @@ Scene SceneLoader::load_document(const json& doc, InputFormat fmt, const std::st
       if (db_path.empty())
         db_path = find_upwards(fs::absolute(path).parent_path(), "asset-database.json", is_json_lines_path(path));
       if (db_path.empty())
-        throw Error(ErrorCode::usage, path, "", "a ProcTHOR house needs the asset database: give --asset-db <asset-database.json>");
+        throw Error(ErrorCode::usage, path, "",
+            "a ProcTHOR house needs the asset database: give --asset-db <asset-database.json>");
       auto it = cache_->asset_dbs.find(db_path);
-      if (it == cache_->asset_dbs.end()) it = cache_->asset_dbs.emplace(db_path, AssetDatabase::load(db_path, opts_.limits)).first;
+      if (it == cache_->asset_dbs.end())
+        it = cache_->asset_dbs.emplace(db_path, AssetDatabase::load(db_path, opts_.limits)).first;
       thor.scene_id = thor_scene_id_from_path(path);
       ProcthorImportStats stats;
       Scene s = import_procthor_json(doc, name, it->second, thor, &stats);
@@ -237,15 +239,16 @@ Scene SceneLoader::load_document(const json& doc, InputFormat fmt, const std::st
       return import_spark_dsg_json(doc, name, so);
     }
     case InputFormat::rearrangement:
-      throw Error(ErrorCode::usage, name, "", "rearrangement episodes are one JSON document, not a line of a JSON Lines file");
-    case InputFormat::scannet:
-      throw Error(ErrorCode::usage, name, "", "a ScanNet input is a scan folder, not a file");
+      throw Error(
+          ErrorCode::usage, name, "", "rearrangement episodes are one JSON document, not a line of a JSON Lines file");
+    case InputFormat::scannet: throw Error(ErrorCode::usage, name, "", "a ScanNet input is a scan folder, not a file");
     case InputFormat::automatic: break;
   }
   unknown_format(name);
 }
 
-void SceneLoader::for_each_episode(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene) {
+void SceneLoader::for_each_episode(
+    const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene) {
   std::error_code ec;
   std::string rooms = opts_.ithor_rooms;
   if (rooms.empty()) {
@@ -254,7 +257,7 @@ void SceneLoader::for_each_episode(const std::string& path, const std::function<
   }
   if (rooms.empty())
     throw Error(ErrorCode::usage, path, "",
-                "rearrangement episodes need their base iTHOR rooms: give --ithor-rooms <folder of FloorPlan*_physics.json>");
+        "rearrangement episodes need their base iTHOR rooms: give --ithor-rooms <folder of FloorPlan*_physics.json>");
   std::vector<Scene> out;
   ThorImportOptions thor;
   thor.limits = opts_.limits;
@@ -284,14 +287,15 @@ std::vector<Scene> SceneLoader::load(const std::string& path) {
 }
 
 void SceneLoader::for_each(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene,
-                           const std::function<void(const Error&)>& on_line_error) {
+    const std::function<void(const Error&)>& on_line_error) {
   std::error_code ec;
   InputFormat fmt = opts_.format;
   if (fs::is_directory(path, ec)) {
     if (fmt == InputFormat::automatic && is_scan_folder(path)) fmt = InputFormat::scannet;
     if (fmt != InputFormat::scannet) unknown_format(path);
     if (opts_.scannet_labels.empty())
-      throw Error(ErrorCode::usage, path, "", "a ScanNet scan needs the label map: give --scannet-labels <scannetv2-labels.combined.tsv>");
+      throw Error(ErrorCode::usage, path, "",
+          "a ScanNet scan needs the label map: give --scannet-labels <scannetv2-labels.combined.tsv>");
     ScanNetOptions so;
     so.limits = opts_.limits;
     so.keep_structure = opts_.keep_structural;
@@ -343,6 +347,8 @@ void SceneLoader::for_each(const std::string& path, const std::function<void(Sce
   on_scene(load_document(doc, fmt, path, path, info), info);
 }
 
-std::vector<Scene> load_scenes(const std::string& path, const LoadOptions& opts) { return SceneLoader(opts).load(path); }
+std::vector<Scene> load_scenes(const std::string& path, const LoadOptions& opts) {
+  return SceneLoader(opts).load(path);
+}
 
 }  // namespace csg::io

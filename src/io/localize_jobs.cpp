@@ -8,7 +8,7 @@
 namespace csg::io {
 
 std::vector<LocalizeJob> read_localize_jobs(const std::string& path, const std::vector<std::string>& default_targets,
-                                            const std::optional<Vec2>& default_robot) {
+    const std::optional<Vec2>& default_robot) {
   std::istringstream in(read_file(path));
   std::vector<LocalizeJob> jobs;
   std::string line;
@@ -23,7 +23,8 @@ std::vector<LocalizeJob> read_localize_jobs(const std::string& path, const std::
     job.scene = j["scene"].get<std::string>();
     if (!job.scene.starts_with('/')) job.scene = dir + "/" + job.scene;
     if (j.contains("targets")) {
-      if (!j["targets"].is_array()) throw Error(ErrorCode::parse, path, field + ".targets", "expected an array of strings");
+      if (!j["targets"].is_array())
+        throw Error(ErrorCode::parse, path, field + ".targets", "expected an array of strings");
       for (std::size_t k = 0; k < j["targets"].size(); ++k) {
         if (!j["targets"][k].is_string())
           throw Error(ErrorCode::parse, path, field + ".targets[" + std::to_string(k) + "]", "expected a string");

@@ -97,7 +97,8 @@ Header parse_header(std::string_view bytes, const std::string& file, const Limit
   for (;;) {
     const std::size_t nl = pos > kMaxHeaderBytes ? std::string_view::npos : bytes.find('\n', pos);
     if (nl == std::string_view::npos)
-      fail(ErrorCode::parse, file, "header", "missing 'end_header' (the header is truncated or this is not a PLY file)");
+      fail(
+          ErrorCode::parse, file, "header", "missing 'end_header' (the header is truncated or this is not a PLY file)");
     std::string_view line = bytes.substr(pos, nl - pos);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     pos = nl + 1;
@@ -109,15 +110,18 @@ Header parse_header(std::string_view bytes, const std::string& file, const Limit
     if (key == "end_header") break;
     if (key == "format") {
       if (tok.size() != 3) fail(ErrorCode::parse, file, "header.format", "expected 'format <type> 1.0'");
-      if (tok[1] == "ascii") h.format = Format::ascii;
-      else if (tok[1] == "binary_little_endian") h.format = Format::binary_le;
-      else if (tok[1] == "binary_big_endian") h.format = Format::binary_be;
+      if (tok[1] == "ascii")
+        h.format = Format::ascii;
+      else if (tok[1] == "binary_little_endian")
+        h.format = Format::binary_le;
+      else if (tok[1] == "binary_big_endian")
+        h.format = Format::binary_be;
       else
         fail(ErrorCode::parse, file, "header.format",
-             "unknown format '" + std::string(tok[1]) + "' (expected ascii, binary_little_endian or binary_big_endian)");
+            "unknown format '" + std::string(tok[1]) + "' (expected ascii, binary_little_endian or binary_big_endian)");
       if (tok[2] != "1.0" && tok[2] != "1")
         fail(ErrorCode::unsupported, file, "header.format",
-             "PLY version '" + std::string(tok[2]) + "' is not supported (only 1.0)");
+            "PLY version '" + std::string(tok[2]) + "' is not supported (only 1.0)");
       have_format = true;
     } else if (key == "element") {
       if (tok.size() != 3)
@@ -134,8 +138,8 @@ Header parse_header(std::string_view bytes, const std::string& file, const Limit
       const std::size_t max = e.name == "vertex" ? limits.max_ply_vertices : limits.max_ply_faces;
       if (e.count > max)
         fail(ErrorCode::limit, file, field,
-             "the header declares " + std::to_string(e.count) + " '" + e.name + "' elements, more than the limit of " +
-                 std::to_string(max));
+            "the header declares " + std::to_string(e.count) + " '" + e.name + "' elements, more than the limit of " +
+                std::to_string(max));
       h.elements.push_back(std::move(e));
     } else if (key == "property") {
       if (h.elements.empty())
@@ -144,14 +148,16 @@ Header parse_header(std::string_view bytes, const std::string& file, const Limit
       const std::string field = "header.element " + e.name + ".property";
       Property p;
       if (tok.size() >= 2 && tok[1] == "list") {
-        if (tok.size() != 5) fail(ErrorCode::parse, file, field, "expected 'property list <count type> <item type> <name>'");
+        if (tok.size() != 5)
+          fail(ErrorCode::parse, file, field, "expected 'property list <count type> <item type> <name>'");
         p.name = std::string(tok[4]);
         const auto ct = parse_scalar(tok[2]);
         const auto it = parse_scalar(tok[3]);
         if (!ct || !is_integral(*ct))
           fail(ErrorCode::parse, file, field + " " + p.name,
-               "list count type '" + std::string(tok[2]) + "' is not an integer type");
-        if (!it) fail(ErrorCode::parse, file, field + " " + p.name, "unknown property type '" + std::string(tok[3]) + "'");
+              "list count type '" + std::string(tok[2]) + "' is not an integer type");
+        if (!it)
+          fail(ErrorCode::parse, file, field + " " + p.name, "unknown property type '" + std::string(tok[3]) + "'");
         p.is_list = true;
         p.count_type = *ct;
         p.type = *it;
@@ -159,13 +165,14 @@ Header parse_header(std::string_view bytes, const std::string& file, const Limit
         if (tok.size() != 3) fail(ErrorCode::parse, file, field, "expected 'property <type> <name>'");
         p.name = std::string(tok[2]);
         const auto t = parse_scalar(tok[1]);
-        if (!t) fail(ErrorCode::parse, file, field + " " + p.name, "unknown property type '" + std::string(tok[1]) + "'");
+        if (!t)
+          fail(ErrorCode::parse, file, field + " " + p.name, "unknown property type '" + std::string(tok[1]) + "'");
         p.type = *t;
       }
       e.props.push_back(std::move(p));
     } else {
       fail(ErrorCode::parse, file, "header.line " + std::to_string(line_no),
-           "unknown header keyword '" + std::string(key) + "'");
+          "unknown header keyword '" + std::string(key) + "'");
     }
   }
   if (!have_format) fail(ErrorCode::parse, file, "header.format", "the header has no 'format' line");
@@ -192,14 +199,52 @@ class Reader {
     if (file_le != (std::endian::native == std::endian::little))
       for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
     switch (s) {
-      case Scalar::i8: { std::int8_t v; std::memcpy(&v, b.data(), 1); out = v; break; }
-      case Scalar::u8: { std::uint8_t v; std::memcpy(&v, b.data(), 1); out = v; break; }
-      case Scalar::i16: { std::int16_t v; std::memcpy(&v, b.data(), 2); out = v; break; }
-      case Scalar::u16: { std::uint16_t v; std::memcpy(&v, b.data(), 2); out = v; break; }
-      case Scalar::i32: { std::int32_t v; std::memcpy(&v, b.data(), 4); out = v; break; }
-      case Scalar::u32: { std::uint32_t v; std::memcpy(&v, b.data(), 4); out = v; break; }
-      case Scalar::f32: { float v; std::memcpy(&v, b.data(), 4); out = static_cast<double>(v); break; }
-      case Scalar::f64: { std::memcpy(&out, b.data(), 8); break; }
+      case Scalar::i8: {
+        std::int8_t v;
+        std::memcpy(&v, b.data(), 1);
+        out = v;
+        break;
+      }
+      case Scalar::u8: {
+        std::uint8_t v;
+        std::memcpy(&v, b.data(), 1);
+        out = v;
+        break;
+      }
+      case Scalar::i16: {
+        std::int16_t v;
+        std::memcpy(&v, b.data(), 2);
+        out = v;
+        break;
+      }
+      case Scalar::u16: {
+        std::uint16_t v;
+        std::memcpy(&v, b.data(), 2);
+        out = v;
+        break;
+      }
+      case Scalar::i32: {
+        std::int32_t v;
+        std::memcpy(&v, b.data(), 4);
+        out = v;
+        break;
+      }
+      case Scalar::u32: {
+        std::uint32_t v;
+        std::memcpy(&v, b.data(), 4);
+        out = v;
+        break;
+      }
+      case Scalar::f32: {
+        float v;
+        std::memcpy(&v, b.data(), 4);
+        out = static_cast<double>(v);
+        break;
+      }
+      case Scalar::f64: {
+        std::memcpy(&out, b.data(), 8);
+        break;
+      }
     }
     return true;
   }
@@ -239,8 +284,8 @@ class Reader {
 PlyMesh read_ply_buffer(std::string_view bytes, const std::string& file, const Limits& limits) {
   if (bytes.size() > limits.max_file_bytes)
     fail(ErrorCode::limit, file, "",
-         "PLY data of " + std::to_string(bytes.size()) + " bytes exceeds the limit of " +
-             std::to_string(limits.max_file_bytes));
+        "PLY data of " + std::to_string(bytes.size()) + " bytes exceeds the limit of " +
+            std::to_string(limits.max_file_bytes));
   const Header h = parse_header(bytes, file, limits);
 
   const Element* vertex = nullptr;
@@ -251,8 +296,8 @@ PlyMesh read_ply_buffer(std::string_view bytes, const std::string& file, const L
   std::array<std::size_t, 3> xyz{};
   for (std::size_t a = 0; a < 3; ++a) {
     const std::string field = std::string("header.element vertex.property ") + kAxis[a];
-    const auto it = std::find_if(vertex->props.begin(), vertex->props.end(),
-                                 [&](const Property& p) { return p.name == kAxis[a]; });
+    const auto it =
+        std::find_if(vertex->props.begin(), vertex->props.end(), [&](const Property& p) { return p.name == kAxis[a]; });
     if (it == vertex->props.end())
       fail(ErrorCode::parse, file, field, std::string("the vertex element has no '") + kAxis[a] + "' property");
     if (it->is_list) fail(ErrorCode::parse, file, field, "a vertex coordinate must be a scalar property, not a list");
@@ -275,9 +320,9 @@ PlyMesh read_ply_buffer(std::string_view bytes, const std::string& file, const L
     }
     if (e.count > avail / min_bytes)
       fail(ErrorCode::parse, file, e.name,
-           "truncated: the header declares " + std::to_string(e.count) + " '" + e.name + "' elements (at least " +
-               std::to_string(min_bytes) + " bytes each) but only " + std::to_string(r.remaining()) +
-               " bytes of data remain");
+          "truncated: the header declares " + std::to_string(e.count) + " '" + e.name + "' elements (at least " +
+              std::to_string(min_bytes) + " bytes each) but only " + std::to_string(r.remaining()) +
+              " bytes of data remain");
     const bool is_vertex = &e == vertex;
     const bool is_face = e.name == "face";
     const std::size_t nv = mesh.vertices.size();
@@ -288,10 +333,11 @@ PlyMesh read_ply_buffer(std::string_view bytes, const std::string& file, const L
         const Property& p = e.props[k];
         const auto field = [&] { return e.name + "[" + std::to_string(i) + "]." + p.name; };
         const auto fail_read = [&](const char* what) {
-          if (r.bad_token()) fail(ErrorCode::parse, file, field(), "'" + std::string(r.last_token()) + "' is not a number");
+          if (r.bad_token())
+            fail(ErrorCode::parse, file, field(), "'" + std::string(r.last_token()) + "' is not a number");
           fail(ErrorCode::parse, file, field(),
-               std::string("truncated: the data ends inside ") + what + " (the header declares " +
-                   std::to_string(e.count) + " '" + e.name + "' elements)");
+              std::string("truncated: the data ends inside ") + what + " (the header declares " +
+                  std::to_string(e.count) + " '" + e.name + "' elements)");
         };
         double v = 0.0;
         if (!p.is_list) {
@@ -311,14 +357,14 @@ PlyMesh read_ply_buffer(std::string_view bytes, const std::string& file, const L
           if (!r.value(p.type, v)) fail_read("this list");
           if (check_index && (v < 0 || v >= static_cast<double>(nv) || v != std::floor(v)))
             fail(ErrorCode::invalid, file, field() + "[" + std::to_string(q) + "]",
-                 "vertex index " + std::to_string(v) + " is outside [0, " + std::to_string(nv) + ")");
+                "vertex index " + std::to_string(v) + " is outside [0, " + std::to_string(nv) + ")");
         }
       }
       if (is_vertex) {
         for (std::size_t a = 0; a < 3; ++a)
           if (!std::isfinite(pos[a]) || std::abs(pos[a]) > static_cast<double>(std::numeric_limits<float>::max()))
             fail(ErrorCode::invalid, file, "vertex[" + std::to_string(i) + "]." + kAxis[a],
-                 "coordinate is not a finite number");
+                "coordinate is not a finite number");
         mesh.vertices.emplace_back(static_cast<float>(pos[0]), static_cast<float>(pos[1]), static_cast<float>(pos[2]));
       }
     }

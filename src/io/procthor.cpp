@@ -183,21 +183,20 @@ struct Importer {
     }
     if (best && d <= kRoomSnapTolerance) return best->id;
     f["position"].fail(ErrorCode::invalid,
-                       "object lies in no room (" +
-                           (best ? "nearest floor polygon is " + std::to_string(d) + " m away" : std::string("no rooms")) +
-                           ")");
+        "object lies in no room (" +
+            (best ? "nearest floor polygon is " + std::to_string(d) + " m away" : std::string("no rooms")) + ")");
   }
 };
 
 }  // namespace
 
-Scene import_procthor(const std::string& house_path, const AssetDatabase& db, const ThorImportOptions& opts,
-                      ProcthorImportStats* stats) {
+Scene import_procthor(
+    const std::string& house_path, const AssetDatabase& db, const ThorImportOptions& opts, ProcthorImportStats* stats) {
   return import_procthor_json(read_json_file(house_path, opts.limits), house_path, db, opts, stats);
 }
 
 Scene import_procthor_json(const json& house, const std::string& file, const AssetDatabase& db,
-                           const ThorImportOptions& opts, ProcthorImportStats* stats) {
+    const ThorImportOptions& opts, ProcthorImportStats* stats) {
   const Limits& lim = opts.limits;
   const JsonField top(house, file, "", &lim);
   if (!top.is_object()) top.expected("an object (an AI2-THOR house)");

@@ -41,8 +41,8 @@ double wrap(double a) {
 
 }  // namespace
 
-std::vector<RearrangementEpisode> load_rearrangement(const std::string& path, const Limits& limits,
-                                                     std::string_view scene) {
+std::vector<RearrangementEpisode> load_rearrangement(
+    const std::string& path, const Limits& limits, std::string_view scene) {
   const json root = read_json_file(path, limits);
   const JsonField top(root, path, "", &limits);
   if (!top.is_object()) top.expected("an object (scene -> list of episodes)");
@@ -54,15 +54,16 @@ std::vector<RearrangementEpisode> load_rearrangement(const std::string& path, co
     // name (FloorPlan1), never a path ("../../x" would read outside that folder).
     const std::string& key = it.key();
     const bool plain = !key.empty() && key.size() <= 128 && key != "." && key != ".." &&
-                       std::all_of(key.begin(), key.end(), [](char c) {
-                         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
-                                c == '-' || c == '.';
-                       }) &&
+                       std::all_of(key.begin(), key.end(),
+                           [](char c) {
+                             return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                                    c == '_' || c == '-' || c == '.';
+                           }) &&
                        key.find("..") == std::string::npos;
     if (!plain)
       throw Error(ErrorCode::invalid, path, key.size() > 80 ? key.substr(0, 80) + "..." : key,
-                  "is not a room name (letters, digits, '_', '-', '.'; no folders): the key names the base room file "
-                  "<key>_physics.json in --ithor-rooms");
+          "is not a room name (letters, digits, '_', '-', '.'; no folders): the key names the base room file "
+          "<key>_physics.json in --ithor-rooms");
     const std::size_t n = eps.array_size(limits.max_objects);
     for (std::size_t i = 0; i < n; ++i) {
       const JsonField e = eps.at(i);
@@ -111,7 +112,7 @@ Scene apply_rearrangement(const Scene& base, const RearrangementEpisode& ep, Pos
     const auto it = by_name.find(name);
     if (it == by_name.end())
       throw Error(ErrorCode::invalid, ep.file, field,
-                  "episode " + where + ": object '" + name + "' is not in the base scene '" + base.id + "'");
+          "episode " + where + ": object '" + name + "' is not in the base scene '" + base.id + "'");
     return s.objects[it->second];
   };
 
@@ -134,8 +135,8 @@ Scene apply_rearrangement(const Scene& base, const RearrangementEpisode& ep, Pos
     const Vec2 off = (o.box.center - o.position).head<2>();
     const Vec2 ext = o.box.size.head<2>();
     const double dz = o.box.center.z() - o.position.z();
-    o.box.center = Vec3(p.position.x() + c * off.x() - sn * off.y(), p.position.y() + sn * off.x() + c * off.y(),
-                        p.position.z() + dz);
+    o.box.center = Vec3(
+        p.position.x() + c * off.x() - sn * off.y(), p.position.y() + sn * off.x() + c * off.y(), p.position.z() + dz);
     o.box.size.head<2>() =
         Vec2(std::abs(c) * ext.x() + std::abs(sn) * ext.y(), std::abs(sn) * ext.x() + std::abs(c) * ext.y());
     o.position = p.position;
@@ -161,8 +162,8 @@ Scene apply_rearrangement(const Scene& base, const RearrangementEpisode& ep, Pos
   return s;
 }
 
-std::vector<std::string> changed_objects(const Scene& base, const RearrangementEpisode& ep, PoseSet which,
-                                         double tol_m, double tol_rad) {
+std::vector<std::string> changed_objects(
+    const Scene& base, const RearrangementEpisode& ep, PoseSet which, double tol_m, double tol_rad) {
   std::unordered_map<std::string, const Object*> by_name;
   for (const Object& o : base.objects)
     if (!o.name.empty()) by_name.emplace(o.name, &o);

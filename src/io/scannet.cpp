@@ -79,8 +79,8 @@ Eigen::Matrix4d parse_matrix16(std::string_view text, const std::string& file, c
     i = e;
   }
   if (n != 16)
-    throw Error(ErrorCode::parse, file, field,
-                "expected 16 numbers (a row-major 4x4 matrix), got " + std::to_string(n));
+    throw Error(
+        ErrorCode::parse, file, field, "expected 16 numbers (a row-major 4x4 matrix), got " + std::to_string(n));
   check_alignment(m, file, field);
   return m;
 }
@@ -147,30 +147,27 @@ std::string strip_suffix(std::string s, std::string_view suffix) {
 
 const std::vector<std::string>& scannet_default_movable_categories() {
   // Kept equal to data/scannet/roles.json by a unit test; the rationale lives in that file.
-  static const std::vector<std::string> list = {
-    "alarm clock", "backpack", "bag", "bag of coffee beans", "ball", "banana", "baseball cap", "bath product",
-    "bathrobe", "beachball", "beer bottle", "bike lock", "bike pump", "binder", "blackboard eraser", "blanket",
-    "book", "boot", "bottle", "bowl", "box", "boxes of paper", "briefcase", "broom", "bucket", "camera", "can",
-    "candle", "cap", "card", "carton", "case of water bottles", "cd case", "clip", "cloth", "clothes",
-    "clothes hanger", "coat", "coffee bean bag", "coffee box", "coffee kettle", "coffee mug",
-    "conditioner bottle", "contact lens solution bottle", "container", "controller", "cooking pan",
-    "cooking pot", "cosmetic bag", "cup", "cushion", "cutting board", "dishwashing soap bottle", "doll",
-    "dryer sheets", "duffel bag", "dumbbell", "dumbbell plates", "dumbell", "dustpan", "envelope",
-    "flip flops", "folder", "food bag", "food container", "frying pan", "glass", "golf bag", "grocery bag",
-    "guitar", "guitar case", "hair brush", "hair dryer", "hand towel", "hat", "headphones", "helmet",
-    "ikea bag", "instrument case", "ipad", "iron", "jacket", "jar", "jewelry box", "kettle", "keyboard",
-    "kitchen apron", "laptop", "laundry bag", "laundry detergent", "loofa", "lotion", "lotion bottle",
-    "luggage", "lunch box", "magazine", "mail", "messenger bag", "mop", "mouse", "mouthwash bottle", "mug",
-    "music book", "notepad", "oven mitt", "pants", "paper", "paper bag", "paper towel roll", "pen holder",
-    "pillow", "pitcher", "pizza box", "plastic container", "plate", "plunger", "postcard", "pot", "purse",
-    "remote", "salt", "shampoo", "shampoo bottle", "shaving cream", "shirt", "shoe", "shopping bag", "shorts",
-    "sleeping bag", "slipper", "soap", "soap bar", "soap bottle", "sock", "soda can", "sponge", "spray bottle",
-    "stapler", "starbucks cup", "storage box", "stuffed animal", "suitcase", "sweater", "tape", "tea kettle",
-    "teapot", "teddy bear", "telephone", "tennis racket", "thermos", "tissue box", "toilet brush",
-    "toilet paper", "toilet paper package", "toiletry", "toothbrush", "toothpaste", "towel", "toy dinosaur",
-    "tray", "tupperware", "umbrella", "vase", "washcloth", "water bottle", "water pitcher", "xbox controller",
-    "yoga mat",
-  };
+  static const std::vector<std::string> list = {"alarm clock", "backpack", "bag", "bag of coffee beans", "ball",
+      "banana", "baseball cap", "bath product", "bathrobe", "beachball", "beer bottle", "bike lock", "bike pump",
+      "binder", "blackboard eraser", "blanket", "book", "boot", "bottle", "bowl", "box", "boxes of paper", "briefcase",
+      "broom", "bucket", "camera", "can", "candle", "cap", "card", "carton", "case of water bottles", "cd case", "clip",
+      "cloth", "clothes", "clothes hanger", "coat", "coffee bean bag", "coffee box", "coffee kettle", "coffee mug",
+      "conditioner bottle", "contact lens solution bottle", "container", "controller", "cooking pan", "cooking pot",
+      "cosmetic bag", "cup", "cushion", "cutting board", "dishwashing soap bottle", "doll", "dryer sheets",
+      "duffel bag", "dumbbell", "dumbbell plates", "dumbell", "dustpan", "envelope", "flip flops", "folder", "food bag",
+      "food container", "frying pan", "glass", "golf bag", "grocery bag", "guitar", "guitar case", "hair brush",
+      "hair dryer", "hand towel", "hat", "headphones", "helmet", "ikea bag", "instrument case", "ipad", "iron",
+      "jacket", "jar", "jewelry box", "kettle", "keyboard", "kitchen apron", "laptop", "laundry bag",
+      "laundry detergent", "loofa", "lotion", "lotion bottle", "luggage", "lunch box", "magazine", "mail",
+      "messenger bag", "mop", "mouse", "mouthwash bottle", "mug", "music book", "notepad", "oven mitt", "pants",
+      "paper", "paper bag", "paper towel roll", "pen holder", "pillow", "pitcher", "pizza box", "plastic container",
+      "plate", "plunger", "postcard", "pot", "purse", "remote", "salt", "shampoo", "shampoo bottle", "shaving cream",
+      "shirt", "shoe", "shopping bag", "shorts", "sleeping bag", "slipper", "soap", "soap bar", "soap bottle", "sock",
+      "soda can", "sponge", "spray bottle", "stapler", "starbucks cup", "storage box", "stuffed animal", "suitcase",
+      "sweater", "tape", "tea kettle", "teapot", "teddy bear", "telephone", "tennis racket", "thermos", "tissue box",
+      "toilet brush", "toilet paper", "toilet paper package", "toiletry", "toothbrush", "toothpaste", "towel",
+      "toy dinosaur", "tray", "tupperware", "umbrella", "vase", "washcloth", "water bottle", "water pitcher",
+      "xbox controller", "yoga mat"};
   return list;
 }
 
@@ -193,7 +190,8 @@ bool listed_movable(const std::unordered_set<std::string>& movable, const std::s
   if (movable.count(category)) return true;
   if (category.size() > 1 && category.back() == 's') {
     if (movable.count(category.substr(0, category.size() - 1))) return true;
-    if (category.size() > 2 && category[category.size() - 2] == 'e' && movable.count(category.substr(0, category.size() - 2)))
+    if (category.size() > 2 && category[category.size() - 2] == 'e' &&
+        movable.count(category.substr(0, category.size() - 2)))
       return true;
   }
   return false;
@@ -231,8 +229,8 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
     col[r] = column(names[r]);
     if (col[r] < 0 && required[r])
       throw Error(ErrorCode::parse, file, "line " + std::to_string(first + 1) + "." + names[r],
-                  std::string("the header row has no '") + names[r] +
-                      "' column (is this scannetv2-labels.combined.tsv or the v1 scannet-labels.combined.tsv, tab separated?)");
+          std::string("the header row has no '") + names[r] +
+              "' column (is this scannetv2-labels.combined.tsv or the v1 scannet-labels.combined.tsv, tab separated?)");
   }
   if (map.version_ == 1) col[kRaw] = col[kCategory];
   const std::string raw_name = map.version_ == 2 ? "raw_category" : "category";
@@ -244,7 +242,7 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
     const auto f = split(lines[li], '\t');
     if (f.size() < need)
       throw Error(ErrorCode::parse, file, where,
-                  "expected at least " + std::to_string(need) + " tab-separated fields, got " + std::to_string(f.size()));
+          "expected at least " + std::to_string(need) + " tab-separated fields, got " + std::to_string(f.size()));
     auto field = [&](int r) -> std::string_view {
       if (col[r] < 0) return {};
       const std::string_view v = trim(f[static_cast<std::size_t>(col[r])]);
@@ -263,8 +261,7 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
     row.category = std::string(field(kCategory));
     row.nyu40class = std::string(field(kNyu40class));
     if (row.nyu40class.empty()) row.nyu40class = nyu40_structure_class(row.nyu40id);
-    if (row.raw_category.empty())
-      throw Error(ErrorCode::parse, file, where + "." + raw_name, raw_name + " is empty");
+    if (row.raw_category.empty()) throw Error(ErrorCode::parse, file, where + "." + raw_name, raw_name + " is empty");
     if (row.category.empty()) row.category = row.raw_category;
     if (map.rows_.size() >= limits.max_objects)
       throw Error(ErrorCode::limit, file, where, "more rows than the limit of " + std::to_string(limits.max_objects));
@@ -300,8 +297,8 @@ ScanNetInputs scannet_inputs_from_folder(const std::string& folder, const std::s
   return in;
 }
 
-Eigen::Matrix4d load_scannet_axis_alignment(const std::string& json_path, const std::string& scene_id,
-                                            const Limits& limits) {
+Eigen::Matrix4d load_scannet_axis_alignment(
+    const std::string& json_path, const std::string& scene_id, const Limits& limits) {
   const json j = read_json_file(json_path, limits);
   const JsonField root(j, json_path, "", &limits);
   if (!root.is_object()) root.expected("an object {scan id: [16 numbers]}");
@@ -320,8 +317,8 @@ Eigen::Matrix4d load_scannet_axis_alignment(const std::string& json_path, const 
 Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
   const Limits& limits = opts.limits;
   if (in.aggregation.empty() || in.segs.empty() || in.ply.empty() || in.label_map.empty())
-    throw Error(ErrorCode::usage, in.aggregation, "",
-                "a ScanNet import needs the aggregation, segs, PLY and label-map files");
+    throw Error(
+        ErrorCode::usage, in.aggregation, "", "a ScanNet import needs the aggregation, segs, PLY and label-map files");
 
   const ScanNetLabelMap labels = ScanNetLabelMap::load(in.label_map, limits);
   std::unordered_set<std::string> movable;
@@ -360,8 +357,8 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
   const std::size_t n_seg = seg_indices.array_size(limits.max_ply_vertices);
   if (n_seg != verts.size())
     throw Error(ErrorCode::invalid, in.segs, "segIndices",
-                "has " + std::to_string(n_seg) + " entries but " + in.ply + " has " + std::to_string(verts.size()) +
-                    " vertices; the segs file must belong to this mesh (_vh_clean_2)");
+        "has " + std::to_string(n_seg) + " entries but " + in.ply + " has " + std::to_string(verts.size()) +
+            " vertices; the segs file must belong to this mesh (_vh_clean_2)");
   std::unordered_map<long long, std::vector<std::size_t>> seg_vertices;
   {
     const json& arr = seg_indices.raw();
@@ -396,8 +393,7 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
     const JsonField oid_field = g["objectId"];
     const long long oid = oid_field.integer();
     if (oid < 0) oid_field.fail(ErrorCode::invalid, "objectId must be >= 0");
-    if (!object_ids.insert(oid).second)
-      oid_field.fail(ErrorCode::invalid, "duplicate objectId " + std::to_string(oid));
+    if (!object_ids.insert(oid).second) oid_field.fail(ErrorCode::invalid, "duplicate objectId " + std::to_string(oid));
     if (const auto gid = g.find("id")) (void)gid->integer();  // type check only
     const JsonField label_field = g["label"];
     const std::string raw = std::string(trim(label_field.string()));

@@ -20,16 +20,16 @@ void check_header(const JsonField& root) {
   const auto header = root.find("header");
   if (!header)
     throw Error(ErrorCode::version, root.file(), "header",
-                "missing header: this is not a csg-scene file (convert other formats with csg-build)");
+        "missing header: this is not a csg-scene file (convert other formats with csg-build)");
   const std::string format = (*header)["format"].string();
   if (format != kSceneFormat)
     throw Error(ErrorCode::version, root.file(), "header.format",
-                "format is '" + format + "', expected 'csg-scene' (convert other formats with csg-build)");
+        "format is '" + format + "', expected 'csg-scene' (convert other formats with csg-build)");
   const long long version = (*header)["version"].integer();
   if (version < 1 || version > kSceneFormatVersion)
     throw Error(ErrorCode::version, root.file(), "header.version",
-                "version " + std::to_string(version) + " is not supported by libcsg " + version_string() +
-                    " (reads versions 1.." + std::to_string(kSceneFormatVersion) + "); upgrade libcsg");
+        "version " + std::to_string(version) + " is not supported by libcsg " + version_string() +
+            " (reads versions 1.." + std::to_string(kSceneFormatVersion) + "); upgrade libcsg");
   if (auto up = header->find("up_axis"); up && up->string() != kUpAxis)
     up->fail(ErrorCode::invalid, "up axis must be 'z' (the library frame is z-up)");
   if (auto fp = header->find("floor_plane"); fp && fp->string() != kFloorPlane)
@@ -125,12 +125,8 @@ Scene scene_from_json(const json& doc, const std::string& file, const Limits& li
 
 ordered_json scene_to_json(const Scene& s) {
   ordered_json doc;
-  doc["header"] = {{"format", kSceneFormat},
-                   {"version", kSceneFormatVersion},
-                   {"units", kUnits},
-                   {"up_axis", kUpAxis},
-                   {"floor_plane", kFloorPlane},
-                   {"generator", std::string("libcsg ") + version_string()}};
+  doc["header"] = {{"format", kSceneFormat}, {"version", kSceneFormatVersion}, {"units", kUnits}, {"up_axis", kUpAxis},
+      {"floor_plane", kFloorPlane}, {"generator", std::string("libcsg ") + version_string()}};
   doc["scene"] = {{"id", s.id}, {"source", s.source}};
   ordered_json rooms = ordered_json::array();
   for (const Room& r : s.rooms) {

@@ -68,8 +68,10 @@ std::string unquote(std::string_view v) {
     const char q = v.front();
     std::string out;
     for (std::size_t i = 1; i + 1 < v.size(); ++i) {
-      if (q == '\'' && v[i] == '\'' && i + 2 < v.size() && v[i + 1] == '\'') ++i;
-      else if (q == '"' && v[i] == '\\' && i + 2 < v.size()) ++i;
+      if (q == '\'' && v[i] == '\'' && i + 2 < v.size() && v[i + 1] == '\'')
+        ++i;
+      else if (q == '"' && v[i] == '\\' && i + 2 < v.size())
+        ++i;
       out += v[i];
     }
     return out;
@@ -108,15 +110,18 @@ class LabelParser {
     const auto [p, ec] = std::from_chars(lt.data(), lt.data() + lt.size(), label);
     if (lt.empty() || ec != std::errc() || p != lt.data() + lt.size())
       throw Error(ErrorCode::parse, file_, where + ".label", "'" + std::string(lt) + "' is not an integer label");
-    if (name.empty()) throw Error(ErrorCode::invalid, file_, where + ".name", "the name of label " + std::to_string(label) + " is empty");
+    if (name.empty())
+      throw Error(
+          ErrorCode::invalid, file_, where + ".name", "the name of label " + std::to_string(label) + " is empty");
     if (name.size() > limits_.max_text_bytes)
       throw Error(ErrorCode::limit, file_, where + ".name", "name exceeds the text limit");
     const auto [it, fresh] = names_.emplace(label, name);
     if (!fresh && it->second != name)
       throw Error(ErrorCode::invalid, file_, where + ".label",
-                  "label " + std::to_string(label) + " is named twice: '" + it->second + "' and '" + name + "'");
+          "label " + std::to_string(label) + " is named twice: '" + it->second + "' and '" + name + "'");
     if (names_.size() > limits_.max_objects)
-      throw Error(ErrorCode::limit, file_, where, "more labels than the limit of " + std::to_string(limits_.max_objects));
+      throw Error(
+          ErrorCode::limit, file_, where, "more labels than the limit of " + std::to_string(limits_.max_objects));
   }
 
   LabelNames take() { return std::move(names_); }
@@ -144,10 +149,11 @@ LabelNames parse_label_yaml(std::string_view text, const std::string& file, cons
     if (indent_of(l) == 0 && trim(l).starts_with("label_names") && trim(l.substr(11)).starts_with(":")) break;
   }
   if (k == lines.size())
-    throw Error(ErrorCode::parse, file, "label_names", "no top-level 'label_names:' list (a Hydra label space lists {label, name} entries)");
+    throw Error(ErrorCode::parse, file, "label_names",
+        "no top-level 'label_names:' list (a Hydra label space lists {label, name} entries)");
   if (!trim(trim(strip_comment(lines[k])).substr(12)).empty())
     throw Error(ErrorCode::parse, file, "line " + std::to_string(k + 1),
-                "expected the entries of label_names on the following lines ('- {label: N, name: S}')");
+        "expected the entries of label_names on the following lines ('- {label: N, name: S}')");
   LabelParser out(file, limits);
   // An entry: "- {label: N, name: S}" on one line, or "- label: N" with "name: S" indented below.
   std::size_t entry_line = 0, entry_indent = 0;
@@ -157,14 +163,16 @@ LabelNames parse_label_yaml(std::string_view text, const std::string& file, cons
     if (!open) return;
     if (!have_label || !have_name)
       throw Error(ErrorCode::parse, file, "line " + std::to_string(entry_line),
-                  std::string("a label_names entry needs both 'label' and 'name' (") + (have_label ? "name" : "label") + " is missing)");
+          std::string("a label_names entry needs both 'label' and 'name' (") + (have_label ? "name" : "label") +
+              " is missing)");
     out.add(entry_line, label, name);
     open = have_label = have_name = false;
   };
   auto take = [&](std::string_view pair, std::size_t line) {
     std::string_view key, value;
     if (!key_value(pair, key, value))
-      throw Error(ErrorCode::parse, file, "line " + std::to_string(line), "expected 'key: value', got '" + std::string(trim(pair)) + "'");
+      throw Error(ErrorCode::parse, file, "line " + std::to_string(line),
+          "expected 'key: value', got '" + std::string(trim(pair)) + "'");
     if (key == "label") {
       label = unquote(value);
       have_label = true;
@@ -188,7 +196,8 @@ LabelNames parse_label_yaml(std::string_view text, const std::string& file, cons
       std::string_view rest = trim(body.substr(1));
       if (rest.starts_with("{")) {
         if (!rest.ends_with("}"))
-          throw Error(ErrorCode::parse, file, "line " + std::to_string(i + 1), "unterminated '{' in a label_names entry");
+          throw Error(
+              ErrorCode::parse, file, "line " + std::to_string(i + 1), "unterminated '{' in a label_names entry");
         for (std::string_view pair : split_flow(rest.substr(1, rest.size() - 2)))
           if (!trim(pair).empty()) take(pair, i + 1);
         finish();
@@ -198,7 +207,7 @@ LabelNames parse_label_yaml(std::string_view text, const std::string& file, cons
     } else {
       if (!open || ind <= entry_indent)
         throw Error(ErrorCode::parse, file, "line " + std::to_string(i + 1),
-                    "expected a label_names entry ('- {label: N, name: S}'), got '" + std::string(body) + "'");
+            "expected a label_names entry ('- {label: N, name: S}'), got '" + std::string(body) + "'");
       take(body, i + 1);
     }
   }
@@ -217,7 +226,7 @@ LabelNames parse_label_csv(std::string_view text, const std::string& file, const
     const std::string where = "line " + std::to_string(i + 1);
     if (fields.size() != 2)
       throw Error(ErrorCode::parse, file, where,
-                  "expected two comma-separated fields 'label,name', got " + std::to_string(fields.size()));
+          "expected two comma-separated fields 'label,name', got " + std::to_string(fields.size()));
     const std::string_view lt = trim(fields[0]);
     std::int64_t probe = 0;
     const auto [p, ec] = std::from_chars(lt.data(), lt.data() + lt.size(), probe);
@@ -277,7 +286,8 @@ std::optional<std::int64_t> read_label(const JsonField& a) {
   std::int64_t label = 0;
   if (j.is_number_unsigned()) {
     const auto u = j.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) l->fail(ErrorCode::invalid, "label too large");
+    if (u > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+      l->fail(ErrorCode::invalid, "label too large");
     label = static_cast<std::int64_t>(u);
   } else {
     label = l->integer();
@@ -317,7 +327,7 @@ Vec3 read_quaternion_rotated_half_extents(const JsonField& q, const Vec3& half) 
   const double a = w / n, b = x / n, c = y / n, d = z / n;
   Eigen::Matrix3d r;
   r << 1 - 2 * (c * c + d * d), 2 * (b * c - a * d), 2 * (b * d + a * c),  //
-      2 * (b * c + a * d), 1 - 2 * (b * b + d * d), 2 * (c * d - a * b),    //
+      2 * (b * c + a * d), 1 - 2 * (b * b + d * d), 2 * (c * d - a * b),   //
       2 * (b * d - a * c), 2 * (c * d + a * b), 1 - 2 * (b * b + c * c);
   return r.cwiseAbs() * half;
 }
@@ -356,9 +366,12 @@ Box read_box(const JsonField& bb, const Vec3& position) {
     (void)bb["dimensions"].vec3();  // throws: missing, or not 3 numbers (Spark-DSG writes null for NaN)
   }
   Vec3 center = position;
-  if (bb.has("world_P_center")) center = bb["world_P_center"].vec3();
-  else if (lo) center = 0.5 * (*lo + *hi);
-  else (void)bb["world_P_center"].vec3();  // throws: missing or malformed
+  if (bb.has("world_P_center"))
+    center = bb["world_P_center"].vec3();
+  else if (lo)
+    center = 0.5 * (*lo + *hi);
+  else
+    (void)bb["world_P_center"].vec3();  // throws: missing or malformed
   Vec3 size = dims;
   if (type != "AABB") {
     if (auto q = bb.find("world_R_center")) size = 2.0 * read_quaternion_rotated_half_extents(*q, 0.5 * dims);
@@ -401,10 +414,12 @@ std::string label_name(const LabelNames& names, std::optional<std::int64_t> labe
 LabelNames parse_label_names(std::string_view text, const std::string& file, const Limits& limits) {
   check_utf8(text, file);
   std::string lower = std::filesystem::path(file).extension().string();
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  std::transform(
+      lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   bool yaml = lower == ".yaml" || lower == ".yml";
   if (lower != ".csv" && !yaml)
-    for (std::string_view l : split_lines(text)) yaml = yaml || (indent_of(l) == 0 && trim(l).starts_with("label_names"));
+    for (std::string_view l : split_lines(text))
+      yaml = yaml || (indent_of(l) == 0 && trim(l).starts_with("label_names"));
   return yaml ? parse_label_yaml(text, file, limits) : parse_label_csv(text, file, limits);
 }
 
@@ -434,7 +449,8 @@ Scene import_spark_dsg_json(const json& doc, const std::string& file, const Spar
     const long long major = v["major"].integer(), minor = v["minor"].integer(), patch = v["patch"].integer();
     if (major > 1)
       v.fail(ErrorCode::version, "Spark-DSG format " + std::to_string(major) + "." + std::to_string(minor) + "." +
-                                     std::to_string(patch) + " is newer than this importer reads (1.x); upgrade libcsg");
+                                     std::to_string(patch) +
+                                     " is newer than this importer reads (1.x); upgrade libcsg");
   }
 
   // The declared layers (partitions are not checked: agents and mesh places live in partitions
@@ -455,10 +471,12 @@ Scene import_spark_dsg_json(const json& doc, const std::string& file, const Spar
     if (auto mesh = top.find("mesh_layer_id")) layers.insert(mesh->integer());
   } else {
     throw Error(ErrorCode::parse, file, "layer_keys",
-                "required field is missing (a Spark-DSG graph declares its layers in layer_keys, or layer_ids in legacy files)");
+        "required field is missing (a Spark-DSG graph declares its layers in layer_keys, or layer_ids in legacy "
+        "files)");
   }
   if (!layers.count(kObjectsLayer))
-    throw Error(ErrorCode::invalid, file, layers_field, "the graph has no objects layer (2): there is nothing to import");
+    throw Error(
+        ErrorCode::invalid, file, layers_field, "the graph has no objects layer (2): there is nothing to import");
 
   const JsonField nodes = top["nodes"];
   const std::size_t nn = nodes.array_size(lim.max_edges);
@@ -474,21 +492,27 @@ Scene import_spark_dsg_json(const json& doc, const std::string& file, const Spar
     node.layer = n["layer"].integer();
     if (auto p = n.find("partition")) node.partition = p->integer();
     if (!layers.count(node.layer))
-      n["layer"].fail(ErrorCode::invalid, "layer " + std::to_string(node.layer) + " is not one of the graph's layers (" + layers_field + ")");
+      n["layer"].fail(ErrorCode::invalid,
+          "layer " + std::to_string(node.layer) + " is not one of the graph's layers (" + layers_field + ")");
     const JsonField attrs = n["attributes"];
     if (!attrs.is_object()) attrs.expected("an object");
     if (!by_id.emplace(node.id, i).second)
-      n["id"].fail(ErrorCode::invalid, "duplicate node id " + std::to_string(node.id) + " (" + symbol_label(node.id) + ")");
+      n["id"].fail(
+          ErrorCode::invalid, "duplicate node id " + std::to_string(node.id) + " (" + symbol_label(node.id) + ")");
     all[i] = node;
     std::string type;
     if (auto t = attrs.find("type")) type = t->string();
-    if (node.layer == kObjectsLayer && node.partition == 0 && type != "AgentNodeAttributes") objects.push_back(node);
-    else if (node.layer == kPlacesLayer) places.push_back(node);
-    else if (node.layer == kRoomsLayer && node.partition == 0) rooms.push_back(node);
+    if (node.layer == kObjectsLayer && node.partition == 0 && type != "AgentNodeAttributes")
+      objects.push_back(node);
+    else if (node.layer == kPlacesLayer)
+      places.push_back(node);
+    else if (node.layer == kRoomsLayer && node.partition == 0)
+      rooms.push_back(node);
   }
   if (objects.size() > lim.max_objects)
     nodes.fail(ErrorCode::limit, "more than " + std::to_string(lim.max_objects) + " objects");
-  if (rooms.size() > lim.max_rooms) nodes.fail(ErrorCode::limit, "more than " + std::to_string(lim.max_rooms) + " rooms");
+  if (rooms.size() > lim.max_rooms)
+    nodes.fail(ErrorCode::limit, "more than " + std::to_string(lim.max_rooms) + " rooms");
 
   // Undirected adjacency between the nodes we read; an edge to a node the file does not have
   // (Hydra leaves some after pruning) links nothing and is dropped.
@@ -618,8 +642,9 @@ Scene import_spark_dsg_json(const json& doc, const std::string& file, const Spar
   for (std::size_t k = 0; k < scene.rooms.size(); ++k) {
     scene.rooms[k].polygon = convex_hull(std::move(hull_points[k]));
     if (scene.rooms[k].polygon.size() > lim.max_polygon_vertices)
-      throw Error(ErrorCode::limit, file, "nodes", "room " + scene.rooms[k].id + " has more than " +
-                                                       std::to_string(lim.max_polygon_vertices) + " polygon vertices");
+      throw Error(ErrorCode::limit, file, "nodes",
+          "room " + scene.rooms[k].id + " has more than " + std::to_string(lim.max_polygon_vertices) +
+              " polygon vertices");
   }
 
   try {
@@ -651,8 +676,8 @@ ordered_json pairs(const std::vector<std::string>& names) {
 
 /// Node ids for `ids`: an id in symbol form ("O(12)") keeps that symbol when it is unused, the
 /// others take the next free index of `prefix`.
-std::vector<std::uint64_t> assign_symbols(const std::vector<std::string>& ids, char prefix,
-                                          std::unordered_set<std::uint64_t>& used) {
+std::vector<std::uint64_t> assign_symbols(
+    const std::vector<std::string>& ids, char prefix, std::unordered_set<std::uint64_t>& used) {
   std::vector<std::uint64_t> out(ids.size(), 0);
   std::vector<bool> done(ids.size(), false);
   for (std::size_t k = 0; k < ids.size(); ++k) {
@@ -681,8 +706,8 @@ ordered_json edge_json(std::uint64_t a, std::uint64_t b) {
   return {{"source", a}, {"target", b}, {"info", {{"type", "EdgeAttributes"}, {"weighted", false}, {"weight", 1.0}}}};
 }
 
-ordered_json semantic_attributes(const char* type, const std::string& name, const Vec3& position, const Box* box,
-                                 std::size_t label) {
+ordered_json semantic_attributes(
+    const char* type, const std::string& name, const Vec3& position, const Box* box, std::size_t label) {
   ordered_json a;
   a["type"] = type;
   a["position"] = xyz(position);
@@ -693,10 +718,10 @@ ordered_json semantic_attributes(const char* type, const std::string& name, cons
   a["color"] = {{"r", 0}, {"g", 0}, {"b", 0}, {"a", 255}};
   if (box)
     a["bounding_box"] = {{"type", "AABB"}, {"dimensions", xyz(box->size)}, {"world_P_center", xyz(box->center)},
-                         {"world_R_center", identity_quaternion()}};
+        {"world_R_center", identity_quaternion()}};
   else
     a["bounding_box"] = {{"type", "INVALID"}, {"dimensions", xyz(Vec3::Zero())}, {"world_P_center", xyz(Vec3::Zero())},
-                         {"world_R_center", identity_quaternion()}};
+        {"world_R_center", identity_quaternion()}};
   a["semantic_label"] = label;
   a["semantic_feature"] = {{"rows", 0}, {"cols", 0}, {"data", ordered_json::array()}};
   return a;
@@ -749,11 +774,12 @@ ordered_json spark_dsg_to_json(const Scene& scene) {
     for (const Vec2& v : r.polygon) centre.head<2>() += v;
     if (!r.polygon.empty()) centre /= static_cast<double>(r.polygon.size());
     nodes.push_back(node_json(room_nodes[k], kRoomsLayer,
-                              semantic_attributes("RoomNodeAttributes", r.id, centre, nullptr, room_label.at(r.type))));
+        semantic_attributes("RoomNodeAttributes", r.id, centre, nullptr, room_label.at(r.type))));
     const auto& ps = room_places[k];
     for (std::size_t v = 0; v < ps.size(); ++v) {
       edges.push_back(edge_json(room_nodes[k], ps[v]));
-      if (ps.size() > 1 && (v + 1 < ps.size() || ps.size() > 2)) edges.push_back(edge_json(ps[v], ps[(v + 1) % ps.size()]));
+      if (ps.size() > 1 && (v + 1 < ps.size() || ps.size() > 2))
+        edges.push_back(edge_json(ps[v], ps[(v + 1) % ps.size()]));
     }
   }
   std::unordered_map<std::string, std::size_t> room_of;
@@ -763,7 +789,8 @@ ordered_json spark_dsg_to_json(const Scene& scene) {
     // Names are what the importer reads ids from; a graph whose ids were node symbols keeps its names.
     std::uint64_t symbol = 0;
     const std::string& name = !o.name.empty() && parse_symbol(o.id, symbol) ? o.name : o.id;
-    ordered_json a = semantic_attributes("ObjectNodeAttributes", name, o.position, &o.box, category_label.at(o.category));
+    ordered_json a =
+        semantic_attributes("ObjectNodeAttributes", name, o.position, &o.box, category_label.at(o.category));
     a["registered"] = false;
     a["world_R_object"] = identity_quaternion();
     a["mesh_connections"] = ordered_json::array();
@@ -782,11 +809,9 @@ ordered_json spark_dsg_to_json(const Scene& scene) {
   doc["directed"] = false;
   doc["multigraph"] = false;
   doc["layer_keys"] = ordered_json::array({{{"layer", kObjectsLayer}, {"partition", 0}},
-                                           {{"layer", kPlacesLayer}, {"partition", 0}},
-                                           {{"layer", kRoomsLayer}, {"partition", 0}}});
+      {{"layer", kPlacesLayer}, {"partition", 0}}, {{"layer", kRoomsLayer}, {"partition", 0}}});
   doc["layer_names"] = {{"OBJECTS", {{"layer", kObjectsLayer}, {"partition", 0}}},
-                        {"PLACES", {{"layer", kPlacesLayer}, {"partition", 0}}},
-                        {"ROOMS", {{"layer", kRoomsLayer}, {"partition", 0}}}};
+      {"PLACES", {{"layer", kPlacesLayer}, {"partition", 0}}}, {"ROOMS", {{"layer", kRoomsLayer}, {"partition", 0}}}};
   doc["metadata"] = {{"labelspaces", {{"_l2p0", pairs(categories)}, {"_l4p0", pairs(room_types)}}}};
   doc["nodes"] = std::move(nodes);
   doc["edges"] = std::move(edges);

@@ -123,10 +123,8 @@ bool retryable_transport(CURLcode code) {
     case CURLE_GOT_NOTHING:
     case CURLE_SEND_ERROR:
     case CURLE_RECV_ERROR:
-    case CURLE_PARTIAL_FILE:
-      return true;
-    default:
-      return false;
+    case CURLE_PARTIAL_FILE: return true;
+    default: return false;
   }
 }
 
@@ -158,35 +156,49 @@ LlmConfig parse_llm_config(const json& j, const std::string& file) {
   LlmConfig c;
   for (const auto& [key, value] : j.items()) {
     const io::JsonField f = root[key];
-    if (key == "base_url") c.base_url = f.string();
-    else if (key == "model") c.model = f.string();
-    else if (key == "api_key_env") c.api_key_env = f.string();
-    else if (key == "connect_timeout_s") c.connect_timeout_s = f.number();
-    else if (key == "timeout_s") c.timeout_s = f.number();
+    if (key == "base_url")
+      c.base_url = f.string();
+    else if (key == "model")
+      c.model = f.string();
+    else if (key == "api_key_env")
+      c.api_key_env = f.string();
+    else if (key == "connect_timeout_s")
+      c.connect_timeout_s = f.number();
+    else if (key == "timeout_s")
+      c.timeout_s = f.number();
     else if (key == "max_attempts") {
       const long long v = f.integer();
       if (v < 1 || v > 20) f.fail(ErrorCode::invalid, "must be between 1 and 20");
       c.max_attempts = static_cast<int>(v);
-    } else if (key == "backoff_initial_s") c.backoff_initial_s = f.number();
-    else if (key == "backoff_max_s") c.backoff_max_s = f.number();
-    else if (key == "retry_after_max_s") c.retry_after_max_s = f.number();
-    else if (key == "jitter") c.jitter = f.number();
+    } else if (key == "backoff_initial_s")
+      c.backoff_initial_s = f.number();
+    else if (key == "backoff_max_s")
+      c.backoff_max_s = f.number();
+    else if (key == "retry_after_max_s")
+      c.retry_after_max_s = f.number();
+    else if (key == "jitter")
+      c.jitter = f.number();
     else if (key == "jitter_seed") {
       const long long v = f.integer();
       if (v < 0) f.fail(ErrorCode::invalid, "must not be negative");
       c.jitter_seed = static_cast<std::uint64_t>(v);
-    } else if (key == "temperature") c.temperature = f.number();
-    else if (key == "json_mode") c.json_mode = f.boolean();
-    else if (key == "cache_dir") c.cache_dir = f.string();
-    else if (key == "offline") c.offline = f.boolean();
+    } else if (key == "temperature")
+      c.temperature = f.number();
+    else if (key == "json_mode")
+      c.json_mode = f.boolean();
+    else if (key == "cache_dir")
+      c.cache_dir = f.string();
+    else if (key == "offline")
+      c.offline = f.boolean();
     else if (key == "max_reply_bytes") {
       const long long v = f.integer();
       if (v < 1) f.fail(ErrorCode::invalid, "must be positive");
       c.max_reply_bytes = static_cast<std::size_t>(v);
     } else
-      f.fail(ErrorCode::parse, "unknown key (expected one of base_url, model, api_key_env, connect_timeout_s, "
-                               "timeout_s, max_attempts, backoff_initial_s, backoff_max_s, retry_after_max_s, "
-                               "jitter, jitter_seed, temperature, json_mode, cache_dir, offline, max_reply_bytes)");
+      f.fail(ErrorCode::parse,
+          "unknown key (expected one of base_url, model, api_key_env, connect_timeout_s, "
+          "timeout_s, max_attempts, backoff_initial_s, backoff_max_s, retry_after_max_s, "
+          "jitter, jitter_seed, temperature, json_mode, cache_dir, offline, max_reply_bytes)");
   }
   validate(c, file);
   return c;
@@ -220,9 +232,12 @@ void apply_llm_env(LlmConfig& c) {
   }
   if (auto v = env("CSG_LLM_OFFLINE")) {
     const std::string s = lower(*v);
-    if (s == "1" || s == "true" || s == "yes") c.offline = true;
-    else if (s == "0" || s == "false" || s == "no") c.offline = false;
-    else throw Error(ErrorCode::invalid, "environment", "CSG_LLM_OFFLINE", "expected 1/true/yes or 0/false/no");
+    if (s == "1" || s == "true" || s == "yes")
+      c.offline = true;
+    else if (s == "0" || s == "false" || s == "no")
+      c.offline = false;
+    else
+      throw Error(ErrorCode::invalid, "environment", "CSG_LLM_OFFLINE", "expected 1/true/yes or 0/false/no");
   }
   validate(c, "environment");
 }
@@ -256,8 +271,8 @@ std::string chat_completions_url(const LlmConfig& c) {
 
 // --- reply validation --------------------------------------------------------------------------
 
-json validate_reply_content(std::string_view content, const ReplySchema& schema, const std::string& file,
-                            const std::string& path) {
+json validate_reply_content(
+    std::string_view content, const ReplySchema& schema, const std::string& file, const std::string& path) {
   std::string text = trim(content);
   if (starts_with(text, "```") && ends_with(text, "```") && text.size() >= 6) {
     const auto nl = text.find('\n');
@@ -269,7 +284,7 @@ json validate_reply_content(std::string_view content, const ReplySchema& schema,
   } catch (const Error& e) {
     // A reply nested too deep is refused as a limit (the parser never builds it).
     throw Error(e.code() == ErrorCode::limit ? ErrorCode::limit : ErrorCode::parse, file, path,
-                "the reply content is not JSON (" + e.problem() + "); it starts with '" + excerpt(text, 80) + "'");
+        "the reply content is not JSON (" + e.problem() + "); it starts with '" + excerpt(text, 80) + "'");
   }
   const io::JsonField root(parsed, file, path);
   if (!root.is_object()) root.expected("a JSON object");
@@ -279,7 +294,7 @@ json validate_reply_content(std::string_view content, const ReplySchema& schema,
     if (!f) {
       if (field.required)
         throw Error(ErrorCode::parse, file, path.empty() ? field.name : path + "." + field.name,
-                    "is missing; the reply must be an object with this field");
+            "is missing; the reply must be an object with this field");
       continue;
     }
     if (field.kind == FieldKind::text) {
@@ -393,15 +408,15 @@ struct ChatClient::Impl {
       HttpResult r = post_once(body);
       last.http_status = static_cast<int>(r.status);
       if (r.too_big)
-        throw Error(ErrorCode::limit, shown, "", "the reply exceeds max_reply_bytes = " +
-                                                   std::to_string(config.max_reply_bytes) + " bytes");
+        throw Error(ErrorCode::limit, shown, "",
+            "the reply exceeds max_reply_bytes = " + std::to_string(config.max_reply_bytes) + " bytes");
       std::string failure;
       bool retry = false;
       if (r.code != CURLE_OK) {
         retry = retryable_transport(r.code);
         failure = (r.code == CURLE_OPERATION_TIMEDOUT
-                       ? "no complete reply within timeout_s = " + format_seconds(config.timeout_s) + " s"
-                       : std::string("request failed")) +
+                          ? "no complete reply within timeout_s = " + format_seconds(config.timeout_s) + " s"
+                          : std::string("request failed")) +
                   " (curl: " + r.curl_error + ")";
       } else if (r.status < 200 || r.status > 299) {
         retry = retryable_status(r.status);
@@ -412,7 +427,7 @@ struct ChatClient::Impl {
       }
       if (!retry || attempt >= config.max_attempts)
         throw Error(ErrorCode::network, shown, "",
-                    failure + " (after " + std::to_string(attempt) + (attempt == 1 ? " attempt)" : " attempts)"));
+            failure + " (after " + std::to_string(attempt) + (attempt == 1 ? " attempt)" : " attempts)"));
       const double d = delay_before(attempt + 1, r.retry_after_s);
       last.slept_s += d;
       if (d > 0) std::this_thread::sleep_for(std::chrono::duration<double>(d));
@@ -425,7 +440,7 @@ struct ChatClient::Impl {
       j = io::parse_json(body, shown);
     } catch (const Error& e) {
       throw Error(e.code() == ErrorCode::limit ? ErrorCode::limit : ErrorCode::parse, shown, "",
-                  "the reply body is not JSON (" + e.problem() + "): " + excerpt(body));
+          "the reply body is not JSON (" + e.problem() + "): " + excerpt(body));
     }
     const io::JsonField root(j, shown);
     if (!root.is_object()) root.expected("a chat-completions object");
@@ -456,9 +471,8 @@ std::string ChatClient::complete(const std::vector<ChatMessage>& messages) { ret
 
 std::string ChatClient::cache_key(const std::vector<ChatMessage>& messages) const {
   // nlohmann::json (not ordered_json) sorts object keys, so the text is canonical.
-  const json key = {{"model", impl_->config.model},
-                    {"messages", messages_json(messages)},
-                    {"temperature", impl_->config.temperature}};
+  const json key = {{"model", impl_->config.model}, {"messages", messages_json(messages)},
+      {"temperature", impl_->config.temperature}};
   return sha256_hex(key.dump());
 }
 
@@ -491,18 +505,13 @@ json ChatClient::complete_json(const std::vector<ChatMessage>& messages, const R
     return validate_reply_content(reply.raw().dump(), schema, path, "reply");
   }
   if (m.config.offline)
-    throw Error(ErrorCode::network, m.shown, "",
-                "offline mode and no cached reply (key " + key + ") in " + m.config.cache_dir);
+    throw Error(
+        ErrorCode::network, m.shown, "", "offline mode and no cached reply (key " + key + ") in " + m.config.cache_dir);
   const std::string content = m.complete(messages);
   json reply = validate_reply_content(content, schema, m.shown, "choices[0].message.content");
   if (!path.empty()) {
-    const json entry = {{"format", kCacheFormat},
-                        {"version", kCacheVersion},
-                        {"key", key},
-                        {"model", m.config.model},
-                        {"temperature", m.config.temperature},
-                        {"messages", messages_json(messages)},
-                        {"reply", reply}};
+    const json entry = {{"format", kCacheFormat}, {"version", kCacheVersion}, {"key", key}, {"model", m.config.model},
+        {"temperature", m.config.temperature}, {"messages", messages_json(messages)}, {"reply", reply}};
     const fs::path dir = fs::path(path).parent_path();
     std::error_code ec;
     fs::create_directories(dir, ec);

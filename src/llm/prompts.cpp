@@ -24,8 +24,7 @@ std::string checked(std::string_view s, const char* what) {
   if (b == e) throw Error(ErrorCode::invalid, "llm prompt", what, "is empty");
   if (e - b > kMaxPromptInputBytes)
     throw Error(ErrorCode::limit, "llm prompt", what,
-                "is " + std::to_string(e - b) + " bytes long; at most " + std::to_string(kMaxPromptInputBytes) +
-                    " are sent");
+        "is " + std::to_string(e - b) + " bytes long; at most " + std::to_string(kMaxPromptInputBytes) + " are sent");
   return std::string(s.substr(b, e - b));
 }
 
@@ -77,23 +76,22 @@ Prompt target_prompt(std::string_view request, const std::vector<std::string>& k
       list += c;
       if (list.size() > 4 * kMaxPromptInputBytes)
         throw Error(ErrorCode::limit, "llm prompt", "known_categories",
-                    "the list is longer than " + std::to_string(4 * kMaxPromptInputBytes) + " bytes");
+            "the list is longer than " + std::to_string(4 * kMaxPromptInputBytes) + " bytes");
     }
     user += "; use one of these known categories if one fits: " + list;
   }
-  user += ".\n"
-          "2. Which rooms does the request mention or imply? List none if it names no place.\n"
-          "3. Where is the object most likely to be found, given the request? Name rooms and surfaces; put the "
-          "rooms from the request first.\n"
-          "4. What is the object used for, in the situation the request suggests?\n"
-          "Reply with this JSON object:\n"
-          "{\"category\": \"<category>\", \"room_hints\": [\"<room>\", ...], "
-          "\"location\": \"<likely rooms and surfaces>\", \"usage\": \"<what it is used for>\"}";
+  user +=
+      ".\n"
+      "2. Which rooms does the request mention or imply? List none if it names no place.\n"
+      "3. Where is the object most likely to be found, given the request? Name rooms and surfaces; put the "
+      "rooms from the request first.\n"
+      "4. What is the object used for, in the situation the request suggests?\n"
+      "Reply with this JSON object:\n"
+      "{\"category\": \"<category>\", \"room_hints\": [\"<room>\", ...], "
+      "\"location\": \"<likely rooms and surfaces>\", \"usage\": \"<what it is used for>\"}";
   return make("target", std::move(user),
-              {{"category", FieldKind::text, true},
-               {"room_hints", FieldKind::text_list, true},
-               {"location", FieldKind::text, true},
-               {"usage", FieldKind::text, true}});
+      {{"category", FieldKind::text, true}, {"room_hints", FieldKind::text_list, true},
+          {"location", FieldKind::text, true}, {"usage", FieldKind::text, true}});
 }
 
 }  // namespace csg::llm

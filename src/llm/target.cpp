@@ -29,8 +29,8 @@ TargetQuery resolve_target(std::string_view request, ChatClient& client, const t
   return q;
 }
 
-TargetQuery resolve_target(std::string_view request, ChatClient& client, const text::KnowledgeBase& kb,
-                           const text::SentenceEncoder& encoder) {
+TargetQuery resolve_target(
+    std::string_view request, ChatClient& client, const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder) {
   const text::Resolver resolver(kb, &encoder);
   return resolve_target(request, client, resolver);
 }

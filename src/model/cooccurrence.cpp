@@ -55,9 +55,12 @@ void reject_unknown(const io::JsonField& f, std::initializer_list<std::string_vi
 const char* to_string(Unseen u) noexcept { return u == Unseen::zero ? "zero" : "marginal"; }
 
 bool parse_unseen(std::string_view s, Unseen& out) noexcept {
-  if (s == "marginal") out = Unseen::marginal;
-  else if (s == "zero") out = Unseen::zero;
-  else return false;
+  if (s == "marginal")
+    out = Unseen::marginal;
+  else if (s == "zero")
+    out = Unseen::zero;
+  else
+    return false;
   return true;
 }
 
@@ -76,7 +79,7 @@ void CooccurrenceTable::add_scene(const Scene& scene, const EdgeRuleOptions& opt
 }
 
 void CooccurrenceTable::add_scene(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts,
-                                  const std::function<std::string(std::string_view)>& key) {
+    const std::function<std::string(std::string_view)>& key) {
   std::vector<std::string> items;
   items.reserve(graph.num_nodes());
   for (const GraphNode& n : graph.nodes()) items.push_back(key(n.category));
@@ -121,13 +124,12 @@ void CooccurrenceTable::merge(const CooccurrenceTable& other) {
   scenes_ += other.scenes_;
 }
 
-double CooccurrenceTable::probability(std::string_view target_category, std::string_view item_category,
-                                      Unseen unseen) const {
+double CooccurrenceTable::probability(
+    std::string_view target_category, std::string_view item_category, Unseen unseen) const {
   const auto t = targets_.find(normalize_name(target_category));
   if (t == targets_.end()) return unseen == Unseen::marginal ? rate(overall_) : 0.0;
   const auto i = t->second.items.find(normalize_name(item_category));
-  if (i == t->second.items.end() || i->second.total == 0)
-    return unseen == Unseen::marginal ? rate(t->second.all) : 0.0;
+  if (i == t->second.items.end() || i->second.total == 0) return unseen == Unseen::marginal ? rate(t->second.all) : 0.0;
   return rate(i->second);
 }
 
@@ -135,9 +137,8 @@ std::string CooccurrenceTable::to_json() const {
   nlohmann::ordered_json doc;
   doc["format"] = kCooccurrenceFormat;
   doc["version"] = kCooccurrenceVersion;
-  doc["edge_rule"] = {{"d_thre", rule_.d_thre},
-                      {"metric", csg::to_string(rule_.metric)},
-                      {"nearest_fallback", rule_.nearest_fallback}};
+  doc["edge_rule"] = {
+      {"d_thre", rule_.d_thre}, {"metric", csg::to_string(rule_.metric)}, {"nearest_fallback", rule_.nearest_fallback}};
   doc["scenes"] = scenes_;
   doc["overall"] = pair_json(overall_);
   nlohmann::ordered_json targets = nlohmann::ordered_json::object();
@@ -160,8 +161,7 @@ CooccurrenceTable CooccurrenceTable::parse(std::string_view json_text, const std
   const io::json doc = io::parse_json(json_text, file);
   const io::JsonField root(doc, file, "", &limits);
   if (!root.is_object()) root.expected("an object");
-  if (!root.has("format"))
-    throw Error(ErrorCode::version, file, "format", "missing: not a csg-cooccurrence file");
+  if (!root.has("format")) throw Error(ErrorCode::version, file, "format", "missing: not a csg-cooccurrence file");
   if (root["format"].string() != kCooccurrenceFormat)
     root["format"].fail(ErrorCode::version, "not a csg-cooccurrence file (expected \"format\": \"csg-cooccurrence\")");
   const long long version = root["version"].integer();

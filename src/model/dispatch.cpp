@@ -76,7 +76,7 @@ void set_cpu_level(CpuLevel level) {
   const auto* k = detail::kernels_for(level);
   if (!k)
     throw Error(ErrorCode::unsupported, "CSG_CPU", to_string(level),
-                "this build or this CPU has no kernels for that instruction set");
+        "this build or this CPU has no kernels for that instruction set");
   active().store(k, std::memory_order_relaxed);
 }
 

@@ -20,19 +20,19 @@ struct Kernels {
   /// B(k, j) = b[k*brs + j*bcs]; every output element sums its k in the same order in every
   /// variant (blocks of 256, sequential inside), so the variants differ by FMA rounding only.
   void (*gemm)(KIndex n, KIndex M, KIndex K, const float* a, KIndex ars, KIndex acs, const float* b, KIndex brs,
-               KIndex bcs, float* y, KIndex ldy, bool accumulate) noexcept;
+      KIndex bcs, float* y, KIndex ldy, bool accumulate) noexcept;
   /// One TransformerConv destination node (transformer_conv.hpp): for its `deg` incoming edges
   /// kk with sources src[kk] and edge projections E (deg x T, row stride ldE), scores
   /// α(kk, h) = (q_h · (K_src,h + E_kk,h)) * scale, the grouped softmax per head into alpha
   /// (deg x H, row stride H) and m = Σ α (· amask) (V_src + E_kk) (T = H*C).
   void (*tc_attend)(KIndex H, KIndex C, const float* q, const float* K, KIndex ldk, const float* V, KIndex ldv,
-                    const std::int32_t* src, const float* E, KIndex ldE, KIndex deg, float scale, float* alpha,
-                    const float* amask, float* m) noexcept;
+      const std::int32_t* src, const float* E, KIndex ldE, KIndex deg, float scale, float* alpha, const float* amask,
+      float* m) noexcept;
   /// One GATConv destination node (gat.hpp): α(k, h) = softmax_k(LeakyReLU(ss[src_k, h] + sd_h)),
   /// z = bias + Σ α (· amask) h_src, x = ELU(z).
   void (*gat_attend)(KIndex H, KIndex C, const float* ss, const float* sd, const float* h, KIndex ldh,
-                     const std::int32_t* src, KIndex deg, const float* bias, float* alpha, const float* amask,
-                     float* z, float* x) noexcept;
+      const std::int32_t* src, KIndex deg, const float* bias, float* alpha, const float* amask, float* z,
+      float* x) noexcept;
   /// out_i = Σ_c max(hz_ic, 0) w_c + b for n rows of width M (row stride ldh): the head's MLP.
   void (*relu_dot)(KIndex n, KIndex M, const float* hz, KIndex ldh, const float* w, float b, float* out) noexcept;
 };

@@ -14,21 +14,39 @@ const char* to_string(FeatureMode m) noexcept {
   return m == FeatureMode::commonsense ? "commonsense" : "category_only";
 }
 bool parse_feature_mode(std::string_view s, FeatureMode& out) noexcept {
-  if (s == "commonsense") { out = FeatureMode::commonsense; return true; }
-  if (s == "category_only" || s == "category-only" || s == "no-commonsense") { out = FeatureMode::category_only; return true; }
+  if (s == "commonsense") {
+    out = FeatureMode::commonsense;
+    return true;
+  }
+  if (s == "category_only" || s == "category-only" || s == "no-commonsense") {
+    out = FeatureMode::category_only;
+    return true;
+  }
   return false;
 }
 const char* to_string(EdgeNumeric m) noexcept { return m == EdgeNumeric::none ? "none" : "geometry"; }
 bool parse_edge_numeric(std::string_view s, EdgeNumeric& out) noexcept {
-  if (s == "none") { out = EdgeNumeric::none; return true; }
-  if (s == "geometry") { out = EdgeNumeric::geometry; return true; }
+  if (s == "none") {
+    out = EdgeNumeric::none;
+    return true;
+  }
+  if (s == "geometry") {
+    out = EdgeNumeric::geometry;
+    return true;
+  }
   return false;
 }
 
 const char* to_string(NodeAttributes a) noexcept { return a == NodeAttributes::map ? "map" : "none"; }
 bool parse_node_attributes(std::string_view s, NodeAttributes& out) noexcept {
-  if (s == "none") { out = NodeAttributes::none; return true; }
-  if (s == "map") { out = NodeAttributes::map; return true; }
+  if (s == "none") {
+    out = NodeAttributes::none;
+    return true;
+  }
+  if (s == "map") {
+    out = NodeAttributes::map;
+    return true;
+  }
   return false;
 }
 
@@ -52,18 +70,22 @@ FeatureOptions FeatureOptions::from_json(const nlohmann::json& j, const std::str
     if (it == j.end()) throw Error(ErrorCode::parse, file, std::string("features.") + key, "missing");
     if (!it->is_string()) throw Error(ErrorCode::parse, file, std::string("features.") + key, "expected a string");
     if (!parse(it->template get<std::string>(), out))
-      throw Error(ErrorCode::invalid, file, std::string("features.") + key, "unknown value '" + it->template get<std::string>() + "'");
+      throw Error(ErrorCode::invalid, file, std::string("features.") + key,
+          "unknown value '" + it->template get<std::string>() + "'");
   };
-  text_field("mode", [](const std::string& s, FeatureMode& m) { return parse_feature_mode(s, m); }, o.mode);
-  text_field("edge_numeric", [](const std::string& s, EdgeNumeric& m) { return parse_edge_numeric(s, m); }, o.numeric);
+  text_field(
+      "mode", [](const std::string& s, FeatureMode& m) { return parse_feature_mode(s, m); }, o.mode);
+  text_field(
+      "edge_numeric", [](const std::string& s, EdgeNumeric& m) { return parse_edge_numeric(s, m); }, o.numeric);
   if (auto it = j.find("text_scale"); it != j.end()) {
     if (!it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() <= 0 || it->get<double>() > 1e4)
       throw Error(ErrorCode::invalid, file, "features.text_scale", "expected a number in (0, 1e4]");
     o.text_scale = it->get<float>();
   }
   if (j.contains("attributes"))
-    text_field("attributes", [](const std::string& s, NodeAttributes& a) { return parse_node_attributes(s, a); },
-               o.attributes);
+    text_field(
+        "attributes", [](const std::string& s, NodeAttributes& a) { return parse_node_attributes(s, a); },
+        o.attributes);
   auto floats = [&](const char* key, std::vector<float>& out) {
     auto it = j.find(key);
     if (it == j.end()) return;
@@ -122,7 +144,7 @@ namespace {
 
 // Encodings are pure functions of the text, so a shared cache keyed by text is always valid.
 Eigen::VectorXf cached_encoding(std::unordered_map<std::string, Eigen::VectorXf>& texts, std::shared_mutex& mutex,
-                                const text::SentenceEncoder& enc, const std::string& text, float scale) {
+    const text::SentenceEncoder& enc, const std::string& text, float scale) {
   {
     std::shared_lock lock(mutex);
     auto it = texts.find(text);
@@ -158,7 +180,9 @@ NodeTexts node_texts(const text::KnowledgeBase& kb, std::string_view category) {
 Eigen::RowVectorXf FeatureBuilder::target_feature(const TargetQuery& target) const {
   const int d = static_cast<int>(enc_->dim());
   Eigen::RowVectorXf row(node_width());
-  auto enc = [&](const std::string& s) { return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale); };
+  auto enc = [&](const std::string& s) {
+    return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale);
+  };
   const std::string name = target.category.empty() ? text::normalize_name(target.request) : target.category;
   row.segment(0, d) = enc(name).transpose();
   if (opts_.mode == FeatureMode::commonsense) {
@@ -195,7 +219,8 @@ std::array<float, kMapAttributes> FeatureBuilder::raw_attributes(const Scene& sc
   return a;
 }
 
-std::pair<std::vector<float>, std::vector<float>> FeatureBuilder::attribute_statistics(const std::vector<Scene>& scenes) {
+std::pair<std::vector<float>, std::vector<float>> FeatureBuilder::attribute_statistics(
+    const std::vector<Scene>& scenes) {
   std::vector<double> sum(kMapAttributes, 0.0), sq(kMapAttributes, 0.0);
   double n = 0;
   for (const Scene& s : scenes)
@@ -204,7 +229,8 @@ std::pair<std::vector<float>, std::vector<float>> FeatureBuilder::attribute_stat
       const auto a = raw_attributes(s, o);
       for (int k = 0; k < kMapAttributes; ++k) {
         sum[static_cast<std::size_t>(k)] += a[static_cast<std::size_t>(k)];
-        sq[static_cast<std::size_t>(k)] += static_cast<double>(a[static_cast<std::size_t>(k)]) * a[static_cast<std::size_t>(k)];
+        sq[static_cast<std::size_t>(k)] +=
+            static_cast<double>(a[static_cast<std::size_t>(k)]) * a[static_cast<std::size_t>(k)];
       }
       n += 1;
     }
@@ -281,7 +307,9 @@ model::GraphInput FeatureBuilder::build_scene(const Scene& scene, const SceneGra
     texts.push_back(node_texts(*kb_, node.category));
     in.node_features.row(i) = node_feature(node.category);
   }
-  auto enc = [&](const std::string& s) { return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale); };
+  auto enc = [&](const std::string& s) {
+    return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale);
+  };
 
   TableBuilder table;
   const std::size_t e = graph.num_edges();
@@ -331,14 +359,17 @@ model::GraphInput FeatureBuilder::build_scene(const Scene& scene, const SceneGra
     }
   }
   in.edge_table.resize(static_cast<Eigen::Index>(table.rows.size()), edge_text_width());
-  for (std::size_t r = 0; r < table.rows.size(); ++r) in.edge_table.row(static_cast<Eigen::Index>(r)) = table.rows[r].transpose();
+  for (std::size_t r = 0; r < table.rows.size(); ++r)
+    in.edge_table.row(static_cast<Eigen::Index>(r)) = table.rows[r].transpose();
   return in;
 }
 
 model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const TargetQuery& target,
-                                              model::GraphInput& scene, std::span<const CooccurrenceTable* const> exclude) const {
+    model::GraphInput& scene, std::span<const CooccurrenceTable* const> exclude) const {
   const int d = static_cast<int>(enc_->dim());
-  auto enc = [&](const std::string& s) { return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale); };
+  auto enc = [&](const std::string& s) {
+    return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale);
+  };
   model::TargetInput out;
   out.features = target_feature(target);
   const std::string tname = target.category.empty() ? text::normalize_name(target.request) : target.category;
@@ -372,7 +403,8 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
     out.edge_feature[i] = it->second;
     if (P > 0) {
       opts_.priors->features(tname, item.name, prior_row, exclude);
-      for (int c = 0; c < P; ++c) out.pair_priors(static_cast<Eigen::Index>(i), c) = prior_row[static_cast<std::size_t>(c)];
+      for (int c = 0; c < P; ++c)
+        out.pair_priors(static_cast<Eigen::Index>(i), c) = prior_row[static_cast<std::size_t>(c)];
     }
   }
   const Eigen::Index old_rows = scene.edge_table.rows();
@@ -383,7 +415,7 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
 }
 
 model::GraphInput FeatureBuilder::build(const Scene& scene, const SceneGraph& graph, const TargetQuery& target,
-                                        std::span<const CooccurrenceTable* const> exclude) const {
+    std::span<const CooccurrenceTable* const> exclude) const {
   model::GraphInput in = build_scene(scene, graph);
   model::TargetInput t = add_target(graph, target, in, exclude);
   in.target_features = std::move(t.features);

@@ -3,8 +3,8 @@
 namespace csg::model::detail {
 
 template <typename S>
-void gat_forward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st,
-                 const S* amask) noexcept {
+void gat_forward(
+    const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st, const S* amask) noexcept {
   auto h = st.h.mat(g.n, P.w.rows());
   gemm_nt(h, X, P.w, false);
   gat_attend_all(P, g, st, amask);
@@ -28,9 +28,8 @@ void gat_attend_all(const GatTensors<CMatMap<S>>& P, const Graph& g, GatState<S>
   for (Index i = 0; i < n; ++i) {
     const Index b = g.goff[static_cast<std::size_t>(i)], e = g.goff[static_cast<std::size_t>(i) + 1];
     if constexpr (std::is_same_v<S, float>) {
-      kernels().gat_attend(H, C, ss.data(), sd.row(i).data(), h.data(), HC, g.gsrc.data() + b, e - b,
-                           P.bias.data(), al.data() + b * H, amask ? amask + b * H : nullptr, z.row(i).data(),
-                           x.row(i).data());
+      kernels().gat_attend(H, C, ss.data(), sd.row(i).data(), h.data(), HC, g.gsrc.data() + b, e - b, P.bias.data(),
+          al.data() + b * H, amask ? amask + b * H : nullptr, z.row(i).data(), x.row(i).data());
       continue;
     }
     for (Index hh = 0; hh < H; ++hh) {
@@ -51,7 +50,7 @@ void gat_attend_all(const GatTensors<CMatMap<S>>& P, const Graph& g, GatState<S>
 
 template <typename S>
 void gat_target_row(const GatTensors<CMatMap<S>>& P, const MatMap<S>& xt, const GatState<S>& scene, Index N,
-                    GatRowScratch<S>& w, MatMap<S>& out) noexcept {
+    GatRowScratch<S>& w, MatMap<S>& out) noexcept {
   const Index H = P.att_src.rows(), C = P.att_src.cols(), HC = H * C;
   const auto hs = scene.h.view(N, HC);
   const auto ss = scene.ssrc.view(N, H);
@@ -76,8 +75,7 @@ void gat_target_row(const GatTensors<CMatMap<S>>& P, const MatMap<S>& xt, const 
 
 template <typename S>
 void gat_backward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& Xin, const Graph& g, GatState<S>& st,
-                  const MatMap<S>& dx, GatTensors<MatMap<S>>& G, GatScratch<S>& w, MatMap<S>* dXin,
-                  const S* amask) noexcept {
+    const MatMap<S>& dx, GatTensors<MatMap<S>>& G, GatScratch<S>& w, MatMap<S>* dXin, const S* amask) noexcept {
   const Index n = g.n, H = P.att_src.rows(), C = P.att_src.cols(), HC = H * C;
   const auto h = st.h.view(n, HC), ss = st.ssrc.view(n, H), sd = st.sdst.view(n, H), z = st.z.view(n, HC),
              x = st.x.view(n, HC);
@@ -121,23 +119,23 @@ void gat_backward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& Xin, const G
   if (dXin) gemm(*dXin, dh, P.w, false);
 }
 
-template void gat_attend_all<float>(const GatTensors<CMatMap<float>>&, const Graph&, GatState<float>&,
-                                    const float*) noexcept;
-template void gat_attend_all<double>(const GatTensors<CMatMap<double>>&, const Graph&, GatState<double>&,
-                                     const double*) noexcept;
-template void gat_forward<float>(const GatTensors<CMatMap<float>>&, const MatMap<float>&, const Graph&,
-                                 GatState<float>&, const float*) noexcept;
-template void gat_forward<double>(const GatTensors<CMatMap<double>>&, const MatMap<double>&, const Graph&,
-                                  GatState<double>&, const double*) noexcept;
+template void gat_attend_all<float>(
+    const GatTensors<CMatMap<float>>&, const Graph&, GatState<float>&, const float*) noexcept;
+template void gat_attend_all<double>(
+    const GatTensors<CMatMap<double>>&, const Graph&, GatState<double>&, const double*) noexcept;
+template void gat_forward<float>(
+    const GatTensors<CMatMap<float>>&, const MatMap<float>&, const Graph&, GatState<float>&, const float*) noexcept;
+template void gat_forward<double>(
+    const GatTensors<CMatMap<double>>&, const MatMap<double>&, const Graph&, GatState<double>&, const double*) noexcept;
 template void gat_target_row<float>(const GatTensors<CMatMap<float>>&, const MatMap<float>&, const GatState<float>&,
-                                    Index, GatRowScratch<float>&, MatMap<float>&) noexcept;
-template void gat_target_row<double>(const GatTensors<CMatMap<double>>&, const MatMap<double>&,
-                                     const GatState<double>&, Index, GatRowScratch<double>&, MatMap<double>&) noexcept;
+    Index, GatRowScratch<float>&, MatMap<float>&) noexcept;
+template void gat_target_row<double>(const GatTensors<CMatMap<double>>&, const MatMap<double>&, const GatState<double>&,
+    Index, GatRowScratch<double>&, MatMap<double>&) noexcept;
 template void gat_backward<float>(const GatTensors<CMatMap<float>>&, const MatMap<float>&, const Graph&,
-                                  GatState<float>&, const MatMap<float>&, GatTensors<MatMap<float>>&,
-                                  GatScratch<float>&, MatMap<float>*, const float*) noexcept;
+    GatState<float>&, const MatMap<float>&, GatTensors<MatMap<float>>&, GatScratch<float>&, MatMap<float>*,
+    const float*) noexcept;
 template void gat_backward<double>(const GatTensors<CMatMap<double>>&, const MatMap<double>&, const Graph&,
-                                   GatState<double>&, const MatMap<double>&, GatTensors<MatMap<double>>&,
-                                   GatScratch<double>&, MatMap<double>*, const double*) noexcept;
+    GatState<double>&, const MatMap<double>&, GatTensors<MatMap<double>>&, GatScratch<double>&, MatMap<double>*,
+    const double*) noexcept;
 
 }  // namespace csg::model::detail

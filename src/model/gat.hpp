@@ -37,12 +37,13 @@ struct GatRowScratch {
 /// coefficients (dropout); the undropped coefficients stay in st.alpha.
 template <typename S>
 void gat_forward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st,
-                 const S* amask = nullptr) noexcept;
+    const S* amask = nullptr) noexcept;
 
 /// gat_forward after its projection: st.h (n x HC) must hold W x already (the batched forward
 /// assembles it from cached parts).
 template <typename S>
-void gat_attend_all(const GatTensors<CMatMap<S>>& P, const Graph& g, GatState<S>& st, const S* amask = nullptr) noexcept;
+void gat_attend_all(
+    const GatTensors<CMatMap<S>>& P, const Graph& g, GatState<S>& st, const S* amask = nullptr) noexcept;
 
 /// The target's row of the layer when the scene nodes do not depend on the target
 /// (TargetFlow::into_target): its incoming list is itself and every scene node, whose projected
@@ -50,13 +51,12 @@ void gat_attend_all(const GatTensors<CMatMap<S>>& P, const Graph& g, GatState<S>
 /// nodes). Writes ELU(z_t) into `out` (1 x HC).
 template <typename S>
 void gat_target_row(const GatTensors<CMatMap<S>>& P, const MatMap<S>& xt, const GatState<S>& scene, Index N,
-                    GatRowScratch<S>& w, MatMap<S>& out) noexcept;
+    GatRowScratch<S>& w, MatMap<S>& out) noexcept;
 
 /// Reverse of gat_forward: from dX (gradient of the layer's ELU output, n x HC) adds the
 /// parameter gradients to `G` and, if `dXin` is non-null, writes the gradient of the input.
 template <typename S>
 void gat_backward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& Xin, const Graph& g, GatState<S>& st,
-                  const MatMap<S>& dx, GatTensors<MatMap<S>>& G, GatScratch<S>& w, MatMap<S>* dXin,
-                  const S* amask) noexcept;
+    const MatMap<S>& dx, GatTensors<MatMap<S>>& G, GatScratch<S>& w, MatMap<S>* dXin, const S* amask) noexcept;
 
 }  // namespace csg::model::detail

@@ -7,7 +7,7 @@ void build_graph(const GraphInput& in, bool with_target, TargetFlow flow, Graph&
 }
 
 void build_graph(const GraphInput& in, bool with_target, TargetFlow flow, Graph& g,
-                 std::span<const std::int32_t> target_edge_feature) {
+    std::span<const std::int32_t> target_edge_feature) {
   const std::size_t N = static_cast<std::size_t>(in.node_features.rows()), E = in.edge_src.size();
   const std::size_t n = N + (with_target ? 1 : 0);
   const bool back = with_target && flow == TargetFlow::both_ways;

@@ -26,7 +26,7 @@ struct Graph {
 void build_graph(const GraphInput& in, bool with_target, TargetFlow flow, Graph& g);
 /// The same with the target links' table rows taken from `target_edge_feature` (N entries).
 void build_graph(const GraphInput& in, bool with_target, TargetFlow flow, Graph& g,
-                 std::span<const std::int32_t> target_edge_feature);
+    std::span<const std::int32_t> target_edge_feature);
 
 /// Appends `one` to `g` as a disjoint copy whose nodes start at `node_base` (= g.n before the
 /// call) and whose target links read pair-prior rows from `prior_base` on; table and numeric

@@ -15,9 +15,12 @@
 namespace csg::model::detail {
 
 using Index = Eigen::Index;
-template <typename S> using RowMat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-template <typename S> using MatMap = Eigen::Map<RowMat<S>>;
-template <typename S> using CMatMap = Eigen::Map<const RowMat<S>>;
+template <typename S>
+using RowMat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+template <typename S>
+using MatMap = Eigen::Map<RowMat<S>>;
+template <typename S>
+using CMatMap = Eigen::Map<const RowMat<S>>;
 
 /// A buffer that only grows, so that reuse at the same or a smaller size never allocates.
 template <typename S>
@@ -34,9 +37,7 @@ struct Buf {
     return m;
   }
   /// A view of what mat(rows, cols) last returned; the buffer must already be that large.
-  MatMap<S> view(Index rows, Index cols) const noexcept {
-    return MatMap<S>(const_cast<S*>(v.data()), rows, cols);
-  }
+  MatMap<S> view(Index rows, Index cols) const noexcept { return MatMap<S>(const_cast<S*>(v.data()), rows, cols); }
 };
 
 /// Row pointer and strides of a float Eigen expression with direct access, for the dispatched
@@ -107,17 +108,35 @@ void gemm_nt(Y&& y, const X& x, const W& w, bool accumulate) noexcept {
 template <typename Y, typename A, typename B>
 void gemm(Y&& y, const A& a, const B& b, bool accumulate) noexcept {
   if (gemm_dispatch(y, a, b, accumulate)) return;
-  if (accumulate) y.noalias() += a * b;
-  else y.noalias() = a * b;
+  if (accumulate)
+    y.noalias() += a * b;
+  else
+    y.noalias() = a * b;
 }
 
-template <typename S> inline S leaky(S x) noexcept { return x > S(0) ? x : S(0.2) * x; }
-template <typename S> inline S leaky_slope(S x) noexcept { return x > S(0) ? S(1) : S(0.2); }
-template <typename S> inline S elu(S x) noexcept { return x > S(0) ? x : std::expm1(x); }
+template <typename S>
+inline S leaky(S x) noexcept {
+  return x > S(0) ? x : S(0.2) * x;
+}
+template <typename S>
+inline S leaky_slope(S x) noexcept {
+  return x > S(0) ? S(1) : S(0.2);
+}
+template <typename S>
+inline S elu(S x) noexcept {
+  return x > S(0) ? x : std::expm1(x);
+}
 /// ELU'(z) from z and y = ELU(z): 1 for z > 0, else y + 1.
-template <typename S> inline S elu_slope(S z, S y) noexcept { return z > S(0) ? S(1) : y + S(1); }
-template <typename S> inline S sigmoid(S x) noexcept { return S(1) / (S(1) + std::exp(-x)); }
-template <typename S> inline S softplus(S x) noexcept {
+template <typename S>
+inline S elu_slope(S z, S y) noexcept {
+  return z > S(0) ? S(1) : y + S(1);
+}
+template <typename S>
+inline S sigmoid(S x) noexcept {
+  return S(1) / (S(1) + std::exp(-x));
+}
+template <typename S>
+inline S softplus(S x) noexcept {
   return x > S(0) ? x + std::log1p(std::exp(-x)) : std::log1p(std::exp(x));
 }
 

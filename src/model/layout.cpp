@@ -4,12 +4,10 @@ namespace csg::model::detail {
 
 namespace {
 // Names of the GATConv tensors per layer (the layer count is at most kMaxGatLayers).
-constexpr const char* kGatNames[kMaxGatLayers][4] = {
-    {"gat1.lin.weight", "gat1.att_src", "gat1.att_dst", "gat1.bias"},
+constexpr const char* kGatNames[kMaxGatLayers][4] = {{"gat1.lin.weight", "gat1.att_src", "gat1.att_dst", "gat1.bias"},
     {"gat2.lin.weight", "gat2.att_src", "gat2.att_dst", "gat2.bias"},
     {"gat3.lin.weight", "gat3.att_src", "gat3.att_dst", "gat3.bias"},
-    {"gat4.lin.weight", "gat4.att_src", "gat4.att_dst", "gat4.bias"},
-};
+    {"gat4.lin.weight", "gat4.att_src", "gat4.att_dst", "gat4.bias"}};
 }  // namespace
 
 TensorSpecs tensor_specs(const ModelConfig& c) noexcept {
@@ -45,7 +43,8 @@ TensorSpecs tensor_specs(const ModelConfig& c) noexcept {
     t.push_back({Slot::head_bilinear_t, 0, "head.bilinear_target.weight", c.bilinear_rank, D, Init::glorot});
     t.push_back({Slot::head_bilinear_i, 0, "head.bilinear_item.weight", c.bilinear_rank, D, Init::glorot});
   }
-  if (c.uses(kPriorLogit)) t.push_back({Slot::head_prior_w, 0, "head.prior.weight", 1, c.pair_priors, Init::prior_logit});
+  if (c.uses(kPriorLogit))
+    t.push_back({Slot::head_prior_w, 0, "head.prior.weight", 1, c.pair_priors, Init::prior_logit});
   return t.s;
 }
 

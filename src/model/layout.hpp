@@ -17,10 +17,27 @@ inline constexpr int kMaxGatLayers = 4;
 
 /// What a tensor is, i.e. which field of Tensors it fills.
 enum class Slot : std::uint8_t {
-  gat_w, gat_att_src, gat_att_dst, gat_bias,
-  tc_q_w, tc_q_b, tc_k_w, tc_k_b, tc_v_w, tc_v_b, tc_e_w, tc_skip_w, tc_skip_b,
-  head_w1, head_b1, head_w2, head_b2,
-  tc_beta_w, head_bilinear_t, head_bilinear_i, head_prior_w,
+  gat_w,
+  gat_att_src,
+  gat_att_dst,
+  gat_bias,
+  tc_q_w,
+  tc_q_b,
+  tc_k_w,
+  tc_k_b,
+  tc_v_w,
+  tc_v_b,
+  tc_e_w,
+  tc_skip_w,
+  tc_skip_b,
+  head_w1,
+  head_b1,
+  head_w2,
+  head_b2,
+  tc_beta_w,
+  head_bilinear_t,
+  head_bilinear_i,
+  head_prior_w,
 };
 
 /// How init_random fills a tensor.
@@ -109,7 +126,9 @@ Tensors<Map> make_tensors(const ModelConfig& cfg, Ptr base) {
   return t;
 }
 
-template <typename S> using Params = Tensors<CMatMap<S>>;
-template <typename S> using Grads = Tensors<MatMap<S>>;
+template <typename S>
+using Params = Tensors<CMatMap<S>>;
+template <typename S>
+using Grads = Tensors<MatMap<S>>;
 
 }  // namespace csg::model::detail

@@ -3,8 +3,8 @@
 namespace csg::model::detail {
 
 template <typename S>
-void head_nodes(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat,
-                HeadState<S>& st) noexcept {
+void head_nodes(
+    const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat, HeadState<S>& st) noexcept {
   const Index N = vhat.rows(), D = cfg.fused_width(), M = cfg.mlp_hidden, R = cfg.bilinear_rank;
   auto a = st.a.mat(N, M);
   gemm_nt(a, vhat, P.w1.middleCols(D, D), false);
@@ -16,16 +16,16 @@ void head_nodes(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const 
 
 template <typename S>
 void head_target(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
-                 const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
-                 HeadState<S>& st) noexcept {
+    const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
+    HeadState<S>& st) noexcept {
   head_target_rows(cfg, P, vhat_t, nodes.a.view(N, cfg.mlp_hidden).data(),
-                   cfg.bilinear_rank > 0 ? nodes.bi.view(N, cfg.bilinear_rank).data() : nullptr, N, priors, calib, st);
+      cfg.bilinear_rank > 0 ? nodes.bi.view(N, cfg.bilinear_rank).data() : nullptr, N, priors, calib, st);
 }
 
 template <typename S>
 void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
-                      const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors,
-                      const Calibration& calib, HeadState<S>& st) noexcept {
+    const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
+    HeadState<S>& st) noexcept {
   const Index D = cfg.fused_width(), M = cfg.mlp_hidden, R = cfg.bilinear_rank, Pn = cfg.pair_priors;
   const bool ph = cfg.uses(kPriorHead), pl = cfg.uses(kPriorLogit);
   auto at = st.at.mat(1, M);
@@ -37,7 +37,8 @@ void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, 
   if (ph) gemm_nt(hz, priors.template cast<S>(), P.w1.rightCols(Pn), true);
   auto logits = st.logits.mat(N, 1), prob = st.prob.mat(N, 1);
   const S b2 = P.b2(0, 0);
-  if constexpr (std::is_same_v<S, float>) kernels().relu_dot(N, M, hz.data(), M, P.w2.data(), b2, logits.data());
+  if constexpr (std::is_same_v<S, float>)
+    kernels().relu_dot(N, M, hz.data(), M, P.w2.data(), b2, logits.data());
   else
     for (Index i = 0; i < N; ++i) logits(i, 0) = hz.row(i).cwiseMax(S(0)).dot(P.w2.row(0)) + b2;
   if (R > 0) {
@@ -57,8 +58,8 @@ void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, 
 
 template <typename S>
 void head_backward(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat, Index N,
-                   const Eigen::MatrixXf& priors, const HeadState<S>& st, std::span<const S> dlog,
-                   HeadTensors<MatMap<S>>& G, HeadScratch<S>& w, MatMap<S>& dvhat) noexcept {
+    const Eigen::MatrixXf& priors, const HeadState<S>& st, std::span<const S> dlog, HeadTensors<MatMap<S>>& G,
+    HeadScratch<S>& w, MatMap<S>& dvhat) noexcept {
   const Index D = cfg.fused_width(), M = cfg.mlp_hidden, R = cfg.bilinear_rank, Pn = cfg.pair_priors;
   const bool ph = cfg.uses(kPriorHead), pl = cfg.uses(kPriorLogit);
   const auto hz = st.hz.view(N, M);
@@ -104,21 +105,20 @@ void head_backward(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, con
   }
   if (pl)
     for (Index i = 0; i < N; ++i)
-      for (Index c = 0; c < Pn; ++c) G.prior_w(0, c) += dlog[static_cast<std::size_t>(i)] * static_cast<S>(priors(i, c));
+      for (Index c = 0; c < Pn; ++c)
+        G.prior_w(0, c) += dlog[static_cast<std::size_t>(i)] * static_cast<S>(priors(i, c));
 }
 
-#define CSG_HEAD_INSTANTIATE(S)                                                                                      \
-  template void head_nodes<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&,                  \
-                              HeadState<S>&) noexcept;                                                               \
-  template void head_target<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&,                 \
-                               const HeadState<S>&, Index, const Eigen::MatrixXf&, const Calibration&,               \
-                               HeadState<S>&) noexcept;                                                              \
-  template void head_target_rows<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&,           \
-                                    const S*, const S*, Index, const Eigen::MatrixXf&, const Calibration&,           \
-                                    HeadState<S>&) noexcept;                                                         \
-  template void head_backward<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&, Index,        \
-                                 const Eigen::MatrixXf&, const HeadState<S>&, std::span<const S>,                    \
-                                 HeadTensors<MatMap<S>>&, HeadScratch<S>&, MatMap<S>&) noexcept;
+#define CSG_HEAD_INSTANTIATE(S)                                                                                     \
+  template void head_nodes<S>(                                                                                      \
+      const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&, HeadState<S>&) noexcept;                \
+  template void head_target<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&,                \
+      const HeadState<S>&, Index, const Eigen::MatrixXf&, const Calibration&, HeadState<S>&) noexcept;              \
+  template void head_target_rows<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&, const S*, \
+      const S*, Index, const Eigen::MatrixXf&, const Calibration&, HeadState<S>&) noexcept;                         \
+  template void head_backward<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&, Index,       \
+      const Eigen::MatrixXf&, const HeadState<S>&, std::span<const S>, HeadTensors<MatMap<S>>&, HeadScratch<S>&,    \
+      MatMap<S>&) noexcept;
 CSG_HEAD_INSTANTIATE(float)
 CSG_HEAD_INSTANTIATE(double)
 #undef CSG_HEAD_INSTANTIATE

@@ -31,29 +31,30 @@ struct HeadScratch {
 
 /// Node half for the N scene rows of `vhat` (N x D).
 template <typename S>
-void head_nodes(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat, HeadState<S>& st) noexcept;
+void head_nodes(
+    const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat, HeadState<S>& st) noexcept;
 
 /// Target half from v̂_t (1 x D), then logits and probabilities of every scene node from the node
 /// half in `nodes` (which may be `st` itself or a scene cache's state); `priors` is N x P (used
 /// with kPriorHead / kPriorLogit). Results go to `st`.
 template <typename S>
 void head_target(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
-                 const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
-                 HeadState<S>& st) noexcept;
+    const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
+    HeadState<S>& st) noexcept;
 
 /// head_target with the node half given as N x M rows `a_rows` (and N x R rows `bi_rows` with
 /// a bilinear term), e.g. one target's block of a batched forward.
 template <typename S>
 void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
-                      const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors,
-                      const Calibration& calib, HeadState<S>& st) noexcept;
+    const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
+    HeadState<S>& st) noexcept;
 
 /// Reverse of head_nodes + head_target with the full-graph state `st` (calibration is not part
 /// of training): from dL/dz (N) adds the parameter gradients to `G` and writes dL/dv̂ for the N
 /// scene rows and the target row (rows 0..N of dvhat, (N+1) x D).
 template <typename S>
 void head_backward(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat, Index N,
-                   const Eigen::MatrixXf& priors, const HeadState<S>& st, std::span<const S> dlogits,
-                   HeadTensors<MatMap<S>>& G, HeadScratch<S>& w, MatMap<S>& dvhat) noexcept;
+    const Eigen::MatrixXf& priors, const HeadState<S>& st, std::span<const S> dlogits, HeadTensors<MatMap<S>>& G,
+    HeadScratch<S>& w, MatMap<S>& dvhat) noexcept;
 
 }  // namespace csg::model::detail

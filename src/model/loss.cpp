@@ -16,8 +16,9 @@ using detail::MatMap;
 namespace {
 
 void check_inputs(std::size_t grad_size, std::size_t params, std::span<const float> labels, int N,
-                  const LossOptions& lo, const TrainingNoise& noise) {
-  if (grad_size != params) throw Error(ErrorCode::invalid, "loss_and_gradient", "grad", "must have num_parameters() entries");
+    const LossOptions& lo, const TrainingNoise& noise) {
+  if (grad_size != params)
+    throw Error(ErrorCode::invalid, "loss_and_gradient", "grad", "must have num_parameters() entries");
   if (labels.size() != static_cast<std::size_t>(N))
     throw Error(ErrorCode::invalid, "loss_and_gradient", "labels", "must have one entry per scene node");
   for (std::size_t i = 0; i < labels.size(); ++i)
@@ -43,12 +44,13 @@ void check_inputs(std::size_t grad_size, std::size_t params, std::span<const flo
 }  // namespace
 
 template <typename S>
-S detail::graph_loss(std::span<const S> z, std::span<const float> labels, const LossOptions& lo,
-                     std::span<S> dlog) noexcept {
+S detail::graph_loss(
+    std::span<const S> z, std::span<const float> labels, const LossOptions& lo, std::span<S> dlog) noexcept {
   const std::size_t N = z.size();
   if (N == 0) return S(0);
   const bool grad = !dlog.empty();
-  const S pw = static_cast<S>(lo.pos_weight), bw = static_cast<S>(lo.bce_weight), lw = static_cast<S>(lo.listwise_weight);
+  const S pw = static_cast<S>(lo.pos_weight), bw = static_cast<S>(lo.bce_weight),
+          lw = static_cast<S>(lo.listwise_weight);
   // Eq. 4 with the positive-class weight, from the logits (softplus form: stable for any z).
   S bce = 0;
   for (std::size_t i = 0; i < N; ++i) {
@@ -80,16 +82,16 @@ S detail::graph_loss(std::span<const S> z, std::span<const float> labels, const 
   return loss;
 }
 
-template float detail::graph_loss<float>(std::span<const float>, std::span<const float>, const LossOptions&,
-                                         std::span<float>) noexcept;
-template double detail::graph_loss<double>(std::span<const double>, std::span<const float>, const LossOptions&,
-                                           std::span<double>) noexcept;
+template float detail::graph_loss<float>(
+    std::span<const float>, std::span<const float>, const LossOptions&, std::span<float>) noexcept;
+template double detail::graph_loss<double>(
+    std::span<const double>, std::span<const float>, const LossOptions&, std::span<double>) noexcept;
 
 namespace {
 
 template <typename S>
 S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::span<const float> labels,
-                         const LossOptions& lo, Workspace<S>& ws, std::span<S> grad, const TrainingNoise& noise) {
+    const LossOptions& lo, Workspace<S>& ws, std::span<S> grad, const TrainingNoise& noise) {
   check_inputs(grad.size(), model.num_parameters(), labels, in.num_nodes(), lo, noise);
   model.validate(in);
   auto& w = ws.impl();
@@ -102,11 +104,11 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
   // Loss and dL/dz (the calibration is not trained).
   auto dlog = w.d_logits.mat(N, 1);
   const S loss = detail::graph_loss<S>(std::span<const S>(w.head.logits.v.data(), static_cast<std::size_t>(N)), labels,
-                                       lo, std::span<S>(dlog.data(), static_cast<std::size_t>(N)));
+      lo, std::span<S>(dlog.data(), static_cast<std::size_t>(N)));
   // Link head -> dL/dv̂ (n x D).
   auto dvhat = w.d_vhat.mat(n, D);
   detail::head_backward(cfg, P.head, w.vhat.view(n, D), N, in.pair_priors, w.head,
-                        std::span<const S>(dlog.data(), static_cast<std::size_t>(N)), Gd.head, w.d_head, dvhat);
+      std::span<const S>(dlog.data(), static_cast<std::size_t>(N)), Gd.head, w.d_head, dvhat);
   // v̂ = [v*, x, attributes]: only v* carries parameters.
   auto dout = w.d_out.mat(n, T);
   dout = dvhat.leftCols(T);
@@ -114,8 +116,7 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
   // TransformerConv -> dL/d(its input).
   const MatMap<S> Xtc = detail::tc_input(cfg, w);
   auto dX = w.d_xa.mat(n, Xtc.cols());
-  detail::tc_backward(cfg, P.tc, Xtc, w.g, w.tc, dout, Gd.tc, w.d_tc, dX,
-                      w.drop_att ? w.tc.amask.v.data() : nullptr);
+  detail::tc_backward(cfg, P.tc, Xtc, w.g, w.tc, dout, Gd.tc, w.d_tc, dX, w.drop_att ? w.tc.amask.v.data() : nullptr);
   // GATConv layers, last to first; the first one's input is data.
   for (int l = cfg.gat_layers - 1; l >= 0; --l) {
     auto& st = w.gat[static_cast<std::size_t>(l)];
@@ -126,8 +127,7 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
     auto& next = (cfg.gat_layers - 1 - l) % 2 == 0 ? w.d_xb : w.d_xa;
     auto dXin = next.mat(n, Xin.cols());
     detail::gat_backward(P.gat[static_cast<std::size_t>(l)], Xin, w.g, st, dX, Gd.gat[static_cast<std::size_t>(l)],
-                         w.d_gat, l > 0 ? &dXin : static_cast<MatMap<S>*>(nullptr),
-                         w.drop_att ? st.amask.v.data() : nullptr);
+        w.d_gat, l > 0 ? &dXin : static_cast<MatMap<S>*>(nullptr), w.drop_att ? st.amask.v.data() : nullptr);
     new (&dX) MatMap<S>(dXin);
   }
   return loss;
@@ -136,12 +136,11 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
 }  // namespace
 
 float loss_and_gradient(const BasicModel<float>& model, const GraphInput& in, std::span<const float> labels,
-                        const LossOptions& loss, Workspace<float>& ws, std::span<float> grad, const TrainingNoise& noise) {
+    const LossOptions& loss, Workspace<float>& ws, std::span<float> grad, const TrainingNoise& noise) {
   return loss_and_gradient_impl(model, in, labels, loss, ws, grad, noise);
 }
 double loss_and_gradient(const BasicModel<double>& model, const GraphInput& in, std::span<const float> labels,
-                         const LossOptions& loss, Workspace<double>& ws, std::span<double> grad,
-                         const TrainingNoise& noise) {
+    const LossOptions& loss, Workspace<double>& ws, std::span<double> grad, const TrainingNoise& noise) {
   return loss_and_gradient_impl(model, in, labels, loss, ws, grad, noise);
 }
 

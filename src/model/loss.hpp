@@ -11,6 +11,7 @@ namespace csg::model::detail {
 /// The loss of one graph from its logits z (N) and labels y (N); with `dlogits` (N, or empty)
 /// also writes dL/dz. N = 0 gives 0.
 template <typename S>
-S graph_loss(std::span<const S> logits, std::span<const float> labels, const LossOptions& lo, std::span<S> dlogits) noexcept;
+S graph_loss(
+    std::span<const S> logits, std::span<const float> labels, const LossOptions& lo, std::span<S> dlogits) noexcept;
 
 }  // namespace csg::model::detail

@@ -17,9 +17,12 @@ using detail::MatMap;
 const char* to_string(TargetFlow f) noexcept { return f == TargetFlow::both_ways ? "both_ways" : "into_target"; }
 
 bool parse_target_flow(std::string_view s, TargetFlow& out) noexcept {
-  if (s == "into_target") out = TargetFlow::into_target;
-  else if (s == "both_ways") out = TargetFlow::both_ways;
-  else return false;
+  if (s == "into_target")
+    out = TargetFlow::into_target;
+  else if (s == "both_ways")
+    out = TargetFlow::both_ways;
+  else
+    return false;
   return true;
 }
 
@@ -58,7 +61,7 @@ void ModelConfig::validate(const std::string& file) const {
   auto check = [&](int v, const char* field, int lo, int hi) {
     if (v < lo || v > hi)
       throw Error(ErrorCode::invalid, file, std::string("architecture.") + field,
-                  "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
+          "must be in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + std::to_string(v));
   };
   check(node_features, "node_features", 1, 65536);
   check(node_attributes, "node_attributes", 0, 4096);
@@ -72,18 +75,19 @@ void ModelConfig::validate(const std::string& file) const {
   check(tc_channels, "tc_channels", 1, 65536);
   check(mlp_hidden, "mlp_hidden", 1, 65536);
   check(bilinear_rank, "bilinear_rank", 0, 65536);
-  if (static_cast<long long>(gat_heads) * gat_channels > 65536 || static_cast<long long>(tc_heads) * tc_channels > 65536)
+  if (static_cast<long long>(gat_heads) * gat_channels > 65536 ||
+      static_cast<long long>(tc_heads) * tc_channels > 65536)
     throw Error(ErrorCode::invalid, file, "architecture", "heads x channels must be at most 65536");
   if (prior_use & ~(kPriorNodeInput | kPriorTargetEdge | kPriorHead | kPriorLogit))
     throw Error(ErrorCode::invalid, file, "architecture.prior_use", "unknown bits");
   if (pair_priors == 0 && prior_use != kPriorNone)
     throw Error(ErrorCode::invalid, file, "architecture.prior_use",
-                "is " + prior_use_to_string(prior_use) + " but the model has no pair priors");
+        "is " + prior_use_to_string(prior_use) + " but the model has no pair priors");
   if (pair_priors > 0 && prior_use == kPriorNone)
     throw Error(ErrorCode::invalid, file, "architecture.prior_use", "the model has pair priors but uses them nowhere");
   if ((prior_use & kPriorLogit) && pair_priors % 3 != 0)
     throw Error(ErrorCode::invalid, file, "architecture.pair_priors",
-                "the prior logit term needs blocks of 3 (log-odds, log trials, seen) per prior table");
+        "the prior logit term needs blocks of 3 (log-odds, log trials, seen) per prior table");
 }
 
 ModelConfig paper_config(int node_features, int edge_text_features, int edge_numeric_features, TargetFlow flow) {
@@ -108,15 +112,24 @@ std::vector<TensorInfo> tensor_layout(const ModelConfig& cfg) {
 // ---------------------------------------------------------------------------------------------
 // Workspace / SceneCache plumbing
 
-template <typename S> Workspace<S>::Workspace() : impl_(std::make_unique<detail::WorkspaceImpl<S>>()) {}
-template <typename S> Workspace<S>::~Workspace() = default;
-template <typename S> Workspace<S>::Workspace(Workspace&&) noexcept = default;
-template <typename S> Workspace<S>& Workspace<S>::operator=(Workspace&&) noexcept = default;
-template <typename S> SceneCache<S>::SceneCache() : impl_(std::make_unique<detail::SceneCacheImpl<S>>()) {}
-template <typename S> SceneCache<S>::~SceneCache() = default;
-template <typename S> SceneCache<S>::SceneCache(SceneCache&&) noexcept = default;
-template <typename S> SceneCache<S>& SceneCache<S>::operator=(SceneCache&&) noexcept = default;
-template <typename S> int SceneCache<S>::num_nodes() const noexcept {
+template <typename S>
+Workspace<S>::Workspace() : impl_(std::make_unique<detail::WorkspaceImpl<S>>()) {}
+template <typename S>
+Workspace<S>::~Workspace() = default;
+template <typename S>
+Workspace<S>::Workspace(Workspace&&) noexcept = default;
+template <typename S>
+Workspace<S>& Workspace<S>::operator=(Workspace&&) noexcept = default;
+template <typename S>
+SceneCache<S>::SceneCache() : impl_(std::make_unique<detail::SceneCacheImpl<S>>()) {}
+template <typename S>
+SceneCache<S>::~SceneCache() = default;
+template <typename S>
+SceneCache<S>::SceneCache(SceneCache&&) noexcept = default;
+template <typename S>
+SceneCache<S>& SceneCache<S>::operator=(SceneCache&&) noexcept = default;
+template <typename S>
+int SceneCache<S>::num_nodes() const noexcept {
   return impl_->ready ? static_cast<int>(impl_->ws.N) : 0;
 }
 
@@ -251,8 +264,8 @@ void load_x0(const ModelConfig& cfg, const GraphInput& in, bool with_target, det
 void validate_target(const ModelConfig& cfg, const TargetInput& t, Index N, Index U, const std::string& file) {
   if (t.features.size() != cfg.node_features)
     throw Error(ErrorCode::invalid, file, "features",
-                "has " + std::to_string(t.features.size()) + " entries, the model expects " +
-                    std::to_string(cfg.node_features));
+        "has " + std::to_string(t.features.size()) + " entries, the model expects " +
+            std::to_string(cfg.node_features));
   if (!t.features.allFinite()) throw Error(ErrorCode::invalid, file, "features", "contains NaN or infinity");
   if (static_cast<Index>(t.edge_feature.size()) != N)
     throw Error(ErrorCode::invalid, file, "edge_feature", "must have one entry per scene node");
@@ -290,8 +303,8 @@ void fuse(const ModelConfig& cfg, detail::WorkspaceImpl<S>& w, Index rows) noexc
 }  // namespace
 
 template <typename S>
-void detail::forward_graph(const BasicModel<S>& model, const GraphInput& in, WorkspaceImpl<S>& w,
-                           const TrainingNoise& noise) {
+void detail::forward_graph(
+    const BasicModel<S>& model, const GraphInput& in, WorkspaceImpl<S>& w, const TrainingNoise& noise) {
   const ModelConfig& cfg = model.config();
   const auto P = make_tensors<CMatMap<S>>(cfg, model.parameters().data());
   load_x0(cfg, in, true, w);
@@ -331,8 +344,10 @@ void detail::forward_graph(const BasicModel<S>& model, const GraphInput& in, Wor
   if (w.drop_out) {
     // In place: the backward pass needs only the dropped v* (and the mask).
     auto mask = w.out_mask.mat(n * T, 1);
-    if (w.drop_feat) draw_mask(w.out_mask, n * T, noise.seed, tstream + 2, pf);
-    else mask.setOnes();
+    if (w.drop_feat)
+      draw_mask(w.out_mask, n * T, noise.seed, tstream + 2, pf);
+    else
+      mask.setOnes();
     if (pc > 0.0f) {
       const float u = static_cast<float>(splitmix64(noise.seed ^ splitmix64(tstream + 3)) >> 40) * 0x1.0p-24f;
       mask *= u < pc ? S(0) : S(1) / (S(1) - static_cast<S>(pc));
@@ -347,10 +362,10 @@ void detail::forward_graph(const BasicModel<S>& model, const GraphInput& in, Wor
   head_target(cfg, P.head, vt, w.head, N, in.pair_priors, model.calibration(), w.head);
 }
 
-template void detail::forward_graph<float>(const BasicModel<float>&, const GraphInput&, detail::WorkspaceImpl<float>&,
-                                           const TrainingNoise&);
-template void detail::forward_graph<double>(const BasicModel<double>&, const GraphInput&,
-                                            detail::WorkspaceImpl<double>&, const TrainingNoise&);
+template void detail::forward_graph<float>(
+    const BasicModel<float>&, const GraphInput&, detail::WorkspaceImpl<float>&, const TrainingNoise&);
+template void detail::forward_graph<double>(
+    const BasicModel<double>&, const GraphInput&, detail::WorkspaceImpl<double>&, const TrainingNoise&);
 
 template <typename S>
 std::span<const S> BasicModel<S>::forward(const GraphInput& in, Workspace<S>& ws) const {
@@ -370,8 +385,8 @@ template <typename S>
 void BasicModel<S>::prepare_scene(const GraphInput& in, SceneCache<S>& cache) const {
   if (!cfg_.scene_cacheable())
     throw Error(ErrorCode::unsupported, "ModelConfig", "flow",
-                "per-scene caching needs flow = into_target and no node-input priors (otherwise every node "
-                "depends on the target)");
+        "per-scene caching needs flow = into_target and no node-input priors (otherwise every node "
+        "depends on the target)");
   auto& w = cache.impl().ws;
   cache.impl().ready = false;
   // The target fields are ignored; if they do not fit (a scene-only input), a stand-in target is
@@ -397,8 +412,8 @@ void BasicModel<S>::prepare_scene(const GraphInput& in, SceneCache<S>& cache) co
 }
 
 template <typename S>
-std::span<const S> BasicModel<S>::forward_target(const SceneCache<S>& cache, const TargetInput& t,
-                                                 Workspace<S>& ws) const {
+std::span<const S> BasicModel<S>::forward_target(
+    const SceneCache<S>& cache, const TargetInput& t, Workspace<S>& ws) const {
   const auto& c = cache.impl();
   if (!c.ready) throw Error(ErrorCode::invalid, "SceneCache", "", "not prepared; call prepare_scene first");
   const Index N = c.ws.N, U = c.ws.tc.U;
@@ -413,8 +428,8 @@ std::span<const S> BasicModel<S>::forward_target(const SceneCache<S>& cache, con
   MatMap<S> X = x0;
   for (int l = 0; l < cfg_.gat_layers; ++l) {
     auto out = w.t_x[static_cast<std::size_t>(l)].mat(1, G1);
-    detail::gat_target_row(P.gat[static_cast<std::size_t>(l)], X, c.ws.gat[static_cast<std::size_t>(l)], N, w.t_gat,
-                           out);
+    detail::gat_target_row(
+        P.gat[static_cast<std::size_t>(l)], X, c.ws.gat[static_cast<std::size_t>(l)], N, w.t_gat, out);
     new (&X) MatMap<S>(out);
   }
   auto vt = w.t_vhat.mat(1, cfg_.fused_width());
@@ -426,8 +441,8 @@ std::span<const S> BasicModel<S>::forward_target(const SceneCache<S>& cache, con
 }
 
 template <typename S>
-std::span<const S> BasicModel<S>::forward_many(const GraphInput& scene, std::span<const TargetInput> targets,
-                                               Workspace<S>& ws) const {
+std::span<const S> BasicModel<S>::forward_many(
+    const GraphInput& scene, std::span<const TargetInput> targets, Workspace<S>& ws) const {
   GraphInput copy;
   validate(with_stand_in_target(cfg_, scene, copy));
   const Index N = scene.node_features.rows(), U = scene.edge_table.rows();
@@ -457,7 +472,8 @@ std::span<const S> BasicModel<S>::forward_many(const GraphInput& scene, std::spa
   w.tc.N = Tn * N;
   if (Pe > 0) {
     auto pr = w.tc.priors.mat(Tn * N, Pe);
-    for (Index t = 0; t < Tn; ++t) pr.middleRows(t * N, N) = targets[static_cast<std::size_t>(t)].pair_priors.template cast<S>();
+    for (Index t = 0; t < Tn; ++t)
+      pr.middleRows(t * N, N) = targets[static_cast<std::size_t>(t)].pair_priors.template cast<S>();
   }
   auto x0 = w.x0.mat(n, cfg_.input_width());
   for (Index t = 0; t < Tn; ++t) {
@@ -510,7 +526,7 @@ std::span<const S> BasicModel<S>::forward_many(const GraphInput& scene, std::spa
   for (Index t = 0; t < Tn; ++t) {
     const auto vt = MatMap<S>(const_cast<S*>(vhat.data()) + (t * n1 + N) * D, 1, D);
     detail::head_target_rows(cfg_, P.head, vt, a.data() + t * n1 * M, R > 0 ? w.head.bi.v.data() + t * n1 * R : nullptr,
-                             N, targets[static_cast<std::size_t>(t)].pair_priors, calib_, w.head);
+        N, targets[static_cast<std::size_t>(t)].pair_priors, calib_, w.head);
     out.row(t) = w.head.prob.view(N, 1).transpose();
   }
   return {out.data(), static_cast<std::size_t>(Tn * N)};

@@ -7,7 +7,8 @@
 
 namespace csg::model {
 
-PriorTables::PriorTables(std::vector<Table> tables, double smoothing) : tables_(std::move(tables)), smoothing_(smoothing) {
+PriorTables::PriorTables(std::vector<Table> tables, double smoothing)
+    : tables_(std::move(tables)), smoothing_(smoothing) {
   if (!(smoothing_ > 0 && std::isfinite(smoothing_)))
     throw Error(ErrorCode::invalid, "PriorTables", "smoothing", "must be a positive finite number");
 }
@@ -28,7 +29,7 @@ Counts minus(const PairCount* a, const PairCount* b) {
 }  // namespace
 
 void PriorTables::features(const std::string& target, const std::string& item, std::span<float> out,
-                           std::span<const CooccurrenceTable* const> exclude) const {
+    std::span<const CooccurrenceTable* const> exclude) const {
   const double a = smoothing_;
   for (std::size_t k = 0; k < tables_.size(); ++k) {
     const CooccurrenceTable& t = tables_[k].counts;

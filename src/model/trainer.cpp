@@ -73,12 +73,12 @@ void check_examples(const Model& model, const std::vector<TrainingExample>& ex, 
     }
     if (ex[k].labels.size() != static_cast<std::size_t>(ex[k].input.num_nodes()))
       throw Error(ErrorCode::invalid, "TrainingExample", at + ".labels",
-                  "has " + std::to_string(ex[k].labels.size()) + " entries for " +
-                      std::to_string(ex[k].input.num_nodes()) + " scene nodes" + who);
+          "has " + std::to_string(ex[k].labels.size()) + " entries for " + std::to_string(ex[k].input.num_nodes()) +
+              " scene nodes" + who);
     for (std::size_t i = 0; i < ex[k].labels.size(); ++i)
       if (!(ex[k].labels[i] >= 0.0f && ex[k].labels[i] <= 1.0f))
         throw Error(ErrorCode::invalid, "TrainingExample", at + ".labels[" + std::to_string(i) + "]",
-                    "must be in [0, 1]" + who);
+            "must be in [0, 1]" + who);
     if (!(ex[k].weight >= 0.0f && std::isfinite(ex[k].weight)))
       throw Error(ErrorCode::invalid, "TrainingExample", at + ".weight", "must be a finite number >= 0" + who);
   }
@@ -95,7 +95,8 @@ void check_options(const TrainOptions& o) {
   if (o.batch_size < 1 || o.batch_size > 65536) fail("batch_size", "must be in 1..65536");
   if (!(o.lr > 0 && std::isfinite(o.lr))) fail("lr", "must be a positive finite number");
   if (!(o.warmup_epochs >= 0 && std::isfinite(o.warmup_epochs))) fail("warmup_epochs", "must be >= 0");
-  if (!(o.weight_decay >= 0 && o.weight_decay * o.lr < 1)) fail("weight_decay", "must be >= 0 with lr * weight_decay < 1");
+  if (!(o.weight_decay >= 0 && o.weight_decay * o.lr < 1))
+    fail("weight_decay", "must be >= 0 with lr * weight_decay < 1");
   if (!(o.pos_weight >= 0 && std::isfinite(o.pos_weight))) fail("pos_weight", "must be >= 0 (0 = auto)");
   if (!(o.max_auto_pos_weight >= 1 && std::isfinite(o.max_auto_pos_weight)))
     fail("max_auto_pos_weight", "must be a finite number >= 1");
@@ -114,9 +115,12 @@ void check_options(const TrainOptions& o) {
 
 std::string duration(double s) {
   char buf[32];
-  if (s < 60) std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 3600) std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
-  else std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
+  if (s < 60)
+    std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 3600)
+    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
   return buf;
 }
 
@@ -146,9 +150,12 @@ double SetFigures::criterion(std::string_view by) const {
 }
 
 bool parse_schedule(std::string_view s, Schedule& out) noexcept {
-  if (s == "constant") out = Schedule::constant;
-  else if (s == "cosine") out = Schedule::cosine;
-  else return false;
+  if (s == "constant")
+    out = Schedule::constant;
+  else if (s == "cosine")
+    out = Schedule::cosine;
+  else
+    return false;
   return true;
 }
 
@@ -173,15 +180,15 @@ void print_progress(const TrainProgress& p) {
   const auto& v = r.val.links;
   if (r.val.links.graphs > 0)
     std::fprintf(stderr,
-                 "epoch %3d/%d lr %.1e | train loss %.4f top1 %.3f top3 %.3f | val loss %.4f top1 %.3f top3 %.3f AUROC "
-                 "%.3f F1 %.3f %s  %s, ~%s left\n",
-                 r.epoch, p.max_epochs, r.lr, r.train.loss, mean(t.top1), mean(t.top3), r.val.loss, mean(v.top1),
-                 mean(v.top3), mean(v.auroc), mean(v.f1), r.improved ? "*" : " ", duration(p.elapsed_s).c_str(),
-                 duration(p.remaining_s).c_str());
+        "epoch %3d/%d lr %.1e | train loss %.4f top1 %.3f top3 %.3f | val loss %.4f top1 %.3f top3 %.3f AUROC "
+        "%.3f F1 %.3f %s  %s, ~%s left\n",
+        r.epoch, p.max_epochs, r.lr, r.train.loss, mean(t.top1), mean(t.top3), r.val.loss, mean(v.top1), mean(v.top3),
+        mean(v.auroc), mean(v.f1), r.improved ? "*" : " ", duration(p.elapsed_s).c_str(),
+        duration(p.remaining_s).c_str());
   else
     std::fprintf(stderr, "epoch %3d/%d lr %.1e | train loss %.4f top1 %.3f top3 %.3f %s  %s, ~%s left\n", r.epoch,
-                 p.max_epochs, r.lr, r.train.loss, mean(t.top1), mean(t.top3), r.improved ? "*" : " ",
-                 duration(p.elapsed_s).c_str(), duration(p.remaining_s).c_str());
+        p.max_epochs, r.lr, r.train.loss, mean(t.top1), mean(t.top3), r.improved ? "*" : " ",
+        duration(p.elapsed_s).c_str(), duration(p.remaining_s).c_str());
 }
 
 float auto_pos_weight(const std::vector<TrainingExample>& examples, float max_weight) {
@@ -195,8 +202,8 @@ float auto_pos_weight(const std::vector<TrainingExample>& examples, float max_we
   return static_cast<float>(std::clamp(std::sqrt(neg / pos), 1.0, static_cast<double>(std::max(1.0f, max_weight))));
 }
 
-SetFigures evaluate_set(const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& lo,
-                        int threads) {
+SetFigures evaluate_set(
+    const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& lo, int threads) {
   threads = resolve_threads(threads);
   std::vector<Workspace<float>> ws(static_cast<std::size_t>(threads));
   std::vector<eval::LinkMetrics> per(examples.size());
@@ -288,7 +295,7 @@ Calibration fit_calibration(const Model& model, const std::vector<TrainingExampl
 }
 
 TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, const std::vector<TrainingExample>& val,
-                  const TrainOptions& o) {
+    const TrainOptions& o) {
   check_options(o);
   if (train_set.empty()) throw Error(ErrorCode::invalid, "TrainingExample", "train", "no training graphs");
   check_examples(model, train_set, "train");
@@ -357,8 +364,8 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
         noise.feature_dropout = o.feature_dropout;
         noise.input_dropout = o.input_dropout;
         noise.context_dropout = o.context_dropout;
-        graph_loss[j] = loss_and_gradient(model, train_set[k].input, train_set[k].labels, lo, ws[t],
-                                          std::span<float>(graph_grad[j]), noise);
+        graph_loss[j] = loss_and_gradient(
+            model, train_set[k].input, train_set[k].labels, lo, ws[t], std::span<float>(graph_grad[j]), noise);
       });
       float wsum = 0;
       for (std::size_t j = 0; j < nb; ++j) wsum += train_set[order[b0 + j]].weight;

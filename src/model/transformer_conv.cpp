@@ -15,8 +15,8 @@ S beta_gate(const Mv& m, const Rv& r, const Wv& wb, Ov&& out, Index T) noexcept 
 
 /// Reverse of beta_gate for one row: from dOut, writes dm and dr and adds dL/dw_β to gwb.
 template <typename S, typename Mv, typename Rv, typename Wv, typename Dv, typename DM, typename DR, typename GW>
-void beta_gate_backward(S bt, const Mv& m, const Rv& r, const Wv& wb, const Dv& dout, DM&& dm, DR&& dr, GW&& gwb,
-                        Index T) noexcept {
+void beta_gate_backward(
+    S bt, const Mv& m, const Rv& r, const Wv& wb, const Dv& dout, DM&& dm, DR&& dr, GW&& gwb, Index T) noexcept {
   const S dzb = dout.dot(r - m) * bt * (S(1) - bt);
   const auto w1 = wb.segment(0, T), w2 = wb.segment(T, T), w3 = wb.segment(2 * T, T);
   dm = (S(1) - bt) * dout + dzb * (w1 + w3);
@@ -45,7 +45,7 @@ void tc_load(const ModelConfig& cfg, const GraphInput& in, TcState<S>& st) {
 
 template <typename S>
 void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g,
-                TcState<S>& st, const S* amask) noexcept {
+    TcState<S>& st, const S* amask) noexcept {
   const Index n = g.n, H = cfg.tc_heads, C = cfg.tc_channels, T = H * C;
   const Index Dt = cfg.edge_text_features, G = cfg.edge_numeric_features;
   const Index Pe = cfg.uses(kPriorTargetEdge) ? cfg.pair_priors : 0;
@@ -83,7 +83,7 @@ void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const Ma
     const Index b = g.off[static_cast<std::size_t>(i)], e = g.off[static_cast<std::size_t>(i) + 1];
     if constexpr (std::is_same_v<S, float>) {
       kernels().tc_attend(H, C, q.row(i).data(), k.data(), T, v.data(), T, g.src.data() + b, eall.data() + b * T, T,
-                          e - b, scale, al.data() + b * H, amask ? amask + b * H : nullptr, m.row(i).data());
+          e - b, scale, al.data() + b * H, amask ? amask + b * H : nullptr, m.row(i).data());
     } else {
       for (Index kk = b; kk < e; ++kk) {
         const auto j = g.src[static_cast<std::size_t>(kk)];
@@ -102,15 +102,16 @@ void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const Ma
         }
       }
     }
-    if (cfg.beta) beta(i, 0) = beta_gate<S>(m.row(i), s.row(i), P.beta_w.row(0), out.row(i), T);
-    else out.row(i) = m.row(i) + s.row(i);
+    if (cfg.beta)
+      beta(i, 0) = beta_gate<S>(m.row(i), s.row(i), P.beta_w.row(0), out.row(i), T);
+    else
+      out.row(i) = m.row(i) + s.row(i);
   }
 }
 
 template <typename S>
-void tc_target_row(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& xt,
-                   const TcState<S>& scene, std::span<const std::int32_t> tef, const Eigen::MatrixXf& priors,
-                   TcRowScratch<S>& w, MatMap<S>& out) noexcept {
+void tc_target_row(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& xt, const TcState<S>& scene,
+    std::span<const std::int32_t> tef, const Eigen::MatrixXf& priors, TcRowScratch<S>& w, MatMap<S>& out) noexcept {
   const Index N = scene.N, U = scene.U, H = cfg.tc_heads, C = cfg.tc_channels, T = H * C;
   const Index Dt = cfg.edge_text_features, G = cfg.edge_numeric_features;
   const Index Pe = cfg.uses(kPriorTargetEdge) ? cfg.pair_priors : 0;
@@ -141,19 +142,21 @@ void tc_target_row(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const
     m.row(0).segment(h * C, C).noalias() += wr.row(h) * ptab.middleCols(h * C, C);
     if (Pe > 0) m.row(0).segment(h * C, C).noalias() += al.row(h) * ep.middleCols(h * C, C);
   }
-  if (cfg.beta) beta_gate<S>(m.row(0), s.row(0), P.beta_w.row(0), out.row(0), T);
-  else out = m + s;
+  if (cfg.beta)
+    beta_gate<S>(m.row(0), s.row(0), P.beta_w.row(0), out.row(0), T);
+  else
+    out = m + s;
 }
 
 template <typename S>
 void tc_backward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g,
-                 TcState<S>& st, const MatMap<S>& dout, TcTensors<MatMap<S>>& Gd, TcScratch<S>& w, MatMap<S>& dX,
-                 const S* amask) noexcept {
+    TcState<S>& st, const MatMap<S>& dout, TcTensors<MatMap<S>>& Gd, TcScratch<S>& w, MatMap<S>& dX,
+    const S* amask) noexcept {
   const Index n = g.n, H = cfg.tc_heads, C = cfg.tc_channels, T = H * C;
   const Index Dt = cfg.edge_text_features, G = cfg.edge_numeric_features;
   const Index Pe = cfg.uses(kPriorTargetEdge) ? cfg.pair_priors : 0;
-  const auto q = st.q.view(n, T), k = st.k.view(n, T), v = st.v.view(n, T), s = st.s.view(n, T),
-             m = st.m.view(n, T), beta = st.beta.view(n, 1), ptab = st.ptab.view(st.U, T);
+  const auto q = st.q.view(n, T), k = st.k.view(n, T), v = st.v.view(n, T), s = st.s.view(n, T), m = st.m.view(n, T),
+             beta = st.beta.view(n, 1), ptab = st.ptab.view(st.U, T);
   const auto en = st.enumeric.view(G > 0 ? st.E : 0, T);
   const auto ep = st.epri.view(Pe > 0 ? st.N : 0, T);
   const Index Et = g.off[static_cast<std::size_t>(n)];
@@ -161,8 +164,8 @@ void tc_backward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const M
   auto dm = w.dm.mat(n, T), ds = w.ds.mat(n, T);
   if (cfg.beta) {
     for (Index i = 0; i < n; ++i)
-      beta_gate_backward<S>(beta(i, 0), m.row(i), s.row(i), P.beta_w.row(0), dout.row(i), dm.row(i), ds.row(i),
-                            Gd.beta_w.row(0), T);
+      beta_gate_backward<S>(
+          beta(i, 0), m.row(i), s.row(i), P.beta_w.row(0), dout.row(i), dm.row(i), ds.row(i), Gd.beta_w.row(0), T);
   } else {
     dm = dout;
     ds = dout;
@@ -232,16 +235,15 @@ void tc_backward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const M
   gemm(dX, ds, P.skip_w, true);
 }
 
-#define CSG_TC_INSTANTIATE(S)                                                                                      \
-  template void tc_load<S>(const ModelConfig&, const GraphInput&, TcState<S>&);                                    \
-  template void tc_forward<S>(const ModelConfig&, const TcTensors<CMatMap<S>>&, const MatMap<S>&, const Graph&,    \
-                              TcState<S>&, const S*) noexcept;                                                     \
-  template void tc_target_row<S>(const ModelConfig&, const TcTensors<CMatMap<S>>&, const MatMap<S>&,               \
-                                 const TcState<S>&, std::span<const std::int32_t>, const Eigen::MatrixXf&,          \
-                                 TcRowScratch<S>&, MatMap<S>&) noexcept;                                           \
-  template void tc_backward<S>(const ModelConfig&, const TcTensors<CMatMap<S>>&, const MatMap<S>&, const Graph&,   \
-                               TcState<S>&, const MatMap<S>&, TcTensors<MatMap<S>>&, TcScratch<S>&, MatMap<S>&,    \
-                               const S*) noexcept;
+#define CSG_TC_INSTANTIATE(S)                                                                                    \
+  template void tc_load<S>(const ModelConfig&, const GraphInput&, TcState<S>&);                                  \
+  template void tc_forward<S>(const ModelConfig&, const TcTensors<CMatMap<S>>&, const MatMap<S>&, const Graph&,  \
+      TcState<S>&, const S*) noexcept;                                                                           \
+  template void tc_target_row<S>(const ModelConfig&, const TcTensors<CMatMap<S>>&, const MatMap<S>&,             \
+      const TcState<S>&, std::span<const std::int32_t>, const Eigen::MatrixXf&, TcRowScratch<S>&,                \
+      MatMap<S>&) noexcept;                                                                                      \
+  template void tc_backward<S>(const ModelConfig&, const TcTensors<CMatMap<S>>&, const MatMap<S>&, const Graph&, \
+      TcState<S>&, const MatMap<S>&, TcTensors<MatMap<S>>&, TcScratch<S>&, MatMap<S>&, const S*) noexcept;
 CSG_TC_INSTANTIATE(float)
 CSG_TC_INSTANTIATE(double)
 #undef CSG_TC_INSTANTIATE

@@ -21,10 +21,10 @@ namespace csg::model::detail {
 
 template <typename S>
 struct TcState {
-  Index U = 0, E = 0, N = 0;              // table rows, scene edges, scene nodes (prior rows)
-  Buf<S> table, numeric, priors;         // the layer's edge inputs
+  Index U = 0, E = 0, N = 0;      // table rows, scene edges, scene nodes (prior rows)
+  Buf<S> table, numeric, priors;  // the layer's edge inputs
   Buf<S> q, k, v, s, ptab, enumeric, epri, eall, alpha, m, beta, out;
-  Buf<S> amask;                          // training noise: attention mask (edge, head)
+  Buf<S> amask;  // training noise: attention mask (edge, head)
 };
 
 template <typename S>
@@ -45,22 +45,21 @@ void tc_load(const ModelConfig& cfg, const GraphInput& in, TcState<S>& st);
 /// The layer over `g` for inputs X (n x Tin), into st.out (n x T).
 template <typename S>
 void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g,
-                TcState<S>& st, const S* amask = nullptr) noexcept;
+    TcState<S>& st, const S* amask = nullptr) noexcept;
 
 /// The target's row when scene nodes do not depend on the target: incoming from every scene node
 /// with the edge rows `tef` (N) and the target's pair priors `priors` (N x P, used when the model
 /// feeds them to the target links). Keys, values and the table projection come from `scene`
 /// (tc_forward over the N scene nodes). Writes the row into `out` (1 x T).
 template <typename S>
-void tc_target_row(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& xt,
-                   const TcState<S>& scene, std::span<const std::int32_t> tef, const Eigen::MatrixXf& priors,
-                   TcRowScratch<S>& w, MatMap<S>& out) noexcept;
+void tc_target_row(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& xt, const TcState<S>& scene,
+    std::span<const std::int32_t> tef, const Eigen::MatrixXf& priors, TcRowScratch<S>& w, MatMap<S>& out) noexcept;
 
 /// Reverse of tc_forward: from dOut (n x T) adds the parameter gradients to `G` and writes the
 /// gradient of the input into dX (n x Tin).
 template <typename S>
 void tc_backward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g,
-                 TcState<S>& st, const MatMap<S>& dout, TcTensors<MatMap<S>>& G, TcScratch<S>& w, MatMap<S>& dX,
-                 const S* amask) noexcept;
+    TcState<S>& st, const MatMap<S>& dout, TcTensors<MatMap<S>>& G, TcScratch<S>& w, MatMap<S>& dX,
+    const S* amask) noexcept;
 
 }  // namespace csg::model::detail

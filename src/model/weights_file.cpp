@@ -28,7 +28,8 @@ constexpr double kRelTol = 1e-4, kAbsTol = 1e-6;
 
 template <typename T>
 void put_le(std::string& out, T v) {
-  for (std::size_t i = 0; i < sizeof(T); ++i) out += static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xff);
+  for (std::size_t i = 0; i < sizeof(T); ++i)
+    out += static_cast<char>((static_cast<std::uint64_t>(v) >> (8 * i)) & 0xff);
 }
 template <typename T>
 T get_le(std::string_view s, std::size_t at) {
@@ -56,11 +57,11 @@ ojson architecture_json(const ModelConfig& c) {
   a["edge_text_features"] = c.edge_text_features;
   a["edge_numeric_features"] = c.edge_numeric_features;
   a["gat"] = {{"layers", c.gat_layers}, {"heads", c.gat_heads}, {"channels", c.gat_channels}, {"concat", true},
-              {"negative_slope", 0.2}, {"self_loops", true}, {"activation", "elu"}};
-  a["transformer"] = {{"heads", c.tc_heads}, {"channels", c.tc_channels}, {"concat", true},
-                      {"root_weight", true}, {"beta", c.beta}, {"activation", "none"}};
+      {"negative_slope", 0.2}, {"self_loops", true}, {"activation", "elu"}};
+  a["transformer"] = {{"heads", c.tc_heads}, {"channels", c.tc_channels}, {"concat", true}, {"root_weight", true},
+      {"beta", c.beta}, {"activation", "none"}};
   a["head"] = {{"input", "[v_hat_t, v_hat_i, priors], v_hat = [v*, x, attributes]"}, {"hidden", c.mlp_hidden},
-               {"activation", "relu"}, {"bilinear_rank", c.bilinear_rank}, {"output", "sigmoid"}};
+      {"activation", "relu"}, {"bilinear_rank", c.bilinear_rank}, {"output", "sigmoid"}};
   a["target_flow"] = to_string(c.flow);
   return a;
 }
@@ -105,7 +106,8 @@ ModelConfig architecture_from_json(const JsonField& a, std::uint32_t version) {
     c.node_attributes = int_of(a["node_attributes"]);
     c.pair_priors = int_of(a["pair_priors"]);
     const std::string use = a["prior_use"].string();
-    if (!parse_prior_use(use, c.prior_use)) a["prior_use"].fail(ErrorCode::invalid, "unknown prior use \"" + use + "\"");
+    if (!parse_prior_use(use, c.prior_use))
+      a["prior_use"].fail(ErrorCode::invalid, "unknown prior use \"" + use + "\"");
     c.bilinear_rank = int_of(h["bilinear_rank"]);
   }
   const std::string flow = a["target_flow"].string();
@@ -169,14 +171,15 @@ ojson graph_input_to_json(const GraphInput& in) {
   return j;
 }
 
-GraphInput graph_input_from_json(const nlohmann::json& j, const std::string& file, const std::string& path,
-                                 const Limits& limits) {
+GraphInput graph_input_from_json(
+    const nlohmann::json& j, const std::string& file, const std::string& path, const Limits& limits) {
   const JsonField f(j, file, path, &limits);
   GraphInput in;
   const auto tf = f["target_features"];
   const std::size_t F = tf.array_size(65536);
   in.target_features.resize(static_cast<Eigen::Index>(F));
-  for (std::size_t i = 0; i < F; ++i) in.target_features(static_cast<Eigen::Index>(i)) = static_cast<float>(tf.at(i).number());
+  for (std::size_t i = 0; i < F; ++i)
+    in.target_features(static_cast<Eigen::Index>(i)) = static_cast<float>(tf.at(i).number());
   in.node_features = matrix_from(f["node_features"], static_cast<Eigen::Index>(F), limits);
   if (const auto a = f.find("node_attributes")) in.node_attributes = matrix_from(*a, 0, limits);
   if (const auto p = f.find("pair_priors")) in.pair_priors = matrix_from(*p, 0, limits);
@@ -191,7 +194,10 @@ GraphInput graph_input_from_json(const nlohmann::json& j, const std::string& fil
 
 GraphInput random_graph_input(const ModelConfig& cfg, const RandomGraphOptions& opt, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  auto uni = [&] { return static_cast<float>((static_cast<double>(rng() >> 11) * 0x1.0p-53 * 2.0 - 1.0) * static_cast<double>(opt.scale)); };
+  auto uni = [&] {
+    return static_cast<float>(
+        (static_cast<double>(rng() >> 11) * 0x1.0p-53 * 2.0 - 1.0) * static_cast<double>(opt.scale));
+  };
   auto below = [&](int n) { return static_cast<int>(rng() % static_cast<std::uint64_t>(std::max(n, 1))); };
   const int N = std::max(opt.num_nodes, 0), F = cfg.node_features, U = std::max(opt.table_rows, 1);
   GraphInput in;
@@ -261,8 +267,8 @@ constexpr std::size_t kTrailer = 8 + 8 + 32;
 
 }  // namespace
 
-void save_model(const std::string& path, const Model& model, const ojson& features,
-                const std::vector<GraphInput>& tests) {
+void save_model(
+    const std::string& path, const Model& model, const ojson& features, const std::vector<GraphInput>& tests) {
   if (!features.is_object())
     throw Error(ErrorCode::invalid, path, "features", "the feature configuration must be a JSON object");
   const std::string data = tensor_bytes(model.parameters());
@@ -270,9 +276,8 @@ void save_model(const std::string& path, const Model& model, const ojson& featur
   h["format"] = "csg-model";
   h["version"] = kWeightsFormatVersion;
   h["architecture"] = architecture_json(model.config());
-  h["calibration"] = {{"scale", model.calibration().scale},
-                      {"bias", model.calibration().bias},
-                      {"log_items", model.calibration().log_items}};
+  h["calibration"] = {{"scale", model.calibration().scale}, {"bias", model.calibration().bias},
+      {"log_items", model.calibration().log_items}};
   h["features"] = features;
   ojson tensors = ojson::array();
   for (const auto& t : model.tensors())
@@ -309,14 +314,17 @@ namespace {
 /// The byte range [first, second) of the value of key `key` of the top-level object `json`, or
 /// nullopt (not an object, no such key, or malformed: the JSON parser then reports it). Strings
 /// are skipped with their escapes, so a key or bracket inside a string does not count.
-std::optional<std::pair<std::size_t, std::size_t>> top_level_value(std::string_view json, std::string_view key) noexcept {
+std::optional<std::pair<std::size_t, std::size_t>> top_level_value(
+    std::string_view json, std::string_view key) noexcept {
   int depth = 0;
   std::size_t i = 0;
   const std::size_t n = json.size();
   auto skip_string = [&](std::size_t at) {  // at: the opening quote; returns one past the closing one
     for (std::size_t k = at + 1; k < n; ++k) {
-      if (json[k] == '\\') ++k;
-      else if (json[k] == '"') return k + 1;
+      if (json[k] == '\\')
+        ++k;
+      else if (json[k] == '"')
+        return k + 1;
     }
     return n;
   };
@@ -341,11 +349,13 @@ std::optional<std::pair<std::size_t, std::size_t>> top_level_value(std::string_v
             k = skip_string(k);
             continue;
           }
-          if (ck == '[' || ck == '{') ++d;
+          if (ck == '[' || ck == '{')
+            ++d;
           else if (ck == ']' || ck == '}') {
             if (d == 0) break;
             --d;
-          } else if (ck == ',' && d == 0) break;
+          } else if (ck == ',' && d == 0)
+            break;
           ++k;
         }
         if (k >= n || d != 0) return std::nullopt;
@@ -356,8 +366,10 @@ std::optional<std::pair<std::size_t, std::size_t>> top_level_value(std::string_v
       i = end;
       continue;
     }
-    if (c == '{' || c == '[') ++depth;
-    else if (c == '}' || c == ']') --depth;
+    if (c == '{' || c == '[')
+      ++depth;
+    else if (c == '}' || c == ']')
+      --depth;
     ++i;
   }
   return std::nullopt;
@@ -376,8 +388,8 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
   const auto version = get_le<std::uint32_t>(bytes, 12);
   if (version != kWeightsFormatVersion && version != 1)
     throw Error(ErrorCode::version, path, "version",
-                "format version " + std::to_string(version) + "; this build reads versions 1 and " +
-                    std::to_string(kWeightsFormatVersion));
+        "format version " + std::to_string(version) + "; this build reads versions 1 and " +
+            std::to_string(kWeightsFormatVersion));
   // Version 2: every byte before the trailer is covered by it, the header included.
   std::string_view body = bytes;
   std::uint64_t stored_check = 0;
@@ -423,8 +435,9 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
   std::size_t expected_params = 0;
   for (const TensorInfo& t : tensor_layout(cfg)) expected_params += t.size();
   if (expected_params > (body.size() - kPrefix - hlen) / 4)
-    throw Error(ErrorCode::parse, path, "data", "tensor data has at most " + std::to_string(body.size() - kPrefix - hlen) +
-                                                    " bytes, expected " + std::to_string(expected_params * 4) + " for this architecture");
+    throw Error(ErrorCode::parse, path, "data",
+        "tensor data has at most " + std::to_string(body.size() - kPrefix - hlen) + " bytes, expected " +
+            std::to_string(expected_params * 4) + " for this architecture");
   LoadedModel lm{Model(cfg), {}, {}, stored_sha};
   if (const auto cal = h.find("calibration")) {
     Calibration c;
@@ -446,8 +459,8 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
   const auto& layout = lm.model.tensors();
   const auto tj = h["tensors"];
   if (tj.array_size(1024) != layout.size())
-    tj.fail(ErrorCode::invalid, "has " + std::to_string(tj.array_size()) + " tensors, the architecture needs " +
-                                    std::to_string(layout.size()));
+    tj.fail(ErrorCode::invalid,
+        "has " + std::to_string(tj.array_size()) + " tensors, the architecture needs " + std::to_string(layout.size()));
   for (std::size_t i = 0; i < layout.size(); ++i) {
     const auto t = tj.at(i);
     const std::string name = t["name"].string();
@@ -458,8 +471,9 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
     const std::size_t dims = shape.array_size(8);
     const long long r = dims == 2 ? shape.at(0).integer() : -1, c = dims == 2 ? shape.at(1).integer() : -1;
     if (r != layout[i].rows || c != layout[i].cols)
-      shape.fail(ErrorCode::invalid, "tensor \"" + name + "\" has shape " + shape.raw().dump() + ", the architecture needs [" +
-                                         std::to_string(layout[i].rows) + "," + std::to_string(layout[i].cols) + "]");
+      shape.fail(ErrorCode::invalid, "tensor \"" + name + "\" has shape " + shape.raw().dump() +
+                                         ", the architecture needs [" + std::to_string(layout[i].rows) + "," +
+                                         std::to_string(layout[i].cols) + "]");
     if (t["offset"].integer() != static_cast<long long>(layout[i].offset * 4))
       t["offset"].fail(ErrorCode::invalid, "tensor \"" + name + "\" is not where the layout puts it");
   }
@@ -468,22 +482,24 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
   if (static_cast<std::size_t>(h["data_bytes"].integer()) != need)
     h["data_bytes"].fail(ErrorCode::invalid, "does not match the tensors (" + std::to_string(need) + " bytes)");
   if (body.size() < data_at || body.size() - data_at != need)
-    throw Error(ErrorCode::parse, path, "data", "tensor data has " + std::to_string(body.size() > data_at ? body.size() - data_at : 0) +
-                                                    " bytes, expected " + std::to_string(need));
+    throw Error(ErrorCode::parse, path, "data",
+        "tensor data has " + std::to_string(body.size() > data_at ? body.size() - data_at : 0) + " bytes, expected " +
+            std::to_string(need));
   const std::string_view data = body.substr(data_at);
   auto params = lm.model.parameters();
   for (std::size_t i = 0; i < params.size(); ++i) params[i] = std::bit_cast<float>(get_le<std::uint32_t>(data, 4 * i));
   if (version == 1) {
     lm.sha256 = h["sha256"].string();
     if (verify != Verify::none && sha256_hex(data) != lm.sha256)
-      throw Error(ErrorCode::verify, path, "sha256", "tensor data hash " + sha256_hex(data) + " differs from the header's " + lm.sha256);
+      throw Error(ErrorCode::verify, path, "sha256",
+          "tensor data hash " + sha256_hex(data) + " differs from the header's " + lm.sha256);
   }
   for (std::size_t i = 0; i < params.size(); ++i)
     if (!std::isfinite(params[i])) {
       std::size_t t = 0;
       while (t + 1 < layout.size() && layout[t + 1].offset <= i) ++t;
       throw Error(ErrorCode::invalid, path, "tensors[" + std::to_string(t) + "]",
-                  "tensor \"" + layout[t].name + "\" contains NaN or infinity");
+          "tensor \"" + layout[t].name + "\" contains NaN or infinity");
     }
   const auto cases = h["test_cases"];
   const std::size_t nc = cases.array_size(1000);
@@ -507,13 +523,14 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
         throw Error(ErrorCode::verify, path, at + ".input." + e.field(), e.problem());
       }
       if (p.size() != lm.tests[i].expected.size())
-        throw Error(ErrorCode::verify, path, at + ".output", "has " + std::to_string(lm.tests[i].expected.size()) +
-                                                                 " values, the input has " + std::to_string(p.size()) + " nodes");
+        throw Error(ErrorCode::verify, path, at + ".output",
+            "has " + std::to_string(lm.tests[i].expected.size()) + " values, the input has " +
+                std::to_string(p.size()) + " nodes");
       for (std::size_t k = 0; k < p.size(); ++k) {
         const double want = lm.tests[i].expected[k], got = p[k];
         if (!(std::abs(got - want) <= kAbsTol + kRelTol * std::abs(want)))
           throw Error(ErrorCode::verify, path, at + ".output[" + std::to_string(k) + "]",
-                      "this build computes " + std::to_string(got) + ", the file says " + std::to_string(want));
+              "this build computes " + std::to_string(got) + ", the file says " + std::to_string(want));
       }
     }
   }

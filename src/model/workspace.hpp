@@ -22,7 +22,7 @@ struct WorkspaceImpl {
   Buf<S> x0;                                   // n x input_width: [x, attributes, node-input priors]
   std::array<GatState<S>, kMaxGatLayers> gat;  // one state per GATConv layer
   TcState<S> tc;
-  Buf<S> vhat;                                 // n x D: v̂ = [v*, x, attributes]
+  Buf<S> vhat;  // n x D: v̂ = [v*, x, attributes]
   HeadState<S> head;
   // forward_target: the target's rows through the layers
   Buf<S> t_x0, t_vhat;

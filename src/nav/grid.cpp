@@ -56,8 +56,8 @@ void edt_1d(const double* f, double* d, int n, std::vector<int>& v, std::vector<
 
 void check_finite_option(double value, const char* field, const std::string& file, bool allow_zero) {
   if (!std::isfinite(value) || value < 0.0 || (!allow_zero && value == 0.0))
-    throw Error(ErrorCode::invalid, file, field,
-                std::string("must be a finite number ") + (allow_zero ? ">= 0" : "> 0"));
+    throw Error(
+        ErrorCode::invalid, file, field, std::string("must be a finite number ") + (allow_zero ? ">= 0" : "> 0"));
 }
 
 }  // namespace
@@ -72,8 +72,8 @@ OccupancyGrid::OccupancyGrid(int width, int height, double cell_size, const Vec2
   // The planners index cells with 32-bit predecessors, whatever the configured limit.
   if (cells > double(limits.max_map_cells) || cells > 2147483647.0)
     throw Error(ErrorCode::limit, "", "cells",
-                "grid of " + std::to_string(width) + " x " + std::to_string(height) + " cells exceeds max_map_cells (" +
-                    std::to_string(limits.max_map_cells) + ")");
+        "grid of " + std::to_string(width) + " x " + std::to_string(height) + " cells exceeds max_map_cells (" +
+            std::to_string(limits.max_map_cells) + ")");
   free_.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 1);
   obstacle_.assign(free_.size(), 0);
 }
@@ -106,8 +106,8 @@ Cell OccupancyGrid::world_to_cell(const Vec2& p) const noexcept {
   return Cell{conv(p.x(), origin_.x()), conv(p.y(), origin_.y())};
 }
 
-std::optional<Cell> OccupancyGrid::nearest_cell(const Vec2& p, const std::function<bool(Cell)>& pred,
-                                                double max_dist) const {
+std::optional<Cell> OccupancyGrid::nearest_cell(
+    const Vec2& p, const std::function<bool(Cell)>& pred, double max_dist) const {
   if (width_ == 0 || height_ == 0 || !p.allFinite()) return std::nullopt;
   // Ring search around the cell of p projected onto the grid: for a point q inside the grid
   // box, a cell at Chebyshev ring k has its centre at least (k - 0.5) cells from q, and the
@@ -150,7 +150,8 @@ std::optional<Cell> OccupancyGrid::nearest_cell(const Vec2& p, const std::functi
 }
 
 std::optional<Cell> OccupancyGrid::nearest_free(const Vec2& p, double max_dist) const {
-  return nearest_cell(p, [this](Cell c) { return free(c); }, max_dist);
+  return nearest_cell(
+      p, [this](Cell c) { return free(c); }, max_dist);
 }
 
 bool is_floor_obstacle(const Scene& scene, const Object& o, double floor_tolerance) {
@@ -198,7 +199,7 @@ OccupancyGrid OccupancyGrid::from_scene(const Scene& scene, const GridOptions& o
       for (std::size_t v = 0; v < room.polygon.size(); ++v)
         if (!room.polygon[v].allFinite())
           throw Error(ErrorCode::invalid, file, "rooms[" + std::to_string(r) + "].polygon[" + std::to_string(v) + "]",
-                      "non-finite vertex");
+              "non-finite vertex");
       polys.push_back(room.polygon);
     } else {
       Vec2 lo, hi;
@@ -211,7 +212,7 @@ OccupancyGrid OccupancyGrid::from_scene(const Scene& scene, const GridOptions& o
   }
   if (polys.empty())
     throw Error(ErrorCode::invalid, file, "rooms",
-                "the scene has no room polygon and no object footprint to bound its free space");
+        "the scene has no room polygon and no object footprint to bound its free space");
 
   Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const Polygon& poly : polys)
@@ -225,9 +226,8 @@ OccupancyGrid OccupancyGrid::from_scene(const Scene& scene, const GridOptions& o
   const double wd = ix1 - ix0 + 1.0, hd = iy1 - iy0 + 1.0;
   if (!(wd * hd <= double(opt.limits.max_map_cells)) || wd > 1e9 || hd > 1e9)
     throw Error(ErrorCode::limit, file, "rooms",
-                "the floor needs " + std::to_string(wd) + " x " + std::to_string(hd) + " cells of " + std::to_string(c) +
-                    " m, more than max_map_cells (" + std::to_string(opt.limits.max_map_cells) +
-                    "); use a larger cell size");
+        "the floor needs " + std::to_string(wd) + " x " + std::to_string(hd) + " cells of " + std::to_string(c) +
+            " m, more than max_map_cells (" + std::to_string(opt.limits.max_map_cells) + "); use a larger cell size");
   OccupancyGrid g(static_cast<int>(wd), static_cast<int>(hd), c, Vec2((ix0 - 0.5) * c, (iy0 - 0.5) * c), opt.limits);
   const int W = g.width_, H = g.height_;
 
@@ -292,7 +292,8 @@ OccupancyGrid OccupancyGrid::from_scene(const Scene& scene, const GridOptions& o
     edt_1d(col_in.data(), col_out.data(), H, v, z);
     for (int iy = 0; iy < H; ++iy) f[static_cast<std::size_t>(iy) * W + ix] = col_out[iy];
   }
-  for (int iy = 0; iy < H; ++iy) edt_1d(&f[static_cast<std::size_t>(iy) * W], &d[static_cast<std::size_t>(iy) * W], W, v, z);
+  for (int iy = 0; iy < H; ++iy)
+    edt_1d(&f[static_cast<std::size_t>(iy) * W], &d[static_cast<std::size_t>(iy) * W], W, v, z);
   // Free iff the robot disk around the centre stays clear of every obstacle cell: the
   // obstacle's edge may be half a cell nearer than its cell centre.
   const double need = opt.robot_radius / c + 0.5;

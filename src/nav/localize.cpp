@@ -29,14 +29,14 @@ std::optional<Hyperparameters> preset_by_name(std::string_view name) {
   return std::nullopt;
 }
 
-LikelihoodMap likelihood_map(const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid,
-                             const LocalizeParams& params) {
+LikelihoodMap likelihood_map(
+    const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid, const LocalizeParams& params) {
   check_params(params);
   for (std::size_t i = 0; i < items.size(); ++i) {
     const double h = items[i].likelihood;
     if (!std::isfinite(h) || h < 0.0 || h > 1.0)
       throw Error(ErrorCode::invalid, "", "items[" + std::to_string(i) + "].likelihood",
-                  "must be a number in [0, 1], got " + std::to_string(h));
+          "must be a number in [0, 1], got " + std::to_string(h));
     if (!items[i].position.allFinite())
       throw Error(ErrorCode::invalid, "", "items[" + std::to_string(i) + "].position", "must be finite");
   }
@@ -53,7 +53,7 @@ LikelihoodMap likelihood_map(const std::vector<ItemLikelihood>& items, const Occ
     std::vector<std::size_t> order(items.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
     std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return items[a].likelihood > items[b].likelihood; });
+        [&](std::size_t a, std::size_t b) { return items[a].likelihood > items[b].likelihood; });
     order.resize(std::min(order.size(), params.fallback_k));
     m.used_items = order;
     m.fallback = true;
@@ -86,15 +86,15 @@ LikelihoodMap likelihood_map(const std::vector<ItemLikelihood>& items, const Occ
   return m;
 }
 
-double navigation_cost(double weight, double distance, double max_weight, double max_distance, double alpha,
-                       double beta) noexcept {
+double navigation_cost(
+    double weight, double distance, double max_weight, double max_distance, double alpha, double beta) noexcept {
   const double wt = max_weight > 0.0 ? 1.0 - weight / max_weight : 1.0;
   const double dt = max_distance > 0.0 ? distance / max_distance : 0.0;
   return alpha * wt + beta * dt;
 }
 
 Localization localize_regions(const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid, const Vec2& robot,
-                              const LocalizeParams& params) {
+    const LocalizeParams& params) {
   Localization out;
   out.map = likelihood_map(items, grid, params);
   if (!robot.allFinite()) throw Error(ErrorCode::invalid, "", "robot", "robot position must be finite");
@@ -134,7 +134,8 @@ Localization localize_regions(const std::vector<ItemLikelihood>& items, const Oc
     reg.weight = sq.weight;
     std::optional<Cell> snapped;
     if (out.robot_cell)
-      snapped = grid.nearest_cell(reg.center, [&](Cell cell) { return out.distances.reachable(cell); }, max_snap);
+      snapped = grid.nearest_cell(
+          reg.center, [&](Cell cell) { return out.distances.reachable(cell); }, max_snap);
     if (!snapped) {
       ++out.dropped_unreachable;
       continue;
@@ -151,7 +152,8 @@ Localization localize_regions(const std::vector<ItemLikelihood>& items, const Oc
     max_w = std::max(max_w, r.weight);
     max_d = std::max(max_d, r.distance);
   }
-  for (Region& r : out.regions) r.cost = navigation_cost(r.weight, r.distance, max_w, max_d, params.hyper.alpha, params.hyper.beta);
+  for (Region& r : out.regions)
+    r.cost = navigation_cost(r.weight, r.distance, max_w, max_d, params.hyper.alpha, params.hyper.beta);
 
   std::vector<std::size_t> order(out.regions.size());
   std::iota(order.begin(), order.end(), std::size_t{0});

@@ -18,8 +18,8 @@ struct Step {
   int dx, dy;
   bool diagonal;
 };
-constexpr Step kSteps[8] = {{1, 0, false}, {-1, 0, false}, {0, 1, false},  {0, -1, false},
-                            {1, 1, true},  {1, -1, true},  {-1, 1, true}, {-1, -1, true}};
+constexpr Step kSteps[8] = {{1, 0, false}, {-1, 0, false}, {0, 1, false}, {0, -1, false}, {1, 1, true}, {1, -1, true},
+    {-1, 1, true}, {-1, -1, true}};
 
 // A move is legal when the target is free and, for a diagonal, both cells it squeezes
 // between are free too (no corner cutting).

@@ -7,7 +7,8 @@
 
 namespace csg {
 
-CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name)
+CsgTlScorer::CsgTlScorer(
+    std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name)
     : knowledge_(std::move(knowledge)), model_(std::move(model)), name_(std::move(name)) {
   if (!knowledge_ || !knowledge_->encoder) throw Error(ErrorCode::usage, "", "knowledge", "no knowledge loaded");
   const model::FeatureOptions fo = model::FeatureOptions::from_json(model_.features, "weights file");
@@ -16,8 +17,8 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge,
   auto check = [&](const char* field, int want, int have) {
     if (want != have)
       throw Error(ErrorCode::invalid, "weights file", std::string("architecture.") + field,
-                  "the model expects " + std::to_string(want) + " but the word vectors and feature options give " +
-                      std::to_string(have) + " (a model trained with other vectors?)");
+          "the model expects " + std::to_string(want) + " but the word vectors and feature options give " +
+              std::to_string(have) + " (a model trained with other vectors?)");
   };
   check("node_features", cfg.node_features, features_->node_width());
   check("edge_text_features", cfg.edge_text_features, features_->edge_text_width());
@@ -27,7 +28,7 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge,
 }
 
 std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const text::KnowledgeBundle> knowledge,
-                                               const std::string& weights_path, std::string name, const Limits& limits) {
+    const std::string& weights_path, std::string name, const Limits& limits) {
   auto m = model::load_model(weights_path, model::Verify::integrity, limits);
   try {
     auto s = std::make_unique<CsgTlScorer>(std::move(knowledge), std::move(m), std::move(name));
@@ -45,9 +46,9 @@ double CsgTlScorer::work_bytes(const SceneGraph& graph) const noexcept {
   // edge embedding, message and attention, and every GATConv layer's attention. Measured with the
   // shipped model: 1 M edges take about 0.95 GB, this estimates 1.4 GB.
   const double per_edge = 4.0 * (4 + c.edge_numeric_features + c.tc_edge_width() + c.tc_width() + 2.0 * c.tc_heads +
-                                 c.gat_layers * 2.0 * c.gat_heads);
+                                    c.gat_layers * 2.0 * c.gat_heads);
   const double per_node = 4.0 * (c.input_width() + c.gat_layers * 3.0 * c.gat_width() + 4.0 * c.tc_width() +
-                                 2.0 * c.fused_width() + c.mlp_hidden);
+                                    2.0 * c.fused_width() + c.mlp_hidden);
   return per_edge * static_cast<double>(graph.num_edges()) + per_node * static_cast<double>(graph.num_nodes());
 }
 
@@ -55,10 +56,10 @@ void CsgTlScorer::check_work(const Scene& scene, const SceneGraph& graph) const 
   const double need = work_bytes(graph);
   if (need > static_cast<double>(limits_.max_work_bytes))
     throw Error(ErrorCode::limit, scene.id, "edges",
-                "scoring the graph's " + std::to_string(graph.num_edges()) + " directed edges (" +
-                    std::to_string(graph.num_nodes()) + " stationary items) needs about " +
-                    std::to_string(static_cast<long long>(need / (1 << 20))) + " MiB, more than max_work_bytes (" +
-                    std::to_string(limits_.max_work_bytes >> 20) + " MiB); items this close together make every pair an edge");
+        "scoring the graph's " + std::to_string(graph.num_edges()) + " directed edges (" +
+            std::to_string(graph.num_nodes()) + " stationary items) needs about " +
+            std::to_string(static_cast<long long>(need / (1 << 20))) + " MiB, more than max_work_bytes (" +
+            std::to_string(limits_.max_work_bytes >> 20) + " MiB); items this close together make every pair an edge");
 }
 
 std::vector<double> CsgTlScorer::score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const {
@@ -100,8 +101,8 @@ std::unique_ptr<SceneScorer> CsgTlScorer::prepare(std::shared_ptr<const Scene> s
   return std::make_unique<CsgTlSceneScorer>(*this, std::move(scene), graph);
 }
 
-std::vector<std::vector<double>> CsgTlScorer::score_many(const Scene& scene, const SceneGraph& graph,
-                                                         const std::vector<TargetQuery>& targets) const {
+std::vector<std::vector<double>> CsgTlScorer::score_many(
+    const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const {
   if (targets.size() < 2 || graph.num_nodes() == 0) return ItemScorer::score_many(scene, graph, targets);
   check_work(scene, graph);
   model::GraphInput in = features_->build_scene(scene, graph);
@@ -114,8 +115,8 @@ std::vector<std::vector<double>> CsgTlScorer::score_many(const Scene& scene, con
     // Scene nodes depend on the target: the targets go through the layers together, in groups
     // whose memory stays within max_work_bytes (a group of g costs about g queries).
     const double one = std::max(work_bytes(graph), 1.0);
-    const std::size_t kGroup = static_cast<std::size_t>(
-        std::clamp(static_cast<double>(limits_.max_work_bytes) / one, 1.0, 16.0));
+    const std::size_t kGroup =
+        static_cast<std::size_t>(std::clamp(static_cast<double>(limits_.max_work_bytes) / one, 1.0, 16.0));
     model::Workspace<float> ws;
     const auto N = static_cast<std::size_t>(in.num_nodes());
     for (std::size_t b = 0; b < inputs.size(); b += kGroup) {

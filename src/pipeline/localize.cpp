@@ -17,8 +17,8 @@ PreparedScene PreparedScene::make(const Scene& scene, const LocalizeOptions& opt
   return p;
 }
 
-PreparedScene PreparedScene::make(std::shared_ptr<const Scene> scene, nav::OccupancyGrid grid,
-                                  const LocalizeOptions& opts, const Limits& limits) {
+PreparedScene PreparedScene::make(
+    std::shared_ptr<const Scene> scene, nav::OccupancyGrid grid, const LocalizeOptions& opts, const Limits& limits) {
   if (!scene) throw Error(ErrorCode::usage, "", "scene", "no scene to prepare");
   PreparedScene p;
   p.graph = build_graph(*scene, opts.edges, limits);
@@ -59,7 +59,7 @@ void check_robot_in_map(const nav::OccupancyGrid& grid, const Vec2& robot, const
   if (!(d <= kMargin)) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "(%g, %g) is %.3g m outside the map, which spans x %.3g..%.3g and y %.3g..%.3g m",
-                  robot.x(), robot.y(), d, lo.x(), hi.x(), lo.y(), hi.y());
+        robot.x(), robot.y(), d, lo.x(), hi.x(), lo.y(), hi.y());
     throw Error(ErrorCode::invalid, scene, from_scene ? "robot.position" : "robot", buf);
   }
 }
@@ -67,23 +67,23 @@ void check_robot_in_map(const nav::OccupancyGrid& grid, const Vec2& robot, const
 }  // namespace
 
 LocalizeResult localize(const PreparedScene& ps, const ItemScorer& scorer, const TargetQuery& target,
-                        const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
+    const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
   if (!ps.scene) throw Error(ErrorCode::usage, "", "scene", "PreparedScene without a scene");
   const std::vector<double> p = scorer.score(*ps.scene, ps.graph, target);
   if (p.size() != ps.graph.num_nodes())
     throw Error(ErrorCode::invalid, ps.scene->id, "scores",
-                "scorer '" + scorer.name() + "' returned " + std::to_string(p.size()) + " scores for " +
-                    std::to_string(ps.graph.num_nodes()) + " items");
+        "scorer '" + scorer.name() + "' returned " + std::to_string(p.size()) + " scores for " +
+            std::to_string(ps.graph.num_nodes()) + " items");
   return localize_scored(ps, p, target, robot, opts);
 }
 
 LocalizeResult localize_scored(const PreparedScene& ps, std::span<const double> p, const TargetQuery& target,
-                               const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
+    const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
   if (!ps.scene) throw Error(ErrorCode::usage, "", "scene", "PreparedScene without a scene");
   const Scene& scene = *ps.scene;
   if (p.size() != ps.graph.num_nodes())
     throw Error(ErrorCode::invalid, scene.id, "scores",
-                std::to_string(p.size()) + " likelihoods for " + std::to_string(ps.graph.num_nodes()) + " items");
+        std::to_string(p.size()) + " likelihoods for " + std::to_string(ps.graph.num_nodes()) + " items");
   LocalizeResult r;
   r.target = target;
   // Room hints: a user who says where the object was expects the search to start there.
@@ -91,7 +91,7 @@ LocalizeResult localize_scored(const PreparedScene& ps, std::span<const double> 
   if (!target.room_hints.empty() && opts.room_hint_factor != 1.0) {
     auto hinted = [&](const Room* room) {
       return room && std::find(target.room_hints.begin(), target.room_hints.end(), canonical_room_type(room->type)) !=
-                      target.room_hints.end();
+                         target.room_hints.end();
     };
     bool any = false;
     for (const auto& room : scene.rooms) any = any || hinted(&room);
@@ -110,7 +110,7 @@ LocalizeResult localize_scored(const PreparedScene& ps, std::span<const double> 
     r.items[i] = {i, n.id, n.category, o.box.center, items[i].likelihood};
   }
   std::stable_sort(r.items.begin(), r.items.end(),
-                   [](const ScoredItem& a, const ScoredItem& b) { return a.likelihood > b.likelihood; });
+      [](const ScoredItem& a, const ScoredItem& b) { return a.likelihood > b.likelihood; });
   if (opts.top_items && r.items.size() > opts.top_items) r.items.resize(opts.top_items);
 
   if (robot) {
@@ -146,23 +146,17 @@ nlohmann::ordered_json to_json(const LocalizeResult& r, const PreparedScene& ps,
   j["robot"] = {{"position", {r.robot.x(), r.robot.y()}}, {"given", r.robot_given}};
   ordered_json items = ordered_json::array();
   for (const auto& it : r.items)
-    items.push_back({{"id", it.id},
-                     {"category", it.category},
-                     {"position", {it.position.x(), it.position.y(), it.position.z()}},
-                     {"likelihood", it.likelihood}});
+    items.push_back({{"id", it.id}, {"category", it.category},
+        {"position", {it.position.x(), it.position.y(), it.position.z()}}, {"likelihood", it.likelihood}});
   j["items"] = std::move(items);
   const auto& loc = r.localization;
   ordered_json regions = ordered_json::array();
   const std::size_t nr = opts.top_regions ? std::min(opts.top_regions, loc.regions.size()) : loc.regions.size();
   for (std::size_t k = 0; k < nr; ++k) {
     const auto& g = loc.regions[k];
-    regions.push_back({{"rank", k + 1},
-                       {"center", {g.center.x(), g.center.y()}},
-                       {"point", {g.point_world.x(), g.point_world.y()}},
-                       {"weight", g.weight},
-                       {"weight_rank", g.weight_rank},
-                       {"distance", g.distance},
-                       {"cost", g.cost}});
+    regions.push_back(
+        {{"rank", k + 1}, {"center", {g.center.x(), g.center.y()}}, {"point", {g.point_world.x(), g.point_world.y()}},
+            {"weight", g.weight}, {"weight_rank", g.weight_rank}, {"distance", g.distance}, {"cost", g.cost}});
   }
   j["regions"] = std::move(regions);
   j["fallback"] = loc.map.fallback;

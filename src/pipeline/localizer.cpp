@@ -37,13 +37,14 @@ LocalizerFiles LocalizerFiles::in_share(const std::string& share_dir) {
   std::error_code ec;
   for (const std::string* p : {&f.model, &f.vectors, &f.knowledge[0], &f.knowledge[1]})
     if (!std::filesystem::is_regular_file(*p, ec))
-      throw Error(ErrorCode::io, *p, "", "not found in the share folder '" + d + "' (is libcsg's data installed there?)");
+      throw Error(
+          ErrorCode::io, *p, "", "not found in the share folder '" + d + "' (is libcsg's data installed there?)");
   f.wordnet = text::locate_wordnet({}, {d}).value_or("");
   return f;
 }
 
 Localizer::Localizer(std::shared_ptr<const ItemScorer> scorer, std::shared_ptr<const text::KnowledgeBundle> knowledge,
-                     LocalizeOptions options, Limits limits)
+    LocalizeOptions options, Limits limits)
     : scorer_(std::move(scorer)), knowledge_(std::move(knowledge)), opts_(std::move(options)), limits_(limits) {
   if (!scorer_) throw Error(ErrorCode::usage, "", "scorer", "a Localizer needs a scorer");
 }
@@ -53,7 +54,8 @@ Localizer::Localizer(Localizer&&) noexcept = default;
 Localizer& Localizer::operator=(Localizer&&) noexcept = default;
 
 Localizer Localizer::load(const LocalizerFiles& files, const Limits& limits) {
-  std::shared_ptr<const text::KnowledgeBundle> kn = text::KnowledgeBundle::load(files.vectors, files.knowledge, limits, files.wordnet);
+  std::shared_ptr<const text::KnowledgeBundle> kn =
+      text::KnowledgeBundle::load(files.vectors, files.knowledge, limits, files.wordnet);
   std::shared_ptr<const ItemScorer> scorer = CsgTlScorer::load(kn, files.model, files.model_name, limits);
   return Localizer(std::move(scorer), std::move(kn), LocalizeOptions{}, limits);
 }
@@ -120,8 +122,8 @@ const Localizer::Cached& Localizer::score_cached(const TargetQuery& target) {
   ++scorer_calls_;
   if (c->p.size() != prepared_->graph.num_nodes())
     throw Error(ErrorCode::invalid, scene_->id, "scores",
-                "scorer '" + scorer_->name() + "' returned " + std::to_string(c->p.size()) + " scores for " +
-                    std::to_string(prepared_->graph.num_nodes()) + " items");
+        "scorer '" + scorer_->name() + "' returned " + std::to_string(c->p.size()) + " scores for " +
+            std::to_string(prepared_->graph.num_nodes()) + " items");
   cache_.push_back(std::move(c));
   return *cache_.back();
 }
@@ -146,7 +148,8 @@ void Localizer::update(const Observations& seen) {
   scene();  // throws before prepare()
   bool graph_changed = false;
   for (const Object& o : seen.objects) {
-    if (o.id.empty()) throw Error(ErrorCode::invalid, scene_->id, "observations.objects.id", "an observed object needs an id");
+    if (o.id.empty())
+      throw Error(ErrorCode::invalid, scene_->id, "observations.objects.id", "an observed object needs an id");
     if (scene_->has_object(o.id)) continue;
     scene_->objects.push_back(o);
     scene_->reindex();

@@ -16,7 +16,8 @@ namespace csg::search {
 std::string room_type_of(const Scene& scene) {
   if (std::string t = io::ithor_room_type(std::string_view(scene.id)); !t.empty()) return t;
   if (scene.source == "procthor" || scene.rooms.size() > 1) return "house";
-  if (scene.rooms.size() == 1 && !scene.rooms.front().type.empty()) return canonical_room_type(scene.rooms.front().type);
+  if (scene.rooms.size() == 1 && !scene.rooms.front().type.empty())
+    return canonical_room_type(scene.rooms.front().type);
   return "other";
 }
 
@@ -42,8 +43,8 @@ std::vector<std::size_t> detection_cells(const Visibility& vis, std::string_view
   return out;
 }
 
-std::optional<double> shortest_path_to(const nav::OccupancyGrid& grid, nav::Cell start,
-                                       const std::vector<std::size_t>& cells) {
+std::optional<double> shortest_path_to(
+    const nav::OccupancyGrid& grid, nav::Cell start, const std::vector<std::size_t>& cells) {
   if (!grid.free(start) || cells.empty()) return std::nullopt;
   const nav::DistanceField df = nav::dijkstra(grid, start);
   double best = std::numeric_limits<double>::infinity();
@@ -52,8 +53,8 @@ std::optional<double> shortest_path_to(const nav::OccupancyGrid& grid, nav::Cell
   return best;
 }
 
-std::vector<Episode> make_episodes(const Scene& scene, const Visibility& vis, const EpisodeOptions& options,
-                                   std::uint64_t seed) {
+std::vector<Episode> make_episodes(
+    const Scene& scene, const Visibility& vis, const EpisodeOptions& options, std::uint64_t seed) {
   const nav::OccupancyGrid& g = vis.grid();
   // Detectable target categories, each with the first instance (scene order) and its cells.
   struct Target {
@@ -64,7 +65,8 @@ std::vector<Episode> make_episodes(const Scene& scene, const Visibility& vis, co
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& o = scene.objects[i];
     if (o.role != Role::movable || vis.hidden(i)) continue;
-    if (std::any_of(targets.begin(), targets.end(), [&](const Target& t) { return same_category(t.category, o.category); }))
+    if (std::any_of(
+            targets.begin(), targets.end(), [&](const Target& t) { return same_category(t.category, o.category); }))
       continue;
     std::vector<std::size_t> cells = detection_cells(vis, o.category, options.success_distance);
     if (cells.empty()) continue;
@@ -154,7 +156,7 @@ nlohmann::ordered_json episode_json(const Episode& e, const std::string& policy,
 // --- SVG --------------------------------------------------------------------------------------
 
 std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, const Episode& e,
-                           const std::string& policy, const SearchResult& r) {
+    const std::string& policy, const SearchResult& r) {
   const double c = grid.cell_size();
   const double wm = grid.width() * c, hm = grid.height() * c;
   const double scale = std::clamp(1400.0 / std::max(wm, hm), 10.0, 120.0);  // px per metre
@@ -168,7 +170,8 @@ std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, c
   using viz::xml_escape;
   std::ostringstream s;
   s << "<text x=\"" << margin << "\" y=\"16\" font-size=\"13\">"
-    << xml_escape(e.scene + " · " + policy + " · target " + e.target + " · " + (r.success ? "success" : to_string(r.end)))
+    << xml_escape(
+           e.scene + " · " + policy + " · target " + e.target + " · " + (r.success ? "success" : to_string(r.end)))
     << "</text>\n<text x=\"" << margin << "\" y=\"34\" font-size=\"12\">"
     << xml_escape(std::to_string(r.steps) + " steps, path " + fmt(r.path_length) + " m, shortest " +
                   fmt(e.shortest_path) + " m; green start, blue path, magenta goals, red target")
@@ -194,9 +197,10 @@ std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, c
   for (const Object& o : truth.objects) {
     if (o.role != Role::stationary) continue;
     const Vec3 lo = o.box.min(), hi = o.box.max();
-    s << "<rect x=\"" << fmt(X(lo.x())) << "\" y=\"" << fmt(Y(hi.y())) << "\" width=\"" << fmt((hi.x() - lo.x()) * scale)
-      << "\" height=\"" << fmt((hi.y() - lo.y()) * scale)
-      << "\" fill=\"none\" stroke=\"#8c6d46\" stroke-width=\"1\"><title>" << xml_escape(o.category) << "</title></rect>\n";
+    s << "<rect x=\"" << fmt(X(lo.x())) << "\" y=\"" << fmt(Y(hi.y())) << "\" width=\""
+      << fmt((hi.x() - lo.x()) * scale) << "\" height=\"" << fmt((hi.y() - lo.y()) * scale)
+      << "\" fill=\"none\" stroke=\"#8c6d46\" stroke-width=\"1\"><title>" << xml_escape(o.category)
+      << "</title></rect>\n";
   }
   for (const Object& o : truth.objects) {
     if (o.role != Role::movable || !same_category(o.category, e.target)) continue;
@@ -222,8 +226,9 @@ std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, c
     const GridPose& last = r.trajectory.back();
     const Vec2 b = grid.cell_center(last.cell);
     const double yaw = heading_yaw(last.heading);
-    s << "<line x1=\"" << fmt(X(b.x())) << "\" y1=\"" << fmt(Y(b.y())) << "\" x2=\"" << fmt(X(b.x() + 0.3 * std::cos(yaw)))
-      << "\" y2=\"" << fmt(Y(b.y() + 0.3 * std::sin(yaw))) << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+    s << "<line x1=\"" << fmt(X(b.x())) << "\" y1=\"" << fmt(Y(b.y())) << "\" x2=\""
+      << fmt(X(b.x() + 0.3 * std::cos(yaw))) << "\" y2=\"" << fmt(Y(b.y() + 0.3 * std::sin(yaw)))
+      << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
     s << "<circle cx=\"" << fmt(X(b.x())) << "\" cy=\"" << fmt(Y(b.y())) << "\" r=\"5\" fill=\"#1f78b4\"/>\n";
   }
   cv += s.str();

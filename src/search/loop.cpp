@@ -108,8 +108,8 @@ Scene known_map(const Scene& truth) {
 // --- A* over the action lattice ---------------------------------------------------------------
 
 std::optional<std::vector<Action>> plan_actions(const nav::OccupancyGrid& grid, const MotionModel& motion,
-                                                const GridPose& start, const std::function<bool(nav::Cell)>& goal,
-                                                const Vec2& toward, double radius, std::size_t max_expansions) {
+    const GridPose& start, const std::function<bool(nav::Cell)>& goal, const Vec2& toward, double radius,
+    std::size_t max_expansions) {
   if (!grid.in_bounds(start.cell)) return std::nullopt;
   if (goal(start.cell)) return std::vector<Action>{};
   if (!grid.free(start.cell)) return std::nullopt;
@@ -145,7 +145,9 @@ std::optional<std::vector<Action>> plan_actions(const nav::OccupancyGrid& grid, 
     }
     s.touched.clear();
   }
-  auto state_of = [&](const GridPose& p) { return grid.index(p.cell) * kHeadings + static_cast<std::size_t>(p.heading); };
+  auto state_of = [&](const GridPose& p) {
+    return grid.index(p.cell) * kHeadings + static_cast<std::size_t>(p.heading);
+  };
   auto pose_of = [&](std::size_t st) {
     return GridPose{grid.cell_of_index(st / kHeadings), static_cast<int>(st % kHeadings)};
   };
@@ -195,8 +197,8 @@ SearchLoop::SearchLoop(Scene known, const nav::OccupancyGrid& grid, SearchOption
   known_.reindex();
 }
 
-SearchResult SearchLoop::run(Perception& perception, Motion& motion, Policy& policy, const TargetQuery& target,
-                             std::uint64_t rng_seed) {
+SearchResult SearchLoop::run(
+    Perception& perception, Motion& motion, Policy& policy, const TargetQuery& target, std::uint64_t rng_seed) {
   const nav::OccupancyGrid& grid = *grid_;
   SearchResult res;
   Rng rng(rng_seed);
@@ -243,8 +245,7 @@ SearchResult SearchLoop::run(Perception& perception, Motion& motion, Policy& pol
         res.found_id = d.id;
         return true;
       }
-      if (!approach_failed.count(d.id) &&
-          (!far_target || dist < (far_target->position.head<2>() - st.position).norm()))
+      if (!approach_failed.count(d.id) && (!far_target || dist < (far_target->position.head<2>() - st.position).norm()))
         far_target = d;
     }
     return false;

@@ -91,8 +91,8 @@ Decision RankingPolicy::decide(const SearchState& state) {
     objects_passed_ = state.known->objects.size();
   } else if (state.known->objects.size() > objects_passed_) {
     Observations seen;
-    seen.objects.assign(state.known->objects.begin() + static_cast<std::ptrdiff_t>(objects_passed_),
-                        state.known->objects.end());
+    seen.objects.assign(
+        state.known->objects.begin() + static_cast<std::ptrdiff_t>(objects_passed_), state.known->objects.end());
     localizer_->update(seen);
     objects_passed_ = state.known->objects.size();
   }
@@ -119,7 +119,8 @@ Decision RankingPolicy::decide(const SearchState& state) {
   const nav::Region* best = nullptr;
   double best_cost = std::numeric_limits<double>::infinity();
   for (const nav::Region* r : left) {  // regions are in cost order, so ties keep the first
-    const double cost = alpha * (max_w > 0.0 ? 1.0 - r->weight / max_w : 1.0) + beta * (max_d > 0.0 ? r->distance / max_d : 0.0);
+    const double cost =
+        alpha * (max_w > 0.0 ? 1.0 - r->weight / max_w : 1.0) + beta * (max_d > 0.0 ? r->distance / max_d : 0.0);
     if (cost < best_cost - 1e-12) {
       best_cost = cost;
       best = r;

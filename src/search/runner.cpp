@@ -8,16 +8,16 @@
 #include "csg/error.hpp"
 #include "csg/io/json.hpp"
 #include "csg/model/features.hpp"
-#include "csg/text/target.hpp"
 #include "csg/search/policies.hpp"
 #include "csg/search/simulator.hpp"
+#include "csg/text/target.hpp"
 
 namespace csg::search {
 
 namespace {
 
-constexpr std::array<PolicyKind, 5> kKinds = {PolicyKind::csg_os, PolicyKind::csg_os_nocs, PolicyKind::statistical,
-                                              PolicyKind::frontier, PolicyKind::random};
+constexpr std::array<PolicyKind, 5> kKinds = {
+    PolicyKind::csg_os, PolicyKind::csg_os_nocs, PolicyKind::statistical, PolicyKind::frontier, PolicyKind::random};
 
 std::string pct(double v) {
   std::ostringstream s;
@@ -54,13 +54,17 @@ std::vector<PolicyKind> parse_policy_list(std::string_view list, const std::stri
   auto flush = [&] {
     if (cur.empty()) return;
     const auto k = parse_policy_kind(cur);
-    if (!k) throw Error(ErrorCode::usage, "", field, "unknown policy '" + cur + "' (csg-os, csg-os-nocs, statistical, frontier, random)");
+    if (!k)
+      throw Error(ErrorCode::usage, "", field,
+          "unknown policy '" + cur + "' (csg-os, csg-os-nocs, statistical, frontier, random)");
     out.push_back(*k);
     cur.clear();
   };
   for (const char ch : list) {
-    if (ch == ',') flush();
-    else if (ch != ' ') cur.push_back(ch);
+    if (ch == ',')
+      flush();
+    else if (ch != ' ')
+      cur.push_back(ch);
   }
   flush();
   if (out.empty()) throw Error(ErrorCode::usage, "", field, "no policy given");
@@ -80,18 +84,18 @@ const ItemScorer* PolicyScorers::of(PolicyKind kind) const noexcept {
   }
 }
 
-std::unique_ptr<Policy> make_policy(PolicyKind kind, const PolicyScorers& scorers, const LocalizeOptions& ranking,
-                                    const MotionModel& motion) {
+std::unique_ptr<Policy> make_policy(
+    PolicyKind kind, const PolicyScorers& scorers, const LocalizeOptions& ranking, const MotionModel& motion) {
   if (kind == PolicyKind::frontier) return std::make_unique<FrontierPolicy>();
   if (kind == PolicyKind::random) return std::make_unique<RandomWalkPolicy>(motion);
   const ItemScorer* scorer = scorers.of(kind);
-  if (!scorer) throw Error(ErrorCode::usage, "", to_string(kind), std::string("the ") + to_string(kind) + " policy has no scorer");
+  if (!scorer)
+    throw Error(ErrorCode::usage, "", to_string(kind), std::string("the ") + to_string(kind) + " policy has no scorer");
   return std::make_unique<RankingPolicy>(scorer, to_string(kind), ranking);
 }
 
 SceneRun run_scene_episodes(const Scene& truth, const std::vector<PolicyKind>& policies, const PolicyScorers& scorers,
-                            const text::Resolver* resolver, const RunOptions& o, const DrawRequest& draw,
-                            const std::string& file) {
+    const text::Resolver* resolver, const RunOptions& o, const DrawRequest& draw, const std::string& file) {
   SceneRun out;
   nav::GridOptions gopt;
   gopt.cell_size = o.cell_size;
@@ -112,13 +116,16 @@ SceneRun run_scene_episodes(const Scene& truth, const std::vector<PolicyKind>& p
   LocalizeOptions lo;
   lo.grid = gopt;
   lo.params.radius = o.radius;
-  lo.params.hyper = house ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{}) : nav::Hyperparameters(nav::Ai2thorPreset{});
+  lo.params.hyper =
+      house ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{}) : nav::Hyperparameters(nav::Ai2thorPreset{});
   const Scene known = known_map(truth);
   std::ostringstream lines;
   for (const Episode& e : episodes) {
     TargetQuery q;
-    if (resolver) q = text::category_target(e.target, *resolver);
-    else q.category = e.target;
+    if (resolver)
+      q = text::category_target(e.target, *resolver);
+    else
+      q.category = e.target;
     q.request = e.target;
     for (const PolicyKind kind : policies) {
       const std::unique_ptr<Policy> policy = make_policy(kind, scorers, lo, so.motion);
@@ -136,8 +143,8 @@ SceneRun run_scene_episodes(const Scene& truth, const std::vector<PolicyKind>& p
   return out;
 }
 
-std::vector<EpisodeRow> read_episode_rows(const std::vector<std::string>& files, std::vector<PolicyKind>& policies,
-                                          const Limits& limits) {
+std::vector<EpisodeRow> read_episode_rows(
+    const std::vector<std::string>& files, std::vector<PolicyKind>& policies, const Limits& limits) {
   std::vector<EpisodeRow> rows;
   for (const std::string& f : files) {
     std::istringstream in(io::read_file(f, limits));

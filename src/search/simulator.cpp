@@ -205,7 +205,7 @@ std::uint64_t hash_string(std::string_view s) noexcept {
 // --- Simulator --------------------------------------------------------------------------------
 
 Simulator::Simulator(const Scene& truth, const nav::OccupancyGrid& grid, const GridPose& start, SensorOptions sensor,
-                     MotionModel motion, std::uint64_t seed)
+    MotionModel motion, std::uint64_t seed)
     : truth_(&truth), grid_(&grid), vis_(truth, grid), pose_(start), sensor_(sensor), motion_(motion), rng_(seed) {}
 
 std::vector<Detection> Simulator::look() {

@@ -3,9 +3,8 @@
 namespace csg::text {
 
 std::shared_ptr<const KnowledgeBundle> KnowledgeBundle::load(const std::string& vectors_path,
-                                                             const std::vector<std::string>& knowledge_paths,
-                                                             const Limits& limits, const std::string& wordnet_dir,
-                                                             ResolverOptions resolver_options) {
+    const std::vector<std::string>& knowledge_paths, const Limits& limits, const std::string& wordnet_dir,
+    ResolverOptions resolver_options) {
   auto k = std::make_shared<KnowledgeBundle>();
   k->vectors = VectorTable::load(vectors_path, limits);
   k->encoder = std::make_unique<SentenceEncoder>(k->vectors);

@@ -25,8 +25,8 @@ PairKey ordered(std::string a, std::string b) {
 /// Calls edge(i, j) for every undirected S–S edge (node indices) and link(t, i) for every
 /// ground-truth link (object index, node index) of one scene.
 template <class EdgeFn, class LinkFn>
-void for_each_eq1_pair(const Scene& scene, const EdgeRuleOptions& opts, const Limits& limits, EdgeFn&& edge,
-                       LinkFn&& link) {
+void for_each_eq1_pair(
+    const Scene& scene, const EdgeRuleOptions& opts, const Limits& limits, EdgeFn&& edge, LinkFn&& link) {
   const SceneGraph g = build_graph(scene, opts, limits);
   for (const GraphEdge& e : g.edges())
     if (e.src < e.dst) edge(static_cast<std::size_t>(e.src), static_cast<std::size_t>(e.dst), g);
@@ -188,8 +188,8 @@ CoverageReport CoverageCounter::report() const {
   return r;
 }
 
-CoverageReport coverage(std::span<const Scene> scenes, const KnowledgeBase& kb, const EdgeRuleOptions& opts,
-                        const Limits& limits) {
+CoverageReport coverage(
+    std::span<const Scene> scenes, const KnowledgeBase& kb, const EdgeRuleOptions& opts, const Limits& limits) {
   CoverageCounter c(kb, opts, limits);
   for (const Scene& s : scenes) c.add(s);
   return c.report();

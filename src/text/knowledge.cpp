@@ -71,19 +71,19 @@ void reject_unknown(const JsonField& f, std::initializer_list<std::string_view> 
     if (std::find(known.begin(), known.end(), k) == known.end()) {
       std::string list;
       for (const auto& n : known) list += (list.empty() ? "" : ", ") + std::string(n);
-      throw Error(ErrorCode::parse, f.file(), f.path().empty() ? k : f.path() + "." + k,
-                  "unknown field (known: " + list + ")");
+      throw Error(
+          ErrorCode::parse, f.file(), f.path().empty() ? k : f.path() + "." + k, "unknown field (known: " + list + ")");
     }
   }
 }
 
-std::string normalised_or_fail(const std::string& name, const std::string& file, const std::string& field,
-                               const char* what) {
+std::string normalised_or_fail(
+    const std::string& name, const std::string& file, const std::string& field, const char* what) {
   const std::string n = normalize_name(name);
   if (n.empty()) throw Error(ErrorCode::invalid, file, field, std::string(what) + " is empty");
   if (n != name)
     throw Error(ErrorCode::invalid, file, field,
-                std::string(what) + " \"" + name + "\" is not a normalised name; write \"" + n + "\"");
+        std::string(what) + " \"" + name + "\" is not a normalised name; write \"" + n + "\"");
   return n;
 }
 
@@ -110,10 +110,14 @@ const char* to_string(CategoryRole r) noexcept {
 }
 
 bool parse_category_role(std::string_view s, CategoryRole& out) noexcept {
-  if (s == "both") out = CategoryRole::both;
-  else if (s == "movable") out = CategoryRole::movable;
-  else if (s == "stationary") out = CategoryRole::stationary;
-  else return false;
+  if (s == "both")
+    out = CategoryRole::both;
+  else if (s == "movable")
+    out = CategoryRole::movable;
+  else if (s == "stationary")
+    out = CategoryRole::stationary;
+  else
+    return false;
   return true;
 }
 
@@ -131,15 +135,16 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
   const JsonField root(doc, file, "", &limits);
   if (!root.is_object()) root.expected("an object (a csg-knowledge document)");
   if (!root.has("format"))
-    throw Error(ErrorCode::version, file, "format", "missing: not a csg-knowledge file (expected \"format\": \"csg-knowledge\")");
+    throw Error(ErrorCode::version, file, "format",
+        "missing: not a csg-knowledge file (expected \"format\": \"csg-knowledge\")");
   const JsonField fmt = root["format"];
   if (!fmt.raw().is_string() || fmt.raw().get<std::string>() != kKnowledgeFormat)
     fmt.fail(ErrorCode::version, "not a csg-knowledge file (expected \"format\": \"csg-knowledge\")");
   const long long version = root["version"].integer();
   if (version != kKnowledgeVersion)
-    root["version"].fail(ErrorCode::version, "csg-knowledge version " + std::to_string(version) +
-                                                 " is not supported; this libcsg reads version " +
-                                                 std::to_string(kKnowledgeVersion) + " (upgrade libcsg or convert the file)");
+    root["version"].fail(ErrorCode::version,
+        "csg-knowledge version " + std::to_string(version) + " is not supported; this libcsg reads version " +
+            std::to_string(kKnowledgeVersion) + " (upgrade libcsg or convert the file)");
   reject_unknown(root, {"format", "version", "provenance", "categories", "pairs"});
 
   KnowledgeBase kb;
@@ -163,8 +168,8 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
         CategoryRole role{};
         if (!r->raw().is_string()) r->expected("a string (movable, stationary or both)");
         if (!parse_category_role(r->raw().get<std::string>(), role))
-          r->fail(ErrorCode::invalid, "unknown role '" + r->raw().get<std::string>().substr(0, 40) +
-                                          "' (known: movable, stationary, both)");
+          r->fail(ErrorCode::invalid,
+              "unknown role '" + r->raw().get<std::string>().substr(0, 40) + "' (known: movable, stationary, both)");
         ck.role = role;
       }
       if (auto w = c.find("wordnet")) {
@@ -173,8 +178,8 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
         for (std::size_t i = 0; i < n; ++i) {
           std::string sense = w->at(i).string();
           if (!is_sense_name(sense))
-            w->at(i).fail(ErrorCode::invalid, "\"" + sense.substr(0, 60) +
-                                                  "\" is not a WordNet noun sense; write lemma.n.NN, e.g. \"mouse.n.04\"");
+            w->at(i).fail(ErrorCode::invalid,
+                "\"" + sense.substr(0, 60) + "\" is not a WordNet noun sense; write lemma.n.NN, e.g. \"mouse.n.04\"");
           ck.wordnet->push_back(std::move(sense));
         }
       }
@@ -228,8 +233,8 @@ void KnowledgeBase::add_pair(PairKnowledge p, MergePolicy policy) {
   add_pair_at(std::move(p), policy, source_, "pairs[" + std::to_string(pairs_.size()) + "]");
 }
 
-void KnowledgeBase::add_category_at(CategoryKnowledge c, MergePolicy policy, const std::string& file,
-                                    const std::string& field) {
+void KnowledgeBase::add_category_at(
+    CategoryKnowledge c, MergePolicy policy, const std::string& file, const std::string& field) {
   normalised_or_fail(c.key, file, field, "category key");
   std::vector<std::string> aliases;
   for (std::size_t i = 0; i < c.aliases.size(); ++i) {
@@ -245,19 +250,20 @@ void KnowledgeBase::add_category_at(CategoryKnowledge c, MergePolicy policy, con
   if (auto it = names_.find(c.key); it != names_.end()) {
     const CategoryKnowledge& old = categories_[it->second];
     if (old.key != c.key)
-      throw Error(ErrorCode::invalid, file, field, "key \"" + c.key + "\" is already an alias of category \"" + old.key + "\"");
+      throw Error(
+          ErrorCode::invalid, file, field, "key \"" + c.key + "\" is already an alias of category \"" + old.key + "\"");
     if (policy == MergePolicy::keep) return;
     if (policy == MergePolicy::error)
       throw Error(ErrorCode::invalid, file, field,
-                  "duplicate category \"" + c.key + "\" (also in " + (source_.empty() ? "an earlier file" : source_) +
-                      "); remove one or merge with override");
+          "duplicate category \"" + c.key + "\" (also in " + (source_.empty() ? "an earlier file" : source_) +
+              "); remove one or merge with override");
     replace = it->second;
   }
   for (std::size_t i = 0; i < c.aliases.size(); ++i) {
     const auto it = names_.find(c.aliases[i]);
     if (it != names_.end() && (!replace || it->second != *replace))
       throw Error(ErrorCode::invalid, file, field + ".aliases[" + std::to_string(i) + "]",
-                  "alias \"" + c.aliases[i] + "\" is already a name of category \"" + categories_[it->second].key + "\"");
+          "alias \"" + c.aliases[i] + "\" is already a name of category \"" + categories_[it->second].key + "\"");
   }
   if (replace) {
     for (const auto& a : categories_[*replace].aliases) names_.erase(a);
@@ -271,7 +277,8 @@ void KnowledgeBase::add_category_at(CategoryKnowledge c, MergePolicy policy, con
   categories_.push_back(std::move(c));
 }
 
-void KnowledgeBase::add_pair_at(PairKnowledge p, MergePolicy policy, const std::string& file, const std::string& field) {
+void KnowledgeBase::add_pair_at(
+    PairKnowledge p, MergePolicy policy, const std::string& file, const std::string& field) {
   normalised_or_fail(p.a, file, field + ".a", "category name");
   normalised_or_fail(p.b, file, field + ".b", "category name");
   if (auto k = resolve(p.a)) p.a = *k;
@@ -281,7 +288,7 @@ void KnowledgeBase::add_pair_at(PairKnowledge p, MergePolicy policy, const std::
     if (policy == MergePolicy::keep) return;
     if (policy == MergePolicy::error)
       throw Error(ErrorCode::invalid, file, field,
-                  "duplicate pair (" + p.a + ", " + p.b + "): pairs are unordered, (a, b) is also (b, a)");
+          "duplicate pair (" + p.a + ", " + p.b + "): pairs are unordered, (a, b) is also (b, a)");
     pairs_[it->second] = std::move(p);
     return;
   }
@@ -311,7 +318,7 @@ void KnowledgeBase::validate() const {
     for (const auto& [end, name] : {std::pair{"a", &p.a}, std::pair{"b", &p.b}}) {
       if (!has_category(*name))
         throw Error(ErrorCode::invalid, source_, "pairs[" + std::to_string(i) + "]." + end,
-                    "\"" + *name + "\" is not a category of the knowledge base (add it under \"categories\")");
+            "\"" + *name + "\" is not a category of the knowledge base (add it under \"categories\")");
     }
   }
 }
@@ -355,7 +362,7 @@ const CategoryKnowledge* KnowledgeBase::find_category(std::string_view name) con
 const CategoryKnowledge& KnowledgeBase::get_category(std::string_view name) const {
   if (const auto* c = find_category(name)) return *c;
   throw Error(ErrorCode::invalid, source_, std::string(name),
-              "unknown category (normalised: \"" + normalize_name(name) + "\"); add it to the knowledge base");
+      "unknown category (normalised: \"" + normalize_name(name) + "\"); add it to the knowledge base");
 }
 
 const PairKnowledge* KnowledgeBase::find_pair(std::string_view a, std::string_view b) const {

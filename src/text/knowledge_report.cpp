@@ -27,10 +27,8 @@ std::string pair_name(const std::string& a, const std::string& b) { return a + "
 }  // namespace
 
 ordered_json resolution_json(const Resolution& r) {
-  ordered_json j = {{"category", r.known() ? r.category : ""},
-                    {"matched_by", to_string(r.kind)},
-                    {"confidence", r.confidence},
-                    {"low_confidence", r.low_confidence}};
+  ordered_json j = {{"category", r.known() ? r.category : ""}, {"matched_by", to_string(r.kind)},
+      {"confidence", r.confidence}, {"low_confidence", r.low_confidence}};
   if (!r.matched.empty() && r.matched != r.name) j["matched"] = r.matched;
   if (!r.sense.empty()) j["wordnet_sense"] = r.sense;
   if (!r.category_sense.empty()) j["category_sense"] = r.category_sense;
@@ -78,7 +76,7 @@ std::vector<DatasetNames::Name> SceneNames::names() const {
 }
 
 CheckReport CheckReport::make(const CoverageReport& coverage, const std::vector<DatasetNames>& datasets,
-                              const Resolver& resolver, const std::string& knowledge, const std::string& wordnet) {
+    const Resolver& resolver, const std::string& knowledge, const std::string& wordnet) {
   CheckReport rep;
   rep.coverage = coverage;
   rep.knowledge = knowledge;
@@ -93,15 +91,18 @@ CheckReport CheckReport::make(const CoverageReport& coverage, const std::vector<
       const Resolution res = resolver.resolve(n.raw, n.role);
       const bool entry = res.kind == MatchKind::category || res.kind == MatchKind::alias;
       ++row.categories;
-      if (entry) ++row.entry;
+      if (entry)
+        ++row.entry;
       else {
         ++row.by_kind[to_string(res.kind)];
         row.fallbacks.emplace_back(n.raw, res);
       }
       if (seen_all.emplace(key, true).second) {
         ++rep.all.categories;
-        if (entry) ++rep.all.entry;
-        else ++rep.all.by_kind[to_string(res.kind)];
+        if (entry)
+          ++rep.all.entry;
+        else
+          ++rep.all.by_kind[to_string(res.kind)];
       }
     }
     rep.rows.push_back(std::move(row));
@@ -115,10 +116,12 @@ const char* const kKinds[] = {"wordnet", "head_noun", "embedding", "unknown"};
 
 ordered_json CheckReport::to_json(std::size_t list_missing) const {
   const CoverageReport& r = coverage;
-  const std::size_t nc = list_missing == 0 ? r.missing_categories.size() : std::min(list_missing, r.missing_categories.size());
+  const std::size_t nc =
+      list_missing == 0 ? r.missing_categories.size() : std::min(list_missing, r.missing_categories.size());
   const std::size_t np = list_missing == 0 ? r.missing_pairs.size() : std::min(list_missing, r.missing_pairs.size());
   ordered_json mc = ordered_json::array(), mp = ordered_json::array();
-  for (std::size_t i = 0; i < nc; ++i) mc.push_back({{"category", r.missing_categories[i].a}, {"count", r.missing_categories[i].count}});
+  for (std::size_t i = 0; i < nc; ++i)
+    mc.push_back({{"category", r.missing_categories[i].a}, {"count", r.missing_categories[i].count}});
   for (std::size_t i = 0; i < np; ++i)
     mp.push_back({{"a", r.missing_pairs[i].a}, {"b", r.missing_pairs[i].b}, {"count", r.missing_pairs[i].count}});
   ordered_json ds = ordered_json::array();
@@ -131,39 +134,33 @@ ordered_json CheckReport::to_json(std::size_t list_missing) const {
     }
     ordered_json kinds_j = ordered_json::object();
     for (const char* k : kKinds) kinds_j[k] = row.by_kind.count(k) ? row.by_kind.at(k) : 0;
-    ds.push_back({{"dataset", row.label}, {"source", row.source}, {"categories", row.categories},
-                  {"entry", row.entry}, {"percent", row.categories ? 100.0 * static_cast<double>(row.entry) / static_cast<double>(row.categories) : 100.0},
-                  {"fallback", kinds_j}, {"fallbacks", fb}});
+    ds.push_back({{"dataset", row.label}, {"source", row.source}, {"categories", row.categories}, {"entry", row.entry},
+        {"percent",
+            row.categories ? 100.0 * static_cast<double>(row.entry) / static_cast<double>(row.categories) : 100.0},
+        {"fallback", kinds_j}, {"fallbacks", fb}});
   }
-  ordered_json j = {{"scenes", r.scenes},
-                    {"knowledge", knowledge},
-                    {"wordnet", wordnet},
-                    {"nodes", share_json(r.nodes)},
-                    {"targets", share_json(r.targets)},
-                    {"edges", share_json(r.edges)},
-                    {"links", share_json(r.links)},
-                    {"node_categories", share_json(r.node_categories)},
-                    {"target_categories", share_json(r.target_categories)},
-                    {"edge_pairs", share_json(r.edge_pairs)},
-                    {"link_pairs", share_json(r.link_pairs)},
-                    {"missing_categories_total", r.missing_categories.size()},
-                    {"missing_categories", mc},
-                    {"missing_pairs_total", r.missing_pairs.size()},
-                    {"missing_pairs", mp},
-                    {"datasets", ds}};
+  ordered_json j = {{"scenes", r.scenes}, {"knowledge", knowledge}, {"wordnet", wordnet},
+      {"nodes", share_json(r.nodes)}, {"targets", share_json(r.targets)}, {"edges", share_json(r.edges)},
+      {"links", share_json(r.links)}, {"node_categories", share_json(r.node_categories)},
+      {"target_categories", share_json(r.target_categories)}, {"edge_pairs", share_json(r.edge_pairs)},
+      {"link_pairs", share_json(r.link_pairs)}, {"missing_categories_total", r.missing_categories.size()},
+      {"missing_categories", mc}, {"missing_pairs_total", r.missing_pairs.size()}, {"missing_pairs", mp},
+      {"datasets", ds}};
   return j;
 }
 
 std::string CheckReport::to_text(std::size_t list_missing) const {
   const CoverageReport& r = coverage;
-  const std::size_t nc = list_missing == 0 ? r.missing_categories.size() : std::min(list_missing, r.missing_categories.size());
+  const std::size_t nc =
+      list_missing == 0 ? r.missing_categories.size() : std::min(list_missing, r.missing_categories.size());
   const std::size_t np = list_missing == 0 ? r.missing_pairs.size() : std::min(list_missing, r.missing_pairs.size());
   std::ostringstream out;
   out << "knowledge: " << knowledge << "\nwordnet: " << (wordnet.empty() ? "none" : wordnet) << "\n";
   if (r.scenes > 0) {
     out << "scenes: " << r.scenes << "\n";
     char head[160];
-    std::snprintf(head, sizeof head, "%-28s %10s %10s %10s\n", "real texts (else fallback)", "covered", "total", "share");
+    std::snprintf(
+        head, sizeof head, "%-28s %10s %10s %10s\n", "real texts (else fallback)", "covered", "total", "share");
     out << head;
     print_share(out, "nodes (location+usage)", r.nodes);
     print_share(out, "targets (location+usage)", r.targets);
@@ -174,23 +171,27 @@ std::string CheckReport::to_text(std::size_t list_missing) const {
     print_share(out, "distinct edge pairs", r.edge_pairs);
     print_share(out, "distinct GT pairs", r.link_pairs);
     out << "missing categories: " << r.missing_categories.size() << "\n";
-    for (std::size_t i = 0; i < nc; ++i) out << "  " << r.missing_categories[i].count << "  " << r.missing_categories[i].a << "\n";
-    if (nc < r.missing_categories.size()) out << "  ... (" << r.missing_categories.size() - nc << " more; --missing 0 lists all)\n";
+    for (std::size_t i = 0; i < nc; ++i)
+      out << "  " << r.missing_categories[i].count << "  " << r.missing_categories[i].a << "\n";
+    if (nc < r.missing_categories.size())
+      out << "  ... (" << r.missing_categories.size() - nc << " more; --missing 0 lists all)\n";
     out << "missing pairs: " << r.missing_pairs.size() << "\n";
     for (std::size_t i = 0; i < np; ++i)
       out << "  " << r.missing_pairs[i].count << "  " << pair_name(r.missing_pairs[i].a, r.missing_pairs[i].b) << "\n";
-    if (np < r.missing_pairs.size()) out << "  ... (" << r.missing_pairs.size() - np << " more; --missing 0 lists all)\n";
+    if (np < r.missing_pairs.size())
+      out << "  ... (" << r.missing_pairs.size() - np << " more; --missing 0 lists all)\n";
   }
   out << "categories per data set (entry: a key or alias; otherwise how the resolver falls back)\n";
   char line[200];
   std::snprintf(line, sizeof line, "%-22s %10s %8s %8s %8s %10s %10s %8s\n", "data set", "categories", "entry", "share",
-                "wordnet", "head_noun", "embedding", "unknown");
+      "wordnet", "head_noun", "embedding", "unknown");
   out << line;
   auto print_row = [&](const Row& row) {
     auto k = [&](const char* kind) { return row.by_kind.count(kind) ? row.by_kind.at(kind) : std::size_t{0}; };
-    std::snprintf(line, sizeof line, "%-22s %10zu %8zu %7.1f%% %8zu %10zu %10zu %8zu\n", row.label.c_str(), row.categories,
-                  row.entry, row.categories ? 100.0 * static_cast<double>(row.entry) / static_cast<double>(row.categories) : 100.0,
-                  k("wordnet"), k("head_noun"), k("embedding"), k("unknown"));
+    std::snprintf(line, sizeof line, "%-22s %10zu %8zu %7.1f%% %8zu %10zu %10zu %8zu\n", row.label.c_str(),
+        row.categories, row.entry,
+        row.categories ? 100.0 * static_cast<double>(row.entry) / static_cast<double>(row.categories) : 100.0,
+        k("wordnet"), k("head_noun"), k("embedding"), k("unknown"));
     out << line;
   };
   for (const Row& row : rows) print_row(row);
@@ -203,8 +204,8 @@ std::string CheckReport::to_text(std::size_t list_missing) const {
   return out.str();
 }
 
-std::string pairs_report(const std::vector<PairCount>& counted, std::size_t scenes, std::size_t top,
-                         const KnowledgeBase* kb, bool as_json) {
+std::string pairs_report(
+    const std::vector<PairCount>& counted, std::size_t scenes, std::size_t top, const KnowledgeBase* kb, bool as_json) {
   const std::size_t n = top == 0 ? counted.size() : std::min(top, counted.size());
   std::size_t covered = 0;
   ordered_json arr = ordered_json::array();
@@ -236,8 +237,8 @@ std::string pairs_report(const std::vector<PairCount>& counted, std::size_t scen
   }
 }
 
-std::pair<ordered_json, std::string> describe_category(const std::string& name, const Resolver& resolver,
-                                                      ResolveRole role, bool wordnet) {
+std::pair<ordered_json, std::string> describe_category(
+    const std::string& name, const Resolver& resolver, ResolveRole role, bool wordnet) {
   const std::string n = normalize_name(name);
   ordered_json j;
   std::ostringstream out;
@@ -265,8 +266,8 @@ std::pair<ordered_json, std::string> describe_category(const std::string& name, 
     out << "location: " << c->location << "\nusage: " << c->usage << "\n";
   } else {
     // Not an entry: what every tool makes of the name (docs/knowledge-format.md, "Fallbacks").
-    j = {{"category", n}, {"fallback", true}, {"resolves_to", resolution_json(r)},
-         {"location", r.location}, {"usage", r.usage}};
+    j = {{"category", n}, {"fallback", true}, {"resolves_to", resolution_json(r)}, {"location", r.location},
+        {"usage", r.usage}};
     out << "category: " << n << " (not in the knowledge base)\n"
         << "resolves to: " << resolution_text(r) << "\n";
     if (!r.gloss.empty()) out << "wordnet gloss: " << r.gloss << "\n";
@@ -276,21 +277,25 @@ std::pair<ordered_json, std::string> describe_category(const std::string& name, 
   return {j, out.str()};
 }
 
-std::pair<ordered_json, std::string> describe_pair(const std::string& a, const std::string& b, const KnowledgeBase& kb) {
+std::pair<ordered_json, std::string> describe_pair(
+    const std::string& a, const std::string& b, const KnowledgeBase& kb) {
   ordered_json j;
   std::ostringstream out;
   const std::string ka = kb.resolve(a).value_or(a), kb_b = kb.resolve(b).value_or(b);
   if (const auto* p = kb.find_pair(ka, kb_b)) {
     j = {{"a", p->a}, {"b", p->b}, {"geometric", p->geometric}, {"functional", p->functional}, {"fallback", false}};
-    out << "pair: " << pair_name(p->a, p->b) << "\ngeometric: " << p->geometric << "\nfunctional: " << p->functional << "\n";
+    out << "pair: " << pair_name(p->a, p->b) << "\ngeometric: " << p->geometric << "\nfunctional: " << p->functional
+        << "\n";
   } else {
     j = {{"a", ka}, {"b", kb_b}, {"fallback", true},
-         {"geometric", "mean of the x_loc encodings of '" + ka + "' and '" + kb_b + "'"},
-         {"functional", "mean of the x_usage encodings of '" + ka + "' and '" + kb_b + "'"}};
+        {"geometric", "mean of the x_loc encodings of '" + ka + "' and '" + kb_b + "'"},
+        {"functional", "mean of the x_usage encodings of '" + ka + "' and '" + kb_b + "'"}};
     out << "pair: " << pair_name(ka, kb_b) << " (fallback: no pair texts)\ngeometric: mean of the x_loc encodings of '"
-        << ka << "' and '" << kb_b << "'\nfunctional: mean of the x_usage encodings of '" << ka << "' and '" << kb_b << "'\n";
+        << ka << "' and '" << kb_b << "'\nfunctional: mean of the x_usage encodings of '" << ka << "' and '" << kb_b
+        << "'\n";
     for (const std::string& n : {ka, kb_b})
-      if (!kb.has_category(n)) out << "note: '" << n << "' is not in the knowledge base either (its texts are its name)\n";
+      if (!kb.has_category(n))
+        out << "note: '" << n << "' is not in the knowledge base either (its texts are its name)\n";
   }
   return {j, out.str()};
 }

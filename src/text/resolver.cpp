@@ -25,8 +25,8 @@ const char* to_string(MatchKind k) noexcept {
 }
 
 bool parse_match_kind(std::string_view s, MatchKind& out) noexcept {
-  for (MatchKind k : {MatchKind::category, MatchKind::alias, MatchKind::wordnet, MatchKind::head_noun, MatchKind::embedding,
-                      MatchKind::llm, MatchKind::unknown})
+  for (MatchKind k : {MatchKind::category, MatchKind::alias, MatchKind::wordnet, MatchKind::head_noun,
+           MatchKind::embedding, MatchKind::llm, MatchKind::unknown})
     if (s == to_string(k)) {
       out = k;
       return true;
@@ -42,7 +42,14 @@ namespace {
 // which no household category is.
 bool is_thing(const Synset& s) {
   switch (s.lex_filenum) {
-    case 5: case 6: case 10: case 13: case 17: case 20: case 21: case 27: return true;
+    case 5:
+    case 6:
+    case 10:
+    case 13:
+    case 17:
+    case 20:
+    case 21:
+    case 27: return true;
     default: return false;
   }
 }
@@ -52,10 +59,59 @@ bool in_domain(const Synset& s) { return s.lex_filenum == 6 || s.lex_filenum == 
 // Words that say nothing about what a thing is, left out of the gloss-overlap tie-break.
 bool is_stopword(const std::string& w) {
   static const std::unordered_set<std::string> s = {
-      "a",    "an",   "the",  "of",   "for",  "in",    "on",    "to",   "and",  "or",   "with", "by",    "at",   "is",
-      "it",   "its",  "as",   "from", "that", "which", "used",  "use",  "usually", "often", "some", "such", "other",
-      "one",  "into", "be",   "are",  "can",  "also",  "next",  "near", "room", "rooms", "small", "large", "their",
-      "them", "who",  "what", "where", "when", "this", "these", "those", "has",  "have", "any",  "each", "something",
+      "a",
+      "an",
+      "the",
+      "of",
+      "for",
+      "in",
+      "on",
+      "to",
+      "and",
+      "or",
+      "with",
+      "by",
+      "at",
+      "is",
+      "it",
+      "its",
+      "as",
+      "from",
+      "that",
+      "which",
+      "used",
+      "use",
+      "usually",
+      "often",
+      "some",
+      "such",
+      "other",
+      "one",
+      "into",
+      "be",
+      "are",
+      "can",
+      "also",
+      "next",
+      "near",
+      "room",
+      "rooms",
+      "small",
+      "large",
+      "their",
+      "them",
+      "who",
+      "what",
+      "where",
+      "when",
+      "this",
+      "these",
+      "those",
+      "has",
+      "have",
+      "any",
+      "each",
+      "something",
   };
   return s.count(w) > 0;
 }
@@ -65,8 +121,10 @@ std::vector<std::string> content_words(std::string_view text) {
   std::vector<std::string> out;
   for (std::string w : tokenize(text)) {
     if (w.size() < 3 || is_stopword(w)) continue;
-    if (w.size() > 4 && w.ends_with("es") && !w.ends_with("ses")) w.resize(w.size() - 2);
-    else if (w.size() > 3 && w.ends_with('s') && !w.ends_with("ss")) w.pop_back();
+    if (w.size() > 4 && w.ends_with("es") && !w.ends_with("ses"))
+      w.resize(w.size() - 2);
+    else if (w.size() > 3 && w.ends_with('s') && !w.ends_with("ss"))
+      w.pop_back();
     out.push_back(std::move(w));
   }
   return out;
@@ -78,8 +136,6 @@ std::size_t overlap(const std::unordered_set<std::string>& a, const std::vector<
     if (a.count(w)) seen.insert(w);
   return seen.size();
 }
-
-
 
 std::string sentence(std::string s) {
   if (s.empty()) return s;
@@ -131,7 +187,7 @@ struct Resolver::Index {
 };
 
 Resolver::Resolver(const KnowledgeBase& kb, const SentenceEncoder* encoder, std::shared_ptr<const WordNet> wordnet,
-                   ResolverOptions options)
+    ResolverOptions options)
     : kb_(&kb), encoder_(encoder), wordnet_(std::move(wordnet)), opts_(options) {
   if (!opts_.use_wordnet) wordnet_.reset();
   if (!opts_.use_embedding) encoder_ = nullptr;
@@ -159,8 +215,10 @@ const Resolver::Index& Resolver::index() const {
           for (std::size_t k = 0; k < c.wordnet->size(); ++k) {
             const auto o = wordnet_->find_sense((*c.wordnet)[k]);
             if (!o)
-              throw Error(ErrorCode::invalid, kb_->source(), "categories." + c.key + ".wordnet[" + std::to_string(k) + "]",
-                          "\"" + (*c.wordnet)[k] + "\" is not a noun sense of the WordNet database in " + wordnet_->directory());
+              throw Error(ErrorCode::invalid, kb_->source(),
+                  "categories." + c.key + ".wordnet[" + std::to_string(k) + "]",
+                  "\"" + (*c.wordnet)[k] + "\" is not a noun sense of the WordNet database in " +
+                      wordnet_->directory());
             chosen.push_back(*o);
           }
         } else {
@@ -226,7 +284,8 @@ std::optional<Resolver::Match> Resolver::exact(const std::string& name) const {
   const std::string stem = name.substr(0, name.size() - head.size());
   if (head.size() > 3 && head.ends_with("ies")) forms.push_back(stem + head.substr(0, head.size() - 3) + "y");
   if (head.size() > 3 && head.ends_with("es")) forms.push_back(stem + head.substr(0, head.size() - 2));
-  if (head.size() > 2 && head.ends_with('s') && !head.ends_with("ss")) forms.push_back(stem + head.substr(0, head.size() - 1));
+  if (head.size() > 2 && head.ends_with('s') && !head.ends_with("ss"))
+    forms.push_back(stem + head.substr(0, head.size() - 1));
   if (wordnet_)
     for (const auto& l : wordnet_->lemmas(name)) forms.push_back(normalize_name(l));
   for (const auto& f : forms) {
@@ -273,8 +332,8 @@ std::optional<Resolver::Match> Resolver::by_wordnet(const std::string& phrase, R
     if (!is_thing(synset) || (any_domain && !in_domain(synset))) continue;
     const auto paths = wordnet_->hypernym_paths(senses[rank]);
     std::optional<std::vector<std::string>> signature;  // read only when a tie needs it
-    std::optional<Best> here;                             // this sense's best category
-    std::size_t tied = 0;                                 // categories sharing here's similarity
+    std::optional<Best> here;                           // this sense's best category
+    std::size_t tied = 0;                               // categories sharing here's similarity
     constexpr double kTie = 1e-9;
     for (std::size_t c = 0; c < cats.size(); ++c) {
       if (!eligible(cats[c], role)) continue;
@@ -289,7 +348,8 @@ std::optional<Resolver::Match> Resolver::by_wordnet(const std::string& phrase, R
         }
       }
       if (w < opts_.wordnet_threshold) continue;
-      const double score = w - opts_.sense_penalty * static_cast<double>(rank) + (&cats[c] == head ? opts_.head_bonus : 0.0);
+      const double score =
+          w - opts_.sense_penalty * static_cast<double>(rank) + (&cats[c] == head ? opts_.head_bonus : 0.0);
       if (here && score < here->score - kTie) continue;
       if (!signature) {
         signature = content_words(synset.definition());

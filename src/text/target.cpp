@@ -22,28 +22,35 @@ struct RoomWord {
 // Longest phrases first, so "living room" wins over a bare "room".
 const std::vector<RoomWord>& room_words() {
   static const std::vector<RoomWord> w = {
-      {{"living", "room"}, "living_room"}, {{"sitting", "room"}, "living_room"}, {{"family", "room"}, "living_room"},
-      {{"dining", "room"}, "dining_room"}, {{"laundry", "room"}, "laundry_room"}, {{"lounge"}, "living_room"},
-      {{"kitchen"}, "kitchen"},           {{"bedroom"}, "bedroom"},             {{"bathroom"}, "bathroom"},
-      {{"restroom"}, "bathroom"},         {{"office"}, "office"},               {{"hallway"}, "hallway"},
+      {{"living", "room"}, "living_room"},
+      {{"sitting", "room"}, "living_room"},
+      {{"family", "room"}, "living_room"},
+      {{"dining", "room"}, "dining_room"},
+      {{"laundry", "room"}, "laundry_room"},
+      {{"lounge"}, "living_room"},
+      {{"kitchen"}, "kitchen"},
+      {{"bedroom"}, "bedroom"},
+      {{"bathroom"}, "bathroom"},
+      {{"restroom"}, "bathroom"},
+      {{"office"}, "office"},
+      {{"hallway"}, "hallway"},
       {{"garage"}, "garage"},
   };
   return w;
 }
 
-const std::array<const char*, 14> kPlacePrepositions = {"on", "in", "into", "inside", "under", "beneath", "below",
-                                                        "near", "beside", "by", "behind", "at", "onto", "above"};
+const std::array<const char*, 14> kPlacePrepositions = {
+    "on", "in", "into", "inside", "under", "beneath", "below", "near", "beside", "by", "behind", "at", "onto", "above"};
 
 bool is_place_preposition(const std::string& w) {
   return std::find(kPlacePrepositions.begin(), kPlacePrepositions.end(), w) != kPlacePrepositions.end();
 }
 
 bool is_filler(const std::string& w) {
-  static const std::unordered_set<std::string> f = {
-      "the",  "a",     "an",   "my",     "our",   "your",   "i",     "we",    "left",  "put",  "where", "is",
-      "was",  "find",  "it",   "that",   "which", "to",     "last",  "some",  "me",    "please", "there", "did",
-      "do",   "does",  "could",  "you",   "see",    "seen",  "look",  "looking", "get", "bring", "fetch",
-      "grab", "locate", "search", "think", "go",  "are"};
+  static const std::unordered_set<std::string> f = {"the", "a", "an", "my", "our", "your", "i", "we", "left", "put",
+      "where", "is", "was", "find", "it", "that", "which", "to", "last", "some", "me", "please", "there", "did", "do",
+      "does", "could", "you", "see", "seen", "look", "looking", "get", "bring", "fetch", "grab", "locate", "search",
+      "think", "go", "are"};
   return f.count(w) > 0;
 }
 
@@ -73,10 +80,10 @@ std::string room_phrase(const std::string& room) {
 }
 
 struct Parsed {
-  std::vector<std::string> rooms;       // canonical room types, no repeats, request order
-  std::vector<std::string> surfaces;    // "on the sofa" -> "on the sofa" (KB key)
-  std::vector<std::string> chunks;      // runs of the remaining content words: the object phrase candidates
-  std::vector<std::string> rest;        // every remaining content word
+  std::vector<std::string> rooms;     // canonical room types, no repeats, request order
+  std::vector<std::string> surfaces;  // "on the sofa" -> "on the sofa" (KB key)
+  std::vector<std::string> chunks;    // runs of the remaining content words: the object phrase candidates
+  std::vector<std::string> rest;      // every remaining content word
 };
 
 Parsed parse(std::string_view request, const KnowledgeBase& kb) {
@@ -103,7 +110,8 @@ Parsed parse(std::string_view request, const KnowledgeBase& kb) {
       if (!c) continue;
       std::size_t j = i;
       while (j > 0 && is_filler(t[j - 1]) && t[j - 1] != "to") --j;
-      const bool surface = j > 0 && (is_place_preposition(t[j - 1]) || (t[j - 1] == "to" && j > 1 && t[j - 2] == "next"));
+      const bool surface =
+          j > 0 && (is_place_preposition(t[j - 1]) || (t[j - 1] == "to" && j > 1 && t[j - 2] == "next"));
       if (surface) {
         for (std::size_t k = i; k < i + len; ++k) used[k] = true;
         const std::string prep = t[j - 1] == "to" ? "next to" : t[j - 1];
@@ -154,9 +162,8 @@ std::string hint_text(const std::vector<std::string>& rooms, const std::vector<s
   return s;
 }
 
-
 TargetQuery to_query(std::string_view request, const Resolution& r, const std::vector<std::string>& rooms,
-                     const std::vector<std::string>& surfaces) {
+    const std::vector<std::string>& surfaces) {
   TargetQuery q;
   q.request = std::string(request);
   q.room_hints = rooms;
@@ -176,8 +183,8 @@ TargetQuery to_query(std::string_view request, const Resolution& r, const std::v
 
 void check_request(std::string_view request) {
   if (request.size() > kMaxRequestBytes)
-    throw Error(ErrorCode::limit, "", "target", "request of " + std::to_string(request.size()) + " bytes (limit " +
-                                                    std::to_string(kMaxRequestBytes) + ")");
+    throw Error(ErrorCode::limit, "", "target",
+        "request of " + std::to_string(request.size()) + " bytes (limit " + std::to_string(kMaxRequestBytes) + ")");
   if (tokenize(request).empty()) throw Error(ErrorCode::invalid, "", "target", "empty target request");
 }
 

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <new>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <new>
 #include <random>
 
 #if defined(__linux__)
@@ -52,9 +52,7 @@ void put_f32(std::string& s, float f) {
   put_u32(s, bits);
 }
 
-std::uint16_t get_u16(const unsigned char* p) noexcept {
-  return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
-}
+std::uint16_t get_u16(const unsigned char* p) noexcept { return static_cast<std::uint16_t>(p[0] | (p[1] << 8)); }
 std::uint32_t get_u32(const unsigned char* p) noexcept {
   return static_cast<std::uint32_t>(p[0]) | (static_cast<std::uint32_t>(p[1]) << 8) |
          (static_cast<std::uint32_t>(p[2]) << 16) | (static_cast<std::uint32_t>(p[3]) << 24);
@@ -100,18 +98,18 @@ VectorFileInfo parse_header(std::string_view bytes, const std::string& name) {
     if (bytes.size() >= 8 && std::memcmp(bytes.data(), kMagic, 8) != 0)
       throw Error(ErrorCode::version, name, "header.magic", "not a csg-vectors file (wrong magic bytes)");
     throw Error(ErrorCode::parse, name, "header",
-                "file is truncated: " + std::to_string(bytes.size()) + " bytes, a header alone has 64");
+        "file is truncated: " + std::to_string(bytes.size()) + " bytes, a header alone has 64");
   }
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
   if (std::memcmp(p, kMagic, 8) != 0)
     throw Error(ErrorCode::version, name, "header.magic",
-                "not a csg-vectors file (wrong magic bytes); convert word vectors with `csg-vectors convert`");
+        "not a csg-vectors file (wrong magic bytes); convert word vectors with `csg-vectors convert`");
   VectorFileInfo info;
   info.format_version = get_u32(p + 8);
   if (info.format_version != kVectorFormatVersion)
     throw Error(ErrorCode::version, name, "header.version",
-                "format version " + std::to_string(info.format_version) + " is not supported (this libcsg reads " +
-                    std::to_string(kVectorFormatVersion) + "); regenerate the file with scripts/make-vectors.sh");
+        "format version " + std::to_string(info.format_version) + " is not supported (this libcsg reads " +
+            std::to_string(kVectorFormatVersion) + "); regenerate the file with scripts/make-vectors.sh");
   if (get_u32(p + kHeaderCrcOffset) != crc32_of(bytes.substr(0, kHeaderCrcOffset)))
     throw Error(ErrorCode::verify, name, "header.checksum", "header checksum mismatch: the file is corrupt");
   info.dim = get_u32(p + 12);
@@ -199,8 +197,8 @@ VectorTable::VectorTable(std::size_t dim, std::size_t source_vocabulary)
 
 void VectorTable::add(std::string word, std::uint32_t rank, std::span<const float> v) {
   if (v.size() != dim_)
-    throw Error(ErrorCode::invalid, "", word, "vector has " + std::to_string(v.size()) + " values, expected " +
-                                                  std::to_string(dim_));
+    throw Error(ErrorCode::invalid, "", word,
+        "vector has " + std::to_string(v.size()) + " values, expected " + std::to_string(dim_));
   if (word.empty() || word.size() > kMaxWordBytes)
     throw Error(ErrorCode::invalid, "", word, "a word must have 1 to 1024 bytes");
   if (rank >= source_vocabulary_)
@@ -217,8 +215,10 @@ void VectorTable::add(std::string word, std::uint32_t rank, std::span<const floa
   offsets_.push_back(static_cast<std::uint32_t>(pool_.size()));
   ranks_.push_back(rank);
   values_.insert(values_.end(), v.begin(), v.end());
-  if (2 * ranks_.size() > slots_.size()) rehash(std::max<std::size_t>(16, 4 * ranks_.size()));
-  else insert_slot(static_cast<std::uint32_t>(ranks_.size() - 1));
+  if (2 * ranks_.size() > slots_.size())
+    rehash(std::max<std::size_t>(16, 4 * ranks_.size()));
+  else
+    insert_slot(static_cast<std::uint32_t>(ranks_.size() - 1));
 }
 
 void VectorTable::rehash(std::size_t capacity) {
@@ -311,8 +311,9 @@ VectorFileInfo VectorTable::read_info(const std::string& path) {
   const auto size = std::filesystem::file_size(path, ec);
   if (ec) throw Error(ErrorCode::io, path, "", "cannot stat: " + ec.message());
   if (size != info.file_bytes)
-    throw Error(ErrorCode::parse, path, "", "file has " + std::to_string(size) + " bytes, its header says " +
-                                                std::to_string(info.file_bytes) + " (truncated or damaged)");
+    throw Error(ErrorCode::parse, path, "",
+        "file has " + std::to_string(size) + " bytes, its header says " + std::to_string(info.file_bytes) +
+            " (truncated or damaged)");
   return info;
 }
 
@@ -325,7 +326,8 @@ VectorTable VectorTable::load(const std::string& path, const Limits& limits) {
       const auto size = static_cast<std::uint64_t>(sb.st_size);
       if (size > limits.max_file_bytes) {
         ::close(fd);
-        throw Error(ErrorCode::limit, path, "", "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+        throw Error(ErrorCode::limit, path, "",
+            "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
       }
       void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
       ::close(fd);
@@ -346,7 +348,8 @@ VectorTable VectorTable::load(const std::string& path, const Limits& limits) {
   const std::streamoff size = in.tellg();
   if (size < 0) throw Error(ErrorCode::io, path, "", "cannot determine the file size");
   if (static_cast<std::uint64_t>(size) > limits.max_file_bytes)
-    throw Error(ErrorCode::limit, path, "", "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+    throw Error(
+        ErrorCode::limit, path, "", "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
   std::vector<char, detail::LargeAllocator<char>> bytes(static_cast<std::size_t>(size));
   in.seekg(0);
   if (size > 0 && !in.read(bytes.data(), size)) throw Error(ErrorCode::io, path, "", "read failed");
@@ -362,19 +365,21 @@ const float* VectorTable::lazy_vector(std::size_t i) const { return lazy_->get(i
 void VectorTable::materialize() {
   if (!lazy_) return;
   values_.resize(lazy_->n * dim_);
-  for (std::size_t i = 0; i < lazy_->n; ++i) std::memcpy(values_.data() + i * dim_, lazy_->get(i), dim_ * sizeof(float));
+  for (std::size_t i = 0; i < lazy_->n; ++i)
+    std::memcpy(values_.data() + i * dim_, lazy_->get(i), dim_ * sizeof(float));
   lazy_.reset();
 }
 
-VectorTable VectorTable::parse_owned(std::string_view bytes, const std::string& name, const Limits& limits,
-                                     std::shared_ptr<const void> owner) {
+VectorTable VectorTable::parse_owned(
+    std::string_view bytes, const std::string& name, const Limits& limits, std::shared_ptr<const void> owner) {
   if (bytes.size() > limits.max_file_bytes)
-    throw Error(ErrorCode::limit, name, "", "input exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
+    throw Error(
+        ErrorCode::limit, name, "", "input exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
   const VectorFileInfo info = parse_header(bytes, name);
   if (bytes.size() != info.file_bytes)
-    throw Error(ErrorCode::parse, name, "", "file has " + std::to_string(bytes.size()) + " bytes, its header says " +
-                                                std::to_string(info.file_bytes) +
-                                                (bytes.size() < info.file_bytes ? " (truncated)" : " (trailing data)"));
+    throw Error(ErrorCode::parse, name, "",
+        "file has " + std::to_string(bytes.size()) + " bytes, its header says " + std::to_string(info.file_bytes) +
+            (bytes.size() < info.file_bytes ? " (truncated)" : " (trailing data)"));
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
   if (get_u32(p + 48) != crc32_of(bytes.substr(kHeaderBytes)))
     throw Error(ErrorCode::verify, name, "checksum", "body checksum mismatch: the file is corrupt");
@@ -399,7 +404,7 @@ VectorTable VectorTable::parse_owned(std::string_view bytes, const std::string& 
       throw Error(ErrorCode::parse, name, "vocabulary[" + std::to_string(i) + "]", "bad word length");
     if (rank >= info.source_vocabulary || (!t.ranks_.empty() && rank <= t.ranks_.back()))
       throw Error(ErrorCode::parse, name, "vocabulary[" + std::to_string(i) + "]",
-                  "ranks must increase and stay below the source vocabulary size");
+          "ranks must increase and stay below the source vocabulary size");
     t.pool_.append(bytes.substr(off, len));
     off += len;
     t.offsets_.push_back(static_cast<std::uint32_t>(t.pool_.size()));
@@ -411,7 +416,7 @@ VectorTable VectorTable::parse_owned(std::string_view bytes, const std::string& 
   for (std::size_t i = 0; i < n; ++i) {
     if (t.lookup(t.word_at(i)))
       throw Error(ErrorCode::invalid, name, "vocabulary[" + std::to_string(i) + "]",
-                  "duplicate word \"" + std::string(t.word_at(i)) + "\"");
+          "duplicate word \"" + std::string(t.word_at(i)) + "\"");
     t.insert_slot(static_cast<std::uint32_t>(i));
   }
 
@@ -472,8 +477,8 @@ std::optional<std::uint32_t> VectorTable::rank(std::string_view word) const {
   return ranks_[*i];
 }
 
-std::vector<std::pair<std::string, float>> VectorTable::nearest(const float* v, std::size_t k,
-                                                                std::optional<std::size_t> skip) const {
+std::vector<std::pair<std::string, float>> VectorTable::nearest(
+    const float* v, std::size_t k, std::optional<std::size_t> skip) const {
   std::vector<std::pair<float, std::size_t>> scored;
   scored.reserve(size());
   for (std::size_t i = 0; i < size(); ++i)
@@ -481,7 +486,7 @@ std::vector<std::pair<std::string, float>> VectorTable::nearest(const float* v, 
   k = std::min(k, scored.size());
   // Ties broken by rank so the answer does not depend on the sort implementation.
   std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(k), scored.end(),
-                    [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
+      [](const auto& a, const auto& b) { return a.first > b.first || (a.first == b.first && a.second < b.second); });
   std::vector<std::pair<std::string, float>> out;
   for (std::size_t i = 0; i < k; ++i) out.emplace_back(std::string(word_at(scored[i].second)), scored[i].first);
   return out;

@@ -66,8 +66,10 @@ std::string trim(std::string_view s) {
 std::string lower_key(std::string_view s) {
   std::string k(s);
   for (char& c : k) {
-    if (c == ' ') c = '_';
-    else if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+    if (c == ' ')
+      c = '_';
+    else if (c >= 'A' && c <= 'Z')
+      c = static_cast<char>(c - 'A' + 'a');
   }
   return k;
 }
@@ -94,13 +96,14 @@ WordNetIndexEntry parse_wordnet_index_line(std::string_view line, const std::str
     const std::string_view t = need(what);
     if (!parse_number(t, n) || n > max)
       throw Error(ErrorCode::parse, file, line_field(line_no, what),
-                  "expected a count up to " + std::to_string(max) + ", got '" + std::string(t.substr(0, 40)) + "'");
+          "expected a count up to " + std::to_string(max) + ", got '" + std::string(t.substr(0, 40)) + "'");
     return n;
   };
   e.lemma = std::string(need("lemma"));
   const std::string_view pos = need("pos");
   if (pos.size() != 1 || std::string_view("nvasr").find(pos[0]) == std::string_view::npos)
-    throw Error(ErrorCode::parse, file, line_field(line_no, "pos"), "expected n, v, a, s or r, got '" + std::string(pos.substr(0, 8)) + "'");
+    throw Error(ErrorCode::parse, file, line_field(line_no, "pos"),
+        "expected n, v, a, s or r, got '" + std::string(pos.substr(0, 8)) + "'");
   e.pos = pos[0];
   const std::uint32_t synsets = count("synset_cnt", 10'000);
   const std::uint32_t pointers = count("p_cnt", 100);
@@ -108,7 +111,7 @@ WordNetIndexEntry parse_wordnet_index_line(std::string_view line, const std::str
   const std::uint32_t senses = count("sense_cnt", 10'000);
   if (senses != synsets)
     throw Error(ErrorCode::parse, file, line_field(line_no, "sense_cnt"),
-                "sense_cnt " + std::to_string(senses) + " differs from synset_cnt " + std::to_string(synsets));
+        "sense_cnt " + std::to_string(senses) + " differs from synset_cnt " + std::to_string(synsets));
   e.tagged_senses = count("tagsense_cnt", synsets);
   e.offsets.reserve(synsets);
   for (std::uint32_t i = 0; i < synsets; ++i) {
@@ -116,7 +119,7 @@ WordNetIndexEntry parse_wordnet_index_line(std::string_view line, const std::str
     const std::string_view t = need("synset_offset");
     if (t.size() != 8 || !parse_number(t, off))
       throw Error(ErrorCode::parse, file, line_field(line_no, "synset_offset"),
-                  "expected an 8-digit byte offset, got '" + std::string(t.substr(0, 40)) + "'");
+          "expected an 8-digit byte offset, got '" + std::string(t.substr(0, 40)) + "'");
     e.offsets.push_back(off);
   }
   return e;
@@ -145,7 +148,8 @@ Synset parse_wordnet_data_line(std::string_view line, const std::string& file) {
     fail("ss_type", "expected n, v, a, s or r");
   s.type = type[0];
   unsigned words = 0;
-  if (!parse_number(need("w_cnt"), words, 16) || words == 0 || words > 255) fail("w_cnt", "expected a hexadecimal count of 1 to ff");
+  if (!parse_number(need("w_cnt"), words, 16) || words == 0 || words > 255)
+    fail("w_cnt", "expected a hexadecimal count of 1 to ff");
   s.words.reserve(words);
   for (unsigned i = 0; i < words; ++i) {
     s.words.emplace_back(need("word"));
@@ -159,14 +163,16 @@ Synset parse_wordnet_data_line(std::string_view line, const std::string& file) {
     WordNetPointer p;
     p.symbol = std::string(need("pointer_symbol"));
     const std::string_view po = need("pointer offset");
-    if (po.size() != 8 || !parse_number(po, p.offset)) fail("pointers[" + std::to_string(i) + "]", "expected an 8-digit synset offset");
+    if (po.size() != 8 || !parse_number(po, p.offset))
+      fail("pointers[" + std::to_string(i) + "]", "expected an 8-digit synset offset");
     const std::string_view pp = need("pointer pos");
     if (pp.size() != 1 || std::string_view("nvasr").find(pp[0]) == std::string_view::npos)
       fail("pointers[" + std::to_string(i) + "].pos", "expected n, v, a, s or r");
     p.pos = pp[0];
     const std::string_view st = need("source/target");
     unsigned v = 0;
-    if (st.size() != 4 || !parse_number(st, v, 16)) fail("pointers[" + std::to_string(i) + "].source_target", "expected four hexadecimal digits");
+    if (st.size() != 4 || !parse_number(st, v, 16))
+      fail("pointers[" + std::to_string(i) + "].source_target", "expected four hexadecimal digits");
     p.source = static_cast<std::uint16_t>(v >> 8);
     p.target = static_cast<std::uint16_t>(v & 0xff);
     s.pointers.push_back(std::move(p));
@@ -183,8 +189,8 @@ Synset parse_wordnet_data_line(std::string_view line, const std::string& file) {
   return s;
 }
 
-std::pair<std::string, std::vector<std::string>> parse_wordnet_exception_line(std::string_view line, const std::string& file,
-                                                                             const std::string& line_no) {
+std::pair<std::string, std::vector<std::string>> parse_wordnet_exception_line(
+    std::string_view line, const std::string& file, const std::string& line_no) {
   Fields f(line);
   std::string_view tok;
   std::pair<std::string, std::vector<std::string>> r;
@@ -192,7 +198,8 @@ std::pair<std::string, std::vector<std::string>> parse_wordnet_exception_line(st
   r.first = std::string(tok);
   while (f.next(tok)) r.second.emplace_back(tok);
   if (r.second.empty())
-    throw Error(ErrorCode::parse, file, line_field(line_no, "base form"), "'" + r.first.substr(0, 40) + "' has no base form");
+    throw Error(
+        ErrorCode::parse, file, line_field(line_no, "base form"), "'" + r.first.substr(0, 40) + "' has no base form");
   return r;
 }
 
@@ -220,7 +227,7 @@ struct WordNet::Mapped {
   Mapped(std::string file, const Limits& limits) : path(std::move(file)) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) throw Error(ErrorCode::io, path, "", std::string("cannot open: ") + std::strerror(errno));
-    struct stat st{};
+    struct stat st {};
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
       ::close(fd);
       throw Error(ErrorCode::io, path, "", "not a regular file");
@@ -228,8 +235,8 @@ struct WordNet::Mapped {
     size = static_cast<std::size_t>(st.st_size);
     if (size > limits.max_file_bytes) {
       ::close(fd);
-      throw Error(ErrorCode::limit, path, "", "file of " + std::to_string(size) + " bytes (limit " +
-                                                  std::to_string(limits.max_file_bytes) + ")");
+      throw Error(ErrorCode::limit, path, "",
+          "file of " + std::to_string(size) + " bytes (limit " + std::to_string(limits.max_file_bytes) + ")");
     }
     if (size == 0) {
       ::close(fd);
@@ -274,7 +281,7 @@ std::shared_ptr<const WordNet> WordNet::open(const std::string& dir, const Limit
   }
   if (!named)
     throw Error(ErrorCode::version, index_path, "header",
-                "not a WordNet index (no licence header naming WordNet); expected the WordNet 3.0 database files");
+        "not a WordNet index (no licence header naming WordNet); expected the WordNet 3.0 database files");
   wn->index_begin_ = std::min(pos, iv.size());
 
   const std::string exc_path = dir + "/noun.exc";
@@ -307,7 +314,8 @@ std::optional<WordNetIndexEntry> WordNet::index(std::string_view lemma) const {
     std::size_t s = lo + (hi - lo) / 2;
     while (s > lo && v[s - 1] != '\n') --s;
     const std::string_view l = index_->line_at(s);
-    if (l.size() > kMaxLineBytes) throw Error(ErrorCode::parse, index_->path, "line at byte " + std::to_string(s), "line too long");
+    if (l.size() > kMaxLineBytes)
+      throw Error(ErrorCode::parse, index_->path, "line at byte " + std::to_string(s), "line too long");
     const std::string_view k = l.substr(0, l.find(' '));
     const int c = k.compare(key);
     if (c == 0) return parse_wordnet_index_line(l, index_->path, "line at byte " + std::to_string(s));
@@ -342,8 +350,8 @@ std::vector<std::string> WordNet::lemmas(std::string_view phrase) const {
     std::vector<std::string> bases{w};
     if (auto it = exceptions_.find(w); it != exceptions_.end())
       for (const auto& b : it->second) bases.push_back(b);
-    static const std::pair<const char*, const char*> rules[] = {{"s", ""},     {"ses", "s"},   {"xes", "x"},  {"zes", "z"},
-                                                                 {"ches", "ch"}, {"shes", "sh"}, {"men", "man"}, {"ies", "y"}};
+    static const std::pair<const char*, const char*> rules[] = {{"s", ""}, {"ses", "s"}, {"xes", "x"}, {"zes", "z"},
+        {"ches", "ch"}, {"shes", "sh"}, {"men", "man"}, {"ies", "y"}};
     for (const auto& [suffix, repl] : rules) {
       const std::string_view sfx(suffix);
       if (w.size() <= sfx.size() || !w.ends_with(sfx)) continue;
@@ -385,13 +393,15 @@ std::vector<std::uint32_t> WordNet::senses(std::string_view phrase) const {
 Synset WordNet::synset(std::uint32_t offset) const {
   const std::string_view v = data_->view();
   if (offset >= v.size() || (offset > 0 && v[offset - 1] != '\n'))
-    throw Error(ErrorCode::parse, data_->path, "synset " + offset_name(offset), "no synset line starts at this byte offset");
+    throw Error(
+        ErrorCode::parse, data_->path, "synset " + offset_name(offset), "no synset line starts at this byte offset");
   const std::string_view l = data_->line_at(offset);
-  if (l.size() > kMaxLineBytes) throw Error(ErrorCode::parse, data_->path, "synset " + offset_name(offset), "line too long");
+  if (l.size() > kMaxLineBytes)
+    throw Error(ErrorCode::parse, data_->path, "synset " + offset_name(offset), "line too long");
   Synset s = parse_wordnet_data_line(l, data_->path);
   if (s.offset != offset)
     throw Error(ErrorCode::parse, data_->path, "synset " + offset_name(offset),
-                "the line at this offset says it is synset " + offset_name(s.offset) + " (index and data files disagree)");
+        "the line at this offset says it is synset " + offset_name(s.offset) + " (index and data files disagree)");
   return s;
 }
 
@@ -417,9 +427,10 @@ std::vector<std::vector<std::uint32_t>> WordNet::hypernym_paths(std::uint32_t of
     for (std::uint32_t p : ps) {
       if (std::find(stack.begin(), stack.end(), p) != stack.end())
         throw Error(ErrorCode::invalid, data_->path, "synset " + offset_name(top),
-                    "hypernym cycle through synset " + offset_name(p));
+            "hypernym cycle through synset " + offset_name(p));
       if (stack.size() >= kMaxPathLength)
-        throw Error(ErrorCode::invalid, data_->path, "synset " + offset_name(offset), "hypernym path longer than 100 synsets");
+        throw Error(
+            ErrorCode::invalid, data_->path, "synset " + offset_name(offset), "hypernym path longer than 100 synsets");
       stack.push_back(p);
       self(self);
       stack.pop_back();
@@ -464,7 +475,8 @@ std::size_t common_prefix(const std::vector<std::uint32_t>& a, const std::vector
 }
 }  // namespace
 
-double wu_palmer(const std::vector<std::vector<std::uint32_t>>& pa, const std::vector<std::vector<std::uint32_t>>& pb) noexcept {
+double wu_palmer(
+    const std::vector<std::vector<std::uint32_t>>& pa, const std::vector<std::vector<std::uint32_t>>& pb) noexcept {
   double best = 0;
   for (const auto& a : pa)
     for (const auto& b : pb) {
@@ -475,8 +487,8 @@ double wu_palmer(const std::vector<std::vector<std::uint32_t>>& pa, const std::v
   return best;
 }
 
-double path_similarity(const std::vector<std::vector<std::uint32_t>>& pa,
-                       const std::vector<std::vector<std::uint32_t>>& pb) noexcept {
+double path_similarity(
+    const std::vector<std::vector<std::uint32_t>>& pa, const std::vector<std::vector<std::uint32_t>>& pb) noexcept {
   // The shortest route between a and b through a common ancestor x: (depth(a) - depth(x)) +
   // (depth(b) - depth(x)), minimised over every ancestor x both paths contain.
   std::size_t best = static_cast<std::size_t>(-1);
@@ -490,7 +502,8 @@ double path_similarity(const std::vector<std::vector<std::uint32_t>>& pa,
 
 // ---- locating the database ---------------------------------------------------------------
 
-std::optional<std::string> locate_wordnet(const std::string& explicit_dir, const std::vector<std::string>& search_dirs) {
+std::optional<std::string> locate_wordnet(
+    const std::string& explicit_dir, const std::vector<std::string>& search_dirs) {
   namespace fs = std::filesystem;
   auto has_db = [](const fs::path& d) {
     std::error_code ec;
@@ -498,7 +511,8 @@ std::optional<std::string> locate_wordnet(const std::string& explicit_dir, const
   };
   auto required = [&](const std::string& dir, const char* from) -> std::string {
     if (!has_db(dir))
-      throw Error(ErrorCode::io, dir, from, "no WordNet database here (index.noun and data.noun of WordNet 3.0; Debian package wordnet-base)");
+      throw Error(ErrorCode::io, dir, from,
+          "no WordNet database here (index.noun and data.noun of WordNet 3.0; Debian package wordnet-base)");
     return dir;
   };
   if (!explicit_dir.empty()) return required(explicit_dir, "--wordnet");

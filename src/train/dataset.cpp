@@ -1,11 +1,11 @@
 #include "csg/train/dataset.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <exception>
 #include <thread>
 #include <unordered_set>
-#include <algorithm>
 
 #include "csg/error.hpp"
 #include "csg/text/target.hpp"
@@ -28,8 +28,8 @@ struct Job {
 
 }  // namespace
 
-std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scenes, const model::FeatureBuilder& features,
-                                                  const ExampleOptions& opts) {
+std::vector<model::TrainingExample> make_examples(
+    const std::vector<Scene>& scenes, const model::FeatureBuilder& features, const ExampleOptions& opts) {
   if (opts.threads < 1 || opts.threads > 256)
     throw Error(ErrorCode::usage, "", "threads", "must be in 1..256, got " + std::to_string(opts.threads));
   // Dedup is decided serially, in scene order, so the kept set does not depend on threads.
@@ -147,7 +147,8 @@ model::PriorTables PriorCounter::tables(double smoothing) const {
   return model::PriorTables(std::move(t), smoothing);
 }
 
-std::vector<const model::CooccurrenceTable*> PriorCounter::exclusion(const std::string& table, const Scene& scene) const {
+std::vector<const model::CooccurrenceTable*> PriorCounter::exclusion(
+    const std::string& table, const Scene& scene) const {
   std::vector<const model::CooccurrenceTable*> out(sources_.size(), nullptr);
   for (std::size_t k = 0; k < sources_.size(); ++k) {
     if (sources_[k].name != table) continue;

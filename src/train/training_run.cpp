@@ -9,13 +9,15 @@
 
 namespace csg::train {
 
-TrainingOutcome run_training(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, const TrainingSpec& spec) {
+TrainingOutcome run_training(
+    const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, const TrainingSpec& spec) {
   TrainingOutcome out;
   out.features = spec.features;
   if (out.features.attributes != model::NodeAttributes::none) {
     std::vector<Scene> all;
     for (const TrainingSource& s : spec.sources) all.insert(all.end(), s.train.begin(), s.train.end());
-    std::tie(out.features.attribute_mean, out.features.attribute_scale) = model::FeatureBuilder::attribute_statistics(all);
+    std::tie(out.features.attribute_mean, out.features.attribute_scale) =
+        model::FeatureBuilder::attribute_statistics(all);
   }
   // Priors are counted with the keys of a builder that has no priors yet.
   const model::FeatureBuilder keys(kb, encoder, out.features);
@@ -38,16 +40,15 @@ TrainingOutcome run_training(const text::KnowledgeBase& kb, const text::Sentence
     eo.weight = s.weight;
     eo.deduplicate = s.deduplicate;
     if (spec.priors)
-      eo.exclude = [&prior, name = s.exclude_from.empty() ? s.name : s.exclude_from](const Scene& sc) {
-        return prior.exclusion(name, sc);
-      };
+      eo.exclude = [&prior, name = s.exclude_from.empty() ? s.name : s.exclude_from](
+                       const Scene& sc) { return prior.exclusion(name, sc); };
     auto tr = make_examples(s.train, fb, eo);
     eo.exclude = nullptr;  // validation scenes were never counted
     eo.weight = 1.0f;
     auto va = make_examples(s.val, fb, eo);
     out.sources.push_back({{"name", s.name}, {"training_scenes", s.train.size()}, {"training_graphs", tr.size()},
-                           {"validation_scenes", s.val.size()}, {"validation_graphs", va.size()},
-                           {"weight", s.weight}, {"priors", spec.priors && s.count_priors}});
+        {"validation_scenes", s.val.size()}, {"validation_graphs", va.size()}, {"weight", s.weight},
+        {"priors", spec.priors && s.count_priors}});
     out.train_scenes += s.train.size();
     out.val_scenes += s.val.size();
     std::move(tr.begin(), tr.end(), std::back_inserter(train));
@@ -88,21 +89,15 @@ std::size_t add_split_scenes(TrainingSource& source, std::vector<Scene> scenes, 
 }
 
 nlohmann::ordered_json weights_metadata(const TrainingOutcome& res, const TrainingSpec& spec,
-                                        const std::string& vectors_path, int vectors_dim, const std::string& tool) {
+    const std::string& vectors_path, int vectors_dim, const std::string& tool) {
   nlohmann::ordered_json feat = res.features.to_json();
   feat["vectors"] = vectors_path.substr(vectors_path.find_last_of('/') + 1);
   feat["vectors_dim"] = vectors_dim;
   const model::TrainOptions& t = spec.train;
-  feat["training"] = {{"tool", tool},
-                      {"sources", res.sources},
-                      {"epochs_run", res.result.history.size()},
-                      {"best_epoch", res.result.best_epoch},
-                      {"pos_weight", res.result.pos_weight},
-                      {"seed", t.seed},
-                      {"init_seed", spec.init_seed},
-                      {"select", t.select},
-                      {"validation", res.result.best.links.to_json()},
-                      {"seconds", res.result.seconds}};
+  feat["training"] = {{"tool", tool}, {"sources", res.sources}, {"epochs_run", res.result.history.size()},
+      {"best_epoch", res.result.best_epoch}, {"pos_weight", res.result.pos_weight}, {"seed", t.seed},
+      {"init_seed", spec.init_seed}, {"select", t.select}, {"validation", res.result.best.links.to_json()},
+      {"seconds", res.result.seconds}};
   return feat;
 }
 

@@ -24,7 +24,7 @@ struct Series {
 
 /// One panel: axes, grid, series and a legend, in the box (x0, y0, w, h).
 void panel(std::ostringstream& o, double x0, double y0, double w, double h, const std::string& title,
-           const std::vector<double>& epochs, const std::vector<Series>& series, bool unit_range) {
+    const std::vector<double>& epochs, const std::vector<Series>& series, bool unit_range) {
   double lo = unit_range ? 0 : INFINITY, hi = unit_range ? 1 : -INFINITY;
   if (!unit_range)
     for (const auto& s : series)
@@ -36,19 +36,22 @@ void panel(std::ostringstream& o, double x0, double y0, double w, double h, cons
   const double e0 = epochs.empty() ? 0 : epochs.front(), e1 = epochs.empty() ? 1 : std::max(epochs.back(), e0 + 1);
   auto X = [&](double e) { return x0 + (e - e0) / (e1 - e0) * w; };
   auto Y = [&](double v) { return y0 + h - (v - lo) / (hi - lo) * h; };
-  o << "<text x='" << fmt(x0) << "' y='" << fmt(y0 - 8) << "' font-size='13' font-weight='bold'>" << xml_escape(title) << "</text>\n";
+  o << "<text x='" << fmt(x0) << "' y='" << fmt(y0 - 8) << "' font-size='13' font-weight='bold'>" << xml_escape(title)
+    << "</text>\n";
   o << "<rect x='" << fmt(x0) << "' y='" << fmt(y0) << "' width='" << fmt(w) << "' height='" << fmt(h)
     << "' fill='none' stroke='#888'/>\n";
   for (int k = 0; k <= 4; ++k) {
     const double v = lo + (hi - lo) * k / 4.0;
     o << "<line x1='" << fmt(x0) << "' x2='" << fmt(x0 + w) << "' y1='" << fmt(Y(v)) << "' y2='" << fmt(Y(v))
       << "' stroke='#ddd'/><text x='" << fmt(x0 - 4) << "' y='" << fmt(Y(v) + 4)
-      << "' font-size='10' text-anchor='end'>" << (std::abs(v) < 10 ? std::to_string(v).substr(0, 5) : fmt(v)) << "</text>\n";
+      << "' font-size='10' text-anchor='end'>" << (std::abs(v) < 10 ? std::to_string(v).substr(0, 5) : fmt(v))
+      << "</text>\n";
   }
   for (const double e : epochs)
     o << "<text x='" << fmt(X(e)) << "' y='" << fmt(y0 + h + 14) << "' font-size='10' text-anchor='middle'>"
       << static_cast<int>(e) << "</text>\n";
-  o << "<text x='" << fmt(x0 + w / 2) << "' y='" << fmt(y0 + h + 28) << "' font-size='11' text-anchor='middle'>epoch</text>\n";
+  o << "<text x='" << fmt(x0 + w / 2) << "' y='" << fmt(y0 + h + 28)
+    << "' font-size='11' text-anchor='middle'>epoch</text>\n";
   int row = 0;
   for (const auto& s : series) {
     std::string pts;
@@ -60,7 +63,8 @@ void panel(std::ostringstream& o, double x0, double y0, double w, double h, cons
     const double ly = y0 + 12 + 14 * row++;
     o << "<line x1='" << fmt(x0 + w + 10) << "' x2='" << fmt(x0 + w + 34) << "' y1='" << fmt(ly) << "' y2='" << fmt(ly)
       << "' stroke='" << s.colour << "' stroke-width='2'" << (s.dashed ? " stroke-dasharray='6,4'" : "")
-      << "/><text x='" << fmt(x0 + w + 38) << "' y='" << fmt(ly + 4) << "' font-size='11'>" << xml_escape(s.label) << "</text>\n";
+      << "/><text x='" << fmt(x0 + w + 38) << "' y='" << fmt(ly + 4) << "' font-size='11'>" << xml_escape(s.label)
+      << "</text>\n";
   }
 }
 
@@ -74,20 +78,21 @@ double at(const nlohmann::json& r, std::initializer_list<const char*> path, cons
     j = &(*j)[p];
   }
   if (j->is_null()) return NAN;
-  if (!j->is_number()) throw Error(ErrorCode::parse, file, "records[" + std::to_string(k) + "]." + field, "expected a number");
+  if (!j->is_number())
+    throw Error(ErrorCode::parse, file, "records[" + std::to_string(k) + "]." + field, "expected a number");
   return j->get<double>();
 }
 
 }  // namespace
 
-std::string learning_curve_svg(const std::vector<nlohmann::json>& records, const std::string& title,
-                               const std::string& file) {
+std::string learning_curve_svg(
+    const std::vector<nlohmann::json>& records, const std::string& title, const std::string& file) {
   std::vector<double> ep;
   Series step{"training steps (dropout)", "#999999", true, {}}, tl{"training set", "#1f77b4", true, {}},
       vl{"validation", "#d62728", false, {}};
   Series t1{"train top-1", "#1f77b4", true, {}}, t3{"train top-3", "#2ca02c", true, {}},
-      v1{"val top-1", "#1f77b4", false, {}}, v3{"val top-3", "#2ca02c", false, {}}, va{"val AUROC", "#9467bd", false, {}},
-      vf{"val F1", "#ff7f0e", false, {}};
+      v1{"val top-1", "#1f77b4", false, {}}, v3{"val top-3", "#2ca02c", false, {}},
+      va{"val AUROC", "#9467bd", false, {}}, vf{"val F1", "#ff7f0e", false, {}};
   for (std::size_t k = 0; k < records.size(); ++k) {
     const auto& r = records[k];
     ep.push_back(at(r, {"epoch"}, file, k));

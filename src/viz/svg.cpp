@@ -13,7 +13,9 @@ std::string xml_escape(std::string_view s) {
       case '<': o += "&lt;"; break;
       case '>': o += "&gt;"; break;
       case '"': o += "&quot;"; break;
-      case '\t': case '\n': case '\r': o += ' '; break;
+      case '\t':
+      case '\n':
+      case '\r': o += ' '; break;
       default:
         if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7f) o += c;
     }
@@ -41,7 +43,8 @@ std::string SvgCanvas::finish(double width, double height) const {
   const double h = height > 0 ? height : (max_.y() - min_.y()) * ppm_ + 2 * offset_.y();
   return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + num(w) +
          "\" height=\"" + num(h) + "\" viewBox=\"0 0 " + num(w) + " " + num(h) +
-         "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n" + body_ + "</svg>\n";
+         "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n" + body_ +
+         "</svg>\n";
 }
 
 }  // namespace csg::viz

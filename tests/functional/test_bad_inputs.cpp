@@ -70,7 +70,8 @@ std::string good_weights(const TempDir& tmp) {
   opt.num_nodes = 3;
   opt.table_rows = 2;
   const fs::path p = tmp / "good.csgm";
-  csg::model::save_model(p.string(), model, {{"encoder", "catalogue"}, {"text_scale", 1}}, {csg::model::random_graph_input(cfg, opt, 7)});
+  csg::model::save_model(
+      p.string(), model, {{"encoder", "catalogue"}, {"text_scale", 1}}, {csg::model::random_graph_input(cfg, opt, 7)});
   return read_bytes(p);
 }
 
@@ -128,10 +129,12 @@ std::string crowded_scene(int n) {
                   R"("polygon": [[-2, -2], [2, -2], [2, 2], [-2, 2]]}], "objects": [)";
   for (int i = 0; i < n; ++i) {
     if (i) s += ',';
-    s += R"({"id": "t)" + std::to_string(i) +
-         R"(", "category": "DiningTable", "role": "stationary", "box": {"center": [0, 0, 0.4], "size": [0.5, 0.5, 0.8]}})";
+    s +=
+        R"({"id": "t)" + std::to_string(i) +
+        R"(", "category": "DiningTable", "role": "stationary", "box": {"center": [0, 0, 0.4], "size": [0.5, 0.5, 0.8]}})";
   }
-  s += R"(, {"id": "mug", "category": "Mug", "role": "movable", "box": {"center": [1, 1, 0.05], "size": [0.1, 0.1, 0.1]}}]})";
+  s +=
+      R"(, {"id": "mug", "category": "Mug", "role": "movable", "box": {"center": [1, 1, 0.05], "size": [0.1, 0.1, 0.1]}}]})";
   return s;
 }
 
@@ -149,12 +152,18 @@ std::string generate(const std::string& recipe, const TempDir& tmp) {
   }
   if (recipe.rfind("vectors:", 0) == 0) {
     std::string v = good_vectors();
-    if (recipe == "vectors:magic") v[0] = 'X';
-    else if (recipe == "vectors:version=2") put_u32(v, 8, 2);
-    else if (recipe == "vectors:truncate") v.resize(v.size() - 7);
-    else if (recipe == "vectors:flip-body") v[64 + 6] ^= 0x20;  // first letter of the first word
-    else if (recipe == "vectors:empty") v.clear();
-    else ADD_FAILURE() << "unknown recipe " << recipe;
+    if (recipe == "vectors:magic")
+      v[0] = 'X';
+    else if (recipe == "vectors:version=2")
+      put_u32(v, 8, 2);
+    else if (recipe == "vectors:truncate")
+      v.resize(v.size() - 7);
+    else if (recipe == "vectors:flip-body")
+      v[64 + 6] ^= 0x20;  // first letter of the first word
+    else if (recipe == "vectors:empty")
+      v.clear();
+    else
+      ADD_FAILURE() << "unknown recipe " << recipe;
     return v;
   }
   std::string w = good_weights(tmp);
@@ -172,19 +181,25 @@ std::string generate(const std::string& recipe, const TempDir& tmp) {
   } else if (recipe == "weights:flip-header") {
     // One bit of a feature option in the header (what the model's inputs are built from).
     const auto at = w.find("\"catalogue\"");
-    if (at == std::string::npos) ADD_FAILURE() << "no feature option to flip";
-    else w[at + 1] ^= 0x01;
+    if (at == std::string::npos)
+      ADD_FAILURE() << "no feature option to flip";
+    else
+      w[at + 1] ^= 0x01;
   } else if (recipe == "weights:flip-text-scale") {
     // One bit of the text scale's first digit: 1 -> 3, a number the loader would take as it is.
     const auto at = w.find("\"text_scale\":");
-    if (at == std::string::npos) ADD_FAILURE() << "no text_scale in the header";
-    else w[at + 13] ^= 0x02;
+    if (at == std::string::npos)
+      ADD_FAILURE() << "no text_scale in the header";
+    else
+      w[at + 13] ^= 0x02;
   } else if (recipe == "weights:deep-shape") {
     return rewrite_weights_header_text(w, [](std::string& h) {
       const auto at = h.find("\"shape\":[");
       const auto end = h.find(']', at);
-      if (at == std::string::npos || end == std::string::npos) ADD_FAILURE() << "no tensor shape in the header";
-      else h.replace(at + 8, end + 1 - (at + 8), deep_brackets());
+      if (at == std::string::npos || end == std::string::npos)
+        ADD_FAILURE() << "no tensor shape in the header";
+      else
+        h.replace(at + 8, end + 1 - (at + 8), deep_brackets());
     });
   } else if (recipe == "weights:version=9") {
     put_u32(w, 12, 9);
@@ -202,9 +217,12 @@ std::string generate(const std::string& recipe, const TempDir& tmp) {
 RunResult run_library(const std::string& loader, const std::string& file) {
   RunResult r;
   try {
-    if (loader == "lib:knowledge") (void)csg::text::KnowledgeBase::load(file);
-    else if (loader == "lib:load_model") (void)csg::model::load_model(file, csg::model::Verify::sha256);
-    else return {2, "", "unknown loader " + loader};
+    if (loader == "lib:knowledge")
+      (void)csg::text::KnowledgeBase::load(file);
+    else if (loader == "lib:load_model")
+      (void)csg::model::load_model(file, csg::model::Verify::sha256);
+    else
+      return {2, "", "unknown loader " + loader};
     r.exit_code = 0;
   } catch (const csg::Error& e) {
     r.exit_code = static_cast<int>(e.code());
@@ -235,8 +253,8 @@ TEST(BadInputs, CatalogueCoversEveryFormat) {
     }
     EXPECT_GE(e["message"].size(), 1u) << f;
   }
-  for (const char* k : {"scene", "ithor", "procthor", "jsonl", "rearrangement", "scannet", "spark_dsg", "knowledge", "vectors",
-                        "weights", "wordnet"})
+  for (const char* k : {"scene", "ithor", "procthor", "jsonl", "rearrangement", "scannet", "spark_dsg", "knowledge",
+           "vectors", "weights", "wordnet"})
     EXPECT_TRUE(kinds.count(k)) << "no bad input of kind " << k;
 }
 

@@ -46,9 +46,8 @@ TEST(CsgBuild, SummarisesTheExampleScene) {
 TEST(CsgBuild, WritesSceneAndGraph) {
   TempDir tmp;
   write_text(tmp / "in.json", kGood);
-  const RunResult r =
-      run(build_cmd(quote((tmp / "in.json").string()) + " -o " + quote((tmp / "out.json").string()) + " --graph " +
-                    quote((tmp / "g.json").string()) + " --summary json"));
+  const RunResult r = run(build_cmd(quote((tmp / "in.json").string()) + " -o " + quote((tmp / "out.json").string()) +
+                                    " --graph " + quote((tmp / "g.json").string()) + " --summary json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto summary = csg::io::parse_json(r.out, "stdout");
   EXPECT_EQ(summary["stationary"], 2);
@@ -72,26 +71,23 @@ struct BadCase {
 };
 
 TEST(CsgBuild, RejectsMalformedInputsWithoutOutput) {
-  const std::vector<BadCase> cases = {
-      {"truncated", kGood.substr(0, kGood.size() / 2), 4, "", "malformed JSON"},
+  const std::vector<BadCase> cases = {{"truncated", kGood.substr(0, kGood.size() / 2), 4, "", "malformed JSON"},
       {"wrong_type", replace(kGood, R"("size": [1, 1, 0.8])", R"("size": "big")"), 4, "objects[0].box.size",
-       "expected an array of 3 numbers"},
+          "expected an array of 3 numbers"},
       {"overflow", replace(kGood, "0.45]", "1e999]"), 5, "", "number out of range"},
       {"negative_size", replace(kGood, "[1, 1, 0.8]", "[1, -1, 0.8]"), 5, "objects[0].box.size", ">= 0"},
       {"duplicate_id", replace(kGood, R"("id": "c")", R"("id": "t")"), 5, "objects[1].id", "duplicate object id"},
       {"missing_parent", replace(kGood, R"("parent": "t")", R"("parent": "shelf")"), 5, "objects[2].parent",
-       "does not exist"},
+          "does not exist"},
       {"parent_cycle",
-       replace(replace(kGood, R"("role": "stationary", "box": {"center": [0, 0, 0.4])",
-                       R"("role": "stationary", "parent": "c", "relation": "on", "box": {"center": [0, 0, 0.4])"),
-               R"("role": "stationary", "box": {"center": [0.8)",
-               R"("role": "stationary", "parent": "t", "relation": "on", "box": {"center": [0.8)"),
-       5, ".parent", "cycle"},
+          replace(replace(kGood, R"("role": "stationary", "box": {"center": [0, 0, 0.4])",
+                      R"("role": "stationary", "parent": "c", "relation": "on", "box": {"center": [0, 0, 0.4])"),
+              R"("role": "stationary", "box": {"center": [0.8)",
+              R"("role": "stationary", "parent": "t", "relation": "on", "box": {"center": [0.8)"),
+          5, ".parent", "cycle"},
       {"other_version", replace(kGood, R"("version": 1)", R"("version": 7)"), 6, "header.version", "not supported"},
       {"not_a_scene", R"({"hello": "world"})", 10, "", "not a known scene format"},
-      {"not_utf8", "{\"header\": \"\xc3\x28\"}", 4, "", "UTF-8"},
-      {"empty", "", 4, "", "empty"},
-  };
+      {"not_utf8", "{\"header\": \"\xc3\x28\"}", 4, "", "UTF-8"}, {"empty", "", 4, "", "empty"}};
   for (const BadCase& c : cases) {
     TempDir tmp;
     const std::string in = (tmp / (std::string(c.name) + ".json")).string();
@@ -104,7 +100,8 @@ TEST(CsgBuild, RejectsMalformedInputsWithoutOutput) {
     EXPECT_NE(r.err.find(c.problem), std::string::npos) << c.name << " message lacks the problem: " << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.name << " left an output file";
     std::size_t leftovers = 0;
-    for (const auto& e : fs::directory_iterator(tmp.path())) leftovers += e.path().filename().string() != fs::path(in).filename().string();
+    for (const auto& e : fs::directory_iterator(tmp.path()))
+      leftovers += e.path().filename().string() != fs::path(in).filename().string();
     EXPECT_EQ(leftovers, 0u) << c.name << " left a temporary file";
   }
 }

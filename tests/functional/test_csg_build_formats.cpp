@@ -90,7 +90,8 @@ TEST(CsgBuildJsonLines, UnknownAssetOptionAndTextSummary) {
   EXPECT_NE(r.out.find(", unknown assets 0 imported, 2 skipped\n"), std::string::npos) << r.out;
   r = run(build_cmd(in + db + " --unknown-assets error"));
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  EXPECT_NE(r.err.find("train.jsonl.gz:2: objects[0].children[0].assetId: unknown assetId"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("train.jsonl.gz:2: objects[0].children[0].assetId: unknown assetId"), std::string::npos)
+      << r.err;
   EXPECT_EQ(run(build_cmd(in + db + " --unknown-assets maybe")).exit_code, 2);
   // A folder expands to its JSON Lines files.
   r = run(build_cmd(quote(tmp.path().string()) + db + " --summary none"));
@@ -103,19 +104,20 @@ TEST(CsgBuildSparkDsg, ReadsAndWritesSparkDsg) {
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_NE(a.out.find("office_dsg: rooms 2, stationary 6, movable 2,"), std::string::npos) << a.out;
   // --to spark-dsg, then read back: the same csg-scene file.
-  const RunResult w = run(build_cmd(quote(kSpark.string()) + " --to spark-dsg -o " + quote((tmp / "dsg").string()) +
-                                    " --summary none"));
+  const RunResult w = run(
+      build_cmd(quote(kSpark.string()) + " --to spark-dsg -o " + quote((tmp / "dsg").string()) + " --summary none"));
   ASSERT_EQ(w.exit_code, 0) << w.err;
   const fs::path written = tmp / "dsg" / "office_dsg.json";
   ASSERT_TRUE(fs::exists(written));
   EXPECT_TRUE(csg::io::read_json_file(written.string()).contains("SPARK_DSG_header"));
-  const RunResult b = run(build_cmd(quote(written.string()) + " --format spark-dsg -o " + quote((tmp / "again.json").string())));
+  const RunResult b =
+      run(build_cmd(quote(written.string()) + " --format spark-dsg -o " + quote((tmp / "again.json").string())));
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_EQ(read_text(tmp / "direct.json"), read_text(tmp / "again.json"));
   // A label file that names the objects otherwise wins over the graph's own label space.
   write_text(tmp / "labels.csv", "label,name\n1,desk\n");
-  const RunResult l = run(build_cmd(quote(kSpark.string()) + " --labels " + quote((tmp / "labels.csv").string()) + " -o " +
-                                    quote((tmp / "relabelled.json").string())));
+  const RunResult l = run(build_cmd(quote(kSpark.string()) + " --labels " + quote((tmp / "labels.csv").string()) +
+                                    " -o " + quote((tmp / "relabelled.json").string())));
   ASSERT_EQ(l.exit_code, 0) << l.err;
   EXPECT_EQ(csg::io::load_scene((tmp / "relabelled.json").string()).get_object("table_1").category, "desk");
 }
@@ -125,10 +127,10 @@ TEST(CsgBuildSparkDsg, ReadsAndWritesSparkDsg) {
 TEST(CsgBuildData, EveryProcthorMoreFileRefusesNoHouse) {
   CSG_REQUIRE_DATA("procthor_more");
   const auto db = csg::io::AssetDatabase::load((data_dir() / "procthor/asset-database.json").string());
-  for (const char* rel : {"roseh-ai2-tiny/tiny-train.jsonl.gz", "roseh-ai2-tiny/tiny-val.jsonl.gz",
-                          "roseh-ai2-tiny/tiny-test.jsonl.gz", "roseh-ai2-objaverse-tiny/train.jsonl.gz",
-                          "roseh-ai2-objaverse-tiny/val.jsonl.gz", "roseh-ai2-objaverse-tiny/test.jsonl.gz",
-                          "ram81-1k/train.jsonl.gz", "ram81-1k/val.jsonl.gz"}) {
+  for (const char* rel :
+      {"roseh-ai2-tiny/tiny-train.jsonl.gz", "roseh-ai2-tiny/tiny-val.jsonl.gz", "roseh-ai2-tiny/tiny-test.jsonl.gz",
+          "roseh-ai2-objaverse-tiny/train.jsonl.gz", "roseh-ai2-objaverse-tiny/val.jsonl.gz",
+          "roseh-ai2-objaverse-tiny/test.jsonl.gz", "ram81-1k/train.jsonl.gz", "ram81-1k/val.jsonl.gz"}) {
     SCOPED_TRACE(rel);
     const fs::path f = data_dir() / "procthor_more" / rel;
     // Independent: houses and unknown assetIds of the raw lines.
@@ -174,7 +176,8 @@ TEST(CsgLocalizeData, AnswersOnTheSparkDsgExamples) {
     ASSERT_TRUE(j.contains("items")) << r.out;
     ASSERT_FALSE(j["items"].empty());
     // The ranked items carry the label space's names, not label numbers.
-    for (const json& it : j["items"]) EXPECT_EQ(it["category"].get<std::string>().rfind("label_", 0), std::string::npos) << it;
+    for (const json& it : j["items"])
+      EXPECT_EQ(it["category"].get<std::string>().rfind("label_", 0), std::string::npos) << it;
     EXPECT_FALSE(j["goal"].is_null()) << r.out;
   }
 }

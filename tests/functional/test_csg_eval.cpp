@@ -25,7 +25,8 @@ std::string kitchen(const std::string& id, double mug_x) {
     {"id": "c", "category": "Chair", "role": "stationary", "room": "k", "box": {"center": [0.8, 0, 0.45], "size": [0.4, 0.4, 0.9]}},
     {"id": "k1", "category": "CounterTop", "role": "stationary", "room": "k", "box": {"center": [3, 0, 0.45], "size": [1, 0.6, 0.9]}},
     {"id": "m", "category": "Mug", "role": "movable", "room": "k", "parent": "t", "relation": "on",
-     "box": {"center": [)" + std::to_string(mug_x) + R"(, 0, 0.85], "size": [0.1, 0.1, 0.1]}},
+     "box": {"center": [)" +
+         std::to_string(mug_x) + R"(, 0, 0.85], "size": [0.1, 0.1, 0.1]}},
     {"id": "n", "category": "Knife", "role": "movable", "room": "k", "parent": "k1", "relation": "on",
      "box": {"center": [3, 0, 0.92], "size": [0.3, 0.05, 0.02]}}]})";
 }
@@ -49,12 +50,12 @@ TEST(CsgEval, PrintsTableAndWritesJson) {
   const RunResult r = run(eval_cmd("--train " + f.train + " --test k=" + f.test + " --json " + quote(json)));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 |"),
-            std::string::npos)
+      std::string::npos)
       << r.out;
   // In training the mug was linked to table and chair (2 of 2 scenes), never to the counter; the
   // knife only to the counter: the co-occurrence scorer is perfect on the test scene.
   EXPECT_NE(r.out.find("| k | kitchen | statistical | 2 | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 | 1.000 |"),
-            std::string::npos)
+      std::string::npos)
       << r.out;
   const auto doc = csg::io::read_json_file(json);
   EXPECT_EQ(doc["format"], "csg-eval-links");
@@ -74,8 +75,8 @@ TEST(CsgEval, CooccurrenceFileRoundTripAndThreads) {
                                    quote(rec) + " --test " + f.test + " --test " + test2 + " --threads 1"));
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_NE(a.out.find("| test2 | kitchen | receptacles | 2 |"), std::string::npos) << a.out;
-  const RunResult b = run(eval_cmd("--cooccurrence " + quote(co) + " --receptacles " + quote(rec) + " --test " + f.test +
-                                   " --test " + test2 + " --threads 2"));
+  const RunResult b = run(eval_cmd("--cooccurrence " + quote(co) + " --receptacles " + quote(rec) + " --test " +
+                                   f.test + " --test " + test2 + " --threads 2"));
   ASSERT_EQ(b.exit_code, 0) << b.err;
   EXPECT_EQ(a.out, b.out);
   EXPECT_EQ(csg::io::read_json_file(co)["format"], "csg-cooccurrence");
@@ -127,7 +128,7 @@ TEST(CsgEval, RunsCsgTlWeights) {
     csg::model::Model m(fb.model_config());
     m.init_random(mode == csg::model::FeatureMode::commonsense ? 1 : 2);
     csg::model::save_model((f.tmp / (std::string(csg::model::to_string(mode)) + ".csgm")).string(), m, fo.to_json(),
-                           {csg::model::random_graph_input(m.config(), {}, 3)});
+        {csg::model::random_graph_input(m.config(), {}, 3)});
   }
   const std::string common = " --vectors " + quote(vectors.string()) + " --knowledge " + quote(cats.string()) + " " +
                              quote(pairs.string()) + " --test " + f.test;
@@ -145,16 +146,16 @@ TEST(CsgEval, IthorSplitsAndHouses) {
   CSG_REQUIRE_DATA("ithor/rooms");
   CSG_REQUIRE_DATA("procthor/houses");
   const fs::path d = data_dir();
-  const RunResult r = run(eval_cmd("--train " + quote((d / "ithor/rooms").string()) + " --test ithor=" +
-                                   quote((d / "ithor/rooms").string()) + " --test houses=" +
-                                   quote((d / "procthor/houses").string()) + " --receptacles " +
+  const RunResult r = run(eval_cmd("--train " + quote((d / "ithor/rooms").string()) +
+                                   " --test ithor=" + quote((d / "ithor/rooms").string()) +
+                                   " --test houses=" + quote((d / "procthor/houses").string()) + " --receptacles " +
                                    quote((d / "procthor/receptacles.json").string()) + " --threads 2"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("test 'ithor': 20 scenes"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("test 'houses': 27 scenes"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("counted on 80 training scenes"), std::string::npos) << r.err;
   for (const char* row : {"| ithor | bathroom | statistical |", "| ithor | bedroom | receptacles |",
-                          "| ithor | all | statistical |", "| houses | house | receptacles |"})
+           "| ithor | all | statistical |", "| houses | house | receptacles |"})
     EXPECT_NE(r.out.find(row), std::string::npos) << row << "\n" << r.out;
 }
 

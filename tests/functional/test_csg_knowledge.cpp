@@ -151,8 +151,8 @@ TEST(CsgKnowledge, CheckReportsEveryDataSetsCategories) {
   Files f;
   const std::string list = (f.dir / "names.txt").string();
   write_text(list, "# a hand-made list\nDiningTable\nchairs\nbottom table\nzorblax\nchairs\n");
-  const RunResult r = run(kn("check scenes=" + quote(f.scene) + " --names mine=" + quote(list) + " --knowledge " + quote(f.kb) +
-                             " --wordnet none --vectors none --json"));
+  const RunResult r = run(kn("check scenes=" + quote(f.scene) + " --names mine=" + quote(list) + " --knowledge " +
+                             quote(f.kb) + " --wordnet none --vectors none --json"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_EQ(j["datasets"].size(), 2u);
@@ -177,8 +177,8 @@ TEST(CsgKnowledge, CheckReportsEveryDataSetsCategories) {
     }
   EXPECT_TRUE(head);
   // The text report has a row per data set.
-  const RunResult t = run(kn("check scenes=" + quote(f.scene) + " --names mine=" + quote(list) + " --knowledge " + quote(f.kb) +
-                             " --wordnet none --vectors none"));
+  const RunResult t = run(kn("check scenes=" + quote(f.scene) + " --names mine=" + quote(list) + " --knowledge " +
+                             quote(f.kb) + " --wordnet none --vectors none"));
   ASSERT_EQ(t.exit_code, 0) << t.err;
   EXPECT_NE(t.out.find("categories per data set"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("bottom table -> dining table (head_noun"), std::string::npos) << t.out;
@@ -189,21 +189,21 @@ TEST(CsgKnowledge, CheckReportsEveryDataSetsCategories) {
 // knowledge base: nothing falls back.
 TEST(CsgKnowledge, EverySharedDataSetCategoryHasAnEntry) {
   for (const char* sub : {"ithor/rooms", "procthor/houses", "procthor/asset-database.json", "procthor_more",
-                          "scannet_meta/scanrefer/scannetv2-labels.combined.tsv", "spark_dsg/label_spaces"})
+           "scannet_meta/scanrefer/scannetv2-labels.combined.tsv", "spark_dsg/label_spaces"})
     CSG_REQUIRE_DATA(sub);
   const fs::path d = data_dir();
   std::string names = " --names assets=" + quote((d / "procthor/asset-database.json").string()) +
-                      " --names procthor_more=" + quote((d / "procthor_more").string()) +
-                      " --names scannet=" + quote((d / "scannet_meta/scanrefer/scannetv2-labels.combined.tsv").string());
+                      " --names procthor_more=" + quote((d / "procthor_more").string()) + " --names scannet=" +
+                      quote((d / "scannet_meta/scanrefer/scannetv2-labels.combined.tsv").string());
   for (const auto& e : fs::directory_iterator(d / "spark_dsg/label_spaces"))
     if (e.path().extension() == ".yaml") names += " --names spark_dsg=" + quote(e.path().string());
-  const RunResult r = run(kn("check ithor=" + quote((d / "ithor/rooms").string()) + " procthor=" +
-                             quote((d / "procthor/houses").string()) + names + " --json --threads 2"));
+  const RunResult r = run(kn("check ithor=" + quote((d / "ithor/rooms").string()) +
+                             " procthor=" + quote((d / "procthor/houses").string()) + names + " --json --threads 2"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_EQ(j["datasets"].size(), 6u);
-  std::map<std::string, int> want = {{"ithor", 118}, {"procthor", 50}, {"assets", 109}, {"procthor_more", 659},
-                                     {"scannet", 200}, {"spark_dsg", 19}};
+  std::map<std::string, int> want = {
+      {"ithor", 118}, {"procthor", 50}, {"assets", 109}, {"procthor_more", 659}, {"scannet", 200}, {"spark_dsg", 19}};
   for (const auto& ds : j["datasets"]) {
     const std::string name = ds["dataset"];
     EXPECT_EQ(ds["entry"], ds["categories"]) << name << ": " << ds["fallbacks"].dump();
@@ -220,10 +220,11 @@ TEST(CsgKnowledge, ShowAgreesWithCsgLocalize) {
     const RunResult s = run(kn(std::string("show ") + quote(name) + " --role movable --json"));
     ASSERT_EQ(s.exit_code, 0) << s.err;
     const json js = json::parse(s.out);
-    const std::string shown = js["fallback"] == false ? js["category"].get<std::string>()
-                                                       : js["resolves_to"]["category"].get<std::string>();
-    const RunResult l = run(quote(tool("csg-localize").string()) + " " + quote((source_dir() / "data/scenes/apartment.json").string()) +
-                            " -t " + quote(name) + " -q --top 1");
+    const std::string shown =
+        js["fallback"] == false ? js["category"].get<std::string>() : js["resolves_to"]["category"].get<std::string>();
+    const RunResult l =
+        run(quote(tool("csg-localize").string()) + " " + quote((source_dir() / "data/scenes/apartment.json").string()) +
+            " -t " + quote(name) + " -q --top 1");
     if (shown.empty()) {  // nothing named: csg-localize refuses the target
       EXPECT_EQ(l.exit_code, 5) << name;
       continue;
@@ -278,9 +279,9 @@ TEST(CsgKnowledge, FillAsksForWhatIsMissing) {
   // A second run needs no server: every reply is in the cache.
   server.stop();
   const std::string out2 = (f.dir / "filled2.json").string();
-  const RunResult again = run(kn("fill " + quote(f.scene) + " --knowledge " + quote(f.kb) + " --out " + quote(out2) +
-                                 " --llm-base-url " + server.base_url() + " --llm-cache-dir " + quote(cache) +
-                                 " --llm-offline"));
+  const RunResult again =
+      run(kn("fill " + quote(f.scene) + " --knowledge " + quote(f.kb) + " --out " + quote(out2) + " --llm-base-url " +
+             server.base_url() + " --llm-cache-dir " + quote(cache) + " --llm-offline"));
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("3 from the cache"), std::string::npos) << again.out;
   EXPECT_EQ(read_text(out2), read_text(out));
@@ -311,12 +312,12 @@ TEST(CsgKnowledge, FillSaysTheBuildHasNoLlm) {
 TEST(CsgKnowledge, BadInputExitCodes) {
   Files f;
   const std::string k = " --knowledge " + quote(f.kb);
-  EXPECT_EQ(run(kn("")).exit_code, 2);                                   // no subcommand
-  EXPECT_EQ(run(kn("pairs")).exit_code, 2);                              // no scenes
+  EXPECT_EQ(run(kn("")).exit_code, 2);       // no subcommand
+  EXPECT_EQ(run(kn("pairs")).exit_code, 2);  // no scenes
   EXPECT_EQ(run(kn("pairs " + quote(f.scene) + " --metric far")).exit_code, 2);
-  EXPECT_EQ(run(kn("fill " + quote(f.scene) + k)).exit_code, 2);         // no --out
+  EXPECT_EQ(run(kn("fill " + quote(f.scene) + k)).exit_code, 2);  // no --out
   RunResult r = run(kn("check " + quote((f.dir / "nope.json").string()) + k));
-  EXPECT_EQ(r.exit_code, 3) << r.err;                                   // unreadable scene
+  EXPECT_EQ(r.exit_code, 3) << r.err;  // unreadable scene
   EXPECT_NE(r.err.find("nope.json"), std::string::npos) << r.err;
 
   const std::string bad_scene = (f.dir / "bad.json").string();
@@ -326,7 +327,8 @@ TEST(CsgKnowledge, BadInputExitCodes) {
   EXPECT_NE(r.err.find("objects[0]"), std::string::npos) << r.err;
 
   const std::string bad_kb = (f.dir / "badkb.json").string();
-  write_text(bad_kb, R"({"format": "csg-knowledge", "version": 1, "categories": {"mug": {"location": 1, "usage": "x"}}})");
+  write_text(
+      bad_kb, R"({"format": "csg-knowledge", "version": 1, "categories": {"mug": {"location": 1, "usage": "x"}}})");
   r = run(kn("check " + quote(f.scene) + " --knowledge " + quote(bad_kb)));
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find("categories.mug.location"), std::string::npos) << r.err;

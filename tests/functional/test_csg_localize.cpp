@@ -4,8 +4,8 @@
 
 #include <sstream>
 
-#include "csg/io/json.hpp"
 #include <fstream>
+#include "csg/io/json.hpp"
 
 #include "csg_test.hpp"
 
@@ -91,8 +91,8 @@ TEST(CsgLocalize, BadInputHasItsExitCodeAndNamesTheProblem) {
     const fs::path model = tmp.path() / "model.csgm";
     write_text(model, "not a model");
     const fs::path out = tmp.path() / "out.json";
-    const RunResult r = run(loc(quote(kScene.string()) + " -t mug --model " + quote(model.string()) + " -o " +
-                                quote(out.string())));
+    const RunResult r =
+        run(loc(quote(kScene.string()) + " -t mug --model " + quote(model.string()) + " -o " + quote(out.string())));
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.err.find("model.csgm"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
@@ -103,7 +103,8 @@ TEST(CsgLocalize, BadInputHasItsExitCodeAndNamesTheProblem) {
 // record in its place, and the run exits with the batch code 1 at the end.
 TEST(CsgLocalize, UnresolvableTargetIsAnErrorRecordAndTheOthersAreAnswered) {
   const std::string scene = quote(kScene.string());
-  const RunResult r = run(loc(scene + " " + scene + " -t mug -t zorblax -t \"the remote in the living room\" --top 2 --threads 2"));
+  const RunResult r =
+      run(loc(scene + " " + scene + " -t mug -t zorblax -t \"the remote in the living room\" --top 2 --threads 2"));
   EXPECT_EQ(r.exit_code, 1) << r.err;
   std::vector<csg::io::json> lines;
   std::istringstream in(r.out);
@@ -176,10 +177,11 @@ TEST(CsgTrain, ExtendedModelWithLogAndLearningCurve) {
                  svg2 = tmp.path() / "again.svg";
   const std::string common = quote(tool("csg-train").string()) + " --train rooms=" + quote(kScene.string()) +
                              " --val rooms=" + quote(kScene.string());
-  const RunResult t = run(common + " --epochs 3 --heads 2 --channels 8 --attributes map --priors --prior-use "
-                                   "target_edge+head+logit --bilinear 4 --listwise 1 --context-dropout 0.5 --ema 0.5 "
-                                   "--select top1 --log " + quote(log.string()) + " --curve " + quote(svg.string()) +
-                                   " -o " + quote(model.string()));
+  const RunResult t = run(common +
+                          " --epochs 3 --heads 2 --channels 8 --attributes map --priors --prior-use "
+                          "target_edge+head+logit --bilinear 4 --listwise 1 --context-dropout 0.5 --ema 0.5 "
+                          "--select top1 --log " +
+                          quote(log.string()) + " --curve " + quote(svg.string()) + " -o " + quote(model.string()));
   ASSERT_EQ(t.exit_code, 0) << t.err;
   // One JSON line per epoch with train and validation figures.
   std::ifstream f(log);
@@ -197,7 +199,8 @@ TEST(CsgTrain, ExtendedModelWithLogAndLearningCurve) {
   EXPECT_NE(picture.find("<svg"), std::string::npos);
   EXPECT_NE(picture.find("val top-3"), std::string::npos);
   // The same picture from the log alone.
-  const RunResult p = run(quote(tool("csg-train").string()) + " --plot " + quote(log.string()) + " --curve " + quote(svg2.string()));
+  const RunResult p =
+      run(quote(tool("csg-train").string()) + " --plot " + quote(log.string()) + " --curve " + quote(svg2.string()));
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NE(read_text(svg2).find("val top-3"), std::string::npos);
   // The model loads with its priors and attributes, and localizes.

@@ -45,9 +45,9 @@ std::vector<csg::io::json> lines_of(const fs::path& p) {
 TEST(CsgSearch, EpisodesTableAndSvg) {
   TempDir tmp;
   const fs::path out = tmp / "episodes.jsonl", svg = tmp / "traj.svg", md = tmp / "summary.md";
-  const RunResult r = run(search_cmd("--policies frontier,random --episodes-per-scene 3 --seed 4 --out " +
-                                     quote(out.string()) + " --svg " + quote(svg.string()) + " --summary " +
-                                     quote(md.string()) + " " + apartment()));
+  const RunResult r =
+      run(search_cmd("--policies frontier,random --episodes-per-scene 3 --seed 4 --out " + quote(out.string()) +
+                     " --svg " + quote(svg.string()) + " --summary " + quote(md.string()) + " " + apartment()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(out);
   ASSERT_EQ(lines.size(), 6u);  // 3 episodes × 2 policies
@@ -65,7 +65,7 @@ TEST(CsgSearch, EpisodesTableAndSvg) {
   EXPECT_EQ(lines[0]["target"], lines[1]["target"]);
   EXPECT_EQ(lines[0]["start"], lines[1]["start"]);
   EXPECT_NE(r.out.find("| room type | episodes | frontier SR % | frontier SPL % | random SR % | random SPL % |"),
-            std::string::npos)
+      std::string::npos)
       << r.out;
   EXPECT_NE(r.out.find("| house | 3 |"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("| all | 3 |"), std::string::npos) << r.out;
@@ -93,8 +93,10 @@ TEST(CsgSearch, SameResultsOnAnyNumberOfThreads) {
 
 TEST(CsgSearch, CsgOsRunsWithARandomModel) {
   const fs::path vectors = source_dir() / "data/vectors/glove-wink-100d-q8.csgv";
-  const fs::path cats = source_dir() / "data/knowledge/categories.json", pairs = source_dir() / "data/knowledge/pairs.json";
-  if (!fs::exists(vectors) || !fs::exists(cats) || !fs::exists(pairs)) GTEST_SKIP() << "shipped vectors / knowledge missing";
+  const fs::path cats = source_dir() / "data/knowledge/categories.json",
+                 pairs = source_dir() / "data/knowledge/pairs.json";
+  if (!fs::exists(vectors) || !fs::exists(cats) || !fs::exists(pairs))
+    GTEST_SKIP() << "shipped vectors / knowledge missing";
   TempDir tmp;
   const auto kb = csg::text::KnowledgeBundle::load(vectors.string(), {cats.string(), pairs.string()});
   const csg::model::FeatureOptions fo;
@@ -105,10 +107,10 @@ TEST(CsgSearch, CsgOsRunsWithARandomModel) {
   csg::model::save_model(weights.string(), m, fo.to_json(), {});
   write_text(tmp / "kitchen.json", kitchen());
   const fs::path out = tmp / "e.jsonl";
-  const RunResult r = run(search_cmd("--policies csg-os,frontier --episodes-per-scene 2 --model " + quote(weights.string()) +
-                                     " --vectors " + quote(vectors.string()) + " --knowledge " + quote(cats.string()) +
-                                     " " + quote(pairs.string()) + " --out " + quote(out.string()) + " " +
-                                     quote((tmp / "kitchen.json").string())));
+  const RunResult r = run(search_cmd("--policies csg-os,frontier --episodes-per-scene 2 --model " +
+                                     quote(weights.string()) + " --vectors " + quote(vectors.string()) +
+                                     " --knowledge " + quote(cats.string()) + " " + quote(pairs.string()) + " --out " +
+                                     quote(out.string()) + " " + quote((tmp / "kitchen.json").string())));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto lines = lines_of(out);
   ASSERT_EQ(lines.size(), 4u);

@@ -18,8 +18,9 @@ std::string big_scene(int n) {
   std::string s = R"({"header": {"format": "csg-scene", "version": 1}, "objects": [)";
   for (int i = 0; i < n; ++i) {
     if (i) s += ",";
-    s += R"({"id": "t)" + std::to_string(i) + R"(", "category": "DiningTable", "role": "stationary", "box": {"center": [)" +
-         std::to_string(i % 40) + ", " + std::to_string(i / 40) + R"(, 0.4], "size": [0.5, 0.5, 0.8]}})";
+    s += R"({"id": "t)" + std::to_string(i) +
+         R"(", "category": "DiningTable", "role": "stationary", "box": {"center": [)" + std::to_string(i % 40) + ", " +
+         std::to_string(i / 40) + R"(, 0.4], "size": [0.5, 0.5, 0.8]}})";
   }
   return s + "]}";
 }

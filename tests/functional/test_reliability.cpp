@@ -109,8 +109,8 @@ TEST(Reliability, FailedLocalizeKeepsThePreviousOutput) {
   EXPECT_EQ(u.exit_code, 5) << u.err;
   EXPECT_EQ(read_text(out), "previous good output\n");
   // A batch with one good input still writes (the good part), as documented.
-  const RunResult b = run(cmd("csg-localize", quote(bad.string()) + " " + quote(kScene.string()) + " -t mug -q -o " +
-                                                  quote(out.string())));
+  const RunResult b = run(
+      cmd("csg-localize", quote(bad.string()) + " " + quote(kScene.string()) + " -t mug -q -o " + quote(out.string())));
   EXPECT_EQ(b.exit_code, 1) << b.err;
   EXPECT_EQ(csg::io::parse_json(read_text(out), out.string())["format"], "csg-localization");
 }
@@ -135,10 +135,9 @@ TEST(Reliability, EveryToolFailsWhenStdoutIsFull) {
   const std::string scene = quote(kScene.string());
   const fs::path vectors = source_dir() / "data/vectors/glove-wink-100d-q8.csgv";
   for (const std::string& c : {cmd("csg-build", scene), cmd("csg-localize", scene + " -t mug -q"),
-                               cmd("csg-vectors", "info " + quote(vectors.string())),
-                               cmd("csg-knowledge", "check " + scene),
-                               cmd("csg-search", scene + " --policies frontier --episodes-per-scene 1 --quiet"),
-                               cmd("csg-build", "--version"), cmd("csg-eval", "--help"), cmd("csg-train", "--help")}) {
+           cmd("csg-vectors", "info " + quote(vectors.string())), cmd("csg-knowledge", "check " + scene),
+           cmd("csg-search", scene + " --policies frontier --episodes-per-scene 1 --quiet"),
+           cmd("csg-build", "--version"), cmd("csg-eval", "--help"), cmd("csg-train", "--help")}) {
     SCOPED_TRACE(c);
     const RunResult r = run(c + " > /dev/full");
     EXPECT_EQ(r.exit_code, 3) << r.err;
@@ -191,8 +190,8 @@ TEST(Reliability, BuildNeverOverwritesItsInput) {
   EXPECT_EQ(f.exit_code, 5) << f.err;
   EXPECT_NE(f.err.find("is an input of this run"), std::string::npos) << f.err;
   EXPECT_EQ(read_text(in), scene);
-  const RunResult g = run(cmd("csg-build", quote(in.string()) + " -o " + quote((tmp / "o.json").string()) + " --graph " +
-                                               quote((tmp / "o.json").string())));
+  const RunResult g = run(cmd("csg-build",
+      quote(in.string()) + " -o " + quote((tmp / "o.json").string()) + " --graph " + quote((tmp / "o.json").string())));
   EXPECT_EQ(g.exit_code, 2) << g.err;
   EXPECT_NE(g.err.find("the same path"), std::string::npos) << g.err;
   EXPECT_FALSE(fs::exists(tmp / "o.json"));
@@ -225,9 +224,9 @@ TEST(Reliability, AnInputThatRunsOutOfMemoryFailsAloneWithTheLimitsCode) {
     for (int i = 0; i < 20'000'000; ++i) big << (i ? ",0" : "0");
     big << "]}";
   }
-  const RunResult r = run("ulimit -v 900000; " + cmd("csg-build", quote((tmp / "a.json").string()) + " " +
-                                                                      quote((tmp / "b.json").string()) + " " +
-                                                                      quote((tmp / "c.json").string())));
+  const RunResult r = run("ulimit -v 900000; " +
+                          cmd("csg-build", quote((tmp / "a.json").string()) + " " + quote((tmp / "b.json").string()) +
+                                               " " + quote((tmp / "c.json").string())));
   // The tools of a sanitized build cannot start under ulimit -v (their shadow memory), whatever
   // flags this test was compiled with.
   if (r.err.find("ReserveShadowMemoryRange") != std::string::npos) GTEST_SKIP() << "sanitized tools: " << r.err;
@@ -271,8 +270,8 @@ TEST(Reliability, ControlCharactersInACategoryNeverReachTheSvg) {
   ASSERT_NE(at, std::string::npos);
   s.insert(at + 13, "\\u0000\\u0001\\u001b");
   write_text(tmp / "scene.json", s);
-  const RunResult r = run(cmd("csg-localize", quote((tmp / "scene.json").string()) + " -t mug -q --svg " +
-                                                  quote((tmp / "a.svg").string())));
+  const RunResult r = run(cmd(
+      "csg-localize", quote((tmp / "scene.json").string()) + " -t mug -q --svg " + quote((tmp / "a.svg").string())));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string svg = read_text(tmp / "a.svg");
   ASSERT_FALSE(svg.empty());
@@ -286,8 +285,8 @@ TEST(Reliability, SearchFindsItsShippedDataFromAnyFolder) {
   TempDir tmp;
   const fs::path model = source_dir() / "data/models/csg-tl.csgm";
   const RunResult r = run("cd " + quote(tmp.path().string()) + " && " +
-                          cmd("csg-search", quote(kScene.string()) + " --policies csg-os --model " + quote(model.string()) +
-                                                " --episodes-per-scene 1 --quiet"));
+                          cmd("csg-search", quote(kScene.string()) + " --policies csg-os --model " +
+                                                quote(model.string()) + " --episodes-per-scene 1 --quiet"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("csg-os SR %"), std::string::npos) << r.out;
 }
@@ -300,7 +299,7 @@ TEST(Reliability, LlmTargetsWithThreadsUseOneClientPerThread) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));  // overlap the threads' requests
     res.set_content(chat_body(R"({"category": "mug", "room_hints": ["kitchen"], "location": "on the counter", )"
                               R"("usage": "drinking"})"),
-                    "application/json");
+        "application/json");
   });
   TempDir tmp;
   std::string list;

@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "csg_test.hpp"
 
@@ -71,17 +71,17 @@ TEST(SameOutputs, LocalizeOneRequest) {
 }
 
 TEST(SameOutputs, LocalizeSeveralTargets) {
-  const RunResult r = run(quote(tool("csg-localize").string()) + " " + apartment() +
-                          " -t mug -t book -t pillow -q --wordnet none --top 3");
+  const RunResult r = run(
+      quote(tool("csg-localize").string()) + " " + apartment() + " -t mug -t book -t pillow -q --wordnet none --top 3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   expect_json_lines_near(r.out, golden("localize-apartment-batch.jsonl"));
 }
 
 TEST(SameOutputs, SearchEpisodesAndSummary) {
   TempDir dir;
-  const RunResult r = run(quote(tool("csg-search").string()) + " " + apartment() +
-                          " --policies csg-os,frontier,random --model " + model() +
-                          " --episodes-per-scene 3 --quiet --wordnet none --out " + quote((dir / "e.jsonl").string()));
+  const RunResult r =
+      run(quote(tool("csg-search").string()) + " " + apartment() + " --policies csg-os,frontier,random --model " +
+          model() + " --episodes-per-scene 3 --quiet --wordnet none --out " + quote((dir / "e.jsonl").string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, golden("search-apartment.md"));
   EXPECT_EQ(read_text(dir / "e.jsonl"), golden("search-apartment.jsonl"));

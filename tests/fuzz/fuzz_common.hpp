@@ -41,7 +41,8 @@ int guarded(F&& f) {
 /// A scratch folder private to this process, for parsers that only take a path.
 inline const std::filesystem::path& scratch_dir() {
   static const std::filesystem::path dir = [] {
-    const std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
+    const std::filesystem::path base =
+        std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
     auto p = base / ("csg-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(p);
     std::atexit([] {

@@ -32,7 +32,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     loader.for_each(
         file.string(), [](csg::Scene&&, const csg::io::SceneInfo&) {},
         [](const csg::Error& e) {
-          if (e.file().empty() || e.problem().empty()) csg::fuzz::finding("line error without file or problem:", e.what());
+          if (e.file().empty() || e.problem().empty())
+            csg::fuzz::finding("line error without file or problem:", e.what());
         });
   });
 }

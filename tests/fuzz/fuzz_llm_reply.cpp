@@ -4,7 +4,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const csg::llm::Prompt prompts[] = {csg::llm::node_prompt("mug"), csg::llm::pair_prompt("mug", "table"),
-                                             csg::llm::target_prompt("the cup I left in the kitchen", {"cup", "mug"})};
+      csg::llm::target_prompt("the cup I left in the kitchen", {"cup", "mug"})};
   const std::string_view content = csg::fuzz::bytes(data, size);
   for (const auto& p : prompts)
     csg::fuzz::guarded([&] {

@@ -28,8 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     csg::io::AssetDatabase local;
     const csg::io::AssetDatabase* db = &builtin;
     if (sep != std::string_view::npos) {
-      local = csg::io::AssetDatabase::from_json(csg::io::parse_json(in.substr(sep + 6), "asset-database.json"),
-                                                "asset-database.json");
+      local = csg::io::AssetDatabase::from_json(
+          csg::io::parse_json(in.substr(sep + 6), "asset-database.json"), "asset-database.json");
       db = &local;
     }
     (void)csg::io::import_procthor_json(csg::io::parse_json(house, "house_1.json"), "house_1.json", *db);

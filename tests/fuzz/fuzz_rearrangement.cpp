@@ -50,7 +50,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           csg::validate(s, "applied");
           (void)csg::io::changed_objects(base, ep, which);
         } catch (const csg::Error& e) {
-          if (e.file().empty() || e.problem().empty()) csg::fuzz::finding("csg::Error without file or problem:", e.what());
+          if (e.file().empty() || e.problem().empty())
+            csg::fuzz::finding("csg::Error without file or problem:", e.what());
         }
       }
     }

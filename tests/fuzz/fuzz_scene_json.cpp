@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto again = csg::io::parse_json(csg::io::scene_to_json(s).dump(), "roundtrip.json");
     try {
       const csg::Scene t = csg::io::scene_from_json(again, "roundtrip.json");
-      if (t.objects.size() != s.objects.size() || t.rooms.size() != s.rooms.size()) csg::fuzz::finding("round trip lost items");
+      if (t.objects.size() != s.objects.size() || t.rooms.size() != s.rooms.size())
+        csg::fuzz::finding("round trip lost items");
     } catch (const csg::Error& e) {
       csg::fuzz::finding("saved scene does not load again:", e.what());
     }

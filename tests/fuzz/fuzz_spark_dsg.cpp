@@ -11,14 +11,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     csg::io::SparkDsgOptions opts;
     if (sep != std::string_view::npos) {
       const std::string_view labels = in.substr(sep + 6);
-      opts.object_labels = csg::io::parse_label_names(labels, labels.find("label_names") != std::string_view::npos
-                                                                  ? "labels.yaml"
-                                                                  : "labels.csv");
+      opts.object_labels = csg::io::parse_label_names(
+          labels, labels.find("label_names") != std::string_view::npos ? "labels.yaml" : "labels.csv");
     }
-    const csg::Scene s = csg::io::import_spark_dsg_json(csg::io::parse_json(in.substr(0, sep), "graph_dsg.json"),
-                                                        "graph_dsg.json", opts);
+    const csg::Scene s = csg::io::import_spark_dsg_json(
+        csg::io::parse_json(in.substr(0, sep), "graph_dsg.json"), "graph_dsg.json", opts);
     // What was read must also write and read back.
-    (void)csg::io::import_spark_dsg_json(csg::io::parse_json(csg::io::spark_dsg_to_json(s).dump(), "again_dsg.json"),
-                                         "again_dsg.json");
+    (void)csg::io::import_spark_dsg_json(
+        csg::io::parse_json(csg::io::spark_dsg_to_json(s).dump(), "again_dsg.json"), "again_dsg.json");
   });
 }

@@ -3,5 +3,6 @@
 #include "fuzz_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return csg::fuzz::guarded([&] { (void)csg::model::parse_model(csg::fuzz::bytes(data, size), "fuzz.csgm", csg::model::Verify::checksum); });
+  return csg::fuzz::guarded(
+      [&] { (void)csg::model::parse_model(csg::fuzz::bytes(data, size), "fuzz.csgm", csg::model::Verify::checksum); });
 }

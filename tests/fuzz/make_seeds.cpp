@@ -18,8 +18,8 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(root / "fuzz_weights");
 
   csg::text::VectorTable t(3, 10);
-  const std::vector<std::pair<std::string, std::vector<float>>> words = {
-      {"the", {0.1f, -0.2f, 0.3f}}, {"mug", {1.0f, 0.5f, -0.5f}}, {"table", {-1.0f, 0.25f, 0.0f}}, {"cup", {0.9f, 0.6f, -0.4f}}};
+  const std::vector<std::pair<std::string, std::vector<float>>> words = {{"the", {0.1f, -0.2f, 0.3f}},
+      {"mug", {1.0f, 0.5f, -0.5f}}, {"table", {-1.0f, 0.25f, 0.0f}}, {"cup", {0.9f, 0.6f, -0.4f}}};
   std::uint32_t rank = 0;
   for (const auto& [w, v] : words) t.add(w, rank++ * 2, v);
   t.save((root / "fuzz_vectors/int8.csgv").string(), csg::text::Quantization::int8);

@@ -16,14 +16,15 @@ int main(int argc, char** argv) {
     const csg::Vec2 robot_xy(1.0, 1.0);
     const std::string request = argv[3];
     // README example begins
-    csg::Localizer loc = csg::Localizer::load(share);        // model, knowledge, vectors, WordNet if installed
-    loc.prepare(scene);                                      // Eq. 1 graph, occupancy grid, scorer state
+    csg::Localizer loc = csg::Localizer::load(share);         // model, knowledge, vectors, WordNet if installed
+    loc.prepare(scene);                                       // Eq. 1 graph, occupancy grid, scorer state
     csg::LocalizeResult r = loc.localize(request, robot_xy);  // Eq. 2 likelihoods, Eq. 5-7 regions and goal
-    if (auto goal = r.localization.goal()) std::cout << "go to (" << goal->point_world.x() << ", " << goal->point_world.y() << ")\n";
-    csg::Observations seen;                                  // during the search: what the robot saw
-    seen.objects.push_back(scene.objects.front());           // (already known: ignored)
+    if (auto goal = r.localization.goal())
+      std::cout << "go to (" << goal->point_world.x() << ", " << goal->point_world.y() << ")\n";
+    csg::Observations seen;                         // during the search: what the robot saw
+    seen.objects.push_back(scene.objects.front());  // (already known: ignored)
     loc.update(seen);
-    r = loc.localize(r.target, csg::Vec2(1.5, 1.0));         // same scene state: likelihoods reused
+    r = loc.localize(r.target, csg::Vec2(1.5, 1.0));  // same scene state: likelihoods reused
     // README example ends
     const auto goal = r.localization.goal();
     if (!goal || r.items.empty() || loc.scorer_calls() != 1) {

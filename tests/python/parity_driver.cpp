@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
       }
       save_model(argv[2], m, {{"driver", "shipped-like"}}, tests);
       std::printf("%s: %zu parameters, %ju bytes\n", argv[2], m.num_parameters(),
-                  static_cast<std::uintmax_t>(std::filesystem::file_size(argv[2])));
+          static_cast<std::uintmax_t>(std::filesystem::file_size(argv[2])));
       load_model(argv[2]);  // and verify it
       return 0;
     } catch (const std::exception& e) {
@@ -77,10 +77,10 @@ int main(int argc, char** argv) {
       c.flow = flow;
       return c;
     };
-    for (const auto& [label, use] : std::vector<std::pair<std::string, std::uint8_t>>{
-             {"priors:node_input", kPriorNodeInput}, {"priors:target_edge", kPriorTargetEdge}, {"priors:head", kPriorHead},
-             {"priors:logit", kPriorLogit},
-             {"priors:all", kPriorNodeInput | kPriorTargetEdge | kPriorHead | kPriorLogit}}) {
+    for (const auto& [label, use] :
+        std::vector<std::pair<std::string, std::uint8_t>>{{"priors:node_input", kPriorNodeInput},
+            {"priors:target_edge", kPriorTargetEdge}, {"priors:head", kPriorHead}, {"priors:logit", kPriorLogit},
+            {"priors:all", kPriorNodeInput | kPriorTargetEdge | kPriorHead | kPriorLogit}}) {
       ModelConfig c = small(TargetFlow::both_ways);
       c.pair_priors = 6;
       c.prior_use = use;
@@ -119,7 +119,8 @@ int main(int argc, char** argv) {
         o.num_nodes = N;
         o.table_rows = N > 10 ? 9 : 3;
         o.isolated_node = (k % 2 == 0);
-        const GraphInput in = random_graph_input(c, o, 77 * static_cast<std::uint64_t>(id) + static_cast<std::uint64_t>(k));
+        const GraphInput in =
+            random_graph_input(c, o, 77 * static_cast<std::uint64_t>(id) + static_cast<std::uint64_t>(k));
         const auto p = m.forward(in, ws);
         const std::vector<float> prob(p.begin(), p.end());
         const auto l = m.last_logits(ws);
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
           nlohmann::ordered_json gj;
           for (const auto& t : md.tensors())
             gj[t.name] = std::vector<double>(grad.begin() + static_cast<std::ptrdiff_t>(t.offset),
-                                             grad.begin() + static_cast<std::ptrdiff_t>(t.offset + t.size()));
+                grad.begin() + static_cast<std::ptrdiff_t>(t.offset + t.size()));
           rec["labels"] = labels;
           rec["pos_weight"] = lo.pos_weight;
           rec["bce_weight"] = lo.bce_weight;
@@ -149,8 +150,8 @@ int main(int argc, char** argv) {
         ++k;
       }
       std::ofstream((dir / (name + ".json")).string()) << nlohmann::ordered_json{{"inputs", inputs}}.dump();
-      manifest.push_back({{"name", name + " (" + label + ")"}, {"weights", name + ".csgmodel"}, {"data", name + ".json"},
-                          {"beta", c.beta}, {"flow", to_string(c.flow)}});
+      manifest.push_back({{"name", name + " (" + label + ")"}, {"weights", name + ".csgmodel"},
+          {"data", name + ".json"}, {"beta", c.beta}, {"flow", to_string(c.flow)}});
       ++id;
     }
     // Trained models on the real graphs stored in their files (iTHOR validation rooms): forward
@@ -174,15 +175,15 @@ int main(int argc, char** argv) {
         nlohmann::ordered_json gj;
         for (const auto& t : md.tensors())
           gj[t.name] = std::vector<double>(grad.begin() + static_cast<std::ptrdiff_t>(t.offset),
-                                           grad.begin() + static_cast<std::ptrdiff_t>(t.offset + t.size()));
-        inputs.push_back({{"input", graph_input_to_json(in)}, {"prob", prob}, {"labels", labels},
-                          {"pos_weight", 2.0}, {"loss", loss}, {"grad", std::move(gj)}});
+              grad.begin() + static_cast<std::ptrdiff_t>(t.offset + t.size()));
+        inputs.push_back({{"input", graph_input_to_json(in)}, {"prob", prob}, {"labels", labels}, {"pos_weight", 2.0},
+            {"loss", loss}, {"grad", std::move(gj)}});
       }
       const std::string name = "trained" + std::to_string(a - 1);
       std::ofstream((dir / (name + ".json")).string()) << nlohmann::ordered_json{{"inputs", inputs}}.dump();
       manifest.push_back({{"name", name + ":" + std::filesystem::path(argv[a]).filename().string()},
-                          {"weights", std::filesystem::absolute(argv[a]).string()}, {"data", name + ".json"},
-                          {"beta", lm.model.config().beta}, {"flow", to_string(lm.model.config().flow)}});
+          {"weights", std::filesystem::absolute(argv[a]).string()}, {"data", name + ".json"},
+          {"beta", lm.model.config().beta}, {"flow", to_string(lm.model.config().flow)}});
     }
     std::ofstream((dir / "manifest.json").string()) << manifest.dump(1);
   } catch (const std::exception& e) {

@@ -66,9 +66,9 @@ csg::Error catch_error(F&& f) {
 
 /// Skips the current test, with a message naming the missing folder, unless
 /// data_dir()/SUB exists. Use at the top of tests that need the public data.
-#define CSG_REQUIRE_DATA(SUB)                                                                       \
-  do {                                                                                              \
-    if (!std::filesystem::exists(::csg::test::data_dir() / (SUB)))                                  \
-      GTEST_SKIP() << "public data not found at " << (::csg::test::data_dir() / (SUB)).string()     \
-                   << "; run scripts/fetch-data.sh or set CSG_DATA_DIR";                            \
+#define CSG_REQUIRE_DATA(SUB)                                                                   \
+  do {                                                                                          \
+    if (!std::filesystem::exists(::csg::test::data_dir() / (SUB)))                              \
+      GTEST_SKIP() << "public data not found at " << (::csg::test::data_dir() / (SUB)).string() \
+                   << "; run scripts/fetch-data.sh or set CSG_DATA_DIR";                        \
   } while (0)

@@ -19,7 +19,8 @@ namespace csg::tools {
 namespace {
 // The item the calling worker thread is running, for record_part.
 thread_local ItemResult* current_item = nullptr;
-constexpr const char* kOutOfMemory = "out of memory while processing this input (it needs more memory than is available)";
+constexpr const char* kOutOfMemory =
+    "out of memory while processing this input (it needs more memory than is available)";
 }  // namespace
 
 void record_part(const csg::Error* error) {
@@ -28,8 +29,8 @@ void record_part(const csg::Error* error) {
   if (error) current_item->part_failures.push_back({static_cast<int>(error->code()), error->what()});
 }
 
-std::vector<ItemResult> run_items(std::size_t n, unsigned threads, bool fail_fast,
-                                  const std::function<std::string(std::size_t)>& work) {
+std::vector<ItemResult> run_items(
+    std::size_t n, unsigned threads, bool fail_fast, const std::function<std::string(std::size_t)>& work) {
   std::vector<ItemResult> results(n);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
@@ -97,7 +98,8 @@ int report_items(const std::string& tool, const std::vector<ItemResult>& results
     } else if (r.code != 0) {
       ++failed;
       if (!first_code) first_code = r.code;
-      std::cerr << tool << ": error: " << (r.message.empty() ? std::string(kOutOfMemory) : printable(r.message)) << '\n';
+      std::cerr << tool << ": error: " << (r.message.empty() ? std::string(kOutOfMemory) : printable(r.message))
+                << '\n';
     } else {
       all_done = false;
     }
@@ -113,7 +115,8 @@ int report_items(const std::string& tool, const std::vector<ItemResult>& results
 std::string file_stem(const std::string& id) {
   std::string s;
   for (char c : id) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '.' || c == '_';
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '.' || c == '_';
     s += ok ? c : '_';
   }
   while (!s.empty() && s.front() == '.') s.erase(s.begin());
@@ -137,7 +140,8 @@ std::vector<std::string> expand_inputs_noted(const std::string& tool, const std:
   std::vector<std::string> skipped;
   std::vector<std::string> files = io::expand_inputs(path, &skipped);
   for (const std::string& s : skipped)
-    spdlog::warn("{}: skipped {}: not a regular file (a FIFO or device is never read from a folder)", tool, printable(s));
+    spdlog::warn(
+        "{}: skipped {}: not a regular file (a FIFO or device is never read from a folder)", tool, printable(s));
   return files;
 }
 
@@ -171,14 +175,15 @@ void OutputClaims::add_input(const std::string& path) {
 }
 
 bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
-                         const std::string& input, const std::function<void()>& write) {
+    const std::string& input, const std::function<void()>& write) {
   const std::string key = canonical_key(path);
   std::shared_ptr<std::mutex> writing;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     if (inputs_.count(key)) {
-      collisions_.push_back({item, scene, input + ": scene '" + id + "': output " + path +
-                                              " is an input of this run; it was not overwritten (choose another output)"});
+      collisions_.push_back({item, scene,
+          input + ": scene '" + id + "': output " + path +
+              " is an input of this run; it was not overwritten (choose another output)"});
       return false;
     }
     const Claim me{item, scene, id, input, nullptr};
@@ -190,12 +195,12 @@ bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t 
       const bool earlier = std::pair(item, scene) < std::pair(owner.item, owner.scene);
       const Claim& loser = earlier ? owner : me;
       const Claim& winner = earlier ? me : owner;
-      collisions_.push_back(
-          {loser.item, loser.scene,
-           loser.input + ": scene '" + loser.id + "': output name collision: scene '" + winner.id + "' of " +
-               winner.input + " writes the same file " + path +
-               (loser.id == winner.id ? " (the same scene id)" : " (the ids differ only in characters a file name cannot hold)") +
-               "; the first in input order keeps it"});
+      collisions_.push_back({loser.item, loser.scene,
+          loser.input + ": scene '" + loser.id + "': output name collision: scene '" + winner.id + "' of " +
+              winner.input + " writes the same file " + path +
+              (loser.id == winner.id ? " (the same scene id)"
+                                     : " (the ids differ only in characters a file name cannot hold)") +
+              "; the first in input order keeps it"});
       if (!earlier) return false;
       owner.item = item;
       owner.scene = scene;
@@ -219,7 +224,7 @@ std::size_t OutputClaims::report(const std::string& tool) const {
   const std::lock_guard<std::mutex> lock(mutex_);
   std::vector<Collision> sorted = collisions_;
   std::stable_sort(sorted.begin(), sorted.end(),
-                   [](const Collision& a, const Collision& b) { return std::pair(a.item, a.scene) < std::pair(b.item, b.scene); });
+      [](const Collision& a, const Collision& b) { return std::pair(a.item, a.scene) < std::pair(b.item, b.scene); });
   for (const Collision& c : sorted) std::cerr << tool << ": error: " << printable(c.message) << '\n';
   return sorted.size();
 }

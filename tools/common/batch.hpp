@@ -23,9 +23,9 @@ struct PartFailure {
 /// Outcome of one input.
 struct ItemResult {
   bool ok = false;
-  int code = 0;         ///< exit code of the failure (csg::ErrorCode value) when !ok
-  std::string message;  ///< the error message when !ok
-  std::string output;   ///< what the item wants printed on stdout, in input order
+  int code = 0;           ///< exit code of the failure (csg::ErrorCode value) when !ok
+  std::string message;    ///< the error message when !ok
+  std::string output;     ///< what the item wants printed on stdout, in input order
   std::size_t parts = 0;  ///< inputs inside this one (lines of a JSON Lines file) counted by record_part; 0 = none
   std::vector<PartFailure> part_failures;  ///< those of them that failed; the item's output is kept
 };
@@ -33,8 +33,8 @@ struct ItemResult {
 /// Runs `work(i)` for i in [0, n) on `threads` workers (0 = all cores). Each call's csg::Error
 /// (or other exception) is caught into its ItemResult; with `fail_fast` the remaining items are
 /// skipped after the first failure. Results come back in input order.
-std::vector<ItemResult> run_items(std::size_t n, unsigned threads, bool fail_fast,
-                                  const std::function<std::string(std::size_t)>& work);
+std::vector<ItemResult> run_items(
+    std::size_t n, unsigned threads, bool fail_fast, const std::function<std::string(std::size_t)>& work);
 
 /// Inside `work` of run_items: counts one part of the running item (a line of a JSON Lines input)
 /// and, when `error` is given, records that part as failed. report_items reports a failed part
@@ -76,7 +76,7 @@ class OutputClaims {
   /// writes of the same path) and returns true. False: an earlier scene owns it, or it is an
   /// input; the collision is recorded and nothing is written.
   bool write(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
-             const std::string& input, const std::function<void()>& write);
+      const std::string& input, const std::function<void()>& write);
   /// Prints every collision ("<tool>: error: ...") in input order and returns how many there were.
   std::size_t report(const std::string& tool) const;
 

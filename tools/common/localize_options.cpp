@@ -6,8 +6,8 @@
 
 #include "common/batch.hpp"
 #include "common/data_path.hpp"
-#include "csg/error.hpp"
 #include "common/options.hpp"
+#include "csg/error.hpp"
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/text/bundle.hpp"
 #if CSG_WITH_LLM
@@ -21,16 +21,18 @@ std::string shipped_file(const std::string& given, const char* relative) {
   if (!given.empty()) return given;
   std::string p = default_data_path(relative);
   if (p.empty())
-    throw Error(ErrorCode::io, relative, "", "shipped data file not found; pass its path explicitly or set CSG_SHARE_DIR");
+    throw Error(
+        ErrorCode::io, relative, "", "shipped data file not found; pass its path explicitly or set CSG_SHARE_DIR");
   return p;
 }
 
 void add_knowledge_file_options(CLI::App& app, KnowledgeFileOptions& o) {
   app.add_option("--vectors", o.vectors, "word vectors the models were trained with (default: the shipped ones)");
-  app.add_option("--knowledge", o.knowledge, "knowledge-base files, merged in order (default: the shipped categories + pairs)");
+  app.add_option(
+      "--knowledge", o.knowledge, "knowledge-base files, merged in order (default: the shipped categories + pairs)");
   app.add_option("--wordnet", o.wordnet,
-                 "WordNet 3.0 database folder for resolving names the knowledge base lacks, or none "
-                 "(default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
+      "WordNet 3.0 database folder for resolving names the knowledge base lacks, or none "
+      "(default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
 }
 
 std::vector<std::string> knowledge_files(const KnowledgeFileOptions& o) {
@@ -39,25 +41,30 @@ std::vector<std::string> knowledge_files(const KnowledgeFileOptions& o) {
 }
 
 std::shared_ptr<const text::KnowledgeBundle> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits) {
-  return text::KnowledgeBundle::load(shipped_file(o.vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge_files(o), limits,
-                         wordnet_dir(o.wordnet));
+  return text::KnowledgeBundle::load(
+      shipped_file(o.vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge_files(o), limits, wordnet_dir(o.wordnet));
 }
 
 void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
-  app.add_option("inputs", o.inputs, "scene files, folders of them, or a .jsonl list of {scene, targets, robot}")->required();
-  app.add_option("-t,--target", o.targets, "a category (\"mug\") or a free-form request (\"the remote I left in the living room\")");
-  app.add_option("--robot", o.robot_text, "robot position x,y in metres (default: the scene's robot, else the middle of free space)");
+  app.add_option("inputs", o.inputs, "scene files, folders of them, or a .jsonl list of {scene, targets, robot}")
+      ->required();
+  app.add_option("-t,--target", o.targets,
+      "a category (\"mug\") or a free-form request (\"the remote I left in the living room\")");
+  app.add_option("--robot", o.robot_text,
+      "robot position x,y in metres (default: the scene's robot, else the middle of free space)");
   app.add_option("--model", o.model, "csg-model weights (default: the shipped data/models/csg-tl.csgm)");
   add_knowledge_file_options(app, o.files);
-  app.add_option("--preset", o.preset, "Eq. 5-7 hyperparameters: auto, ai2thor, procthor, real_world")->capture_default_str();
+  app.add_option("--preset", o.preset, "Eq. 5-7 hyperparameters: auto, ai2thor, procthor, real_world")
+      ->capture_default_str();
   app.add_option("--radius", o.localize.params.radius, "r of Eq. 5-6 (m)")->capture_default_str();
   app.add_option("--room-hint-factor", o.localize.room_hint_factor,
-                 "likelihood factor for items outside the rooms a request names (1 = hints refine the text only)")
+         "likelihood factor for items outside the rooms a request names (1 = hints refine the text only)")
       ->capture_default_str();
   app.add_option("--top", o.top, "items and regions printed (0 = all)")->capture_default_str();
   app.add_option("-o,--output", o.out, "write the JSON (Lines) here instead of stdout (atomically)");
   app.add_option("--svg", o.svg, "draw the first localization (rooms, items, heat map, top-3 points, robot)");
-  app.add_option("--format", o.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
+  app.add_option(
+         "--format", o.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
       ->capture_default_str();
   app.add_option("--asset-db", o.load.asset_db, "ProcTHOR asset-database.json");
   add_scene_options(app, o.scene);
@@ -79,7 +86,8 @@ void check_localize_options(LocalizeToolOptions& o) {
   }
   if (o.preset != "auto" && !nav::preset_by_name(o.preset))
     throw Error(ErrorCode::usage, "", "--preset", "unknown preset '" + o.preset + "'");
-  if (o.top < 0) throw Error(ErrorCode::usage, "", "--top", "must be 0 (all) or a positive count, got " + std::to_string(o.top));
+  if (o.top < 0)
+    throw Error(ErrorCode::usage, "", "--top", "must be 0 (all) or a positive count, got " + std::to_string(o.top));
   // r sets the size of the ranked squares: below a grid cell or beyond a house it is a typo.
   const double r = o.localize.params.radius;
   if (!(r >= 0.05 && r <= 100.0))
@@ -87,7 +95,7 @@ void check_localize_options(LocalizeToolOptions& o) {
   const double f = o.localize.room_hint_factor;
   if (!(f >= 0.0 && f <= 1.0))
     throw Error(ErrorCode::usage, "", "--room-hint-factor",
-                "must be in [0, 1] (a factor on the likelihood of items outside the named rooms), got " + std::to_string(f));
+        "must be in [0, 1] (a factor on the likelihood of items outside the named rooms), got " + std::to_string(f));
   o.localize.top_items = static_cast<std::size_t>(o.top);
   o.localize.top_regions = static_cast<std::size_t>(o.top);
 }
@@ -163,7 +171,7 @@ nlohmann::ordered_json unresolved_record(const std::string& scene_id, const std:
   rec["version"] = 1;
   rec["scene"] = scene_id;
   rec["error"] = {{"code", static_cast<int>(e.code())}, {"kind", to_string(e.code())}, {"field", e.field()},
-                  {"message", e.problem()}, {"request", request}};
+      {"message", e.problem()}, {"request", request}};
   return rec;
 }
 

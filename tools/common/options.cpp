@@ -19,15 +19,16 @@ std::string shipped(const std::string& given, const char* relative, const char* 
   std::string p = default_data_path(relative);
   if (p.empty())
     throw Error(ErrorCode::io, relative, option,
-                std::string("not found in the shipped data; pass ") + option + " or set CSG_SHARE_DIR");
+        std::string("not found in the shipped data; pass ") + option + " or set CSG_SHARE_DIR");
   return p;
 }
 
-std::pair<std::string, std::string> split_named(const std::string& spec, const char* option,
-                                                const std::string& default_name) {
+std::pair<std::string, std::string> split_named(
+    const std::string& spec, const char* option, const std::string& default_name) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos) return {default_name, spec};
-  if (eq == 0 || eq + 1 == spec.size()) throw Error(ErrorCode::usage, "", option, "expected NAME=VALUE, got '" + spec + "'");
+  if (eq == 0 || eq + 1 == spec.size())
+    throw Error(ErrorCode::usage, "", option, "expected NAME=VALUE, got '" + spec + "'");
   return {spec.substr(0, eq), spec.substr(eq + 1)};
 }
 
@@ -45,12 +46,12 @@ std::vector<std::string> expand_all(const char* tool, const std::vector<std::str
   return files;
 }
 
-std::string output_file(const std::string& out, const std::string& id, const char* suffix, std::size_t n_scenes,
-                        const std::string& input) {
+std::string output_file(
+    const std::string& out, const std::string& id, const char* suffix, std::size_t n_scenes, const std::string& input) {
   if (out.ends_with(".json")) {
     if (n_scenes != 1)
       throw Error(ErrorCode::usage, input, "",
-                  "gives " + std::to_string(n_scenes) + " scenes; pass a folder, not a .json file, as the output");
+          "gives " + std::to_string(n_scenes) + " scenes; pass a folder, not a .json file, as the output");
     return out;
   }
   std::error_code ec;
@@ -60,12 +61,12 @@ std::string output_file(const std::string& out, const std::string& id, const cha
 }
 
 void claim_inputs(OutputClaims& claims, const std::vector<std::string>& files, const std::string& output,
-                  const std::string& second, const char* second_option) {
+    const std::string& second, const char* second_option) {
   namespace fs = std::filesystem;
   // The same folder for both is fine (X.json and X.graph.json); the same file is not.
   if (!output.empty() && output == second && output.ends_with(".json"))
     throw Error(ErrorCode::usage, "", second_option,
-                "-o and " + std::string(second_option) + " name the same path '" + output + "'; give them different ones");
+        "-o and " + std::string(second_option) + " name the same path '" + output + "'; give them different ones");
   for (const std::string& f : files) {
     claims.add_input(f);
     for (const std::string& o : {output, second})
@@ -74,11 +75,12 @@ void claim_inputs(OutputClaims& claims, const std::vector<std::string>& files, c
   }
   for (const std::string& f : files)
     if (io::is_json_lines_path(f) && output.ends_with(".json"))
-      throw Error(ErrorCode::usage, f, "", "a JSON Lines file gives one scene per line; pass a folder, not a .json file, as the output");
+      throw Error(ErrorCode::usage, f, "",
+          "a JSON Lines file gives one scene per line; pass a folder, not a .json file, as the output");
 }
 
-int claims_exit_code(const OutputClaims& claims, const char* tool, const std::vector<ItemResult>& results, bool fail_fast,
-                     int code) {
+int claims_exit_code(
+    const OutputClaims& claims, const char* tool, const std::vector<ItemResult>& results, bool fail_fast, int code) {
   const std::size_t collided = claims.report(tool);
   if (collided == 0) return code;
   std::cerr << tool << ": " << collided << " output" << (collided == 1 ? "" : "s")
@@ -100,7 +102,8 @@ double parse_number(const std::string& text, const char* option) {
 
 void add_scene_rule_options(CLI::App& app, SceneRuleOptions& opts, bool format) {
   if (format)
-    app.add_option("--format", opts.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
+    app.add_option(
+           "--format", opts.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
         ->capture_default_str();
   app.add_option("--d-thre", opts.rule.d_thre, "Eq. 1 distance threshold in metres")->capture_default_str();
   app.add_option("--metric", opts.metric, "Eq. 1 distance: center-3d, center-floor or box-gap")->capture_default_str();
@@ -119,9 +122,10 @@ void apply_scene_rule_options(SceneRuleOptions& opts, io::LoadOptions* load) {
 
 void add_data_options(CLI::App& app, DataOptions& opts) {
   app.add_option("--vectors", opts.vectors, "word-vector file (default: the shipped one)");
-  app.add_option("--knowledge", opts.knowledge, "knowledge-base files, merged in order (default: the shipped categories + pairs)");
+  app.add_option(
+      "--knowledge", opts.knowledge, "knowledge-base files, merged in order (default: the shipped categories + pairs)");
   app.add_option("--wordnet", opts.wordnet,
-                 "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
+      "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
 }
 
 void resolve_data_paths(DataOptions& opts) {
@@ -136,15 +140,18 @@ std::shared_ptr<const text::KnowledgeBundle> load_knowledge(DataOptions& opts, c
 }
 
 void add_scene_input_options(CLI::App& app, SceneInputOptions& o, bool overrides) {
-  app.add_option("--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
-  app.add_option("--ithor-rooms", o.load.ithor_rooms, "folder of iTHOR FloorPlan*_physics.json (rearrangement base rooms)");
+  app.add_option(
+      "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
+  app.add_option(
+      "--ithor-rooms", o.load.ithor_rooms, "folder of iTHOR FloorPlan*_physics.json (rearrangement base rooms)");
   app.add_option("--scannet-labels", o.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scans)");
   if (overrides) {
     app.add_option("--room-type", o.load.room_type, "override the room type of single-room inputs");
     app.add_flag("--keep-structural", o.load.keep_structural, "keep AI2-THOR Floor entries as objects");
   }
   app.add_option("--episodes", o.load.episode_last, "rearrangement: use episodes 0..N of each room (default: all)");
-  app.add_option("--poses", o.poses, "rearrangement: start, target or both")->check(CLI::IsMember({"start", "target", "both"}));
+  app.add_option("--poses", o.poses, "rearrangement: start, target or both")
+      ->check(CLI::IsMember({"start", "target", "both"}));
 }
 
 void apply_scene_input_options(SceneInputOptions& o) {
@@ -160,8 +167,8 @@ text::KnowledgeBase load_knowledge_base(std::vector<std::string> files) {
         std::string where;
         for (const std::string& d : data_search_dirs()) where += (where.empty() ? "" : ", ") + d;
         throw Error(ErrorCode::io, rel, "--knowledge",
-                    "the shipped knowledge base was not found (searched: " + where +
-                        "); pass --knowledge FILE or set CSG_SHARE_DIR");
+            "the shipped knowledge base was not found (searched: " + where +
+                "); pass --knowledge FILE or set CSG_SHARE_DIR");
       }
       files.push_back(std::move(p));
     }
@@ -169,7 +176,8 @@ text::KnowledgeBase load_knowledge_base(std::vector<std::string> files) {
   return text::KnowledgeBase::load(files);
 }
 
-ResolverSetup::ResolverSetup(const text::KnowledgeBase& kb, const std::string& vectors_path, const std::string& wordnet_option) {
+ResolverSetup::ResolverSetup(
+    const text::KnowledgeBase& kb, const std::string& vectors_path, const std::string& wordnet_option) {
   const std::string vp = vectors_path.empty() ? default_data_path(kShippedVectors) : vectors_path;
   if (vectors_path != "none" && !vp.empty()) {
     vectors = std::make_unique<text::VectorTable>(text::VectorTable::load(vp));
@@ -195,7 +203,8 @@ bool LlmOptions::given() const noexcept {
 }
 
 void add_llm_options(CLI::App& app, LlmOptions& opts) {
-  app.add_option("--llm-config", opts.config_file, "LLM config JSON (docs/llm.md); the environment and the flags below override it");
+  app.add_option("--llm-config", opts.config_file,
+      "LLM config JSON (docs/llm.md); the environment and the flags below override it");
   app.add_option("--llm-base-url", opts.base_url, "server root, e.g. http://127.0.0.1:8080");
   app.add_option("--llm-model", opts.model, "model name");
   app.add_option("--llm-cache-dir", opts.cache_dir, "reply cache folder (a second run is offline)");
@@ -208,7 +217,8 @@ bool llm_available() noexcept { return CSG_WITH_LLM != 0; }
 
 void require_llm(const char* option) {
   if (!llm_available())
-    throw Error(ErrorCode::unsupported, "", option, "this build of libcsg has no LLM support (configured with -DCSG_WITH_LLM=OFF)");
+    throw Error(ErrorCode::unsupported, "", option,
+        "this build of libcsg has no LLM support (configured with -DCSG_WITH_LLM=OFF)");
 }
 
 #if CSG_WITH_LLM

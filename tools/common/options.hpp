@@ -34,8 +34,8 @@ std::string shipped(const std::string& given, const char* relative, const char* 
 
 /// NAME=VALUE as (NAME, VALUE); a bare VALUE as (`default_name`, VALUE). Error(usage) naming
 /// `option` for an empty NAME or VALUE.
-std::pair<std::string, std::string> split_named(const std::string& spec, const char* option,
-                                                const std::string& default_name);
+std::pair<std::string, std::string> split_named(
+    const std::string& spec, const char* option, const std::string& default_name);
 
 /// A data set given as [NAME=]PATH: (NAME, PATH), NAME defaulting to the file or folder name
 /// without its extension.
@@ -50,30 +50,30 @@ std::vector<std::string> expand_all(const char* tool, const std::vector<std::str
 /// Where one scene's output goes: `out` ending in .json is that file (only valid when the input
 /// gives one scene, `n_scenes`); anything else a folder, created if needed, holding
 /// file_stem(id) + `suffix`. Error(usage / io) naming `input` or the folder otherwise.
-std::string output_file(const std::string& out, const std::string& id, const char* suffix, std::size_t n_scenes,
-                        const std::string& input);
+std::string output_file(
+    const std::string& out, const std::string& id, const char* suffix, std::size_t n_scenes, const std::string& input);
 
 /// Refuses, before anything is written, outputs that would overwrite an input: marks every file
 /// of `files` as an input of `claims`, and throws Error(usage) naming the file when one of
 /// `outputs` (.json files) is that file or when a JSON Lines input would go to one .json file.
 /// Two outputs naming the same .json file are Error(usage) naming `second_option`.
 void claim_inputs(OutputClaims& claims, const std::vector<std::string>& files, const std::string& output,
-                  const std::string& second, const char* second_option);
+    const std::string& second, const char* second_option);
 
 /// The exit code of a batch that wrote through `claims`: `code` as report_items() gave it, or,
 /// when some output was not written (reported here on stderr), the code of a failed input.
-int claims_exit_code(const OutputClaims& claims, const char* tool, const std::vector<ItemResult>& results,
-                     bool fail_fast, int code);
+int claims_exit_code(
+    const OutputClaims& claims, const char* tool, const std::vector<ItemResult>& results, bool fail_fast, int code);
 
 /// `text` as a finite number; Error(usage) naming `option` otherwise.
 double parse_number(const std::string& text, const char* option);
 
 /// How scenes are read and linked (Eq. 1).
 struct SceneRuleOptions {
-  std::string format = "auto";      ///< input format (io::parse_input_format)
+  std::string format = "auto";       ///< input format (io::parse_input_format)
   std::string metric = "center-3d";  ///< Eq. 1 distance metric
-  bool no_nearest = false;          ///< disables Eq. 1's nearest-item clause
-  EdgeRuleOptions rule;             ///< filled by apply_scene_rule_options()
+  bool no_nearest = false;           ///< disables Eq. 1's nearest-item clause
+  EdgeRuleOptions rule;              ///< filled by apply_scene_rule_options()
 };
 
 /// Adds --metric, --d-thre, --no-nearest and (with `format`) --format to `app`.

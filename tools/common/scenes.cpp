@@ -13,18 +13,19 @@ namespace csg::tools {
 
 void add_scene_options(CLI::App& app, SceneOptions& opts) {
   app.add_option("--unknown-assets", opts.unknown_assets,
-                 "ProcTHOR assets missing from the asset database: import (category from objectType, default box), "
-                 "skip or error")
+         "ProcTHOR assets missing from the asset database: import (category from objectType, default box), "
+         "skip or error")
       ->check(CLI::IsMember({"import", "skip", "error"}))
       ->capture_default_str();
   app.add_option("--labels", opts.labels,
-                 "Spark-DSG label names: Hydra label-space YAML (label_names) or a label,name CSV "
-                 "(default: the graph's own label space)");
+      "Spark-DSG label names: Hydra label-space YAML (label_names) or a label,name CSV "
+      "(default: the graph's own label space)");
 }
 
 void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const std::vector<std::string>& knowledge) {
   if (!io::parse_unknown_assets(opts.unknown_assets, load.unknown_assets))
-    throw Error(ErrorCode::usage, "", "--unknown-assets", "expected import, skip or error, got '" + opts.unknown_assets + "'");
+    throw Error(
+        ErrorCode::usage, "", "--unknown-assets", "expected import, skip or error, got '" + opts.unknown_assets + "'");
   load.labels = opts.labels;
   std::vector<std::string> files = knowledge;
   if (files.empty()) {
@@ -40,7 +41,7 @@ void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const 
 }
 
 void for_each_scene(io::SceneLoader& loader, const std::string& path, bool fail_fast,
-                    const std::function<void(const Scene&, const io::SceneInfo&)>& f) {
+    const std::function<void(const Scene&, const io::SceneInfo&)>& f) {
   if (!io::is_json_lines_path(path)) {
     loader.for_each(path, [&](Scene&& s, const io::SceneInfo& info) { f(s, info); });
     return;
@@ -81,11 +82,12 @@ std::vector<Scene> load_scenes(io::SceneLoader& loader, const std::string& path,
 }
 
 std::vector<Scene> load_all(const char* tool, const std::vector<std::string>& inputs, const io::LoadOptions& load,
-                            const char* option, const std::function<bool(const Scene&)>& keep) {
+    const char* option, const std::function<bool(const Scene&)>& keep) {
   std::vector<std::string> files;
   for (const std::string& in : inputs)
     for (std::string& f : expand_inputs_noted(tool, in)) files.push_back(std::move(f));
-  if (files.empty()) throw Error(ErrorCode::usage, inputs.empty() ? "" : inputs.front(), option, "no scene files found");
+  if (files.empty())
+    throw Error(ErrorCode::usage, inputs.empty() ? "" : inputs.front(), option, "no scene files found");
   io::SceneLoader loader(load);
   std::vector<Scene> scenes;
   for (const std::string& f : files)

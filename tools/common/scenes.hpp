@@ -27,7 +27,8 @@ void add_scene_options(CLI::App& app, SceneOptions& opts);
 /// of the knowledge base — the files `knowledge` when given, else the shipped
 /// knowledge/categories.json, else (not found) the built-in list of io/roles.hpp.
 /// Throws Error(usage) for a bad --unknown-assets value; the knowledge base's own errors as they are.
-void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const std::vector<std::string>& knowledge = {});
+void apply_scene_options(
+    const SceneOptions& opts, io::LoadOptions& load, const std::vector<std::string>& knowledge = {});
 
 /// Calls `f` for every scene of `path` as `loader` streams it. For a JSON Lines input each line is
 /// a part of the running item (record_part): a bad line, or a csg::Error that `f` throws for the
@@ -35,12 +36,12 @@ void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const 
 /// stream) once some lines were read, so that their output stays. With `fail_fast` such errors
 /// are thrown instead. Other errors are thrown (the item fails).
 void for_each_scene(io::SceneLoader& loader, const std::string& path, bool fail_fast,
-                    const std::function<void(const Scene&, const io::SceneInfo&)>& f);
+    const std::function<void(const Scene&, const io::SceneInfo&)>& f);
 
 /// Every scene of the files of `inputs` (expand_inputs_noted() for `tool`) that `keep` accepts
 /// (all when empty). Error(usage) naming the first input and `option` when no file is found.
 std::vector<Scene> load_all(const char* tool, const std::vector<std::string>& inputs, const io::LoadOptions& load,
-                            const char* option, const std::function<bool(const Scene&)>& keep = {});
+    const char* option, const std::function<bool(const Scene&)>& keep = {});
 
 /// for_each_scene() collecting the scenes, for tools that need all scenes of an input at once.
 std::vector<Scene> load_scenes(io::SceneLoader& loader, const std::string& path, bool fail_fast);
@@ -50,7 +51,7 @@ std::vector<Scene> load_scenes(io::SceneLoader& loader, const std::string& path,
 /// depend on the thread count. Returns the batch exit code (report_items() for `tool`).
 template <class Acc, class Make>
 int accumulate_scenes(const char* tool, const std::vector<std::string>& files, const io::LoadOptions& load,
-                      unsigned threads, bool fail_fast, Make make, Acc& total) {
+    unsigned threads, bool fail_fast, Make make, Acc& total) {
   std::vector<std::unique_ptr<Acc>> parts(files.size());
   const auto results = run_items(files.size(), threads, fail_fast, [&](std::size_t i) {
     thread_local std::unique_ptr<io::SceneLoader> loader;

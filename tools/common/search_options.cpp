@@ -4,9 +4,9 @@
 #include <iostream>
 
 #include "csg/error.hpp"
+#include "csg/eval/statistical.hpp"
 #include "csg/io/atomic_file.hpp"
 #include "csg/pipeline/csgtl.hpp"
-#include "csg/eval/statistical.hpp"
 
 namespace csg::tools {
 
@@ -16,23 +16,27 @@ void add_search_options(CLI::App& app, SearchToolOptions& o) {
   search::RunOptions& r = o.run;
   app.add_option("inputs", o.inputs, "scenes: files or folders (anything csg-build reads)");
   app.add_option("--summarize", o.summarize,
-                 "print the table of episode files written by --out (e.g. the --shard runs of one search) and exit");
-  app.add_option("--format", o.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
+      "print the table of episode files written by --out (e.g. the --shard runs of one search) and exit");
+  app.add_option(
+         "--format", o.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
       ->capture_default_str();
-  app.add_option("--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
+  app.add_option(
+      "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
   add_scene_options(app, o.scene);
   app.add_option("--policies", o.policies, "comma-separated: csg-os, csg-os-nocs, statistical, frontier, random")
       ->capture_default_str();
   app.add_option("--model", o.model, "CSG-TL weights for csg-os");
   app.add_option("--model-nocs", o.model_nocs, "no-commonsense CSG-TL weights for csg-os-nocs");
-  app.add_option("--stat-prior", o.stat_prior, "statistical prior file (csg-cooccurrence JSON) for the statistical policy");
+  app.add_option(
+      "--stat-prior", o.stat_prior, "statistical prior file (csg-cooccurrence JSON) for the statistical policy");
   add_knowledge_file_options(app, o.files);
   app.add_option("--episodes-per-scene", r.per_scene, "episodes drawn per scene")->capture_default_str();
   app.add_option("--seed", r.seed, "seed of episodes, detector misses and the random walk")->capture_default_str();
   app.add_option("--max-steps", r.max_steps, "step limit in a single room")->capture_default_str();
   app.add_option("--max-steps-house", r.max_steps_house, "step limit in a multi-room house")->capture_default_str();
   app.add_option("--radius", r.radius, "r of Eq. 5 / 6 in metres")->capture_default_str();
-  app.add_option("--miss-prob", r.miss_probability, "per-look probability that a visible object is missed")->capture_default_str();
+  app.add_option("--miss-prob", r.miss_probability, "per-look probability that a visible object is missed")
+      ->capture_default_str();
   app.add_option("--visibility", r.visibility, "visibility distance in metres")->capture_default_str();
   app.add_option("--cell-size", r.cell_size, "occupancy grid cell size in metres")->capture_default_str();
   app.add_option("--out", o.out, "write one JSON line per episode to this file");
@@ -51,13 +55,16 @@ void check_search_options(SearchToolOptions& o) {
   apply_scene_options(o.scene, o.load);
   o.kinds = search::parse_policy_list(o.policies);
   const search::RunOptions& r = o.run;
-  if (r.per_scene < 1 || r.per_scene > 100000) throw Error(ErrorCode::usage, "", "--episodes-per-scene", "must be in 1..100000");
+  if (r.per_scene < 1 || r.per_scene > 100000)
+    throw Error(ErrorCode::usage, "", "--episodes-per-scene", "must be in 1..100000");
   if (r.max_steps < 1 || r.max_steps_house < 1) throw Error(ErrorCode::usage, "", "--max-steps", "must be positive");
   if (!(r.radius > 0.0 && r.radius < 100.0)) throw Error(ErrorCode::usage, "", "--radius", "must be in (0, 100) m");
   if (!(r.miss_probability >= 0.0 && r.miss_probability <= 1.0))
     throw Error(ErrorCode::usage, "", "--miss-prob", "must be in [0, 1]");
-  if (!(r.visibility > 0.0 && r.visibility < 100.0)) throw Error(ErrorCode::usage, "", "--visibility", "must be in (0, 100) m");
-  if (!(r.cell_size >= 0.01 && r.cell_size <= 0.25)) throw Error(ErrorCode::usage, "", "--cell-size", "must be in [0.01, 0.25] m");
+  if (!(r.visibility > 0.0 && r.visibility < 100.0))
+    throw Error(ErrorCode::usage, "", "--visibility", "must be in (0, 100) m");
+  if (!(r.cell_size >= 0.01 && r.cell_size <= 0.25))
+    throw Error(ErrorCode::usage, "", "--cell-size", "must be in [0.01, 0.25] m");
   auto wants = [&](PolicyKind k) { return std::find(o.kinds.begin(), o.kinds.end(), k) != o.kinds.end(); };
   if (wants(PolicyKind::csg_os) && o.model.empty())
     throw Error(ErrorCode::usage, "", "--model", "the csg-os policy needs --model WEIGHTS");
@@ -68,13 +75,16 @@ void check_search_options(SearchToolOptions& o) {
   o.run.limits = o.load.limits;
 }
 
-search::PolicyScorers load_scorers(const SearchToolOptions& o, std::shared_ptr<const text::KnowledgeBundle>& knowledge) {
+search::PolicyScorers load_scorers(
+    const SearchToolOptions& o, std::shared_ptr<const text::KnowledgeBundle>& knowledge) {
   auto wants = [&](PolicyKind k) { return std::find(o.kinds.begin(), o.kinds.end(), k) != o.kinds.end(); };
   search::PolicyScorers s;
-  if (std::any_of(o.kinds.begin(), o.kinds.end(), search::uses_scorer)) knowledge = load_knowledge(o.files, o.load.limits);
+  if (std::any_of(o.kinds.begin(), o.kinds.end(), search::uses_scorer))
+    knowledge = load_knowledge(o.files, o.load.limits);
   // Scorers are immutable and shared by all workers.
   if (wants(PolicyKind::csg_os)) s.csg_os = CsgTlScorer::load(knowledge, o.model, "csg-tl", o.load.limits);
-  if (wants(PolicyKind::csg_os_nocs)) s.csg_os_nocs = CsgTlScorer::load(knowledge, o.model_nocs, "csg-tl-nocs", o.load.limits);
+  if (wants(PolicyKind::csg_os_nocs))
+    s.csg_os_nocs = CsgTlScorer::load(knowledge, o.model_nocs, "csg-tl-nocs", o.load.limits);
   if (wants(PolicyKind::statistical)) {
     s.statistical = eval::StatisticalScorer::load(o.stat_prior);
   }
@@ -94,7 +104,7 @@ int summarize_search(const SearchToolOptions& o) {
 }
 
 int finish_search(const SearchToolOptions& o, const std::vector<ItemResult>& results,
-                  const std::vector<SearchInputOutput>& outputs, bool fail_fast) {
+    const std::vector<SearchInputOutput>& outputs, bool fail_fast) {
   std::size_t failed = 0;
   int code = 0;
   std::string jsonl, svg;
@@ -127,7 +137,8 @@ int finish_search(const SearchToolOptions& o, const std::vector<ItemResult>& res
   if (!o.summary_json.empty() && write_outputs) io::write_file_atomic(o.summary_json, summary.to_json().dump(2) + "\n");
   if (!o.svg.empty() && write_outputs) {
     if (svg.empty()) {
-      std::cerr << "csg-search: error: --svg: no episode " << o.svg_episode << " of policy " << search::to_string(o.svg_kind)
+      std::cerr << "csg-search: error: --svg: no episode " << o.svg_episode << " of policy "
+                << search::to_string(o.svg_kind)
                 << (o.svg_scene.empty() ? std::string(" in the first scene") : " in scene " + o.svg_scene) << '\n';
       if (code == 0) code = static_cast<int>(ErrorCode::usage);
     } else {

@@ -48,6 +48,6 @@ struct SearchInputOutput {
 /// Prints the summary table, writes --out, --summary, --summary-json and --svg (only when the
 /// run produced episodes), and returns the exit code.
 int finish_search(const SearchToolOptions& o, const std::vector<ItemResult>& results,
-                  const std::vector<SearchInputOutput>& outputs, bool fail_fast);
+    const std::vector<SearchInputOutput>& outputs, bool fail_fast);
 
 }  // namespace csg::tools

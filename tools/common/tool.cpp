@@ -26,8 +26,8 @@ int check_stdout(const std::string& name, int code) {
   const bool flushed = std::fflush(stdout) == 0;
   const int err = errno;
   if (!flushed || std::ferror(stdout) || !std::cout.good()) {
-    std::cerr << name << ": error: stdout: write failed" << (err != 0 ? std::string(": ") + std::strerror(err) : std::string())
-              << '\n';
+    std::cerr << name << ": error: stdout: write failed"
+              << (err != 0 ? std::string(": ") + std::strerror(err) : std::string()) << '\n';
     std::clearerr(stdout);
     std::cout.clear();
     if (code == 0 || code == 1) code = static_cast<int>(csg::ErrorCode::io);

@@ -8,12 +8,14 @@ void add_training_options(CLI::App& app, train::TrainingSpec& spec, TrainingFlag
   model::TrainOptions& t = spec.train;
   model::ModelConfig& cfg = spec.model;
   cfg.flow = model::TargetFlow::both_ways;
-  app.add_option("--features", f.mode, "commonsense or category_only (the no-commonsense ablation)")->capture_default_str();
+  app.add_option("--features", f.mode, "commonsense or category_only (the no-commonsense ablation)")
+      ->capture_default_str();
   app.add_option("--edge-numeric", f.numeric, "numeric scene-edge attributes: geometry or none")->capture_default_str();
   app.add_option("--text-scale", f.text_scale, "factor on the unit-norm text encodings")->capture_default_str();
   app.add_option("--attributes", f.attributes, "map attributes of the items: none or map")->capture_default_str();
   app.add_flag("--priors", f.priors, "pair priors: one co-occurrence table per training source");
-  app.add_option("--prior-use", f.prior_use, "where priors enter: node_input, target_edge, head, logit (joined by +)")->capture_default_str();
+  app.add_option("--prior-use", f.prior_use, "where priors enter: node_input, target_edge, head, logit (joined by +)")
+      ->capture_default_str();
   app.add_option("--flow", f.flow, "target links: into_target or both_ways")->capture_default_str();
   app.add_option("--gat-layers", cfg.gat_layers, "GATConv layers")->capture_default_str();
   app.add_option("--heads", cfg.gat_heads, "attention heads")->capture_default_str();
@@ -33,10 +35,12 @@ void add_training_options(CLI::App& app, train::TrainingSpec& spec, TrainingFlag
   app.add_option("--dropout", t.feature_dropout, "feature dropout (layer outputs)")->capture_default_str();
   app.add_option("--attention-dropout", t.attention_dropout, "attention dropout")->capture_default_str();
   app.add_option("--input-dropout", t.input_dropout, "input dropout")->capture_default_str();
-  app.add_option("--context-dropout", t.context_dropout, "drop the whole message-passing output of a graph")->capture_default_str();
+  app.add_option("--context-dropout", t.context_dropout, "drop the whole message-passing output of a graph")
+      ->capture_default_str();
   app.add_option("--ema", t.ema, "decay of the weights' moving average (0 = off)")->capture_default_str();
   app.add_option("--patience", t.patience, "early stopping patience (epochs; 0 = off)")->capture_default_str();
-  app.add_option("--select", t.select, "best-epoch criterion: top1, top3, auroc, f1, recall, loss or rank")->capture_default_str();
+  app.add_option("--select", t.select, "best-epoch criterion: top1, top3, auroc, f1, recall, loss or rank")
+      ->capture_default_str();
   app.add_option("--seed", t.seed, "shuffling and dropout seed")->capture_default_str();
   app.add_option("--init-seed", spec.init_seed, "parameter initialisation seed")->capture_default_str();
 }
@@ -46,7 +50,8 @@ void apply_training_options(const TrainingFlags& f, train::TrainingSpec& spec) {
   model::ModelConfig& cfg = spec.model;
   fo.text_scale = f.text_scale;
   auto bad = [](const char* option, const std::string& v) {
-    return Error(ErrorCode::usage, "", option, std::string(option == std::string("--features") ? "unknown mode '" : "unknown value '") + v + "'");
+    return Error(ErrorCode::usage, "", option,
+        std::string(option == std::string("--features") ? "unknown mode '" : "unknown value '") + v + "'");
   };
   if (!model::parse_feature_mode(f.mode, fo.mode)) throw bad("--features", f.mode);
   if (!model::parse_edge_numeric(f.numeric, fo.numeric)) throw bad("--edge-numeric", f.numeric);

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   app.add_option("--graph", graph_out, "write the graph + ground-truth links: a .json file (one scene) or a folder");
   tools::add_scene_input_options(app, input, /*overrides=*/true);
   tools::add_scene_rule_options(app, scene);
-  app.add_option("--summary", summary, "summary format: text, json or none")->check(CLI::IsMember({"text", "json", "none"}));
+  app.add_option("--summary", summary, "summary format: text, json or none")
+      ->check(CLI::IsMember({"text", "json", "none"}));
   tools::add_scene_options(app, scene_opts);
   tools::Shard shard;
   tools::add_shard_option(app, shard);
@@ -65,15 +66,18 @@ int main(int argc, char** argv) {
         // A graph without nodes leaves the localizer nothing to rank: refuse it by name.
         if (s.count(Role::stationary) == 0)
           throw Error(ErrorCode::invalid, files[i], "objects",
-                      s.objects.empty() ? "the scene has no objects" : "the scene has no stationary item (the graph would have no nodes)");
+              s.objects.empty() ? "the scene has no objects"
+                                : "the scene has no stationary item (the graph would have no nodes)");
         const SceneGraph g = build_graph(s, rule, load.limits);
         // A streamed input gives an unknown number of scenes: name its outputs per scene.
         const std::size_t n_scenes = info.count == 0 ? 2 : info.count;
         if (!output.empty()) {
           const std::string at = tools::output_file(output, s.id, ".json", n_scenes, files[i]);
           claims.write(at, i, seq, s.id, files[i], [&] {
-            if (to == "spark-dsg") io::save_spark_dsg(s, at);
-            else io::save_scene(s, at);
+            if (to == "spark-dsg")
+              io::save_spark_dsg(s, at);
+            else
+              io::save_scene(s, at);
           });
         }
         if (!graph_out.empty()) {
@@ -83,13 +87,15 @@ int main(int argc, char** argv) {
         }
         const io::GraphSummary one = io::GraphSummary::of(s, g, info);
         totals[i] += one;
-        if (summary == "text") out << tools::printable(s.id) << ": " << one.text() << '\n';
-        else if (summary == "json") out << one.to_json(s.id, files[i], info.line).dump() << '\n';
+        if (summary == "text")
+          out << tools::printable(s.id) << ": " << one.text() << '\n';
+        else if (summary == "json")
+          out << one.to_json(s.id, files[i], info.line).dump() << '\n';
       });
       return out.str();
     });
-    const int code = tools::claims_exit_code(claims, "csg-build", results, common.fail_fast,
-                                             tools::report_items("csg-build", results, common.fail_fast));
+    const int code = tools::claims_exit_code(
+        claims, "csg-build", results, common.fail_fast, tools::report_items("csg-build", results, common.fail_fast));
     io::GraphSummary sum;
     for (const io::GraphSummary& t : totals) sum += t;
     if (summary == "text" && sum.scenes > 1) std::cout << "total: " << sum.scenes << " scenes, " << sum.text() << '\n';

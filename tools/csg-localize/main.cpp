@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
           // word vector): any ranking would be noise, so say so instead of guessing.
           if (!q.known) {
             const Error e(ErrorCode::invalid, jobs[i].scene, "target",
-                          "'" + t + "' names no known category (no name, alias, WordNet noun or word vector near one)");
+                "'" + t + "' names no known category (no name, alias, WordNet noun or word vector near one)");
             if (single || common.fail_fast) throw e;
             os << tools::unresolved_record(scene.id, t, e).dump() << '\n';
             unresolved[i].push_back(e.what());
@@ -83,6 +83,7 @@ int main(int argc, char** argv) {
     auto printed = results;
     if (!opt.out.empty())
       for (auto& r : printed) r.output.clear();
-    return tools::report_unresolved("csg-localize", unresolved, tools::report_items("csg-localize", printed, common.fail_fast));
+    return tools::report_unresolved(
+        "csg-localize", unresolved, tools::report_items("csg-localize", printed, common.fail_fast));
   });
 }

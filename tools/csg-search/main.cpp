@@ -56,8 +56,8 @@ int main(int argc, char** argv) {
         draw.scene = !opt.svg.empty() && (opt.svg_scene.empty() ? (i == 0 && si == 0) : truth.id == opt.svg_scene);
         draw.episode = opt.svg_episode;
         draw.policy = opt.svg_kind;
-        search::SceneRun run = search::run_scene_episodes(truth, opt.kinds, scorers, kb ? kb->resolver.get() : nullptr,
-                                                          opt.run, draw, files[i]);
+        search::SceneRun run = search::run_scene_episodes(
+            truth, opt.kinds, scorers, kb ? kb->resolver.get() : nullptr, opt.run, draw, files[i]);
         lines += run.jsonl;
         auto& rows = outputs[i].rows;
         rows.insert(rows.end(), run.rows.begin(), run.rows.end());

@@ -28,12 +28,16 @@ int main(int argc, char** argv) {
   tools::TrainingFlags flags;
   tools::DataOptions data;
   app.add_option("scenes", train_specs, "training scenes of the source 'main' (same as --train main=PATH)");
-  app.add_option("--train", train_specs, "NAME=PATH: training scenes of source NAME (iTHOR rooms x21-25 go to validation, x26-30 are dropped)");
+  app.add_option("--train", train_specs,
+      "NAME=PATH: training scenes of source NAME (iTHOR rooms x21-25 go to validation, x26-30 are dropped)");
   app.add_option("--val", val_specs, "NAME=PATH: validation scenes of source NAME");
   app.add_option("--source-weight", weight_specs, "NAME=W: weight of source NAME's graphs in the loss");
-  app.add_option("--rearrangement", rearrangement, "rearrangement episode files: placements in their base rooms, a source of their own");
-  app.add_option("--rearrangement-weight", rearr_weight, "weight of the rearrangement placements (0 = not used)")->capture_default_str();
-  app.add_option("--rearrangement-of", rearr_of, "the source holding their base rooms (its priors leave the room out)")->capture_default_str();
+  app.add_option("--rearrangement", rearrangement,
+      "rearrangement episode files: placements in their base rooms, a source of their own");
+  app.add_option("--rearrangement-weight", rearr_weight, "weight of the rearrangement placements (0 = not used)")
+      ->capture_default_str();
+  app.add_option("--rearrangement-of", rearr_of, "the source holding their base rooms (its priors leave the room out)")
+      ->capture_default_str();
   app.add_option("--ithor-rooms", ithor_rooms, "folder of iTHOR FloorPlan*_physics.json (rearrangement base rooms)");
   app.add_option("--episodes", episodes, "rearrangement episodes used per room (0 = all)")->capture_default_str();
   app.add_option("-o,--output", out, "weights file to write");
@@ -46,11 +50,13 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     if (!plot_path.empty()) {
       if (curve_path.empty()) throw Error(ErrorCode::usage, "", "--curve", "--plot needs --curve FILE.svg");
-      io::write_file_atomic(curve_path, viz::learning_curve_svg(viz::read_training_log(plot_path), plot_path, plot_path));
+      io::write_file_atomic(
+          curve_path, viz::learning_curve_svg(viz::read_training_log(plot_path), plot_path, plot_path));
       return 0;
     }
     if (out.empty()) throw Error(ErrorCode::usage, "", "--output", "required");
-    if (train_specs.empty()) throw Error(ErrorCode::usage, "", "--train", "give training scenes: SCENES or --train NAME=PATH");
+    if (train_specs.empty())
+      throw Error(ErrorCode::usage, "", "--train", "give training scenes: SCENES or --train NAME=PATH");
     tools::apply_training_options(flags, spec);
     spec.threads = static_cast<int>(common.threads);
     spec.train.threads = spec.threads;
@@ -62,7 +68,8 @@ int main(int argc, char** argv) {
     }
     for (const auto& s : val_specs) {
       const auto [name, path] = tools::split_named(s, "--val", "main");
-      for (auto& sc : tools::load_all("csg-train", {path}, lo, "--val")) train::source(spec, name).val.push_back(std::move(sc));
+      for (auto& sc : tools::load_all("csg-train", {path}, lo, "--val"))
+        train::source(spec, name).val.push_back(std::move(sc));
     }
     if (!rearrangement.empty() && rearr_weight > 0) {
       io::LoadOptions ro = lo;
@@ -70,7 +77,8 @@ int main(int argc, char** argv) {
       if (episodes > 0) ro.episode_last = episodes - 1;
       train::TrainingSource& r = train::source(spec, "rearrangement");
       r.weight = rearr_weight, r.count_priors = false, r.exclude_from = rearr_of;
-      train::add_split_scenes(r, tools::load_all("csg-train", rearrangement, ro, "--rearrangement"), /*train_only=*/true);
+      train::add_split_scenes(
+          r, tools::load_all("csg-train", rearrangement, ro, "--rearrangement"), /*train_only=*/true);
     }
     for (const auto& s : weight_specs) {
       const auto [name, w] = tools::split_named(s, "--source-weight", "main");
@@ -91,8 +99,9 @@ int main(int argc, char** argv) {
     std::cerr << "csg-train: " << res.train_scenes << " training scenes -> " << res.train_graphs << " graphs; "
               << res.val_scenes << " validation scenes -> " << res.val_graphs << " graphs\n";
     model::save_model(out, *res.model,
-                      train::weights_metadata(res, spec, data.vectors, kn->encoder->dim(), std::string("csg-train ") + CSG_VERSION_STRING),
-                      res.self_tests);
+        train::weights_metadata(
+            res, spec, data.vectors, kn->encoder->dim(), std::string("csg-train ") + CSG_VERSION_STRING),
+        res.self_tests);
     if (!curve_path.empty()) io::write_file_atomic(curve_path, viz::learning_curve_svg(records, out));
     std::cout << train::summary_line(res, spec, out) << "\n";
     return 0;

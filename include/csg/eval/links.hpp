@@ -49,11 +49,11 @@ std::string link_group(const Scene& scene);
 
 /// Options of evaluate_links().
 struct LinkEvalOptions {
-  EdgeRuleOptions edges;               ///< Eq. (1) for the graphs and the ground truth
-  double threshold = kLinkThreshold;   ///< the paper's H
-  unsigned threads = 1;                ///< worker threads over scenes (0 = all cores)
+  EdgeRuleOptions edges;              ///< Eq. (1) for the graphs and the ground truth
+  double threshold = kLinkThreshold;  ///< the paper's H
+  unsigned threads = 1;               ///< worker threads over scenes (0 = all cores)
   Limits limits;
-  QueryFn query;                       ///< empty: plain_query
+  QueryFn query;  ///< empty: plain_query
 };
 
 /// The metrics of one method on one group of one dataset.
@@ -85,13 +85,13 @@ struct LinkEvaluation {
 /// wrong number of likelihoods or one outside [0, 1], Error(invalid) for a case that is out of
 /// range or not movable, Error(usage) for duplicate method names or no method.
 LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const std::vector<const ItemScorer*>& scorers,
-                              const LinkEvalOptions& opts = {});
+    const LinkEvalOptions& opts = {});
 
 /// Refuses an evaluation that would score a method on scenes it was counted on: Error(usage)
 /// naming the first scene of `train` that is also a scene (same id and source) of a test
 /// dataset, with `field` as the field (e.g. the option that gave the training scenes).
-void check_disjoint(const std::vector<Scene>& train, const std::vector<LinkDataset>& tests,
-                    const std::string& field = "train");
+void check_disjoint(
+    const std::vector<Scene>& train, const std::vector<LinkDataset>& tests, const std::string& field = "train");
 
 /// Forwards to a scorer and adds up the wall time spent in it, for timing reports. Thread-safe
 /// as the scorer it wraps.
@@ -100,8 +100,8 @@ class TimedScorer final : public ItemScorer {
   explicit TimedScorer(std::unique_ptr<ItemScorer> inner);
   std::string name() const override { return inner_->name(); }
   std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& t) const override;
-  std::vector<std::vector<double>> score_many(const Scene& scene, const SceneGraph& graph,
-                                              const std::vector<TargetQuery>& targets) const override;
+  std::vector<std::vector<double>> score_many(
+      const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const override;
   /// Seconds spent scoring, summed over threads.
   double seconds() const noexcept { return static_cast<double>(ns_.load()) * 1e-9; }
   /// Graphs (targets) scored.

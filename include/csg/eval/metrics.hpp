@@ -50,7 +50,7 @@ struct LinkMetrics {
   std::size_t predicted = 0;       ///< PP: items with p_i >= threshold
   std::size_t true_positives = 0;  ///< TP
   std::optional<double> recall, precision, f1, auroc, top1, top3;
-  CalibrationStats calibration;    ///< of every item, also in graphs without positives
+  CalibrationStats calibration;  ///< of every item, also in graphs without positives
 };
 
 /// AUROC by the Mann-Whitney statistic with ties counted ½; empty without a positive or a negative.
@@ -65,15 +65,18 @@ std::optional<double> top_k_hit(std::span<const double> scores, std::span<const 
 
 /// All metrics of one graph. Throws Error(invalid) if the spans differ in length or a score is
 /// not finite.
-LinkMetrics link_metrics(std::span<const double> scores, std::span<const std::uint8_t> truth,
-                         double threshold = kLinkThreshold);
+LinkMetrics link_metrics(
+    std::span<const double> scores, std::span<const std::uint8_t> truth, double threshold = kLinkThreshold);
 
 /// A mean over the graphs where a metric is defined.
 struct MetricMean {
   double sum = 0.0;
   std::size_t count = 0;  ///< graphs that contributed
   void add(const std::optional<double>& v) noexcept {
-    if (v) { sum += *v; ++count; }
+    if (v) {
+      sum += *v;
+      ++count;
+    }
   }
   /// The mean, or NaN when no graph contributed.
   double mean() const noexcept;
@@ -82,12 +85,12 @@ struct MetricMean {
 /// Means over graphs (the paper averages per graph), with counts. Adding graphs in the same
 /// order gives bit-identical sums.
 struct LinkSummary {
-  std::size_t graphs = 0;                      ///< graphs seen
-  std::size_t graphs_without_positives = 0;    ///< excluded from every mean
-  std::size_t graphs_without_predictions = 0;  ///< P > 0 but PP = 0 (precision 0)
+  std::size_t graphs = 0;                                                   ///< graphs seen
+  std::size_t graphs_without_positives = 0;                                 ///< excluded from every mean
+  std::size_t graphs_without_predictions = 0;                               ///< P > 0 but PP = 0 (precision 0)
   std::size_t positives = 0, predicted = 0, true_positives = 0, nodes = 0;  ///< totals (micro)
   MetricMean recall, precision, f1, auroc, top1, top3;
-  CalibrationStats calibration;                ///< pooled over every item of every graph
+  CalibrationStats calibration;  ///< pooled over every item of every graph
 
   void add(const LinkMetrics& m) noexcept;
   void merge(const LinkSummary& other) noexcept;

@@ -19,14 +19,15 @@ namespace csg::eval {
 /// source's own spelling), else as normalize_name(target.category).
 class StatisticalScorer final : public ItemScorer {
  public:
-  StatisticalScorer(model::CooccurrenceTable table, model::Unseen unseen = model::Unseen::marginal, std::string name = "statistical");
+  StatisticalScorer(
+      model::CooccurrenceTable table, model::Unseen unseen = model::Unseen::marginal, std::string name = "statistical");
   StatisticalScorer(model::ReceptaclePrior prior, std::string name = "receptacles");
 
   /// Loads either kind from a file: a "csg-cooccurrence" document (named "statistical",
   /// `unseen` applies) or, for any other JSON object, ProcTHOR's receptacles.json (named
   /// "receptacles"). Errors as CooccurrenceTable::load / ReceptaclePrior::load.
-  static std::unique_ptr<StatisticalScorer> load(const std::string& path, model::Unseen unseen = model::Unseen::marginal,
-                                                 const Limits& limits = {});
+  static std::unique_ptr<StatisticalScorer> load(
+      const std::string& path, model::Unseen unseen = model::Unseen::marginal, const Limits& limits = {});
 
   /// True for the receptacle prior, false for the co-occurrence table.
   bool uses_receptacles() const noexcept { return receptacles_; }

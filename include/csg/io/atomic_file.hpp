@@ -24,7 +24,10 @@ class AtomicWriter {
  public:
   explicit AtomicWriter(std::string path) : path_(std::move(path)) {}
   void append(std::string_view s) { buf_.append(s); }
-  void commit() { write_file_atomic(path_, buf_); committed_ = true; }
+  void commit() {
+    write_file_atomic(path_, buf_);
+    committed_ = true;
+  }
   bool committed() const noexcept { return committed_; }
   const std::string& path() const noexcept { return path_; }
 

@@ -19,6 +19,6 @@ inline constexpr int kGraphFormatVersion = 1;
 /// Error(limit) before building anything when the document's estimated memory (about 700 bytes
 /// per edge in the JSON tree) exceeds `limits.max_work_bytes`.
 ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const std::vector<TargetLinks>& targets,
-                           const EdgeRuleOptions& rule, const Limits& limits = {});
+    const EdgeRuleOptions& rule, const Limits& limits = {});
 
 }  // namespace csg::io

@@ -30,20 +30,20 @@ bool parse_input_format(std::string_view s, InputFormat& out) noexcept;
 struct LoadOptions {
   InputFormat format = InputFormat::automatic;
   Limits limits;
-  std::string asset_db;        ///< ProcTHOR asset database; default: asset-database.json next to or above the house
-  std::string ithor_rooms;     ///< folder of FloorPlan*_physics.json, the rearrangement episodes' base rooms
-  std::string scannet_labels;  ///< scannetv2-labels.combined.tsv for ScanNet scans
-  std::string room_type;       ///< override the room type (single-room inputs)
+  std::string asset_db;          ///< ProcTHOR asset database; default: asset-database.json next to or above the house
+  std::string ithor_rooms;       ///< folder of FloorPlan*_physics.json, the rearrangement episodes' base rooms
+  std::string scannet_labels;    ///< scannetv2-labels.combined.tsv for ScanNet scans
+  std::string room_type;         ///< override the room type (single-room inputs)
   bool keep_structural = false;  ///< keep AI2-THOR Floor entries as objects
-  int episode_first = 0;       ///< rearrangement: first episode index per scene (inclusive)
-  int episode_last = -1;       ///< rearrangement: last episode index per scene (inclusive; -1 = all)
-  bool poses_start = true;     ///< rearrangement: emit the starting-pose scene of each episode
-  bool poses_target = true;    ///< rearrangement: emit the target-pose scene of each episode
+  int episode_first = 0;         ///< rearrangement: first episode index per scene (inclusive)
+  int episode_last = -1;         ///< rearrangement: last episode index per scene (inclusive; -1 = all)
+  bool poses_start = true;       ///< rearrangement: emit the starting-pose scene of each episode
+  bool poses_target = true;      ///< rearrangement: emit the target-pose scene of each episode
   UnknownAssets unknown_assets = UnknownAssets::keep;  ///< ProcTHOR: assets missing from the database
   /// The usual role of a category (ProcTHOR Static pickup-sized assets and unknown assets,
   /// Spark-DSG labels); unset = default_category_role(). The tools fill it from the knowledge base.
   CategoryRole category_role;
-  std::string labels;          ///< Spark-DSG: label file (Hydra label-space YAML or label,name CSV); empty = the file's own
+  std::string labels;  ///< Spark-DSG: label file (Hydra label-space YAML or label,name CSV); empty = the file's own
 };
 
 /// Detects the format of a file or folder from its content (for a JSON Lines file, from its first
@@ -63,8 +63,8 @@ std::vector<std::string> expand_inputs(const std::string& path, std::vector<std:
 
 /// What the loader reports about one scene beyond the scene itself.
 struct SceneInfo {
-  std::size_t line = 0;       ///< 1-based line of a JSON Lines input; 0 for other inputs
-  std::size_t count = 0;      ///< scenes of the input, when known before the first is delivered (0 when streamed)
+  std::size_t line = 0;   ///< 1-based line of a JSON Lines input; 0 for other inputs
+  std::size_t count = 0;  ///< scenes of the input, when known before the first is delivered (0 when streamed)
   std::size_t unknown_assets_imported = 0;  ///< ProcTHOR objects whose asset the database lacks, imported
   std::size_t unknown_assets_skipped = 0;   ///< the same, left out (UnknownAssets::skip)
   std::size_t static_made_movable = 0;      ///< ProcTHOR Static assets of pickup-sized types made movable
@@ -91,12 +91,13 @@ class SceneLoader {
   /// throws. Errors about the input as a whole (it cannot be opened, a corrupt gzip stream) always
   /// throw, also after some scenes were delivered.
   void for_each(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene,
-                const std::function<void(const Error&)>& on_line_error = {});
+      const std::function<void(const Error&)>& on_line_error = {});
   const LoadOptions& options() const noexcept { return opts_; }
 
  private:
   struct Cache;
-  Scene load_document(const json& doc, InputFormat fmt, const std::string& path, const std::string& name, SceneInfo& info);
+  Scene load_document(
+      const json& doc, InputFormat fmt, const std::string& path, const std::string& name, SceneInfo& info);
   void for_each_episode(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene);
   LoadOptions opts_;
   std::unique_ptr<Cache> cache_;

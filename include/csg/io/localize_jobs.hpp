@@ -22,7 +22,7 @@ struct LocalizeJob {
 /// `default_robot`; blank lines are skipped. Error(io) when the file cannot be read; Error(parse)
 /// naming "line N.<field>" for a line that is not such an object; Error(usage) for a line with
 /// no target at all.
-std::vector<LocalizeJob> read_localize_jobs(const std::string& path, const std::vector<std::string>& default_targets = {},
-                                            const std::optional<Vec2>& default_robot = std::nullopt);
+std::vector<LocalizeJob> read_localize_jobs(const std::string& path,
+    const std::vector<std::string>& default_targets = {}, const std::optional<Vec2>& default_robot = std::nullopt);
 
 }  // namespace csg::io

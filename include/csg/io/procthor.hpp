@@ -86,9 +86,9 @@ Vec2 rotated_extents(const Vec2& size_xy, double yaw_deg);
 
 /// ProcTHOR / AI2-THOR house JSON joined with the asset database.
 Scene import_procthor(const std::string& house_path, const AssetDatabase& db, const ThorImportOptions& opts = {},
-                      ProcthorImportStats* stats = nullptr);
+    ProcthorImportStats* stats = nullptr);
 /// The same from parsed JSON; `file` names the source in errors and gives the default scene id.
 Scene import_procthor_json(const json& house, const std::string& file, const AssetDatabase& db,
-                           const ThorImportOptions& opts = {}, ProcthorImportStats* stats = nullptr);
+    const ThorImportOptions& opts = {}, ProcthorImportStats* stats = nullptr);
 
 }  // namespace csg::io

@@ -37,13 +37,13 @@ struct RearrangementEpisode {
   std::vector<ObjectPose> start, target;
   std::vector<std::pair<std::string, bool>> open_start, open_target;  ///< name → is open, from openable_data
   std::optional<RobotPose> agent;
-  std::string file;   ///< file the episode was read from (for error messages)
+  std::string file;  ///< file the episode was read from (for error messages)
 };
 
 /// All episodes of a rearrangement file (optionally only those of `scene`), in file order.
 /// Error(io/parse/invalid/limit) naming the file and field (`FloorPlan21[3].starting_poses[2].position.x`).
-std::vector<RearrangementEpisode> load_rearrangement(const std::string& path, const Limits& limits = {},
-                                                     std::string_view scene = {});
+std::vector<RearrangementEpisode> load_rearrangement(
+    const std::string& path, const Limits& limits = {}, std::string_view scene = {});
 
 enum class PoseSet { start, target };
 
@@ -55,7 +55,7 @@ Scene apply_rearrangement(const Scene& base, const RearrangementEpisode& ep, Pos
 
 /// Names of the objects whose pose in `which` differs from `base` by more than `tol_m` in position
 /// or `tol_rad` in yaw (the objects apply_rearrangement actually moves).
-std::vector<std::string> changed_objects(const Scene& base, const RearrangementEpisode& ep, PoseSet which,
-                                         double tol_m = 1e-3, double tol_rad = 1e-3);
+std::vector<std::string> changed_objects(
+    const Scene& base, const RearrangementEpisode& ep, PoseSet which, double tol_m = 1e-3, double tol_rad = 1e-3);
 
 }  // namespace csg::io

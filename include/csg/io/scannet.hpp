@@ -10,7 +10,8 @@
 /// - `<scan>_vh_clean_2.0.010000.segs.json`: `{"sceneId", "params", "segIndices": [segment id per vertex]}`
 /// - `<scan>_vh_clean_2.ply`: the mesh (binary little-endian; only the vertices are used)
 /// - `<scan>.txt` (optional): `axisAlignment = <16 numbers, row-major 4x4>`, `sceneType = Kitchen`
-/// - `scannetv2-labels.combined.tsv` (or v1 `scannet-labels.combined.tsv`): raw_category -> category, nyu40id, nyu40class
+/// - `scannetv2-labels.combined.tsv` (or v1 `scannet-labels.combined.tsv`): raw_category -> category, nyu40id,
+/// nyu40class
 ///
 /// ScanNet is already metric and z-up, so the only transform is the axis alignment.
 /// See docs/importers.md, section "ScanNet", for every decision made here.
@@ -108,8 +109,8 @@ ScanNetInputs scannet_inputs_from_folder(const std::string& folder, const std::s
 /// Reads the axis alignment of `scene_id` from a JSON object `{scan: [16 numbers, row-major]}`
 /// (referit3d's scans_axis_alignment_matrices.json). Throws Error(invalid) if the scan is absent,
 /// Error(parse) for anything but 16 numbers, Error(invalid) for a last row other than 0 0 0 1.
-Eigen::Matrix4d load_scannet_axis_alignment(const std::string& json_path, const std::string& scene_id,
-                                            const Limits& limits = {});
+Eigen::Matrix4d load_scannet_axis_alignment(
+    const std::string& json_path, const std::string& scene_id, const Limits& limits = {});
 
 /// The `movable` categories of the built-in role list (lower case, ScanNet `category` column
 /// spelling); every other category is stationary.

@@ -42,10 +42,10 @@ struct LlmConfig {
   /// [0, 1) from a std::mt19937_64 seeded with jitter_seed (so runs are reproducible). 0 = none.
   double jitter = 0.0;
   std::uint64_t jitter_seed = 1;
-  double temperature = 0.0;  ///< sent to the server; part of the cache key
-  bool json_mode = true;     ///< send response_format {"type": "json_object"}
-  std::string cache_dir;     ///< reply cache folder; empty = no cache
-  bool offline = false;      ///< answer only from the cache; a miss is Error(network)
+  double temperature = 0.0;                            ///< sent to the server; part of the cache key
+  bool json_mode = true;                               ///< send response_format {"type": "json_object"}
+  std::string cache_dir;                               ///< reply cache folder; empty = no cache
+  bool offline = false;                                ///< answer only from the cache; a miss is Error(network)
   std::size_t max_reply_bytes = std::size_t{8} << 20;  ///< larger HTTP bodies are Error(limit)
 };
 
@@ -90,8 +90,8 @@ using ReplySchema = std::vector<ReplyField>;
 /// the JSON (as some local models add) is removed first. Anything else -- not JSON, not an
 /// object, a missing, empty or mistyped field -- is Error(parse) with `file` and a field path
 /// below `path` (e.g. "choices[0].message.content.usage").
-json validate_reply_content(std::string_view content, const ReplySchema& schema, const std::string& file,
-                            const std::string& path);
+json validate_reply_content(
+    std::string_view content, const ReplySchema& schema, const std::string& file, const std::string& path);
 
 /// What the last call did, for logs and tests.
 struct CallInfo {

@@ -17,8 +17,8 @@ namespace csg::llm {
 
 /// What a fill would ask for.
 struct FillPlan {
-  std::vector<std::string> categories;                      ///< pair endpoints `kb` lacks, in count order
-  std::vector<std::pair<std::string, std::string>> pairs;   ///< of the `top` most frequent, those without texts
+  std::vector<std::string> categories;                     ///< pair endpoints `kb` lacks, in count order
+  std::vector<std::pair<std::string, std::string>> pairs;  ///< of the `top` most frequent, those without texts
   /// "category\tNAME" and "pair\tA\tB" lines and "# would ask N categories and M pairs" (--dry-run).
   std::string to_text() const;
 };

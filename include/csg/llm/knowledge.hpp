@@ -48,8 +48,8 @@ NodeKnowledge ask_node(ChatClient& client, std::string_view category);
 PairKnowledge ask_pair(ChatClient& client, std::string_view a, std::string_view b);
 
 /// Resolves a free-form request; see target_prompt() for `known_categories`.
-TargetRequest ask_target(ChatClient& client, std::string_view text,
-                         const std::vector<std::string>& known_categories = {});
+TargetRequest ask_target(
+    ChatClient& client, std::string_view text, const std::vector<std::string>& known_categories = {});
 
 /// The entry in knowledge-base shape: {"location": .., "usage": ..} (the category is its key).
 json to_kb_entry(const NodeKnowledge& k);

@@ -19,7 +19,7 @@ namespace csg::llm {
 /// found). The request is checked as text::resolve_target checks it (Error(invalid / limit)).
 TargetQuery resolve_target(std::string_view request, ChatClient& client, const text::Resolver& resolver);
 /// resolve_target() with a resolver of `kb` and `encoder` (no WordNet).
-TargetQuery resolve_target(std::string_view request, ChatClient& client, const text::KnowledgeBase& kb,
-                           const text::SentenceEncoder& encoder);
+TargetQuery resolve_target(
+    std::string_view request, ChatClient& client, const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder);
 
 }  // namespace csg::llm

@@ -42,8 +42,8 @@ struct PairCount {
 
 /// Counts per target category (normalised name).
 struct TargetCounts {
-  PairCount all;                            ///< over every item of the target's scenes
-  std::map<std::string, PairCount> items;   ///< per item category
+  PairCount all;                           ///< over every item of the target's scenes
+  std::map<std::string, PairCount> items;  ///< per item category
 };
 
 /// What an unseen pair scores.
@@ -62,7 +62,7 @@ class CooccurrenceTable {
   /// The same with the scene's graph already built and the categories mapped to table keys by
   /// `key` (e.g. knowledge-base keys), which must return normalised names.
   void add_scene(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts,
-                 const std::function<std::string(std::string_view)>& key);
+      const std::function<std::string(std::string_view)>& key);
   /// Adds one pair observation directly (names are normalised here).
   void add(std::string_view target_category, std::string_view item_category, bool linked);
   /// Adds every count of `other`.
@@ -79,8 +79,8 @@ class CooccurrenceTable {
   void set_edge_rule(const EdgeRuleOptions& r) noexcept { rule_ = r; }
 
   /// p(linked | target, item) as described in the file comment.
-  double probability(std::string_view target_category, std::string_view item_category,
-                     Unseen unseen = Unseen::marginal) const;
+  double probability(
+      std::string_view target_category, std::string_view item_category, Unseen unseen = Unseen::marginal) const;
 
   /// The "csg-cooccurrence" v1 document (sorted keys: deterministic).
   std::string to_json() const;

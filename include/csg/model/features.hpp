@@ -9,14 +9,14 @@
 
 #include <Eigen/Core>
 #include <array>
-#include <span>
-#include <utility>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -126,7 +126,7 @@ class FeatureBuilder {
   /// node rows in graph order, scene edges as in the graph, one edge-table row per distinct
   /// category pair (scene pairs first, then the target's pairs). `exclude`: see add_target().
   model::GraphInput build(const Scene& scene, const SceneGraph& graph, const TargetQuery& target,
-                          std::span<const CooccurrenceTable* const> exclude = {}) const;
+      std::span<const CooccurrenceTable* const> exclude = {}) const;
   /// The scene part only (target fields empty): for model::BasicModel::prepare_scene().
   model::GraphInput build_scene(const Scene& scene, const SceneGraph& graph) const;
   /// The target part against `scene_in` (built by build_scene() from `graph`): appends the
@@ -134,7 +134,7 @@ class FeatureBuilder {
   /// pair priors. `exclude` (one entry per prior table, each null or counts to subtract) leaves a
   /// training scene's own counts out of its priors (PriorTables::features).
   model::TargetInput add_target(const SceneGraph& graph, const TargetQuery& target, model::GraphInput& scene_in,
-                                std::span<const CooccurrenceTable* const> exclude = {}) const;
+      std::span<const CooccurrenceTable* const> exclude = {}) const;
 
   FeatureStats stats() const;
   const text::KnowledgeBase& knowledge_base() const noexcept { return *kb_; }

@@ -17,15 +17,15 @@ namespace csg::model {
 /// (`target_edge_feature`, `pair_priors`); nothing the model sees depends on where the target
 /// really is.
 struct GraphInput {
-  Eigen::MatrixXf node_features;                   ///< N x F text part of each node: [x_cat, x_loc, x_usage]
-  Eigen::RowVectorXf target_features;              ///< 1 x F
-  Eigen::MatrixXf node_attributes;                 ///< N x A map attributes of each item (A may be 0)
-  Eigen::MatrixXf pair_priors;                     ///< N x P prior features of each (target, item) pair (P may be 0)
-  std::vector<std::int32_t> edge_src, edge_dst;    ///< E directed scene edges (no self-loops)
-  Eigen::MatrixXf edge_table;                      ///< U x D_text (rows: [e_geo, e_fun])
-  std::vector<std::int32_t> edge_feature;          ///< E: row of edge_table for scene edge k
-  std::vector<std::int32_t> target_edge_feature;   ///< N: row of edge_table for pair (target, i)
-  Eigen::MatrixXf edge_numeric;                    ///< E x G numeric attributes (G may be 0)
+  Eigen::MatrixXf node_features;                  ///< N x F text part of each node: [x_cat, x_loc, x_usage]
+  Eigen::RowVectorXf target_features;             ///< 1 x F
+  Eigen::MatrixXf node_attributes;                ///< N x A map attributes of each item (A may be 0)
+  Eigen::MatrixXf pair_priors;                    ///< N x P prior features of each (target, item) pair (P may be 0)
+  std::vector<std::int32_t> edge_src, edge_dst;   ///< E directed scene edges (no self-loops)
+  Eigen::MatrixXf edge_table;                     ///< U x D_text (rows: [e_geo, e_fun])
+  std::vector<std::int32_t> edge_feature;         ///< E: row of edge_table for scene edge k
+  std::vector<std::int32_t> target_edge_feature;  ///< N: row of edge_table for pair (target, i)
+  Eigen::MatrixXf edge_numeric;                   ///< E x G numeric attributes (G may be 0)
 
   /// Number of scene nodes N.
   int num_nodes() const noexcept { return static_cast<int>(node_features.rows()); }
@@ -35,9 +35,9 @@ struct GraphInput {
 
 /// The target-specific part of a query, for a scene prepared once (BasicModel::prepare_scene).
 struct TargetInput {
-  Eigen::RowVectorXf features;                     ///< 1 x F, as GraphInput::target_features
-  std::vector<std::int32_t> edge_feature;          ///< N, as GraphInput::target_edge_feature
-  Eigen::MatrixXf pair_priors;                     ///< N x P, as GraphInput::pair_priors
+  Eigen::RowVectorXf features;             ///< 1 x F, as GraphInput::target_features
+  std::vector<std::int32_t> edge_feature;  ///< N, as GraphInput::target_edge_feature
+  Eigen::MatrixXf pair_priors;             ///< N x P, as GraphInput::pair_priors
 };
 
 /// The target part of a full query.

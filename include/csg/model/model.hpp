@@ -65,7 +65,9 @@ struct ModelConfig {
   int gat_width() const noexcept { return gat_heads * gat_channels; }
   int tc_width() const noexcept { return tc_heads * tc_channels; }
   /// Width of the first layer's input rows: [x, attributes, priors if kPriorNodeInput].
-  int input_width() const noexcept { return node_features + node_attributes + (uses(kPriorNodeInput) ? pair_priors : 0); }
+  int input_width() const noexcept {
+    return node_features + node_attributes + (uses(kPriorNodeInput) ? pair_priors : 0);
+  }
   /// Width of the TransformerConv's input rows.
   int tc_input_width() const noexcept { return gat_layers > 0 ? gat_width() : input_width(); }
   /// Width of a TransformerConv edge feature: [edge_table row, numeric, priors if kPriorTargetEdge].
@@ -85,8 +87,8 @@ struct ModelConfig {
 
 /// The paper's CSG-TL: two GATConv layers (4 × 32, ELU), a TransformerConv (4 × 32), v̂ = [v*, v]
 /// and an MLP head (64, ReLU) on [v̂_t, v̂_i]; no attributes, priors or bilinear term.
-ModelConfig paper_config(int node_features, int edge_text_features, int edge_numeric_features,
-                         TargetFlow flow = TargetFlow::both_ways);
+ModelConfig paper_config(
+    int node_features, int edge_text_features, int edge_numeric_features, TargetFlow flow = TargetFlow::both_ways);
 
 /// An affine map of the logit before the sigmoid, p = σ(scale·z + bias + log_items·ln N), with N
 /// the number of scored items of the graph (Platt scaling with the scene size as a second input;
@@ -115,8 +117,10 @@ struct TensorInfo {
 std::vector<TensorInfo> tensor_layout(const ModelConfig& cfg);
 
 namespace detail {
-template <typename Scalar> struct WorkspaceImpl;
-template <typename Scalar> struct SceneCacheImpl;
+template <typename Scalar>
+struct WorkspaceImpl;
+template <typename Scalar>
+struct SceneCacheImpl;
 }  // namespace detail
 
 /// Scratch memory of one thread's forward passes; reuse it so that the hot path allocates
@@ -129,6 +133,7 @@ class Workspace {
   Workspace(Workspace&&) noexcept;
   Workspace& operator=(Workspace&&) noexcept;
   detail::WorkspaceImpl<Scalar>& impl() noexcept { return *impl_; }
+
  private:
   std::unique_ptr<detail::WorkspaceImpl<Scalar>> impl_;
 };
@@ -147,6 +152,7 @@ class SceneCache {
   const detail::SceneCacheImpl<Scalar>& impl() const noexcept { return *impl_; }
   /// Number of scene nodes the cache was built for (0 if empty).
   int num_nodes() const noexcept;
+
  private:
   std::unique_ptr<detail::SceneCacheImpl<Scalar>> impl_;
 };
@@ -202,8 +208,8 @@ class BasicModel {
   /// states once. The target fields of `in` are ignored.
   void prepare_scene(const GraphInput& in, SceneCache<Scalar>& cache) const;
   /// One target against a prepared scene; equal to forward() on the full input.
-  std::span<const Scalar> forward_target(const SceneCache<Scalar>& cache, const TargetInput& target,
-                                         Workspace<Scalar>& ws) const;
+  std::span<const Scalar> forward_target(
+      const SceneCache<Scalar>& cache, const TargetInput& target, Workspace<Scalar>& ws) const;
 
   /// Several targets of one scene in one pass, for any configuration (with TargetFlow::both_ways
   /// the scene nodes depend on the target, so prepare_scene() does not apply): row t of the
@@ -215,8 +221,8 @@ class BasicModel {
   /// (docs/method.md §3). The target fields of `scene` are ignored. The span points into `ws`;
   /// last_logits() does not apply. Memory grows with T x (N + 1) nodes: batch large target
   /// lists in groups.
-  std::span<const Scalar> forward_many(const GraphInput& scene, std::span<const TargetInput> targets,
-                                       Workspace<Scalar>& ws) const;
+  std::span<const Scalar> forward_many(
+      const GraphInput& scene, std::span<const TargetInput> targets, Workspace<Scalar>& ws) const;
 
  private:
   ModelConfig cfg_;

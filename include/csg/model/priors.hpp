@@ -25,7 +25,7 @@ class PriorTables {
   static constexpr int kPerTable = 3;
 
   struct Table {
-    std::string name;         ///< e.g. "ithor", "procthor"
+    std::string name;          ///< e.g. "ithor", "procthor"
     CooccurrenceTable counts;  ///< keyed by knowledge-base keys
   };
 
@@ -44,7 +44,7 @@ class PriorTables {
   /// table, each null or a table of counts to subtract), the counts of one's own scene are left
   /// out: how a training graph is featurised so that it sees what an unseen scene would see.
   void features(const std::string& target, const std::string& item, std::span<float> out,
-                std::span<const CooccurrenceTable* const> exclude = {}) const;
+      std::span<const CooccurrenceTable* const> exclude = {}) const;
 
   nlohmann::ordered_json to_json() const;
   /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field under "priors".

@@ -51,13 +51,13 @@ bool parse_schedule(std::string_view s, Schedule& out) noexcept;
 /// One epoch of the history.
 struct EpochRecord {
   int epoch = 0;
-  double lr = 0;               ///< learning rate at the epoch's last step
-  double train_loss = 0;       ///< mean weighted per-graph loss of the epoch's steps (with dropout)
-  double grad_norm = 0;        ///< mean L2 norm of the batch gradients
-  SetFigures train;            ///< on (a fixed subset of) the training graphs, without dropout
-  SetFigures val;              ///< on the validation graphs (empty set: zeros)
-  bool improved = false;       ///< this epoch is the new best
-  double seconds = 0;          ///< wall time of the epoch (training + evaluation)
+  double lr = 0;                 ///< learning rate at the epoch's last step
+  double train_loss = 0;         ///< mean weighted per-graph loss of the epoch's steps (with dropout)
+  double grad_norm = 0;          ///< mean L2 norm of the batch gradients
+  SetFigures train;              ///< on (a fixed subset of) the training graphs, without dropout
+  SetFigures val;                ///< on the validation graphs (empty set: zeros)
+  bool improved = false;         ///< this epoch is the new best
+  double seconds = 0;            ///< wall time of the epoch (training + evaluation)
   double graphs_per_second = 0;  ///< training graphs (forward + backward) per second of the epoch's steps
   /// One JSON Lines record (csg-train --log).
   nlohmann::ordered_json to_json() const;
@@ -68,49 +68,50 @@ struct TrainProgress {
   const EpochRecord* record = nullptr;
   int max_epochs = 0;
   int best_epoch = 0;
-  double elapsed_s = 0;       ///< since train() started
-  double remaining_s = 0;     ///< estimate for the remaining epochs (early stopping may end sooner)
+  double elapsed_s = 0;    ///< since train() started
+  double remaining_s = 0;  ///< estimate for the remaining epochs (early stopping may end sooner)
 };
 using ProgressCallback = std::function<void(const TrainProgress&)>;
 
 /// Writes one line per epoch to stderr:
-/// `epoch  3/60 lr 1.2e-03 | train loss 0.4123 top1 0.51 top3 0.70 | val loss … top1 … top3 … AUROC … F1 … *  12.3 s, ~4m05s left`.
+/// `epoch  3/60 lr 1.2e-03 | train loss 0.4123 top1 0.51 top3 0.70 | val loss … top1 … top3 … AUROC … F1 … *  12.3 s,
+/// ~4m05s left`.
 void print_progress(const TrainProgress& p);
 
 /// Options of train(). Defaults are the ones the shipped weights are meant to use.
 struct TrainOptions {
-  int epochs = 60;                ///< maximum number of epochs
-  int batch_size = 32;            ///< graphs per Adam step (docs/method.md §4)
-  double lr = 1e-3;               ///< peak learning rate
+  int epochs = 60;      ///< maximum number of epochs
+  int batch_size = 32;  ///< graphs per Adam step (docs/method.md §4)
+  double lr = 1e-3;     ///< peak learning rate
   Schedule schedule = Schedule::cosine;
-  double warmup_epochs = 1.0;     ///< linear warm-up (cosine schedule only)
-  double weight_decay = 0.0;      ///< AdamW's decoupled weight decay
+  double warmup_epochs = 1.0;  ///< linear warm-up (cosine schedule only)
+  double weight_decay = 0.0;   ///< AdamW's decoupled weight decay
   /// Positive-class weight of the BCE (Eq. 4). 0 = auto: sqrt(negatives / positives) of the
   /// training labels, clamped to [1, `max_auto_pos_weight`].
   float pos_weight = 0.0f;
   float max_auto_pos_weight = 10.0f;
-  double bce_weight = 1.0;        ///< see LossOptions
-  double listwise_weight = 0.0;   ///< see LossOptions
+  double bce_weight = 1.0;         ///< see LossOptions
+  double listwise_weight = 0.0;    ///< see LossOptions
   float attention_dropout = 0.0f;  ///< see TrainingNoise
   float feature_dropout = 0.0f;    ///< see TrainingNoise
   float input_dropout = 0.0f;      ///< see TrainingNoise
   float context_dropout = 0.0f;    ///< see TrainingNoise
-  double ema = 0.0;               ///< decay of the weights' moving average (0 = off); evaluation uses the average
-  std::uint64_t seed = 1;         ///< shuffling and dropout seed (not the initialisation)
-  int patience = 0;               ///< stop after this many epochs without improvement; 0 = never
-  std::string select = "rank";    ///< criterion that picks the best epoch (ties: the earlier one); see valid_criterion
+  double ema = 0.0;                ///< decay of the weights' moving average (0 = off); evaluation uses the average
+  std::uint64_t seed = 1;          ///< shuffling and dropout seed (not the initialisation)
+  int patience = 0;                ///< stop after this many epochs without improvement; 0 = never
+  std::string select = "rank";     ///< criterion that picks the best epoch (ties: the earlier one); see valid_criterion
   std::size_t train_eval_graphs = 2000;  ///< training graphs evaluated per epoch (a fixed seeded subset; 0 = all)
-  bool calibrate = true;          ///< fit the Calibration on the validation graphs at the end
-  int threads = 1;                ///< threads computing the graphs of a batch (0 = all cores, max 256)
-  ProgressCallback progress;      ///< called after each epoch; empty = silent
+  bool calibrate = true;                 ///< fit the Calibration on the validation graphs at the end
+  int threads = 1;                       ///< threads computing the graphs of a batch (0 = all cores, max 256)
+  ProgressCallback progress;             ///< called after each epoch; empty = silent
 };
 
 struct TrainResult {
   std::vector<EpochRecord> history;
-  int best_epoch = 0;        ///< 1-based; the model holds its parameters
-  SetFigures best;           ///< validation figures of the best epoch (before calibration)
-  float pos_weight = 1.0f;   ///< the weight actually used
-  Calibration calibration;   ///< fitted (identity if not calibrated)
+  int best_epoch = 0;       ///< 1-based; the model holds its parameters
+  SetFigures best;          ///< validation figures of the best epoch (before calibration)
+  float pos_weight = 1.0f;  ///< the weight actually used
+  Calibration calibration;  ///< fitted (identity if not calibrated)
   bool stopped_early = false;
   double seconds = 0;
 };
@@ -125,12 +126,12 @@ struct TrainResult {
 /// Throws Error(invalid) for bad options or examples (file "TrainOptions" / "TrainingExample",
 /// field e.g. "train[4].labels"), before any training.
 TrainResult train(Model& model, const std::vector<TrainingExample>& train, const std::vector<TrainingExample>& val,
-                  const TrainOptions& options);
+    const TrainOptions& options);
 
 /// The figures of `model` on `examples` (no dropout), with `threads` threads (0 = all cores);
 /// the loss uses `loss`.
-SetFigures evaluate_set(const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& loss,
-                        int threads = 1);
+SetFigures evaluate_set(
+    const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& loss, int threads = 1);
 
 /// The calibration that maximises the likelihood of the labels of `examples` under
 /// p = σ(scale·z + bias + log_items·ln N), z the model's logits and N the graph's item count

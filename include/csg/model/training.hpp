@@ -16,10 +16,9 @@ namespace csg::model {
 /// `attention_dropout` zeroes softmax coefficients of every GATConv layer and of the
 /// TransformerConv (PyG's `dropout=`); `feature_dropout` zeroes entries of every GATConv output
 /// and of the TransformerConv output v* before the link head; `input_dropout` zeroes entries of
-/// the input rows (target row included); `context_dropout` see below. Kept values are scaled by 1/(1-p). The masks are a pure
-/// function of (`seed`, layer, position), so a run does not depend on threading; the trainer
-/// derives `seed` from its own seed, the epoch and the graph. Rates must be in [0, 1); all 0 = no
-/// noise.
+/// the input rows (target row included); `context_dropout` see below. Kept values are scaled by 1/(1-p). The masks are
+/// a pure function of (`seed`, layer, position), so a run does not depend on threading; the trainer derives `seed` from
+/// its own seed, the epoch and the graph. Rates must be in [0, 1); all 0 = no noise.
 struct TrainingNoise {
   std::uint64_t seed = 0;
   float attention_dropout = 0.0f;
@@ -49,23 +48,21 @@ struct LossOptions {
 /// it draws and the gradient is exact for those masks. The model's calibration is not part of the
 /// loss (it is fitted after training).
 float loss_and_gradient(const BasicModel<float>& model, const GraphInput& in, std::span<const float> labels,
-                        const LossOptions& loss, Workspace<float>& ws, std::span<float> grad,
-                        const TrainingNoise& noise = {});
+    const LossOptions& loss, Workspace<float>& ws, std::span<float> grad, const TrainingNoise& noise = {});
 /// The same in double precision (gradient checks).
 double loss_and_gradient(const BasicModel<double>& model, const GraphInput& in, std::span<const float> labels,
-                         const LossOptions& loss, Workspace<double>& ws, std::span<double> grad,
-                         const TrainingNoise& noise = {});
+    const LossOptions& loss, Workspace<double>& ws, std::span<double> grad, const TrainingNoise& noise = {});
 
 /// Adam (Kingma & Ba) with bias correction, as torch.optim.Adam; with weight_decay > 0 the
 /// decoupled decay of torch.optim.AdamW (p ← p − lr·wd·p before the Adam step).
 class Adam {
  public:
   explicit Adam(std::size_t num_parameters, double lr = 1e-3, double beta1 = 0.9, double beta2 = 0.999,
-                double eps = 1e-8, double weight_decay = 0.0);
+      double eps = 1e-8, double weight_decay = 0.0);
   /// One update of `params` from `grad` (both of the size given at construction).
   void step(std::span<float> params, std::span<const float> grad) noexcept;
   long steps() const noexcept { return t_; }
-  double lr = 1e-3;            ///< may change between steps (learning-rate schedules)
+  double lr = 1e-3;  ///< may change between steps (learning-rate schedules)
   double weight_decay = 0.0;
 
  private:

@@ -30,9 +30,9 @@ struct ModelTestCase {
 /// A loaded weights file.
 struct LoadedModel {
   Model model;
-  nlohmann::ordered_json features;     ///< the caller's feature configuration, as saved
+  nlohmann::ordered_json features;  ///< the caller's feature configuration, as saved
   std::vector<ModelTestCase> tests;
-  std::string sha256;                  ///< hex SHA-256 of the file's bytes before the trailer (v1: of the tensors)
+  std::string sha256;  ///< hex SHA-256 of the file's bytes before the trailer (v1: of the tensors)
 };
 
 /// How much load_model() checks.
@@ -47,7 +47,7 @@ enum class Verify : std::uint8_t {
 /// Writes `model` to `path` atomically (temp file + rename). The outputs of `tests` are computed
 /// now and stored with them. `features` must be a JSON object (Error(invalid) otherwise).
 void save_model(const std::string& path, const Model& model, const nlohmann::ordered_json& features,
-                const std::vector<GraphInput>& tests);
+    const std::vector<GraphInput>& tests);
 
 /// Reads a weights file. Wrong magic or version -> Error(version); malformed -> Error(parse);
 /// a tensor of the wrong shape -> Error(invalid) naming it. With `verify` above none, a checksum
@@ -56,8 +56,8 @@ void save_model(const std::string& path, const Model& model, const nlohmann::ord
 /// absolute, for other compilers / CPUs).
 LoadedModel load_model(const std::string& path, Verify verify = Verify::checksum, const Limits& limits = {});
 /// load_model() on the bytes of a weights file already in memory; `name` names it in errors.
-LoadedModel parse_model(std::string_view bytes, const std::string& name, Verify verify = Verify::checksum,
-                        const Limits& limits = {});
+LoadedModel parse_model(
+    std::string_view bytes, const std::string& name, Verify verify = Verify::checksum, const Limits& limits = {});
 
 /// The 64-bit checksum of the trailer (a fast non-cryptographic hash of `bytes`).
 std::uint64_t weights_checksum(std::string_view bytes) noexcept;
@@ -65,10 +65,10 @@ std::uint64_t weights_checksum(std::string_view bytes) noexcept;
 /// Options of random_graph_input().
 struct RandomGraphOptions {
   int num_nodes = 8;
-  int max_degree = 4;        ///< each node links to up to this many others (both directions)
-  int table_rows = 6;        ///< U
-  bool isolated_node = true; ///< node 0 gets no scene edge (exercises the empty softmax)
-  float scale = 1.0f;        ///< features uniform in ±scale
+  int max_degree = 4;         ///< each node links to up to this many others (both directions)
+  int table_rows = 6;         ///< U
+  bool isolated_node = true;  ///< node 0 gets no scene edge (exercises the empty softmax)
+  float scale = 1.0f;         ///< features uniform in ±scale
 };
 
 /// A reproducible random input that fits `cfg` (for tests, parity checks and file self-tests).
@@ -77,7 +77,7 @@ GraphInput random_graph_input(const ModelConfig& cfg, const RandomGraphOptions& 
 /// JSON form of a GraphInput (as stored in test cases and in the parity dumps).
 nlohmann::ordered_json graph_input_to_json(const GraphInput& in);
 /// Inverse of graph_input_to_json(); errors name `file` and the field under `path`.
-GraphInput graph_input_from_json(const nlohmann::json& j, const std::string& file, const std::string& path,
-                                 const Limits& limits = {});
+GraphInput graph_input_from_json(
+    const nlohmann::json& j, const std::string& file, const std::string& path, const Limits& limits = {});
 
 }  // namespace csg::model

@@ -91,7 +91,8 @@ class OccupancyGrid {
     return static_cast<std::size_t>(c.y) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(c.x);
   }
   Cell cell_of_index(std::size_t i) const noexcept {
-    return Cell{static_cast<int>(i % static_cast<std::size_t>(width_)), static_cast<int>(i / static_cast<std::size_t>(width_))};
+    return Cell{
+        static_cast<int>(i % static_cast<std::size_t>(width_)), static_cast<int>(i / static_cast<std::size_t>(width_))};
   }
 
   /// Navigable (false outside the grid).
@@ -113,8 +114,7 @@ class OccupancyGrid {
 
   /// The cell whose centre is nearest to `p` (Euclidean) among cells satisfying `pred`, searched
   /// within `max_dist` metres (ties: lower row, then lower column); nullopt if none.
-  std::optional<Cell> nearest_cell(const Vec2& p, const std::function<bool(Cell)>& pred,
-                                   double max_dist = 1e300) const;
+  std::optional<Cell> nearest_cell(const Vec2& p, const std::function<bool(Cell)>& pred, double max_dist = 1e300) const;
   /// nearest_cell with pred = free.
   std::optional<Cell> nearest_free(const Vec2& p, double max_dist = 1e300) const;
 

@@ -71,8 +71,8 @@ std::optional<Hyperparameters> preset_by_name(std::string_view name);
 /// Everything localize_regions needs besides items, grid and robot.
 struct LocalizeParams {
   Hyperparameters hyper = Ai2thorPreset{};
-  double radius = 0.75;      ///< r of Eq. 5 / half the square side of Eq. 6 (metres)
-  double threshold = 0.5;    ///< h_i >= threshold makes an item correlated
+  double radius = 0.75;        ///< r of Eq. 5 / half the square side of Eq. 6 (metres)
+  double threshold = 0.5;      ///< h_i >= threshold makes an item correlated
   std::size_t fallback_k = 3;  ///< items used when none reaches the threshold
   /// Largest distance (m) a square centre may be moved to reach a free, reachable cell;
   /// negative means 2r.
@@ -95,19 +95,19 @@ struct LikelihoodMap {
 
 /// Eq. 5 on the grid's geometry. Throws Error(invalid) naming `items[i].likelihood` /
 /// `items[i].position` for a non-finite value or a likelihood outside [0, 1], and for bad params.
-LikelihoodMap likelihood_map(const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid,
-                             const LocalizeParams& params);
+LikelihoodMap likelihood_map(
+    const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid, const LocalizeParams& params);
 
 /// One square region of Eq. 6 that is a candidate navigation point.
 struct Region {
-  Cell first;            ///< lower-left cell of the square
-  Cell last;             ///< upper-right cell (inclusive)
-  Vec2 center;           ///< geometric centre of the (clipped) square
-  Cell point;            ///< snapped candidate cell (free, reachable)
-  Vec2 point_world;      ///< centre of `point`
-  double weight = 0.0;   ///< W_R
-  double distance = 0.0; ///< D: path length from the robot, metres
-  double cost = 0.0;     ///< C of Eq. 7
+  Cell first;                   ///< lower-left cell of the square
+  Cell last;                    ///< upper-right cell (inclusive)
+  Vec2 center;                  ///< geometric centre of the (clipped) square
+  Cell point;                   ///< snapped candidate cell (free, reachable)
+  Vec2 point_world;             ///< centre of `point`
+  double weight = 0.0;          ///< W_R
+  double distance = 0.0;        ///< D: path length from the robot, metres
+  double cost = 0.0;            ///< C of Eq. 7
   std::size_t weight_rank = 0;  ///< 1 = largest W_R among the candidates
 };
 
@@ -130,11 +130,11 @@ struct Localization {
 /// play (max W, max D), with 1 for the weight term when max W = 0 (every candidate then costs α)
 /// and 0 for the distance term when max D = 0. What localize_regions() ranks by, and what a
 /// search policy re-evaluates over the squares it has not visited.
-double navigation_cost(double weight, double distance, double max_weight, double max_distance, double alpha,
-                       double beta) noexcept;
+double navigation_cost(
+    double weight, double distance, double max_weight, double max_distance, double alpha, double beta) noexcept;
 
 /// Eq. 5–7 in one call: map, candidate regions with W, D and C, and the next goal.
-Localization localize_regions(const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid,
-                              const Vec2& robot, const LocalizeParams& params = {});
+Localization localize_regions(const std::vector<ItemLikelihood>& items, const OccupancyGrid& grid, const Vec2& robot,
+    const LocalizeParams& params = {});
 
 }  // namespace csg::nav

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "csg/limits.hpp"
-#include "csg/model/weights_file.hpp"
 #include "csg/model/features.hpp"
+#include "csg/model/weights_file.hpp"
 #include "csg/pipeline/scorer.hpp"
 #include "csg/text/bundle.hpp"
 
@@ -18,16 +18,17 @@ namespace csg {
 /// CSG-TL scorer. The feature configuration is read from the weights file.
 class CsgTlScorer final : public ItemScorer {
  public:
-  CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name = "csg-tl");
+  CsgTlScorer(
+      std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name = "csg-tl");
   /// Loads and verifies `weights_path`; `limits.max_work_bytes` bounds the memory of scoring
   /// one scene (score() throws Error(limit) before allocating for a graph that needs more).
-  static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const text::KnowledgeBundle> knowledge, const std::string& weights_path,
-                                           std::string name = "csg-tl", const Limits& limits = {});
+  static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const text::KnowledgeBundle> knowledge,
+      const std::string& weights_path, std::string name = "csg-tl", const Limits& limits = {});
 
   std::string name() const override { return name_; }
   std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const override;
-  std::vector<std::vector<double>> score_many(const Scene& scene, const SceneGraph& graph,
-                                              const std::vector<TargetQuery>& targets) const override;
+  std::vector<std::vector<double>> score_many(
+      const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const override;
   /// Keeps one model workspace for the scene, so that scoring allocates only the features.
   std::unique_ptr<SceneScorer> prepare(std::shared_ptr<const Scene> scene, const SceneGraph& graph) const override;
 

@@ -22,11 +22,11 @@ namespace csg {
 
 /// Options of localize().
 struct LocalizeOptions {
-  EdgeRuleOptions edges;        ///< Eq. 1 options for the scene graph
-  nav::GridOptions grid;        ///< occupancy grid
-  nav::LocalizeParams params;   ///< Eq. 5–7 parameters (preset, r, threshold, fallback)
-  std::size_t top_items = 0;    ///< items kept in the result (0 = all)
-  std::size_t top_regions = 10; ///< regions kept in the result (0 = all)
+  EdgeRuleOptions edges;         ///< Eq. 1 options for the scene graph
+  nav::GridOptions grid;         ///< occupancy grid
+  nav::LocalizeParams params;    ///< Eq. 5–7 parameters (preset, r, threshold, fallback)
+  std::size_t top_items = 0;     ///< items kept in the result (0 = all)
+  std::size_t top_regions = 10;  ///< regions kept in the result (0 = all)
   /// A request that names rooms ("… in the living room") multiplies the likelihood of items outside
   /// every named room by this factor, when the scene has a room of a named type (1 = text only, as
   /// in the paper, where hints refine the location text alone).
@@ -43,12 +43,12 @@ struct PreparedScene {
   static PreparedScene make(const Scene& scene, const LocalizeOptions& opts, const Limits& limits = {});
   /// Shares `scene`; the grid is given (a robot's own map, the search loop's grid).
   static PreparedScene make(std::shared_ptr<const Scene> scene, nav::OccupancyGrid grid, const LocalizeOptions& opts,
-                            const Limits& limits = {});
+      const Limits& limits = {});
 };
 
 /// One item's score.
 struct ScoredItem {
-  std::size_t node = 0;     ///< index into the graph's nodes
+  std::size_t node = 0;  ///< index into the graph's nodes
   std::string id;
   std::string category;
   Vec3 position = Vec3::Zero();
@@ -58,24 +58,23 @@ struct ScoredItem {
 /// What a localization returns.
 struct LocalizeResult {
   TargetQuery target;
-  std::vector<ScoredItem> items;  ///< sorted by likelihood, highest first (ties: node order)
-  nav::Localization localization; ///< map, regions sorted by cost, goal
-  Vec2 robot = Vec2::Zero();      ///< the robot position used for D
-  bool robot_given = false;       ///< false: the scene's robot pose or the centre of free space
+  std::vector<ScoredItem> items;   ///< sorted by likelihood, highest first (ties: node order)
+  nav::Localization localization;  ///< map, regions sorted by cost, goal
+  Vec2 robot = Vec2::Zero();       ///< the robot position used for D
+  bool robot_given = false;        ///< false: the scene's robot pose or the centre of free space
 };
 
 /// Localizes `target` in a prepared scene. `robot` overrides the scene's robot pose.
 /// Scores the items with `scorer`, then localize_scored(). csg::Localizer (csg/localizer.hpp) is
 /// the cached form of this for a robot.
 LocalizeResult localize(const PreparedScene& scene, const ItemScorer& scorer, const TargetQuery& target,
-                        const std::optional<Vec2>& robot, const LocalizeOptions& opts);
+    const std::optional<Vec2>& robot, const LocalizeOptions& opts);
 
 /// The part of localize() after scoring: `likelihoods` (p_i of Eq. 2 per graph node, in node
 /// order) times the room-hint factor, ranked, then the Eq. 5 map, Eq. 6 regions and Eq. 7 goal
 /// (nav::localize_regions; docs/method.md). Error(invalid) if there is not one value per node.
 LocalizeResult localize_scored(const PreparedScene& scene, std::span<const double> likelihoods,
-                               const TargetQuery& target, const std::optional<Vec2>& robot,
-                               const LocalizeOptions& opts);
+    const TargetQuery& target, const std::optional<Vec2>& robot, const LocalizeOptions& opts);
 
 /// The JSON document csg-localize prints for one result (docs/localize-format.md).
 nlohmann::ordered_json to_json(const LocalizeResult& r, const PreparedScene& scene, const LocalizeOptions& opts);

@@ -13,10 +13,10 @@ namespace csg {
 /// A target as the model sees it: a category and its location / usage texts, possibly refined
 /// by a free-form request (text/target.hpp, llm/target.hpp).
 struct TargetQuery {
-  std::string request;   ///< what the user asked ("the cup I left in the living room"), or the category
-  std::string category;  ///< knowledge-base key, or the normalised name when the KB lacks it
-  std::string location;  ///< location text (the KB's, refined by hints)
-  std::string usage;     ///< usage text
+  std::string request;                  ///< what the user asked ("the cup I left in the living room"), or the category
+  std::string category;                 ///< knowledge-base key, or the normalised name when the KB lacks it
+  std::string location;                 ///< location text (the KB's, refined by hints)
+  std::string usage;                    ///< usage text
   std::vector<std::string> room_hints;  ///< canonical room types named by the request
   text::MatchKind matched_by = text::MatchKind::unknown;  ///< how the category was found
   double confidence = 0;        ///< 1 for a name or alias, the similarity otherwise (text/resolver.hpp)

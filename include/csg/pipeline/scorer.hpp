@@ -39,8 +39,8 @@ class ItemScorer {
   virtual std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const = 0;
   /// Many targets of one scene; the default calls score() per target. Implementations that
   /// can share per-scene work (CSG-TL with TargetFlow::into_target) override it.
-  virtual std::vector<std::vector<double>> score_many(const Scene& scene, const SceneGraph& graph,
-                                                      const std::vector<TargetQuery>& targets) const;
+  virtual std::vector<std::vector<double>> score_many(
+      const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const;
   /// A SceneScorer for `scene` and its graph; `graph` must outlive it, and may only change by
   /// building a new SceneScorer. The default calls score() per target; CSG-TL reuses its model
   /// workspace.

@@ -38,12 +38,12 @@ std::string room_type_of(const Scene& scene);
 struct Episode {
   std::string scene;
   std::string room_type;
-  int index = 0;                 ///< within the scene
-  std::string target;            ///< category
-  std::string target_id;         ///< the instance the target was drawn from
+  int index = 0;          ///< within the scene
+  std::string target;     ///< category
+  std::string target_id;  ///< the instance the target was drawn from
   GridPose start;
-  double shortest_path = 0.0;    ///< ℓ, metres
-  std::uint64_t seed = 0;        ///< per-episode seed (detector misses, random policy)
+  double shortest_path = 0.0;  ///< ℓ, metres
+  std::uint64_t seed = 0;      ///< per-episode seed (detector misses, random policy)
 };
 
 /// How episodes are drawn.
@@ -58,14 +58,14 @@ struct EpisodeOptions {
 std::vector<std::size_t> detection_cells(const Visibility& vis, std::string_view category, double max_distance);
 
 /// ℓ from `start`: the geodesic distance to the nearest of `cells`; nullopt if none is reachable.
-std::optional<double> shortest_path_to(const nav::OccupancyGrid& grid, nav::Cell start,
-                                       const std::vector<std::size_t>& cells);
+std::optional<double> shortest_path_to(
+    const nav::OccupancyGrid& grid, nav::Cell start, const std::vector<std::size_t>& cells);
 
 /// The episodes of one scene (see the file comment). Targets cycle through the detectable
 /// categories in a seeded random order. Fewer episodes come back when the scene has no
 /// detectable target or no valid start.
-std::vector<Episode> make_episodes(const Scene& scene, const Visibility& vis, const EpisodeOptions& options,
-                                   std::uint64_t seed);
+std::vector<Episode> make_episodes(
+    const Scene& scene, const Visibility& vis, const EpisodeOptions& options, std::uint64_t seed);
 
 /// One SPL term: S · ℓ / max(p, ℓ) (1 when S and ℓ = p = 0).
 double spl_term(bool success, double shortest, double path) noexcept;
@@ -94,6 +94,6 @@ nlohmann::ordered_json episode_json(const Episode& e, const std::string& policy,
 /// An SVG of one episode: free / inflated / obstacle cells, item footprints, the target
 /// instances, goals, start (green) and the trajectory (blue).
 std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, const Episode& e,
-                           const std::string& policy, const SearchResult& r);
+    const std::string& policy, const SearchResult& r);
 
 }  // namespace csg::search

@@ -35,8 +35,8 @@
 #include <string>
 #include <vector>
 
-#include "csg/nav/grid.hpp"
 #include "csg/model/features.hpp"
+#include "csg/nav/grid.hpp"
 #include "csg/scene.hpp"
 #include "csg/search/simulator.hpp"
 
@@ -69,28 +69,28 @@ struct VisitedGoal {
 
 /// What a policy sees when it decides.
 struct SearchState {
-  const Scene* known = nullptr;          ///< the robot's scene: the map + movable objects seen so far
-  std::uint64_t known_version = 0;       ///< incremented whenever `known` changes
+  const Scene* known = nullptr;     ///< the robot's scene: the map + movable objects seen so far
+  std::uint64_t known_version = 0;  ///< incremented whenever `known` changes
   const nav::OccupancyGrid* grid = nullptr;
   const TargetQuery* target = nullptr;
   GridPose pose;
   Vec2 position = Vec2::Zero();
   int steps = 0;
   int max_steps = 0;
-  int look_arounds = 0;                  ///< look-arounds done so far
+  int look_arounds = 0;  ///< look-arounds done so far
   const ExplorationMap* explored = nullptr;
   std::vector<VisitedGoal> visited;
-  Rng* rng = nullptr;                    ///< the episode's generator (seeded)
+  Rng* rng = nullptr;  ///< the episode's generator (seeded)
 };
 
 /// A policy's decision.
 struct Decision {
   enum class Kind : std::uint8_t { navigate, look_around, act, stop };
   Kind kind = Kind::stop;
-  nav::Cell goal;               ///< navigate: the goal cell
-  bool look_around = true;      ///< navigate: look around on arrival
+  nav::Cell goal;                      ///< navigate: the goal cell
+  bool look_around = true;             ///< navigate: look around on arrival
   Action action = Action::move_ahead;  ///< act
-  std::string tag;              ///< recorded in SearchState::visited
+  std::string tag;                     ///< recorded in SearchState::visited
   static Decision navigate(nav::Cell goal, std::string tag, bool look = true) {
     Decision d;
     d.kind = Kind::navigate;
@@ -123,13 +123,13 @@ class Policy {
 
 /// Options of the loop.
 struct SearchOptions {
-  int max_steps = 100;            ///< step limit (COS-POMDP's 100 for a room; 500 for a house in csg-search)
-  double success_distance = 1.0;  ///< metres (method.md §6)
-  double goal_tolerance = 0.2;    ///< arrival radius of a navigation (m); > half the 0.25 m lattice spacing
-  int look_around_turns = 6;      ///< RotateLeft steps of a look-around
-  int max_idle_decisions = 50;    ///< consecutive step-free decisions before giving up
+  int max_steps = 100;                     ///< step limit (COS-POMDP's 100 for a room; 500 for a house in csg-search)
+  double success_distance = 1.0;           ///< metres (method.md §6)
+  double goal_tolerance = 0.2;             ///< arrival radius of a navigation (m); > half the 0.25 m lattice spacing
+  int look_around_turns = 6;               ///< RotateLeft steps of a look-around
+  int max_idle_decisions = 50;             ///< consecutive step-free decisions before giving up
   std::size_t max_expansions = 2'000'000;  ///< A* state expansions per plan
-  SensorOptions sensor;           ///< for the exploration map (the robot's own sensor model)
+  SensorOptions sensor;                    ///< for the exploration map (the robot's own sensor model)
   MotionModel motion;
   bool record_trajectory = true;
 };
@@ -149,13 +149,13 @@ const char* to_string(EndReason end) noexcept;
 struct SearchResult {
   bool success = false;
   int steps = 0;
-  double path_length = 0.0;        ///< metres actually travelled
+  double path_length = 0.0;  ///< metres actually travelled
   EndReason end = EndReason::none;
-  std::string found_id;            ///< the detected target instance
+  std::string found_id;              ///< the detected target instance
   std::vector<GridPose> trajectory;  ///< pose after every step (first: the start)
   std::vector<nav::Cell> goals;      ///< navigation goals in order
   std::size_t decisions = 0;
-  std::size_t objects_added = 0;   ///< movable objects added to the known scene
+  std::size_t objects_added = 0;  ///< movable objects added to the known scene
 };
 
 /// Canonical category comparison ("AlarmClock" == "alarm clock" == "alarm_clock").
@@ -170,16 +170,16 @@ Scene known_map(const Scene& truth);
 /// admissible bound when every goal cell lies within `radius` of `toward`). nullopt when no plan
 /// exists within `max_expansions`.
 std::optional<std::vector<Action>> plan_actions(const nav::OccupancyGrid& grid, const MotionModel& motion,
-                                                const GridPose& start, const std::function<bool(nav::Cell)>& goal,
-                                                const Vec2& toward, double radius, std::size_t max_expansions);
+    const GridPose& start, const std::function<bool(nav::Cell)>& goal, const Vec2& toward, double radius,
+    std::size_t max_expansions);
 
 /// The loop. `known` is the robot's scene (e.g. known_map(truth)), `grid` its occupancy grid.
 class SearchLoop {
  public:
   SearchLoop(Scene known, const nav::OccupancyGrid& grid, SearchOptions options = {});
   /// Runs one episode for `target` with `policy`; `rng_seed` seeds SearchState::rng.
-  SearchResult run(Perception& perception, Motion& motion, Policy& policy, const TargetQuery& target,
-                   std::uint64_t rng_seed = 0);
+  SearchResult run(
+      Perception& perception, Motion& motion, Policy& policy, const TargetQuery& target, std::uint64_t rng_seed = 0);
   const Scene& known() const noexcept { return known_; }
   const SearchOptions& options() const noexcept { return opt_; }
 

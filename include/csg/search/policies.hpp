@@ -73,8 +73,8 @@ class RankingPolicy final : public Policy {
   std::string name_;
   LocalizeOptions opts_;
   double revisit_;
-  const Scene* prepared_for_ = nullptr;    // the loop's known scene the localizer was prepared from
-  std::size_t objects_passed_ = 0;          // its objects the localizer has
+  const Scene* prepared_for_ = nullptr;  // the loop's known scene the localizer was prepared from
+  std::size_t objects_passed_ = 0;       // its objects the localizer has
   std::optional<Localizer> localizer_;
   std::optional<LocalizeResult> last_;
   FrontierPolicy fallback_;

@@ -55,26 +55,26 @@ struct PolicyScorers {
 /// A fresh policy of `kind` for one episode: RankingPolicy over `scorers.of(kind)` with `ranking`
 /// (Eq. 5–7 parameters), FrontierPolicy, or RandomWalkPolicy with `motion`. Error(usage) when a
 /// ranking kind has no scorer.
-std::unique_ptr<Policy> make_policy(PolicyKind kind, const PolicyScorers& scorers, const LocalizeOptions& ranking,
-                                    const MotionModel& motion = {});
+std::unique_ptr<Policy> make_policy(
+    PolicyKind kind, const PolicyScorers& scorers, const LocalizeOptions& ranking, const MotionModel& motion = {});
 
 /// How csg-search runs the episodes of a scene.
 struct RunOptions {
-  int per_scene = 20;               ///< episodes drawn per scene
-  std::uint64_t seed = 1;           ///< of episodes, detector misses and the random walk
-  int max_steps = 100;              ///< step limit in a single room
-  int max_steps_house = 500;        ///< step limit in a multi-room house (room_type_of() == "house")
-  double radius = 0.75;             ///< r of Eq. 5 / 6 (m)
-  double miss_probability = 0.0;    ///< per-look probability that the simulator misses a visible object
-  double visibility = 1.5;          ///< m
-  double cell_size = 0.05;          ///< occupancy grid cell (m)
+  int per_scene = 20;             ///< episodes drawn per scene
+  std::uint64_t seed = 1;         ///< of episodes, detector misses and the random walk
+  int max_steps = 100;            ///< step limit in a single room
+  int max_steps_house = 500;      ///< step limit in a multi-room house (room_type_of() == "house")
+  double radius = 0.75;           ///< r of Eq. 5 / 6 (m)
+  double miss_probability = 0.0;  ///< per-look probability that the simulator misses a visible object
+  double visibility = 1.5;        ///< m
+  double cell_size = 0.05;        ///< occupancy grid cell (m)
   Limits limits;
 };
 
 /// Which episode's trajectory to draw (trajectory_svg()).
 struct DrawRequest {
-  bool scene = false;                     ///< draw in this scene
-  int episode = 0;                        ///< index within the scene
+  bool scene = false;  ///< draw in this scene
+  int episode = 0;     ///< index within the scene
   PolicyKind policy = PolicyKind::csg_os;
 };
 
@@ -101,16 +101,16 @@ struct SceneRun {
 /// is used as it is. `file` names the input in errors. Depends only on the inputs, never on the
 /// thread that runs it.
 SceneRun run_scene_episodes(const Scene& truth, const std::vector<PolicyKind>& policies, const PolicyScorers& scorers,
-                            const text::Resolver* resolver, const RunOptions& options, const DrawRequest& draw = {},
-                            const std::string& file = {});
+    const text::Resolver* resolver, const RunOptions& options, const DrawRequest& draw = {},
+    const std::string& file = {});
 
 /// The rows of episode files that csg-search --out wrote (for instance the --shard runs of one
 /// search), in file order; `policies` receives the policies in order of first appearance. ℓ and p
 /// come from the lines' shortest_path_length and path_length (rounded to 0.1 mm there), so a merged
 /// table equals the single run's except where a printed percentage sits on a rounding boundary.
 /// Error(parse) names file:line and the field of a line that is not an episode line.
-std::vector<EpisodeRow> read_episode_rows(const std::vector<std::string>& files, std::vector<PolicyKind>& policies,
-                                          const Limits& limits = {});
+std::vector<EpisodeRow> read_episode_rows(
+    const std::vector<std::string>& files, std::vector<PolicyKind>& policies, const Limits& limits = {});
 
 /// SR and SPL (episodes.hpp) per room type and policy.
 class SearchSummary {

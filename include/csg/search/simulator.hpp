@@ -166,7 +166,7 @@ class Simulator final : public Perception, public Motion {
  public:
   /// `truth` (indexed) and `grid` (its occupancy grid) must outlive the simulator.
   Simulator(const Scene& truth, const nav::OccupancyGrid& grid, const GridPose& start, SensorOptions sensor = {},
-            MotionModel motion = {}, std::uint64_t seed = 0);
+      MotionModel motion = {}, std::uint64_t seed = 0);
 
   std::vector<Detection> look() override;
   bool execute(Action a) override;

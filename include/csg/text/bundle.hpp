@@ -29,9 +29,8 @@ struct KnowledgeBundle {
   /// Loads the vector file and the knowledge files (merged in order, later ones override), and
   /// the WordNet database in `wordnet_dir` if not empty (locate_wordnet() finds one).
   static std::shared_ptr<const KnowledgeBundle> load(const std::string& vectors_path,
-                                                     const std::vector<std::string>& knowledge_paths,
-                                                     const Limits& limits = {}, const std::string& wordnet_dir = {},
-                                                     ResolverOptions resolver_options = {});
+      const std::vector<std::string>& knowledge_paths, const Limits& limits = {}, const std::string& wordnet_dir = {},
+      ResolverOptions resolver_options = {});
 };
 
 }  // namespace csg::text

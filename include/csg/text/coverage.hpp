@@ -25,11 +25,11 @@ namespace csg::text {
 
 /// How often one unordered category pair occurs as an Eq. (1) edge.
 struct PairCount {
-  std::string a;                ///< normalised name, a <= b
-  std::string b;                ///< normalised name
-  std::size_t count = 0;        ///< stationary + target
-  std::size_t stationary = 0;   ///< stationary–stationary edges of build_graph
-  std::size_t target = 0;       ///< movable–stationary links of ground_truth_links
+  std::string a;               ///< normalised name, a <= b
+  std::string b;               ///< normalised name
+  std::size_t count = 0;       ///< stationary + target
+  std::size_t stationary = 0;  ///< stationary–stationary edges of build_graph
+  std::size_t target = 0;      ///< movable–stationary links of ground_truth_links
 };
 
 /// Counts the category pairs of Eq. (1): every undirected stationary–stationary edge of
@@ -53,15 +53,17 @@ class PairCounter {
 };
 
 /// PairCounter over `scenes`.
-std::vector<PairCount> count_pairs(std::span<const Scene> scenes, const EdgeRuleOptions& opts = {},
-                                   const Limits& limits = {});
+std::vector<PairCount> count_pairs(
+    std::span<const Scene> scenes, const EdgeRuleOptions& opts = {}, const Limits& limits = {});
 
 /// Covered / total of one kind of item.
 struct Share {
   std::size_t covered = 0;
   std::size_t total = 0;
   /// covered / total in percent; 100 for an empty set (nothing is missing).
-  double percent() const noexcept { return total == 0 ? 100.0 : 100.0 * static_cast<double>(covered) / static_cast<double>(total); }
+  double percent() const noexcept {
+    return total == 0 ? 100.0 : 100.0 * static_cast<double>(covered) / static_cast<double>(total);
+  }
 };
 
 /// A category or pair that falls back, with how often it occurs.
@@ -76,10 +78,10 @@ struct Missing {
 /// covered when the knowledge base has the pair's geometric and functional texts.
 struct CoverageReport {
   std::size_t scenes = 0;
-  Share nodes;         ///< stationary items (graph nodes), per instance
-  Share targets;       ///< movable objects, per instance
-  Share edges;         ///< undirected stationary–stationary Eq. (1) edges
-  Share links;         ///< ground-truth (target, node) pairs GT[t, i] = 1
+  Share nodes;              ///< stationary items (graph nodes), per instance
+  Share targets;            ///< movable objects, per instance
+  Share edges;              ///< undirected stationary–stationary Eq. (1) edges
+  Share links;              ///< ground-truth (target, node) pairs GT[t, i] = 1
   Share node_categories;    ///< distinct stationary categories
   Share target_categories;  ///< distinct movable categories
   Share edge_pairs;         ///< distinct category pairs of the edges
@@ -111,7 +113,7 @@ class CoverageCounter {
 /// CoverageCounter over `scenes` (paper Sec. IV-A: the share of node features [x_loc, x_usage]
 /// and edge features [e_geo, e_fun] built from real texts).
 CoverageReport coverage(std::span<const Scene> scenes, const KnowledgeBase& kb, const EdgeRuleOptions& opts = {},
-                        const Limits& limits = {});
+    const Limits& limits = {});
 
 /// The unordered pair (normalize_name(x), normalize_name(y)) with first <= second.
 std::pair<std::string, std::string> normalized_pair(std::string_view x, std::string_view y);

@@ -21,25 +21,25 @@ namespace csg::text {
 
 /// What encode() does when none of a text's words is in the vocabulary.
 enum class UnknownFallback {
-  zero,              ///< the zero vector (Encoding::known == 0 tells the caller)
-  char_ngram_hash,   ///< a deterministic pseudo-random vector per character 3-gram of each word, averaged
+  zero,             ///< the zero vector (Encoding::known == 0 tells the caller)
+  char_ngram_hash,  ///< a deterministic pseudo-random vector per character 3-gram of each word, averaged
 };
 
 /// One encoded text with what went into it.
 struct Encoding {
-  Eigen::VectorXf vector;   ///< dim() values
-  std::size_t tokens = 0;   ///< words of the text
-  std::size_t known = 0;    ///< of which found in the vocabulary
-  bool fallback = false;    ///< true if no word was known and Options::fallback produced the vector
+  Eigen::VectorXf vector;  ///< dim() values
+  std::size_t tokens = 0;  ///< words of the text
+  std::size_t known = 0;   ///< of which found in the vocabulary
+  bool fallback = false;   ///< true if no word was known and Options::fallback produced the vector
 };
 
 /// Encodes texts as dim()-vectors over a VectorTable (which must outlive the encoder).
 class SentenceEncoder {
  public:
   struct Options {
-    double sif_a = 1e-3;       ///< SIF smoothing a in a / (a + p(w))
-    double zipf_k = 1.0;       ///< Zipf offset k in p(r) ∝ 1 / (r + k), r = 0-based rank
-    bool normalize = true;     ///< scale the result to unit L2 norm (a zero vector stays zero)
+    double sif_a = 1e-3;    ///< SIF smoothing a in a / (a + p(w))
+    double zipf_k = 1.0;    ///< Zipf offset k in p(r) ∝ 1 / (r + k), r = 0-based rank
+    bool normalize = true;  ///< scale the result to unit L2 norm (a zero vector stays zero)
     UnknownFallback fallback = UnknownFallback::zero;
   };
 

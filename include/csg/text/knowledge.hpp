@@ -9,8 +9,8 @@
 /// "counter_top" and "counter top" are the same category) and resolves through aliases.
 
 #include <cstddef>
-#include <memory>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -81,8 +81,8 @@ class KnowledgeBase {
   static KnowledgeBase load(const std::string& path, const Limits& limits = {});
   /// Reads several files, merges them in order with `policy`, then validates the result (so a
   /// file of pairs may refer to the categories of another file).
-  static KnowledgeBase load(const std::vector<std::string>& paths, MergePolicy policy = MergePolicy::error,
-                            const Limits& limits = {});
+  static KnowledgeBase load(
+      const std::vector<std::string>& paths, MergePolicy policy = MergePolicy::error, const Limits& limits = {});
   /// Parses a document (no cross-file checks: call validate()); `file` names it in errors.
   static KnowledgeBase parse(std::string_view json_text, const std::string& file, const Limits& limits = {});
 

@@ -49,7 +49,8 @@ class SceneNames {
 /// Coverage (Eq. 1 texts) and scene category names of one set of scenes: an accumulator that
 /// workers fill per input and merge in input order.
 struct CheckCounter {
-  CheckCounter(const KnowledgeBase& kb, const EdgeRuleOptions& rule, const Limits& limits) : coverage(kb, rule, limits) {}
+  CheckCounter(const KnowledgeBase& kb, const EdgeRuleOptions& rule, const Limits& limits)
+      : coverage(kb, rule, limits) {}
   void add(const Scene& s) {
     coverage.add(s);
     names.add(s);
@@ -80,7 +81,7 @@ struct CheckReport {
 
   /// Resolves the names of every data set with `resolver`.
   static CheckReport make(const CoverageReport& coverage, const std::vector<DatasetNames>& datasets,
-                          const Resolver& resolver, const std::string& knowledge, const std::string& wordnet);
+      const Resolver& resolver, const std::string& knowledge, const std::string& wordnet);
   /// The report; at most `missing` missing categories and pairs listed (0 = all).
   std::string to_text(std::size_t missing) const;
   io::ordered_json to_json(std::size_t missing) const;
@@ -88,14 +89,15 @@ struct CheckReport {
 
 /// `csg-knowledge pairs`: the `top` most frequent pairs of `counted` (0 = all), marked with
 /// whether `kb` (when not null) has their texts, as a tab-separated table or JSON.
-std::string pairs_report(const std::vector<PairCount>& counted, std::size_t scenes, std::size_t top,
-                         const KnowledgeBase* kb, bool as_json);
+std::string pairs_report(
+    const std::vector<PairCount>& counted, std::size_t scenes, std::size_t top, const KnowledgeBase* kb, bool as_json);
 
 /// `csg-knowledge show`: the entry `name` resolves to as `role`, or (not an entry) what every
 /// tool makes of it; `wordnet` says whether the resolver has a WordNet database.
-std::pair<io::ordered_json, std::string> describe_category(const std::string& name, const Resolver& resolver,
-                                                           ResolveRole role, bool wordnet);
+std::pair<io::ordered_json, std::string> describe_category(
+    const std::string& name, const Resolver& resolver, ResolveRole role, bool wordnet);
 /// The same for the pair of `a` and `b`: its texts, or the documented fallback.
-std::pair<io::ordered_json, std::string> describe_pair(const std::string& a, const std::string& b, const KnowledgeBase& kb);
+std::pair<io::ordered_json, std::string> describe_pair(
+    const std::string& a, const std::string& b, const KnowledgeBase& kb);
 
 }  // namespace csg::text

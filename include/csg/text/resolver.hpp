@@ -64,33 +64,33 @@ enum class ResolveRole : std::uint8_t {
 
 /// The result of Resolver::resolve().
 struct Resolution {
-  std::string name;              ///< the normalised input
+  std::string name;  ///< the normalised input
   MatchKind kind = MatchKind::unknown;
   const CategoryKnowledge* entry = nullptr;  ///< the category, or nullptr when unknown
-  std::string category;          ///< entry->key, or `name` when unknown
-  std::string matched;           ///< the words that matched ("cabinet" of "bottom cabinet")
-  double confidence = 0;         ///< 1 for a name, the similarity for wordnet / embedding
-  bool low_confidence = false;   ///< confidence below ResolverOptions::low_confidence
-  std::string sense;             ///< WordNet sense of `matched` when WordNet was used ("ramekin.n.02")
-  std::string category_sense;    ///< the category's sense it was closest to ("dish.n.01")
-  std::string gloss;             ///< the WordNet definition of `sense` (or of the name's first sense)
-  std::string location;          ///< location text for the model (docs/knowledge-format.md, "Fallbacks")
-  std::string usage;             ///< usage text for the model
+  std::string category;                      ///< entry->key, or `name` when unknown
+  std::string matched;                       ///< the words that matched ("cabinet" of "bottom cabinet")
+  double confidence = 0;                     ///< 1 for a name, the similarity for wordnet / embedding
+  bool low_confidence = false;               ///< confidence below ResolverOptions::low_confidence
+  std::string sense;                         ///< WordNet sense of `matched` when WordNet was used ("ramekin.n.02")
+  std::string category_sense;                ///< the category's sense it was closest to ("dish.n.01")
+  std::string gloss;                         ///< the WordNet definition of `sense` (or of the name's first sense)
+  std::string location;                      ///< location text for the model (docs/knowledge-format.md, "Fallbacks")
+  std::string usage;                         ///< usage text for the model
 
   bool known() const noexcept { return entry != nullptr; }
 };
 
 /// Thresholds of the resolver (defaults as documented above).
 struct ResolverOptions {
-  double wordnet_threshold = 0.8;  ///< least Wu–Palmer similarity accepted in step 2
-  double sense_penalty = 0.02;     ///< subtracted per sense rank (sense 1: 0, sense 2: 0.02, ...)
-  double head_bonus = 0.05;        ///< added for the category a compound's last word names ("salad bowl": bowl)
+  double wordnet_threshold = 0.8;       ///< least Wu–Palmer similarity accepted in step 2
+  double sense_penalty = 0.02;          ///< subtracted per sense rank (sense 1: 0, sense 2: 0.02, ...)
+  double head_bonus = 0.05;             ///< added for the category a compound's last word names ("salad bowl": bowl)
   double head_wordnet_threshold = 0.9;  ///< least Wu–Palmer similarity for a one-word head (step 3) through WordNet
-  double head_noun_factor = 0.75;  ///< confidence of a head-noun match: this × its own confidence
-  double embedding_min = 0.6;      ///< least cosine accepted in step 4
-  double low_confidence = 0.5;     ///< below this a match is flagged low_confidence
-  bool use_wordnet = true;         ///< steps that need WordNet (when one is given)
-  bool use_embedding = true;       ///< step 4 (when an encoder is given)
+  double head_noun_factor = 0.75;       ///< confidence of a head-noun match: this × its own confidence
+  double embedding_min = 0.6;           ///< least cosine accepted in step 4
+  double low_confidence = 0.5;          ///< below this a match is flagged low_confidence
+  bool use_wordnet = true;              ///< steps that need WordNet (when one is given)
+  bool use_embedding = true;            ///< step 4 (when an encoder is given)
 };
 
 /// Resolves names against one knowledge base (which must outlive the resolver). Immutable after
@@ -101,7 +101,7 @@ class Resolver {
   /// `encoder` (may be null) enables step 4, `wordnet` (may be null) steps 2 and 3's WordNet
   /// part; both must outlive the resolver.
   explicit Resolver(const KnowledgeBase& kb, const SentenceEncoder* encoder = nullptr,
-                    std::shared_ptr<const WordNet> wordnet = nullptr, ResolverOptions options = {});
+      std::shared_ptr<const WordNet> wordnet = nullptr, ResolverOptions options = {});
   ~Resolver();
   Resolver(const Resolver&) = delete;
   Resolver& operator=(const Resolver&) = delete;

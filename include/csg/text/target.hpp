@@ -29,8 +29,7 @@ namespace csg::text {
 ///  5. the location text is the resolution's, preceded by the hints ("in the living room, on the
 ///     sofa."); the usage text is the resolution's.
 /// Throws Error(invalid) for an empty request, Error(limit) beyond 1,000 bytes.
-TargetQuery resolve_target(std::string_view request, const Resolver& resolver,
-                           ResolveRole role = ResolveRole::movable);
+TargetQuery resolve_target(std::string_view request, const Resolver& resolver, ResolveRole role = ResolveRole::movable);
 /// resolve_target() with a resolver of `kb` and `encoder` (no WordNet).
 TargetQuery resolve_target(std::string_view request, const KnowledgeBase& kb, const SentenceEncoder& encoder);
 

@@ -111,8 +111,8 @@ class VectorTable {
   const float* vector_at(std::size_t i) const { return lazy_ ? lazy_vector(i) : values_.data() + i * dim_; }
 
   /// The `k` words most cosine-similar to `v` (brute force), best first; `skip` is excluded.
-  std::vector<std::pair<std::string, float>> nearest(const float* v, std::size_t k,
-                                                     std::optional<std::size_t> skip = {}) const;
+  std::vector<std::pair<std::string, float>> nearest(
+      const float* v, std::size_t k, std::optional<std::size_t> skip = {}) const;
 
  private:
   std::size_t dim_ = 0;
@@ -129,8 +129,8 @@ class VectorTable {
   std::shared_ptr<detail::LazyVectors> lazy_;
   const float* lazy_vector(std::size_t i) const;
   void materialize();  // decode every word into values_ (before add())
-  static VectorTable parse_owned(std::string_view bytes, const std::string& name, const Limits& limits,
-                                 std::shared_ptr<const void> owner);
+  static VectorTable parse_owned(
+      std::string_view bytes, const std::string& name, const Limits& limits, std::shared_ptr<const void> owner);
   std::vector<std::uint32_t> slots_;  // index + 1 of the word hashed there, 0 = empty; size 2^k
   std::optional<std::size_t> lookup(std::string_view word) const noexcept;
   void insert_slot(std::uint32_t i);
@@ -142,16 +142,15 @@ float cosine(const float* a, const float* b, std::size_t dim) noexcept;
 
 /// How far the cosine similarities of one table are from another's over the same words.
 struct SimilarityError {
-  std::size_t pairs = 0;    ///< word pairs compared
-  double mean_abs = 0;      ///< mean |cos_a - cos_b|
-  double max_abs = 0;       ///< max |cos_a - cos_b|
-  double rms = 0;           ///< root mean square of cos_a - cos_b
+  std::size_t pairs = 0;  ///< word pairs compared
+  double mean_abs = 0;    ///< mean |cos_a - cos_b|
+  double max_abs = 0;     ///< max |cos_a - cos_b|
+  double rms = 0;         ///< root mean square of cos_a - cos_b
 };
 
 /// Compares `pairs` random pairs of distinct words of `a` that `b` also has (e.g. an int8 file
 /// against the float32 file of the same words). Deterministic for a given `seed`.
-SimilarityError similarity_error(const VectorTable& a, const VectorTable& b, std::size_t pairs,
-                                 std::uint64_t seed = 1);
+SimilarityError similarity_error(const VectorTable& a, const VectorTable& b, std::size_t pairs, std::uint64_t seed = 1);
 
 /// What the converter keeps.
 struct ConvertOptions {
@@ -166,7 +165,7 @@ struct ConvertOptions {
 
 /// What the converter did.
 struct ConvertReport {
-  std::size_t source_words = 0;      ///< words in the package
+  std::size_t source_words = 0;  ///< words in the package
   std::size_t dim = 0;
   std::size_t kept = 0;              ///< words written
   std::size_t kept_by_rank = 0;      ///< of which among the top N

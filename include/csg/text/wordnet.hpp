@@ -28,21 +28,21 @@ namespace csg::text {
 
 /// One pointer of a synset (wndb: `pointer_symbol synset_offset pos source/target`).
 struct WordNetPointer {
-  std::string symbol;          ///< "@" hypernym, "@i" instance hypernym, "~" hyponym, "#p" part holonym, ...
-  std::uint32_t offset = 0;    ///< byte offset of the target synset in data.<pos>
-  char pos = 'n';              ///< the target's part of speech: n, v, a, s or r
-  std::uint16_t source = 0;    ///< source word number (0: the pointer is semantic, between synsets)
-  std::uint16_t target = 0;    ///< target word number
+  std::string symbol;        ///< "@" hypernym, "@i" instance hypernym, "~" hyponym, "#p" part holonym, ...
+  std::uint32_t offset = 0;  ///< byte offset of the target synset in data.<pos>
+  char pos = 'n';            ///< the target's part of speech: n, v, a, s or r
+  std::uint16_t source = 0;  ///< source word number (0: the pointer is semantic, between synsets)
+  std::uint16_t target = 0;  ///< target word number
 };
 
 /// One line of data.noun: a synset.
 struct Synset {
-  std::uint32_t offset = 0;          ///< its byte offset in data.noun (its identity)
-  int lex_filenum = 0;               ///< lexicographer file (lexnames(5WN)); 6 = noun.artifact, 13 = noun.food
-  char type = 'n';                   ///< n for every noun synset
-  std::vector<std::string> words;    ///< the synonyms as written, '_' between the words of a collocation
+  std::uint32_t offset = 0;        ///< its byte offset in data.noun (its identity)
+  int lex_filenum = 0;             ///< lexicographer file (lexnames(5WN)); 6 = noun.artifact, 13 = noun.food
+  char type = 'n';                 ///< n for every noun synset
+  std::vector<std::string> words;  ///< the synonyms as written, '_' between the words of a collocation
   std::vector<WordNetPointer> pointers;
-  std::string gloss;                 ///< definition and examples as in the file (after "| ")
+  std::string gloss;  ///< definition and examples as in the file (after "| ")
 
   /// The gloss without its quoted examples: "a small fireproof dish used for baking and serving".
   std::string definition() const;
@@ -52,11 +52,11 @@ struct Synset {
 
 /// One line of index.noun: a lemma and its senses.
 struct WordNetIndexEntry {
-  std::string lemma;                        ///< lower case, '_' between words
+  std::string lemma;  ///< lower case, '_' between words
   char pos = 'n';
-  std::vector<std::string> pointer_symbols; ///< the pointer kinds its senses have
-  std::uint32_t tagged_senses = 0;          ///< senses ranked by corpus frequency (the first ones)
-  std::vector<std::uint32_t> offsets;       ///< synset offsets, sense 1 first
+  std::vector<std::string> pointer_symbols;  ///< the pointer kinds its senses have
+  std::uint32_t tagged_senses = 0;           ///< senses ranked by corpus frequency (the first ones)
+  std::vector<std::uint32_t> offsets;        ///< synset offsets, sense 1 first
 };
 
 /// Parses one index line. Throws Error(parse) naming `file`, `where` (e.g. "line 31") and the field.
@@ -65,9 +65,8 @@ WordNetIndexEntry parse_wordnet_index_line(std::string_view line, const std::str
 Synset parse_wordnet_data_line(std::string_view line, const std::string& file);
 /// Parses one exception-list line ("mice mouse"): the inflected form and its base forms.
 /// Throws Error(parse) naming `file` and `where`.
-std::pair<std::string, std::vector<std::string>> parse_wordnet_exception_line(std::string_view line,
-                                                                             const std::string& file,
-                                                                             const std::string& where);
+std::pair<std::string, std::vector<std::string>> parse_wordnet_exception_line(
+    std::string_view line, const std::string& file, const std::string& where);
 
 /// The WordNet noun database of one folder.
 class WordNet {
@@ -121,17 +120,17 @@ class WordNet {
 /// pair's common prefix (the depth of their deepest common ancestor, root = 1). 1 for the
 /// same synset, 0 when the paths share no root. Symmetric.
 double wu_palmer(const std::vector<std::vector<std::uint32_t>>& paths_a,
-                 const std::vector<std::vector<std::uint32_t>>& paths_b) noexcept;
+    const std::vector<std::vector<std::uint32_t>>& paths_b) noexcept;
 /// Path similarity 1 / (1 + d), d the fewest hypernym / hyponym links between the two synsets
 /// through a common ancestor; 0 when they have none.
 double path_similarity(const std::vector<std::vector<std::uint32_t>>& paths_a,
-                       const std::vector<std::vector<std::uint32_t>>& paths_b) noexcept;
+    const std::vector<std::vector<std::uint32_t>>& paths_b) noexcept;
 
 /// Where the WordNet database is: `explicit_dir` if not empty (which must then hold it, else
 /// Error(io) naming it), else $CSG_WORDNET_DIR if set (the same), else the first of
 /// `search_dirs` + "/wordnet", /usr/share/wordnet and /usr/local/share/wordnet that has
 /// index.noun and data.noun; nothing if none does. $CSG_WORDNET_DIR=none disables the search.
-std::optional<std::string> locate_wordnet(const std::string& explicit_dir = {},
-                                          const std::vector<std::string>& search_dirs = {});
+std::optional<std::string> locate_wordnet(
+    const std::string& explicit_dir = {}, const std::vector<std::string>& search_dirs = {});
 
 }  // namespace csg::text

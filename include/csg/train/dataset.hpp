@@ -6,16 +6,16 @@
 
 #include <functional>
 #include <optional>
-#include <unordered_map>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "csg/edge_rule.hpp"
 #include "csg/io/ithor.hpp"
-#include "csg/model/trainer.hpp"
 #include "csg/model/features.hpp"
 #include "csg/model/priors.hpp"
+#include "csg/model/trainer.hpp"
 #include "csg/scene.hpp"
 
 namespace csg::train {
@@ -42,8 +42,8 @@ struct ExampleOptions {
 
 /// One example per kept (scene, movable object), in scene order then object order; names
 /// "<scene id>/<object id>". Deterministic for any `threads`.
-std::vector<model::TrainingExample> make_examples(const std::vector<Scene>& scenes, const model::FeatureBuilder& features,
-                                                  const ExampleOptions& opts = {});
+std::vector<model::TrainingExample> make_examples(
+    const std::vector<Scene>& scenes, const model::FeatureBuilder& features, const ExampleOptions& opts = {});
 
 /// Prior tables counted on named sets of training scenes, one table per set, keyed by the
 /// knowledge-base keys of FeatureBuilder::category_key. Each scene's own counts are kept, so

@@ -21,25 +21,25 @@ namespace csg::train {
 struct TrainingSource {
   std::string name;
   std::vector<Scene> train, val;
-  float weight = 1.0f;        ///< TrainingExample::weight of its graphs
-  bool count_priors = true;   ///< its training scenes make one prior table (when priors are on)
+  float weight = 1.0f;       ///< TrainingExample::weight of its graphs
+  bool count_priors = true;  ///< its training scenes make one prior table (when priors are on)
   /// The prior table whose counts of a scene's base room its graphs leave out (default: its
   /// own), e.g. "ithor" for rearrangement placements of iTHOR rooms.
   std::string exclude_from;
-  bool deduplicate = true;    ///< ExampleOptions::deduplicate
+  bool deduplicate = true;  ///< ExampleOptions::deduplicate
 };
 
 /// What to train.
 struct TrainingSpec {
   std::vector<TrainingSource> sources;
-  model::FeatureOptions features;          ///< mode, numeric, text scale, attributes; statistics and priors are filled in
-  bool priors = false;              ///< pair priors from the counting sources
+  model::FeatureOptions features;  ///< mode, numeric, text scale, attributes; statistics and priors are filled in
+  bool priors = false;             ///< pair priors from the counting sources
   double prior_smoothing = 2.0;
-  model::ModelConfig model;         ///< architecture; the widths are filled in from the features
+  model::ModelConfig model;  ///< architecture; the widths are filled in from the features
   model::TrainOptions train;
   std::uint64_t init_seed = 1;
   EdgeRuleOptions edges;
-  int threads = 1;                  ///< example building and counting
+  int threads = 1;  ///< example building and counting
   /// The resolver of the targets' categories (ExampleOptions::resolver); null = the knowledge base's.
   const text::Resolver* resolver = nullptr;
 };
@@ -47,15 +47,16 @@ struct TrainingSpec {
 /// What a run produced.
 struct TrainingOutcome {
   std::unique_ptr<model::Model> model;
-  model::FeatureOptions features;          ///< as trained (statistics and prior tables included)
+  model::FeatureOptions features;  ///< as trained (statistics and prior tables included)
   model::TrainResult result;
   std::size_t train_graphs = 0, val_graphs = 0, train_scenes = 0, val_scenes = 0;
-  nlohmann::ordered_json sources;   ///< per source: scenes and graphs (for the weights file's provenance)
+  nlohmann::ordered_json sources;             ///< per source: scenes and graphs (for the weights file's provenance)
   std::vector<model::GraphInput> self_tests;  ///< a few validation graphs, stored as the file's test cases
 };
 
 /// Runs the whole pipeline. Throws Error(invalid) when there is no training graph.
-TrainingOutcome run_training(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, const TrainingSpec& spec);
+TrainingOutcome run_training(
+    const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, const TrainingSpec& spec);
 
 /// The source called `name` of `spec`, added (with default settings) if it has none yet; sources
 /// keep the order in which they were first named.
@@ -72,7 +73,7 @@ std::size_t add_split_scenes(TrainingSource& source, std::vector<Scene> scenes, 
 /// vectors (file name and width) and the "training" provenance (tool, sources, epochs, best
 /// epoch, seeds, selection criterion, validation figures, seconds).
 nlohmann::ordered_json weights_metadata(const TrainingOutcome& outcome, const TrainingSpec& spec,
-                                        const std::string& vectors_path, int vectors_dim, const std::string& tool);
+    const std::string& vectors_path, int vectors_dim, const std::string& tool);
 
 /// One line for the user: the best epoch, its criterion, the calibration and the run time.
 std::string summary_line(const TrainingOutcome& outcome, const TrainingSpec& spec, const std::string& output);

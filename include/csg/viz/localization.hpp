@@ -15,8 +15,8 @@ namespace csg::viz {
 /// Drawing options.
 struct SvgOptions {
   double pixels_per_metre = 60.0;
-  double heat_block = 0.1;   ///< heat-map block side (m): cells are averaged into blocks
-  bool labels = true;        ///< item category labels
+  double heat_block = 0.1;  ///< heat-map block side (m): cells are averaged into blocks
+  bool labels = true;       ///< item category labels
   std::size_t candidates = 3;
 };
 

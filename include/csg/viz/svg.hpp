@@ -26,8 +26,8 @@ class SvgCanvas {
  public:
   /// A canvas showing [min, max] at `pixels_per_metre`, shifted by `offset` pixels (room for a
   /// title above the drawing), numbers written with `decimals` digits.
-  SvgCanvas(const Vec2& min, const Vec2& max, double pixels_per_metre, const Vec2& offset = Vec2::Zero(),
-            int decimals = 1);
+  SvgCanvas(
+      const Vec2& min, const Vec2& max, double pixels_per_metre, const Vec2& offset = Vec2::Zero(), int decimals = 1);
 
   double x(double wx) const noexcept { return offset_.x() + (wx - min_.x()) * ppm_; }
   double y(double wy) const noexcept { return offset_.y() + (max_.y() - wy) * ppm_; }  // SVG y grows downwards

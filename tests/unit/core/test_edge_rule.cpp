@@ -84,7 +84,10 @@ std::map<std::pair<int, int>, int> brute_edges(const Scene& s, const EdgeRuleOpt
     for (int j = 0; j < n; ++j) {
       if (j == i) continue;
       const double d = brute_distance(s.objects[nodes[i]].box, s.objects[nodes[j]].box, o.metric);
-      if (d < bd) { bd = d; best = j; }
+      if (d < bd) {
+        bd = d;
+        best = j;
+      }
     }
     if (best >= 0) e[{std::min(i, best), std::max(i, best)}] |= kReasonNearest;
   }
@@ -96,7 +99,7 @@ Scene random_scene(std::mt19937& rng, int n, double extent, bool parents) {
   std::vector<Object> objs;
   for (int i = 0; i < n; ++i) {
     objs.push_back(make("o" + std::to_string(i), (i % 4 == 3) ? Role::movable : Role::stationary,
-                        Vec3(pos(rng), pos(rng), z(rng)), Vec3(size(rng), size(rng), size(rng))));
+        Vec3(pos(rng), pos(rng), z(rng)), Vec3(size(rng), size(rng), size(rng))));
   }
   if (parents) {
     // Stationary-on-stationary parents pointing to lower indices (never a cycle).
@@ -159,7 +162,10 @@ TEST(EdgeRule, GroundTruthMatchesBruteForce) {
         double bd = 1e300;
         for (std::size_t j = 0; j < g.num_nodes(); ++j) {
           const double d = brute_distance(tb, s.objects[g.nodes()[j].object].box, o.metric);
-          if (d < bd) { bd = d; best = j; }
+          if (d < bd) {
+            bd = d;
+            best = j;
+          }
         }
         if (g.num_nodes()) expect[best] |= kReasonNearest;
       }
@@ -173,7 +179,7 @@ TEST(EdgeRule, GroundTruthMatchesBruteForce) {
 // so clause (3) links it to its nearest item, 1.
 TEST(EdgeRule, HandWorkedDistanceAndNearest) {
   const Scene s = scene_of({make("a", Role::stationary, {0, 0, 0}), make("b", Role::stationary, {0.9, 0, 0}),
-                            make("c", Role::stationary, {5, 0, 0})});
+      make("c", Role::stationary, {5, 0, 0})});
   const SceneGraph g = build_graph(s);
   ASSERT_EQ(g.num_edges(), 4u);
   EXPECT_EQ(g.get_edge(0, 1).reasons, kReasonDistance);
@@ -238,7 +244,7 @@ TEST(EdgeRule, HandWorkedTargetLinks) {
 TEST(EdgeRule, BoxGapMetricUsesExtents) {
   // Two 3 m wide counters whose centres are 3.5 m apart but whose boxes are 0.5 m apart.
   const Scene s = scene_of({make("a", Role::stationary, {0, 0, 0.45}, {3, 0.6, 0.9}),
-                            make("b", Role::stationary, {3.5, 0, 0.45}, {3, 0.6, 0.9})});
+      make("b", Role::stationary, {3.5, 0, 0.45}, {3, 0.6, 0.9})});
   EdgeRuleOptions o;
   o.metric = DistanceMetric::box_gap;
   o.nearest_fallback = false;

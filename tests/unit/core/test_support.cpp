@@ -70,7 +70,7 @@ TEST(Support, FootprintMustLieInsideWithinMargin) {
 TEST(Support, InWhenCentreInsideBox) {
   // Cabinet z-range [0, 1]; cup centre (2, 0, 0.3) inside it.
   Scene s = scene_of({make("Cabinet", Role::stationary, {2, 0, 0.5}, {0.6, 0.6, 1.0}),
-                      make("Cup", Role::movable, {2, 0, 0.3}, {0.1, 0.1, 0.1})});
+      make("Cup", Role::movable, {2, 0, 0.3}, {0.1, 0.1, 0.1})});
   csg::infer_support(s);
   EXPECT_EQ(s.objects[1].parent, "Cabinet");
   EXPECT_EQ(s.objects[1].relation, Relation::in);
@@ -89,7 +89,7 @@ TEST(Support, NeitherClearsAnOldParent) {
 TEST(Support, MovableItemsAreNeverSupporters) {
   // Cup (bottom 0.77) sits on a plate (movable, top 0.77) on the table (top 0.75, gap 0.02).
   Scene s = scene_of({table(), make("Plate", Role::movable, {0, 0, 0.76}, {0.3, 0.3, 0.02}),
-                      make("Cup", Role::movable, {0, 0, 0.82}, {0.1, 0.1, 0.1})});
+      make("Cup", Role::movable, {0, 0, 0.82}, {0.1, 0.1, 0.1})});
   csg::infer_support(s);
   EXPECT_EQ(s.objects[2].parent, "Table");
 }
@@ -97,18 +97,18 @@ TEST(Support, MovableItemsAreNeverSupporters) {
 TEST(Support, TieBreakOnClosestTopThenSmallerFootprintThenOrder) {
   // Two surfaces under the cup (bottom 0.76): tops 0.75 (gap 0.01) and 0.76 (gap 0) -> the second.
   Scene a = scene_of({table(), make("Tray", Role::stationary, {0, 0, 0.38}, {0.4, 0.4, 0.76}),
-                      make("Cup", Role::movable, {0, 0, 0.81}, {0.1, 0.1, 0.1})});
+      make("Cup", Role::movable, {0, 0, 0.81}, {0.1, 0.1, 0.1})});
   csg::infer_support(a);
   EXPECT_EQ(a.objects[2].parent, "Tray");
   // Equal tops (0.75): the smaller footprint (0.4 x 0.4 < 1 x 1) wins, whatever the order.
   Scene b = scene_of({make("Small", Role::stationary, {0, 0, 0.375}, {0.4, 0.4, 0.75}), table(),
-                      make("Cup", Role::movable, {0, 0, 0.80}, {0.1, 0.1, 0.1})});
+      make("Cup", Role::movable, {0, 0, 0.80}, {0.1, 0.1, 0.1})});
   csg::infer_support(b);
   EXPECT_EQ(b.objects[2].parent, "Small");
   // Identical boxes: the first in scene order.
   Scene c = scene_of({make("A", Role::stationary, {0, 0, 0.375}, {1, 1, 0.75}),
-                      make("B", Role::stationary, {0, 0, 0.375}, {1, 1, 0.75}),
-                      make("Cup", Role::movable, {0, 0, 0.80}, {0.1, 0.1, 0.1})});
+      make("B", Role::stationary, {0, 0, 0.375}, {1, 1, 0.75}),
+      make("Cup", Role::movable, {0, 0, 0.80}, {0.1, 0.1, 0.1})});
   csg::infer_support(c);
   EXPECT_EQ(c.objects[2].parent, "A");
 }
@@ -116,8 +116,8 @@ TEST(Support, TieBreakOnClosestTopThenSmallerFootprintThenOrder) {
 TEST(Support, SmallestContainerWins) {
   // Sponge centre (0, 0, 0.7) inside both Sink (1 x 1 x 1) and SinkBasin (0.5 x 0.5 x 0.3).
   Scene s = scene_of({make("Sink", Role::stationary, {0, 0, 0.5}, {1, 1, 1}),
-                      make("SinkBasin", Role::stationary, {0, 0, 0.75}, {0.5, 0.5, 0.3}),
-                      make("Sponge", Role::movable, {0, 0, 0.7}, {0.1, 0.1, 0.05})});
+      make("SinkBasin", Role::stationary, {0, 0, 0.75}, {0.5, 0.5, 0.3}),
+      make("Sponge", Role::movable, {0, 0, 0.7}, {0.1, 0.1, 0.05})});
   csg::infer_support(s);
   EXPECT_EQ(s.objects[2].parent, "SinkBasin");
   EXPECT_EQ(s.objects[2].relation, Relation::in);
@@ -127,8 +127,8 @@ TEST(Support, ShelfInsideContainerBeatsContainer) {
   // ShelvingUnit z [0, 2] contains the book's centre (1.1); the Shelf (top 1.0, centre inside the
   // unit) is right under the book's bottom (1.0) -> on Shelf.
   Scene s = scene_of({make("ShelvingUnit", Role::stationary, {0, 0, 1}, {1, 0.4, 2}),
-                      make("Shelf", Role::stationary, {0, 0, 0.99}, {0.9, 0.35, 0.02}),
-                      make("Book", Role::movable, {0, 0, 1.1}, {0.2, 0.15, 0.2})});
+      make("Shelf", Role::stationary, {0, 0, 0.99}, {0.9, 0.35, 0.02}),
+      make("Book", Role::movable, {0, 0, 1.1}, {0.2, 0.15, 0.2})});
   csg::infer_support(s);
   EXPECT_EQ(s.objects[2].parent, "Shelf");
   EXPECT_EQ(s.objects[2].relation, Relation::on);
@@ -138,8 +138,8 @@ TEST(Support, ContainerBeatsUnrelatedSurfaceBelow) {
   // Upper drawer z [0.5, 0.8] contains the sock's centre (0.55); the lower drawer's top (0.5)
   // touches the sock's bottom (0.5) but lies outside the upper drawer -> in the upper drawer.
   Scene s = scene_of({make("DrawerLow", Role::stationary, {0, 0, 0.35}, {0.6, 0.4, 0.3}),
-                      make("DrawerHigh", Role::stationary, {0, 0, 0.65}, {0.6, 0.4, 0.3}),
-                      make("Sock", Role::movable, {0, 0, 0.55}, {0.1, 0.1, 0.1})});
+      make("DrawerHigh", Role::stationary, {0, 0, 0.65}, {0.6, 0.4, 0.3}),
+      make("Sock", Role::movable, {0, 0, 0.55}, {0.1, 0.1, 0.1})});
   csg::infer_support(s);
   EXPECT_EQ(s.objects[2].parent, "DrawerHigh");
   EXPECT_EQ(s.objects[2].relation, Relation::in);
@@ -149,8 +149,7 @@ TEST(Support, AllObjectsModeKeepsParentsAndNeverMakesCycles) {
   // Two identical stationary boxes each contain the other's centre; the second must not pick the first
   // once the first has picked it.
   Scene s = scene_of({make("A", Role::stationary, {0, 0, 0.5}, {1, 1, 1}),
-                      make("B", Role::stationary, {0, 0, 0.5}, {1, 1, 1}),
-                      make("C", Role::stationary, {5, 0, 0.5}, {1, 1, 1})});
+      make("B", Role::stationary, {0, 0, 0.5}, {1, 1, 1}), make("C", Role::stationary, {5, 0, 0.5}, {1, 1, 1})});
   s.objects[2].parent = "A";  // already has a parent: kept as it is
   s.objects[2].relation = Relation::on;
   csg::SupportOptions opts;
@@ -209,7 +208,7 @@ TEST(ScanNoise, TheCleanRuleMissesThemAndStaysTheDefault) {
   expect_support(s, "tissue_box", "nightstand", Relation::in);  // the centre sank into the nightstand's box
   expect_support(s, "remote", "nightstand", Relation::in);
   expect_support(s, "book", "bookshelf", Relation::in);
-  expect_support(s, "cup", "", Relation::none);                  // its footprint is not inside the table's
+  expect_support(s, "cup", "", Relation::none);  // its footprint is not inside the table's
   expect_support(s, "phone", "", Relation::none);
   expect_support(s, "bottle", "sink", Relation::in);
   expect_support(s, "ball", "", Relation::none);
@@ -235,7 +234,7 @@ TEST(ScanNoise, CleanCasesKeepTheirSupportUnderTheScanRule) {
   EXPECT_EQ(a.objects[1].parent, "Table");
   EXPECT_EQ(a.objects[1].relation, Relation::on);
   Scene b = scene_of({make("Cabinet", Role::stationary, {2, 0, 0.5}, {0.6, 0.6, 1.0}),
-                      make("Cup", Role::movable, {2, 0, 0.3}, {0.1, 0.1, 0.1})});
+      make("Cup", Role::movable, {2, 0, 0.3}, {0.1, 0.1, 0.1})});
   csg::infer_support(b, scan_options());
   EXPECT_EQ(b.objects[1].parent, "Cabinet");
   EXPECT_EQ(b.objects[1].relation, Relation::in);

@@ -5,8 +5,8 @@
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
 #include "csg/eval/links.hpp"
-#include "csg/io/load.hpp"
 #include "csg/eval/statistical.hpp"
+#include "csg/io/load.hpp"
 #include "csg_test.hpp"
 
 namespace {
@@ -16,7 +16,7 @@ using namespace csg::eval;
 using csg::test::catch_error;
 
 Object item(const std::string& id, const std::string& cat, Vec3 c, Role role = Role::stationary,
-            const std::string& parent = {}) {
+    const std::string& parent = {}) {
   Object o;
   o.id = id;
   o.category = cat;
@@ -46,7 +46,8 @@ Scene line_scene(const std::string& id, std::vector<Room> rooms, int n_items, in
   s.rooms = std::move(rooms);
   for (int i = 0; i < n_items; ++i) s.objects.push_back(item("s" + std::to_string(i), "Shelf", {3.0 * i, 0, 0.2}));
   for (int i = 0; i < n_targets; ++i)
-    s.objects.push_back(item("m" + std::to_string(i), "Mug", {3.0 * i, 0, 0.5}, Role::movable, "s" + std::to_string(i)));
+    s.objects.push_back(
+        item("m" + std::to_string(i), "Mug", {3.0 * i, 0, 0.5}, Role::movable, "s" + std::to_string(i)));
   s.reindex();
   return s;
 }
@@ -91,9 +92,9 @@ LinkEvalOptions id_query_options() {
 
 std::vector<LinkDataset> datasets() {
   LinkDataset rooms{"rooms", {}, {}};
-  rooms.scenes.push_back(line_scene("K", {room("k", "Kitchen", 0)}, 4, 2));       // 2 graphs of 4 items
-  rooms.scenes.push_back(line_scene("B", {room("b", "bathroom", 0)}, 5, 3));      // 3 graphs of 5 items
-  rooms.scenes.push_back(line_scene("K2", {room("k", "kitchen", 0)}, 2, 1));      // 1 graph of 2 items
+  rooms.scenes.push_back(line_scene("K", {room("k", "Kitchen", 0)}, 4, 2));   // 2 graphs of 4 items
+  rooms.scenes.push_back(line_scene("B", {room("b", "bathroom", 0)}, 5, 3));  // 3 graphs of 5 items
+  rooms.scenes.push_back(line_scene("K2", {room("k", "kitchen", 0)}, 2, 1));  // 1 graph of 2 items
   LinkDataset houses{"houses", {}, {}};
   houses.scenes.push_back(line_scene("H", {room("a", "kitchen", 0), room("b", "bedroom", 10)}, 6, 2));
   return {rooms, houses};
@@ -163,7 +164,8 @@ TEST(EvaluateLinks, SameResultsOnAnyNumberOfThreads) {
   std::vector<LinkDataset> ds(1);
   ds[0].name = "ithor";
   for (const char* room : {"FloorPlan1", "FloorPlan201", "FloorPlan301", "FloorPlan401", "FloorPlan2"})
-    for (Scene& s : io::load_scenes((csg::test::data_dir() / "ithor/rooms" / (std::string(room) + "_physics.json")).string()))
+    for (Scene& s :
+        io::load_scenes((csg::test::data_dir() / "ithor/rooms" / (std::string(room) + "_physics.json")).string()))
       ds[0].scenes.push_back(std::move(s));
   model::CooccurrenceTable table;
   for (const Scene& s : ds[0].scenes) table.add_scene(s);
@@ -178,7 +180,7 @@ TEST(EvaluateLinks, SameResultsOnAnyNumberOfThreads) {
   EXPECT_EQ(a, b);
   const auto ev = evaluate_links(ds, {&stat}, one);
   EXPECT_EQ(ev.find("statistical", "ithor", "kitchen")->summary.graphs,
-            ds[0].scenes[0].count(Role::movable) + ds[0].scenes[4].count(Role::movable));
+      ds[0].scenes[0].count(Role::movable) + ds[0].scenes[4].count(Role::movable));
 }
 
 TEST(EvaluateLinks, RejectsBadScorers) {

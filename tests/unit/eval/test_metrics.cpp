@@ -120,9 +120,8 @@ double brute_top_k(const Scores& p, const Truth& t, std::size_t k) {
   do {
     std::vector<std::size_t> idx(p.size());
     std::iota(idx.begin(), idx.end(), std::size_t{0});
-    std::sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
-      return p[a] != p[b] ? p[a] > p[b] : perm[a] < perm[b];
-    });
+    std::sort(idx.begin(), idx.end(),
+        [&](std::size_t a, std::size_t b) { return p[a] != p[b] ? p[a] > p[b] : perm[a] < perm[b]; });
     bool hit = false;
     for (std::size_t r = 0; r < std::min(k, idx.size()); ++r) hit = hit || t[idx[r]];
     hits += hit ? 1.0 : 0.0;

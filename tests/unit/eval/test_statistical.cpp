@@ -7,8 +7,8 @@
 
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
-#include "csg/io/json.hpp"
 #include "csg/eval/statistical.hpp"
+#include "csg/io/json.hpp"
 #include "csg_test.hpp"
 
 namespace {
@@ -17,7 +17,7 @@ using namespace csg;
 using csg::test::catch_error;
 
 Object item(const std::string& id, const std::string& cat, Vec3 c, Vec3 size, Role role = Role::stationary,
-            const std::string& parent = {}) {
+    const std::string& parent = {}) {
   Object o;
   o.id = id;
   o.category = cat;
@@ -42,7 +42,7 @@ Scene scene_of(const std::string& id, std::vector<Object> objs) {
 // Table at the origin, chair 0.8 m away, sofa 5 m away.
 std::vector<Object> furniture() {
   return {item("t", "DiningTable", {0, 0, 0.4}, {1, 1, 0.8}), item("c", "Chair", {0.8, 0, 0.45}, {0.4, 0.4, 0.9}),
-          item("s", "Sofa", {5, 0, 0.4}, {2, 1, 0.8})};
+      item("s", "Sofa", {5, 0, 0.4}, {2, 1, 0.8})};
 }
 
 // Scene A: a mug on the table. Its centre (0, 0, 0.85) is 0.45 m from the table, 0.894 m from
@@ -170,15 +170,16 @@ TEST(Cooccurrence, RejectsBadDocuments) {
     EXPECT_EQ(e.field(), "targets.mug.all");
   }
   EXPECT_EQ(parse_err(edited([](io::json& j) { j["overall"] = {5, 10}; })).code(), ErrorCode::invalid);
-  EXPECT_EQ(parse_err(edited([](io::json& j) { j["targets"]["mug"]["items"]["sofa"] = "x"; })).code(),
-            ErrorCode::parse);
-  EXPECT_EQ(parse_err(edited([](io::json& j) { j["targets"]["mug"]["items"]["sofa"] = {-1, 2}; })).code(),
-            ErrorCode::invalid);
+  EXPECT_EQ(
+      parse_err(edited([](io::json& j) { j["targets"]["mug"]["items"]["sofa"] = "x"; })).code(), ErrorCode::parse);
+  EXPECT_EQ(parse_err(edited([](io::json& j) {
+    j["targets"]["mug"]["items"]["sofa"] = {-1, 2};
+  })).code(),
+      ErrorCode::invalid);
   EXPECT_EQ(parse_err(edited([](io::json& j) { j["targets"]["Mug"] = j["targets"]["mug"]; })).code(),
-            ErrorCode::invalid);  // not a normalised name
+      ErrorCode::invalid);  // not a normalised name
   EXPECT_EQ(parse_err(edited([](io::json& j) { j["extra"] = 1; })).code(), ErrorCode::parse);
-  EXPECT_EQ(parse_err(edited([](io::json& j) { j["edge_rule"]["metric"] = "manhattan"; })).code(),
-            ErrorCode::invalid);
+  EXPECT_EQ(parse_err(edited([](io::json& j) { j["edge_rule"]["metric"] = "manhattan"; })).code(), ErrorCode::invalid);
   EXPECT_EQ(parse_err("{\"format\": ").code(), ErrorCode::parse);
   EXPECT_EQ(parse_err("[]").code(), ErrorCode::parse);
   EXPECT_EQ(catch_error([] { model::CooccurrenceTable::load("/nonexistent/co.json"); }).code(), ErrorCode::io);
@@ -215,7 +216,9 @@ TEST(ReceptaclePrior, ListedReceptaclesScoreAboveHalfByFrequency) {
 }
 
 TEST(ReceptaclePrior, RejectsBadDocuments) {
-  auto err = [](const std::string& text) { return catch_error([&] { model::ReceptaclePrior::parse(text, "rec.json"); }); };
+  auto err = [](const std::string& text) {
+    return catch_error([&] { model::ReceptaclePrior::parse(text, "rec.json"); });
+  };
   {
     const Error e = err(R"({"Sofa": {"Book": {"count": -2}}})");
     EXPECT_EQ(e.code(), ErrorCode::invalid);

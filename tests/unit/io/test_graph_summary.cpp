@@ -27,18 +27,20 @@ TEST(GraphSummary, CountsOneScene) {
 
 TEST(GraphSummary, SumsAndPrintsTheToolsLines) {
   io::GraphSummary a, b;
-  a.scenes = 1, a.rooms = 1, a.stationary = 10, a.movable = 4, a.edges = 7, a.distance = 5, a.receptacle = 3, a.nearest = 1;
-  b.scenes = 1, b.rooms = 3, b.stationary = 20, b.movable = 6, b.edges = 9, b.distance = 8, b.receptacle = 2, b.nearest = 0;
+  a.scenes = 1, a.rooms = 1, a.stationary = 10, a.movable = 4, a.edges = 7, a.distance = 5, a.receptacle = 3,
+  a.nearest = 1;
+  b.scenes = 1, b.rooms = 3, b.stationary = 20, b.movable = 6, b.edges = 9, b.distance = 8, b.receptacle = 2,
+  b.nearest = 0;
   b.unknown_skipped = 2;
   EXPECT_EQ(a.text(), "rooms 1, stationary 10, movable 4, edges 7 (distance 5, receptacle 3, nearest 1)");
   a += b;
   EXPECT_EQ(a.scenes, 2u);
   EXPECT_EQ(a.text(),
-            "rooms 4, stationary 30, movable 10, edges 16 (distance 13, receptacle 5, nearest 1), unknown assets 0 "
-            "imported, 2 skipped");
+      "rooms 4, stationary 30, movable 10, edges 16 (distance 13, receptacle 5, nearest 1), unknown assets 0 "
+      "imported, 2 skipped");
   EXPECT_EQ(b.to_json("h", "in.jsonl", 7).dump(),
-            R"({"scene":"h","input":"in.jsonl","rooms":3,"stationary":20,"movable":6,"edges":9,)"
-            R"("reasons":{"distance":8,"receptacle":2,"nearest":0},"line":7,"unknown_assets":{"imported":0,"skipped":2}})");
+      R"({"scene":"h","input":"in.jsonl","rooms":3,"stationary":20,"movable":6,"edges":9,)"
+      R"("reasons":{"distance":8,"receptacle":2,"nearest":0},"line":7,"unknown_assets":{"imported":0,"skipped":2}})");
   io::GraphSummary c;
   EXPECT_EQ(c.to_json("s", "f.json").dump().find("line"), std::string::npos);
 }

@@ -15,7 +15,9 @@ namespace {
 
 using namespace csg::test;
 
-std::string deep(std::size_t n, char open = '[', char close = ']') { return std::string(n, open) + std::string(n, close); }
+std::string deep(std::size_t n, char open = '[', char close = ']') {
+  return std::string(n, open) + std::string(n, close);
+}
 
 TEST(HostileJson, DeepNestingIsALimitNotAStackOverflow) {
   const csg::Error e = catch_error([] { (void)csg::io::parse_json(deep(200'000), "deep.json"); });

@@ -23,12 +23,16 @@ using csg::io::json;
 
 // One AI2-THOR object in Unity coordinates (x, y up, z): pivot, box centre and size.
 std::string obj(const std::string& id, const std::string& type, const std::string& center, const std::string& size,
-                bool pickupable, const std::string& parents = "null", const std::string& rot_y = "0") {
+    bool pickupable, const std::string& parents = "null", const std::string& rot_y = "0") {
   return R"({"objectId": ")" + id + R"(", "objectType": ")" + type + R"(", "name": ")" + type + R"(_abc",
-    "position": )" + center + R"(, "rotation": {"x": 0, "y": )" + rot_y + R"(, "z": 0},
-    "axisAlignedBoundingBox": {"center": )" + center + R"(, "size": )" + size + R"(},
-    "pickupable": )" + (pickupable ? "true" : "false") + R"(, "openable": false, "isOpen": false,
-    "assetId": "", "parentReceptacles": )" + parents + "}";
+    "position": )" +
+         center + R"(, "rotation": {"x": 0, "y": )" + rot_y + R"(, "z": 0},
+    "axisAlignedBoundingBox": {"center": )" +
+         center + R"(, "size": )" + size + R"(},
+    "pickupable": )" +
+         (pickupable ? "true" : "false") + R"(, "openable": false, "isOpen": false,
+    "assetId": "", "parentReceptacles": )" +
+         parents + "}";
 }
 std::string xyz(double x, double y, double z) {
   return "{\"x\": " + std::to_string(x) + ", \"y\": " + std::to_string(y) + ", \"z\": " + std::to_string(z) + "}";
@@ -37,10 +41,10 @@ std::string xyz(double x, double y, double z) {
 // A kitchen: Floor (4 x 3 m, top at y = 0), CounterTop (top y = 0.9), Apple on the counter whose
 // parentReceptacles list the counter and the floor.
 const std::string kFloor = obj("Floor|1", "Floor", xyz(1, -0.05, 0.5), xyz(4, 0.1, 3), false);
-const std::string kCounter = obj("CounterTop|1", "CounterTop", xyz(0, 0.45, 0), xyz(2, 0.9, 0.6), false,
-                                 R"(["Floor|1"])");
-const std::string kApple = obj("Apple|1", "Apple", xyz(0.2, 0.95, 0.1), xyz(0.1, 0.1, 0.1), true,
-                               R"(["CounterTop|1", "Floor|1"])", "90");
+const std::string kCounter =
+    obj("CounterTop|1", "CounterTop", xyz(0, 0.45, 0), xyz(2, 0.9, 0.6), false, R"(["Floor|1"])");
+const std::string kApple =
+    obj("Apple|1", "Apple", xyz(0.2, 0.95, 0.1), xyz(0.1, 0.1, 0.1), true, R"(["CounterTop|1", "Floor|1"])", "90");
 
 csg::Error import_error(const std::string& text, const csg::io::ThorImportOptions& opts = {}) {
   try {
@@ -66,7 +70,8 @@ TEST(Ithor, RoomTypes) {
 
 TEST(Ithor, ListAndDictGiveTheSameSceneInTheLibraryFrame) {
   const std::string list = "[" + kFloor + "," + kCounter + "," + kApple + "]";
-  const std::string dict = "{\"Apple|1\": " + kApple + ", \"CounterTop|1\": " + kCounter + ", \"Floor|1\": " + kFloor + "}";
+  const std::string dict =
+      "{\"Apple|1\": " + kApple + ", \"CounterTop|1\": " + kCounter + ", \"Floor|1\": " + kFloor + "}";
   for (const std::string& text : {list, dict}) {
     const csg::Scene s = import_ithor_json(json::parse(text), "x/FloorPlan7_physics.json");
     EXPECT_EQ(s.id, "FloorPlan7");
@@ -121,7 +126,9 @@ TEST(Ithor, KeepStructuralKeepsTheFloorButNeverAsParent) {
 }
 
 TEST(Ithor, NoFloorGivesTheFootprintOfAllObjects) {
-  const csg::Scene s = import_ithor_json(json::parse("[" + kCounter.substr(0, kCounter.rfind("[")) + "null}," + kApple.substr(0, kApple.rfind("[")) + "null}]"), "FloorPlan999.json");
+  const csg::Scene s = import_ithor_json(json::parse("[" + kCounter.substr(0, kCounter.rfind("[")) + "null}," +
+                                                     kApple.substr(0, kApple.rfind("[")) + "null}]"),
+      "FloorPlan999.json");
   EXPECT_EQ(s.rooms[0].type, "unknown");
   // counter x [-1, 1], z [-0.3, 0.3]; apple inside that
   EXPECT_NEAR(s.rooms[0].polygon[0].x(), -1, 1e-9);
@@ -131,11 +138,14 @@ TEST(Ithor, NoFloorGivesTheFootprintOfAllObjects) {
 }
 
 TEST(Ithor, SeveralParentsPickOnePhysicallySensibleOne) {
-  const std::string objs = "[" + kFloor + "," + kCounter + "," +
+  const std::string objs =
+      "[" + kFloor + "," + kCounter + "," +
       // Coffee machine on the counter (y [0.9, 1.3]); mug inside it (centre y 1.0) -> in CoffeeMachine,
       // although the counter's top (0.9) touches the mug's bottom.
-      obj("CoffeeMachine|1", "CoffeeMachine", xyz(-0.5, 1.1, 0), xyz(0.3, 0.4, 0.3), false, R"(["CounterTop|1"])") + "," +
-      obj("Mug|1", "Mug", xyz(-0.5, 0.95, 0), xyz(0.1, 0.1, 0.1), true, R"(["CoffeeMachine|1", "CounterTop|1"])") + "," +
+      obj("CoffeeMachine|1", "CoffeeMachine", xyz(-0.5, 1.1, 0), xyz(0.3, 0.4, 0.3), false, R"(["CounterTop|1"])") +
+      "," +
+      obj("Mug|1", "Mug", xyz(-0.5, 0.95, 0), xyz(0.1, 0.1, 0.1), true, R"(["CoffeeMachine|1", "CounterTop|1"])") +
+      "," +
       // Two burners (tops 0.92 and 0.9); pan bottom 0.92 -> the first, whose top is closest.
       obj("StoveBurner|1", "StoveBurner", xyz(0.5, 0.91, 0), xyz(0.2, 0.02, 0.2), false) + "," +
       obj("StoveBurner|2", "StoveBurner", xyz(0.7, 0.89, 0), xyz(0.2, 0.02, 0.2), false) + "," +
@@ -143,11 +153,12 @@ TEST(Ithor, SeveralParentsPickOnePhysicallySensibleOne) {
       // Table (top 0.75, centre 0.375) with chairs whose backs reach 1.0: chairs cannot hold it up, the
       // floor is structural -> no parent.
       obj("DiningTable|1", "DiningTable", xyz(2, 0.375, 1), xyz(1, 0.75, 1), false,
-          R"(["Chair|1", "Chair|2", "Floor|1"])") + "," +
-      obj("Chair|1", "Chair", xyz(2.6, 0.5, 1), xyz(0.4, 1.0, 0.4), false, R"(["Floor|1"])") + "," +
+          R"(["Chair|1", "Chair|2", "Floor|1"])") +
+      "," + obj("Chair|1", "Chair", xyz(2.6, 0.5, 1), xyz(0.4, 1.0, 0.4), false, R"(["Floor|1"])") + "," +
       obj("Chair|2", "Chair", xyz(1.4, 0.5, 1), xyz(0.4, 1.0, 0.4), false, R"(["Floor|1"])") + "," +
       // Self parent and duplicate entries are ignored.
-      obj("Egg|1", "Egg", xyz(0.8, 0.93, 0.2), xyz(0.05, 0.06, 0.05), true, R"(["Egg|1", "CounterTop|1", "CounterTop|1"])") +
+      obj("Egg|1", "Egg", xyz(0.8, 0.93, 0.2), xyz(0.05, 0.06, 0.05), true,
+          R"(["Egg|1", "CounterTop|1", "CounterTop|1"])") +
       "]";
   const csg::Scene s = import_ithor_json(json::parse(objs), "FloorPlan2.json");
   EXPECT_EQ(s.get_object("Mug|1").parent, "CoffeeMachine|1");
@@ -162,9 +173,9 @@ TEST(Ithor, SeveralParentsPickOnePhysicallySensibleOne) {
 }
 
 TEST(Ithor, MissingParentIsInvalidAndNamesTheField) {
-  const Error e = import_error("[" + kFloor + "," + kCounter + "," +
-                               obj("Cup|1", "Cup", xyz(0, 1, 0), xyz(0.1, 0.1, 0.1), true, R"(["CounterTop|1", "Shelf|9"])") +
-                               "]");
+  const Error e =
+      import_error("[" + kFloor + "," + kCounter + "," +
+                   obj("Cup|1", "Cup", xyz(0, 1, 0), xyz(0.1, 0.1, 0.1), true, R"(["CounterTop|1", "Shelf|9"])") + "]");
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.file(), "fix.json");
   EXPECT_EQ(e.field(), "[2].parentReceptacles[1]");
@@ -311,8 +322,8 @@ TEST(IthorData, All120RoomsCountsMatchTheRawJson) {
   EXPECT_EQ(kept_types, raw_kept_types);
   std::cout << "[ithor] keep_structural: " << all << " objects, " << types.size() << " categories, " << movable
             << " movable\n[ithor] default (Floor excluded): " << kept << " objects, " << kept_types.size()
-            << " categories, " << kept_movable << " movable, " << with_parent << " with a parent (" << rel_on
-            << " on, " << rel_in << " in), " << multi_resolved << " of them chosen among several\n";
+            << " categories, " << kept_movable << " movable, " << with_parent << " with a parent (" << rel_on << " on, "
+            << rel_in << " in), " << multi_resolved << " of them chosen among several\n";
 }
 
 TEST(IthorData, HandCheckedParents) {
@@ -363,7 +374,7 @@ TEST(IthorRooms, FloorplanNumbersOfRoomsAndDerivedScenes) {
   EXPECT_EQ(ithor_floorplan("FloorPlan312", false), 312);
   // Numbers iTHOR does not have, and other ids.
   for (const char* id : {"FloorPlan0", "FloorPlan31", "FloorPlan101", "FloorPlan530", "FloorPlan", "FloorPlan-5",
-                         "FloorPlan+5", "FloorPlan1x", "house_3", "scene0000_00"})
+           "FloorPlan+5", "FloorPlan1x", "house_3", "scene0000_00"})
     EXPECT_EQ(ithor_floorplan(id), std::nullopt) << id;
 }
 
@@ -384,7 +395,6 @@ TEST(IthorRooms, StandardSplitAndRoomType) {
   EXPECT_EQ(csg::io::ithor_room_type("FloorPlan407"), "bathroom");
   EXPECT_EQ(csg::io::ithor_room_type("scene0000_00"), "");
 }
-
 
 TEST(IthorRooms, RoomRangesKeepRoomsByNumberWithinTheirType) {
   using csg::io::IthorRoomRange;
@@ -409,4 +419,3 @@ TEST(IthorRooms, RoomRangesKeepRoomsByNumberWithinTheirType) {
     }
   }
 }
-

@@ -78,7 +78,8 @@ TEST(LineReader, LongLineTruncatedGzipAndMissingFile) {
 
   // A gzip stream cut in half: the lines before the cut are read, then the stream is refused.
   std::string many;
-  for (int i = 0; i < 20000; ++i) many += "{\"line\": " + std::to_string(i) + ", \"pad\": \"" + std::to_string(i * 7919) + "\"}\n";
+  for (int i = 0; i < 20000; ++i)
+    many += "{\"line\": " + std::to_string(i) + ", \"pad\": \"" + std::to_string(i * 7919) + "\"}\n";
   write_gzip(tmp / "full.jsonl.gz", many);
   const std::string gz = read_text(tmp / "full.jsonl.gz");
   write_text(tmp / "cut.jsonl.gz", gz.substr(0, gz.size() / 2));

@@ -10,9 +10,9 @@ TEST(LocalizeJobs, ReadsTargetsRobotsAndRelativePaths) {
   test::TempDir dir;
   const auto list = dir / "jobs.jsonl";
   test::write_text(list,
-                   "{\"scene\": \"a.json\", \"targets\": [\"mug\", \"the remote\"], \"robot\": [1.5, -2]}\n"
-                   "  \n"
-                   "{\"scene\": \"/abs/b.json\"}\n");
+      "{\"scene\": \"a.json\", \"targets\": [\"mug\", \"the remote\"], \"robot\": [1.5, -2]}\n"
+      "  \n"
+      "{\"scene\": \"/abs/b.json\"}\n");
   const auto jobs = io::read_localize_jobs(list.string(), {"book"}, Vec2(0.5, 0.5));
   ASSERT_EQ(jobs.size(), 2u);
   EXPECT_EQ(jobs[0].scene, dir.path().string() + "/a.json");
@@ -26,7 +26,8 @@ TEST(LocalizeJobs, ReadsTargetsRobotsAndRelativePaths) {
 
 TEST(LocalizeJobs, BadLinesNameTheLineAndField) {
   test::TempDir dir;
-  auto expect = [&](const std::string& text, ErrorCode code, const std::string& field, std::vector<std::string> targets) {
+  auto expect = [&](const std::string& text, ErrorCode code, const std::string& field,
+                    std::vector<std::string> targets) {
     const auto list = dir / "bad.jsonl";
     test::write_text(list, text);
     try {

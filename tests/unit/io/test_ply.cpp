@@ -52,7 +52,8 @@ std::string binary_body(bool big_endian, std::array<int, 3> face = {0, 1, 2}) {
   std::string out;
   for (const auto& v : kVerts) {
     for (float c : v) put(out, c, big_endian);
-    for (std::uint8_t c : {std::uint8_t{10}, std::uint8_t{20}, std::uint8_t{30}, std::uint8_t{255}}) put(out, c, big_endian);
+    for (std::uint8_t c : {std::uint8_t{10}, std::uint8_t{20}, std::uint8_t{30}, std::uint8_t{255}})
+      put(out, c, big_endian);
   }
   put(out, std::uint8_t{3}, big_endian);
   for (int i : face) put(out, static_cast<std::int32_t>(i), big_endian);
@@ -127,7 +128,7 @@ TEST(Ply, ReadsFileAndFixtureMatchesItsAsciiRewrite) {
   char buf[96];
   for (const auto& v : bin.vertices) {
     std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", static_cast<double>(v.x()), static_cast<double>(v.y()),
-                  static_cast<double>(v.z()));
+        static_cast<double>(v.z()));
     text += buf;
   }
   csg::test::TempDir tmp;
@@ -139,8 +140,8 @@ TEST(Ply, ReadsFileAndFixtureMatchesItsAsciiRewrite) {
 
 TEST(Ply, TruncatedVertexData) {
   // Header says 4 vertices; 3 vertices and one face follow (61 bytes < 4 x 16).
-  expect_error([] { read_ply_buffer(header("binary_little_endian", 4) + binary_body(false), kFile); },
-               ErrorCode::parse, "vertex");
+  expect_error([] { read_ply_buffer(header("binary_little_endian", 4) + binary_body(false), kFile); }, ErrorCode::parse,
+      "vertex");
   // The vertices fit but the file ends inside the face list.
   std::string cut = binary_le();
   cut.resize(cut.size() - 2);
@@ -152,19 +153,21 @@ TEST(Ply, TruncatedVertexData) {
 }
 
 TEST(Ply, AbsurdCountsAreLimitErrorsBeforeAllocation) {
-  expect_error([] { read_ply_buffer(header("binary_little_endian", 1'000'000'000'000ULL) + binary_body(false), kFile); },
-               ErrorCode::limit, "header.element vertex");
-  expect_error([] { read_ply_buffer(header("binary_little_endian", 3, 1'000'000'000'000ULL) + binary_body(false), kFile); },
-               ErrorCode::limit, "header.element face");
+  expect_error(
+      [] { read_ply_buffer(header("binary_little_endian", 1'000'000'000'000ULL) + binary_body(false), kFile); },
+      ErrorCode::limit, "header.element vertex");
+  expect_error(
+      [] { read_ply_buffer(header("binary_little_endian", 3, 1'000'000'000'000ULL) + binary_body(false), kFile); },
+      ErrorCode::limit, "header.element face");
   // Beyond 64 bits.
   std::string h = binary_le();
   h.replace(h.find("vertex 3"), 8, "vertex 123456789012345678901234567890");
   expect_error([&] { read_ply_buffer(h, kFile); }, ErrorCode::limit, "header.element vertex");
   // Under the limit but far more than the bytes present: rejected as truncated, before reserve().
   expect_error([] { read_ply_buffer(header("binary_little_endian", 40'000'000) + binary_body(false), kFile); },
-               ErrorCode::parse, "vertex");
-  expect_error([] { read_ply_buffer(header("ascii", 40'000'000) + "1 2 3 4 5 6 7\n", kFile); }, ErrorCode::parse,
-               "vertex");
+      ErrorCode::parse, "vertex");
+  expect_error(
+      [] { read_ply_buffer(header("ascii", 40'000'000) + "1 2 3 4 5 6 7\n", kFile); }, ErrorCode::parse, "vertex");
   // The limit is the caller's.
   csg::Limits small;
   small.max_ply_vertices = 2;
@@ -176,15 +179,15 @@ TEST(Ply, MalformedHeaders) {
   no_end.replace(no_end.find("end_header"), 10, "end_headr");
   expect_error([&] { read_ply_buffer(no_end, kFile); }, ErrorCode::parse, "header");
   expect_error([] { read_ply_buffer("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n", kFile); },
-               ErrorCode::parse, "header");
+      ErrorCode::parse, "header");
 
   expect_error([] { read_ply_buffer(header("binary_middle_endian", 3) + binary_body(false), kFile); }, ErrorCode::parse,
-               "header.format");
+      "header.format");
   std::string v2 = binary_le();
   v2.replace(v2.find("1.0"), 3, "2.0");
   expect_error([&] { read_ply_buffer(v2, kFile); }, ErrorCode::unsupported, "header.format");
-  expect_error([] { read_ply_buffer("ply\nelement vertex 0\nproperty float x\nend_header\n", kFile); }, ErrorCode::parse,
-               "header.format");
+  expect_error([] { read_ply_buffer("ply\nelement vertex 0\nproperty float x\nend_header\n", kFile); },
+      ErrorCode::parse, "header.format");
 
   std::string no_x = binary_le();
   no_x.replace(no_x.find("property float x"), 16, "property float w");
@@ -201,11 +204,11 @@ TEST(Ply, MalformedHeaders) {
   expect_error([] { read_ply_buffer("PLY\n" + header("ascii", 3).substr(4), kFile); }, ErrorCode::parse, "header");
   expect_error([] { read_ply_buffer("", kFile); }, ErrorCode::parse, "header");
   expect_error([] { read_ply_buffer("ply\nformat ascii 1.0\nproperty float x\nend_header\n", kFile); },
-               ErrorCode::parse, "header.line");
+      ErrorCode::parse, "header.line");
   expect_error([] { read_ply_buffer("ply\nformat ascii 1.0\nelement vertex -3\nend_header\n", kFile); },
-               ErrorCode::parse, "header.element vertex");
+      ErrorCode::parse, "header.element vertex");
   expect_error([] { read_ply_buffer("ply\nformat ascii 1.0\nelement face 1\nend_header\n", kFile); }, ErrorCode::parse,
-               "header");
+      "header");
 }
 
 TEST(Ply, BadValues) {
@@ -215,8 +218,11 @@ TEST(Ply, BadValues) {
   std::string b = ascii_ply();
   b.replace(b.find("3.0 0"), 3, "abc");
   expect_error([&] { read_ply_buffer(b, kFile); }, ErrorCode::parse, "vertex[1].x");
-  expect_error([] { read_ply_buffer(header("binary_little_endian", 3) + binary_body(false, {0, 3, 1}), kFile); },
-               ErrorCode::invalid, "face[0].vertex_indices[1]");
+  expect_error(
+      [] {
+        read_ply_buffer(header("binary_little_endian", 3) + binary_body(false, {0, 3, 1}), kFile);
+      },
+      ErrorCode::invalid, "face[0].vertex_indices[1]");
   std::string inf = binary_le();
   const float huge = INFINITY;
   std::memcpy(inf.data() + header("binary_little_endian", 3).size() + 4, &huge, 4);

@@ -46,11 +46,12 @@ std::string house(const std::string& objects, const std::string& extra = "") {
        {"x": 4, "y": 0, "z": 3}, {"x": 0, "y": 0, "z": 3}]},
     {"id": "room|2", "roomType": "Bedroom", "floorPolygon": [{"x": 4, "y": 0, "z": 0}, {"x": 8, "y": 0, "z": 0},
        {"x": 8, "y": 0, "z": 3}, {"x": 4, "y": 0, "z": 3}]}],
-   "objects": )" + objects + extra + "}";
+   "objects": )" +
+         objects + extra + "}";
 }
 
 std::string object(const std::string& id, const std::string& asset, double x, double y, double z, double rot_y,
-                   const std::string& children = "") {
+    const std::string& children = "") {
   return "{\"id\": \"" + id + "\", \"assetId\": \"" + asset + "\", \"position\": {\"x\": " + std::to_string(x) +
          ", \"y\": " + std::to_string(y) + ", \"z\": " + std::to_string(z) +
          "}, \"rotation\": {\"x\": 0, \"y\": " + std::to_string(rot_y) + ", \"z\": 0}" +
@@ -58,13 +59,14 @@ std::string object(const std::string& id, const std::string& asset, double x, do
 }
 
 csg::Scene import(const std::string& text, const csg::io::ThorImportOptions& opts = {},
-                  csg::io::ProcthorImportStats* stats = nullptr) {
-  return csg::io::import_procthor_json(csg::io::parse_json(text, "dir/house_3.json"), "dir/house_3.json", db(), opts, stats);
+    csg::io::ProcthorImportStats* stats = nullptr) {
+  return csg::io::import_procthor_json(
+      csg::io::parse_json(text, "dir/house_3.json"), "dir/house_3.json", db(), opts, stats);
 }
 
 // An object of the house JSON with extra fields (objectType, kinematic) after the position.
 std::string object_with(const std::string& id, const std::string& asset, double x, double y, double z,
-                        const std::string& extra, const std::string& children = "") {
+    const std::string& extra, const std::string& children = "") {
   std::string o = object(id, asset, x, y, z, 0, children);
   return o.substr(0, o.size() - 1) + ", " + extra + "}";
 }
@@ -94,7 +96,8 @@ TEST(ProcthorDb, LoadsAndFinds) {
   try {
     csg::io::AssetDatabase::from_json(json::parse(R"({"A": [{"assetId": "X", "objectType": "A",
       "boundingBox": {"x": 1, "y": 1, "z": 1}}], "B": [{"assetId": "X", "objectType": "B",
-      "boundingBox": {"x": 1, "y": 1, "z": 1}}]})"), "db.json");
+      "boundingBox": {"x": 1, "y": 1, "z": 1}}]})"),
+        "db.json");
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::invalid);
@@ -117,10 +120,9 @@ TEST(Procthor, RotatedExtents) {
 TEST(Procthor, ObjectsChildrenRoomsAndFrame) {
   // Dresser turned 90° at (2, z 1.5) in the bathroom, top at y = 0.8; paper roll on it (bottom 0.8);
   // a box in the bedroom with a roll at its centre (in); a toilet touching the wall from outside by 5 cm.
-  const std::string objs = "[" +
-      object("Dresser|1", "Dresser_1", 2, 0.4, 1.5, 90,
-             "[" + object("TP|1", "TP_1", 2, 0.86, 1.5, 0) + "]") + "," +
-      object("Box|2", "Box_1", 6, 0.5, 1.5, 0, "[" + object("TP|2", "TP_1", 6, 0.5, 1.5, 0) + "]") + "," +
+  const std::string objs =
+      "[" + object("Dresser|1", "Dresser_1", 2, 0.4, 1.5, 90, "[" + object("TP|1", "TP_1", 2, 0.86, 1.5, 0) + "]") +
+      "," + object("Box|2", "Box_1", 6, 0.5, 1.5, 0, "[" + object("TP|2", "TP_1", 6, 0.5, 1.5, 0) + "]") + "," +
       object("Toilet|1", "Toilet_1", 1, 0.4, -0.05, 180) + "]";
   const csg::Scene s = import(house(objs, R"(, "metadata": {"agent": {"position": {"x": 1, "y": 0.9, "z": 2},
       "rotation": {"x": 0, "y": 90, "z": 0}}})"));
@@ -163,10 +165,11 @@ TEST(Procthor, ObjectOutsideEveryRoomIsInvalid) {
 }
 
 TEST(Procthor, UnknownAssetNamesTheFieldPath) {
-  const std::string objs = "[" + object("Box|1", "Box_1", 6, 0.5, 1.5, 0) + "," +
-                           object("Box|2", "Box_1", 6, 0.5, 1.5, 0,
-                                  "[" + object("TP|1", "TP_1", 6, 0.5, 1.5, 0) + "," +
-                                      object("TP|2", "Nope_7", 6, 0.5, 1.5, 0) + "]") + "]";
+  const std::string objs =
+      "[" + object("Box|1", "Box_1", 6, 0.5, 1.5, 0) + "," +
+      object("Box|2", "Box_1", 6, 0.5, 1.5, 0,
+          "[" + object("TP|1", "TP_1", 6, 0.5, 1.5, 0) + "," + object("TP|2", "Nope_7", 6, 0.5, 1.5, 0) + "]") +
+      "]";
   const Error e = import_error(house(objs));
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.file(), "dir/house_3.json");
@@ -175,9 +178,9 @@ TEST(Procthor, UnknownAssetNamesTheFieldPath) {
 }
 
 TEST(Procthor, StaticAssetsOfPickupSizedTypesAreMovable) {
-  const std::string objs = "[" + object("Dresser|1", "Dresser_1", 2, 0.4, 1.5, 0,
-                                        "[" + object("Mug|1", "Mug_9", 2, 0.85, 1.5, 0) + "]") + "," +
-                           object("Painting|1", "Painting_9", 1, 1.5, 0.03, 0) + "]";
+  const std::string objs =
+      "[" + object("Dresser|1", "Dresser_1", 2, 0.4, 1.5, 0, "[" + object("Mug|1", "Mug_9", 2, 0.85, 1.5, 0) + "]") +
+      "," + object("Painting|1", "Painting_9", 1, 1.5, 0.03, 0) + "]";
   csg::io::ProcthorImportStats stats;
   const csg::Scene s = import(house(objs), {}, &stats);
   EXPECT_EQ(s.get_object("Mug|1").role, Role::movable);  // Static, but a mug is what a robot is sent for
@@ -196,16 +199,22 @@ TEST(Procthor, UnknownAssetsAreImportedWithTheDocumentedFallbacks) {
   // kinematic painting, a top-level loose suitcase (a pickup-sized type), a top-level loose tank
   // of no known type, and an unknown shelf holding a known paper roll.
   const std::string uid = "0123456789abcdef0123456789abcd";
-  const std::string objs = "[" +
+  const std::string objs =
+      "[" +
       object("Dresser|1", "Dresser_1", 2, 0.4, 1.5, 0,
-             "[" + object_with("Lighter|1", uid + "01", 2.2, 0.85, 1.4, R"("objectType": "ObjaLighter", "kinematic": false)") +
-                 "," + object_with("Faucet|1", uid + "02", 1.5, 0.9, 1.5, R"("objectType": "ObjaFaucet", "kinematic": true)") +
-                 "]") +
+          "[" +
+              object_with(
+                  "Lighter|1", uid + "01", 2.2, 0.85, 1.4, R"("objectType": "ObjaLighter", "kinematic": false)") +
+              "," +
+              object_with("Faucet|1", uid + "02", 1.5, 0.9, 1.5, R"("objectType": "ObjaFaucet", "kinematic": true)") +
+              "]") +
       "," + object_with("Painting|1", uid + "03", 1, 1.5, 0.02, R"("objectType": "ObjaPainting", "kinematic": true)") +
       "," + object_with("Suitcase|1", uid + "04", 3, 0.2, 2.5, R"("objectType": "ObjaSuitcase", "kinematic": false)") +
-      "," + object_with("Tank|1", uid + "05", 6, 0.3, 2.5, R"("objectType": "ObjaTankStorageVessel", "kinematic": false)") +
-      "," + object_with("Shelf|1", uid + "06", 6, 0.5, 1.0, R"("objectType": "ObjaShelf")",
-                        "[" + object("TP|1", "TP_1", 6, 0.5, 1.0, 0) + "]") +
+      "," +
+      object_with("Tank|1", uid + "05", 6, 0.3, 2.5, R"("objectType": "ObjaTankStorageVessel", "kinematic": false)") +
+      "," +
+      object_with("Shelf|1", uid + "06", 6, 0.5, 1.0, R"("objectType": "ObjaShelf")",
+          "[" + object("TP|1", "TP_1", 6, 0.5, 1.0, 0) + "]") +
       "]";
   csg::io::ProcthorImportStats stats;
   const csg::Scene s = import(house(objs), {}, &stats);
@@ -218,17 +227,17 @@ TEST(Procthor, UnknownAssetsAreImportedWithTheDocumentedFallbacks) {
   EXPECT_EQ(lighter.parent, "Dresser|1");
   EXPECT_NEAR(lighter.box.size.x(), csg::io::kUnknownMovableBox, 1e-12);
   EXPECT_NEAR(lighter.box.size.z(), csg::io::kUnknownMovableBox, 1e-12);
-  EXPECT_NEAR(lighter.box.center.y(), 1.4, 1e-12);  // Unity z
-  EXPECT_NEAR(lighter.box.center.z(), 0.85, 1e-12);  // Unity y
+  EXPECT_NEAR(lighter.box.center.y(), 1.4, 1e-12);             // Unity z
+  EXPECT_NEAR(lighter.box.center.z(), 0.85, 1e-12);            // Unity y
   EXPECT_EQ(s.get_object("Faucet|1").role, Role::stationary);  // kinematic, though a child
   EXPECT_NEAR(s.get_object("Faucet|1").box.size.y(), csg::io::kUnknownStationaryBox, 1e-12);
   EXPECT_EQ(s.get_object("Painting|1").role, Role::stationary);
-  EXPECT_EQ(s.get_object("Suitcase|1").role, Role::movable);   // its type is pickup-sized
-  EXPECT_EQ(s.get_object("Tank|1").role, Role::stationary);    // top level, type unknown
+  EXPECT_EQ(s.get_object("Suitcase|1").role, Role::movable);  // its type is pickup-sized
+  EXPECT_EQ(s.get_object("Tank|1").role, Role::stationary);   // top level, type unknown
   EXPECT_EQ(s.get_object("Tank|1").category, "tank storage vessel");
-  EXPECT_EQ(s.get_object("Shelf|1").role, Role::stationary);   // it holds an object
+  EXPECT_EQ(s.get_object("Shelf|1").role, Role::stationary);  // it holds an object
   EXPECT_EQ(s.get_object("TP|1").parent, "Shelf|1");
-  EXPECT_EQ(s.get_object("TP|1").relation, Relation::in);      // the roll's centre is the shelf's
+  EXPECT_EQ(s.get_object("TP|1").relation, Relation::in);  // the roll's centre is the shelf's
   EXPECT_FALSE(s.get_object("TP|1").asset_unknown);
   EXPECT_FALSE(s.get_object("Dresser|1").asset_unknown);
   for (const csg::Object& o : s.objects) EXPECT_FALSE(o.room.empty()) << o.id;
@@ -256,13 +265,16 @@ TEST(Procthor, UnknownAssetsAreImportedWithTheDocumentedFallbacks) {
   EXPECT_EQ(e.field(), "objects[0].assetId");
   EXPECT_NE(e.problem().find("objectType"), std::string::npos);
   // A kinematic flag that is not a boolean.
-  e = catch_error([&] { import(house("[" + object_with("X|1", uid + "08", 1, 0.5, 1, R"("objectType": "ObjaBox", "kinematic": 1)") + "]")); });
+  e = catch_error([&] {
+    import(house("[" + object_with("X|1", uid + "08", 1, 0.5, 1, R"("objectType": "ObjaBox", "kinematic": 1)") + "]"));
+  });
   EXPECT_EQ(e.code(), ErrorCode::parse);
   EXPECT_EQ(e.field(), "objects[0].kinematic");
 }
 
 TEST(Procthor, BadInputs) {
-  Error e = import_error(house("[" + object("Box|1", "Box_1", 6, 0.5, 1.5, 0) + "," + object("Box|1", "Box_1", 6, 0.5, 1.5, 0) + "]"));
+  Error e = import_error(
+      house("[" + object("Box|1", "Box_1", 6, 0.5, 1.5, 0) + "," + object("Box|1", "Box_1", 6, 0.5, 1.5, 0) + "]"));
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.field(), "objects[1].id");
   e = import_error(house(R"([{"id": "A", "assetId": "Box_1", "position": {"x": "1", "y": 0, "z": 1}}])"));
@@ -274,7 +286,8 @@ TEST(Procthor, BadInputs) {
   e = import_error(R"({"rooms": [], "objects": 3})");
   EXPECT_EQ(e.code(), ErrorCode::parse);
   EXPECT_EQ(e.field(), "objects");
-  e = import_error(R"({"rooms": [{"id": "r", "roomType": "Kitchen", "floorPolygon": [{"x": 0, "y": 0, "z": 0}]}], "objects": []})");
+  e = import_error(
+      R"({"rooms": [{"id": "r", "roomType": "Kitchen", "floorPolygon": [{"x": 0, "y": 0, "z": 0}]}], "objects": []})");
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.field(), "rooms[0].floorPolygon");
 }
@@ -300,7 +313,8 @@ TEST(ProcthorData, All27HousesImportWithEveryAssetAndRoom) {
   auto words = [](const std::string& camel) {  // "CellPhone" -> "cell phone"
     std::string w;
     for (std::size_t i = 0; i < camel.size(); ++i) {
-      if (i > 0 && std::isupper(static_cast<unsigned char>(camel[i])) && std::islower(static_cast<unsigned char>(camel[i - 1])))
+      if (i > 0 && std::isupper(static_cast<unsigned char>(camel[i])) &&
+          std::islower(static_cast<unsigned char>(camel[i - 1])))
         w += ' ';
       w += static_cast<char>(std::tolower(static_cast<unsigned char>(camel[i])));
     }
@@ -342,9 +356,9 @@ TEST(ProcthorData, All27HousesImportWithEveryAssetAndRoom) {
   EXPECT_EQ(objects, 1866u);  // data README
   EXPECT_EQ(children, 1075u);
   EXPECT_EQ(rooms, 100u);
-  std::cout << "[procthor] 27 houses: " << rooms << " rooms, " << objects << " objects (" << children
-            << " children, " << in << " of them 'in'), " << movable << " movable (" << raw_pickup << " CanPickup + "
-            << raw_static_small << " Static of pickup-sized types)\n";
+  std::cout << "[procthor] 27 houses: " << rooms << " rooms, " << objects << " objects (" << children << " children, "
+            << in << " of them 'in'), " << movable << " movable (" << raw_pickup << " CanPickup + " << raw_static_small
+            << " Static of pickup-sized types)\n";
 }
 
 TEST(ProcthorData, HandCheckedHouse100) {

@@ -258,12 +258,14 @@ TEST(RearrangementData, InferredReceptaclesOnAHandCheckedEpisode) {
   EXPECT_EQ(salt.parent, "Sink|-01.70|+00.73|+03.83|SinkBasin");
   EXPECT_EQ(salt.relation, Relation::in);
   // Bowl: bottom 1.7 cm below the counter's top, footprint inside -> on the counter.
-  const auto bowl = std::find_if(t.objects.begin(), t.objects.end(), [](const auto& o) { return o.name == "Bowl_21eb5c01"; });
+  const auto bowl =
+      std::find_if(t.objects.begin(), t.objects.end(), [](const auto& o) { return o.name == "Bowl_21eb5c01"; });
   ASSERT_NE(bowl, t.objects.end());
   EXPECT_EQ(bowl->parent, "CounterTop|-02.08|+00.86|+03.80");
   EXPECT_EQ(bowl->relation, Relation::on);
   const csg::Scene s = csg::io::apply_rearrangement(base, eps[0], PoseSet::start);
-  const auto egg = std::find_if(s.objects.begin(), s.objects.end(), [](const auto& o) { return o.name == "Egg_bfeeb8dc"; });
+  const auto egg =
+      std::find_if(s.objects.begin(), s.objects.end(), [](const auto& o) { return o.name == "Egg_bfeeb8dc"; });
   ASSERT_NE(egg, s.objects.end());
   EXPECT_EQ(egg->parent, "DiningTable|-00.92|00.00|+01.20");  // was in the fridge in the base room
   EXPECT_EQ(egg->relation, Relation::on);

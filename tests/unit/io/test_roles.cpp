@@ -34,16 +34,16 @@ TEST(IoRoles, DefaultListIsTheShippedKnowledgeBase) {
 TEST(IoRoles, DefaultRuleSpellsNamesAsTheKnowledgeBase) {
   using csg::io::default_category_role;
   EXPECT_EQ(default_category_role("Mug"), Role::movable);
-  EXPECT_EQ(default_category_role("CellPhone"), Role::movable);       // "cell phone"
+  EXPECT_EQ(default_category_role("CellPhone"), Role::movable);  // "cell phone"
   EXPECT_EQ(default_category_role("butter_knife"), Role::movable);
-  EXPECT_EQ(default_category_role("books"), Role::movable);           // an alias
-  EXPECT_EQ(default_category_role("Spatulas"), Role::movable);        // plural "s" dropped
+  EXPECT_EQ(default_category_role("books"), Role::movable);     // an alias
+  EXPECT_EQ(default_category_role("Spatulas"), Role::movable);  // plural "s" dropped
   EXPECT_EQ(default_category_role("mugs"), Role::movable);
   EXPECT_EQ(default_category_role("Dish_Sponges"), Role::movable);
   EXPECT_EQ(default_category_role("Ladles"), Role::movable);
-  EXPECT_EQ(default_category_role("ToiletBrushes"), Role::movable);   // plural "es" dropped
+  EXPECT_EQ(default_category_role("ToiletBrushes"), Role::movable);  // plural "es" dropped
   EXPECT_EQ(default_category_role("watches"), Role::movable);
-  EXPECT_EQ(default_category_role("DiningTable"), std::nullopt);      // the list names only movable ones
+  EXPECT_EQ(default_category_role("DiningTable"), std::nullopt);  // the list names only movable ones
   EXPECT_EQ(default_category_role("Painting"), std::nullopt);
   EXPECT_EQ(default_category_role(""), std::nullopt);
   EXPECT_EQ(default_category_role("!!"), std::nullopt);

@@ -11,8 +11,8 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -29,8 +29,8 @@ namespace {
 namespace fs = std::filesystem;
 using csg::Error;
 using csg::ErrorCode;
-using csg::Role;
 using csg::Relation;
+using csg::Role;
 using csg::Vec3;
 using csg::io::json;
 using csg::io::ScanNetInputs;
@@ -49,11 +49,16 @@ struct Part {
   Vec3 lo, hi;
 };
 const std::vector<Part> kParts = {
-    {1, {1.50, 1.30, 0.00}, {1.70, 1.50, 0.70}},   {0, {0.00, 0.00, -0.05}, {2.00, 3.00, 0.00}},
-    {2, {1.40, 1.20, 0.75}, {1.48, 1.28, 0.85}},   {0, {2.00, 0.00, -0.05}, {4.00, 3.00, 0.00}},
-    {1, {1.00, 1.00, 0.70}, {2.20, 1.80, 0.75}},   {3, {2.50, 1.00, 0.00}, {3.00, 1.50, 0.45}},
-    {-1, {0.20, 2.50, 0.00}, {0.40, 2.70, 0.30}},  {3, {2.95, 1.00, 0.45}, {3.00, 1.50, 0.95}},
-    {4, {3.30, 2.20, 0.00}, {3.80, 2.70, 0.55}},   {5, {3.40, 2.30, 0.55}, {3.60, 2.55, 0.60}},
+    {1, {1.50, 1.30, 0.00}, {1.70, 1.50, 0.70}},
+    {0, {0.00, 0.00, -0.05}, {2.00, 3.00, 0.00}},
+    {2, {1.40, 1.20, 0.75}, {1.48, 1.28, 0.85}},
+    {0, {2.00, 0.00, -0.05}, {4.00, 3.00, 0.00}},
+    {1, {1.00, 1.00, 0.70}, {2.20, 1.80, 0.75}},
+    {3, {2.50, 1.00, 0.00}, {3.00, 1.50, 0.45}},
+    {-1, {0.20, 2.50, 0.00}, {0.40, 2.70, 0.30}},
+    {3, {2.95, 1.00, 0.45}, {3.00, 1.50, 0.95}},
+    {4, {3.30, 2.20, 0.00}, {3.80, 2.70, 0.55}},
+    {5, {3.40, 2.30, 0.55}, {3.60, 2.55, 0.60}},
 };
 
 // make_fixture.py's A (aligned = A * raw).
@@ -93,8 +98,8 @@ ScanNetInputs fixture_inputs(const fs::path& scan = fixture_scan(), const std::s
 constexpr double kTol = 1e-5;
 
 void expect_vec(const Vec3& got, const Vec3& want, const std::string& what) {
-  EXPECT_LT((got - want).cwiseAbs().maxCoeff(), kTol) << what << ": got " << got.transpose() << ", want "
-                                                      << want.transpose();
+  EXPECT_LT((got - want).cwiseAbs().maxCoeff(), kTol)
+      << what << ": got " << got.transpose() << ", want " << want.transpose();
 }
 
 template <class F>
@@ -148,7 +153,7 @@ TEST(ScanNet, FolderInputs) {
   fs::remove(copy.file(kAgg));
   expect_error([&] { copy.inputs(); }, ErrorCode::io, copy.file(kAgg).string(), "");
   expect_error([&] { csg::io::scannet_inputs_from_folder((copy.root() / "nope").string(), fixture_tsv()); },
-               ErrorCode::io, "nope", "");
+      ErrorCode::io, "nope", "");
 }
 
 TEST(ScanNet, FixtureImport) {
@@ -157,8 +162,8 @@ TEST(ScanNet, FixtureImport) {
   EXPECT_EQ(s.source, "scannet");
   // The floor (objectId 0) is structure and not an object; the unannotated clutter is nothing.
   const std::map<std::string, std::pair<std::string, Role>> want = {
-      {"1", {"table", Role::stationary}},      {"2", {"cup", Role::movable}},
-      {"3", {"office chair", Role::stationary}}, {"4", {"nightstand", Role::stationary}},
+      {"1", {"table", Role::stationary}}, {"2", {"cup", Role::movable}}, {"3", {"office chair", Role::stationary}},
+      {"4", {"nightstand", Role::stationary}},
       {"5", {"book", Role::movable}},  // raw label "books" -> the map's category column
   };
   ASSERT_EQ(s.objects.size(), want.size());
@@ -322,25 +327,29 @@ TEST(ScanNet, LabelMapV1) {
   EXPECT_EQ(m.find("floor")->nyu40class, "floor");  // from nyu40id 2, the column being absent
   EXPECT_EQ(m.find("table")->nyu40class, "");
   // A v1 header without nyu40id, and a v1 row whose id is no integer.
-  expect_error([&] { ScanNetLabelMap::parse("id\tcategory\tcount\n1\tcup\t3\n", "v1.tsv"); }, ErrorCode::parse, "v1.tsv",
-               "line 1.nyu40id");
+  expect_error([&] { ScanNetLabelMap::parse("id\tcategory\tcount\n1\tcup\t3\n", "v1.tsv"); }, ErrorCode::parse,
+      "v1.tsv", "line 1.nyu40id");
   expect_error([&] { ScanNetLabelMap::parse("id\tcategory\tcount\tnyuId\tnyu40id\nx\tcup\t3\t0\t40\n", "v1.tsv"); },
-               ErrorCode::parse, "v1.tsv", "line 2.id");
-  expect_error([&] { ScanNetLabelMap::parse("id\tcategory\tcount\tnyuId\tnyu40id\n1\tcup\t3\t0\t40\n2\tcup\t1\t0\t40\n", "v1.tsv"); },
-               ErrorCode::invalid, "v1.tsv", "line 3.category");
+      ErrorCode::parse, "v1.tsv", "line 2.id");
+  expect_error(
+      [&] {
+        ScanNetLabelMap::parse("id\tcategory\tcount\tnyuId\tnyu40id\n1\tcup\t3\t0\t40\n2\tcup\t1\t0\t40\n", "v1.tsv");
+      },
+      ErrorCode::invalid, "v1.tsv", "line 3.category");
 }
 
 TEST(ScanNet, ImportsWithAV1LabelMap) {
   csg::test::TempDir tmp;
   csg::test::write_text(tmp / "scannet-labels.combined.tsv", fixture_tsv_v1());
-  const csg::Scene v1 = csg::io::import_scannet(fixture_inputs(fixture_scan(), (tmp / "scannet-labels.combined.tsv").string()));
+  const csg::Scene v1 =
+      csg::io::import_scannet(fixture_inputs(fixture_scan(), (tmp / "scannet-labels.combined.tsv").string()));
   const csg::Scene v2 = csg::io::import_scannet(fixture_inputs());
   ASSERT_EQ(v1.objects.size(), v2.objects.size());  // the floor is structure in both (nyu40id 2)
   for (std::size_t k = 0; k < v1.objects.size(); ++k) {
     const csg::Object& a = v1.objects[k];
     const csg::Object& b = v2.objects[k];
     EXPECT_EQ(a.id, b.id);
-    EXPECT_EQ(a.role, b.role) << a.category;          // "books" is movable as "book" is
+    EXPECT_EQ(a.role, b.role) << a.category;  // "books" is movable as "book" is
     EXPECT_EQ(a.parent, b.parent) << a.category;
     EXPECT_EQ(a.category == "books" ? "book" : a.category, b.category);
   }
@@ -350,19 +359,26 @@ TEST(ScanNet, LabelMapErrors) {
   const std::string f = "labels.tsv";
   const std::string head = "id\traw_category\tcategory\tcount\tnyu40id\teigen13id\tnyuClass\tnyu40class\n";
   expect_error([&] { ScanNetLabelMap::parse("id\traw_category\tcategory\tnyu40id\n1\tcup\tcup\t40\n", f); },
-               ErrorCode::parse, f, "line 1.nyu40class");
+      ErrorCode::parse, f, "line 1.nyu40class");
   expect_error([&] { ScanNetLabelMap::parse("id,raw_category,category,nyu40id,nyu40class\n", f); }, ErrorCode::parse, f,
-               "line 1.id");
-  expect_error([&] { ScanNetLabelMap::parse(head + "1\tcup\tcup\t3\t40\t7\tcup\totherprop\n2\tmug\tcup\t1\tforty\t\t\tx\n", f); },
-               ErrorCode::parse, f, "line 3.nyu40id");
-  expect_error([&] { ScanNetLabelMap::parse(head + "x\tcup\tcup\t3\t40\t7\tcup\totherprop\n", f); }, ErrorCode::parse, f,
-               "line 2.id");
+      "line 1.id");
+  expect_error(
+      [&] {
+        ScanNetLabelMap::parse(head + "1\tcup\tcup\t3\t40\t7\tcup\totherprop\n2\tmug\tcup\t1\tforty\t\t\tx\n", f);
+      },
+      ErrorCode::parse, f, "line 3.nyu40id");
+  expect_error([&] { ScanNetLabelMap::parse(head + "x\tcup\tcup\t3\t40\t7\tcup\totherprop\n", f); }, ErrorCode::parse,
+      f, "line 2.id");
   expect_error([&] { ScanNetLabelMap::parse(head + "1\tcup\tcup\t3\t40\n", f); }, ErrorCode::parse, f, "line 2");
   expect_error(
-      [&] { ScanNetLabelMap::parse(head + "1\tcup\tcup\t3\t40\t7\tcup\totherprop\n2\tcup\tmug\t1\t40\t7\tcup\totherprop\n", f); },
+      [&] {
+        ScanNetLabelMap::parse(
+            head + "1\tcup\tcup\t3\t40\t7\tcup\totherprop\n2\tcup\tmug\t1\t40\t7\tcup\totherprop\n", f);
+      },
       ErrorCode::invalid, f, "line 3.raw_category");
   expect_error([&] { ScanNetLabelMap::parse("\n\n", f); }, ErrorCode::parse, f, "line 1");
-  expect_error([&] { ScanNetLabelMap::parse(head + "1\tcup\tcu\xffp\t3\t40\t7\tcup\totherprop\n", f); }, ErrorCode::parse, f, "");
+  expect_error([&] { ScanNetLabelMap::parse(head + "1\tcup\tcu\xffp\t3\t40\t7\tcup\totherprop\n", f); },
+      ErrorCode::parse, f, "");
   expect_error([&] { ScanNetLabelMap::load("/nonexistent/labels.tsv"); }, ErrorCode::io, "labels.tsv", "");
 }
 
@@ -373,14 +389,15 @@ TEST(ScanNet, AggregationAndSegsErrors) {
     agg["segGroups"][2]["segments"] = json::array({36});
     c.save(kAgg, agg);
     expect_error([&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::invalid, c.file(kAgg).string(),
-                 "segGroups[2].segments[0]");
+        "segGroups[2].segments[0]");
   }
   {  // segs and PLY disagree on the vertex count
     ScanCopy c;
     json segs = c.load(kSegs);
     segs["segIndices"].erase(segs["segIndices"].size() - 1);
     c.save(kSegs, segs);
-    expect_error([&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::invalid, c.file(kSegs).string(), "segIndices");
+    expect_error(
+        [&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::invalid, c.file(kSegs).string(), "segIndices");
   }
   const auto expect_agg = [](const std::function<void(json&)>& edit, ErrorCode code, const std::string& field) {
     ScanCopy c;
@@ -404,8 +421,8 @@ TEST(ScanNet, AggregationAndSegsErrors) {
     json segs = c.load(kSegs);
     segs["segIndices"][5] = "x";
     c.save(kSegs, segs);
-    expect_error([&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::parse, c.file(kSegs).string(),
-                 "segIndices[5]");
+    expect_error(
+        [&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::parse, c.file(kSegs).string(), "segIndices[5]");
   }
   {
     ScanCopy c;
@@ -418,14 +435,14 @@ TEST(ScanNet, InfoTxtAndPlyErrors) {
   {
     ScanCopy c;
     csg::test::write_text(c.file(".txt"), "axisAlignment = 1 0 0 0 0 1 0 0 0 0 1 0 0 0 0\nsceneType = Kitchen\n");
-    expect_error([&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::parse, c.file(".txt").string(),
-                 "axisAlignment");
+    expect_error(
+        [&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::parse, c.file(".txt").string(), "axisAlignment");
     csg::test::write_text(c.file(".txt"), "axisAlignment = 1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1\n");
-    expect_error([&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::invalid, c.file(".txt").string(),
-                 "axisAlignment");
+    expect_error(
+        [&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::invalid, c.file(".txt").string(), "axisAlignment");
     csg::test::write_text(c.file(".txt"), "axisAlignment = 1 0 0 0 0 1 0 0 0 0 1 zero 0 0 0 1\n");
-    expect_error([&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::parse, c.file(".txt").string(),
-                 "axisAlignment");
+    expect_error(
+        [&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::parse, c.file(".txt").string(), "axisAlignment");
     csg::test::write_text(c.file(".txt"), "sceneType = Bedroom / Hotel\n");
     const csg::Scene s = csg::io::import_scannet(c.inputs());
     EXPECT_EQ(s.rooms[0].type, "bedroom");
@@ -436,8 +453,8 @@ TEST(ScanNet, InfoTxtAndPlyErrors) {
     std::string more = ply;
     more.replace(more.find("element vertex 80"), 17, "element vertex 800");  // 800 x 16 bytes > the file
     csg::test::write_text(c.file("_vh_clean_2.ply"), more);
-    expect_error([&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::parse, c.file("_vh_clean_2.ply").string(),
-                 "vertex");
+    expect_error(
+        [&] { csg::io::import_scannet(c.inputs()); }, ErrorCode::parse, c.file("_vh_clean_2.ply").string(), "vertex");
     // 99 vertices fit in the bytes, but then the faces are read from the wrong offset: still an error.
     more = ply;
     more.replace(more.find("element vertex 80"), 17, "element vertex 99");

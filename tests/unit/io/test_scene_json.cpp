@@ -98,7 +98,7 @@ TEST(SceneJson, RoundTripIsLossless) {
 TEST(SceneJson, HeaderIsChecked) {
   expect_error(R"({"objects": []})", ErrorCode::version, "header", "not a csg-scene file");
   expect_error(mutate(R"("format": "csg-scene")", R"("format": "csg-model")"), ErrorCode::version, "header.format",
-               "expected 'csg-scene'");
+      "expected 'csg-scene'");
   expect_error(mutate(R"("version": 1)", R"("version": 99)"), ErrorCode::version, "header.version", "upgrade libcsg");
   expect_error(mutate(R"("up_axis": "z")", R"("up_axis": "y")"), ErrorCode::invalid, "header.up_axis", "z-up");
   expect_error("[1, 2]", ErrorCode::parse, "", "expected a JSON object");
@@ -106,34 +106,34 @@ TEST(SceneJson, HeaderIsChecked) {
 
 TEST(SceneJson, BadContentNamesTheField) {
   expect_error(mutate(R"("size": [2, 0.6, 0.9])", R"("size": [2, -0.6, 0.9])"), ErrorCode::invalid,
-               "objects[0].box.size", ">= 0");
+      "objects[0].box.size", ">= 0");
   expect_error(mutate(R"("size": [2, 0.6, 0.9])", R"("size": [2, 0.6])"), ErrorCode::parse, "objects[0].box.size",
-               "array of 3 numbers");
+      "array of 3 numbers");
   expect_error(mutate(R"("center": [1, 0.3, 0.45])", R"("center": [1, "x", 0.45])"), ErrorCode::parse,
-               "objects[0].box.center[1]", "expected a number, got a string");
+      "objects[0].box.center[1]", "expected a number, got a string");
   // 1e400 is valid JSON syntax but no finite double: rejected while parsing, naming the literal.
-  expect_error(mutate(R"("center": [1, 0.3, 0.45])", R"("center": [1, 1e400, 0.45])"), ErrorCode::invalid, "",
-               "1e400");
+  expect_error(mutate(R"("center": [1, 0.3, 0.45])", R"("center": [1, 1e400, 0.45])"), ErrorCode::invalid, "", "1e400");
   expect_error(mutate(R"("center": [1, 0.3, 0.45])", R"("center": [1, 1e308, 0.45])"), ErrorCode::invalid,
-               "objects[0].box.center", "1e5");
+      "objects[0].box.center", "1e5");
   expect_error(mutate(R"("id": "mug")", R"("id": "counter")"), ErrorCode::invalid, "objects[1].id", "duplicate");
   expect_error(mutate(R"("parent": "counter")", R"("parent": "shelf")"), ErrorCode::invalid, "objects[1].parent",
-               "does not exist");
-  expect_error(mutate(R"("parent": "counter")", R"("parent": "mug")"), ErrorCode::invalid, "objects[1].parent",
-               "own parent");
+      "does not exist");
+  expect_error(
+      mutate(R"("parent": "counter")", R"("parent": "mug")"), ErrorCode::invalid, "objects[1].parent", "own parent");
   expect_error(mutate(R"("relation": "on")", R"("relation": "under")"), ErrorCode::invalid, "objects[1].relation",
-               "'on' or 'in'");
+      "'on' or 'in'");
   expect_error(mutate(R"("role": "movable")", R"("role": "small")"), ErrorCode::invalid, "objects[1].role",
-               "'stationary' or 'movable'");
-  expect_error(mutate(R"("room": "k"},)", R"("room": "attic"},)"), ErrorCode::invalid, "objects[0].room",
-               "does not exist");
+      "'stationary' or 'movable'");
+  expect_error(
+      mutate(R"("room": "k"},)", R"("room": "attic"},)"), ErrorCode::invalid, "objects[0].room", "does not exist");
   expect_error(mutate(R"("category": "Mug", )", ""), ErrorCode::parse, "objects[1].category", "missing");
   expect_error(mutate(R"("id": "mini")", R"("id": 7)"), ErrorCode::parse, "scene.id", "expected a string");
 }
 
 TEST(SceneJson, ParentCycleIsAnError) {
   std::string s = mutate(R"("room": "k"},
-    {"id": "mug")", R"("room": "k", "parent": "mug", "relation": "on"},
+    {"id": "mug")",
+      R"("room": "k", "parent": "mug", "relation": "on"},
     {"id": "mug")");
   expect_error(s, ErrorCode::invalid, "objects[0].parent", "cycle");
 }

@@ -35,7 +35,7 @@ TEST(SparkDsg, ImportsTheCurrentFormatFixture) {
   EXPECT_EQ(s.rooms[0].id, "kitchen_room");  // the room names, all set and distinct
   EXPECT_EQ(s.rooms[0].type, "kitchen");     // _l4p0 in its {"label": name} form
   EXPECT_EQ(s.rooms[1].type, "office");
-  ASSERT_EQ(s.objects.size(), 8u);           // the agent (layer 2, partition 97) is not an object
+  ASSERT_EQ(s.objects.size(), 8u);  // the agent (layer 2, partition 97) is not an object
 
   // Categories from _l2p0 (Spark-DSG's [label, name] pairs); a label it does not name.
   EXPECT_EQ(s.get_object("table_1").category, "table");
@@ -128,7 +128,9 @@ json legacy_doc() {
   node(p + 1, 3, json::parse(R"js({"type": "PlaceNodeAttributes", "position": [0.0, 0.0, 1.0]})js"));
   node(p + 2, 3, json::parse(R"js({"type": "PlaceNodeAttributes", "position": [3.0, 0.0, 1.0]})js"));
   node(p + 3, 3, json::parse(R"js({"type": "PlaceNodeAttributes", "position": [3.0, 2.0, 1.0]})js"));
-  node(R, 4, json::parse(R"js({"type": "RoomNodeAttributes", "name": "R(0)", "position": [1.5, 1, 1], "semantic_label": 0})js"));
+  node(R, 4,
+      json::parse(
+          R"js({"type": "RoomNodeAttributes", "name": "R(0)", "position": [1.5, 1, 1], "semantic_label": 0})js"));
   // The last edge goes to a node the file lacks: it is dropped.
   for (const auto& [s, t] : std::vector<std::pair<std::uint64_t, std::uint64_t>>{
            {O + 3, p + 1}, {O + 4, p + 1}, {R, p + 1}, {R, p + 2}, {R, p + 3}, {p + 1, O + 77}})
@@ -148,8 +150,8 @@ TEST(SparkDsg, ImportsTheLegacyFormatWithGivenLabels) {
   EXPECT_NEAR(table.box.size.y(), 0.8, 1e-12);
   const csg::Object& books = s.get_object("O(4)");
   EXPECT_EQ(books.category, "books");
-  EXPECT_EQ(books.role, Role::movable);              // "books" is an alias of book
-  EXPECT_NEAR(books.box.center.z(), 0.85, 1e-12);    // no world_P_center: (min + max) / 2
+  EXPECT_EQ(books.role, Role::movable);            // "books" is an alias of book
+  EXPECT_NEAR(books.box.center.z(), 0.85, 1e-12);  // no world_P_center: (min + max) / 2
   EXPECT_EQ(books.parent, "O(3)");
   ASSERT_EQ(s.rooms.size(), 1u);
   EXPECT_EQ(s.rooms[0].type, "unknown");  // legacy files name no room labels
@@ -159,9 +161,7 @@ TEST(SparkDsg, ImportsTheLegacyFormatWithGivenLabels) {
 }
 
 TEST(SparkDsg, RefusesBrokenGraphsByField) {
-  auto err = [](const json& doc) {
-    return catch_error([&] { csg::io::import_spark_dsg_json(doc, "g.json"); });
-  };
+  auto err = [](const json& doc) { return catch_error([&] { csg::io::import_spark_dsg_json(doc, "g.json"); }); };
   json d = legacy_doc();
   d.erase("layer_ids");
   Error e = err(d);
@@ -219,8 +219,9 @@ TEST(SparkDsg, RefusesBrokenGraphsByField) {
 
 TEST(SparkDsg, LabelFiles) {
   using csg::io::parse_label_names;
-  const std::string flow = "total_semantic_labels: 3\nlabel_names:\n  - {label: 0, name: unknown}  # none\n"
-                           "  - {label: 1, name: \"coffee table\"}\n  - {label: 2, name: 'books'}\ndynamic_labels: [2]\n";
+  const std::string flow =
+      "total_semantic_labels: 3\nlabel_names:\n  - {label: 0, name: unknown}  # none\n"
+      "  - {label: 1, name: \"coffee table\"}\n  - {label: 2, name: 'books'}\ndynamic_labels: [2]\n";
   const auto a = parse_label_names(flow, "space.yaml");
   ASSERT_EQ(a.size(), 3u);
   EXPECT_EQ(a.at(1), "coffee table");
@@ -236,7 +237,8 @@ TEST(SparkDsg, LabelFiles) {
   Error e = catch_error([&] { parse_label_names("label_names:\n  - {label: x, name: a}\n", "s.yaml"); });
   EXPECT_EQ(e.code(), ErrorCode::parse);
   EXPECT_EQ(e.field(), "line 2.label");
-  e = catch_error([&] { parse_label_names("label_names:\n  - {label: 1, name: a}\n  - {label: 1, name: b}\n", "s.yaml"); });
+  e = catch_error(
+      [&] { parse_label_names("label_names:\n  - {label: 1, name: a}\n  - {label: 1, name: b}\n", "s.yaml"); });
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_EQ(e.field(), "line 3.label");
   e = catch_error([&] { parse_label_names("label_names:\n  - {label: 1}\n", "s.yaml"); });

@@ -111,9 +111,9 @@ TEST(ChatClient, MalformedRepliesAreParseErrorsNamingUrlAndField) {
       {"<html>busy</html>", ErrorCode::parse, ""},
       {R"({"choices": []})", ErrorCode::parse, "choices"},
       {R"({"choices": [{"message": {"role": "assistant", "content": null}}]})", ErrorCode::parse,
-       "choices[0].message.content"},
+          "choices[0].message.content"},
       {R"({"choices": [{"message": {"role": "assistant", "content": 42}}]})", ErrorCode::parse,
-       "choices[0].message.content"},
+          "choices[0].message.content"},
       {R"({"object": "chat.completion"})", ErrorCode::parse, "choices"},
       {R"({"error": {"message": "model not loaded"}})", ErrorCode::network, ""},
   };
@@ -282,7 +282,7 @@ TEST(ChatClientCache, ASecondRunIsOfflineWithTheServerStopped) {
     EXPECT_EQ(files[0], fs::path(client.cache_path(key)));
     EXPECT_EQ(files[0].filename().string(), key + ".json");
     EXPECT_EQ(json::parse(csg::test::read_text(files[0])).at("reply"), json::parse(kNodeReply));
-  }  // the client closes its keep-alive connection first, then the server stops
+  }                     // the client closes its keep-alive connection first, then the server stops
   ChatClient again(c);  // the server is gone: only the cache can answer
   const auto k = csg::llm::ask_node(again, "mug");
   EXPECT_EQ(k.location, "Kitchen countertops and cabinets.");
@@ -298,7 +298,7 @@ TEST(ChatClientCache, ASecondRunIsOfflineWithTheServerStopped) {
   LlmConfig other = c;
   other.model = "other-model";
   EXPECT_NE(ChatClient(other).cache_key(csg::llm::node_prompt("mug").messages),
-            again.cache_key(csg::llm::node_prompt("mug").messages));
+      again.cache_key(csg::llm::node_prompt("mug").messages));
 
   // Offline mode: a hit still answers, a miss says so without touching the network.
   LlmConfig off = c;
@@ -359,7 +359,7 @@ TEST(LlmKnowledge, PairsAreUnorderedAndShareACacheEntry) {
   EXPECT_EQ(p2.functional, p1.functional);
   EXPECT_EQ(server.calls(), 1);
   EXPECT_EQ(csg::llm::to_kb_pair(p1),
-            json::parse(R"({"a": "chair", "b": "table", "geometric": "Chairs stand around the table.",
+      json::parse(R"({"a": "chair", "b": "table", "geometric": "Chairs stand around the table.",
                             "functional": "People sit on the chairs to eat at the table."})"));
 }
 
@@ -373,8 +373,8 @@ TEST(LlmKnowledge, TargetRequestIsNormalised) {
   EXPECT_EQ(t.room_hints, std::vector<std::string>{"living room"});
   EXPECT_EQ(t.location, "Living room, on tables near the sofa.");
   const json body = json::parse(server.seen().at(0).body);
-  EXPECT_NE(body["messages"][1]["content"].get<std::string>().find("the cup I left in the living room"),
-            std::string::npos);
+  EXPECT_NE(
+      body["messages"][1]["content"].get<std::string>().find("the cup I left in the living room"), std::string::npos);
 }
 
 }  // namespace

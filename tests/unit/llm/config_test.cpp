@@ -107,8 +107,8 @@ TEST(ReplyContent, AcceptsTheSchemaAndDropsExtras) {
 }
 
 TEST(ReplyContent, AcceptsOneMarkdownFence) {
-  const json r = csg::llm::validate_reply_content("```json\n{\"location\": \"a\", \"usage\": \"b\"}\n```", kNode,
-                                                  "http://u", "c");
+  const json r =
+      csg::llm::validate_reply_content("```json\n{\"location\": \"a\", \"usage\": \"b\"}\n```", kNode, "http://u", "c");
   EXPECT_EQ(r.at("usage"), "b");
 }
 

@@ -29,13 +29,9 @@ struct SeenRequest {
 
 /// The body of a chat-completions reply whose choices[0].message.content is `content`.
 inline std::string chat_body(const std::string& content) {
-  nlohmann::json j = {{"id", "chatcmpl-test"},
-                      {"object", "chat.completion"},
-                      {"model", "test-model"},
-                      {"choices",
-                       {{{"index", 0},
-                         {"message", {{"role", "assistant"}, {"content", content}}},
-                         {"finish_reason", "stop"}}}}};
+  nlohmann::json j = {{"id", "chatcmpl-test"}, {"object", "chat.completion"}, {"model", "test-model"},
+      {"choices",
+          {{{"index", 0}, {"message", {{"role", "assistant"}, {"content", content}}}, {"finish_reason", "stop"}}}}};
   return j.dump();
 }
 

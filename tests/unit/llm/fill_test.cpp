@@ -22,7 +22,8 @@ TEST(LlmFill, PlansTheMissingCategoriesAndTopPairs) {
   ASSERT_EQ(plan.pairs.size(), 2u);
   EXPECT_EQ(plan.pairs[0], (std::pair<std::string, std::string>{"chair", "mug"}));
   EXPECT_EQ(plan.pairs[1], (std::pair<std::string, std::string>{"chair", "table"}));
-  EXPECT_EQ(plan.to_text(), "category\tchair\ncategory\ttable\ncategory\tlamp\npair\tchair\tmug\npair\tchair\ttable\n"
-                            "# would ask 3 categories and 2 pairs\n");
+  EXPECT_EQ(plan.to_text(),
+      "category\tchair\ncategory\ttable\ncategory\tlamp\npair\tchair\tmug\npair\tchair\ttable\n"
+      "# would ask 3 categories and 2 pairs\n");
   EXPECT_TRUE(llm::plan_fill(kb, counted, 0).pairs.empty());
 }

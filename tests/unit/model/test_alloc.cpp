@@ -3,10 +3,10 @@
 // the model's forward passes and csg::Localizer's likelihoods on a prepared scene.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <new>
 #include <string>
@@ -102,14 +102,14 @@ TEST(ModelAlloc, HotPathDoesNotAllocateAfterWarmUp) {
     for (int rep = 0; rep < 3; ++rep) {
       sink += m.forward(mid, ws)[0];
       sink += m.forward(big, ws)[0];
-      if (flow == TargetFlow::into_target)
-        sink += m.forward_target(cache, tmid, ws)[0];
+      if (flow == TargetFlow::into_target) sink += m.forward_target(cache, tmid, ws)[0];
     }
     g_counting = false;
     std::string where;
     for (long k = 0; k < std::min(g_allocs.load(), 16L); ++k) {
       char buf[32];
-      std::snprintf(buf, sizeof buf, " %lx", static_cast<unsigned long>(reinterpret_cast<char*>(g_where[k]) - reinterpret_cast<char*>(&note)));
+      std::snprintf(buf, sizeof buf, " %lx",
+          static_cast<unsigned long>(reinterpret_cast<char*>(g_where[k]) - reinterpret_cast<char*>(&note)));
       where += buf;
     }
     EXPECT_EQ(g_allocs.load(), 0) << "flow " << to_string(flow) << ", variant " << variant << " (sink " << sink

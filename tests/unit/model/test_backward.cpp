@@ -100,20 +100,19 @@ TEST_P(GradientCheck, EveryTensorMatchesFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Model, GradientCheck,
+INSTANTIATE_TEST_SUITE_P(Model, GradientCheck,
     ::testing::Values(GradCase{false, TargetFlow::into_target, 0, 1.0}, GradCase{true, TargetFlow::into_target, 2, 2.5},
-                      GradCase{false, TargetFlow::both_ways, 2, 1.0}, GradCase{true, TargetFlow::both_ways, 0, 3.0},
-                      // every option beyond the paper, each prior use alone and all together
-                      GradCase{false, TargetFlow::both_ways, 2, 1.5, 3, 6, kPriorNodeInput},
-                      GradCase{false, TargetFlow::both_ways, 2, 1.5, 0, 6, kPriorTargetEdge},
-                      GradCase{true, TargetFlow::into_target, 2, 1.5, 0, 3, kPriorTargetEdge | kPriorHead},
-                      GradCase{false, TargetFlow::both_ways, 0, 1.0, 2, 6, kPriorLogit, 0, 2, 0.7},
-                      GradCase{true, TargetFlow::both_ways, 2, 2.0, 3, 6,
-                               kPriorNodeInput | kPriorTargetEdge | kPriorHead | kPriorLogit, 4, 2, 0.5},
-                      GradCase{false, TargetFlow::both_ways, 2, 1.0, 2, 0, kPriorNone, 3, 0, 0.0},
-                      GradCase{false, TargetFlow::into_target, 2, 1.0, 0, 0, kPriorNone, 0, 1, 1.0},
-                      GradCase{false, TargetFlow::both_ways, 2, 1.0, 1, 3, kPriorHead, 2, 3, 0.0}));
+        GradCase{false, TargetFlow::both_ways, 2, 1.0}, GradCase{true, TargetFlow::both_ways, 0, 3.0},
+        // every option beyond the paper, each prior use alone and all together
+        GradCase{false, TargetFlow::both_ways, 2, 1.5, 3, 6, kPriorNodeInput},
+        GradCase{false, TargetFlow::both_ways, 2, 1.5, 0, 6, kPriorTargetEdge},
+        GradCase{true, TargetFlow::into_target, 2, 1.5, 0, 3, kPriorTargetEdge | kPriorHead},
+        GradCase{false, TargetFlow::both_ways, 0, 1.0, 2, 6, kPriorLogit, 0, 2, 0.7},
+        GradCase{true, TargetFlow::both_ways, 2, 2.0, 3, 6,
+            kPriorNodeInput | kPriorTargetEdge | kPriorHead | kPriorLogit, 4, 2, 0.5},
+        GradCase{false, TargetFlow::both_ways, 2, 1.0, 2, 0, kPriorNone, 3, 0, 0.0},
+        GradCase{false, TargetFlow::into_target, 2, 1.0, 0, 0, kPriorNone, 0, 1, 1.0},
+        GradCase{false, TargetFlow::both_ways, 2, 1.0, 1, 3, kPriorHead, 2, 3, 0.0}));
 
 TEST(Backward, GradientAccumulates) {
   const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
@@ -161,7 +160,8 @@ TEST(Training, ShortRunLowersTheLoss) {
   auto epoch = [&](bool update) {
     std::fill(grad.begin(), grad.end(), 0.0f);
     float total = 0;
-    for (std::size_t k = 0; k < graphs.size(); ++k) total += loss_and_gradient(m, graphs[k], labels[k], LossOptions{}, ws, std::span<float>(grad));
+    for (std::size_t k = 0; k < graphs.size(); ++k)
+      total += loss_and_gradient(m, graphs[k], labels[k], LossOptions{}, ws, std::span<float>(grad));
     if (update) {
       for (auto& gi : grad) gi /= static_cast<float>(graphs.size());
       opt.step(m.parameters(), grad);

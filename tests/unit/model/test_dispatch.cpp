@@ -41,8 +41,7 @@ struct LevelGuard {
 };
 
 TEST(CpuDispatch, NamesRoundTripAndBaselineIsAlwaysThere) {
-  for (CpuLevel l : {CpuLevel::baseline, CpuLevel::avx2, CpuLevel::avx512})
-    EXPECT_EQ(parse_cpu_level(to_string(l)), l);
+  for (CpuLevel l : {CpuLevel::baseline, CpuLevel::avx2, CpuLevel::avx512}) EXPECT_EQ(parse_cpu_level(to_string(l)), l);
   EXPECT_FALSE(parse_cpu_level("sse9").has_value());
   EXPECT_TRUE(cpu_supports(CpuLevel::baseline));
   EXPECT_TRUE(cpu_supports(active_cpu_level()));
@@ -90,7 +89,8 @@ TEST(CpuDispatch, GemmOfEveryVariantMatchesABruteForceProduct) {
                     mag += std::abs(p);
                   }
                   ASSERT_NEAR(y[static_cast<std::size_t>(i * ldy + j)], ref, 1e-6 * (mag + 1.0))
-                      << to_string(l) << " n=" << n << " M=" << M << " K=" << K << " layout=" << layout << " acc=" << acc;
+                      << to_string(l) << " n=" << n << " M=" << M << " K=" << K << " layout=" << layout
+                      << " acc=" << acc;
                 }
               for (long i = 0; i < n; ++i)  // the padding past M is untouched
                 for (long j = M; j < ldy; ++j)
@@ -112,7 +112,8 @@ TEST(CpuDispatch, AttentionKernelsOfEveryVariantMatchBruteForce) {
     for (long k = 0; k < deg; ++k) {
       double s = 0;
       for (long c = 0; c < C; ++c)
-        s += static_cast<double>(q[h * C + c]) * (K[src[k] * T + h * C + c] + static_cast<double>(E[k * T + h * C + c]));
+        s +=
+            static_cast<double>(q[h * C + c]) * (K[src[k] * T + h * C + c] + static_cast<double>(E[k * T + h * C + c]));
       al[k * H + h] = s * scale;
       mx = std::max(mx, al[k * H + h]);
     }
@@ -120,10 +121,12 @@ TEST(CpuDispatch, AttentionKernelsOfEveryVariantMatchBruteForce) {
     for (long k = 0; k < deg; ++k) al[k * H + h] /= sum;
     for (long k = 0; k < deg; ++k)
       for (long c = 0; c < C; ++c)
-        m[h * C + c] += al[k * H + h] * mask[k * H + h] * (V[src[k] * T + h * C + c] + static_cast<double>(E[k * T + h * C + c]));
+        m[h * C + c] +=
+            al[k * H + h] * mask[k * H + h] * (V[src[k] * T + h * C + c] + static_cast<double>(E[k * T + h * C + c]));
   }
   // GATConv: scores from per-node source scores and the node's destination score.
-  const auto ss = random_vec(nodes * H, 16), sd = random_vec(H, 17), bias = random_vec(T, 18), hm = random_vec(nodes * T, 19);
+  const auto ss = random_vec(nodes * H, 16), sd = random_vec(H, 17), bias = random_vec(T, 18),
+             hm = random_vec(nodes * T, 19);
   std::vector<double> gal(deg * H), z(T);
   for (long c = 0; c < T; ++c) z[c] = bias[c];
   for (long h = 0; h < H; ++h) {
@@ -143,13 +146,13 @@ TEST(CpuDispatch, AttentionKernelsOfEveryVariantMatchBruteForce) {
     SCOPED_TRACE(to_string(l));
     const Kernels& k = *detail::kernels_for(l);
     std::vector<float> alpha(deg * H), mo(T);
-    k.tc_attend(H, C, q.data(), K.data(), T, V.data(), T, src.data(), E.data(), T, deg, scale, alpha.data(), mask.data(),
-                mo.data());
+    k.tc_attend(H, C, q.data(), K.data(), T, V.data(), T, src.data(), E.data(), T, deg, scale, alpha.data(),
+        mask.data(), mo.data());
     for (long i = 0; i < deg * H; ++i) EXPECT_NEAR(alpha[i], al[i], 1e-6);
     for (long c = 0; c < T; ++c) EXPECT_NEAR(mo[c], m[c], 1e-5);
     std::vector<float> galpha(deg * H), zo(T), xo(T);
     k.gat_attend(H, C, ss.data(), sd.data(), hm.data(), T, src.data(), deg, bias.data(), galpha.data(), mask.data(),
-                 zo.data(), xo.data());
+        zo.data(), xo.data());
     for (long i = 0; i < deg * H; ++i) EXPECT_NEAR(galpha[i], gal[i], 1e-6);
     for (long c = 0; c < T; ++c) {
       EXPECT_NEAR(zo[c], z[c], 1e-5);

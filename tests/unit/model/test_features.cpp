@@ -2,12 +2,12 @@
 
 #include <cmath>
 
+#include "../pipeline/pipeline_fixture.hpp"
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
 #include "csg/model/features.hpp"
 #include "csg/text/target.hpp"
 #include "csg_test.hpp"
-#include "../pipeline/pipeline_fixture.hpp"
 
 using namespace csg;
 
@@ -162,10 +162,11 @@ TEST(Features, MapAttributesFromTheBoxes) {
   const model::GraphInput in = raw.build_scene(w.scene, w.graph);
   ASSERT_EQ(in.node_attributes.rows(), 2);
   // The counter: centre (0.5, 1.5, 0.45), size (0.6, 2.0, 0.9), in the kitchen.
-  const std::vector<float> want = {std::log(0.6f), std::log(2.0f), std::log(0.9f), 0.9f, 0.0f, std::log(1.2f), 0.0f,
-                                   1.0f, 0.0f, 0.0f, 0.0f};
+  const std::vector<float> want = {
+      std::log(0.6f), std::log(2.0f), std::log(0.9f), 0.9f, 0.0f, std::log(1.2f), 0.0f, 1.0f, 0.0f, 0.0f, 0.0f};
   const Eigen::Index counter = w.graph.node_index("counter");
-  for (int k = 0; k < model::kMapAttributes; ++k) EXPECT_NEAR(in.node_attributes(counter, k), want[static_cast<std::size_t>(k)], 1e-5) << k;
+  for (int k = 0; k < model::kMapAttributes; ++k)
+    EXPECT_NEAR(in.node_attributes(counter, k), want[static_cast<std::size_t>(k)], 1e-5) << k;
   // Standardised with the training statistics: (a - mean) / scale.
   const auto [mean, scale] = model::FeatureBuilder::attribute_statistics({w.scene});
   EXPECT_NEAR(mean[0], (std::log(0.6f) + std::log(w.scene.get_object("sofa").box.size.x())) / 2, 1e-5);
@@ -174,7 +175,9 @@ TEST(Features, MapAttributesFromTheBoxes) {
   const model::FeatureBuilder std_fb(w.kb, w.enc, o);
   const model::GraphInput s2 = std_fb.build_scene(w.scene, w.graph);
   for (int k = 0; k < model::kMapAttributes; ++k)
-    EXPECT_NEAR(s2.node_attributes(counter, k), (want[static_cast<std::size_t>(k)] - mean[static_cast<std::size_t>(k)]) / scale[static_cast<std::size_t>(k)], 1e-4);
+    EXPECT_NEAR(s2.node_attributes(counter, k),
+        (want[static_cast<std::size_t>(k)] - mean[static_cast<std::size_t>(k)]) / scale[static_cast<std::size_t>(k)],
+        1e-4);
 }
 
 TEST(Features, PairPriorsAreSmoothedLogOddsWithOwnCountsLeftOut) {

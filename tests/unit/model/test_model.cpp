@@ -2,8 +2,8 @@
 // edge lists, no Eigen, no caching), plus structural properties.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <numeric>
 #include <thread>
@@ -103,7 +103,9 @@ std::vector<double> reference(const BasicModel<double>& model, const GraphInput&
     auto score = [&](int j, int i, int hh, const Mat& a, int node) {
       (void)j, (void)i;
       double s = 0;
-      for (int k = 0; k < C; ++k) s += a[static_cast<std::size_t>(hh)][static_cast<std::size_t>(k)] * h[static_cast<std::size_t>(node)][static_cast<std::size_t>(hh * C + k)];
+      for (int k = 0; k < C; ++k)
+        s += a[static_cast<std::size_t>(hh)][static_cast<std::size_t>(k)] *
+             h[static_cast<std::size_t>(node)][static_cast<std::size_t>(hh * C + k)];
       return s;
     };
     Mat out(static_cast<std::size_t>(n), Vec(static_cast<std::size_t>(H * C), 0.0));
@@ -148,16 +150,20 @@ std::vector<double> reference(const BasicModel<double>& model, const GraphInput&
       double sum = 0;
       std::vector<Vec> vals;
       for (const Edge* e : in_e) {
-        const Vec k = Ref::add(Ref::add(Ref::lin(wk, x[static_cast<std::size_t>(e->src)]), bk[0]), Ref::lin(we, e->feat));
-        const Vec v = Ref::add(Ref::add(Ref::lin(wv, x[static_cast<std::size_t>(e->src)]), bv[0]), Ref::lin(we, e->feat));
+        const Vec k =
+            Ref::add(Ref::add(Ref::lin(wk, x[static_cast<std::size_t>(e->src)]), bk[0]), Ref::lin(we, e->feat));
+        const Vec v =
+            Ref::add(Ref::add(Ref::lin(wv, x[static_cast<std::size_t>(e->src)]), bv[0]), Ref::lin(we, e->feat));
         double s = 0;
-        for (int t = 0; t < C; ++t) s += q[static_cast<std::size_t>(hh * C + t)] * k[static_cast<std::size_t>(hh * C + t)];
+        for (int t = 0; t < C; ++t)
+          s += q[static_cast<std::size_t>(hh * C + t)] * k[static_cast<std::size_t>(hh * C + t)];
         ex.push_back(std::exp(s / std::sqrt(double(C))));
         sum += ex.back();
         vals.push_back(v);
       }
       for (std::size_t t = 0; t < in_e.size(); ++t)
-        for (int k = 0; k < C; ++k) m[static_cast<std::size_t>(hh * C + k)] += ex[t] / sum * vals[t][static_cast<std::size_t>(hh * C + k)];
+        for (int k = 0; k < C; ++k)
+          m[static_cast<std::size_t>(hh * C + k)] += ex[t] / sum * vals[t][static_cast<std::size_t>(hh * C + k)];
     }
     const Vec r = Ref::add(Ref::lin(ws, x[static_cast<std::size_t>(i)]), bs[0]);
     Vec o(static_cast<std::size_t>(T));
@@ -170,14 +176,17 @@ std::vector<double> reference(const BasicModel<double>& model, const GraphInput&
              wb[0][kk + 2 * static_cast<std::size_t>(T)] * (m[kk] - r[kk]);
       }
       const double bt = 1 / (1 + std::exp(-z));
-      for (int k = 0; k < T; ++k) o[static_cast<std::size_t>(k)] = bt * r[static_cast<std::size_t>(k)] + (1 - bt) * m[static_cast<std::size_t>(k)];
+      for (int k = 0; k < T; ++k)
+        o[static_cast<std::size_t>(k)] =
+            bt * r[static_cast<std::size_t>(k)] + (1 - bt) * m[static_cast<std::size_t>(k)];
     } else {
       o = Ref::add(m, r);
     }
     tc[static_cast<std::size_t>(i)] = o;
   }
   // v̂ = [v*, v]; MLP on [v̂_t, v̂_i]; sigmoid.
-  const Mat w1 = R.W("head.lin1.weight"), b1 = R.W("head.lin1.bias"), w2 = R.W("head.lin2.weight"), b2 = R.W("head.lin2.bias");
+  const Mat w1 = R.W("head.lin1.weight"), b1 = R.W("head.lin1.bias"), w2 = R.W("head.lin2.weight"),
+            b2 = R.W("head.lin2.bias");
   auto vhat = [&](int i) {
     Vec v = tc[static_cast<std::size_t>(i)];
     v.insert(v.end(), x_in[static_cast<std::size_t>(i)].begin(), x_in[static_cast<std::size_t>(i)].end());
@@ -226,9 +235,9 @@ TEST_P(ForwardVsReference, MatchesBruteForce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Model, ForwardVsReference,
-                         ::testing::Values(Case{false, TargetFlow::into_target, 0}, Case{true, TargetFlow::into_target, 0},
-                                           Case{false, TargetFlow::both_ways, 0}, Case{true, TargetFlow::both_ways, 2},
-                                           Case{false, TargetFlow::into_target, 3}));
+    ::testing::Values(Case{false, TargetFlow::into_target, 0}, Case{true, TargetFlow::into_target, 0},
+        Case{false, TargetFlow::both_ways, 0}, Case{true, TargetFlow::both_ways, 2},
+        Case{false, TargetFlow::into_target, 3}));
 
 TEST(Model, SceneCacheEqualsFullForward) {
   for (bool beta : {false, true}) {
@@ -301,7 +310,8 @@ TEST(Model, PermutationEquivariant) {
   GraphInput pin = in;
   for (int i = 0; i < 9; ++i) {
     pin.node_features.row(perm[static_cast<std::size_t>(i)]) = in.node_features.row(i);
-    pin.target_edge_feature[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] = in.target_edge_feature[static_cast<std::size_t>(i)];
+    pin.target_edge_feature[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])] =
+        in.target_edge_feature[static_cast<std::size_t>(i)];
   }
   for (auto& s : pin.edge_src) s = perm[static_cast<std::size_t>(s)];
   for (auto& d : pin.edge_dst) d = perm[static_cast<std::size_t>(d)];
@@ -309,7 +319,8 @@ TEST(Model, PermutationEquivariant) {
   const auto a = m.forward(in, w);
   const std::vector<float> pa(a.begin(), a.end());
   const auto b = m.forward(pin, w);
-  for (int i = 0; i < 9; ++i) EXPECT_NEAR(b[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])], pa[static_cast<std::size_t>(i)], 1e-6);
+  for (int i = 0; i < 9; ++i)
+    EXPECT_NEAR(b[static_cast<std::size_t>(perm[static_cast<std::size_t>(i)])], pa[static_cast<std::size_t>(i)], 1e-6);
 }
 
 // into_target: a scene node's state cannot depend on the target, so changing the target changes

@@ -49,7 +49,9 @@ TEST_P(DropoutGradient, ExactForTheDrawnMasks) {
   EXPECT_GT(std::abs(loss - plain_loss), 1e-6) << "dropout changed nothing";
   std::vector<double> scratch(m.num_parameters(), 0.0);
   EXPECT_EQ(loss_and_gradient(m, in, y, LossOptions{1.5}, ws, scratch, noise), loss) << "same seed, same masks";
-  EXPECT_NE(loss_and_gradient(m, in, y, LossOptions{1.5}, ws, scratch, TrainingNoise{12346, 0.3f, 0.25f, 0.2f, dc.context}), loss);
+  EXPECT_NE(
+      loss_and_gradient(m, in, y, LossOptions{1.5}, ws, scratch, TrainingNoise{12346, 0.3f, 0.25f, 0.2f, dc.context}),
+      loss);
 
   // Inference after a noisy step is the plain model again.
   const auto p_after = m.forward(in, ws);
@@ -84,10 +86,8 @@ TEST_P(DropoutGradient, ExactForTheDrawnMasks) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Model, DropoutGradient,
-                         ::testing::Values(DropCase{false, TargetFlow::into_target, 0},
-                                           DropCase{true, TargetFlow::into_target, 2},
-                                           DropCase{true, TargetFlow::both_ways, 2},
-                                           DropCase{false, TargetFlow::both_ways, 2, 0.5f}));
+    ::testing::Values(DropCase{false, TargetFlow::into_target, 0}, DropCase{true, TargetFlow::into_target, 2},
+        DropCase{true, TargetFlow::both_ways, 2}, DropCase{false, TargetFlow::both_ways, 2, 0.5f}));
 
 TEST(Dropout, FullFeatureDropoutLeavesOnlyTheHeadBiases) {
   // With every input feature and v* dropped (input and feature dropout), every scene node's logit is
@@ -113,8 +113,8 @@ TEST(Dropout, FullFeatureDropoutLeavesOnlyTheHeadBiases) {
   Workspace<double> ws;
   std::vector<double> grad(m.num_parameters(), 0.0);
   const float almost_one = std::nextafter(1.0f, 0.0f);
-  EXPECT_NEAR(loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{77, 0.0f, almost_one, almost_one}), want,
-              1e-12);
+  EXPECT_NEAR(loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{77, 0.0f, almost_one, almost_one}),
+      want, 1e-12);
   // Context dropout of the whole v* (this seed drops it) with input dropout does the same.
   std::vector<double> g2(m.num_parameters(), 0.0);
   for (std::uint64_t seed = 1;; ++seed) {
@@ -140,7 +140,8 @@ TEST(Dropout, RejectsBadRates) {
     EXPECT_EQ(e.field(), "attention_dropout");
   }
   EXPECT_THROW(loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{1, 0.0f, std::nanf("")}), csg::Error);
-  EXPECT_THROW(loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{1, 0.0f, 0.0f, 0.0f, 1.0f}), csg::Error);
+  EXPECT_THROW(
+      loss_and_gradient(m, in, y, LossOptions{}, ws, grad, TrainingNoise{1, 0.0f, 0.0f, 0.0f, 1.0f}), csg::Error);
   EXPECT_THROW(loss_and_gradient(m, in, y, LossOptions{-1.0}, ws, grad), csg::Error);
 }
 
@@ -368,8 +369,7 @@ TEST(Trainer, ProgressPrinterWritesOneLine) {
 /// `count` random graphs with `nodes(k)` items each, labelled with p = σ(0.5·z + shift(N)) from
 /// the model's own logits z (N = the graph's item count).
 std::vector<TrainingExample> labelled_by_map(const Model& m, int count, std::uint64_t seed,
-                                             const std::function<int(int)>& nodes,
-                                             const std::function<double(double)>& shift) {
+    const std::function<int(int)>& nodes, const std::function<double(double)>& shift) {
   std::mt19937_64 rng(seed);
   std::vector<TrainingExample> ex;
   Workspace<float> ws;
@@ -395,7 +395,8 @@ TEST(Trainer, CalibrationFitRecoversAKnownScaling) {
   // Labels drawn with p = σ(0.5·z − 1) from a model's own logits z: the fit must find the map.
   Model m(csg::test::gradient_config(false, TargetFlow::into_target, 0));
   m.init_random(17);
-  const auto ex = labelled_by_map(m, 400, 1, [](int) { return 12; }, [](double) { return -1.0; });
+  const auto ex = labelled_by_map(
+      m, 400, 1, [](int) { return 12; }, [](double) { return -1.0; });
   const Calibration c = fit_calibration(m, ex, 2);
   EXPECT_NEAR(c.scale, 0.5, 0.1);
   EXPECT_NEAR(c.bias, -1.0, 0.15);

@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include "csg/error.hpp"
-#include "csg/sha256.hpp"
 #include "csg/model/weights_file.hpp"
+#include "csg/sha256.hpp"
 #include "csg_test.hpp"
 
 using namespace csg::model;
@@ -132,13 +132,13 @@ TEST(WeightsFile, ReadsVersionOneFiles) {
   nlohmann::ordered_json h;
   h["format"] = "csg-model";
   h["version"] = 1;
-  h["architecture"] = {{"model", "CSG-TL"}, {"node_features", 6}, {"edge_text_features", 4}, {"edge_numeric_features", 1},
-                       {"gat", {{"layers", 2}, {"heads", 2}, {"channels", 3}, {"concat", true}, {"negative_slope", 0.2},
-                                {"self_loops", true}, {"activation", "elu"}}},
-                       {"transformer", {{"heads", 2}, {"channels", 3}, {"concat", true}, {"root_weight", true},
-                                        {"beta", false}, {"activation", "none"}}},
-                       {"head", {{"hidden", 5}, {"activation", "relu"}, {"output", "sigmoid"}}},
-                       {"target_flow", "into_target"}};
+  h["architecture"] = {{"model", "CSG-TL"}, {"node_features", 6}, {"edge_text_features", 4},
+      {"edge_numeric_features", 1},
+      {"gat", {{"layers", 2}, {"heads", 2}, {"channels", 3}, {"concat", true}, {"negative_slope", 0.2},
+                  {"self_loops", true}, {"activation", "elu"}}},
+      {"transformer", {{"heads", 2}, {"channels", 3}, {"concat", true}, {"root_weight", true}, {"beta", false},
+                          {"activation", "none"}}},
+      {"head", {{"hidden", 5}, {"activation", "relu"}, {"output", "sigmoid"}}}, {"target_flow", "into_target"}};
   h["features"] = nlohmann::ordered_json::object();
   nlohmann::ordered_json tensors = nlohmann::ordered_json::array();
   for (const auto& t : m.tensors())

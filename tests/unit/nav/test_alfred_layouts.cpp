@@ -27,7 +27,7 @@ TEST(NavAlfred, ReachablePositionsAreFree) {
   const std::regex name_re("FloorPlan([0-9]+)-layout\\.json");
 
   struct Tally {
-    std::size_t rooms = 0, points = 0, free = 0;   // ALFRED points, of which free on our grid
+    std::size_t rooms = 0, points = 0, free = 0;       // ALFRED points, of which free on our grid
     std::size_t lattice_free = 0, lattice_alfred = 0;  // our free 0.25 m lattice points, of which ALFRED-reachable
   };
   std::map<std::string, Tally> by_type;
@@ -75,8 +75,8 @@ TEST(NavAlfred, ReachablePositionsAreFree) {
         if (alfred.count({qx, qy})) ++t.lattice_alfred;
       }
     if (verbose)
-      std::cout << "FloorPlan" << fp << ": " << t.free << "/" << t.points << " ALFRED points free, "
-                << t.lattice_alfred << "/" << t.lattice_free << " free lattice points ALFRED-reachable\n";
+      std::cout << "FloorPlan" << fp << ": " << t.free << "/" << t.points << " ALFRED points free, " << t.lattice_alfred
+                << "/" << t.lattice_free << " free lattice points ALFRED-reachable\n";
     const std::string type = csg::io::ithor_room_type(fp);
     for (Tally* dst : {&by_type[type], &all}) {
       dst->rooms += t.rooms;
@@ -93,8 +93,8 @@ TEST(NavAlfred, ReachablePositionsAreFree) {
               << pct(t.free, t.points) << " % of " << t.points << " ALFRED-reachable points free; "
               << pct(t.lattice_alfred, t.lattice_free) << " % of " << t.lattice_free
               << " free lattice points ALFRED-reachable\n";
-  std::cout << "[ alfred ] all: " << all.rooms << " rooms (" << skipped << " skipped), " << pct(all.free, all.points) << " % free; "
-            << pct(all.lattice_alfred, all.lattice_free) << " % ALFRED-reachable\n";
+  std::cout << "[ alfred ] all: " << all.rooms << " rooms (" << skipped << " skipped), " << pct(all.free, all.points)
+            << " % free; " << pct(all.lattice_alfred, all.lattice_free) << " % ALFRED-reachable\n";
   RecordProperty("alfred_points_free_percent", std::to_string(pct(all.free, all.points)));
   EXPECT_GE(pct(all.free, all.points), 80.0);
 }

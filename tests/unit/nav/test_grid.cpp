@@ -21,7 +21,7 @@ using namespace csg::nav;
 namespace {
 
 Object make(const std::string& id, const std::string& cat, Vec3 center, Vec3 size, Role role = Role::stationary,
-            const std::string& parent = {}) {
+    const std::string& parent = {}) {
   Object o;
   o.id = id;
   o.category = cat;
@@ -85,11 +85,11 @@ TEST(NavGrid, WallsAndTableInflatedByRobotRadius) {
   // Table obstacle cells have centres x in [1.5, 2.5], y in [1.2, 1.8].
   EXPECT_FALSE(free_at(g, 2.0, 1.5));
   EXPECT_TRUE(g.obstacle(g.world_to_cell(Vec2(2.0, 1.5))));
-  EXPECT_TRUE(free_at(g, 1.25, 1.5));   // 0.25 from x = 1.5
-  EXPECT_FALSE(free_at(g, 1.3, 1.5));   // 0.20
+  EXPECT_TRUE(free_at(g, 1.25, 1.5));  // 0.25 from x = 1.5
+  EXPECT_FALSE(free_at(g, 1.3, 1.5));  // 0.20
   EXPECT_TRUE(free_at(g, 2.75, 1.5));
   EXPECT_FALSE(free_at(g, 2.7, 1.5));
-  EXPECT_TRUE(free_at(g, 2.0, 0.95));   // 0.25 from y = 1.2
+  EXPECT_TRUE(free_at(g, 2.0, 0.95));  // 0.25 from y = 1.2
   EXPECT_FALSE(free_at(g, 2.0, 1.0));
   // Near the corner (1.5, 1.2): (1.35, 1.05) is 0.212 m away, (1.35, 1.0) is 0.25 m.
   EXPECT_FALSE(free_at(g, 1.35, 1.05));
@@ -128,7 +128,7 @@ TEST(NavGrid, ZeroRadiusKeepsEveryNonObstacleCell) {
   GridOptions opt;
   opt.robot_radius = 0.0;
   const OccupancyGrid g = OccupancyGrid::from_scene(hand_scene(), opt);
-  EXPECT_TRUE(free_at(g, 0.0, 0.6));    // on the room's edge: inside
+  EXPECT_TRUE(free_at(g, 0.0, 0.6));  // on the room's edge: inside
   EXPECT_FALSE(free_at(g, -0.05, 0.6));
   EXPECT_TRUE(free_at(g, 1.45, 1.5));
   EXPECT_FALSE(free_at(g, 1.5, 1.5));
@@ -166,8 +166,8 @@ TEST(NavGrid, RoomWithoutPolygonUsesObjectBoundsAndRoomsUnite) {
   EXPECT_TRUE(free_at(g, 1.0, 1.0));
   EXPECT_TRUE(free_at(g, 3.0, 1.0));
   EXPECT_TRUE(free_at(g, 6.0, 0.5));
-  EXPECT_FALSE(free_at(g, 4.5, 0.5));  // between b and c
-  EXPECT_FALSE(free_at(g, 6.0, 0.85)); // 0.15 from c's edge y = 1
+  EXPECT_FALSE(free_at(g, 4.5, 0.5));   // between b and c
+  EXPECT_FALSE(free_at(g, 6.0, 0.85));  // 0.15 from c's edge y = 1
 }
 
 TEST(NavGrid, ConcavePolygonMatchesPointInPolygon) {

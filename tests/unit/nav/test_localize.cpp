@@ -75,10 +75,8 @@ TEST(NavLocalize, Eq5ClampsAtOne) {
 TEST(NavLocalize, Eq5FallbackTopK) {
   const OccupancyGrid g(20, 20, 0.1, Vec2::Zero());
   // No item reaches 0.5: S = the top 3 = {item 1 (0.4), item 0 (0.3), item 2 (0.2)}, K = 3.
-  const std::vector<ItemLikelihood> items = {{"a", Vec2(0.35, 0.35), 0.3},
-                                             {"b", Vec2(1.05, 1.05), 0.4},
-                                             {"c", Vec2(1.65, 0.35), 0.2},
-                                             {"d", Vec2(0.35, 1.65), 0.1}};
+  const std::vector<ItemLikelihood> items = {{"a", Vec2(0.35, 0.35), 0.3}, {"b", Vec2(1.05, 1.05), 0.4},
+      {"c", Vec2(1.65, 0.35), 0.2}, {"d", Vec2(0.35, 1.65), 0.1}};
   const LikelihoodMap m = likelihood_map(items, g, params(0.35));
   EXPECT_TRUE(m.fallback);
   ASSERT_EQ(m.used_items.size(), 3u);

@@ -34,8 +34,7 @@ TEST(NavProcthor, HouseGridsAreConnected) {
     std::vector<std::optional<Cell>> probe;
     for (const csg::Room& room : scene.rooms) {
       ++rooms;
-      const auto c = g.nearest_cell(
-          room.polygon.empty() ? csg::Vec2::Zero() : room.polygon.front(),
+      const auto c = g.nearest_cell(room.polygon.empty() ? csg::Vec2::Zero() : room.polygon.front(),
           [&](Cell cell) { return g.free(cell) && csg::polygon_contains(room.polygon, g.cell_center(cell)); });
       probe.push_back(c);
       if (c) ++rooms_free;

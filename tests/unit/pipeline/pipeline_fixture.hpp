@@ -41,8 +41,8 @@ inline text::KnowledgeBase tiny_kb() {
   return kb;
 }
 
-inline Object make_object(const std::string& id, const std::string& category, Role role, Vec3 c,
-                          Vec3 size = Vec3(0.4, 0.4, 0.4)) {
+inline Object make_object(
+    const std::string& id, const std::string& category, Role role, Vec3 c, Vec3 size = Vec3(0.4, 0.4, 0.4)) {
   Object o;
   o.id = id;
   o.category = category;

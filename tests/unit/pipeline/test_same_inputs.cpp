@@ -9,8 +9,8 @@
 #include "../text/wordnet_fixture.hpp"
 #include "csg/edge_rule.hpp"
 #include "csg/io/load.hpp"
-#include "csg/pipeline/csgtl.hpp"
 #include "csg/model/features.hpp"
+#include "csg/pipeline/csgtl.hpp"
 #include "csg/text/target.hpp"
 #include "csg_test.hpp"
 #include "pipeline_fixture.hpp"
@@ -49,11 +49,10 @@ TEST(SameInputs, TinyWorldEveryResolverStep) {
   const model::FeatureBuilder fb(w.kb, w.enc);
   // A name, an alias, a plural, a WordNet collocation, a head noun, an embedding match and an
   // unknown name (one of each kind the resolver has).
-  const std::vector<std::pair<std::string, text::MatchKind>> names = {
-      {"Mug", text::MatchKind::category},           {"coffee mug", text::MatchKind::alias},
-      {"mugs", text::MatchKind::category},          {"pressure cooker", text::MatchKind::wordnet},
-      {"red pressure cooker", text::MatchKind::head_noun}, {"cup", text::MatchKind::embedding},
-      {"zorblax", text::MatchKind::unknown}};
+  const std::vector<std::pair<std::string, text::MatchKind>> names = {{"Mug", text::MatchKind::category},
+      {"coffee mug", text::MatchKind::alias}, {"mugs", text::MatchKind::category},
+      {"pressure cooker", text::MatchKind::wordnet}, {"red pressure cooker", text::MatchKind::head_noun},
+      {"cup", text::MatchKind::embedding}, {"zorblax", text::MatchKind::unknown}};
   for (const auto& [name, kind] : names) {
     const TargetQuery eval_q = text::category_target(name, resolver);
     const TargetQuery loc_q = text::resolve_target(name, resolver);
@@ -82,8 +81,8 @@ TEST(SameInputs, ShippedKnowledgeOnRealScenes) {
   const auto src = test::source_dir();
   const auto wn_dir = text::locate_wordnet();
   const auto kn = text::KnowledgeBundle::load((src / "data/vectors/glove-wink-100d-q8.csgv").string(),
-                                  {(src / "data/knowledge/categories.json").string(), (src / "data/knowledge/pairs.json").string()},
-                                  {}, wn_dir.value_or(""));
+      {(src / "data/knowledge/categories.json").string(), (src / "data/knowledge/pairs.json").string()}, {},
+      wn_dir.value_or(""));
   model::FeatureOptions fo;
   fo.text_scale = 10.0f;
   const model::FeatureBuilder fb(kn->kb, *kn->encoder, fo);
@@ -93,7 +92,8 @@ TEST(SameInputs, ShippedKnowledgeOnRealScenes) {
   std::set<std::string> seen;
   std::vector<Scene> scenes;
   for (int fp : {26, 226, 326, 426}) {
-    auto s = io::load_scenes((test::data_dir() / ("ithor/rooms/FloorPlan" + std::to_string(fp) + "_physics.json")).string());
+    auto s =
+        io::load_scenes((test::data_dir() / ("ithor/rooms/FloorPlan" + std::to_string(fp) + "_physics.json")).string());
     for (const auto& o : s.front().objects)
       if (o.role == Role::movable && seen.insert(o.category).second) names.push_back(o.category);
     scenes.push_back(std::move(s.front()));

@@ -77,8 +77,8 @@ TEST(SearchPlanner, StraightAndTurningPlans) {
 TEST(SearchPlanner, WalledOffGoalHasNoPlan) {
   nav::OccupancyGrid g = open_grid(80, 80);
   block(g, 2.0, 0.0, 2.1, 4.0);  // a full-height wall at x = 2 m
-  const auto plan = plan_actions(g, MotionModel{}, GridPose{{10, 10}, 0}, [](nav::Cell c) { return c.x > 50; },
-                                 Vec2(3.0, 0.5), 0.0, 1'000'000);
+  const auto plan = plan_actions(
+      g, MotionModel{}, GridPose{{10, 10}, 0}, [](nav::Cell c) { return c.x > 50; }, Vec2(3.0, 0.5), 0.0, 1'000'000);
   EXPECT_FALSE(plan);
 }
 
@@ -88,13 +88,13 @@ TEST(SearchExploration, MarksTheViewSectorOnly) {
   ExplorationMap map(g);
   const std::size_t n = map.mark_view(GridPose{{10, 40}, 0}, SensorOptions{});
   EXPECT_GT(n, 0u);
-  EXPECT_TRUE(map.seen({15, 40}));    // ahead, in front of the wall
-  EXPECT_TRUE(map.seen({20, 40}));    // the wall cell itself
-  EXPECT_FALSE(map.seen({25, 40}));   // behind the wall
-  EXPECT_FALSE(map.seen({5, 40}));    // behind the robot
-  EXPECT_FALSE(map.seen({10, 60}));   // 1 m to the left: outside ±45°
-  EXPECT_TRUE(map.seen({18, 32}));    // 45° right, 0.57 m
-  EXPECT_FALSE(map.seen({45, 40}));   // 1.75 m: beyond the visibility distance
+  EXPECT_TRUE(map.seen({15, 40}));                                       // ahead, in front of the wall
+  EXPECT_TRUE(map.seen({20, 40}));                                       // the wall cell itself
+  EXPECT_FALSE(map.seen({25, 40}));                                      // behind the wall
+  EXPECT_FALSE(map.seen({5, 40}));                                       // behind the robot
+  EXPECT_FALSE(map.seen({10, 60}));                                      // 1 m to the left: outside ±45°
+  EXPECT_TRUE(map.seen({18, 32}));                                       // 45° right, 0.57 m
+  EXPECT_FALSE(map.seen({45, 40}));                                      // 1.75 m: beyond the visibility distance
   EXPECT_EQ(map.mark_view(GridPose{{10, 40}, 0}, SensorOptions{}), 0u);  // nothing new
   EXPECT_EQ(map.seen_count(), n);
 }

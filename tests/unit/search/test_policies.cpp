@@ -69,7 +69,7 @@ Scene kitchen() {
 }
 
 SearchState state_at(const Scene& known, const nav::OccupancyGrid& g, const TargetQuery& t, const ExplorationMap& e,
-                     nav::Cell c, Rng& rng) {
+    nav::Cell c, Rng& rng) {
   SearchState st;
   st.known = &known;
   st.grid = &g;

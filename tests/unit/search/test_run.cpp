@@ -70,8 +70,8 @@ TEST(SearchRun, SameRunsAsTheHandWrittenLoop) {
       RandomWalkPolicy random(so.motion);
       Simulator sim(s, grid, e.start, sensor, so.motion, e.seed);
       SearchLoop loop(known_map(s), grid, so);
-      const SearchResult want =
-          loop.run(sim, sim, p == 0 ? static_cast<Policy&>(frontier) : static_cast<Policy&>(random), q, mix_seed(e.seed, 2));
+      const SearchResult want = loop.run(
+          sim, sim, p == 0 ? static_cast<Policy&>(frontier) : static_cast<Policy&>(random), q, mix_seed(e.seed, 2));
       EXPECT_EQ(row.success, want.success);
       EXPECT_EQ(row.path, want.path_length);
       EXPECT_EQ(lines[2 * k + p], episode_json(e, p == 0 ? "frontier" : "random", want).dump());

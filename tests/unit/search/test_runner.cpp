@@ -46,12 +46,12 @@ TEST(SearchRunner, FactoryMakesEachKind) {
 TEST(SearchRunner, SummaryTableAndJson) {
   SearchSummary s({PolicyKind::csg_os, PolicyKind::frontier});
   EXPECT_TRUE(s.room_types().empty());
-  s.add({"bedroom", PolicyKind::csg_os, true, 2.0, 4.0});   // 0.5
-  s.add({"bedroom", PolicyKind::frontier, false, 2.0, 9.0}); // 0
-  s.add({"kitchen", PolicyKind::csg_os, true, 3.0, 3.0});   // 1
-  s.add({"kitchen", PolicyKind::frontier, true, 3.0, 6.0}); // 0.5
-  s.add({"garage", PolicyKind::csg_os, false, 1.0, 1.0});   // 0
-  s.add({"garage", PolicyKind::frontier, true, 1.0, 4.0});  // 0.25
+  s.add({"bedroom", PolicyKind::csg_os, true, 2.0, 4.0});     // 0.5
+  s.add({"bedroom", PolicyKind::frontier, false, 2.0, 9.0});  // 0
+  s.add({"kitchen", PolicyKind::csg_os, true, 3.0, 3.0});     // 1
+  s.add({"kitchen", PolicyKind::frontier, true, 3.0, 6.0});   // 0.5
+  s.add({"garage", PolicyKind::csg_os, false, 1.0, 1.0});     // 0
+  s.add({"garage", PolicyKind::frontier, true, 1.0, 4.0});    // 0.25
   EXPECT_EQ(s.room_types(), (std::vector<std::string>{"kitchen", "bedroom", "garage", "all"}));
   const std::string want =
       "| room type | episodes | csg-os SR % | csg-os SPL % | frontier SR % | frontier SPL % |\n"

@@ -22,7 +22,7 @@ inline Object movable(const std::string& id, const std::string& category, double
 
 /// A stationary item standing on the floor with footprint [x0, x1] × [y0, y1].
 inline Object furniture(const std::string& id, const std::string& category, double x0, double y0, double x1, double y1,
-                        double height = 0.8) {
+    double height = 0.8) {
   Object o;
   o.id = id;
   o.category = category;

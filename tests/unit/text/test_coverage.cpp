@@ -20,12 +20,11 @@ Key key(std::string a, std::string b) {
 }
 
 // Raw spellings -> the normalised names, written by hand (independent of normalize_name).
-const std::map<std::string, std::string> kNorm = {
-    {"CounterTop", "counter top"}, {"counter_top", "counter top"}, {"KitchenCounter", "kitchen counter"},
-    {"Cabinet", "cabinet"},        {"Fridge", "fridge"},           {"SinkBasin", "sink basin"},
-    {"Apple", "apple"},            {"Mug", "mug"},                 {"Bowl", "bowl"},
-    {"CellPhone", "cell phone"}};
-const std::vector<std::string> kStationary = {"CounterTop", "counter_top", "KitchenCounter", "Cabinet", "Fridge", "SinkBasin"};
+const std::map<std::string, std::string> kNorm = {{"CounterTop", "counter top"}, {"counter_top", "counter top"},
+    {"KitchenCounter", "kitchen counter"}, {"Cabinet", "cabinet"}, {"Fridge", "fridge"}, {"SinkBasin", "sink basin"},
+    {"Apple", "apple"}, {"Mug", "mug"}, {"Bowl", "bowl"}, {"CellPhone", "cell phone"}};
+const std::vector<std::string> kStationary = {
+    "CounterTop", "counter_top", "KitchenCounter", "Cabinet", "Fridge", "SinkBasin"};
 const std::vector<std::string> kMovable = {"Apple", "Mug", "Bowl", "CellPhone"};
 
 Object make(const std::string& id, const std::string& cat, Role role, Vec3 c) {
@@ -48,10 +47,10 @@ Scene random_scene(unsigned seed, int n_stat, int n_mov) {
   s.id = "rand" + std::to_string(seed);
   for (int i = 0; i < n_stat; ++i)
     s.objects.push_back(make("s" + std::to_string(i), kStationary[static_cast<std::size_t>(i) % kStationary.size()],
-                             Role::stationary, Vec3(xy(rng), xy(rng), z(rng))));
+        Role::stationary, Vec3(xy(rng), xy(rng), z(rng))));
   for (int i = 0; i < n_mov; ++i) {
     Object o = make("m" + std::to_string(i), kMovable[static_cast<std::size_t>(i) % kMovable.size()], Role::movable,
-                    Vec3(xy(rng), xy(rng), z(rng)));
+        Vec3(xy(rng), xy(rng), z(rng)));
     const int c = coin(rng);
     if (c == 1) {
       o.parent = "s" + std::to_string(std::uniform_int_distribution<int>(0, n_stat - 1)(rng));
@@ -70,7 +69,7 @@ double dist(const Object& a, const Object& b) { return (a.box.center - b.box.cen
 
 /// Brute-force Eq. 1 over one scene: S–S edges and target links as (object, object) index pairs.
 void brute_eq1(const Scene& s, double d, std::vector<std::pair<std::size_t, std::size_t>>& ss,
-               std::vector<std::pair<std::size_t, std::size_t>>& links) {
+    std::vector<std::pair<std::size_t, std::size_t>>& links) {
   const std::size_t n = s.objects.size();
   auto index_of = [&](const std::string& id) -> std::ptrdiff_t {
     for (std::size_t i = 0; i < n; ++i)
@@ -135,8 +134,7 @@ TEST(PairCount, HandWorkedScene) {
   Scene s;
   s.id = "hand";
   s.objects = {make("t", "DiningTable", Role::stationary, Vec3(0, 0, 0.4)),
-               make("c", "Chair", Role::stationary, Vec3(3, 0, 0.4)),
-               make("a", "Apple", Role::movable, Vec3(0.1, 0, 0.9))};
+      make("c", "Chair", Role::stationary, Vec3(3, 0, 0.4)), make("a", "Apple", Role::movable, Vec3(0.1, 0, 0.9))};
   s.objects[2].parent = "t";
   s.objects[2].relation = Relation::on;
   s.reindex();
@@ -236,16 +234,17 @@ constexpr const char* kKb = R"({
 TEST(Coverage, MatchesBruteForce) {
   const text::KnowledgeBase kb = text::KnowledgeBase::parse(kKb, "kb.json");
   // The knowledge base as the test sees it: names after alias resolution.
-  const std::map<std::string, std::string> resolve = {{"counter top", "counter top"}, {"kitchen counter", "counter top"},
-                                                      {"cabinet", "cabinet"},         {"fridge", "fridge"},
-                                                      {"apple", "apple"},             {"mug", "mug"}};
-  const std::set<Key> kb_pairs = {key("apple", "counter top"), key("cabinet", "counter top"), key("cabinet", "cabinet"),
-                                  key("cabinet", "mug")};
+  const std::map<std::string, std::string> resolve = {{"counter top", "counter top"},
+      {"kitchen counter", "counter top"}, {"cabinet", "cabinet"}, {"fridge", "fridge"}, {"apple", "apple"},
+      {"mug", "mug"}};
+  const std::set<Key> kb_pairs = {
+      key("apple", "counter top"), key("cabinet", "counter top"), key("cabinet", "cabinet"), key("cabinet", "mug")};
   auto canon = [&](const std::string& n) { return resolve.count(n) ? resolve.at(n) : n; };
 
   std::vector<Scene> scenes;
   for (unsigned seed = 21; seed <= 25; ++seed) scenes.push_back(random_scene(seed, 24, 18));
-  std::size_t nodes = 0, nodes_cov = 0, targets = 0, targets_cov = 0, edges = 0, edges_cov = 0, links_n = 0, links_cov = 0;
+  std::size_t nodes = 0, nodes_cov = 0, targets = 0, targets_cov = 0, edges = 0, edges_cov = 0, links_n = 0,
+              links_cov = 0;
   std::map<std::string, std::size_t> missing_cats;
   std::map<Key, std::size_t> missing_pairs;
   std::set<std::string> node_cats, target_cats;
@@ -270,13 +269,19 @@ TEST(Coverage, MatchesBruteForce) {
       const Key k = key(canon(norm(s, i)), canon(norm(s, j)));
       ++edges;
       edge_pairs.insert(k);
-      if (kb_pairs.count(k)) ++edges_cov; else ++missing_pairs[k];
+      if (kb_pairs.count(k))
+        ++edges_cov;
+      else
+        ++missing_pairs[k];
     }
     for (auto [t, j] : links) {
       const Key k = key(canon(norm(s, t)), canon(norm(s, j)));
       ++links_n;
       link_pairs.insert(k);
-      if (kb_pairs.count(k)) ++links_cov; else ++missing_pairs[k];
+      if (kb_pairs.count(k))
+        ++links_cov;
+      else
+        ++missing_pairs[k];
     }
   }
   const text::CoverageReport r = text::coverage(scenes, kb);
@@ -324,7 +329,8 @@ TEST(Coverage, EmptyIsFull) {
 }
 
 TEST(Coverage, NormalizedPair) {
-  EXPECT_EQ(text::normalized_pair("TVStand", "CounterTop"), (std::pair<std::string, std::string>("counter top", "tv stand")));
+  EXPECT_EQ(
+      text::normalized_pair("TVStand", "CounterTop"), (std::pair<std::string, std::string>("counter top", "tv stand")));
 }
 
 }  // namespace

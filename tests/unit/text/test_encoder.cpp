@@ -128,9 +128,9 @@ TEST_F(ShippedEncoder, HandCheckedSimilarities) {
   EXPECT_GT(sim(e, "Knife", "Fork"), sim(e, "Knife", "Pillow"));
   EXPECT_GT(sim(e, "TVStand", "television"), sim(e, "TVStand", "bathtub"));
   EXPECT_GT(sim(e, "A handled cup for drinking hot coffee or tea.", "Mug"),
-            sim(e, "A handled cup for drinking hot coffee or tea.", "Sofa"));
+      sim(e, "A handled cup for drinking hot coffee or tea.", "Sofa"));
   EXPECT_GT(sim(e, "Kitchens on countertops near the sink.", "kitchen"),
-            sim(e, "Kitchens on countertops near the sink.", "bedroom"));
+      sim(e, "Kitchens on countertops near the sink.", "bedroom"));
 }
 
 // Documented in docs/vectors-format.md: in these vectors (float32 straight from the package:

@@ -116,12 +116,13 @@ TEST(KnowledgeBase, LoadSeveralFilesAndMerge) {
   EXPECT_EQ(KnowledgeBase::load({(dir / "cats.json").string(), (dir / "cats.json").string()}, MergePolicy::override)
                 .categories()
                 .size(),
-            3u);
+      3u);
 }
 
 TEST(KnowledgeBase, MergePolicies) {
   KnowledgeBase a = KnowledgeBase::parse(kCats, "a.json");
-  KnowledgeBase b = KnowledgeBase::parse(doc(R"({"mug": {"aliases": ["beaker"], "location": "Offices.", "usage": "Pens."}})"), "b.json");
+  KnowledgeBase b = KnowledgeBase::parse(
+      doc(R"({"mug": {"aliases": ["beaker"], "location": "Offices.", "usage": "Pens."}})"), "b.json");
   KnowledgeBase keep = a;
   keep.merge(b, MergePolicy::keep);
   EXPECT_EQ(keep.get_category("mug").location, "Kitchens on countertops and shelves.");
@@ -189,7 +190,8 @@ TEST(KnowledgeBase, ErrorsNameTheField) {
   f = parse_fail(doc("[]"));
   EXPECT_EQ(f.field, "categories");
 
-  f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y"}})", R"([{"a": "mug", "b": "sofa", "geometric": "g", "functional": "f"}])"));
+  f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y"}})",
+      R"([{"a": "mug", "b": "sofa", "geometric": "g", "functional": "f"}])"));
   EXPECT_EQ(f.code, ErrorCode::invalid);
   EXPECT_EQ(f.field, "pairs[0].b");
 
@@ -216,11 +218,12 @@ TEST(KnowledgeBase, DuplicatesAreRejected) {
   EXPECT_EQ(f.field, "categories.mug");
   // The same pair in either order.
   f = parse_fail(doc(R"({"mug": {"location": "x", "usage": "y"}, "cup": {"location": "x", "usage": "y"}})",
-                     R"([{"a": "mug", "b": "cup", "geometric": "g", "functional": "f"},
+      R"([{"a": "mug", "b": "cup", "geometric": "g", "functional": "f"},
                          {"a": "cup", "b": "mug", "geometric": "g", "functional": "f"}])"));
   EXPECT_EQ(f.field, "pairs[1]");
   // Repeating one's own name as an alias is harmless.
-  const KnowledgeBase kb = KnowledgeBase::parse(doc(R"({"mug": {"aliases": ["mug", "cup", "cup"], "location": "x", "usage": "y"}})"), "k");
+  const KnowledgeBase kb =
+      KnowledgeBase::parse(doc(R"({"mug": {"aliases": ["mug", "cup", "cup"], "location": "x", "usage": "y"}})"), "k");
   EXPECT_EQ(kb.categories()[0].aliases, std::vector<std::string>{"cup"});
 }
 
@@ -258,7 +261,8 @@ TEST(KnowledgeBase, ShippedKnowledgeLoads) {
 }
 
 TEST(KnowledgeBase, ImportersRuleFromTheRoles) {
-  const std::string text = doc(R"({"mug": {"aliases": ["coffee mug"], "location": "Kitchens.", "usage": "Drinking.", "role": "movable"},
+  const std::string text =
+      doc(R"({"mug": {"aliases": ["coffee mug"], "location": "Kitchens.", "usage": "Drinking.", "role": "movable"},
     "gizmo": {"location": "Workshops.", "usage": "Tinkering.", "role": "stationary"},
     "vase": {"location": "Tables.", "usage": "Flowers."}})");
   const KnowledgeBase kb = KnowledgeBase::parse(text, "kb.json");
@@ -275,9 +279,8 @@ TEST(KnowledgeBase, ImportersRuleFromTheRoles) {
   const csg::io::CategoryRole rule = csg::text::category_role(std::make_shared<const KnowledgeBase>(kb));
   EXPECT_EQ(rule("CoffeeMug"), csg::Role::movable);
   EXPECT_EQ(rule("Gizmo"), csg::Role::stationary);
-  EXPECT_EQ(rule("vase"), csg::Role::movable);          // no role here: the built-in list knows vases
-  EXPECT_EQ(rule("dining table"), std::nullopt);        // known to neither as movable
-
+  EXPECT_EQ(rule("vase"), csg::Role::movable);    // no role here: the built-in list knows vases
+  EXPECT_EQ(rule("dining table"), std::nullopt);  // known to neither as movable
 }
 
 TEST(KnowledgeBase, ShippedRolesDecideRoboThorStaticTypes) {
@@ -297,7 +300,7 @@ TEST(KnowledgeBase, RoleAndWordNetFields) {
     "mug": {"role": "movable", "wordnet": ["mug.n.04", "coffee_mug.n.01"], "location": "Kitchens.", "usage": "Drinking."},
     "sink": {"role": "stationary", "wordnet": [], "location": "Kitchens.", "usage": "Washing."},
     "box": {"location": "Closets.", "usage": "Storing."}})"),
-                                                "kb.json");
+      "kb.json");
   using csg::text::CategoryRole;
   const auto& mug = kb.get_category("mug");
   EXPECT_EQ(mug.role, CategoryRole::movable);

@@ -21,15 +21,17 @@ text::KnowledgeBase two_entries() {
 TEST(KnowledgeReport, PairsTableMarksThePairsWithTexts) {
   const text::KnowledgeBase kb = two_entries();
   std::vector<text::PairCount> counted(2);
-  counted[0].a = "counter top", counted[0].b = "mug", counted[0].count = 5, counted[0].stationary = 1, counted[0].target = 4;
-  counted[1].a = "chair", counted[1].b = "table", counted[1].count = 2, counted[1].stationary = 2, counted[1].target = 0;
+  counted[0].a = "counter top", counted[0].b = "mug", counted[0].count = 5, counted[0].stationary = 1,
+  counted[0].target = 4;
+  counted[1].a = "chair", counted[1].b = "table", counted[1].count = 2, counted[1].stationary = 2,
+  counted[1].target = 0;
   EXPECT_EQ(text::pairs_report(counted, 3, 0, &kb, false),
-            "# rank\tcount\tstationary\ttarget\tin_kb\ta\tb\n"
-            "1\t5\t1\t4\tyes\tcounter top\tmug\n"
-            "2\t2\t2\t0\tno\tchair\ttable\n"
-            "# scenes 3, distinct pairs 2, top 2 with pair texts: 1 / 2\n");
+      "# rank\tcount\tstationary\ttarget\tin_kb\ta\tb\n"
+      "1\t5\t1\t4\tyes\tcounter top\tmug\n"
+      "2\t2\t2\t0\tno\tchair\ttable\n"
+      "# scenes 3, distinct pairs 2, top 2 with pair texts: 1 / 2\n");
   EXPECT_EQ(text::pairs_report(counted, 3, 1, nullptr, false),
-            "# rank\tcount\tstationary\ttarget\ta\tb\n1\t5\t1\t4\tcounter top\tmug\n# scenes 3, distinct pairs 2\n");
+      "# rank\tcount\tstationary\ttarget\ta\tb\n1\t5\t1\t4\tcounter top\tmug\n# scenes 3, distinct pairs 2\n");
   const auto j = io::json::parse(text::pairs_report(counted, 3, 1, &kb, true));
   EXPECT_EQ(j["top"], 1);
   EXPECT_EQ(j["covered"], 1);
@@ -44,9 +46,9 @@ TEST(KnowledgeReport, PairEntryAndItsFallback) {
   const auto [fj, fout] = text::describe_pair("mug", "sofa", kb);
   EXPECT_EQ(fj["fallback"], true);
   EXPECT_EQ(fout,
-            "pair: mug | sofa (fallback: no pair texts)\ngeometric: mean of the x_loc encodings of 'mug' and 'sofa'\n"
-            "functional: mean of the x_usage encodings of 'mug' and 'sofa'\n"
-            "note: 'sofa' is not in the knowledge base either (its texts are its name)\n");
+      "pair: mug | sofa (fallback: no pair texts)\ngeometric: mean of the x_loc encodings of 'mug' and 'sofa'\n"
+      "functional: mean of the x_usage encodings of 'mug' and 'sofa'\n"
+      "note: 'sofa' is not in the knowledge base either (its texts are its name)\n");
 }
 
 TEST(KnowledgeReport, CategoryEntryAndANameThatIsNone) {

@@ -47,8 +47,8 @@ struct Score {
 std::shared_ptr<const text::KnowledgeBundle> shipped_knowledge(const std::string& wordnet_dir) {
   const auto src = test::source_dir();
   return text::KnowledgeBundle::load((src / "data/vectors/glove-wink-100d-q8.csgv").string(),
-                         {(src / "data/knowledge/categories.json").string(), (src / "data/knowledge/pairs.json").string()},
-                         {}, wordnet_dir);
+      {(src / "data/knowledge/categories.json").string(), (src / "data/knowledge/pairs.json").string()}, {},
+      wordnet_dir);
 }
 
 Score score(const std::vector<Item>& items, const text::KnowledgeBundle& kn) {
@@ -56,10 +56,12 @@ Score score(const std::vector<Item>& items, const text::KnowledgeBundle& kn) {
   for (const Item& it : items) {
     EXPECT_FALSE(kn.kb.has_category(it.name)) << it.name << " is a knowledge-base name: it does not belong in the set";
     if (it.expected != "unknown") {
-      EXPECT_TRUE(kn.kb.has_category(it.expected)) << it.name << ": expected category " << it.expected << " does not exist";
+      EXPECT_TRUE(kn.kb.has_category(it.expected))
+          << it.name << ": expected category " << it.expected << " does not exist";
     }
     const bool movable = it.kind == "movable";
-    const TargetQuery q = text::resolve_target(it.name, *kn.resolver, movable ? text::ResolveRole::movable : text::ResolveRole::stationary);
+    const TargetQuery q = text::resolve_target(
+        it.name, *kn.resolver, movable ? text::ResolveRole::movable : text::ResolveRole::stationary);
     const std::string got = q.known ? q.category : "unknown";
     const bool ok = got == it.expected;
     ++s.total;
@@ -72,15 +74,15 @@ Score score(const std::vector<Item>& items, const text::KnowledgeBundle& kn) {
       ADD_FAILURE() << "movable '" << it.name << "' resolved to the stationary-only category '" << q.category << "'";
     }
     if (!ok)
-      s.wrong.push_back(it.name + " -> " + got + " (" + text::to_string(q.matched_by) + (q.sense.empty() ? "" : " " + q.sense) +
-                        "), expected " + it.expected);
+      s.wrong.push_back(it.name + " -> " + got + " (" + text::to_string(q.matched_by) +
+                        (q.sense.empty() ? "" : " " + q.sense) + "), expected " + it.expected);
   }
   return s;
 }
 
 void report(const char* title, const Score& s) {
-  std::printf("%s: %zu / %zu correct = %.1f %%, movable -> stationary-only: %zu\n", title, s.correct, s.total, s.percent(),
-              s.movable_to_stationary);
+  std::printf("%s: %zu / %zu correct = %.1f %%, movable -> stationary-only: %zu\n", title, s.correct, s.total,
+      s.percent(), s.movable_to_stationary);
   for (const auto& [g, ct] : s.by_group) std::printf("  %-16s %3zu / %3zu\n", g.c_str(), ct.first, ct.second);
   if (std::getenv("CSG_RESOLUTION_VERBOSE"))
     for (const auto& w : s.wrong) std::printf("  wrong: %s\n", w.c_str());
@@ -90,7 +92,8 @@ void report(const char* title, const Score& s) {
 
 TEST(ResolutionSet, HouseholdNames) {
   const auto wn = text::locate_wordnet();
-  if (!wn) GTEST_SKIP() << "WordNet 3.0 not installed (Debian package wordnet-base, or set CSG_WORDNET_DIR): the set needs it";
+  if (!wn)
+    GTEST_SKIP() << "WordNet 3.0 not installed (Debian package wordnet-base, or set CSG_WORDNET_DIR): the set needs it";
   const auto kn = shipped_knowledge(*wn);
   const std::vector<Item> items = read_set("household-names.tsv");
   ASSERT_GE(items.size(), 150u);
@@ -104,7 +107,8 @@ TEST(ResolutionSet, HouseholdNames) {
 
 TEST(ResolutionSet, HeldOutNames) {
   const auto wn = text::locate_wordnet();
-  if (!wn) GTEST_SKIP() << "WordNet 3.0 not installed (Debian package wordnet-base, or set CSG_WORDNET_DIR): the set needs it";
+  if (!wn)
+    GTEST_SKIP() << "WordNet 3.0 not installed (Debian package wordnet-base, or set CSG_WORDNET_DIR): the set needs it";
   const auto kn = shipped_knowledge(*wn);
   const Score s = score(read_set("household-names-heldout.tsv"), *kn);
   report("household-names-heldout.tsv", s);

@@ -62,7 +62,7 @@ TEST(Resolver, WholeCompoundThroughWordNet) {
   const Resolver r(w.kb, nullptr, w.wn);
   const Resolution x = r.resolve("pressure cooker");
   EXPECT_EQ(x.kind, MatchKind::wordnet);
-  EXPECT_EQ(x.category, "kettle");                          // its parent, 10/11, beats the pot, 8/11
+  EXPECT_EQ(x.category, "kettle");  // its parent, 10/11, beats the pot, 8/11
   EXPECT_DOUBLE_EQ(x.confidence, 2.0 * 5 / (6 + 5));
   EXPECT_EQ(x.sense, "pressure_cooker.n.01");
   EXPECT_EQ(x.category_sense, "kettle.n.01");
@@ -252,8 +252,8 @@ TEST(Resolver, SameAnswersFromManyThreads) {
 }
 
 TEST(MatchKind, NamesRoundTrip) {
-  for (MatchKind k : {MatchKind::category, MatchKind::alias, MatchKind::wordnet, MatchKind::head_noun, MatchKind::embedding,
-                      MatchKind::llm, MatchKind::unknown}) {
+  for (MatchKind k : {MatchKind::category, MatchKind::alias, MatchKind::wordnet, MatchKind::head_noun,
+           MatchKind::embedding, MatchKind::llm, MatchKind::unknown}) {
     MatchKind back = MatchKind::category;
     ASSERT_TRUE(parse_match_kind(to_string(k), back));
     EXPECT_EQ(back, k);

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
+#include "../pipeline/pipeline_fixture.hpp"
 #include "csg/error.hpp"
 #include "csg/text/target.hpp"
 #include "csg_test.hpp"
-#include "../pipeline/pipeline_fixture.hpp"
 
 using namespace csg;
 
@@ -52,7 +52,8 @@ TEST(ResolveTarget, NearestEmbeddingWhenNoNameMatches) {
 TEST(ResolveTarget, RejectsEmptyAndHugeRequests) {
   World w;
   EXPECT_EQ(test::catch_error([&] { text::resolve_target("  ", w.kb, w.enc); }).code(), ErrorCode::invalid);
-  EXPECT_EQ(test::catch_error([&] { text::resolve_target(std::string(2000, 'a'), w.kb, w.enc); }).code(), ErrorCode::limit);
+  EXPECT_EQ(
+      test::catch_error([&] { text::resolve_target(std::string(2000, 'a'), w.kb, w.enc); }).code(), ErrorCode::limit);
 }
 
 TEST(ResolveTarget, UnknownEverywhereKeepsTheWords) {

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "csg/io/json.hpp"
-#include "csg_test.hpp"
 #include "csg/text/tokenize.hpp"
+#include "csg_test.hpp"
 
 using csg::text::normalize_name;
 using csg::text::tokenize;
@@ -42,9 +42,9 @@ TEST(Tokenize, SeparatorsDigitsAndCase) {
 
 TEST(Tokenize, SentencesAndApostrophes) {
   EXPECT_EQ(tokenize("A mug sits under the coffee machine's spout."),
-            (V{"a", "mug", "sits", "under", "the", "coffee", "machine", "spout"}));
+      (V{"a", "mug", "sits", "under", "the", "coffee", "machine", "spout"}));
   EXPECT_EQ(tokenize("Kitchens, on countertops; shelves (and) cabinets!"),
-            (V{"kitchens", "on", "countertops", "shelves", "and", "cabinets"}));
+      (V{"kitchens", "on", "countertops", "shelves", "and", "cabinets"}));
   EXPECT_EQ(tokenize("don't"), (V{"don", "t"}));
   EXPECT_EQ(tokenize("the dogs' bed"), (V{"the", "dogs", "bed"}));
   EXPECT_EQ(tokenize("'s"), (V{"s"}));  // no word before it: not a possessive
@@ -73,18 +73,16 @@ TEST(NormalizeName, Rule) {
 
 namespace {
 // The 118 iTHOR object types with their normalised names, written by hand.
-const std::vector<std::pair<std::string, std::string>> kIthor = {
-    {"AlarmClock", "alarm clock"}, {"AluminumFoil", "aluminum foil"}, {"Apple", "apple"},
-    {"ArmChair", "arm chair"}, {"BaseballBat", "baseball bat"}, {"BasketBall", "basket ball"},
-    {"Bathtub", "bathtub"}, {"BathtubBasin", "bathtub basin"}, {"Bed", "bed"}, {"Blinds", "blinds"},
-    {"Book", "book"}, {"Boots", "boots"}, {"Bottle", "bottle"}, {"Bowl", "bowl"}, {"Box", "box"},
-    {"Bread", "bread"}, {"ButterKnife", "butter knife"}, {"CD", "cd"}, {"Cabinet", "cabinet"},
-    {"Candle", "candle"}, {"CellPhone", "cell phone"}, {"Chair", "chair"}, {"Cloth", "cloth"},
-    {"CoffeeMachine", "coffee machine"}, {"CoffeeTable", "coffee table"}, {"CounterTop", "counter top"},
-    {"CreditCard", "credit card"}, {"Cup", "cup"}, {"Curtains", "curtains"}, {"Desk", "desk"},
-    {"DeskLamp", "desk lamp"}, {"Desktop", "desktop"}, {"DiningTable", "dining table"},
-    {"DishSponge", "dish sponge"}, {"DogBed", "dog bed"}, {"Drawer", "drawer"}, {"Dresser", "dresser"},
-    {"Dumbbell", "dumbbell"}, {"Egg", "egg"}, {"Faucet", "faucet"}, {"Floor", "floor"},
+const std::vector<std::pair<std::string, std::string>> kIthor = {{"AlarmClock", "alarm clock"},
+    {"AluminumFoil", "aluminum foil"}, {"Apple", "apple"}, {"ArmChair", "arm chair"}, {"BaseballBat", "baseball bat"},
+    {"BasketBall", "basket ball"}, {"Bathtub", "bathtub"}, {"BathtubBasin", "bathtub basin"}, {"Bed", "bed"},
+    {"Blinds", "blinds"}, {"Book", "book"}, {"Boots", "boots"}, {"Bottle", "bottle"}, {"Bowl", "bowl"}, {"Box", "box"},
+    {"Bread", "bread"}, {"ButterKnife", "butter knife"}, {"CD", "cd"}, {"Cabinet", "cabinet"}, {"Candle", "candle"},
+    {"CellPhone", "cell phone"}, {"Chair", "chair"}, {"Cloth", "cloth"}, {"CoffeeMachine", "coffee machine"},
+    {"CoffeeTable", "coffee table"}, {"CounterTop", "counter top"}, {"CreditCard", "credit card"}, {"Cup", "cup"},
+    {"Curtains", "curtains"}, {"Desk", "desk"}, {"DeskLamp", "desk lamp"}, {"Desktop", "desktop"},
+    {"DiningTable", "dining table"}, {"DishSponge", "dish sponge"}, {"DogBed", "dog bed"}, {"Drawer", "drawer"},
+    {"Dresser", "dresser"}, {"Dumbbell", "dumbbell"}, {"Egg", "egg"}, {"Faucet", "faucet"}, {"Floor", "floor"},
     {"FloorLamp", "floor lamp"}, {"Footstool", "footstool"}, {"Fork", "fork"}, {"Fridge", "fridge"},
     {"GarbageBag", "garbage bag"}, {"GarbageCan", "garbage can"}, {"HandTowel", "hand towel"},
     {"HandTowelHolder", "hand towel holder"}, {"HousePlant", "house plant"}, {"Kettle", "kettle"},
@@ -92,22 +90,20 @@ const std::vector<std::pair<std::string, std::string>> kIthor = {
     {"LaundryHamper", "laundry hamper"}, {"Lettuce", "lettuce"}, {"LightSwitch", "light switch"},
     {"Microwave", "microwave"}, {"Mirror", "mirror"}, {"Mug", "mug"}, {"Newspaper", "newspaper"},
     {"Ottoman", "ottoman"}, {"Painting", "painting"}, {"Pan", "pan"}, {"PaperTowelRoll", "paper towel roll"},
-    {"Pen", "pen"}, {"Pencil", "pencil"}, {"PepperShaker", "pepper shaker"}, {"Pillow", "pillow"},
-    {"Plate", "plate"}, {"Plunger", "plunger"}, {"Poster", "poster"}, {"Pot", "pot"}, {"Potato", "potato"},
-    {"RemoteControl", "remote control"}, {"RoomDecor", "room decor"}, {"Safe", "safe"},
-    {"SaltShaker", "salt shaker"}, {"ScrubBrush", "scrub brush"}, {"Shelf", "shelf"},
-    {"ShelvingUnit", "shelving unit"}, {"ShowerCurtain", "shower curtain"}, {"ShowerDoor", "shower door"},
-    {"ShowerGlass", "shower glass"}, {"ShowerHead", "shower head"}, {"SideTable", "side table"},
-    {"Sink", "sink"}, {"SinkBasin", "sink basin"}, {"SoapBar", "soap bar"}, {"SoapBottle", "soap bottle"},
-    {"Sofa", "sofa"}, {"Spatula", "spatula"}, {"Spoon", "spoon"}, {"SprayBottle", "spray bottle"},
-    {"Statue", "statue"}, {"Stool", "stool"}, {"StoveBurner", "stove burner"}, {"StoveKnob", "stove knob"},
-    {"TVStand", "tv stand"}, {"TableTopDecor", "table top decor"}, {"TeddyBear", "teddy bear"},
-    {"Television", "television"}, {"TennisRacket", "tennis racket"}, {"TissueBox", "tissue box"},
-    {"Toaster", "toaster"}, {"Toilet", "toilet"}, {"ToiletPaper", "toilet paper"},
-    {"ToiletPaperHanger", "toilet paper hanger"}, {"Tomato", "tomato"}, {"Towel", "towel"},
-    {"TowelHolder", "towel holder"}, {"VacuumCleaner", "vacuum cleaner"}, {"Vase", "vase"},
-    {"Watch", "watch"}, {"WateringCan", "watering can"}, {"Window", "window"}, {"WineBottle", "wine bottle"},
-};
+    {"Pen", "pen"}, {"Pencil", "pencil"}, {"PepperShaker", "pepper shaker"}, {"Pillow", "pillow"}, {"Plate", "plate"},
+    {"Plunger", "plunger"}, {"Poster", "poster"}, {"Pot", "pot"}, {"Potato", "potato"},
+    {"RemoteControl", "remote control"}, {"RoomDecor", "room decor"}, {"Safe", "safe"}, {"SaltShaker", "salt shaker"},
+    {"ScrubBrush", "scrub brush"}, {"Shelf", "shelf"}, {"ShelvingUnit", "shelving unit"},
+    {"ShowerCurtain", "shower curtain"}, {"ShowerDoor", "shower door"}, {"ShowerGlass", "shower glass"},
+    {"ShowerHead", "shower head"}, {"SideTable", "side table"}, {"Sink", "sink"}, {"SinkBasin", "sink basin"},
+    {"SoapBar", "soap bar"}, {"SoapBottle", "soap bottle"}, {"Sofa", "sofa"}, {"Spatula", "spatula"},
+    {"Spoon", "spoon"}, {"SprayBottle", "spray bottle"}, {"Statue", "statue"}, {"Stool", "stool"},
+    {"StoveBurner", "stove burner"}, {"StoveKnob", "stove knob"}, {"TVStand", "tv stand"},
+    {"TableTopDecor", "table top decor"}, {"TeddyBear", "teddy bear"}, {"Television", "television"},
+    {"TennisRacket", "tennis racket"}, {"TissueBox", "tissue box"}, {"Toaster", "toaster"}, {"Toilet", "toilet"},
+    {"ToiletPaper", "toilet paper"}, {"ToiletPaperHanger", "toilet paper hanger"}, {"Tomato", "tomato"},
+    {"Towel", "towel"}, {"TowelHolder", "towel holder"}, {"VacuumCleaner", "vacuum cleaner"}, {"Vase", "vase"},
+    {"Watch", "watch"}, {"WateringCan", "watering can"}, {"Window", "window"}, {"WineBottle", "wine bottle"}};
 }  // namespace
 
 TEST(NormalizeName, EveryIthorType) {

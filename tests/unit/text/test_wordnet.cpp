@@ -19,8 +19,10 @@ class EnvGuard {
     if (const char* v = std::getenv(name)) old_ = v;
   }
   ~EnvGuard() {
-    if (old_) ::setenv(name_, old_->c_str(), 1);
-    else ::unsetenv(name_);
+    if (old_)
+      ::setenv(name_, old_->c_str(), 1);
+    else
+      ::unsetenv(name_);
   }
   EnvGuard(const EnvGuard&) = delete;
   EnvGuard& operator=(const EnvGuard&) = delete;
@@ -42,7 +44,7 @@ std::shared_ptr<const WordNet> real_wordnet() {
   return dir ? WordNet::open(*dir) : nullptr;
 }
 
-#define REQUIRE_REAL_WORDNET(wn)                                                                            \
+#define REQUIRE_REAL_WORDNET(wn) \
   if (!(wn)) GTEST_SKIP() << "WordNet 3.0 not installed (Debian package wordnet-base, or set CSG_WORDNET_DIR)"
 
 }  // namespace
@@ -60,12 +62,12 @@ TEST(WordNetParse, IndexLineErrorsNameTheField) {
   auto field = [](const char* line) {
     return test::catch_error([&] { parse_wordnet_index_line(line, "index.noun", "line 7"); });
   };
-  EXPECT_EQ(field("pot n 1 0 1 0").field(), "line 7.synset_offset");            // truncated
-  EXPECT_EQ(field("pot n 1 0 1 0 123").field(), "line 7.synset_offset");        // not 8 digits
+  EXPECT_EQ(field("pot n 1 0 1 0").field(), "line 7.synset_offset");      // truncated
+  EXPECT_EQ(field("pot n 1 0 1 0 123").field(), "line 7.synset_offset");  // not 8 digits
   EXPECT_EQ(field("pot x 1 0 1 0 00000001").field(), "line 7.pos");
   EXPECT_EQ(field("pot n one 0 1 0 00000001").field(), "line 7.synset_cnt");
-  EXPECT_EQ(field("pot n 1 0 2 0 00000001").field(), "line 7.sense_cnt");         // disagrees with synset_cnt
-  EXPECT_EQ(field("pot n 1 0 1 5 00000001").field(), "line 7.tagsense_cnt");      // more tagged than senses
+  EXPECT_EQ(field("pot n 1 0 2 0 00000001").field(), "line 7.sense_cnt");     // disagrees with synset_cnt
+  EXPECT_EQ(field("pot n 1 0 1 5 00000001").field(), "line 7.tagsense_cnt");  // more tagged than senses
   const Error e = field("pot n 1 0 1 0 123");
   EXPECT_EQ(e.code(), ErrorCode::parse);
   EXPECT_EQ(e.file(), "index.noun");
@@ -73,7 +75,8 @@ TEST(WordNetParse, IndexLineErrorsNameTheField) {
 
 TEST(WordNetParse, DataLine) {
   const Synset s = parse_wordnet_data_line(
-      "04001265 06 n 02 pressure_cooker 0 Pressure_Pot 1 002 @ 02758960 n 0000 + 00336922 v 0102 | a kettle; \"she used a "
+      "04001265 06 n 02 pressure_cooker 0 Pressure_Pot 1 002 @ 02758960 n 0000 + 00336922 v 0102 | a kettle; \"she "
+      "used a "
       "pressure cooker\"  ",
       "data.noun");
   EXPECT_EQ(s.offset, 4001265u);
@@ -98,14 +101,16 @@ TEST(WordNetParse, DataLineErrors) {
   EXPECT_EQ(err("04001265 06 n 01 pot 0 000 no gloss").field(), "synset 04001265.gloss");
   EXPECT_EQ(err("4001265 06 n 01 pot 0 000 | x").field(), "synset.synset_offset");
   EXPECT_EQ(err("04001265 06 n 01 pot 0 002 @ 00000001 n 0000 | truncated").field(), "synset 04001265.pointer_symbol");
-  EXPECT_EQ(err("04001265 06 n 01 pot 0 001 @ 00000001 n 00zz | x").field(), "synset 04001265.pointers[0].source_target");
+  EXPECT_EQ(
+      err("04001265 06 n 01 pot 0 001 @ 00000001 n 00zz | x").field(), "synset 04001265.pointers[0].source_target");
 }
 
 TEST(WordNetParse, ExceptionLine) {
   const auto [form, bases] = parse_wordnet_exception_line("axes ax axis", "noun.exc", "line 1");
   EXPECT_EQ(form, "axes");
   EXPECT_EQ(bases, (std::vector<std::string>{"ax", "axis"}));
-  EXPECT_EQ(test::catch_error([] { parse_wordnet_exception_line("mice", "noun.exc", "line 2"); }).field(), "line 2.base form");
+  EXPECT_EQ(test::catch_error([] { parse_wordnet_exception_line("mice", "noun.exc", "line 2"); }).field(),
+      "line 2.base form");
 }
 
 TEST(WordNetFake, IndexLookupAndSenses) {
@@ -126,8 +131,8 @@ TEST(WordNetFake, IndexLookupAndSenses) {
 TEST(WordNetFake, Morphology) {
   FakeWordNet f;
   EXPECT_EQ(f.wn->lemmas("pots"), (std::vector<std::string>{"pot"}));
-  EXPECT_EQ(f.wn->lemmas("dishes"), (std::vector<std::string>{"dish"}));          // -shes
-  EXPECT_EQ(f.wn->lemmas("mice"), (std::vector<std::string>{"mouse"}));          // noun.exc
+  EXPECT_EQ(f.wn->lemmas("dishes"), (std::vector<std::string>{"dish"}));  // -shes
+  EXPECT_EQ(f.wn->lemmas("mice"), (std::vector<std::string>{"mouse"}));   // noun.exc
   EXPECT_EQ(f.wn->lemmas("pressure cookers"), (std::vector<std::string>{"pressure_cooker"}));
   EXPECT_EQ(f.wn->lemmas("Pressure-Cooker"), (std::vector<std::string>{"pressure_cooker"}));
   EXPECT_EQ(f.wn->lemmas("computer_mouse"), (std::vector<std::string>{"computer_mouse"}));
@@ -156,12 +161,13 @@ TEST(WordNetFake, HypernymPathsFollowInstancesAndEveryParent) {
     return v;
   };
   EXPECT_EQ(f.wn->hypernym_paths(f.off["pressure_cooker"]),
-            (std::vector<std::vector<std::uint32_t>>{ids({"entity", "object", "container", "vessel", "kettle", "pressure_cooker"})}));
+      (std::vector<std::vector<std::uint32_t>>{
+          ids({"entity", "object", "container", "vessel", "kettle", "pressure_cooker"})}));
   EXPECT_EQ(f.wn->hypernym_paths(f.off["titanic"]),
-            (std::vector<std::vector<std::uint32_t>>{ids({"entity", "object", "container", "vessel", "ship", "titanic"})}));
+      (std::vector<std::vector<std::uint32_t>>{ids({"entity", "object", "container", "vessel", "ship", "titanic"})}));
   EXPECT_EQ(f.wn->hypernym_paths(f.off["bowl"]),
-            (std::vector<std::vector<std::uint32_t>>{ids({"entity", "object", "container", "dish", "bowl"}),
-                                                     ids({"entity", "object", "container", "vessel", "bowl"})}));
+      (std::vector<std::vector<std::uint32_t>>{ids({"entity", "object", "container", "dish", "bowl"}),
+          ids({"entity", "object", "container", "vessel", "bowl"})}));
   EXPECT_EQ(f.wn->hypernym_paths(f.off["entity"]), (std::vector<std::vector<std::uint32_t>>{ids({"entity"})}));
 }
 

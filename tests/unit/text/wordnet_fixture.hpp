@@ -23,7 +23,7 @@
 namespace csg::test {
 
 struct FakeSynset {
-  std::string id;       // test-local name
+  std::string id;  // test-local name
   int lexfile = 6;
   std::vector<std::string> words;
   std::vector<std::pair<std::string, std::string>> pointers;  // (symbol, target id)
@@ -31,8 +31,7 @@ struct FakeSynset {
 };
 
 inline std::vector<FakeSynset> fake_taxonomy() {
-  return {
-      {"entity", 3, {"entity"}, {}, "that which exists"},
+  return {{"entity", 3, {"entity"}, {}, "that which exists"},
       {"object", 3, {"object", "physical_object"}, {{"@", "entity"}}, "a tangible thing"},
       {"abstraction", 3, {"abstraction"}, {{"@", "entity"}}, "a general concept"},
       {"container", 6, {"container"}, {{"@", "object"}}, "an object that holds things"},
@@ -45,7 +44,8 @@ inline std::vector<FakeSynset> fake_taxonomy() {
       {"titanic", 6, {"Titanic"}, {{"@i", "ship"}}, "a liner that sank in 1912"},
       {"bowl", 6, {"bowl"}, {{"@", "dish"}, {"@", "vessel"}}, "a round open dish"},
       {"ramekin_food", 13, {"ramekin", "ramequin"}, {{"@", "food"}}, "a cheese dish baked in small dishes"},
-      {"ramekin_dish", 6, {"ramekin", "ramequin"}, {{"@", "dish"}}, "a small fireproof dish used for baking and serving individual portions"},
+      {"ramekin_dish", 6, {"ramekin", "ramequin"}, {{"@", "dish"}},
+          "a small fireproof dish used for baking and serving individual portions"},
       {"furniture", 6, {"furniture"}, {{"@", "object"}}, "furnishings of a room"},
       {"table", 6, {"table"}, {{"@", "furniture"}}, "a piece of furniture with a flat top"},
       {"cabinet", 6, {"cabinet"}, {{"@", "furniture"}}, "a cupboard with doors and shelves"},
@@ -55,14 +55,13 @@ inline std::vector<FakeSynset> fake_taxonomy() {
       {"mouse_rodent", 5, {"mouse"}, {{"@", "animal"}}, "a small rodent"},
       {"device", 6, {"device"}, {{"@", "object"}}, "an instrument for a purpose"},
       {"mouse_device", 6, {"mouse", "computer_mouse"}, {{"@", "device"}}, "a hand-operated device that moves a cursor"},
-      {"happiness", 26, {"happiness"}, {{"@", "abstraction"}}, "a state of well-being"},
-  };
+      {"happiness", 26, {"happiness"}, {{"@", "abstraction"}}, "a state of well-being"}};
 }
 
 /// Writes index.noun, data.noun and noun.exc for `synsets` into `dir` and returns each synset's
 /// byte offset by id. Sense order of a lemma = the order its synsets are listed.
-inline std::map<std::string, std::uint32_t> write_fake_wordnet(const fs::path& dir, const std::vector<FakeSynset>& synsets,
-                                                              const std::string& exceptions = "mice mouse\nramequins ramequin\n") {
+inline std::map<std::string, std::uint32_t> write_fake_wordnet(const fs::path& dir,
+    const std::vector<FakeSynset>& synsets, const std::string& exceptions = "mice mouse\nramequins ramequin\n") {
   const std::string header = "  1 WordNet-format test database written by libcsg's tests\n  2 (not WordNet data)\n";
   auto pad8 = [](std::uint32_t v) {
     std::string s = std::to_string(v);
@@ -73,11 +72,13 @@ inline std::map<std::string, std::uint32_t> write_fake_wordnet(const fs::path& d
     return std::string{d[(v >> 4) & 15], d[v & 15]};
   };
   auto render = [&](const FakeSynset& s, std::uint32_t self, const std::map<std::string, std::uint32_t>& off) {
-    std::string l = pad8(self) + " " + (s.lexfile < 10 ? "0" : "") + std::to_string(s.lexfile) + " n " + hex2(static_cast<unsigned>(s.words.size()));
+    std::string l = pad8(self) + " " + (s.lexfile < 10 ? "0" : "") + std::to_string(s.lexfile) + " n " +
+                    hex2(static_cast<unsigned>(s.words.size()));
     for (const auto& w : s.words) l += " " + w + " 0";
     std::string pc = std::to_string(s.pointers.size());
     l += " " + std::string(3 - pc.size(), '0') + pc;
-    for (const auto& [sym, target] : s.pointers) l += " " + sym + " " + pad8(off.count(target) ? off.at(target) : 0) + " n 0000";
+    for (const auto& [sym, target] : s.pointers)
+      l += " " + sym + " " + pad8(off.count(target) ? off.at(target) : 0) + " n 0000";
     return l + " | " + s.gloss + "  ";
   };
   // Offsets are fixed-width, so a line's length does not depend on the offsets it names.

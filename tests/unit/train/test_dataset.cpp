@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include "../pipeline/pipeline_fixture.hpp"
 #include "csg/train/dataset.hpp"
 #include "csg/train/training_run.hpp"
-#include "../pipeline/pipeline_fixture.hpp"
 
 using namespace csg;
 
