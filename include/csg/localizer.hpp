@@ -94,7 +94,7 @@ class Localizer {
   /// The prepared scene, graph and grid; Error(usage) before prepare().
   const PreparedScene& scene() const;
 
-  /// The request as the model sees it (text::Resolver, pipeline/target.hpp): the category, its
+  /// The request as the model sees it (text::Resolver, text/target.hpp): the category, its
   /// texts, the room hints. Error(usage) without knowledge.
   TargetQuery resolve(std::string_view request) const;
 

@@ -116,8 +116,8 @@ std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const s
 Localizer load_localizer(LocalizeToolOptions& o) {
   KnowledgeFileOptions files = o.files;
   files.knowledge = knowledge_files(o.files);
-  apply_scene_options(o.scene, o.load, files.knowledge);
   std::shared_ptr<const text::KnowledgeBundle> kn = load_knowledge(files, o.load.limits);
+  apply_scene_options(o.scene, o.load, kn);  // the roles of the knowledge just loaded: parsed once
   std::shared_ptr<const ItemScorer> scorer =
       CsgTlScorer::load(kn, shipped_file(o.model, "models/csg-tl.csgm"), "csg-tl", o.load.limits);
   return Localizer(std::move(scorer), std::move(kn), o.localize, o.load.limits);

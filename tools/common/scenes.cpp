@@ -1,5 +1,7 @@
 #include "common/scenes.hpp"
 
+#include "csg/text/bundle.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <memory>
@@ -22,11 +24,24 @@ void add_scene_options(CLI::App& app, SceneOptions& opts) {
       "(default: the graph's own label space)");
 }
 
-void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const std::vector<std::string>& knowledge) {
+namespace {
+void apply_load_options(const SceneOptions& opts, io::LoadOptions& load) {
   if (!io::parse_unknown_assets(opts.unknown_assets, load.unknown_assets))
     throw Error(
         ErrorCode::usage, "", "--unknown-assets", "expected import, skip or error, got '" + opts.unknown_assets + "'");
   load.labels = opts.labels;
+}
+}  // namespace
+
+void apply_scene_options(
+    const SceneOptions& opts, io::LoadOptions& load, const std::shared_ptr<const text::KnowledgeBundle>& knowledge) {
+  apply_load_options(opts, load);
+  // Aliasing: the roles keep the whole bundle alive, and share its parsed knowledge base.
+  load.category_role = text::category_role(std::shared_ptr<const text::KnowledgeBase>(knowledge, &knowledge->kb));
+}
+
+void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const std::vector<std::string>& knowledge) {
+  apply_load_options(opts, load);
   std::vector<std::string> files = knowledge;
   if (files.empty()) {
     const std::string shipped = default_data_path("knowledge/categories.json");

@@ -12,6 +12,10 @@
 #include "common/batch.hpp"
 #include "csg/io/load.hpp"
 
+namespace csg::text {
+struct KnowledgeBundle;
+}
+
 namespace csg::tools {
 
 /// Scene-loading options shared by csg-build, csg-localize, csg-search and csg-knowledge.
@@ -29,6 +33,10 @@ void add_scene_options(CLI::App& app, SceneOptions& opts);
 /// Throws Error(usage) for a bad --unknown-assets value; the knowledge base's own errors as they are.
 void apply_scene_options(
     const SceneOptions& opts, io::LoadOptions& load, const std::vector<std::string>& knowledge = {});
+/// The same with the category roles of a knowledge bundle already loaded, so that a tool that
+/// loads one (csg-localize) parses its knowledge files once.
+void apply_scene_options(
+    const SceneOptions& opts, io::LoadOptions& load, const std::shared_ptr<const text::KnowledgeBundle>& knowledge);
 
 /// Calls `f` for every scene of `path` as `loader` streams it. For a JSON Lines input each line is
 /// a part of the running item (record_part): a bad line, or a csg::Error that `f` throws for the
