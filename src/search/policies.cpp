@@ -119,8 +119,7 @@ Decision RankingPolicy::decide(const SearchState& state) {
   const nav::Region* best = nullptr;
   double best_cost = std::numeric_limits<double>::infinity();
   for (const nav::Region* r : left) {  // regions are in cost order, so ties keep the first
-    const double cost =
-        alpha * (max_w > 0.0 ? 1.0 - r->weight / max_w : 1.0) + beta * (max_d > 0.0 ? r->distance / max_d : 0.0);
+    const double cost = nav::navigation_cost(r->weight, r->distance, max_w, max_d, alpha, beta);
     if (cost < best_cost - 1e-12) {
       best_cost = cost;
       best = r;

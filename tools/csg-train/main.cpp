@@ -81,7 +81,10 @@ int main(int argc, char** argv) {
           r, tools::load_all("csg-train", rearrangement, ro, "--rearrangement"), /*train_only=*/true);
     }
     for (const auto& s : weight_specs) {
-      const auto [name, w] = tools::split_named(s, "--source-weight", "main");
+      // Not a structured binding: Clang 14 cannot capture one in the lambda below.
+      const std::pair<std::string, std::string> named = tools::split_named(s, "--source-weight", "main");
+      const std::string& name = named.first;
+      const std::string& w = named.second;
       auto it = std::find_if(spec.sources.begin(), spec.sources.end(), [&](const auto& x) { return x.name == name; });
       if (it == spec.sources.end()) throw Error(ErrorCode::usage, "", "--source-weight", "no source '" + name + "'");
       it->weight = static_cast<float>(tools::parse_number(w, "--source-weight"));
