@@ -268,8 +268,9 @@ void tc_attend(KIndex H, KIndex C, const float* q, const float* K, KIndex ldk, c
     for (KIndex h = 0; h < H; ++h)
       alpha[kk * H + h] = (dot(q + h * C, kj + h * C, C) + dot(q + h * C, ek + h * C, C)) * scale;
   }
-  for (KIndex h = 0; h < H; ++h) softmax_strided(alpha + h, deg, H);
   std::memset(m, 0, static_cast<std::size_t>(T) * sizeof(float));
+  if (deg == 0) return;  // no neighbour: m = 0, and alpha may be null (no row to offset into)
+  for (KIndex h = 0; h < H; ++h) softmax_strided(alpha + h, deg, H);
   for (KIndex kk = 0; kk < deg; ++kk) {
     const float* vj = Vv + static_cast<KIndex>(src[kk]) * ldv;
     const float* ek = E + kk * ldE;
@@ -289,7 +290,7 @@ void gat_attend(KIndex H, KIndex C, const float* ss, const float* sd, const floa
       const float s = ss[static_cast<KIndex>(src[k]) * H + h] + sd[h];
       alpha[k * H + h] = s > 0.0f ? s : 0.2f * s;
     }
-    softmax_strided(alpha + h, deg, H);
+    if (deg > 0) softmax_strided(alpha + h, deg, H);  // alpha may be null without neighbours
   }
   std::memcpy(z, bias, static_cast<std::size_t>(HC) * sizeof(float));
   for (KIndex k = 0; k < deg; ++k) {
