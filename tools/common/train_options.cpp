@@ -1,6 +1,11 @@
 #include "common/train_options.hpp"
 
+#include <algorithm>
+
+#include "common/scenes.hpp"
 #include "csg/error.hpp"
+#include "csg/io/atomic_file.hpp"
+#include "csg/viz/learning_curve.hpp"
 
 namespace csg::tools {
 
@@ -64,6 +69,72 @@ void apply_training_options(const TrainingFlags& f, train::TrainingSpec& spec) {
   spec.priors = f.priors;
   cfg.tc_heads = cfg.gat_heads;
   cfg.tc_channels = cfg.gat_channels;
+}
+
+void add_train_options(CLI::App& app, TrainToolOptions& o) {
+  app.add_option("scenes", o.train, "training scenes of the source 'main' (same as --train main=PATH)");
+  app.add_option("--train", o.train,
+      "NAME=PATH: training scenes of source NAME (iTHOR rooms x21-25 go to validation, x26-30 are dropped)");
+  app.add_option("--val", o.val, "NAME=PATH: validation scenes of source NAME");
+  app.add_option("--source-weight", o.source_weights, "NAME=W: weight of source NAME's graphs in the loss");
+  app.add_option("--rearrangement", o.rearrangement,
+      "rearrangement episode files: placements in their base rooms, a source of their own");
+  app.add_option(
+         "--rearrangement-weight", o.rearrangement_weight, "weight of the rearrangement placements (0 = not used)")
+      ->capture_default_str();
+  app.add_option("--rearrangement-of", o.rearrangement_of,
+         "the source holding their base rooms (its priors leave the room out)")
+      ->capture_default_str();
+  app.add_option("--ithor-rooms", o.ithor_rooms, "folder of iTHOR FloorPlan*_physics.json (rearrangement base rooms)");
+  app.add_option("--episodes", o.episodes, "rearrangement episodes used per room (0 = all)")->capture_default_str();
+  app.add_option("-o,--output", o.out, "weights file to write");
+  add_data_options(app, o.data);
+  add_training_options(app, o.spec, o.flags);
+  app.add_option("--log", o.log, "write one JSON line per epoch to this file");
+  app.add_option("--curve", o.curve, "write the learning curve (SVG) to this file");
+  app.add_option("--plot", o.plot, "draw the learning curve of a past --log (with --curve) and exit");
+}
+
+void plot_training_log(const TrainToolOptions& o) {
+  if (o.curve.empty()) throw Error(ErrorCode::usage, "", "--curve", "--plot needs --curve FILE.svg");
+  io::write_file_atomic(o.curve, viz::learning_curve_svg(viz::read_training_log(o.plot), o.plot, o.plot));
+}
+
+void check_train_options(TrainToolOptions& o, unsigned threads) {
+  if (o.out.empty()) throw Error(ErrorCode::usage, "", "--output", "required");
+  if (o.train.empty())
+    throw Error(ErrorCode::usage, "", "--train", "give training scenes: SCENES or --train NAME=PATH");
+  apply_training_options(o.flags, o.spec);
+  o.spec.threads = static_cast<int>(threads);
+  o.spec.train.threads = o.spec.threads;
+}
+
+void load_training_sources(TrainToolOptions& o) {
+  train::TrainingSpec& spec = o.spec;
+  io::LoadOptions lo;
+  lo.ithor_rooms = o.ithor_rooms;
+  for (const auto& s : o.train) {
+    const auto [name, path] = split_named(s, "--train", "main");
+    train::add_split_scenes(train::source(spec, name), load_all("csg-train", {path}, lo, "--train"));
+  }
+  for (const auto& s : o.val) {
+    const auto [name, path] = split_named(s, "--val", "main");
+    for (auto& sc : load_all("csg-train", {path}, lo, "--val")) train::source(spec, name).val.push_back(std::move(sc));
+  }
+  if (!o.rearrangement.empty() && o.rearrangement_weight > 0) {
+    io::LoadOptions ro = lo;
+    ro.format = io::InputFormat::rearrangement;
+    if (o.episodes > 0) ro.episode_last = o.episodes - 1;
+    train::TrainingSource& r = train::source(spec, "rearrangement");
+    r.weight = o.rearrangement_weight, r.count_priors = false, r.exclude_from = o.rearrangement_of;
+    train::add_split_scenes(r, load_all("csg-train", o.rearrangement, ro, "--rearrangement"), /*train_only=*/true);
+  }
+  for (const auto& s : o.source_weights) {
+    const auto [name, w] = split_named(s, "--source-weight", "main");
+    auto it = std::find_if(spec.sources.begin(), spec.sources.end(), [&](const auto& x) { return x.name == name; });
+    if (it == spec.sources.end()) throw Error(ErrorCode::usage, "", "--source-weight", "no source '" + name + "'");
+    it->weight = static_cast<float>(parse_number(w, "--source-weight"));
+  }
 }
 
 }  // namespace csg::tools

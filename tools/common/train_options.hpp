@@ -1,10 +1,13 @@
 #pragma once
-// csg-train's option group: the feature options, the architecture and the optimiser of a
-// training run (docs/method.md §3-4), declared on a CLI11 app and checked into a TrainingSpec.
+// csg-train's options: the training sources, the feature options, the architecture and the
+// optimiser of a training run (docs/method.md §3-4), declared on a CLI11 app and checked into a
+// TrainingSpec; and the sources' scenes they name.
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
+#include "common/options.hpp"
 #include "csg/train/training_run.hpp"
 
 namespace csg::tools {
@@ -23,5 +26,26 @@ void add_training_options(CLI::App& app, train::TrainingSpec& spec, TrainingFlag
 /// Parses `flags` into `spec` (feature mode, numeric edges, attributes, flow, prior use, schedule,
 /// priors); Error(usage) naming the option for an unknown value or --priors without --prior-use.
 void apply_training_options(const TrainingFlags& flags, train::TrainingSpec& spec);
+
+/// Everything csg-train takes besides the common options.
+struct TrainToolOptions {
+  std::vector<std::string> train, val, source_weights, rearrangement;
+  std::string out, ithor_rooms, log, curve, plot, rearrangement_of = "ithor";
+  int episodes = 1;
+  float rearrangement_weight = 0.0f;
+  train::TrainingSpec spec;
+  TrainingFlags flags;
+  DataOptions data;
+};
+/// Adds the sources, the outputs, the data options and add_training_options() to `app`.
+void add_train_options(CLI::App& app, TrainToolOptions& o);
+/// --plot: writes the learning curve of that past --log to --curve; Error(usage) without --curve.
+void plot_training_log(const TrainToolOptions& o);
+/// Error(usage) for a missing --output or training scenes, or a bad training option
+/// (apply_training_options()); completes `o.spec` with `threads` worker threads.
+void check_train_options(TrainToolOptions& o, unsigned threads);
+/// Loads the scenes of --train, --val and --rearrangement into the sources of `o.spec` and
+/// applies --source-weight; Error(usage) for a weight of a source that has no scenes.
+void load_training_sources(TrainToolOptions& o);
 
 }  // namespace csg::tools
