@@ -222,6 +222,18 @@ TEST(WeightsFile, DetectsCorruption) {
   }
 }
 
+// `file` with the tensors of `other` (a model of the same shape), resealed, so that only its
+// self-test cases no longer match.
+std::string with_tensors_of(std::string file, const Model& other, const TempDir& dir) {
+  const std::string path = (dir / "o.csgmodel").string();
+  save_model(path, other, nlohmann::ordered_json::object(), {});
+  const std::string b = slurp(path);
+  const std::size_t nbytes = other.num_parameters() * 4;
+  file.replace(file.size() - kTrailer - nbytes, nbytes, b.substr(b.size() - kTrailer - nbytes, nbytes));
+  reseal(file);
+  return file;
+}
+
 TEST(WeightsFile, TestCaseMismatchNamesCaseAndPosition) {
   TempDir dir;
   const std::string path = (dir / "m.csgmodel").string();
@@ -229,15 +241,9 @@ TEST(WeightsFile, TestCaseMismatchNamesCaseAndPosition) {
   m.init_random(9);
   // Save, then save a different model's tensors under the same header: every test case fails.
   save_model(path, m, nlohmann::ordered_json::object(), cases());
-  std::string a = slurp(path);
   Model m2(cfg());
   m2.init_random(10);
-  const std::string other = (dir / "o.csgmodel").string();
-  save_model(other, m2, nlohmann::ordered_json::object(), {});
-  const std::string b = slurp(other);
-  const std::size_t nbytes = m.num_parameters() * 4;
-  a.replace(a.size() - kTrailer - nbytes, nbytes, b.substr(b.size() - kTrailer - nbytes, nbytes));
-  reseal(a);  // so that the test cases are what fails
+  std::string a = with_tensors_of(slurp(path), m2, dir);  // so that the test cases are what fails
   spit(path, a);
   try {
     load_model(path);
@@ -259,15 +265,9 @@ TEST(WeightsFile, IntegrityLoadSkipsTheSelfTestsButNotTheChecksum) {
   m.init_random(9);
   nlohmann::ordered_json feats = {{"text_encoder", "test"}, {"note", "a \"test_cases\": [ in a string"}};
   save_model(path, m, feats, cases());
-  std::string a = slurp(path);
   Model m2(cfg());
   m2.init_random(10);
-  const std::string other = (dir / "o.csgmodel").string();
-  save_model(other, m2, nlohmann::ordered_json::object(), {});
-  const std::string b = slurp(other);
-  const std::size_t nbytes = m.num_parameters() * 4;
-  a.replace(a.size() - kTrailer - nbytes, nbytes, b.substr(b.size() - kTrailer - nbytes, nbytes));
-  reseal(a);
+  std::string a = with_tensors_of(slurp(path), m2, dir);
   spit(path, a);
   EXPECT_THROW(load_model(path, Verify::checksum), csg::Error);
   const LoadedModel lm = load_model(path, Verify::integrity);
