@@ -23,10 +23,25 @@ endif()
 # Occupancy grid, A*, Dijkstra, likelihood map, regions and costs (Eq. 5-7).
 csg_add_component(nav DIRS nav DEPS csg_core)
 # OpenAI-compatible chat-completions client, prompts, reply cache, LLM request resolution. The
-# only component that links libcurl; nothing else includes its headers.
+# only component that uses libcurl; nothing else includes its headers. It compiles against
+# curl's headers and opens the library on the first request (dlopen: linked, libcurl and its
+# TLS stack cost every tool's start-up ~6 ms), by the SONAME of the library found here.
 if(CSG_WITH_LLM)
   find_package(CURL REQUIRED)
-  csg_add_component(llm DIRS llm DEPS csg_text PUBLIC_LIBS CURL::libcurl)
+  csg_add_component(llm DIRS llm DEPS csg_text PUBLIC_LIBS ${CMAKE_DL_LIBS})
+  target_include_directories(csg_llm PRIVATE $<TARGET_PROPERTY:CURL::libcurl,INTERFACE_INCLUDE_DIRECTORIES>)
+  set(csg_curl_soname "libcurl.so.4")
+  get_target_property(csg_curl_lib CURL::libcurl LOCATION)
+  if(csg_curl_lib)
+    get_filename_component(csg_curl_real "${csg_curl_lib}" REALPATH)
+    get_filename_component(csg_curl_name "${csg_curl_real}" NAME)
+    # libcurl-gnutls.so.4.8.0 -> libcurl-gnutls.so.4 (the ABI's major version)
+    if(csg_curl_name MATCHES "^(.*\\.so\\.[0-9]+)")
+      set(csg_curl_soname "${CMAKE_MATCH_1}")
+    endif()
+  endif()
+  target_compile_definitions(csg_llm PRIVATE CSG_CURL_SONAME="${csg_curl_soname}")
+  message(STATUS "libcsg: the LLM client opens ${csg_curl_soname} on first use")
 endif()
 # Scorers and the localization pipeline: scene -> graph -> model -> Eq. 5-7.
 csg_add_component(pipeline DIRS pipeline DEPS csg_text csg_model csg_nav)

@@ -27,4 +27,9 @@ std::vector<std::string> split_words(std::string_view text);
 /// "kitchen counter").
 std::string words_of(std::string_view name);
 
+/// True when `name` is already in that form (`words_of(name) == name`), without building the
+/// words for the common case of lower-case ASCII words: the check behind every key of the
+/// knowledge base and the co-occurrence tables, tens of thousands of them at start-up.
+bool is_words(std::string_view name);
+
 }  // namespace csg

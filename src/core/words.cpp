@@ -64,7 +64,24 @@ std::vector<std::string> split_words(std::string_view text) {
   return out;
 }
 
+namespace {
+
+// Lower-case ASCII letters in runs joined by single spaces are their own words: no rule of
+// split_words() applies inside such a run. Nearly every name the knowledge base and the count
+// tables hold is of this form, and they are normalised tens of thousands of times at start-up.
+bool simple_words(std::string_view name) noexcept {
+  if (name.empty() || name.front() == ' ' || name.back() == ' ') return false;
+  for (std::size_t i = 0; i < name.size(); ++i) {
+    const char c = name[i];
+    if (!((c >= 'a' && c <= 'z') || (c == ' ' && name[i - 1] != ' '))) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 std::string words_of(std::string_view name) {
+  if (simple_words(name)) return std::string(name);
   std::string out;
   for (const auto& w : split_words(name)) {
     if (!out.empty()) out.push_back(' ');
@@ -72,5 +89,7 @@ std::string words_of(std::string_view name) {
   }
   return out;
 }
+
+bool is_words(std::string_view name) { return simple_words(name) || words_of(name) == name; }
 
 }  // namespace csg

@@ -181,7 +181,118 @@ void check_json_depth(std::string_view text, const std::string& file, std::size_
   (void)scan_json(text, file, max_depth);
 }
 
-json parse_json(std::string_view text, const std::string& file, const Limits& limits) {
+namespace {
+
+// nlohmann's messages start with "[json.exception.parse_error.101] parse error at line 1, column 5: ...".
+[[noreturn]] void malformed(std::string_view text, const std::string& file, int id, const std::string& what) {
+  const auto pos = what.find("] ");
+  const std::string message = pos == std::string::npos ? what : what.substr(pos + 2);
+  // Out-of-range literals such as 1e400 (nlohmann's out_of_range.406): well-formed, but no
+  // finite number, which is what every numeric field requires.
+  if (id == 406) throw Error(ErrorCode::invalid, file, "", "number out of range (" + message + ")");
+  if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
+    throw Error(ErrorCode::parse, file, "", "malformed JSON (the file is empty)");
+  throw Error(ErrorCode::parse, file, "", "malformed JSON (" + message + ")");
+}
+
+/// nlohmann's tree built from its SAX events, with what its own builder lacks: an object key
+/// seen twice is recorded with its path (the DOM would keep the last silently). Same tree as
+/// json::parse() otherwise.
+class TreeBuilder final : public nlohmann::json_sax<json> {
+ public:
+  explicit TreeBuilder(json& root) : root_(root) {}
+
+  bool null() override { return put(nullptr); }
+  bool boolean(bool v) override { return put(v); }
+  bool number_integer(number_integer_t v) override { return put(v); }
+  bool number_unsigned(number_unsigned_t v) override { return put(v); }
+  bool number_float(number_float_t v, const string_t&) override { return put(v); }
+  bool string(string_t& v) override { return put(std::move(v)); }
+  bool binary(binary_t& v) override { return put(json::binary(std::move(v))); }
+  bool start_object(std::size_t) override { return open(json::object()); }
+  bool start_array(std::size_t) override { return open(json::array()); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& k) override {
+    auto& obj = stack_.back().value->get_ref<json::object_t&>();
+    const auto [it, inserted] = obj.try_emplace(std::move(k));  // k stays whole when present
+    if (!inserted && duplicate_.empty()) duplicate_ = path_to(it->first);
+    slot_ = &it->second;
+    slot_key_ = &it->first;
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    error_id_ = e.id;
+    error_ = e.what();
+    return false;
+  }
+
+  const std::string& duplicate() const noexcept { return duplicate_; }
+  int error_id() const noexcept { return error_id_; }
+  const std::string& error() const noexcept { return error_; }
+
+ private:
+  struct Frame {
+    json* value;
+    const std::string* key;  ///< its key in the enclosing object, or null (array element / root)
+    std::size_t index;       ///< its index in the enclosing array
+  };
+
+  template <class V>
+  json* place(V&& v) {
+    if (stack_.empty()) {
+      root_ = json(std::forward<V>(v));
+      return &root_;
+    }
+    json& top = *stack_.back().value;
+    if (top.is_array()) {
+      auto& arr = top.get_ref<json::array_t&>();
+      arr.emplace_back(std::forward<V>(v));
+      return &arr.back();
+    }
+    *slot_ = json(std::forward<V>(v));
+    return slot_;
+  }
+  template <class V>
+  bool put(V&& v) {
+    (void)place(std::forward<V>(v));
+    return true;
+  }
+  bool open(json v) {
+    const bool in_array = !stack_.empty() && stack_.back().value->is_array();
+    const std::string* key = stack_.empty() || in_array ? nullptr : slot_key_;
+    const std::size_t index = in_array ? stack_.back().value->size() : 0;
+    stack_.push_back({place(std::move(v)), key, index});
+    return true;
+  }
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+  // The path of `key` in the innermost object, as JsonField spells paths ("pairs[3].a").
+  std::string path_to(const std::string& key) const {
+    std::string p;
+    for (std::size_t i = 1; i < stack_.size(); ++i) {
+      if (stack_[i].key)
+        p += (p.empty() ? "" : ".") + *stack_[i].key;
+      else
+        p += "[" + std::to_string(stack_[i].index) + "]";
+    }
+    return p + (p.empty() ? "" : ".") + key;
+  }
+
+  json& root_;
+  std::vector<Frame> stack_;
+  json* slot_ = nullptr;
+  const std::string* slot_key_ = nullptr;
+  std::string duplicate_;
+  std::string error_;
+  int error_id_ = 0;
+};
+
+}  // namespace
+
+json parse_json(std::string_view text, const std::string& file, const Limits& limits, DuplicateKeys duplicates) {
   if (text.size() > limits.max_file_bytes)
     throw Error(ErrorCode::limit, file, "",
         "JSON text of " + std::to_string(text.size()) + " bytes exceeds the limit of " +
@@ -204,22 +315,20 @@ json parse_json(std::string_view text, const std::string& file, const Limits& li
   }
   std::size_t bad = 0;
   if (!valid_utf8(text, bad)) throw Error(ErrorCode::parse, file, "", "not valid UTF-8 at byte " + std::to_string(bad));
+  if (duplicates == DuplicateKeys::reject) {
+    json root;
+    TreeBuilder builder(root);
+    if (!json::sax_parse(text.begin(), text.end(), &builder))
+      malformed(text, file, builder.error_id(), builder.error());
+    if (!builder.duplicate().empty()) throw Error(ErrorCode::invalid, file, builder.duplicate(), "duplicate key");
+    return root;
+  }
   try {
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 1, column 5: ..."
-    const auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    if (text.find_first_not_of(" \t\r\n") == std::string_view::npos) what = "the file is empty";
-    throw Error(ErrorCode::parse, file, "", "malformed JSON (" + what + ")");
+    malformed(text, file, e.id, e.what());
   } catch (const json::exception& e) {
-    // Out-of-range literals such as 1e400 (nlohmann's out_of_range.406): well-formed, but no
-    // finite number, which is what every numeric field requires.
-    std::string what = e.what();
-    const auto pos = what.find("] ");
-    if (pos != std::string::npos) what = what.substr(pos + 2);
-    throw Error(ErrorCode::invalid, file, "", "number out of range (" + what + ")");
+    malformed(text, file, 406, e.what());
   }
 }
 

@@ -1,6 +1,7 @@
 #include "csg/llm/client.hpp"
 
 #include <curl/curl.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <cctype>
@@ -13,6 +14,7 @@
 #include <optional>
 #include <random>
 #include <thread>
+#include <type_traits>
 #include <utility>
 
 #include "csg/io/atomic_file.hpp"
@@ -53,12 +55,62 @@ std::string excerpt(std::string_view s, std::size_t n = 200) {
   return out;
 }
 
-void global_curl_init() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    if (curl_global_init(CURL_GLOBAL_DEFAULT) != CURLE_OK)
-      throw Error(ErrorCode::network, "", "", "libcurl failed to initialise");
-  });
+// libcurl is opened on the first request instead of linked: it and the TLS stack behind it
+// (about 30 shared libraries) cost every run of every tool some 6 ms of start-up, and most runs
+// never make a request. Only the functions below are used.
+struct CurlApi {
+  CURLcode (*global_init)(long) = nullptr;
+  CURL* (*easy_init)() = nullptr;
+  void (*easy_reset)(CURL*) = nullptr;
+  void (*easy_cleanup)(CURL*) = nullptr;
+  CURLcode (*easy_setopt)(CURL*, CURLoption, ...) = nullptr;
+  CURLcode (*easy_perform)(CURL*) = nullptr;
+  CURLcode (*easy_getinfo)(CURL*, CURLINFO, ...) = nullptr;
+  const char* (*easy_strerror)(CURLcode) = nullptr;
+  curl_slist* (*slist_append)(curl_slist*, const char*) = nullptr;
+  void (*slist_free_all)(curl_slist*) = nullptr;
+};
+
+CurlApi open_curl() {
+  // The library this build was compiled against first (its SONAME, from CMake), then the
+  // names other distributions give the same ABI.
+  void* lib = nullptr;
+  std::string tried;
+  for (const char* name : {CSG_CURL_SONAME, "libcurl.so.4", "libcurl-gnutls.so.4", "libcurl-nss.so.4"}) {
+    if ((lib = ::dlopen(name, RTLD_NOW | RTLD_LOCAL)) != nullptr) break;
+    tried += (tried.empty() ? "" : ", ") + std::string(name);
+  }
+  if (!lib)
+    throw Error(ErrorCode::unsupported, "", "libcurl",
+        "cannot load libcurl (tried " + tried + "): install it (Debian: apt-get install libcurl4) to use the LLM");
+  CurlApi api;
+  auto bind = [&](auto& fn, const char* symbol) {
+    void* p = ::dlsym(lib, symbol);
+    if (!p) throw Error(ErrorCode::unsupported, "", "libcurl", std::string("libcurl lacks ") + symbol);
+    fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(p);
+  };
+  bind(api.global_init, "curl_global_init");
+  bind(api.easy_init, "curl_easy_init");
+  bind(api.easy_reset, "curl_easy_reset");
+  bind(api.easy_cleanup, "curl_easy_cleanup");
+  bind(api.easy_setopt, "curl_easy_setopt");
+  bind(api.easy_perform, "curl_easy_perform");
+  bind(api.easy_getinfo, "curl_easy_getinfo");
+  bind(api.easy_strerror, "curl_easy_strerror");
+  bind(api.slist_append, "curl_slist_append");
+  bind(api.slist_free_all, "curl_slist_free_all");
+  if (api.global_init(CURL_GLOBAL_DEFAULT) != CURLE_OK)
+    throw Error(ErrorCode::network, "", "", "libcurl failed to initialise");
+  return api;  // the library stays loaded: handles may outlive any one client
+}
+
+// Loaded and initialised once; a failure is reported to every caller (and retried).
+const CurlApi& curl_api() {
+  static std::mutex mu;
+  static std::optional<CurlApi> api;
+  const std::lock_guard<std::mutex> lock(mu);
+  if (!api) api = open_curl();
+  return *api;
 }
 
 struct HttpResult {
@@ -322,7 +374,7 @@ struct ChatClient::Impl {
   explicit Impl(LlmConfig c)
       : config(std::move(c)), url(chat_completions_url(config)), shown(redact_url(url)), rng(config.jitter_seed) {}
   ~Impl() {
-    if (curl) curl_easy_cleanup(curl);
+    if (curl) curl_api().easy_cleanup(curl);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -334,56 +386,56 @@ struct ChatClient::Impl {
   }
 
   HttpResult post_once(const std::string& body) {
-    global_curl_init();
+    const CurlApi& api = curl_api();
     if (!curl) {
-      curl = curl_easy_init();
+      curl = api.easy_init();
       if (!curl) throw Error(ErrorCode::network, shown, "", "libcurl could not create a handle");
     } else {
-      curl_easy_reset(curl);  // keeps the connection cache, drops the options
+      api.easy_reset(curl);  // keeps the connection cache, drops the options
     }
     HttpResult r;
     WriteState ws{&r.body, config.max_reply_bytes};
     char errbuf[CURL_ERROR_SIZE] = {0};
 
     curl_slist* headers = nullptr;
-    headers = curl_slist_append(headers, "Content-Type: application/json");
-    headers = curl_slist_append(headers, "Accept: application/json");
-    headers = curl_slist_append(headers, "Expect:");  // no 100-continue round trip
+    headers = api.slist_append(headers, "Content-Type: application/json");
+    headers = api.slist_append(headers, "Accept: application/json");
+    headers = api.slist_append(headers, "Expect:");  // no 100-continue round trip
     if (!config.api_key_env.empty()) {
       const char* key = std::getenv(config.api_key_env.c_str());
-      if (key && *key) headers = curl_slist_append(headers, ("Authorization: Bearer " + std::string(key)).c_str());
+      if (key && *key) headers = api.slist_append(headers, ("Authorization: Bearer " + std::string(key)).c_str());
     }
     const auto ms = [](double s) { return static_cast<long>(std::ceil(s * 1000.0)); };
-    curl_easy_setopt(curl, CURLOPT_URL, url.c_str());
+    api.easy_setopt(curl, CURLOPT_URL, url.c_str());
 #if LIBCURL_VERSION_NUM >= 0x075500  // 7.85 replaced the bit mask by a string
-    curl_easy_setopt(curl, CURLOPT_PROTOCOLS_STR, "http,https");
+    api.easy_setopt(curl, CURLOPT_PROTOCOLS_STR, "http,https");
 #else
-    curl_easy_setopt(curl, CURLOPT_PROTOCOLS, static_cast<long>(CURLPROTO_HTTP | CURLPROTO_HTTPS));
+    api.easy_setopt(curl, CURLOPT_PROTOCOLS, static_cast<long>(CURLPROTO_HTTP | CURLPROTO_HTTPS));
 #endif
-    curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
-    curl_easy_setopt(curl, CURLOPT_POST, 1L);
-    curl_easy_setopt(curl, CURLOPT_POSTFIELDS, body.data());
-    curl_easy_setopt(curl, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(body.size()));
-    curl_easy_setopt(curl, CURLOPT_HTTPHEADER, headers);
-    curl_easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS, ms(std::min(config.connect_timeout_s, config.timeout_s)));
-    curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, ms(config.timeout_s));
+    api.easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
+    api.easy_setopt(curl, CURLOPT_POST, 1L);
+    api.easy_setopt(curl, CURLOPT_POSTFIELDS, body.data());
+    api.easy_setopt(curl, CURLOPT_POSTFIELDSIZE_LARGE, static_cast<curl_off_t>(body.size()));
+    api.easy_setopt(curl, CURLOPT_HTTPHEADER, headers);
+    api.easy_setopt(curl, CURLOPT_CONNECTTIMEOUT_MS, ms(std::min(config.connect_timeout_s, config.timeout_s)));
+    api.easy_setopt(curl, CURLOPT_TIMEOUT_MS, ms(config.timeout_s));
     // A local model server must never be reached through a proxy meant for the internet.
-    curl_easy_setopt(curl, CURLOPT_NOPROXY, "localhost,127.0.0.1,::1");
-    curl_easy_setopt(curl, CURLOPT_FOLLOWLOCATION, 0L);
-    curl_easy_setopt(curl, CURLOPT_WRITEFUNCTION, on_body);
-    curl_easy_setopt(curl, CURLOPT_WRITEDATA, &ws);
-    curl_easy_setopt(curl, CURLOPT_HEADERFUNCTION, on_header);
-    curl_easy_setopt(curl, CURLOPT_HEADERDATA, &r.retry_after_s);
-    curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, errbuf);
-    curl_easy_setopt(curl, CURLOPT_USERAGENT, "libcsg-llm/1");
+    api.easy_setopt(curl, CURLOPT_NOPROXY, "localhost,127.0.0.1,::1");
+    api.easy_setopt(curl, CURLOPT_FOLLOWLOCATION, 0L);
+    api.easy_setopt(curl, CURLOPT_WRITEFUNCTION, on_body);
+    api.easy_setopt(curl, CURLOPT_WRITEDATA, &ws);
+    api.easy_setopt(curl, CURLOPT_HEADERFUNCTION, on_header);
+    api.easy_setopt(curl, CURLOPT_HEADERDATA, &r.retry_after_s);
+    api.easy_setopt(curl, CURLOPT_ERRORBUFFER, errbuf);
+    api.easy_setopt(curl, CURLOPT_USERAGENT, "libcsg-llm/1");
 
-    r.code = curl_easy_perform(curl);
-    curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &r.status);
-    curl_easy_setopt(curl, CURLOPT_HTTPHEADER, nullptr);
-    curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, nullptr);
-    curl_slist_free_all(headers);
+    r.code = api.easy_perform(curl);
+    api.easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &r.status);
+    api.easy_setopt(curl, CURLOPT_HTTPHEADER, nullptr);
+    api.easy_setopt(curl, CURLOPT_ERRORBUFFER, nullptr);
+    api.slist_free_all(headers);
     r.too_big = ws.too_big;
-    r.curl_error = errbuf[0] ? errbuf : curl_easy_strerror(r.code);
+    r.curl_error = errbuf[0] ? errbuf : api.easy_strerror(r.code);
     return r;
   }
 

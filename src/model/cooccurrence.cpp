@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <initializer_list>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 #include "csg/io/atomic_file.hpp"
 #include "csg/io/json.hpp"
 #include "csg/text/tokenize.hpp"
+#include "csg/words.hpp"
 
 namespace csg::model {
 
@@ -158,7 +160,24 @@ CooccurrenceTable CooccurrenceTable::load(const std::string& path, const Limits&
 }
 
 CooccurrenceTable CooccurrenceTable::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
-  const io::json doc = io::parse_json(json_text, file);
+  return from_json(io::parse_json(json_text, file, limits), file, limits);
+}
+
+namespace {
+
+/// `[linked, total]` as two JSON unsigned integers with linked <= total: the form every file
+/// this library writes has. Anything else goes through pair_field(), which accepts the other
+/// spellings of a count (5.0) and names the field when it is wrong.
+bool plain_pair(const io::json& j, PairCount& out) noexcept {
+  if (!j.is_array() || j.size() != 2 || !j[0].is_number_unsigned() || !j[1].is_number_unsigned()) return false;
+  out = {j[0].get<std::uint64_t>(), j[1].get<std::uint64_t>()};
+  return out.linked <= out.total && out.total <= static_cast<std::uint64_t>(std::numeric_limits<long long>::max());
+}
+
+}  // namespace
+
+CooccurrenceTable CooccurrenceTable::from_json(
+    const nlohmann::json& doc, const std::string& file, const Limits& limits) {
   const io::JsonField root(doc, file, "", &limits);
   if (!root.is_object()) root.expected("an object");
   if (!root.has("format")) throw Error(ErrorCode::version, file, "format", "missing: not a csg-cooccurrence file");
@@ -185,39 +204,46 @@ CooccurrenceTable CooccurrenceTable::parse(std::string_view json_text, const std
   }
   if (const auto s = root.find("scenes")) t.scenes_ = static_cast<std::size_t>(count_field(*s));
 
+  // The tables in a weights file hold tens of thousands of pairs: the loop reads the JSON values
+  // directly and builds a JsonField (with its path) only to report a problem.
   const io::JsonField targets = root["targets"];
   if (!targets.is_object()) targets.expected("an object");
   PairCount sum;
   for (const auto& [name, value] : targets.raw().items()) {
-    const io::JsonField tf = targets[name];
-    if (name.empty() || normalize_name(name) != name)
-      tf.fail(ErrorCode::invalid, "a target category must be a normalised name (\"" + normalize_name(name) + "\")");
-    if (!tf.is_object()) tf.expected("an object");
-    reject_unknown(tf, {"all", "items"});
+    auto tf = [&] { return targets[name]; };
+    if (name.empty() || !is_words(name))
+      tf().fail(ErrorCode::invalid, "a target category must be a normalised name (\"" + normalize_name(name) + "\")");
+    if (!value.is_object()) tf().expected("an object");
+    const auto all = value.find("all"), items_at = value.find("items");
+    if (value.size() != 2 || all == value.end() || items_at == value.end()) {
+      reject_unknown(tf(), {"all", "items"});
+      (void)tf()["all"], (void)tf()["items"];  // names the missing one
+    }
     TargetCounts tc;
-    tc.all = pair_field(tf["all"]);
-    const io::JsonField items = tf["items"];
-    if (!items.is_object()) items.expected("an object");
+    if (!plain_pair(*all, tc.all)) tc.all = pair_field(tf()["all"]);
+    const io::json& items = *items_at;
+    if (!items.is_object()) tf()["items"].expected("an object");
     PairCount item_sum;
-    for (const auto& [item, c] : items.raw().items()) {
-      const io::JsonField f = items[item];
-      if (item.empty() || normalize_name(item) != item)
-        f.fail(ErrorCode::invalid, "an item category must be a normalised name (\"" + normalize_name(item) + "\")");
-      const PairCount pc = pair_field(f);
+    for (const auto& [item, c] : items.items()) {
+      if (item.empty() || !is_words(item))
+        tf()["items"][item].fail(
+            ErrorCode::invalid, "an item category must be a normalised name (\"" + normalize_name(item) + "\")");
+      PairCount pc;
+      if (!plain_pair(c, pc)) pc = pair_field(tf()["items"][item]);
       item_sum.linked += pc.linked;
       item_sum.total += pc.total;
-      tc.items.emplace(item, pc);
+      tc.items.emplace_hint(tc.items.end(), item, pc);  // a JSON object iterates in key order
     }
     // The marginal rate must be the rate over the listed items, or a hand-edited file would
     // silently score unseen pairs with a rate no training set produced.
     if (item_sum.linked != tc.all.linked || item_sum.total != tc.all.total)
-      tf["all"].fail(ErrorCode::invalid, "[" + std::to_string(tc.all.linked) + ", " + std::to_string(tc.all.total) +
-                                             "] is not the sum of the items' counts [" +
-                                             std::to_string(item_sum.linked) + ", " + std::to_string(item_sum.total) +
-                                             "]");
+      tf()["all"].fail(ErrorCode::invalid, "[" + std::to_string(tc.all.linked) + ", " + std::to_string(tc.all.total) +
+                                               "] is not the sum of the items' counts [" +
+                                               std::to_string(item_sum.linked) + ", " + std::to_string(item_sum.total) +
+                                               "]");
     sum.linked += tc.all.linked;
     sum.total += tc.all.total;
-    t.targets_.emplace(name, std::move(tc));
+    t.targets_.emplace_hint(t.targets_.end(), name, std::move(tc));
   }
   t.overall_ = pair_field(root["overall"]);
   if (t.overall_.linked != sum.linked || t.overall_.total != sum.total)

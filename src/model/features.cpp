@@ -109,6 +109,10 @@ FeatureOptions FeatureOptions::from_json(const nlohmann::json& j, const std::str
   return o;
 }
 
+FeatureOptions FeatureOptions::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
+  return from_json(io::parse_json(json_text, file, limits), file);
+}
+
 struct FeatureBuilder::Cache {
   mutable std::shared_mutex mutex;
   std::unordered_map<std::string, Eigen::VectorXf> texts;  // text -> encoding

@@ -77,7 +77,7 @@ PriorTables PriorTables::from_json(const nlohmann::json& j, const std::string& f
     if (!t.is_object() || !t.contains("name") || !t["name"].is_string() || !t.contains("counts"))
       throw Error(ErrorCode::parse, file, at, "expected {\"name\": string, \"counts\": csg-cooccurrence}");
     try {
-      tables.push_back({t["name"].get<std::string>(), CooccurrenceTable::parse(t["counts"].dump(), file)});
+      tables.push_back({t["name"].get<std::string>(), CooccurrenceTable::from_json(t["counts"], file)});
     } catch (const Error& e) {
       throw Error(e.code(), file, at + ".counts." + e.field(), e.problem());
     }

@@ -415,15 +415,27 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
   const auto hlen = get_le<std::uint64_t>(body, 16);
   if (hlen > body.size() - kPrefix) throw Error(ErrorCode::parse, path, "header", "file truncated");
   std::string_view header = body.substr(kPrefix, hlen);
+  // The features (pair-count tables) and the self-test inputs (whole validation graphs as JSON
+  // numbers) are nearly all of the header. The features are kept as text for the one caller that
+  // parses them (FeatureOptions::parse); the self-tests are parsed only when they are run. The
+  // structure is parsed without both; when the scan fails the whole header is parsed and the
+  // parser names the problem.
+  const auto features_at = top_level_value(header, "features");
+  const auto tests_at = verify == Verify::integrity ? top_level_value(header, "test_cases") : std::nullopt;
   std::string trimmed;
-  if (verify == Verify::integrity) {
-    // The self-test inputs are most of the header (whole validation graphs as JSON numbers);
-    // without the self-tests they are not parsed at all. The checksum still covers their bytes.
-    if (const auto range = top_level_value(header, "test_cases")) {
-      trimmed.reserve(header.size() - (range->second - range->first) + 2);
-      trimmed.append(header.substr(0, range->first)).append("[]").append(header.substr(range->second));
-      header = trimmed;
+  std::string features_text;
+  if (features_at) {
+    features_text.assign(header.substr(features_at->first, features_at->second - features_at->first));
+    std::vector<std::pair<std::pair<std::size_t, std::size_t>, std::string_view>> cuts{{*features_at, "{}"}};
+    if (tests_at) cuts.push_back({*tests_at, "[]"});
+    std::sort(cuts.begin(), cuts.end());
+    std::size_t from = 0;
+    for (const auto& [range, stub] : cuts) {
+      trimmed.append(header.substr(from, range.first - from)).append(stub);
+      from = range.second;
     }
+    trimmed.append(header.substr(from));
+    header = trimmed;
   }
   const nlohmann::json hj = io::parse_json(header, path, limits);
   const JsonField h(hj, path, "", &limits);
@@ -448,13 +460,10 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
     lm.model.set_calibration(c);
   }
   const auto feats = h["features"];
-  if (!feats.is_object()) feats.expected("an object");
-  // Parse the features again, alone, preserving the caller's key order (not the whole header
-  // a second time: with the self-test inputs that was the largest start-up cost).
-  if (const auto fr = top_level_value(header, "features"))
-    lm.features = nlohmann::ordered_json::parse(header.substr(fr->first, fr->second - fr->first));
-  else
-    lm.features = nlohmann::ordered_json::parse(header)["features"];
+  if (!feats.is_object() || (features_at && features_text.front() != '{')) feats.expected("an object");
+  if (!features_at) features_text = feats.raw().dump();
+  if (verify != Verify::integrity) (void)io::parse_json(features_text, path + " (features)", limits);
+  lm.features_json = std::move(features_text);
   // Tensors: the same names, shapes and offsets as this build's layout.
   const auto& layout = lm.model.tensors();
   const auto tj = h["tensors"];

@@ -7,12 +7,39 @@
 
 namespace csg {
 
+namespace {
+
+// The constructors know the weights only as "weights file"; their callers know the path.
+template <class F>
+auto naming(const std::string& weights_path, F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    if (e.file() == "weights file") throw Error(e.code(), weights_path, e.field(), e.problem());
+    throw;
+  }
+}
+
+}  // namespace
+
+CsgTlScorer::Weights CsgTlScorer::weights_of(model::LoadedModel model) {
+  model::FeatureOptions f = model::FeatureOptions::parse(model.features_json, "weights file");
+  return {std::move(model), std::move(f), "weights file"};
+}
+
 CsgTlScorer::CsgTlScorer(
     std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name)
-    : knowledge_(std::move(knowledge)), model_(std::move(model)), name_(std::move(name)) {
+    : CsgTlScorer(std::move(knowledge), weights_of(std::move(model)), std::move(name)) {}
+
+CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, Weights weights, std::string name)
+    : knowledge_(std::move(knowledge)), model_(std::move(weights.model)), name_(std::move(name)) {
   if (!knowledge_ || !knowledge_->encoder) throw Error(ErrorCode::usage, "", "knowledge", "no knowledge loaded");
-  const model::FeatureOptions fo = model::FeatureOptions::from_json(model_.features, "weights file");
-  features_ = std::make_unique<model::FeatureBuilder>(knowledge_->kb, *knowledge_->encoder, fo);
+  features_ =
+      std::make_unique<model::FeatureBuilder>(knowledge_->kb, *knowledge_->encoder, std::move(weights.features));
+  check_widths();
+}
+
+void CsgTlScorer::check_widths() const {
   const auto& cfg = model_.model.config();
   auto check = [&](const char* field, int want, int have) {
     if (want != have)
@@ -27,17 +54,26 @@ CsgTlScorer::CsgTlScorer(
   check("pair_priors", cfg.pair_priors, features_->prior_width());
 }
 
+CsgTlScorer::Weights CsgTlScorer::read_weights(const std::string& weights_path, const Limits& limits) {
+  model::LoadedModel m = model::load_model(weights_path, model::Verify::integrity, limits);
+  model::FeatureOptions f =
+      naming(weights_path, [&] { return model::FeatureOptions::parse(m.features_json, "weights file", limits); });
+  return {std::move(m), std::move(f), weights_path};
+}
+
+std::unique_ptr<CsgTlScorer> CsgTlScorer::load(
+    std::shared_ptr<const text::KnowledgeBundle> knowledge, Weights weights, std::string name, const Limits& limits) {
+  const std::string path = weights.path;
+  auto s = naming(path, [&] {
+    return std::unique_ptr<CsgTlScorer>(new CsgTlScorer(std::move(knowledge), std::move(weights), std::move(name)));
+  });
+  s->limits_ = limits;
+  return s;
+}
+
 std::unique_ptr<CsgTlScorer> CsgTlScorer::load(std::shared_ptr<const text::KnowledgeBundle> knowledge,
     const std::string& weights_path, std::string name, const Limits& limits) {
-  auto m = model::load_model(weights_path, model::Verify::integrity, limits);
-  try {
-    auto s = std::make_unique<CsgTlScorer>(std::move(knowledge), std::move(m), std::move(name));
-    s->limits_ = limits;
-    return s;
-  } catch (Error& e) {
-    if (e.file() == "weights file") throw Error(e.code(), weights_path, e.field(), e.problem());
-    throw;
-  }
+  return load(std::move(knowledge), read_weights(weights_path, limits), std::move(name), limits);
 }
 
 double CsgTlScorer::work_bytes(const SceneGraph& graph) const noexcept {

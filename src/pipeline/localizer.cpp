@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <future>
 
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
@@ -54,9 +55,12 @@ Localizer::Localizer(Localizer&&) noexcept = default;
 Localizer& Localizer::operator=(Localizer&&) noexcept = default;
 
 Localizer Localizer::load(const LocalizerFiles& files, const Limits& limits) {
+  // The weights need no knowledge: read them on a second thread while the knowledge loads (the
+  // two are most of a tool's start-up). An error of the knowledge is reported first, as before.
+  auto weights = std::async(std::launch::async, [&] { return CsgTlScorer::read_weights(files.model, limits); });
   std::shared_ptr<const text::KnowledgeBundle> kn =
       text::KnowledgeBundle::load(files.vectors, files.knowledge, limits, files.wordnet);
-  std::shared_ptr<const ItemScorer> scorer = CsgTlScorer::load(kn, files.model, files.model_name, limits);
+  std::shared_ptr<const ItemScorer> scorer = CsgTlScorer::load(kn, weights.get(), files.model_name, limits);
   return Localizer(std::move(scorer), std::move(kn), LocalizeOptions{}, limits);
 }
 

@@ -1,64 +1,18 @@
 #include "csg/text/knowledge.hpp"
 
 #include <algorithm>
-#include <unordered_set>
 
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
 #include "csg/io/json.hpp"
 #include "csg/text/tokenize.hpp"
+#include "csg/words.hpp"
 
 namespace csg::text {
 
 namespace {
 
 using io::JsonField;
-
-// nlohmann's DOM keeps the last of two equal keys silently; a knowledge file with "mug" twice
-// would lose an entry without a word, so duplicates are found in a SAX pass first.
-class DuplicateKeyFinder : public nlohmann::json_sax<io::json> {
- public:
-  bool null() override { return true; }
-  bool boolean(bool) override { return true; }
-  bool number_integer(number_integer_t) override { return true; }
-  bool number_unsigned(number_unsigned_t) override { return true; }
-  bool number_float(number_float_t, const string_t&) override { return true; }
-  bool string(string_t&) override { return true; }
-  bool binary(binary_t&) override { return true; }
-  bool start_object(std::size_t) override {
-    keys_.emplace_back();
-    return true;
-  }
-  bool end_object() override {
-    keys_.pop_back();
-    path_.resize(keys_.size());
-    return true;
-  }
-  bool start_array(std::size_t) override {
-    keys_.emplace_back();
-    return true;
-  }
-  bool end_array() override {
-    keys_.pop_back();
-    path_.resize(keys_.size());
-    return true;
-  }
-  bool key(string_t& k) override {
-    path_.resize(keys_.size());
-    path_.back() = k;
-    if (!keys_.back().insert(k).second && duplicate_.empty()) {
-      for (const auto& p : path_) duplicate_ += (duplicate_.empty() ? "" : ".") + p;
-    }
-    return true;
-  }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
-  const std::string& duplicate() const { return duplicate_; }
-
- private:
-  std::vector<std::unordered_set<std::string>> keys_;
-  std::vector<std::string> path_;
-  std::string duplicate_;
-};
 
 std::string text_field(const JsonField& f) {
   std::string s = f.string();
@@ -79,6 +33,7 @@ void reject_unknown(const JsonField& f, std::initializer_list<std::string_view> 
 
 std::string normalised_or_fail(
     const std::string& name, const std::string& file, const std::string& field, const char* what) {
+  if (!name.empty() && is_words(name)) return name;
   const std::string n = normalize_name(name);
   if (n.empty()) throw Error(ErrorCode::invalid, file, field, std::string(what) + " is empty");
   if (n != name)
@@ -126,12 +81,8 @@ std::string KnowledgeBase::pair_key(const std::string& a, const std::string& b) 
 }
 
 KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
-  const io::json doc = io::parse_json(json_text, file);
-  {
-    DuplicateKeyFinder dup;
-    io::json::sax_parse(json_text, &dup);
-    if (!dup.duplicate().empty()) throw Error(ErrorCode::invalid, file, dup.duplicate(), "duplicate key");
-  }
+  // A knowledge file is edited by hand: "mug" twice would otherwise lose an entry without a word.
+  const io::json doc = io::parse_json(json_text, file, limits, io::DuplicateKeys::reject);
   const JsonField root(doc, file, "", &limits);
   if (!root.is_object()) root.expected("an object (a csg-knowledge document)");
   if (!root.has("format"))
@@ -214,7 +165,13 @@ KnowledgeBase KnowledgeBase::load(const std::string& path, const Limits& limits)
 
 KnowledgeBase KnowledgeBase::load(const std::vector<std::string>& paths, MergePolicy policy, const Limits& limits) {
   KnowledgeBase kb;
-  for (const auto& p : paths) kb.merge(parse(io::read_file(p, limits), p, limits), policy);
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    KnowledgeBase next = parse(io::read_file(paths[i], limits), paths[i], limits);
+    if (i == 0)
+      kb = std::move(next);  // merging into nothing is taking it whole
+    else
+      kb.merge(next, policy);
+  }
   kb.relink();
   kb.validate();
   return kb;

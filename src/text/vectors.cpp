@@ -89,8 +89,18 @@ std::uint64_t fnv1a(std::string_view s) noexcept {
   return h ^ (h >> 29);
 }
 
-std::uint64_t vector_bytes_for(Quantization q, std::uint64_t count, std::uint64_t dim) {
-  return q == Quantization::int8 ? count * (4 + dim) : count * dim * 4;
+// Version 2 stores, per int8 word, a CRC-32 of its codes beside its scale (checked when the word is
+// first decoded), so that loading need not read the codes at all.
+std::uint64_t vector_bytes_for(Quantization q, std::uint64_t count, std::uint64_t dim, std::uint32_t version) {
+  if (q != Quantization::int8) return count * dim * 4;
+  return count * ((version >= 2 ? 8 : 4) + dim);
+}
+
+// The index's size for `count` words: the smallest power of two >= 16 and >= 2 count (load <= 1/2).
+std::size_t index_slots_for(std::size_t count) noexcept {
+  std::size_t cap = 16;
+  while (cap < 2 * count) cap *= 2;
+  return cap;
 }
 
 VectorFileInfo parse_header(std::string_view bytes, const std::string& name) {
@@ -106,9 +116,9 @@ VectorFileInfo parse_header(std::string_view bytes, const std::string& name) {
         "not a csg-vectors file (wrong magic bytes); convert word vectors with `csg-vectors convert`");
   VectorFileInfo info;
   info.format_version = get_u32(p + 8);
-  if (info.format_version != kVectorFormatVersion)
+  if (info.format_version != 1 && info.format_version != kVectorFormatVersion)
     throw Error(ErrorCode::version, name, "header.version",
-        "format version " + std::to_string(info.format_version) + " is not supported (this libcsg reads " +
+        "format version " + std::to_string(info.format_version) + " is not supported (this libcsg reads 1 and " +
             std::to_string(kVectorFormatVersion) + "); regenerate the file with scripts/make-vectors.sh");
   if (get_u32(p + kHeaderCrcOffset) != crc32_of(bytes.substr(0, kHeaderCrcOffset)))
     throw Error(ErrorCode::verify, name, "header.checksum", "header checksum mismatch: the file is corrupt");
@@ -125,11 +135,18 @@ VectorFileInfo parse_header(std::string_view bytes, const std::string& name) {
     throw Error(ErrorCode::parse, name, "header.source_vocabulary", "smaller than the word count");
   const std::uint64_t vocab_bytes = get_u64(p + 32);
   const std::uint64_t vec_bytes = get_u64(p + 40);
-  if (vec_bytes != vector_bytes_for(info.quantization, info.count, info.dim))
+  if (vec_bytes != vector_bytes_for(info.quantization, info.count, info.dim, info.format_version))
     throw Error(ErrorCode::parse, name, "header.vector_bytes", "does not match count and dim");
   if (vocab_bytes > 0xFFFFFFFFull || vocab_bytes < std::uint64_t{7} * info.count)
     throw Error(ErrorCode::parse, name, "header.vocabulary_bytes", "inconsistent with the word count");
-  info.file_bytes = kHeaderBytes + vocab_bytes + vec_bytes;
+  if (info.format_version >= 2) {
+    info.index_slots = get_u64(p + 56);
+    if (info.index_slots != index_slots_for(info.count))
+      throw Error(ErrorCode::parse, name, "header.index_slots",
+          std::to_string(info.index_slots) + " slots; " + std::to_string(info.count) + " words need " +
+              std::to_string(index_slots_for(info.count)));
+  }
+  info.file_bytes = kHeaderBytes + vocab_bytes + 4 * info.index_slots + vec_bytes;
   return info;
 }
 
@@ -162,7 +179,9 @@ void large_free(void* p) noexcept { std::free(p); }
 struct LazyVectors {
   std::shared_ptr<const void> owner;  // keeps scales / codes alive (the mapping or a copy)
   const unsigned char* scales = nullptr;
+  const unsigned char* row_crcs = nullptr;  // version 2: CRC-32 of each word's codes; null for version 1
   const std::int8_t* codes = nullptr;
+  std::string file;
   std::size_t n = 0, dim = 0;
   std::unique_ptr<float[]> values;  // n x dim, not initialised: pages are touched only when decoded
   std::unique_ptr<std::atomic<std::uint8_t>[]> ready;
@@ -175,6 +194,9 @@ struct LazyVectors {
     if (!ready[i].load(std::memory_order_relaxed)) {
       const float s = get_f32(scales + 4 * i);
       const std::int8_t* c = codes + i * dim;
+      if (row_crcs && get_u32(row_crcs + 4 * i) != crc32_of({reinterpret_cast<const char*>(c), dim}))
+        throw Error(ErrorCode::verify, file, "vectors[" + std::to_string(i) + "]",
+            "checksum mismatch in the codes of word " + std::to_string(i) + ": the file is corrupt");
       for (std::size_t d = 0; d < dim; ++d) out[d] = s * static_cast<float>(c[d]);
       ready[i].store(1, std::memory_order_release);
     }
@@ -235,6 +257,18 @@ void VectorTable::insert_slot(std::uint32_t i) {
   slots_[h] = i + 1;
 }
 
+// One probe sequence both finds a repeat and the free slot: loading 100,000 words is one hash
+// and one walk each.
+bool VectorTable::insert_new_slot(std::uint32_t i) {
+  const std::size_t mask = slots_.size() - 1;
+  const std::string_view w = word_at(i);
+  std::size_t h = static_cast<std::size_t>(fnv1a(w)) & mask;
+  for (; slots_[h] != 0; h = (h + 1) & mask)
+    if (word_at(slots_[h] - 1) == w) return false;
+  slots_[h] = i + 1;
+  return true;
+}
+
 std::optional<std::size_t> VectorTable::lookup(std::string_view word) const noexcept {
   if (slots_.empty()) return std::nullopt;
   const std::size_t mask = slots_.size() - 1;
@@ -245,18 +279,33 @@ std::optional<std::size_t> VectorTable::lookup(std::string_view word) const noex
   }
 }
 
-std::string VectorTable::serialize(Quantization q) const {
+std::string VectorTable::serialize(Quantization q, std::uint32_t version) const {
+  if (version != 1 && version != kVectorFormatVersion)
+    throw Error(ErrorCode::usage, "", "version", "csg-vectors writes format versions 1 and 2");
+  const std::size_t n = size();
   std::string vocab;
-  for (std::size_t i = 0; i < size(); ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     const std::string_view w = word_at(i);
     put_u32(vocab, ranks_[i]);
     put_u16(vocab, static_cast<std::uint16_t>(w.size()));
     vocab += w;
   }
-  std::string vecs;
-  const std::size_t n = size();
+  // The index a reader would build (the same hash, size and probing), stored so it need not.
+  std::string index;
+  if (version >= 2) {
+    std::vector<std::uint32_t> slots(index_slots_for(n), 0);
+    const std::size_t mask = slots.size() - 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t h = static_cast<std::size_t>(fnv1a(word_at(i))) & mask;
+      while (slots[h] != 0) h = (h + 1) & mask;
+      slots[h] = static_cast<std::uint32_t>(i + 1);
+    }
+    index.reserve(4 * slots.size());
+    for (const std::uint32_t v : slots) put_u32(index, v);
+  }
+  std::string checked;  // what the body checksum covers: all but version 2's int8 codes
+  std::string codes;
   if (q == Quantization::int8) {
-    vecs.reserve(n * (4 + dim_));
     std::vector<float> scales(n);
     for (std::size_t i = 0; i < n; ++i) {
       float m = 0;
@@ -264,37 +313,43 @@ std::string VectorTable::serialize(Quantization q) const {
       for (std::size_t d = 0; d < dim_; ++d) m = std::max(m, std::fabs(v[d]));
       // Symmetric max-abs scaling: 0 stays exactly 0 and the sign is kept.
       scales[i] = m / 127.0f;
-      put_f32(vecs, scales[i]);
+      put_f32(checked, scales[i]);
     }
+    codes.reserve(n * dim_);
     for (std::size_t i = 0; i < n; ++i) {
       const float inv = scales[i] > 0 ? 1.0f / scales[i] : 0.0f;
       const float* v = vector_at(i);
       for (std::size_t d = 0; d < dim_; ++d) {
         const float c = std::clamp(std::nearbyint(v[d] * inv), -127.0f, 127.0f);
-        vecs.push_back(static_cast<char>(static_cast<std::int8_t>(c)));
+        codes.push_back(static_cast<char>(static_cast<std::int8_t>(c)));
       }
     }
+    if (version >= 2)
+      for (std::size_t i = 0; i < n; ++i) put_u32(checked, crc32_of(std::string_view(codes).substr(i * dim_, dim_)));
+    else
+      checked += codes, codes.clear();
   } else {
-    vecs.reserve(n * dim_ * 4);
+    checked.reserve(n * dim_ * 4);
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t d = 0; d < dim_; ++d) put_f32(vecs, vector_at(i)[d]);
+      for (std::size_t d = 0; d < dim_; ++d) put_f32(checked, vector_at(i)[d]);
   }
+  const std::string body = vocab + index + checked;
   std::string out;
-  out.reserve(kHeaderBytes + vocab.size() + vecs.size());
+  out.reserve(kHeaderBytes + body.size() + codes.size());
   out.append(kMagic, 8);
-  put_u32(out, kVectorFormatVersion);
+  put_u32(out, version);
   put_u32(out, static_cast<std::uint32_t>(dim_));
   put_u32(out, static_cast<std::uint32_t>(n));
   put_u32(out, static_cast<std::uint32_t>(q));
   put_u32(out, static_cast<std::uint32_t>(source_vocabulary_));
   put_u32(out, 0);  // flags
   put_u64(out, vocab.size());
-  put_u64(out, vecs.size());
-  const std::string body = vocab + vecs;
+  put_u64(out, checked.size() + codes.size());
   put_u32(out, crc32_of(body));
   put_u32(out, crc32_of(out));
-  out.append(kHeaderBytes - out.size(), '\0');
+  put_u64(out, index.size() / 4);  // version 1: reserved, 0
   out += body;
+  out += codes;
   return out;
 }
 
@@ -329,7 +384,9 @@ VectorTable VectorTable::load(const std::string& path, const Limits& limits) {
         throw Error(ErrorCode::limit, path, "",
             "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
       }
-      void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+      // No MAP_POPULATE: loading reads the vocabulary, index and scales, not the codes (most of
+      // the file), so their pages are mapped only for the words that are decoded.
+      void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE, fd, 0);
       ::close(fd);
       if (map != MAP_FAILED) {
         // The table keeps the mapping while it decodes int8 vectors on demand.
@@ -381,7 +438,12 @@ VectorTable VectorTable::parse_owned(
         "file has " + std::to_string(bytes.size()) + " bytes, its header says " + std::to_string(info.file_bytes) +
             (bytes.size() < info.file_bytes ? " (truncated)" : " (trailing data)"));
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
-  if (get_u32(p + 48) != crc32_of(bytes.substr(kHeaderBytes)))
+  const bool v2 = info.format_version >= 2;
+  const std::uint64_t index_bytes = 4 * info.index_slots;
+  const std::size_t codes_at = v2 && info.quantization == Quantization::int8
+                                   ? bytes.size() - static_cast<std::size_t>(info.count) * info.dim
+                                   : bytes.size();
+  if (get_u32(p + 48) != crc32_of(bytes.substr(kHeaderBytes, codes_at - kHeaderBytes)))
     throw Error(ErrorCode::verify, name, "checksum", "body checksum mismatch: the file is corrupt");
 
   VectorTable t(info.dim, info.source_vocabulary);
@@ -411,16 +473,34 @@ VectorTable VectorTable::parse_owned(
     t.ranks_.push_back(rank);
   }
   if (off != vocab_end) throw Error(ErrorCode::parse, name, "vocabulary", "has trailing bytes");
-  t.slots_.assign(16, 0);
-  while (t.slots_.size() < 2 * n) t.slots_.resize(t.slots_.size() * 2);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (t.lookup(t.word_at(i)))
-      throw Error(ErrorCode::invalid, name, "vocabulary[" + std::to_string(i) + "]",
-          "duplicate word \"" + std::string(t.word_at(i)) + "\"");
-    t.insert_slot(static_cast<std::uint32_t>(i));
+  if (v2) {
+    // The stored index, checked to hold every word once (so every probe ends at an empty
+    // slot); that a word sits where its hash leads is the writer's part, and the checksum's.
+    t.slots_.resize(static_cast<std::size_t>(info.index_slots));
+    std::vector<bool> seen(n, false);
+    const unsigned char* ix = p + vocab_end;
+    std::size_t used = 0;
+    for (std::size_t k = 0; k < t.slots_.size(); ++k) {
+      const std::uint32_t v = get_u32(ix + 4 * k);
+      if (v != 0) {
+        if (v > n || seen[v - 1])
+          throw Error(ErrorCode::parse, name, "index[" + std::to_string(k) + "]",
+              v > n ? "names no word" : "names a word twice");
+        seen[v - 1] = true;
+        ++used;
+      }
+      t.slots_[k] = v;
+    }
+    if (used != n) throw Error(ErrorCode::parse, name, "index", "does not hold every word");
+  } else {
+    t.slots_.assign(index_slots_for(n), 0);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!t.insert_new_slot(static_cast<std::uint32_t>(i)))
+        throw Error(ErrorCode::invalid, name, "vocabulary[" + std::to_string(i) + "]",
+            "duplicate word \"" + std::string(t.word_at(i)) + "\"");
   }
 
-  const unsigned char* v = p + vocab_end;
+  const unsigned char* v = p + vocab_end + index_bytes;
   if (info.quantization == Quantization::int8) {
     for (std::size_t i = 0; i < n; ++i) {
       const float s = get_f32(v + 4 * i);
@@ -428,7 +508,7 @@ VectorTable VectorTable::parse_owned(
         throw Error(ErrorCode::parse, name, "scales[" + std::to_string(i) + "]", "not a finite non-negative number");
     }
     auto lazy = std::make_shared<detail::LazyVectors>();
-    const std::size_t section = n * (4 + dim);
+    const std::size_t section = n * ((v2 ? 8 : 4) + dim);
     if (!owner) {  // parse() of bytes the caller keeps: copy the scales and codes
       auto copy = std::shared_ptr<unsigned char[]>(new unsigned char[std::max<std::size_t>(section, 1)]);
       std::memcpy(copy.get(), v, section);
@@ -437,7 +517,9 @@ VectorTable VectorTable::parse_owned(
     }
     lazy->owner = std::move(owner);
     lazy->scales = v;
-    lazy->codes = reinterpret_cast<const std::int8_t*>(v + 4 * n);
+    lazy->row_crcs = v2 ? v + 4 * n : nullptr;
+    lazy->codes = reinterpret_cast<const std::int8_t*>(v + (v2 ? 8 : 4) * n);
+    lazy->file = name;
     lazy->n = n;
     lazy->dim = dim;
     lazy->values.reset(new float[std::max<std::size_t>(n * dim, 1)]);

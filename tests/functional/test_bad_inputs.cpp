@@ -154,12 +154,14 @@ std::string generate(const std::string& recipe, const TempDir& tmp) {
     std::string v = good_vectors();
     if (recipe == "vectors:magic")
       v[0] = 'X';
-    else if (recipe == "vectors:version=2")
-      put_u32(v, 8, 2);
+    else if (recipe == "vectors:version=3")
+      put_u32(v, 8, 3);
     else if (recipe == "vectors:truncate")
       v.resize(v.size() - 7);
     else if (recipe == "vectors:flip-body")
       v[64 + 6] ^= 0x20;  // first letter of the first word
+    else if (recipe == "vectors:flip-code")
+      v[v.size() - 9] ^= 0x01;  // a code of the first word (3 words x 3 codes end the file)
     else if (recipe == "vectors:empty")
       v.clear();
     else

@@ -1,6 +1,7 @@
 #include "common/localize_options.hpp"
 
 #include <cmath>
+#include <future>
 #include <iostream>
 #include <sstream>
 
@@ -116,10 +117,12 @@ std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const s
 Localizer load_localizer(LocalizeToolOptions& o) {
   KnowledgeFileOptions files = o.files;
   files.knowledge = knowledge_files(o.files);
+  // As Localizer::load: the weights on a second thread while the knowledge loads.
+  const std::string model = shipped_file(o.model, "models/csg-tl.csgm");
+  auto weights = std::async(std::launch::async, [&] { return CsgTlScorer::read_weights(model, o.load.limits); });
   std::shared_ptr<const text::KnowledgeBundle> kn = load_knowledge(files, o.load.limits);
   apply_scene_options(o.scene, o.load, kn);  // the roles of the knowledge just loaded: parsed once
-  std::shared_ptr<const ItemScorer> scorer =
-      CsgTlScorer::load(kn, shipped_file(o.model, "models/csg-tl.csgm"), "csg-tl", o.load.limits);
+  std::shared_ptr<const ItemScorer> scorer = CsgTlScorer::load(kn, weights.get(), "csg-tl", o.load.limits);
   return Localizer(std::move(scorer), std::move(kn), o.localize, o.load.limits);
 }
 

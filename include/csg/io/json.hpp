@@ -5,6 +5,7 @@
 /// Every importer reads through JsonField so that a wrong type or a missing key always becomes
 /// `csg::Error{parse, file, "objects[3].box.size", "expected an array of 3 numbers, got a string"}`.
 
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -23,12 +24,20 @@ using ordered_json = nlohmann::ordered_json;
 /// read, Error(limit) if it (or its inflated content) exceeds `limits.max_file_bytes`.
 std::string read_file(const std::string& path, const Limits& limits = {});
 
+/// What parse_json() does with an object key that appears twice.
+enum class DuplicateKeys : std::uint8_t {
+  keep_last,  ///< the last value wins (JSON's usual reading)
+  reject,     ///< Error(invalid) naming the second one's path ("categories.mug"): for files
+              ///< edited by hand, where a repeated key is a mistake that would lose an entry
+};
+
 /// Parses JSON text: the one entry point for every JSON document libcsg reads. Throws
 /// Error(parse) naming `file` and the byte offset on a syntax error, Error(parse) for text that
 /// is not valid UTF-8, and Error(limit) for text longer than `limits.max_file_bytes` or nested
 /// deeper than `limits.max_json_depth` (checked before anything is built, so that a document of
 /// 200,000 brackets cannot overflow the stack of code that walks it).
-json parse_json(std::string_view text, const std::string& file, const Limits& limits = {});
+json parse_json(std::string_view text, const std::string& file, const Limits& limits = {},
+    DuplicateKeys duplicates = DuplicateKeys::keep_last);
 
 /// Throws Error(limit) when `text` nests arrays / objects deeper than `max_depth` (strings are
 /// skipped; the text need not be well-formed). For SAX parsers, which build no tree.

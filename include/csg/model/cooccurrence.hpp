@@ -25,6 +25,8 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "csg/edge_rule.hpp"
 #include "csg/limits.hpp"
 #include "csg/scene.hpp"
@@ -90,6 +92,8 @@ class CooccurrenceTable {
   /// (e.g. "targets.mug.items.table: linked 5 exceeds total 3").
   static CooccurrenceTable load(const std::string& path, const Limits& limits = {});
   static CooccurrenceTable parse(std::string_view json_text, const std::string& file, const Limits& limits = {});
+  /// parse() of a document already parsed (e.g. a table inside a weights file's features).
+  static CooccurrenceTable from_json(const nlohmann::json& doc, const std::string& file, const Limits& limits = {});
 
  private:
   std::map<std::string, TargetCounts> targets_;

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "csg/graph.hpp"
+#include "csg/limits.hpp"
 #include "csg/model/graph_input.hpp"
 #include "csg/model/model.hpp"
 #include "csg/model/priors.hpp"
@@ -78,6 +79,8 @@ struct FeatureOptions {
   nlohmann::ordered_json to_json() const;
   /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field.
   static FeatureOptions from_json(const nlohmann::json& j, const std::string& file);
+  /// from_json() of JSON text (LoadedModel::features_json); Error(parse) naming `file` for bad JSON.
+  static FeatureOptions parse(std::string_view json_text, const std::string& file, const Limits& limits = {});
 };
 
 /// How many features fell back, for reports (csg-knowledge check, csg-eval).

@@ -30,16 +30,23 @@ struct ModelTestCase {
 /// A loaded weights file.
 struct LoadedModel {
   Model model;
-  nlohmann::ordered_json features;  ///< the caller's feature configuration, as saved
+  /// The caller's feature configuration: the JSON text of the header's "features" object, as
+  /// saved. Kept as text so that a tool's start-up parses it once, into what it needs
+  /// (FeatureOptions::parse); with Verify::integrity the loader does not parse it at all.
+  std::string features_json;
   std::vector<ModelTestCase> tests;
   std::string sha256;  ///< hex SHA-256 of the file's bytes before the trailer (v1: of the tensors)
+
+  /// features_json parsed, in its saved key order.
+  nlohmann::ordered_json features() const { return nlohmann::ordered_json::parse(features_json); }
 };
 
 /// How much load_model() checks.
 enum class Verify : std::uint8_t {
   none,       ///< structure only
-  integrity,  ///< the trailer's 64-bit checksum of the whole file; the self-test cases are not
-              ///< even parsed (LoadedModel::tests stays empty): the start-up path of the tools
+  integrity,  ///< the trailer's 64-bit checksum of the whole file; the self-test cases and the
+              ///< features are not parsed (LoadedModel::tests stays empty; the checksum covers
+              ///< their bytes): the start-up path of the tools
   checksum,   ///< + the self-test cases, parsed and re-run
   sha256,     ///< + the SHA-256 of the whole file (csg tools' --verify)
 };

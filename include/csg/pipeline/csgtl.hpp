@@ -25,6 +25,20 @@ class CsgTlScorer final : public ItemScorer {
   static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const text::KnowledgeBundle> knowledge,
       const std::string& weights_path, std::string name = "csg-tl", const Limits& limits = {});
 
+  /// What load() reads from the weights file alone: the model and its feature options (the
+  /// pair-prior tables among them). It needs no knowledge, so a caller can read it while the
+  /// knowledge loads (Localizer::load and the tools do, on a second thread).
+  struct Weights {
+    model::LoadedModel model;
+    model::FeatureOptions features;
+    std::string path;  ///< what errors name
+  };
+  /// Loads `weights_path` with Verify::integrity and parses its features; errors name the file.
+  static Weights read_weights(const std::string& weights_path, const Limits& limits = {});
+  /// load() of weights already read.
+  static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const text::KnowledgeBundle> knowledge, Weights weights,
+      std::string name = "csg-tl", const Limits& limits = {});
+
   std::string name() const override { return name_; }
   std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const override;
   std::vector<std::vector<double>> score_many(
@@ -41,6 +55,9 @@ class CsgTlScorer final : public ItemScorer {
   double work_bytes(const SceneGraph& graph) const noexcept;
 
  private:
+  CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, Weights weights, std::string name);
+  static Weights weights_of(model::LoadedModel model);
+  void check_widths() const;
   void check_work(const Scene& scene, const SceneGraph& graph) const;
   Limits limits_;
   std::shared_ptr<const text::KnowledgeBundle> knowledge_;

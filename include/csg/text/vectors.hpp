@@ -49,8 +49,8 @@ enum class Quantization : std::uint32_t {
 /// Lower-case name ("int8", "float32").
 const char* to_string(Quantization q) noexcept;
 
-/// The current (and only) format version written and read.
-inline constexpr std::uint32_t kVectorFormatVersion = 1;
+/// The format version written; load() reads it and version 1 (docs/vectors-format.md).
+inline constexpr std::uint32_t kVectorFormatVersion = 2;
 
 /// What a file's header says (read by VectorTable::read_info without loading the vectors).
 struct VectorFileInfo {
@@ -60,6 +60,7 @@ struct VectorFileInfo {
   Quantization quantization = Quantization::int8;
   std::uint32_t source_vocabulary = 0;  ///< words in the vocabulary the file was trimmed from
   std::uint64_t file_bytes = 0;
+  std::uint64_t index_slots = 0;  ///< slots of the stored word index (version 2; 0 for version 1)
 };
 
 /// Word -> vector table.
@@ -73,6 +74,8 @@ class VectorTable {
   /// Reads a csg-vectors file. Throws Error(io) if unreadable, Error(version) for another
   /// format (wrong magic) or format version, Error(parse) for a truncated or inconsistent
   /// file, Error(verify) for a checksum mismatch, Error(limit) beyond `limits.max_file_bytes`.
+  /// Version 2 int8 codes are checked per word when the word is first decoded (vector_at(),
+  /// find(): Error(verify) there), so loading reads neither the codes nor their pages.
   static VectorTable load(const std::string& path, const Limits& limits = {});
   /// Parses the bytes of a csg-vectors file; `name` is used in error messages.
   static VectorTable parse(std::string_view bytes, const std::string& name, const Limits& limits = {});
@@ -83,8 +86,8 @@ class VectorTable {
   /// values); words must be added in increasing rank. Throws Error(invalid) otherwise.
   void add(std::string word, std::uint32_t rank, std::span<const float> v);
 
-  /// The file bytes in format version 1 with the given quantisation.
-  std::string serialize(Quantization q) const;
+  /// The file bytes with the given quantisation, in format `version` (1 only to test readers).
+  std::string serialize(Quantization q, std::uint32_t version = kVectorFormatVersion) const;
   /// serialize() written atomically (temporary file in the same folder + rename).
   void save(const std::string& path, Quantization q) const;
 
@@ -133,6 +136,7 @@ class VectorTable {
       std::string_view bytes, const std::string& name, const Limits& limits, std::shared_ptr<const void> owner);
   std::vector<std::uint32_t> slots_;  // index + 1 of the word hashed there, 0 = empty; size 2^k
   std::optional<std::size_t> lookup(std::string_view word) const noexcept;
+  bool insert_new_slot(std::uint32_t i);  // false (nothing inserted) if the word is already there
   void insert_slot(std::uint32_t i);
   void rehash(std::size_t capacity);
 };

@@ -50,6 +50,50 @@ TEST(HostileJson, SizeBudgetAppliesToTextsNotReadFromFiles) {
   EXPECT_NE(e.problem().find("exceeds the limit of 10 bytes"), std::string::npos) << e.what();
 }
 
+// The duplicate-rejecting reader builds its tree from SAX events itself: it must give the tree
+// nlohmann's own parser gives, and the same errors.
+TEST(JsonDuplicates, RejectingReaderBuildsTheSameTree) {
+  using csg::io::DuplicateKeys;
+  const std::vector<std::string> docs = {"1", "-2", "3.5", "true", "null", "\"s\"", "[]", "{}", "[[[]], {}]",
+      R"({"b": [1, {"c": null, "a": [true, false, 1e3, -0.0, 18446744073709551615]}], "a": "\u00e9x"})",
+      R"([{"k": 1}, {"k": 2}, [{"k": {"k": []}}]])"};
+  for (const std::string& d : docs) {
+    const csg::io::json want = nlohmann::json::parse(d);
+    const csg::io::json got = csg::io::parse_json(d, "t.json", {}, DuplicateKeys::reject);
+    EXPECT_EQ(got, want) << d;
+    EXPECT_EQ(got.dump(), want.dump()) << d;  // the same number types too
+  }
+}
+
+TEST(JsonDuplicates, ARepeatedKeyIsNamedByItsPath) {
+  using csg::io::DuplicateKeys;
+  auto field = [](const std::string& d) {
+    return catch_error([&] { (void)csg::io::parse_json(d, "d.json", {}, DuplicateKeys::reject); });
+  };
+  csg::Error e = field(R"({"a": 1, "a": 2})");
+  EXPECT_EQ(e.code(), csg::ErrorCode::invalid);
+  EXPECT_EQ(e.file(), "d.json");
+  EXPECT_EQ(e.field(), "a");
+  EXPECT_EQ(field(R"({"x": {"y": [0, {"z": 1}, {"z": 1, "w": 2, "z": 3}]}})").field(), "x.y[2].z");
+  EXPECT_EQ(field(R"([{"m": {}}, {"m": {"q": 1, "q": 1}}])").field(), "[1].m.q");
+  // The first repeat is the one reported; equal keys in different objects are no repeat.
+  EXPECT_EQ(field(R"({"p": {"a": 1, "a": 1}, "q": {"b": 1, "b": 1}})").field(), "p.a");
+  EXPECT_NO_THROW((void)csg::io::parse_json(
+      R"({"a": {"a": {"a": 1}}, "b": [{"a": 1}, {"a": 2}]})", "ok.json", {}, DuplicateKeys::reject));
+  // keep_last: JSON's usual reading.
+  EXPECT_EQ(csg::io::parse_json(R"({"a": 1, "a": 2})", "k.json")["a"], 2);
+}
+
+TEST(JsonDuplicates, MalformedTextGivesTheSameErrorEitherWay) {
+  using csg::io::DuplicateKeys;
+  for (const std::string d : {"{\"a\": }", "[1, 2", "", "  ", "[1e400]", "{\"a\" 1}", "tru"}) {
+    const csg::Error keep = catch_error([&] { (void)csg::io::parse_json(d, "m.json"); });
+    const csg::Error rej = catch_error([&] { (void)csg::io::parse_json(d, "m.json", {}, DuplicateKeys::reject); });
+    EXPECT_EQ(rej.code(), keep.code()) << d;
+    EXPECT_EQ(std::string(rej.what()), std::string(keep.what())) << d;
+  }
+}
+
 TEST(HostileGzip, ABombIsRefusedAtARatioOfItsSize) {
   TempDir tmp;
   const fs::path p = tmp / "bomb.json.gz";

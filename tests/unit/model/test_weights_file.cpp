@@ -98,7 +98,7 @@ TEST(WeightsFile, RoundTripAndSelfTest) {
   EXPECT_EQ(lm.model.config(), m.config());
   ASSERT_EQ(lm.model.num_parameters(), m.num_parameters());
   for (std::size_t i = 0; i < m.num_parameters(); ++i) ASSERT_EQ(lm.model.parameters()[i], m.parameters()[i]);
-  EXPECT_EQ(lm.features, feats);
+  EXPECT_EQ(lm.features(), feats);
   ASSERT_EQ(lm.tests.size(), 3u);
   // The stored expected outputs are the model's outputs on the stored inputs.
   Workspace<float> w;
@@ -272,7 +272,7 @@ TEST(WeightsFile, IntegrityLoadSkipsTheSelfTestsButNotTheChecksum) {
   EXPECT_THROW(load_model(path, Verify::checksum), csg::Error);
   const LoadedModel lm = load_model(path, Verify::integrity);
   EXPECT_TRUE(lm.tests.empty());
-  EXPECT_EQ(lm.features, feats);
+  EXPECT_EQ(lm.features(), feats);
   for (std::size_t i = 0; i < m2.num_parameters(); ++i) ASSERT_EQ(lm.model.parameters()[i], m2.parameters()[i]);
   // One byte of a test case's input changed (a digit for another digit): the checksum fails.
   const std::size_t at = a.find("\"test_cases\"");

@@ -6,6 +6,7 @@
 
 #include "csg/io/json.hpp"
 #include "csg/text/tokenize.hpp"
+#include "csg/words.hpp"
 #include "csg_test.hpp"
 
 using csg::text::normalize_name;
@@ -131,4 +132,37 @@ TEST(NormalizeName, ProcthorAndScannetNamesAreStable) {
   EXPECT_EQ(normalize_name("trash can"), "trash can");
   EXPECT_EQ(normalize_name("paper towel dispenser"), "paper towel dispenser");
   EXPECT_EQ(normalize_name("tv"), "tv");
+}
+
+// words_of() and is_words() take a shortcut for names that are already lower-case words: on
+// every string over an alphabet that exercises each rule (case, digits, separators,
+// apostrophes, UTF-8 bytes) they must agree with split_words() joined by spaces.
+TEST(IsWords, AgreesWithTheFullRuleOnEveryShortString) {
+  auto joined = [](const std::string& s) {
+    std::string out;
+    for (const std::string& w : csg::split_words(s)) out += (out.empty() ? "" : " ") + w;
+    return out;
+  };
+  const std::string alphabet = "ab Z1_'s\xc3";
+  std::vector<std::string> frontier{""};
+  std::size_t checked = 0;
+  for (int len = 1; len <= 5; ++len) {
+    std::vector<std::string> next;
+    for (const std::string& s : frontier)
+      for (const char c : alphabet) next.push_back(s + c);
+    for (const std::string& s : next) {
+      const std::string want = joined(s);
+      ASSERT_EQ(csg::words_of(s), want) << '"' << s << '"';
+      ASSERT_EQ(csg::is_words(s), want == s) << '"' << s << '"';
+      ++checked;
+    }
+    frontier = std::move(next);
+  }
+  EXPECT_EQ(checked, 9u + 81 + 729 + 6561 + 59049);
+  EXPECT_TRUE(csg::is_words("coffee table"));
+  EXPECT_FALSE(csg::is_words("coffee  table"));
+  EXPECT_FALSE(csg::is_words("CoffeeTable"));
+  EXPECT_TRUE(csg::is_words("shelf 2"));
+  EXPECT_FALSE(csg::is_words("shelf2"));
+  EXPECT_TRUE(csg::is_words(""));  // as words_of(""): an empty key is rejected by its own check
 }

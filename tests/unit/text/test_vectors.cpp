@@ -133,7 +133,8 @@ TEST(VectorTable, SaveAndLoadFile) {
   const auto path = (dir / "v.csgv").string();
   small_table().save(path, Quantization::int8);
   const auto info = VectorTable::read_info(path);
-  EXPECT_EQ(info.format_version, 1u);
+  EXPECT_EQ(info.format_version, 2u);
+  EXPECT_EQ(info.index_slots, 16u);
   EXPECT_EQ(info.dim, 3u);
   EXPECT_EQ(info.count, 3u);
   EXPECT_EQ(info.quantization, Quantization::int8);
@@ -158,11 +159,14 @@ TEST(VectorTable, Int8DecodedOnDemandEqualsTheCodesTimesTheScale) {
   big.save(path, Quantization::int8);
   const std::string bytes = slurp_file(path);
   const VectorTable loaded = VectorTable::load(path), parsed = VectorTable::parse(bytes, "mem");
-  // By hand from the file layout: header, vocabulary, then n scales and n x dim codes.
-  std::uint64_t vocab = 0;
+  // By hand from the file layout: header, vocabulary, index, then n scales, n row checksums and
+  // n x dim codes.
+  std::uint64_t vocab = 0, slots = 0;
   std::memcpy(&vocab, bytes.data() + 32, 8);
-  const char* scales = bytes.data() + 64 + vocab;
-  const char* codes = scales + 4 * 500;
+  std::memcpy(&slots, bytes.data() + 56, 8);
+  ASSERT_EQ(slots, 1024u);
+  const char* scales = bytes.data() + 64 + vocab + 4 * slots;
+  const char* codes = scales + 8 * 500;
   std::vector<const float*> a(500), b(500);
   std::thread other([&] {
     for (std::size_t i = 0; i < 500; ++i) a[i] = loaded.vector_at(499 - i);
@@ -200,7 +204,7 @@ TEST(VectorTable, RejectsBadFiles) {
       ErrorCode::version);
   // Another format version.
   bad = good;
-  bad[8] = 2;
+  bad[8] = 3;
   try {
     VectorTable::parse(bad, "f.csgv");
     FAIL();
@@ -216,19 +220,101 @@ TEST(VectorTable, RejectsBadFiles) {
   }
   // Trailing garbage.
   EXPECT_EQ(code_of([&] { VectorTable::parse(good + "x", "f"); }), ErrorCode::parse);
-  // A flipped bit in the body or header.
-  bad = good;
-  bad[good.size() - 2] ^= 1;
-  EXPECT_EQ(code_of([&] { VectorTable::parse(bad, "f"); }), ErrorCode::verify);
+  // A flipped bit in the vocabulary (28 bytes), the index (16 slots), a scale or the header:
+  // found by load.
+  for (const std::size_t at : {std::size_t{64 + 5}, std::size_t{64 + 28 + 6}, good.size() - 9 - 8 * 3}) {
+    bad = good;
+    bad[at] ^= 1;
+    EXPECT_EQ(code_of([&] { VectorTable::parse(bad, "f"); }), ErrorCode::verify) << at;
+  }
   bad = good;
   bad[12] ^= 1;  // dim
   EXPECT_EQ(code_of([&] { VectorTable::parse(bad, "f"); }), ErrorCode::verify);
+  // A flipped bit in a word's codes: found when that word is first decoded, naming it; the
+  // other words are fine. (The codes are the last 3 x 3 bytes: "the", "mug", "zero".)
+  bad = good;
+  bad[good.size() - 5] ^= 1;  // a code of "mug"
+  const VectorTable damaged = VectorTable::parse(bad, "d.csgv");
+  EXPECT_NE(damaged.find("the"), nullptr);
+  EXPECT_NE(damaged.find("zero"), nullptr);
+  try {
+    (void)damaged.find("mug");
+    FAIL() << "a damaged word decoded";
+  } catch (const csg::Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::verify);
+    EXPECT_EQ(e.file(), "d.csgv");
+    EXPECT_EQ(e.field(), "vectors[1]");
+  }
+  EXPECT_EQ(code_of([&] { (void)damaged.find("mug"); }), ErrorCode::verify);  // every time, not once
+  // A stored index that misses a word or names one twice.
+  std::string ix = small_table().serialize(Quantization::float32);
+  std::uint64_t vocab = 0;
+  std::memcpy(&vocab, ix.data() + 32, 8);
+  auto slot = [&](std::string& f, std::size_t k) { return f.data() + 64 + vocab + 4 * k; };
+  std::size_t full = 16;
+  for (std::size_t k = 0; k < 16 && full == 16; ++k)
+    if (slot(ix, k)[0] != 0) full = k;
+  ASSERT_LT(full, 16u);
+  bad = ix;
+  std::memset(slot(bad, full), 0, 4);                                            // a word lost
+  EXPECT_EQ(code_of([&] { VectorTable::parse(bad, "f"); }), ErrorCode::verify);  // the checksum first
+  // ... and with the checksum made to match, the index check itself.
+  auto rechecksum = [](std::string& f) {
+    const auto crc = static_cast<std::uint32_t>(
+        crc32(0L, reinterpret_cast<const Bytef*>(f.data() + 64), static_cast<uInt>(f.size() - 64)));
+    std::memcpy(f.data() + 48, &crc, 4);
+    const auto head = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(f.data()), 52));
+    std::memcpy(f.data() + 52, &head, 4);
+  };
+  rechecksum(bad);
+  EXPECT_EQ(code_of([&] { VectorTable::parse(bad, "f"); }), ErrorCode::parse);
+  bad = ix;
+  for (std::size_t k = 0; k < 16; ++k)
+    if (k != full && slot(bad, k)[0] == 0) {
+      std::memcpy(slot(bad, k), slot(bad, full), 4);  // the same word twice
+      break;
+    }
+  rechecksum(bad);
+  EXPECT_EQ(code_of([&] { VectorTable::parse(bad, "f"); }), ErrorCode::parse);
+  rechecksum(ix);
+  EXPECT_NO_THROW(VectorTable::parse(ix, "f"));  // the re-checksummed original is fine
   // Missing file.
   EXPECT_EQ(code_of([&] { VectorTable::load("/nonexistent/v.csgv"); }), ErrorCode::io);
   // Size limit.
   csg::Limits lim;
   lim.max_file_bytes = 10;
   EXPECT_EQ(code_of([&] { VectorTable::parse(good, "f", lim); }), ErrorCode::limit);
+}
+
+// Version 1 files (no stored index, one checksum over everything) still read, to the same table.
+TEST(VectorTable, Version1FilesReadTheSame) {
+  VectorTable big(8, 5000);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (std::uint32_t i = 0; i < 3000; ++i) {
+    std::vector<float> v(8);
+    for (float& x : v) x = u(rng);
+    big.add("word" + std::to_string(i * 7), i, v);
+  }
+  for (const Quantization q : {Quantization::int8, Quantization::float32}) {
+    const std::string one = big.serialize(q, 1), two = big.serialize(q);
+    std::uint32_t version = 0;
+    std::memcpy(&version, one.data() + 8, 4);
+    ASSERT_EQ(version, 1u);
+    std::memcpy(&version, two.data() + 8, 4);
+    ASSERT_EQ(version, 2u);
+    const VectorTable a = VectorTable::parse(one, "v1"), b = VectorTable::parse(two, "v2");
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.word_at(i), b.word_at(i));
+      ASSERT_EQ(b.index(b.word_at(i)), i);  // the stored index finds every word
+      for (std::size_t d = 0; d < 8; ++d) ASSERT_EQ(a.vector_at(i)[d], b.vector_at(i)[d]);
+    }
+    EXPECT_FALSE(b.index("word1"));
+    EXPECT_EQ(a.serialize(q), two);
+    EXPECT_EQ(b.serialize(q, 1), one);
+  }
+  EXPECT_EQ(code_of([&] { (void)big.serialize(Quantization::int8, 3); }), ErrorCode::usage);
 }
 
 TEST(VectorTable, AddValidates) {
