@@ -304,6 +304,22 @@ void BM_ShippedTargetsBatch(benchmark::State& st) {
 }
 BENCHMARK(BM_ShippedTargetsBatch)->ArgsProduct({{50, 1000}, {1, 30}})->Unit(benchmark::kMicrosecond);
 
+// 30 targets through forward_many() in groups of G: what the scorer's group size is chosen by.
+void BM_ShippedTargetsGroups(benchmark::State& st) {
+  const Model& m = shipped_model();
+  const int N = static_cast<int>(st.range(0)), G = static_cast<int>(st.range(1)), targets = 30;
+  const GraphInput in = shipped_query(N, 1234);
+  const auto tq = shipped_targets(in, targets);
+  Workspace<float> ws;
+  for (auto _ : st)
+    for (int b = 0; b < targets; b += G)
+      benchmark::DoNotOptimize(m.forward_many(in, std::span(tq).subspan(b, std::min(G, targets - b)), ws).data());
+  st.counters["nodes"] = N;
+  st.counters["per_target_us"] =
+      benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ShippedTargetsGroups)->ArgsProduct({{50, 200, 1000}, {1, 2, 4, 8, 16}})->Unit(benchmark::kMicrosecond);
+
 // The dense products of one forward() alone, with the model's GEMM helper and the same shapes
 // (row-major activations times [out, in] weights): what "half of peak" is judged on.
 void BM_DenseProducts(benchmark::State& st) {

@@ -18,9 +18,9 @@
 namespace {
 
 std::string shipped() {
-  // The benchmark runs from anywhere: find the source tree from this file's location.
-  const std::filesystem::path here = std::filesystem::path(__FILE__).parent_path().parent_path();
-  return (here / "data/vectors/glove-wink-100d-q8.csgv").string();
+  // The benchmark runs from anywhere; the source tree is named by the build (not __FILE__, which
+  // a compiler cache may make relative).
+  return std::string(CSG_BENCH_SOURCE_DIR) + "/data/vectors/glove-wink-100d-q8.csgv";
 }
 
 const std::vector<std::string> kSentences = {
@@ -48,10 +48,7 @@ void BM_LoadVectors(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadVectors)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
-std::string shipped_kb(const char* file) {
-  const std::filesystem::path here = std::filesystem::path(__FILE__).parent_path().parent_path();
-  return (here / "data/knowledge" / file).string();
-}
+std::string shipped_kb(const char* file) { return std::string(CSG_BENCH_SOURCE_DIR) + "/data/knowledge/" + file; }
 
 // Opening maps index.noun and data.noun and reads noun.exc: what every tool pays at start-up.
 void BM_WordNetOpen(benchmark::State& state) {

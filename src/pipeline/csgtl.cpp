@@ -149,10 +149,13 @@ std::vector<std::vector<double>> CsgTlScorer::score_many(
   out.reserve(targets.size());
   if (!model_.model.config().scene_cacheable()) {
     // Scene nodes depend on the target: the targets go through the layers together, in groups
-    // whose memory stays within max_work_bytes (a group of g costs about g queries).
+    // whose memory stays within max_work_bytes (a group of g costs about g queries) and of at
+    // most 8: with 16 or 30 the activations leave the caches (csg_bench_model
+    // ShippedTargetsGroups: per target at N = 50 / 1000, groups of 8: 168 µs / 7.0 ms, of 16:
+    // 186 µs / 8.1 ms, all 30: 229 µs / 12.4 ms, one by one: 339 µs / 10.3 ms).
     const double one = std::max(work_bytes(graph), 1.0);
     const std::size_t kGroup =
-        static_cast<std::size_t>(std::clamp(static_cast<double>(limits_.max_work_bytes) / one, 1.0, 16.0));
+        static_cast<std::size_t>(std::clamp(static_cast<double>(limits_.max_work_bytes) / one, 1.0, 8.0));
     model::Workspace<float> ws;
     const auto N = static_cast<std::size_t>(in.num_nodes());
     for (std::size_t b = 0; b < inputs.size(); b += kGroup) {

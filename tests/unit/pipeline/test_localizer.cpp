@@ -176,3 +176,28 @@ TEST(Localizer, LoadsTheShippedModel) {
   }
   EXPECT_EQ(loc.scorer_calls(), 1u);
 }
+
+// The shipped (both_ways) model scores many targets of one scene in groups through
+// forward_many(): every group boundary must give what one score() per target gives.
+TEST(Localizer, ManyTargetsOfTheShippedModelEqualOneAtATime) {
+  const std::string share = std::string(CSG_SOURCE_DIR) + "/data";
+  if (!std::filesystem::exists(share + "/models/csg-tl.csgm")) GTEST_SKIP() << "no shipped model";
+  LocalizerFiles files = LocalizerFiles::in_share(share);
+  files.wordnet.clear();
+  Localizer loc = Localizer::load(files);
+  Scene s = test::tiny_scene();
+  loc.prepare(s);
+  std::vector<TargetQuery> targets;
+  for (const char* r : {"mug", "book", "remote", "towel", "pillow", "cup", "laptop", "keys", "plate", "vase", "apple",
+           "phone", "pen", "bowl", "candle", "lamp", "newspaper", "bottle", "spoon", "watch"})
+    targets.push_back(loc.resolve(r));
+  const ItemScorer& scorer = loc.scorer();
+  const auto many = scorer.score_many(*loc.scene().scene, loc.scene().graph, targets);
+  ASSERT_EQ(many.size(), targets.size());
+  for (std::size_t t = 0; t < targets.size(); ++t) {
+    const auto one = scorer.score(*loc.scene().scene, loc.scene().graph, targets[t]);
+    ASSERT_EQ(many[t].size(), one.size()) << t;
+    for (std::size_t i = 0; i < one.size(); ++i)
+      EXPECT_NEAR(many[t][i], one[i], 1e-6 * std::max(1.0, std::abs(one[i]))) << targets[t].category << " item " << i;
+  }
+}
