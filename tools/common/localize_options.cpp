@@ -18,34 +18,6 @@
 
 namespace csg::tools {
 
-std::string shipped_file(const std::string& given, const char* relative) {
-  if (!given.empty()) return given;
-  std::string p = default_data_path(relative);
-  if (p.empty())
-    throw Error(
-        ErrorCode::io, relative, "", "shipped data file not found; pass its path explicitly or set CSG_SHARE_DIR");
-  return p;
-}
-
-void add_knowledge_file_options(CLI::App& app, KnowledgeFileOptions& o) {
-  app.add_option("--vectors", o.vectors, "word vectors the models were trained with (default: the shipped ones)");
-  app.add_option(
-      "--knowledge", o.knowledge, "knowledge-base files, merged in order (default: the shipped categories + pairs)");
-  app.add_option("--wordnet", o.wordnet,
-      "WordNet 3.0 database folder for resolving names the knowledge base lacks, or none "
-      "(default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
-}
-
-std::vector<std::string> knowledge_files(const KnowledgeFileOptions& o) {
-  if (!o.knowledge.empty()) return o.knowledge;
-  return {shipped_file("", "knowledge/categories.json"), shipped_file("", "knowledge/pairs.json")};
-}
-
-std::shared_ptr<const text::KnowledgeBundle> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits) {
-  return text::KnowledgeBundle::load(
-      shipped_file(o.vectors, "vectors/glove-wink-100d-q8.csgv"), knowledge_files(o), limits, wordnet_dir(o.wordnet));
-}
-
 void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
   app.add_option("inputs", o.inputs, "scene files, folders of them, or a .jsonl list of {scene, targets, robot}")
       ->required();
@@ -54,7 +26,7 @@ void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
   app.add_option("--robot", o.robot_text,
       "robot position x,y in metres (default: the scene's robot, else the middle of free space)");
   app.add_option("--model", o.model, "csg-model weights (default: the shipped data/models/csg-tl.csgm)");
-  add_knowledge_file_options(app, o.files);
+  add_data_options(app, o.files);
   app.add_option("--preset", o.preset, "Eq. 5-7 hyperparameters: auto, ai2thor, procthor, real_world")
       ->capture_default_str();
   app.add_option("--radius", o.localize.params.radius, "r of Eq. 5-6 (m)")->capture_default_str();
@@ -115,10 +87,10 @@ std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const s
 }
 
 Localizer load_localizer(LocalizeToolOptions& o) {
-  KnowledgeFileOptions files = o.files;
-  files.knowledge = knowledge_files(o.files);
+  DataOptions files = o.files;
+  resolve_data_paths(files);
   // As Localizer::load: the weights on a second thread while the knowledge loads.
-  const std::string model = shipped_file(o.model, "models/csg-tl.csgm");
+  const std::string model = shipped(o.model, kShippedModel, "--model");
   auto weights = std::async(std::launch::async, [&] { return CsgTlScorer::read_weights(model, o.load.limits); });
   std::shared_ptr<const text::KnowledgeBundle> kn = load_knowledge(files, o.load.limits);
   apply_scene_options(o.scene, o.load, kn);  // the roles of the knowledge just loaded: parsed once

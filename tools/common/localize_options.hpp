@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/options.hpp"
 #include "common/scenes.hpp"
 #include "csg/io/load.hpp"
 #include "csg/io/localize_jobs.hpp"
@@ -21,27 +22,11 @@ struct KnowledgeBundle;
 
 namespace csg::tools {
 
-/// `given` if not empty, else the shipped data file `relative` (data_path.hpp); Error(io) when
-/// it is not found.
-std::string shipped_file(const std::string& given, const char* relative);
-
-/// --vectors, --knowledge, --wordnet: the knowledge the models were trained with.
-struct KnowledgeFileOptions {
-  std::string vectors;                 ///< empty: the shipped vectors
-  std::vector<std::string> knowledge;  ///< empty: the shipped categories + pairs
-  std::string wordnet;                 ///< folder, "none", or empty (found as wordnet_dir() finds it)
-};
-void add_knowledge_file_options(CLI::App& app, KnowledgeFileOptions& o);
-/// The knowledge-base files with the shipped defaults filled in.
-std::vector<std::string> knowledge_files(const KnowledgeFileOptions& o);
-/// Loads the vectors, the knowledge base and WordNet.
-std::shared_ptr<const text::KnowledgeBundle> load_knowledge(const KnowledgeFileOptions& o, const Limits& limits);
-
 /// Everything csg-localize takes besides the common options.
 struct LocalizeToolOptions {
   std::vector<std::string> inputs, targets;
   std::string model, preset = "auto", out, svg, robot_text, format = "auto", llm_config;
-  KnowledgeFileOptions files;
+  DataOptions files;  ///< --vectors, --knowledge, --wordnet
   io::LoadOptions load;
   SceneOptions scene;
   LocalizeOptions localize;

@@ -121,11 +121,12 @@ void apply_scene_rule_options(SceneRuleOptions& opts, io::LoadOptions* load) {
 }
 
 void add_data_options(CLI::App& app, DataOptions& opts) {
-  app.add_option("--vectors", opts.vectors, "word-vector file (default: the shipped one)");
+  app.add_option("--vectors", opts.vectors, "word vectors the models were trained with (default: the shipped ones)");
   app.add_option(
       "--knowledge", opts.knowledge, "knowledge-base files, merged in order (default: the shipped categories + pairs)");
   app.add_option("--wordnet", opts.wordnet,
-      "WordNet 3.0 database folder, or none (default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
+      "WordNet 3.0 database folder for resolving names the knowledge base lacks, or none "
+      "(default: $CSG_WORDNET_DIR, else /usr/share/wordnet if installed)");
 }
 
 void resolve_data_paths(DataOptions& opts) {

@@ -29,7 +29,7 @@ void add_search_options(CLI::App& app, SearchToolOptions& o) {
   app.add_option("--model-nocs", o.model_nocs, "no-commonsense CSG-TL weights for csg-os-nocs");
   app.add_option(
       "--stat-prior", o.stat_prior, "statistical prior file (csg-cooccurrence JSON) for the statistical policy");
-  add_knowledge_file_options(app, o.files);
+  add_data_options(app, o.files);
   app.add_option("--episodes-per-scene", r.per_scene, "episodes drawn per scene")->capture_default_str();
   app.add_option("--seed", r.seed, "seed of episodes, detector misses and the random walk")->capture_default_str();
   app.add_option("--max-steps", r.max_steps, "step limit in a single room")->capture_default_str();
@@ -79,8 +79,10 @@ search::PolicyScorers load_scorers(
     const SearchToolOptions& o, std::shared_ptr<const text::KnowledgeBundle>& knowledge) {
   auto wants = [&](PolicyKind k) { return std::find(o.kinds.begin(), o.kinds.end(), k) != o.kinds.end(); };
   search::PolicyScorers s;
-  if (std::any_of(o.kinds.begin(), o.kinds.end(), search::uses_scorer))
-    knowledge = load_knowledge(o.files, o.load.limits);
+  if (std::any_of(o.kinds.begin(), o.kinds.end(), search::uses_scorer)) {
+    DataOptions files = o.files;
+    knowledge = load_knowledge(files, o.load.limits);
+  }
   // Scorers are immutable and shared by all workers.
   if (wants(PolicyKind::csg_os)) s.csg_os = CsgTlScorer::load(knowledge, o.model, "csg-tl", o.load.limits);
   if (wants(PolicyKind::csg_os_nocs))

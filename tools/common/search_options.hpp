@@ -19,7 +19,7 @@ struct SearchToolOptions {
   std::vector<std::string> summarize;  ///< --summarize: episode files to merge instead of a run
   std::string format = "auto", policies = "csg-os,csg-os-nocs,statistical,frontier,random";
   std::string model, model_nocs, stat_prior, out, summary, summary_json, svg, svg_scene, svg_policy;
-  KnowledgeFileOptions files;
+  DataOptions files;  ///< --vectors, --knowledge, --wordnet
   io::LoadOptions load;
   SceneOptions scene;
   search::RunOptions run;
