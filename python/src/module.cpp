@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <future>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -85,8 +86,10 @@ class Localizer {
  public:
   Localizer(const std::string& vectors, const std::vector<std::string>& knowledge, const std::string& model,
       const std::string& wordnet, const std::string& name) {
+    // As csg::Localizer::load: the weights on a second thread while the knowledge loads.
+    auto weights = std::async(std::launch::async, [&] { return CsgTlScorer::read_weights(model); });
     knowledge_ = text::KnowledgeBundle::load(vectors, knowledge, {}, wordnet);
-    scorer_ = CsgTlScorer::load(knowledge_, model, name);
+    scorer_ = CsgTlScorer::load(knowledge_, weights.get(), name);
   }
   const text::KnowledgeBundle& knowledge() const { return *knowledge_; }
   ScorerPtr scorer() const { return scorer_; }

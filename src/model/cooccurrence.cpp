@@ -209,7 +209,9 @@ CooccurrenceTable CooccurrenceTable::from_json(
   const io::JsonField targets = root["targets"];
   if (!targets.is_object()) targets.expected("an object");
   PairCount sum;
-  for (const auto& [name, value] : targets.raw().items()) {
+  for (const auto& entry : targets.raw().items()) {
+    const std::string& name = entry.key();  // not a structured binding: clang 14 cannot capture those
+    const io::json& value = entry.value();
     auto tf = [&] { return targets[name]; };
     if (name.empty() || !is_words(name))
       tf().fail(ErrorCode::invalid, "a target category must be a normalised name (\"" + normalize_name(name) + "\")");
