@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace csg::tools {
 
@@ -22,5 +24,18 @@ void add_common_options(CLI::App& app, CommonOptions& opts, bool batch = false);
 /// exit code: csg::Error -> its ErrorCode, CLI errors -> 2, anything else -> 70. Messages go to
 /// stderr as "<tool>: error: <file>: <field>: <problem>".
 int run_tool(CLI::App& app, int argc, char** argv, const CommonOptions& opts, const std::function<int()>& body);
+
+/// Moves `value` to storage that lives until the process exits and is never destroyed. What a
+/// tool loads once and uses to its end (model, knowledge base, word vectors) is some 10^5
+/// allocations whose one-by-one release took several milliseconds of every run; at exit the OS
+/// reclaims the pages at once. The object stays reachable from a static, so leak checkers do not
+/// report it.
+template <class T>
+T& keep_until_exit(T value) {
+  static auto* kept = new std::vector<const void*>();  // never freed, on purpose
+  T* p = new T(std::move(value));
+  kept->push_back(p);
+  return *p;
+}
 
 }  // namespace csg::tools

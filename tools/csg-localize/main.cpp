@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     tools::check_localize_options(opt);
     const std::vector<io::LocalizeJob> jobs = tools::localize_jobs(opt, "csg-localize");
-    const Localizer base = tools::load_localizer(opt);
+    const Localizer& base = tools::keep_until_exit(tools::load_localizer(opt));
     tools::check_llm_options(opt);
 
     std::string first_svg;
