@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The tests' own code at -O1 in optimised builds: the library, the tools and the benchmarks they
+# exercise keep the build's flags (-O3), while the 68 test files (gtest macros, reference loops)
+# compile about a third faster, which is most of what CI's Release stage spends beyond the library.
+add_compile_options($<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
+
 # Helpers every test may use: data locations, skipping without ../shared, running tools.
 file(GLOB _support CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
 add_library(csg_test_support STATIC ${_support})
