@@ -40,6 +40,20 @@ VectorTable small_table() {
   return t;
 }
 
+// `n` 8-d words prefix + (i * step) of ranks 0..n-1, values uniform in [-range, range].
+VectorTable random_table(
+    std::uint32_t n, std::size_t source, float range, unsigned seed, const std::string& prefix, std::uint32_t step) {
+  VectorTable t(8, source);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-range, range);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    std::vector<float> v(8);
+    for (float& x : v) x = u(rng);
+    t.add(prefix + std::to_string(i * step), i, v);
+  }
+  return t;
+}
+
 ErrorCode code_of(const std::function<void()>& f) {
   try {
     f();
@@ -148,14 +162,7 @@ TEST(VectorTable, SaveAndLoadFile) {
 TEST(VectorTable, Int8DecodedOnDemandEqualsTheCodesTimesTheScale) {
   csg::test::TempDir dir;
   const auto path = (dir / "v.csgv").string();
-  VectorTable big(8, 1000);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
-  for (std::uint32_t i = 0; i < 500; ++i) {
-    std::vector<float> v(8);
-    for (float& x : v) x = u(rng);
-    big.add("w" + std::to_string(i), i, v);
-  }
+  VectorTable big = random_table(500, 1000, 2.0f, 3, "w", 1);
   big.save(path, Quantization::int8);
   const std::string bytes = slurp_file(path);
   const VectorTable loaded = VectorTable::load(path), parsed = VectorTable::parse(bytes, "mem");
@@ -288,14 +295,7 @@ TEST(VectorTable, RejectsBadFiles) {
 
 // Version 1 files (no stored index, one checksum over everything) still read, to the same table.
 TEST(VectorTable, Version1FilesReadTheSame) {
-  VectorTable big(8, 5000);
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-  for (std::uint32_t i = 0; i < 3000; ++i) {
-    std::vector<float> v(8);
-    for (float& x : v) x = u(rng);
-    big.add("word" + std::to_string(i * 7), i, v);
-  }
+  const VectorTable big = random_table(3000, 5000, 1.0f, 5, "word", 7);
   for (const Quantization q : {Quantization::int8, Quantization::float32}) {
     const std::string one = big.serialize(q, 1), two = big.serialize(q);
     std::uint32_t version = 0;
