@@ -76,7 +76,11 @@ if(NOT DEFINED Python_EXECUTABLE)
   set(Python_EXECUTABLE "${CSG_PYTHON}")
 endif()
 set(PYBIND11_FINDPYTHON ON)
-find_package(pybind11 2.6 CONFIG QUIET)
+# Not even looked for when turned off: pybind11's search needs the target's Python headers and
+# library, which a cross build (scripts/test-arm.sh) does not have.
+if(NOT DEFINED CSG_BUILD_PYTHON OR CSG_BUILD_PYTHON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
 if(pybind11_FOUND AND CSG_SANITIZE)
   # A sanitized extension cannot be loaded by an uninstrumented interpreter.
   option(CSG_BUILD_PYTHON "Build the Python module csg (pybind11)" OFF)

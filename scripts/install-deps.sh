@@ -3,6 +3,7 @@
 #   scripts/install-deps.sh            # build + run
 #   scripts/install-deps.sh --test     # also what the tests need (PyTorch reference, sanitizers, fuzzing)
 #   scripts/install-deps.sh --fuzz     # build + run, and clang-14 with libFuzzer (scripts/fuzz.sh)
+#   scripts/install-deps.sh --arm      # the AArch64 cross toolchain, qemu-user and arm64 libraries (scripts/test-arm.sh)
 set -euo pipefail
 
 # wordnet-base: the WordNet 3.0 database files (/usr/share/wordnet), read by libcsg's own reader to
@@ -21,6 +22,16 @@ fi
 if [[ "${1:-}" == "--fuzz" ]]; then
   # scripts/fuzz.sh: clang-14 and its libFuzzer / sanitizer runtimes.
   packages+=(clang-14 libclang-rt-14-dev)
+fi
+
+if [[ "${1:-}" == "--arm" ]]; then
+  # scripts/test-arm.sh: Debian's cross compiler, qemu-user to run its output, and the arm64 builds
+  # of the two compiled libraries the library and its tests link (Debian multiarch).
+  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+    echo "install-deps: adding the arm64 architecture to dpkg (multiarch)" >&2
+    if [[ $(id -u) -ne 0 ]]; then sudo dpkg --add-architecture arm64; else dpkg --add-architecture arm64; fi
+  fi
+  packages+=(g++-aarch64-linux-gnu qemu-user zlib1g-dev:arm64 libgtest-dev:arm64)
 fi
 
 missing=()

@@ -63,6 +63,11 @@ endforeach()
 # The dispatch tests call the model's internal kernel table (src/model/dispatch.hpp).
 if(TARGET csg_test_model)
   target_include_directories(csg_test_model PRIVATE "${PROJECT_SOURCE_DIR}/src/model")
+  # A static link (cmake/toolchains/aarch64-linux-gnu.cmake) takes malloc from libc.a together
+  # with __libc_malloc, so the allocation test cannot replace it there (operator new still counts).
+  if(CMAKE_EXE_LINKER_FLAGS MATCHES "(^| )-static( |$)")
+    target_compile_definitions(csg_test_model PRIVATE CSG_NO_MALLOC_HOOK)
+  endif()
 endif()
 
 # The llm tests run a real HTTP server on loopback (cpp-httplib). Debian's libcpp-httplib-dev has
@@ -94,6 +99,7 @@ if(TARGET csg_model)
   add_test(NAME model_pytorch_parity
            COMMAND ${CSG_PYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/python/check_parity.py"
                    --driver $<TARGET_FILE:csg_model_parity_driver>
+                   "--emulator=${CMAKE_CROSSCOMPILING_EMULATOR}"
                    --shipped "${PROJECT_SOURCE_DIR}/data/models/csg-tl.csgm" "${PROJECT_SOURCE_DIR}/data/models/csg-tl-nocs.csgm")
   set_tests_properties(model_pytorch_parity PROPERTIES SKIP_RETURN_CODE 77 LABELS "model;parity" TIMEOUT 300)
 endif()

@@ -11,6 +11,7 @@ const char* to_string(CpuLevel level) noexcept {
   switch (level) {
     case CpuLevel::avx2: return "avx2";
     case CpuLevel::avx512: return "avx512";
+    case CpuLevel::neon: return "neon";
     case CpuLevel::baseline: break;
   }
   return "baseline";
@@ -20,6 +21,7 @@ std::optional<CpuLevel> parse_cpu_level(std::string_view s) noexcept {
   if (s == "baseline") return CpuLevel::baseline;
   if (s == "avx2") return CpuLevel::avx2;
   if (s == "avx512") return CpuLevel::avx512;
+  if (s == "neon") return CpuLevel::neon;
   return std::nullopt;
 }
 
@@ -36,8 +38,12 @@ bool cpu_has(CpuLevel level) noexcept {
       return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") &&
              __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
              __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    case CpuLevel::neon: return false;
   }
   return false;
+#elif defined(__aarch64__)
+  // Advanced SIMD is mandatory in AArch64 (and the Linux / Apple ABIs): no probe needed.
+  return level == CpuLevel::baseline || level == CpuLevel::neon;
 #else
   return level == CpuLevel::baseline;
 #endif
@@ -48,16 +54,29 @@ const detail::Kernels* compiled(CpuLevel level) noexcept {
     case CpuLevel::baseline: return detail::kernels_baseline();
     case CpuLevel::avx2: return detail::kernels_avx2();
     case CpuLevel::avx512: return detail::kernels_avx512();
+    case CpuLevel::neon: return detail::kernels_neon();
   }
   return nullptr;
 }
 
+// Each architecture's levels, lowest first: a cap picks the best supported one at or below it.
+#if defined(__aarch64__)
+constexpr CpuLevel kLadder[] = {CpuLevel::baseline, CpuLevel::neon};
+#else
+constexpr CpuLevel kLadder[] = {CpuLevel::baseline, CpuLevel::avx2, CpuLevel::avx512};
+#endif
+constexpr int kRungs = static_cast<int>(sizeof kLadder / sizeof kLadder[0]);
+
 const detail::Kernels* initial() noexcept {
-  int cap = static_cast<int>(CpuLevel::avx512);
+  int cap = kRungs - 1;
   if (const char* env = std::getenv("CSG_CPU"))
-    if (auto l = parse_cpu_level(env)) cap = static_cast<int>(*l);
-  for (int l = cap; l > 0; --l)
-    if (const auto* k = detail::kernels_for(static_cast<CpuLevel>(l))) return k;
+    if (auto l = parse_cpu_level(env)) {
+      cap = 0;  // a level of another architecture: baseline
+      for (int i = 0; i < kRungs; ++i)
+        if (kLadder[i] == *l) cap = i;
+    }
+  for (int i = cap; i > 0; --i)
+    if (const auto* k = detail::kernels_for(kLadder[i])) return k;
   return detail::kernels_baseline();
 }
 

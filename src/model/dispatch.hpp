@@ -1,7 +1,7 @@
 #pragma once
 // Internal to the model component: the float32 hot kernels, compiled once per instruction set
-// (kernels_isa.inc, included by kernels_baseline.cpp / kernels_avx2.cpp / kernels_avx512.cpp
-// with their own compile flags) and chosen once per process (dispatch.cpp; CSG_CPU overrides).
+// (kernels_isa.inc, included by kernels_baseline.cpp / kernels_avx2.cpp / kernels_avx512.cpp /
+// kernels_neon.cpp with their own compile flags) and chosen once per process (dispatch.cpp; CSG_CPU overrides).
 // The kernel files use raw pointers only, no Eigen or std templates: an inline template
 // instantiated under -mavx512f in one file and under the baseline flags in another would be one
 // symbol to the linker, which keeps either copy (and a baseline caller could get AVX-512 code).
@@ -41,6 +41,7 @@ struct Kernels {
 const Kernels* kernels_baseline() noexcept;
 const Kernels* kernels_avx2() noexcept;
 const Kernels* kernels_avx512() noexcept;
+const Kernels* kernels_neon() noexcept;
 
 /// The kernels of `level`, or null when they are not compiled in or the CPU lacks them.
 const Kernels* kernels_for(CpuLevel level) noexcept;

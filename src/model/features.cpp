@@ -232,9 +232,9 @@ std::pair<std::vector<float>, std::vector<float>> FeatureBuilder::attribute_stat
       if (o.role != Role::stationary) continue;
       const auto a = raw_attributes(s, o);
       for (int k = 0; k < kMapAttributes; ++k) {
-        sum[static_cast<std::size_t>(k)] += a[static_cast<std::size_t>(k)];
+        sum[static_cast<std::size_t>(k)] += static_cast<double>(a[static_cast<std::size_t>(k)]);
         sq[static_cast<std::size_t>(k)] +=
-            static_cast<double>(a[static_cast<std::size_t>(k)]) * a[static_cast<std::size_t>(k)];
+            static_cast<double>(a[static_cast<std::size_t>(k)]) * static_cast<double>(a[static_cast<std::size_t>(k)]);
       }
       n += 1;
     }

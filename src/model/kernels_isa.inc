@@ -6,8 +6,12 @@
 #include <cmath>
 #include <cstring>
 
-#if defined(__SSE2__)
+#if defined(CSG_KERNELS_SCALAR)
+// The portable variant: one float per "vector", whatever the compiler makes of it.
+#elif defined(__SSE2__)
 #include <immintrin.h>
+#elif defined(__ARM_NEON)
+#include <arm_neon.h>
 #endif
 
 #include "dispatch.hpp"
@@ -15,7 +19,9 @@
 namespace csg::model::detail {
 namespace {
 
-#if defined(__AVX512F__)
+#if defined(CSG_KERNELS_SCALAR)
+#define CSG_KERNELS_VW1 1
+#elif defined(__AVX512F__)
 constexpr CpuLevel kLevel = CpuLevel::avx512;
 constexpr int VW = 16;
 using V = __m512;
@@ -71,7 +77,28 @@ inline V vsel_lt(V p, V q, V a, V b) noexcept {
 inline V vpow2_of_shifted(V t) noexcept {
   return _mm_castsi128_ps(_mm_slli_epi32(_mm_sub_epi32(_mm_castps_si128(t), _mm_set1_epi32(0x4B400000 - 127)), 23));
 }
+#elif defined(__ARM_NEON) && defined(__aarch64__)
+constexpr CpuLevel kLevel = CpuLevel::neon;
+constexpr int VW = 4;
+using V = float32x4_t;
+inline V vzero() noexcept { return vdupq_n_f32(0.0f); }
+inline V vset(float x) noexcept { return vdupq_n_f32(x); }
+inline V vload(const float* p) noexcept { return vld1q_f32(p); }
+inline void vstore(float* p, V x) noexcept { vst1q_f32(p, x); }
+inline V vadd(V a, V b) noexcept { return vaddq_f32(a, b); }
+inline V vmax(V a, V b) noexcept { return vmaxq_f32(a, b); }
+inline V vfma(V a, V b, V c) noexcept { return vfmaq_f32(c, a, b); }  // c + a*b, fused
+inline V vmul(V a, V b) noexcept { return vmulq_f32(a, b); }
+inline V vsub(V a, V b) noexcept { return vsubq_f32(a, b); }
+inline V vsel_lt(V p, V q, V a, V b) noexcept { return vbslq_f32(vcltq_f32(p, q), a, b); }
+inline V vpow2_of_shifted(V t) noexcept {
+  return vreinterpretq_f32_s32(vshlq_n_s32(vsubq_s32(vreinterpretq_s32_f32(t), vdupq_n_s32(0x4B400000 - 127)), 23));
+}
 #else
+#define CSG_KERNELS_VW1 1
+#endif
+
+#if defined(CSG_KERNELS_VW1)
 constexpr CpuLevel kLevel = CpuLevel::baseline;
 constexpr int VW = 1;
 using V = float;

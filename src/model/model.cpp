@@ -34,7 +34,10 @@ constexpr std::pair<PriorUse, const char*> kPriorNames[] = {
 std::string prior_use_to_string(std::uint8_t use) {
   std::string s;
   for (const auto& [bit, name] : kPriorNames)
-    if (use & bit) s += (s.empty() ? "" : "+") + std::string(name);
+    if (use & bit) {
+      if (!s.empty()) s += '+';
+      s += name;
+    }
   return s.empty() ? "none" : s;
 }
 

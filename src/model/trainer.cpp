@@ -252,7 +252,8 @@ Calibration fit_calibration(const Model& model, const std::vector<TrainingExampl
     for (std::size_t e = 0; e < examples.size(); ++e) {
       const double shift = t(1) + t(2) * std::log(static_cast<double>(std::max<std::size_t>(logits[e].size(), 1)));
       for (std::size_t i = 0; i < logits[e].size(); ++i) {
-        const double u = t(0) * logits[e][i] + shift, y = examples[e].labels[i];
+        const double u = t(0) * static_cast<double>(logits[e][i]) + shift,
+                     y = static_cast<double>(examples[e].labels[i]);
         s += y * detail::softplus(-u) + (1 - y) * detail::softplus(u);
       }
     }
@@ -266,8 +267,8 @@ Calibration fit_calibration(const Model& model, const std::vector<TrainingExampl
       const Eigen::Vector3d x0(0, 1, std::log(static_cast<double>(std::max<std::size_t>(logits[e].size(), 1))));
       for (std::size_t i = 0; i < logits[e].size(); ++i) {
         Eigen::Vector3d x = x0;
-        x(0) = logits[e][i];
-        const double p = detail::sigmoid(theta.dot(x)), r = p - examples[e].labels[i];
+        x(0) = static_cast<double>(logits[e][i]);
+        const double p = detail::sigmoid(theta.dot(x)), r = p - static_cast<double>(examples[e].labels[i]);
         g += r * x;
         H += p * (1 - p) * x * x.transpose();
       }
@@ -382,19 +383,19 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
         }
       });
       double norm = 0;
-      for (const float g : grad) norm += static_cast<double>(g) * g;
+      for (const float g : grad) norm += static_cast<double>(g) * static_cast<double>(g);
       norm_sum += std::sqrt(norm);
       ++batches;
       for (std::size_t j = 0; j < nb; ++j) {
-        epoch_loss += static_cast<double>(train_set[order[b0 + j]].weight) * graph_loss[j];
-        weight_sum += train_set[order[b0 + j]].weight;
+        epoch_loss += static_cast<double>(train_set[order[b0 + j]].weight) * static_cast<double>(graph_loss[j]);
+        weight_sum += static_cast<double>(train_set[order[b0 + j]].weight);
       }
       adam.lr = lr_at(static_cast<double>(step++));
       adam.step(model.parameters(), grad);
       if (o.ema > 0) {
         const auto p = model.parameters();
         for (std::size_t i = 0; i < P; ++i)
-          ema[i] = static_cast<float>(o.ema * ema[i] + (1 - o.ema) * static_cast<double>(p[i]));
+          ema[i] = static_cast<float>(o.ema * static_cast<double>(ema[i]) + (1 - o.ema) * static_cast<double>(p[i]));
       }
     }
     const double train_seconds = since(te);

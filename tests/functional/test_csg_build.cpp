@@ -7,6 +7,7 @@
 
 #include "csg/io/json.hpp"
 #include "csg/io/scene_json.hpp"
+#include "csg/model/cpu.hpp"
 #include "csg_test.hpp"
 
 namespace {
@@ -34,6 +35,33 @@ TEST(CsgBuild, PrintsVersion) {
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("libcsg"), std::string::npos);
   EXPECT_NE(r.out.find("0."), std::string::npos);
+}
+
+// The version names the kernel variant in use; CSG_CPU caps it (csg/model/cpu.hpp): a level the
+// CPU lacks falls to the best one below, another architecture's level to baseline, a name that
+// is no level is ignored.
+TEST(CsgBuild, VersionNamesTheKernelsThatCsgCpuCaps) {
+  using csg::model::CpuLevel;
+  const auto kernels_of = [](const std::string& env) {
+    const RunResult r = run("env " + env + " " + build_cmd("--version"));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const auto pos = r.out.find("model kernels: ");
+    return pos == std::string::npos ? std::string("(none in: " + r.out + ")")
+                                    : r.out.substr(pos + 15, r.out.find_first_of(" \n", pos + 15) - pos - 15);
+  };
+  std::string best = "baseline";
+#if defined(__x86_64__)
+  if (csg::model::cpu_supports(CpuLevel::avx2)) best = "avx2";
+  if (csg::model::cpu_supports(CpuLevel::avx512)) best = "avx512";
+  EXPECT_EQ(kernels_of("CSG_CPU=neon"), "baseline");
+  EXPECT_EQ(kernels_of("CSG_CPU=avx2"), csg::model::cpu_supports(CpuLevel::avx2) ? "avx2" : "baseline");
+#elif defined(__aarch64__)
+  best = "neon";
+  EXPECT_EQ(kernels_of("CSG_CPU=avx512"), "baseline");
+#endif
+  EXPECT_EQ(kernels_of("-u CSG_CPU"), best);
+  EXPECT_EQ(kernels_of("CSG_CPU=no-such-isa"), best);
+  EXPECT_EQ(kernels_of("CSG_CPU=baseline"), "baseline");
 }
 
 TEST(CsgBuild, SummarisesTheExampleScene) {

@@ -38,12 +38,15 @@ def close(a, b, rel, floor):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--driver", required=True)
+    ap.add_argument("--emulator", default="",
+                    help="run the driver through this command (a cross build's qemu-user, ';'-separated as CMake gives it)")
     ap.add_argument("--keep", help="write the driver's files here and keep them")
     ap.add_argument("--shipped", nargs="*", default=[], help="trained weights files whose test cases to check")
     args = ap.parse_args()
     torch.set_num_threads(1)
     out = args.keep or tempfile.mkdtemp(prefix="csg-parity-")
-    subprocess.run([args.driver, out] + list(args.shipped), check=True)
+    wrapper = [w for w in args.emulator.split(";") if w]
+    subprocess.run(wrapper + [args.driver, out] + list(args.shipped), check=True)
     manifest = json.load(open(os.path.join(out, "manifest.json")))
     failures, checked, grads_checked = 0, 0, 0
     worst_fwd, worst_grad = 0.0, 0.0

@@ -12,6 +12,7 @@
 #include "common/batch.hpp"
 
 #include "csg/error.hpp"
+#include "csg/model/cpu.hpp"
 #include "csg/version.hpp"
 
 namespace csg::tools {
@@ -38,7 +39,9 @@ int check_stdout(const std::string& name, int code) {
 }  // namespace
 
 void add_common_options(CLI::App& app, CommonOptions& opts, bool batch) {
-  app.set_version_flag("--version", std::string(app.get_name()) + " (libcsg) " + csg::version_string());
+  // The kernel variant belongs in the version: it is what a latency figure was measured with.
+  app.set_version_flag("--version", std::string(app.get_name()) + " (libcsg) " + csg::version_string() +
+                                        ", model kernels: " + csg::model::to_string(csg::model::active_cpu_level()));
   app.add_option("--log-level", opts.log_level, "trace, debug, info, warn, error or off")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}))
       ->capture_default_str();

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -19,9 +20,11 @@ using csg::model::detail::Kernels;
 
 namespace {
 
+constexpr CpuLevel kAllLevels[] = {CpuLevel::baseline, CpuLevel::avx2, CpuLevel::avx512, CpuLevel::neon};
+
 std::vector<CpuLevel> supported_levels() {
   std::vector<CpuLevel> out;
-  for (CpuLevel l : {CpuLevel::baseline, CpuLevel::avx2, CpuLevel::avx512})
+  for (CpuLevel l : kAllLevels)
     if (cpu_supports(l)) out.push_back(l);
   return out;
 }
@@ -41,7 +44,7 @@ struct LevelGuard {
 };
 
 TEST(CpuDispatch, NamesRoundTripAndBaselineIsAlwaysThere) {
-  for (CpuLevel l : {CpuLevel::baseline, CpuLevel::avx2, CpuLevel::avx512}) EXPECT_EQ(parse_cpu_level(to_string(l)), l);
+  for (CpuLevel l : kAllLevels) EXPECT_EQ(parse_cpu_level(to_string(l)), l);
   EXPECT_FALSE(parse_cpu_level("sse9").has_value());
   EXPECT_TRUE(cpu_supports(CpuLevel::baseline));
   EXPECT_TRUE(cpu_supports(active_cpu_level()));
@@ -51,9 +54,17 @@ TEST(CpuDispatch, NamesRoundTripAndBaselineIsAlwaysThere) {
     EXPECT_EQ(active_cpu_level(), l);
     EXPECT_EQ(detail::kernels().level, l);
   }
-  for (CpuLevel l : {CpuLevel::avx2, CpuLevel::avx512}) {
+  for (CpuLevel l : kAllLevels) {
     if (!cpu_supports(l)) EXPECT_THROW(set_cpu_level(l), csg::Error);
   }
+  // Each architecture has its own wide variants: x86-64 never reports NEON, AArch64 always does.
+#if defined(__x86_64__)
+  EXPECT_FALSE(cpu_supports(CpuLevel::neon));
+#elif defined(__aarch64__)
+  EXPECT_TRUE(cpu_supports(CpuLevel::neon));
+  EXPECT_FALSE(cpu_supports(CpuLevel::avx2));
+  if (!std::getenv("CSG_CPU")) EXPECT_EQ(active_cpu_level(), CpuLevel::neon) << "the default on AArch64";
+#endif
 }
 
 // Y (n x M) (+)= A B in the three layouts the model uses (A B^T with [out, in] weights, A^T B of
