@@ -28,6 +28,8 @@ option(CSG_BUILD_FUZZERS "Build the libFuzzer harnesses in tests/fuzz (Clang onl
 option(CSG_WARNINGS_AS_ERRORS "Treat warnings as errors on libcsg's own targets" OFF)
 option(CSG_NATIVE "Optimise for this machine's CPU (-march=native); the binaries may not run on other CPUs" OFF)
 set(CSG_SANITIZE "" CACHE STRING "Sanitizers for libcsg's own targets: '', 'address,undefined' or 'thread'")
+set(CSG_AUX_OPTIMIZATION "" CACHE STRING
+    "Optimisation flag for the code of the tests, tools and fuzz harnesses only, e.g. -O0 in sanitizer builds (empty: the build's own; tests in optimised builds get -O1)")
 set(CSG_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Folder with the public scene data (see scripts/fetch-data.sh); tests that need it skip when absent")
 

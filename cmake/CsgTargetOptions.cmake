@@ -46,6 +46,12 @@ endfunction()
 function(csg_target_sanitize target)
   if(CSG_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${CSG_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    if(CSG_SANITIZE MATCHES "address" AND CSG_SANITIZE MATCHES "undefined")
+      # UBSan's object-size check finds out-of-bounds accesses that AddressSanitizer finds anyway
+      # (exactly, where object-size sees only what __builtin_object_size knows), and it was a
+      # quarter of the compile time of the Eigen-heavy files (clang 14: link_head.cpp 24 -> 19 s).
+      target_compile_options(${target} PRIVATE -fno-sanitize=object-size)
+    endif()
     target_link_options(${target} PUBLIC -fsanitize=${CSG_SANITIZE})
     # Clang 14 defines no __SANITIZE_ADDRESS__ / __SANITIZE_THREAD__: code that must know (malloc
     # hooks, address-space limits) tests this instead, whichever compiler built it.
@@ -83,9 +89,9 @@ function(csg_add_component name)
   set(CSG_COMPONENTS ${CSG_COMPONENTS} csg_${name} PARENT_SCOPE)
 endfunction()
 
-# csg_precompile_headers(target LIBRARY|TEST | REUSE owner), with -DCSG_PRECOMPILE_HEADERS=ON only:
-# the standard, Eigen, nlohmann-json (and, for tests, GoogleTest) headers that nearly every
-# translation unit includes, parsed once per group of targets with identical flags instead of
+# csg_precompile_headers(target LIBRARY|TEST|TOOL | REUSE owner), with -DCSG_PRECOMPILE_HEADERS=ON
+# only: the standard, Eigen, nlohmann-json (for tests GoogleTest, for tools CLI11 and spdlog)
+# headers that nearly every translation unit includes, parsed once per group of targets with identical flags instead of
 # once per file. A build-time option only (CI and scripts/test.sh turn it on): the sources include
 # what they use and compile the same without it. -Winvalid-pch: a header that cannot be used
 # (flags differ from its owner's) is reported rather than silently reparsed.
@@ -99,6 +105,8 @@ function(csg_precompile_headers target kind)
     target_precompile_headers(${target} REUSE_FROM ${ARGV2})
   elseif(kind STREQUAL "TEST")
     target_precompile_headers(${target} PRIVATE ${_csg_pch_std} <gtest/gtest.h>)
+  elseif(kind STREQUAL "TOOL")
+    target_precompile_headers(${target} PRIVATE ${_csg_pch_std} <CLI/CLI.hpp> <spdlog/spdlog.h>)
   else()
     target_precompile_headers(${target} PRIVATE ${_csg_pch_std})
   endif()

@@ -11,6 +11,8 @@ shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("the mug I left in the kitchen")
 scripts/install-deps.sh
+# New build folders use Ninja (installed above); a configured folder keeps its generator.
+export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"
 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release -DCSG_BUILD_TESTS=OFF -DCSG_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" -j "$(nproc)" --target csg-build csg-localize >/dev/null
 mkdir -p out

@@ -22,6 +22,8 @@ while (($#)); do
 done
 
 scripts/install-deps.sh --fuzz
+# New build folders use Ninja (installed above); a configured folder keeps its generator.
+export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"
 if ! grep -qs '^CSG_BUILD_FUZZERS:BOOL=ON' "$build/CMakeCache.txt"; then
   # -O1 -g: fast enough to fuzz, and reports keep their stack traces.
   CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g" \

@@ -10,8 +10,11 @@ start=$(date +%s)
 # clang-14 -g1: compiles the instrumented library about 1.5-2x faster than GCC 12 with -g, and the
 # reports still carry file:line stack traces.
 scripts/install-deps.sh --fuzz
+# New build folders use Ninja (installed above); a configured folder keeps its generator.
+export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"
+# The tools' and tests' own code at -O0 (CSG_AUX_OPTIMIZATION): the threads run library code (-O1).
 CC=clang-14 CXX=clang++-14 cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" \
-  -DCSG_SANITIZE=thread -DCSG_BUILD_BENCH=OFF -DCSG_INSTALL=OFF -DCSG_PRECOMPILE_HEADERS=ON >/dev/null
+  -DCSG_AUX_OPTIMIZATION=-O0 -DCSG_SANITIZE=thread -DCSG_BUILD_BENCH=OFF -DCSG_INSTALL=OFF -DCSG_PRECOMPILE_HEADERS=ON >/dev/null
 targets=(csg-build csg-localize csg-search csg_test_model)
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 echo "tsan: built in $(( $(date +%s) - start )) s"

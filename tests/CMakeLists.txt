@@ -2,9 +2,15 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # The tests' own code at -O1 in optimised builds: the library, the tools and the benchmarks they
-# exercise keep the build's flags (-O3), while the 68 test files (gtest macros, reference loops)
+# exercise keep the build's flags (-O3), while the test files (gtest macros, reference loops)
 # compile about a third faster, which is most of what CI's Release stage spends beyond the library.
-add_compile_options($<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
+# CSG_AUX_OPTIMIZATION replaces that (CI's sanitizer trees: -O0, half the instrumented compile
+# time of a test file; the sanitizers check -O0 code at least as closely).
+if(CSG_AUX_OPTIMIZATION)
+  add_compile_options(${CSG_AUX_OPTIMIZATION})
+else()
+  add_compile_options($<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
+endif()
 
 # Helpers every test may use: data locations, skipping without ../shared, running tools.
 file(GLOB _support CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")

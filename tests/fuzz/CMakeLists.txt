@@ -10,6 +10,11 @@ foreach(_comp IN LISTS CSG_COMPONENTS)
   target_compile_options(${_comp} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
+# The harnesses' own code (thin: they call the parsers) may be compiled at CSG_AUX_OPTIMIZATION.
+if(CSG_AUX_OPTIMIZATION)
+  add_compile_options(${CSG_AUX_OPTIMIZATION})
+endif()
+
 set(CSG_FUZZ_LIBS)
 foreach(_comp core text model llm)
   if(TARGET csg_${_comp})
