@@ -8,6 +8,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build-arm}"
 scripts/install-deps.sh --arm
+# New build folders use Ninja; a configured folder keeps its generator.
+export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"
 cmake -S . -B "$build" -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
   -DCSG_BUILD_TESTS=ON -DCSG_BUILD_TOOLS=OFF -DCSG_BUILD_BENCH=OFF -DCSG_BUILD_PYTHON=OFF -DCSG_WITH_LLM=OFF \
   -DCSG_INSTALL=OFF -DCSG_PRECOMPILE_HEADERS=ON >/dev/null

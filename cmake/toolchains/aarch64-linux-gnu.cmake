@@ -21,4 +21,6 @@ set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
 # Static programs: under Debian 12's qemu-user (7.2) a dynamically linked AArch64 program hangs in
 # its first pthread_create (a static one does not), and the model's tests start threads.
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-static")
-set(CMAKE_FIND_LIBRARY_SUFFIXES .a)
+# The platform files reset CMAKE_FIND_LIBRARY_SUFFIXES after this file, so ask FindZLIB (CMake >=
+# 3.24) for the archive by name; GoogleTest's arm64 package has archives only.
+set(ZLIB_USE_STATIC_LIBS ON)

@@ -213,7 +213,7 @@ SetFigures evaluate_set(
   parallel_for(examples.size(), threads, [&](std::size_t t, std::size_t k) {
     const auto p = model.forward(examples[k].input, ws[t]);
     const auto& y = examples[k].labels;
-    loss[k] = detail::graph_loss<float>(model.last_logits(ws[t]), y, lo, {});
+    loss[k] = static_cast<double>(detail::graph_loss<float>(model.last_logits(ws[t]), y, lo, {}));
     scores[t].assign(p.begin(), p.end());
     truth[t].resize(y.size());
     for (std::size_t i = 0; i < y.size(); ++i) truth[t][i] = y[i] >= 0.5f ? 1 : 0;
@@ -309,7 +309,7 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
   model.set_calibration({});  // training and selection see the raw logits
   res.pos_weight = o.pos_weight > 0 ? o.pos_weight : auto_pos_weight(train_set, o.max_auto_pos_weight);
   LossOptions lo;
-  lo.pos_weight = res.pos_weight;
+  lo.pos_weight = static_cast<double>(res.pos_weight);
   lo.bce_weight = o.bce_weight;
   lo.listwise_weight = o.listwise_weight;
   const int threads = resolve_threads(o.threads);

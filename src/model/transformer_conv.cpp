@@ -156,9 +156,7 @@ void tc_backward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const M
   const Index Dt = cfg.edge_text_features, G = cfg.edge_numeric_features;
   const Index Pe = cfg.uses(kPriorTargetEdge) ? cfg.pair_priors : 0;
   const auto q = st.q.view(n, T), k = st.k.view(n, T), v = st.v.view(n, T), s = st.s.view(n, T), m = st.m.view(n, T),
-             beta = st.beta.view(n, 1), ptab = st.ptab.view(st.U, T);
-  const auto en = st.enumeric.view(G > 0 ? st.E : 0, T);
-  const auto ep = st.epri.view(Pe > 0 ? st.N : 0, T);
+             beta = st.beta.view(n, 1);
   const Index Et = g.off[static_cast<std::size_t>(n)];
   const auto al = st.alpha.view(Et, H);
   auto dm = w.dm.mat(n, T), ds = w.ds.mat(n, T);

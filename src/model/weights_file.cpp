@@ -536,7 +536,7 @@ LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify 
             "has " + std::to_string(lm.tests[i].expected.size()) + " values, the input has " +
                 std::to_string(p.size()) + " nodes");
       for (std::size_t k = 0; k < p.size(); ++k) {
-        const double want = lm.tests[i].expected[k], got = p[k];
+        const double want = static_cast<double>(lm.tests[i].expected[k]), got = static_cast<double>(p[k]);
         if (!(std::abs(got - want) <= kAbsTol + kRelTol * std::abs(want)))
           throw Error(ErrorCode::verify, path, at + ".output[" + std::to_string(k) + "]",
               "this build computes " + std::to_string(got) + ", the file says " + std::to_string(want));

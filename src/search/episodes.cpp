@@ -196,9 +196,9 @@ std::string trajectory_svg(const Scene& truth, const nav::OccupancyGrid& grid, c
   }
   for (const Object& o : truth.objects) {
     if (o.role != Role::stationary) continue;
-    const Vec3 lo = o.box.min(), hi = o.box.max();
-    s << "<rect x=\"" << fmt(X(lo.x())) << "\" y=\"" << fmt(Y(hi.y())) << "\" width=\""
-      << fmt((hi.x() - lo.x()) * scale) << "\" height=\"" << fmt((hi.y() - lo.y()) * scale)
+    const Vec3 bmin = o.box.min(), bmax = o.box.max();
+    s << "<rect x=\"" << fmt(X(bmin.x())) << "\" y=\"" << fmt(Y(bmax.y())) << "\" width=\""
+      << fmt((bmax.x() - bmin.x()) * scale) << "\" height=\"" << fmt((bmax.y() - bmin.y()) * scale)
       << "\" fill=\"none\" stroke=\"#8c6d46\" stroke-width=\"1\"><title>" << xml_escape(o.category)
       << "</title></rect>\n";
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "csg/error.hpp"
@@ -25,7 +26,8 @@ struct Series {
 /// One panel: axes, grid, series and a legend, in the box (x0, y0, w, h).
 void panel(std::ostringstream& o, double x0, double y0, double w, double h, const std::string& title,
     const std::vector<double>& epochs, const std::vector<Series>& series, bool unit_range) {
-  double lo = unit_range ? 0 : INFINITY, hi = unit_range ? 1 : -INFINITY;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lo = unit_range ? 0 : kInf, hi = unit_range ? 1 : -kInf;
   if (!unit_range)
     for (const auto& s : series)
       for (const double v : s.y)
@@ -72,12 +74,13 @@ double at(const nlohmann::json& r, std::initializer_list<const char*> path, cons
   const nlohmann::json* j = &r;
   std::string field;
   for (const char* p : path) {
-    field += (field.empty() ? "" : ".") + std::string(p);
+    if (!field.empty()) field += '.';
+    field += p;
     if (!j->is_object() || !j->contains(p))
       throw Error(ErrorCode::parse, file, "records[" + std::to_string(k) + "]." + field, "missing");
     j = &(*j)[p];
   }
-  if (j->is_null()) return NAN;
+  if (j->is_null()) return std::numeric_limits<double>::quiet_NaN();
   if (!j->is_number())
     throw Error(ErrorCode::parse, file, "records[" + std::to_string(k) + "]." + field, "expected a number");
   return j->get<double>();

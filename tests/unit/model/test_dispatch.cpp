@@ -55,7 +55,9 @@ TEST(CpuDispatch, NamesRoundTripAndBaselineIsAlwaysThere) {
     EXPECT_EQ(detail::kernels().level, l);
   }
   for (CpuLevel l : kAllLevels) {
-    if (!cpu_supports(l)) EXPECT_THROW(set_cpu_level(l), csg::Error);
+    if (!cpu_supports(l)) {
+      EXPECT_THROW(set_cpu_level(l), csg::Error);
+    }
   }
   // Each architecture has its own wide variants: x86-64 never reports NEON, AArch64 always does.
 #if defined(__x86_64__)

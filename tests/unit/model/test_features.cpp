@@ -122,7 +122,10 @@ TEST(Features, TargetPairsUseTheirTexts) {
 
 TEST(Features, CategoryOnlyModeHasNoTexts) {
   World w;
-  const model::FeatureBuilder fb(w.kb, w.enc, {model::FeatureMode::category_only, model::EdgeNumeric::none});
+  model::FeatureOptions category_only;
+  category_only.mode = model::FeatureMode::category_only;
+  category_only.numeric = model::EdgeNumeric::none;
+  const model::FeatureBuilder fb(w.kb, w.enc, category_only);
   EXPECT_EQ(fb.node_width(), 2);
   EXPECT_EQ(fb.edge_numeric_width(), 0);
   const model::GraphInput in = fb.build(w.scene, w.graph, text::category_target("mug", w.kb));
@@ -137,7 +140,9 @@ TEST(Features, CategoryOnlyModeHasNoTexts) {
 }
 
 TEST(Features, OptionsRoundTripAndRejectUnknownValues) {
-  model::FeatureOptions o{model::FeatureMode::category_only, model::EdgeNumeric::none};
+  model::FeatureOptions o;
+  o.mode = model::FeatureMode::category_only;
+  o.numeric = model::EdgeNumeric::none;
   o.attributes = model::NodeAttributes::map;
   o.attribute_mean.assign(model::kMapAttributes, 0.5f);
   o.attribute_scale.assign(model::kMapAttributes, 2.0f);

@@ -45,7 +45,7 @@ TEST(Localizer, AgreesWithTheOneShotPipeline) {
   loc.prepare(s);
   const LocalizeOptions o;
   const PreparedScene ps = PreparedScene::make(s, o);
-  for (const Vec2 robot : {Vec2(2.0, 1.5), Vec2(0.6, 0.4), Vec2(3.5, 2.6)}) {
+  for (const Vec2& robot : {Vec2(2.0, 1.5), Vec2(0.6, 0.4), Vec2(3.5, 2.6)}) {
     const LocalizeResult a = loc.localize(remote(), robot);
     const LocalizeResult b = localize(ps, *scorer, remote(), robot, o);
     EXPECT_EQ(to_json(a, loc.scene(), loc.options()).dump(), to_json(b, ps, o).dump());
