@@ -43,6 +43,14 @@ function(csg_aux_target_options target)
   csg_target_sanitize(${target})
 endfunction()
 
+# csg_aux_optimization(): in the calling folder, CSG_AUX_OPTIMIZATION (when set) for every target's
+# own code: the tests, the tools and the fuzz harnesses, never the library (a macro: directory scope).
+macro(csg_aux_optimization)
+  if(CSG_AUX_OPTIMIZATION)
+    add_compile_options(${CSG_AUX_OPTIMIZATION})
+  endif()
+endmacro()
+
 function(csg_target_sanitize target)
   if(CSG_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=${CSG_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

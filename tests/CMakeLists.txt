@@ -7,7 +7,7 @@ include(GoogleTest)
 # CSG_AUX_OPTIMIZATION replaces that (CI's sanitizer trees: -O0, half the instrumented compile
 # time of a test file; the sanitizers check -O0 code at least as closely).
 if(CSG_AUX_OPTIMIZATION)
-  add_compile_options(${CSG_AUX_OPTIMIZATION})
+  csg_aux_optimization()
 else()
   add_compile_options($<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
 endif()

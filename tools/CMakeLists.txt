@@ -1,9 +1,7 @@
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 # Only set in CI's sanitizer trees (-O0): tools built to be run by the tests, not to be installed.
-if(CSG_AUX_OPTIMIZATION)
-  add_compile_options(${CSG_AUX_OPTIMIZATION})
-endif()
+csg_aux_optimization()
 
 # Options, logging and the exception -> exit code mapping shared by every tool.
 file(GLOB _common CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp")

@@ -11,9 +11,7 @@ foreach(_comp IN LISTS CSG_COMPONENTS)
 endforeach()
 
 # The harnesses' own code (thin: they call the parsers) may be compiled at CSG_AUX_OPTIMIZATION.
-if(CSG_AUX_OPTIMIZATION)
-  add_compile_options(${CSG_AUX_OPTIMIZATION})
-endif()
+csg_aux_optimization()
 
 set(CSG_FUZZ_LIBS)
 foreach(_comp core text model llm)
