@@ -43,11 +43,14 @@ function(csg_aux_target_options target)
   csg_target_sanitize(${target})
 endfunction()
 
-# csg_aux_optimization(): in the calling folder, CSG_AUX_OPTIMIZATION (when set) for every target's
-# own code: the tests, the tools and the fuzz harnesses, never the library (a macro: directory scope).
+# csg_aux_optimization([default...]): in the calling folder, CSG_AUX_OPTIMIZATION when set, else
+# the given default options, for the targets' own code: the tests, the tools and the fuzz
+# harnesses, never the library (a macro: add_compile_options acts on the caller's folder).
 macro(csg_aux_optimization)
   if(CSG_AUX_OPTIMIZATION)
     add_compile_options(${CSG_AUX_OPTIMIZATION})
+  elseif(${ARGC} GREATER 0)
+    add_compile_options(${ARGN})
   endif()
 endmacro()
 

@@ -6,11 +6,7 @@ include(GoogleTest)
 # compile about a third faster, which is most of what CI's Release stage spends beyond the library.
 # CSG_AUX_OPTIMIZATION replaces that (CI's sanitizer trees: -O0, half the instrumented compile
 # time of a test file; the sanitizers check -O0 code at least as closely).
-if(CSG_AUX_OPTIMIZATION)
-  csg_aux_optimization()
-else()
-  add_compile_options($<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
-endif()
+csg_aux_optimization($<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:-O1>)
 
 # Helpers every test may use: data locations, skipping without ../shared, running tools.
 file(GLOB _support CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
