@@ -200,20 +200,24 @@ namespace {
 /// json::parse() otherwise.
 class TreeBuilder final : public nlohmann::json_sax<json> {
  public:
-  explicit TreeBuilder(json& root) : root_(root) {}
+  explicit TreeBuilder(json& root, SubtreeReader* reader = nullptr) : root_(root), reader_(reader) {}
 
-  bool null() override { return put(nullptr); }
-  bool boolean(bool v) override { return put(v); }
-  bool number_integer(number_integer_t v) override { return put(v); }
-  bool number_unsigned(number_unsigned_t v) override { return put(v); }
-  bool number_float(number_float_t v, const string_t&) override { return put(v); }
-  bool string(string_t& v) override { return put(std::move(v)); }
-  bool binary(binary_t& v) override { return put(json::binary(std::move(v))); }
-  bool start_object(std::size_t) override { return open(json::object()); }
-  bool start_array(std::size_t) override { return open(json::array()); }
-  bool end_object() override { return close(); }
-  bool end_array() override { return close(); }
+  // Inside a subtree the reader took (depth_ > 0) every event goes to the reader.
+  bool null() override { return depth_ ? forward(reader_->null()) : put(nullptr); }
+  bool boolean(bool v) override { return depth_ ? forward(reader_->boolean(v)) : put(v); }
+  bool number_integer(number_integer_t v) override { return depth_ ? forward(reader_->number_integer(v)) : put(v); }
+  bool number_unsigned(number_unsigned_t v) override { return depth_ ? forward(reader_->number_unsigned(v)) : put(v); }
+  bool number_float(number_float_t v, const string_t& s) override {
+    return depth_ ? forward(reader_->number_float(v, s)) : put(v);
+  }
+  bool string(string_t& v) override { return depth_ ? forward(reader_->string(v)) : put(std::move(v)); }
+  bool binary(binary_t& v) override { return depth_ ? forward(reader_->binary(v)) : put(json::binary(std::move(v))); }
+  bool start_object(std::size_t n) override { return start(json::object(), n); }
+  bool start_array(std::size_t n) override { return start(json::array(), n); }
+  bool end_object() override { return end(true); }
+  bool end_array() override { return end(false); }
   bool key(string_t& k) override {
+    if (depth_) return forward(reader_->key(k));
     auto& obj = stack_.back().value->get_ref<json::object_t&>();
     const auto [it, inserted] = obj.try_emplace(std::move(k));  // k stays whole when present
     if (!inserted && duplicate_.empty()) duplicate_ = path_to(it->first);
@@ -227,6 +231,8 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
     return false;
   }
 
+  /// The reader returned false for one of its events.
+  bool reader_gave_up() const noexcept { return gave_up_; }
   const std::string& duplicate() const noexcept { return duplicate_; }
   int error_id() const noexcept { return error_id_; }
   const std::string& error() const noexcept { return error_; }
@@ -269,8 +275,39 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
     stack_.pop_back();
     return true;
   }
+  bool start(json empty, std::size_t n) {
+    const bool object = empty.is_object();
+    if (depth_ == 0 && reader_ && reader_->take(path_of_next())) {
+      (void)place(std::move(empty));  // what the tree keeps of the subtree
+      depth_ = 1;
+      return forward(object ? reader_->start_object(n) : reader_->start_array(n));
+    }
+    if (depth_ == 0) return open(std::move(empty));
+    ++depth_;
+    return forward(object ? reader_->start_object(n) : reader_->start_array(n));
+  }
+  bool end(bool object) {
+    if (depth_ == 0) return close();
+    --depth_;
+    return forward(object ? reader_->end_object() : reader_->end_array());
+  }
+  bool forward(bool ok) {
+    if (!ok) gave_up_ = true;
+    return ok;
+  }
+  // The path of the value about to be placed.
+  std::string path_of_next() const {
+    if (stack_.empty()) return "";
+    if (!stack_.back().value->is_array()) return path_to(*slot_key_);
+    return frames_path() + "[" + std::to_string(stack_.back().value->size()) + "]";
+  }
   // The path of `key` in the innermost object, as JsonField spells paths ("pairs[3].a").
   std::string path_to(const std::string& key) const {
+    const std::string p = frames_path();
+    return p + (p.empty() ? "" : ".") + key;
+  }
+  // The path of the innermost open object or array.
+  std::string frames_path() const {
     std::string p;
     for (std::size_t i = 1; i < stack_.size(); ++i) {
       if (stack_[i].key)
@@ -278,10 +315,13 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
       else
         p += "[" + std::to_string(stack_[i].index) + "]";
     }
-    return p + (p.empty() ? "" : ".") + key;
+    return p;
   }
 
   json& root_;
+  SubtreeReader* reader_ = nullptr;
+  std::size_t depth_ = 0;  // nesting inside the subtree the reader took
+  bool gave_up_ = false;
   std::vector<Frame> stack_;
   json* slot_ = nullptr;
   const std::string* slot_key_ = nullptr;
@@ -292,7 +332,10 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
 
 }  // namespace
 
-json parse_json(std::string_view text, const std::string& file, const Limits& limits, DuplicateKeys duplicates) {
+namespace {
+
+// parse_json()'s checks before anything is built: size, depth, the tree's memory, UTF-8.
+void check_before_parse(std::string_view text, const std::string& file, const Limits& limits) {
   if (text.size() > limits.max_file_bytes)
     throw Error(ErrorCode::limit, file, "",
         "JSON text of " + std::to_string(text.size()) + " bytes exceeds the limit of " +
@@ -315,6 +358,24 @@ json parse_json(std::string_view text, const std::string& file, const Limits& li
   }
   std::size_t bad = 0;
   if (!valid_utf8(text, bad)) throw Error(ErrorCode::parse, file, "", "not valid UTF-8 at byte " + std::to_string(bad));
+}
+
+}  // namespace
+
+std::optional<json> parse_json_with(
+    std::string_view text, const std::string& file, const Limits& limits, SubtreeReader& reader) {
+  check_before_parse(text, file, limits);
+  json root;
+  TreeBuilder builder(root, &reader);
+  if (!json::sax_parse(text.begin(), text.end(), &builder)) {
+    if (builder.reader_gave_up()) return std::nullopt;
+    malformed(text, file, builder.error_id(), builder.error());
+  }
+  return root;
+}
+
+json parse_json(std::string_view text, const std::string& file, const Limits& limits, DuplicateKeys duplicates) {
+  check_before_parse(text, file, limits);
   if (duplicates == DuplicateKeys::reject) {
     json root;
     TreeBuilder builder(root);

@@ -1,5 +1,7 @@
 #include "csg/model/cooccurrence.hpp"
 
+#include "count_reader.hpp"
+
 #include <algorithm>
 #include <initializer_list>
 #include <limits>
@@ -160,8 +162,112 @@ CooccurrenceTable CooccurrenceTable::load(const std::string& path, const Limits&
 }
 
 CooccurrenceTable CooccurrenceTable::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
+  detail::TargetCountsReader reader;
+  if (auto doc = io::parse_json_with(json_text, file, limits, reader)) return from_json(*doc, file, limits, &reader);
   return from_json(io::parse_json(json_text, file, limits), file, limits);
 }
+
+// --- detail::TargetCountsReader ------------------------------------------------------------------
+
+namespace detail {
+
+bool TargetCountsReader::start_object(std::size_t) {
+  switch (state_) {
+    case State::begin: state_ = State::targets; return true;
+    case State::target_value:
+      current_ = {};
+      item_sum_ = {};
+      have_all_ = have_items_ = false;
+      state_ = State::target;
+      return true;
+    case State::items_value: state_ = State::items; return true;
+    default: return false;
+  }
+}
+
+bool TargetCountsReader::key(string_t& k) {
+  switch (state_) {
+    case State::targets:
+      // Keys in increasing order, as this library writes them: no repeat, and each insertion
+      // lands at the end of the map. Any other order is read through the tree.
+      if (k.empty() || (!targets_.empty() && k <= targets_.rbegin()->first) || !is_words(k)) return false;
+      name_ = std::move(k);
+      state_ = State::target_value;
+      return true;
+    case State::target:
+      if (k == "all" && !have_all_) {
+        have_all_ = true;
+        state_ = State::all_value;
+        return true;
+      }
+      if (k == "items" && !have_items_) {
+        have_items_ = true;
+        state_ = State::items_value;
+        return true;
+      }
+      return false;
+    case State::items:
+      if (k.empty() || (!current_.items.empty() && k <= current_.items.rbegin()->first) || !is_words(k)) return false;
+      item_ = std::move(k);
+      state_ = State::item_value;
+      return true;
+    default: return false;
+  }
+}
+
+bool TargetCountsReader::start_array(std::size_t) {
+  if (state_ != State::all_value && state_ != State::item_value) return false;
+  pair_of_ = state_;
+  state_ = State::linked;
+  return true;
+}
+
+bool TargetCountsReader::number_unsigned(number_unsigned_t v) {
+  if (state_ == State::linked) {
+    pair_.linked = v;
+    state_ = State::total;
+    return true;
+  }
+  if (state_ == State::total) {
+    pair_.total = v;
+    state_ = State::pair_end;
+    return true;
+  }
+  return false;
+}
+
+bool TargetCountsReader::end_array() {
+  if (state_ != State::pair_end || pair_.linked > pair_.total ||
+      pair_.total > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
+    return false;
+  if (pair_of_ == State::all_value) {
+    current_.all = pair_;
+    state_ = State::target;
+  } else {
+    current_.items.emplace_hint(current_.items.end(), std::move(item_), pair_);
+    item_sum_.linked += pair_.linked;
+    item_sum_.total += pair_.total;
+    state_ = State::items;
+  }
+  return true;
+}
+
+bool TargetCountsReader::end_object() {
+  switch (state_) {
+    case State::items: state_ = State::target; return true;
+    case State::target:
+      if (!have_all_ || !have_items_ || item_sum_.linked != current_.all.linked ||
+          item_sum_.total != current_.all.total)
+        return false;
+      targets_.emplace_hint(targets_.end(), std::move(name_), std::move(current_));
+      state_ = State::targets;
+      return true;
+    case State::targets: state_ = State::done; return true;
+    default: return false;
+  }
+}
+
+}  // namespace detail
 
 namespace {
 
@@ -177,7 +283,7 @@ bool plain_pair(const io::json& j, PairCount& out) noexcept {
 }  // namespace
 
 CooccurrenceTable CooccurrenceTable::from_json(
-    const nlohmann::json& doc, const std::string& file, const Limits& limits) {
+    const nlohmann::json& doc, const std::string& file, const Limits& limits, detail::TargetCountsReader* read) {
   const io::JsonField root(doc, file, "", &limits);
   if (!root.is_object()) root.expected("an object");
   if (!root.has("format")) throw Error(ErrorCode::version, file, "format", "missing: not a csg-cooccurrence file");
@@ -209,6 +315,13 @@ CooccurrenceTable CooccurrenceTable::from_json(
   const io::JsonField targets = root["targets"];
   if (!targets.is_object()) targets.expected("an object");
   PairCount sum;
+  if (read && read->done()) {  // read from the parser's events, checked there (count_reader.hpp)
+    t.targets_ = read->release();
+    for (const auto& entry : t.targets_) {
+      sum.linked += entry.second.all.linked;
+      sum.total += entry.second.all.total;
+    }
+  }
   for (const auto& entry : targets.raw().items()) {
     const std::string& name = entry.key();  // not a structured binding: clang 14 cannot capture those
     const io::json& value = entry.value();

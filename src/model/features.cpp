@@ -1,5 +1,7 @@
 #include "csg/model/features.hpp"
 
+#include "count_reader.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <shared_mutex>
@@ -62,7 +64,8 @@ nlohmann::ordered_json FeatureOptions::to_json() const {
   return j;
 }
 
-FeatureOptions FeatureOptions::from_json(const nlohmann::json& j, const std::string& file) {
+FeatureOptions FeatureOptions::from_json(
+    const nlohmann::json& j, const std::string& file, detail::PriorCountsReader* read) {
   FeatureOptions o;
   if (!j.is_object()) throw Error(ErrorCode::parse, file, "features", "expected an object");
   auto text_field = [&](const char* key, auto parse, auto& out) {
@@ -105,11 +108,15 @@ FeatureOptions FeatureOptions::from_json(const nlohmann::json& j, const std::str
   for (const float v : o.attribute_scale)
     if (!(v > 0)) throw Error(ErrorCode::invalid, file, "features.attribute_scale", "must be > 0");
   if (auto it = j.find("priors"); it != j.end())
-    o.priors = std::make_shared<const PriorTables>(PriorTables::from_json(*it, file));
+    o.priors = std::make_shared<const PriorTables>(PriorTables::from_json(*it, file, read));
   return o;
 }
 
 FeatureOptions FeatureOptions::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
+  // The pair-count tables are read from the parser's events, not through a tree of them (a
+  // weights file's 0.36 MB of features: csg_bench_model StartParseFeatures).
+  detail::PriorCountsReader reader("priors.");
+  if (auto doc = io::parse_json_with(json_text, file, limits, reader)) return from_json(*doc, file, &reader);
   return from_json(io::parse_json(json_text, file, limits), file);
 }
 

@@ -1,5 +1,7 @@
 #include "csg/model/priors.hpp"
 
+#include "count_reader.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -64,7 +66,30 @@ nlohmann::ordered_json PriorTables::to_json() const {
   return j;
 }
 
-PriorTables PriorTables::from_json(const nlohmann::json& j, const std::string& file) {
+namespace detail {
+
+bool PriorCountsReader::take(const std::string& path) {
+  // "<prefix>tables[K].counts.targets"
+  const std::string head = prefix_ + "tables[", tail = "].counts.targets";
+  if (path.size() <= head.size() + tail.size() || path.compare(0, head.size(), head) != 0 ||
+      path.compare(path.size() - tail.size(), tail.size(), tail) != 0)
+    return false;
+  const std::string digits = path.substr(head.size(), path.size() - head.size() - tail.size());
+  if (digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos) return false;
+  const std::size_t k = std::stoul(digits);
+  if (tables_.size() <= k) tables_.resize(k + 1);
+  if (!tables_[k]) tables_[k] = std::make_unique<TargetCountsReader>(path);
+  active_ = tables_[k].get();
+  return active_->take(path);
+}
+
+TargetCountsReader* PriorCountsReader::table(std::size_t k) noexcept {
+  return k < tables_.size() && tables_[k] && tables_[k]->done() ? tables_[k].get() : nullptr;
+}
+
+}  // namespace detail
+
+PriorTables PriorTables::from_json(const nlohmann::json& j, const std::string& file, detail::PriorCountsReader* read) {
   if (!j.is_object()) throw Error(ErrorCode::parse, file, "priors", "expected an object");
   const auto sm = j.find("smoothing");
   if (sm == j.end() || !sm->is_number()) throw Error(ErrorCode::parse, file, "priors.smoothing", "expected a number");
@@ -77,7 +102,8 @@ PriorTables PriorTables::from_json(const nlohmann::json& j, const std::string& f
     if (!t.is_object() || !t.contains("name") || !t["name"].is_string() || !t.contains("counts"))
       throw Error(ErrorCode::parse, file, at, "expected {\"name\": string, \"counts\": csg-cooccurrence}");
     try {
-      tables.push_back({t["name"].get<std::string>(), CooccurrenceTable::from_json(t["counts"], file)});
+      tables.push_back({t["name"].get<std::string>(),
+          CooccurrenceTable::from_json(t["counts"], file, {}, read ? read->table(k) : nullptr)});
     } catch (const Error& e) {
       throw Error(e.code(), file, at + ".counts." + e.field(), e.problem());
     }

@@ -39,6 +39,28 @@ enum class DuplicateKeys : std::uint8_t {
 json parse_json(std::string_view text, const std::string& file, const Limits& limits = {},
     DuplicateKeys duplicates = DuplicateKeys::keep_last);
 
+/// Reads one kind of subtree of a document straight from the parser's events, for data too
+/// large to be worth a tree (the pair-count tables of a weights file: a tree of them costs more
+/// to build and free than the tables themselves). See parse_json_with().
+class SubtreeReader : public nlohmann::json_sax<json> {
+ public:
+  /// At the start of every object or array outside a taken subtree: true hands this one (from
+  /// its start_object() / start_array() event to the matching end) to the reader. `path` is
+  /// spelled as JsonField spells paths ("priors.tables[0].counts.targets").
+  virtual bool take(const std::string& path) = 0;
+  /// The other events are json_sax's; an event that returns false means the reader cannot read
+  /// this subtree (a spelling it does not handle, or a value that is wrong): parse_json_with()
+  /// then returns nothing, and the caller parses the text the ordinary way, whose reading
+  /// reports the error with its field. parse_error() is never called on a reader.
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
+};
+
+/// parse_json() (same checks and limits, an object key seen twice keeps the last value) that
+/// hands the subtrees `reader` takes to it and leaves an empty object or array in their place.
+/// Returns std::nullopt when the reader gave up; a syntax error throws as in parse_json().
+std::optional<json> parse_json_with(
+    std::string_view text, const std::string& file, const Limits& limits, SubtreeReader& reader);
+
 /// Throws Error(limit) when `text` nests arrays / objects deeper than `max_depth` (strings are
 /// skipped; the text need not be well-formed). For SAX parsers, which build no tree.
 void check_json_depth(std::string_view text, const std::string& file, std::size_t max_depth);

@@ -33,6 +33,10 @@
 
 namespace csg::model {
 
+namespace detail {
+class TargetCountsReader;
+}
+
 inline constexpr const char* kCooccurrenceFormat = "csg-cooccurrence";
 inline constexpr int kCooccurrenceVersion = 1;
 
@@ -93,7 +97,10 @@ class CooccurrenceTable {
   static CooccurrenceTable load(const std::string& path, const Limits& limits = {});
   static CooccurrenceTable parse(std::string_view json_text, const std::string& file, const Limits& limits = {});
   /// parse() of a document already parsed (e.g. a table inside a weights file's features).
-  static CooccurrenceTable from_json(const nlohmann::json& doc, const std::string& file, const Limits& limits = {});
+  /// `read`: the reader that took the document's "targets" object while it was parsed (that
+  /// object is then empty in `doc`; src/model/count_reader.hpp), or null.
+  static CooccurrenceTable from_json(const nlohmann::json& doc, const std::string& file, const Limits& limits = {},
+      detail::TargetCountsReader* read = nullptr);
 
  private:
   std::map<std::string, TargetCounts> targets_;

@@ -77,8 +77,10 @@ struct FeatureOptions {
   std::shared_ptr<const PriorTables> priors;
 
   nlohmann::ordered_json to_json() const;
-  /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field.
-  static FeatureOptions from_json(const nlohmann::json& j, const std::string& file);
+  /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field. `read`: as in
+  /// PriorTables::from_json().
+  static FeatureOptions from_json(
+      const nlohmann::json& j, const std::string& file, detail::PriorCountsReader* read = nullptr);
   /// from_json() of JSON text (LoadedModel::features_json); Error(parse) naming `file` for bad JSON.
   static FeatureOptions parse(std::string_view json_text, const std::string& file, const Limits& limits = {});
 };

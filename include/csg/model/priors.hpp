@@ -18,6 +18,10 @@
 
 namespace csg::model {
 
+namespace detail {
+class PriorCountsReader;
+}
+
 /// Prior tables and the feature they give. Immutable after construction; thread-safe to read.
 class PriorTables {
  public:
@@ -48,7 +52,10 @@ class PriorTables {
 
   nlohmann::ordered_json to_json() const;
   /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field under "priors".
-  static PriorTables from_json(const nlohmann::json& j, const std::string& file);
+  /// `read`: the reader that took the tables' counts while `j` was parsed
+  /// (src/model/count_reader.hpp), or null.
+  static PriorTables from_json(
+      const nlohmann::json& j, const std::string& file, detail::PriorCountsReader* read = nullptr);
 
  private:
   std::vector<Table> tables_;
