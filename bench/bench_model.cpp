@@ -11,12 +11,14 @@
 
 #include <immintrin.h>
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <random>
 #include <thread>
 
 #include "csg/model/cpu.hpp"
+#include "csg/model/features.hpp"
 #include "csg/model/model.hpp"
 #include "csg/model/training.hpp"
 #include "csg/model/weights_file.hpp"
@@ -245,10 +247,32 @@ BENCHMARK(BM_PrepareScene)->Arg(50)->Arg(1000)->Unit(benchmark::kMicrosecond);
 // everywhere, bilinear head) on synthetic scenes of its widths: T targets of one N-node scene
 // by one forward() each (Loop) and by one forward_many() (Batch). per_target_us is the time per
 // target; compare Batch/N/T with Loop/N/1 (one target) for the cost of T targets in units of one.
+// CSG_BENCH_MODEL=FILE.csgm measures another model (a candidate before it is shipped) with the
+// same queries.
+std::string shipped_path() {
+  const char* other = std::getenv("CSG_BENCH_MODEL");
+  return other && *other ? std::string(other) : std::string(CSG_BENCH_SOURCE_DIR "/data/models/csg-tl.csgm");
+}
+
 const Model& shipped_model() {
-  static const Model m = load_model(CSG_BENCH_SOURCE_DIR "/data/models/csg-tl.csgm").model;
+  static const Model m = load_model(shipped_path()).model;
   return m;
 }
+
+// The two halves of what csg-localize's weights thread does at start (CsgTlScorer::read_weights):
+// read, check and unpack the weights file, then parse its feature options (the pair-count tables).
+void BM_StartReadWeights(benchmark::State& st) {
+  const std::string path = shipped_path();
+  for (auto _ : st) benchmark::DoNotOptimize(load_model(path, Verify::integrity).model.parameters().data());
+}
+BENCHMARK(BM_StartReadWeights)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+void BM_StartParseFeatures(benchmark::State& st) {
+  const LoadedModel m = load_model(shipped_path(), Verify::integrity);
+  for (auto _ : st) benchmark::DoNotOptimize(FeatureOptions::parse(m.features_json, "weights file").priors.get());
+  st.counters["json_bytes"] = static_cast<double>(m.features_json.size());
+}
+BENCHMARK(BM_StartParseFeatures)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 GraphInput shipped_query(int N, std::uint64_t seed) {
   const ModelConfig& c = shipped_model().config();
@@ -319,6 +343,34 @@ void BM_ShippedTargetsGroups(benchmark::State& st) {
       benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_ShippedTargetsGroups)->ArgsProduct({{50, 200, 1000}, {1, 2, 4, 8, 16}})->Unit(benchmark::kMicrosecond);
+
+// range(1) targets of one scene the way CsgTlScorer::score_many runs them: a scene_cacheable()
+// model prepares the scene once and runs one target pass each; any other goes through
+// forward_many() in groups of 8. The "30 targets vs one" ratio is read from this one.
+void BM_ShippedTargetsScorer(benchmark::State& st) {
+  const Model& m = shipped_model();
+  const int N = static_cast<int>(st.range(0)), targets = static_cast<int>(st.range(1));
+  const GraphInput in = shipped_query(N, 1234);
+  const auto tq = shipped_targets(in, targets);
+  Workspace<float> ws;
+  SceneCache<float> cache;
+  const bool cacheable = m.config().scene_cacheable();
+  for (auto _ : st) {
+    if (cacheable) {
+      m.prepare_scene(in, cache);
+      for (const TargetInput& t : tq) benchmark::DoNotOptimize(m.forward_target(cache, t, ws).data());
+    } else {
+      for (int b = 0; b < targets; b += 8)
+        benchmark::DoNotOptimize(m.forward_many(in, std::span(tq).subspan(b, std::min(8, targets - b)), ws).data());
+    }
+  }
+  st.counters["nodes"] = N;
+  st.counters["targets"] = targets;
+  st.counters["cacheable"] = cacheable ? 1 : 0;
+  st.counters["per_target_us"] =
+      benchmark::Counter(1e-6 * targets, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_ShippedTargetsScorer)->ArgsProduct({{50, 1000}, {1, 30}})->Unit(benchmark::kMicrosecond);
 
 // The dense products of one forward() alone, with the model's GEMM helper and the same shapes
 // (row-major activations times [out, in] weights): what "half of peak" is judged on.

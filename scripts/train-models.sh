@@ -4,6 +4,9 @@
 #                                  priors, bilinear head term, listwise + BCE loss; docs/results.md)
 #   data/models/csg-tl-nocs.csgm   the "no commonsense" ablation: the same with category encodings only
 #   data/models/csg-tl-paper.csgm  the paper's exact architecture and loss (paper_config, BCE only)
+#   data/models/csg-tl-cacheable.csgm  the default's settings with into_target links and no node-input
+#                                  priors, so scene states are computed once per scene
+#                                  (ModelConfig::scene_cacheable): for many targets per scene
 #   data/models/cooccurrence.json  the statistical baseline's counts (csg-eval, csg-search --stat-prior)
 # One model serves rooms and houses. Training sources (docs/method.md §4):
 #   ithor     iTHOR rooms x01-x20 (x21-x25 validation; x26-x30 are never read)
@@ -42,3 +45,7 @@ time "$build/tools/csg-train" "${sources[@]}" "${shipped[@]}" --features categor
   --log out/train/csg-tl-nocs.jsonl --curve out/train/csg-tl-nocs.svg -o data/models/csg-tl-nocs.csgm
 time "$build/tools/csg-train" "${sources[@]}" --features commonsense --epochs "${CSG_TRAIN_EPOCHS:-6}" --patience 3 \
   --log out/train/csg-tl-paper.jsonl --curve out/train/csg-tl-paper.svg -o data/models/csg-tl-paper.csgm
+# The default's settings with this model's prior use (CLI11 refuses a second --prior-use) and flow.
+cacheable=("${shipped[@]/node_input+target_edge+head+logit/target_edge+head+logit}")
+time "$build/tools/csg-train" "${sources[@]}" "${cacheable[@]}" --flow into_target --features commonsense \
+  --log out/train/csg-tl-cacheable.jsonl --curve out/train/csg-tl-cacheable.svg -o data/models/csg-tl-cacheable.csgm

@@ -102,7 +102,8 @@ if(TARGET csg_model)
            COMMAND ${CSG_PYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/python/check_parity.py"
                    --driver $<TARGET_FILE:csg_model_parity_driver>
                    "--emulator=${CMAKE_CROSSCOMPILING_EMULATOR}"
-                   --shipped "${PROJECT_SOURCE_DIR}/data/models/csg-tl.csgm" "${PROJECT_SOURCE_DIR}/data/models/csg-tl-nocs.csgm")
+                   --shipped "${PROJECT_SOURCE_DIR}/data/models/csg-tl.csgm" "${PROJECT_SOURCE_DIR}/data/models/csg-tl-nocs.csgm"
+                   "${PROJECT_SOURCE_DIR}/data/models/csg-tl-cacheable.csgm")
   set_tests_properties(model_pytorch_parity PROPERTIES SKIP_RETURN_CODE 77 LABELS "model;parity" TIMEOUT 300)
 endif()
 
