@@ -102,6 +102,13 @@ class Localizer {
   /// the first call for `target`, then reused; checked items are not zeroed here). The span is
   /// valid until the next prepare() or update(). No allocation once `target` has been scored.
   std::span<const double> likelihoods(const TargetQuery& target);
+  /// For a scorer that shares_scene_work() (CSG-TL with a scene_cacheable() model such as
+  /// csg-tl-cacheable: 30 targets' model passes ≈ 3× one): scores every target of `targets` not
+  /// scored yet in this scene state in one ItemScorer::score_many call, so that likelihoods() /
+  /// localize() of each read the cache. Those scores agree with a target scored alone to float
+  /// rounding (1e-6 relative), not to the bit. Any other scorer, or fewer than two new targets:
+  /// nothing is done, and each target is scored alone when it is asked for.
+  void score_targets(std::span<const TargetQuery> targets);
   /// Items ranked by likelihood, the Eq. 5 map, the Eq. 6 regions ranked by the Eq. 7 cost and
   /// the goal. `robot` overrides the scene's robot pose (default: the scene's, else the middle of
   /// the free space). Error(invalid) for a robot far outside the map.

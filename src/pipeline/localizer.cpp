@@ -132,6 +132,35 @@ const Localizer::Cached& Localizer::score_cached(const TargetQuery& target) {
   return *cache_.back();
 }
 
+void Localizer::score_targets(std::span<const TargetQuery> targets) {
+  scene();  // throws before prepare()
+  if (!scorer_->shares_scene_work()) return;
+  std::vector<TargetQuery> todo;
+  for (const TargetQuery& t : targets) {
+    auto same = [&](const auto& c) { return same_query(c->target, t); };
+    if (std::none_of(cache_.begin(), cache_.end(), same) &&
+        std::none_of(todo.begin(), todo.end(), [&](const TargetQuery& q) { return same_query(q, t); }))
+      todo.push_back(t);
+  }
+  if (todo.size() < 2) return;
+  std::vector<std::vector<double>> scores = scorer_->score_many(*scene_, prepared_->graph, todo);
+  scorer_calls_ += todo.size();
+  if (scores.size() != todo.size())
+    throw Error(ErrorCode::invalid, scene_->id, "scores",
+        "scorer '" + scorer_->name() + "' returned " + std::to_string(scores.size()) + " score lists for " +
+            std::to_string(todo.size()) + " targets");
+  for (std::size_t k = 0; k < todo.size(); ++k) {
+    if (scores[k].size() != prepared_->graph.num_nodes())
+      throw Error(ErrorCode::invalid, scene_->id, "scores",
+          "scorer '" + scorer_->name() + "' returned " + std::to_string(scores[k].size()) + " scores for " +
+              std::to_string(prepared_->graph.num_nodes()) + " items");
+    auto c = std::make_unique<Cached>();
+    c->target = std::move(todo[k]);
+    c->p = std::move(scores[k]);
+    cache_.push_back(std::move(c));
+  }
+}
+
 std::span<const double> Localizer::likelihoods(const TargetQuery& target) { return score_cached(target).p; }
 
 LocalizeResult Localizer::localize(const TargetQuery& target, const std::optional<Vec2>& robot) {

@@ -63,6 +63,36 @@ TEST(CsgLocalize, BatchIsJsonLinesAndIndependentOfThreads) {
   EXPECT_EQ(cats, (std::vector<std::string>{"mug", "towel", "remote control"}));
 }
 
+// With the cacheable model several targets are scored together (Localizer::score_targets): the
+// same items in the same order as each target asked alone, likelihoods within 1e-6.
+TEST(CsgLocalize, SeveralTargetsWithTheCacheableModelMatchEachAlone) {
+  const fs::path model = source_dir() / "data/models/csg-tl-cacheable.csgm";
+  if (!fs::exists(model)) GTEST_SKIP() << "no " << model.string();
+  const std::string common = quote(kScene.string()) + " -q --wordnet none --top 0 --model " + quote(model.string());
+  const std::vector<std::string> targets = {"mug", "book", "pillow", "towel"};
+  std::string all;
+  for (const auto& t : targets) all += " -t " + t;
+  const RunResult many = run(loc(common + all));
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  std::istringstream lines(many.out);
+  std::string line;
+  for (const auto& t : targets) {
+    ASSERT_TRUE(static_cast<bool>(std::getline(lines, line))) << t;
+    const auto got = csg::io::parse_json(line, "batch");
+    const RunResult one = run(loc(common + " -t " + t));
+    ASSERT_EQ(one.exit_code, 0) << one.err;
+    const auto want = csg::io::parse_json(one.out, "one");
+    ASSERT_EQ(got["items"].size(), want["items"].size()) << t;
+    ASSERT_GT(want["items"].size(), 10u);
+    for (std::size_t k = 0; k < want["items"].size(); ++k) {
+      EXPECT_EQ(got["items"][k]["id"], want["items"][k]["id"]) << t << " rank " << k;
+      const double a = want["items"][k]["likelihood"].get<double>(), b = got["items"][k]["likelihood"].get<double>();
+      EXPECT_NEAR(b, a, 1e-6 * std::max(1.0, a)) << t << " rank " << k;
+    }
+    EXPECT_EQ(got["goal"], want["goal"]) << t;
+  }
+}
+
 TEST(CsgLocalize, BadInputHasItsExitCodeAndNamesTheProblem) {
   TempDir tmp;
   {

@@ -49,8 +49,16 @@ int main(int argc, char** argv) {
         loc->prepare(scene);
         if (loc->scene().graph.num_nodes() == 0)
           throw Error(ErrorCode::invalid, jobs[i].scene, "objects", "the scene has no stationary item to search near");
-        for (const auto& t : jobs[i].targets) {
-          const TargetQuery q = tools::resolve_request(opt, *loc, t);
+        std::vector<TargetQuery> queries;
+        for (const auto& t : jobs[i].targets) queries.push_back(tools::resolve_request(opt, *loc, t));
+        // Several targets of one scene are scored together (Localizer::score_targets).
+        std::vector<TargetQuery> known;
+        for (const TargetQuery& q : queries)
+          if (q.known) known.push_back(q);
+        loc->score_targets(known);
+        for (std::size_t k = 0; k < jobs[i].targets.size(); ++k) {
+          const std::string& t = jobs[i].targets[k];
+          const TargetQuery& q = queries[k];
           // Nothing of the request names a category (no name, alias, WordNet neighbour or near
           // word vector): any ranking would be noise, so say so instead of guessing.
           if (!q.known) {

@@ -43,6 +43,10 @@ class CsgTlScorer final : public ItemScorer {
   std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const override;
   std::vector<std::vector<double>> score_many(
       const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const override;
+  /// True for a scene_cacheable() model (its scene states are computed once per scene). A
+  /// both_ways model's grouped passes are cheaper only in the model's own products, not end to
+  /// end: 30 targets in csg-localize took 99.7 ms one by one, 105.6 ms grouped (their workspaces).
+  bool shares_scene_work() const noexcept override { return model_.model.config().scene_cacheable(); }
   /// Keeps one model workspace for the scene, so that scoring allocates only the features.
   std::unique_ptr<SceneScorer> prepare(std::shared_ptr<const Scene> scene, const SceneGraph& graph) const override;
 

@@ -41,6 +41,9 @@ class ItemScorer {
   /// can share per-scene work (CSG-TL with TargetFlow::into_target) override it.
   virtual std::vector<std::vector<double>> score_many(
       const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const;
+  /// Whether score_many() does per-scene work once for all targets, so that several targets cost
+  /// much less together than one by one (what Localizer::score_targets asks). Default false.
+  virtual bool shares_scene_work() const noexcept { return false; }
   /// A SceneScorer for `scene` and its graph; `graph` must outlive it, and may only change by
   /// building a new SceneScorer. The default calls score() per target; CSG-TL reuses its model
   /// workspace.

@@ -23,7 +23,9 @@ class CountingScorer final : public ItemScorer {
     for (const auto& n : g.nodes()) p.push_back(n.category == c_ ? 0.9 : 0.1);
     return p;
   }
+  bool shares_scene_work() const noexcept override { return shares; }
   mutable std::atomic<int> calls{0};
+  bool shares = false;
 
  private:
   std::string c_;
@@ -199,5 +201,75 @@ TEST(Localizer, ManyTargetsOfTheShippedModelEqualOneAtATime) {
     ASSERT_EQ(many[t].size(), one.size()) << t;
     for (std::size_t i = 0; i < one.size(); ++i)
       EXPECT_NEAR(many[t][i], one[i], 1e-6 * std::max(1.0, std::abs(one[i]))) << targets[t].category << " item " << i;
+  }
+}
+
+// score_targets() fills the cache for the targets it has not scored, once each, in one
+// score_many() call; the later likelihoods() and localize() read it.
+TEST(Localizer, ScoreTargetsScoresEachNewTargetOnce) {
+  auto scorer = std::make_shared<CountingScorer>("Sofa");
+  scorer->shares = true;
+  Localizer loc(scorer);
+  loc.prepare(test::tiny_scene());
+  TargetQuery mug = remote();
+  mug.request = mug.category = "mug";
+  TargetQuery book = remote();
+  book.request = book.category = "book";
+  (void)loc.likelihoods(remote());  // already scored: not again
+  const std::vector<TargetQuery> all = {remote(), mug, book, mug};
+  loc.score_targets(all);
+  EXPECT_EQ(scorer->calls.load(), 3);  // remote alone, then mug and book (mug once)
+  EXPECT_EQ(loc.scorer_calls(), 3u);
+  (void)loc.localize(mug, Vec2(2.0, 1.5));
+  (void)loc.likelihoods(book);
+  EXPECT_EQ(scorer->calls.load(), 3);
+  // One new target: left to localize(), which scores it alone.
+  TargetQuery pen = remote();
+  pen.request = pen.category = "pen";
+  loc.score_targets(std::vector<TargetQuery>{mug, pen});
+  EXPECT_EQ(scorer->calls.load(), 3);
+  (void)loc.likelihoods(pen);
+  EXPECT_EQ(scorer->calls.load(), 4);
+  // A scorer that shares no per-scene work is left to score each target when asked.
+  auto plain = std::make_shared<CountingScorer>("Sofa");
+  Localizer other(plain);
+  other.prepare(test::tiny_scene());
+  other.score_targets(all);
+  EXPECT_EQ(plain->calls.load(), 0);
+  EXPECT_EQ(other.scorer_calls(), 0u);
+}
+
+// Both shipped CSG-TL models: what score_targets() caches is what each target scored alone gives
+// (to float rounding: the cacheable model prepares the scene once); the default both_ways model
+// shares no scene work, so it scores each target alone (bit for bit as before).
+TEST(Localizer, ScoreTargetsOfTheShippedModelsEqualOneAtATime) {
+  const std::string share = std::string(CSG_SOURCE_DIR) + "/data";
+  for (const char* model : {"csg-tl.csgm", "csg-tl-cacheable.csgm"}) {
+    if (!std::filesystem::exists(share + "/models/" + model)) GTEST_SKIP() << "no shipped model " << model;
+    LocalizerFiles files = LocalizerFiles::in_share(share);
+    files.model = share + "/models/" + model;
+    files.wordnet.clear();
+    Localizer many = Localizer::load(files);
+    Localizer one = many.fork();
+    Scene s = test::tiny_scene();
+    many.prepare(s);
+    one.prepare(s);
+    std::vector<TargetQuery> targets;
+    for (const char* r : {"mug", "book", "remote", "towel", "pillow", "cup", "laptop", "keys", "plate", "vase"})
+      targets.push_back(many.resolve(r));
+    const bool cacheable = std::string(model) == "csg-tl-cacheable.csgm";
+    EXPECT_EQ(many.scorer().shares_scene_work(), cacheable) << model;
+    many.score_targets(targets);
+    EXPECT_EQ(many.scorer_calls(), cacheable ? targets.size() : 0u) << model;
+    for (const TargetQuery& t : targets) {
+      const std::vector<double> a(one.likelihoods(t).begin(), one.likelihoods(t).end());
+      const auto b = many.likelihoods(t);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_NEAR(b[i], a[i], 1e-6 * std::max(1.0, std::abs(a[i]))) << model << " " << t.category << " item " << i;
+        if (!cacheable) EXPECT_EQ(b[i], a[i]) << model << " " << t.category << " item " << i;
+      }
+    }
+    EXPECT_EQ(many.scorer_calls(), targets.size()) << model;  // once each either way
   }
 }
