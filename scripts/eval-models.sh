@@ -4,6 +4,7 @@
 #                          procthor_more test houses (roseh-ai2-tiny, roseh-ai2-objaverse-tiny)
 #   out/eval/train.md      iTHOR training rooms x01-x20 and the rearrangement test placements
 #   out/eval/paper.md      the paper preset on the test sets
+#   out/eval/cacheable-test.md, cacheable-train.md   csg-tl-cacheable on the same sets
 # (and the JSON of each next to it). About a minute on 2 cores.
 #   scripts/eval-models.sh [build-folder]       CSG_DATA_DIR (default ../shared/data): the public data
 set -euo pipefail
@@ -30,5 +31,12 @@ mkdir -p out/eval
   --model-nocs data/models/csg-tl-nocs.csgm --json out/eval/train.json > out/eval/train.md
 "${eval[@]}" --train "$data/ithor/rooms" "${tests[@]}" --model data/models/csg-tl-paper.csgm \
   --json out/eval/paper.json > out/eval/paper.md
+# The model for many targets per scene (data/models/csg-tl-cacheable.csgm), on the same sets; its
+# rows are named csg-tl in these two files.
+"${eval[@]}" --train "$data/ithor/rooms" "${tests[@]}" --model data/models/csg-tl-cacheable.csgm \
+  --json out/eval/cacheable-test.json > out/eval/cacheable-test.md
+"${eval[@]}" --cooccurrence data/models/cooccurrence.json --test "ithor-train=$data/ithor/rooms" --test-rooms 1-20 \
+  --test "rearrangement-test=$data/ithor_rearrangement/test.json.gz" --model data/models/csg-tl-cacheable.csgm \
+  --json out/eval/cacheable-train.json > out/eval/cacheable-train.md
 grep -h -E '\| all \||\| house \|' out/eval/test.md out/eval/train.md
 echo "eval-models.sh: tables in out/eval/ (paper preset: out/eval/paper.md, its csg-tl rows)"

@@ -24,4 +24,11 @@ mkdir -p out/search
   --summary out/search/houses.md >/dev/null
 "${search[@]}" "$data/procthor_more/roseh-ai2-tiny/tiny-test.jsonl.gz" --episodes-per-scene 4 \
   --out out/search/tiny-test.jsonl --summary out/search/tiny-test.md >/dev/null
-cat out/search/rooms.md out/search/houses.md out/search/tiny-test.md
+# csg-os with the model for many targets per scene, on the same episodes (episodes do not depend
+# on the policies run): out/search/cacheable-*.md
+cached=("$build/tools/csg-search" --threads "$(nproc)" --quiet --model data/models/csg-tl-cacheable.csgm --policies csg-os)
+"${cached[@]}" "${rooms[@]}" --episodes-per-scene 20 --summary out/search/cacheable-rooms.md >/dev/null
+"${cached[@]}" "$data/procthor/houses" --episodes-per-scene 4 --summary out/search/cacheable-houses.md >/dev/null
+"${cached[@]}" "$data/procthor_more/roseh-ai2-tiny/tiny-test.jsonl.gz" --episodes-per-scene 4 \
+  --summary out/search/cacheable-tiny-test.md >/dev/null
+cat out/search/rooms.md out/search/houses.md out/search/tiny-test.md out/search/cacheable-*.md

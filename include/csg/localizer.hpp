@@ -133,6 +133,9 @@ class Localizer {
   void rebuild_graph();
   void mark_checked();
   const Cached& score_cached(const TargetQuery& target);
+  const Cached* find_cached(const TargetQuery& target) const;
+  // Checks the scores' count (Error(invalid) naming the scorer) and caches them.
+  const Cached& add_cached(TargetQuery target, std::vector<double> p);
 
   std::shared_ptr<const ItemScorer> scorer_;
   std::shared_ptr<const text::KnowledgeBundle> knowledge_;

@@ -116,49 +116,48 @@ TargetQuery Localizer::resolve(std::string_view request) const {
   return text::resolve_target(request, *knowledge_->resolver);
 }
 
-const Localizer::Cached& Localizer::score_cached(const TargetQuery& target) {
-  scene();  // throws before prepare()
+const Localizer::Cached* Localizer::find_cached(const TargetQuery& target) const {
   for (const auto& c : cache_)
-    if (same_query(c->target, target)) return *c;
-  auto c = std::make_unique<Cached>();
-  c->target = target;
-  session_->score(target, c->p);
+    if (same_query(c->target, target)) return c.get();
+  return nullptr;
+}
+
+const Localizer::Cached& Localizer::add_cached(TargetQuery target, std::vector<double> p) {
   ++scorer_calls_;
-  if (c->p.size() != prepared_->graph.num_nodes())
+  if (p.size() != prepared_->graph.num_nodes())
     throw Error(ErrorCode::invalid, scene_->id, "scores",
-        "scorer '" + scorer_->name() + "' returned " + std::to_string(c->p.size()) + " scores for " +
+        "scorer '" + scorer_->name() + "' returned " + std::to_string(p.size()) + " scores for " +
             std::to_string(prepared_->graph.num_nodes()) + " items");
+  auto c = std::make_unique<Cached>();
+  c->target = std::move(target);
+  c->p = std::move(p);
   cache_.push_back(std::move(c));
   return *cache_.back();
+}
+
+const Localizer::Cached& Localizer::score_cached(const TargetQuery& target) {
+  scene();  // throws before prepare()
+  if (const Cached* c = find_cached(target)) return *c;
+  std::vector<double> p;
+  session_->score(target, p);
+  return add_cached(target, std::move(p));
 }
 
 void Localizer::score_targets(std::span<const TargetQuery> targets) {
   scene();  // throws before prepare()
   if (!scorer_->shares_scene_work()) return;
   std::vector<TargetQuery> todo;
-  for (const TargetQuery& t : targets) {
-    auto same = [&](const auto& c) { return same_query(c->target, t); };
-    if (std::none_of(cache_.begin(), cache_.end(), same) &&
+  for (const TargetQuery& t : targets)
+    if (!find_cached(t) &&
         std::none_of(todo.begin(), todo.end(), [&](const TargetQuery& q) { return same_query(q, t); }))
       todo.push_back(t);
-  }
   if (todo.size() < 2) return;
   std::vector<std::vector<double>> scores = scorer_->score_many(*scene_, prepared_->graph, todo);
-  scorer_calls_ += todo.size();
   if (scores.size() != todo.size())
     throw Error(ErrorCode::invalid, scene_->id, "scores",
         "scorer '" + scorer_->name() + "' returned " + std::to_string(scores.size()) + " score lists for " +
             std::to_string(todo.size()) + " targets");
-  for (std::size_t k = 0; k < todo.size(); ++k) {
-    if (scores[k].size() != prepared_->graph.num_nodes())
-      throw Error(ErrorCode::invalid, scene_->id, "scores",
-          "scorer '" + scorer_->name() + "' returned " + std::to_string(scores[k].size()) + " scores for " +
-              std::to_string(prepared_->graph.num_nodes()) + " items");
-    auto c = std::make_unique<Cached>();
-    c->target = std::move(todo[k]);
-    c->p = std::move(scores[k]);
-    cache_.push_back(std::move(c));
-  }
+  for (std::size_t k = 0; k < todo.size(); ++k) (void)add_cached(std::move(todo[k]), std::move(scores[k]));
 }
 
 std::span<const double> Localizer::likelihoods(const TargetQuery& target) { return score_cached(target).p; }
