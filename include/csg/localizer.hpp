@@ -28,7 +28,7 @@
 
 #include "csg/limits.hpp"
 #include "csg/pipeline/localize.hpp"
-#include "csg/pipeline/query.hpp"
+#include "csg/text/query.hpp"
 #include "csg/pipeline/scorer.hpp"
 #include "csg/scene.hpp"
 

@@ -43,6 +43,9 @@ struct Object {
   /// The source's asset database did not know `asset`: category, role and box were derived by the
   /// importer's documented fallback (docs/importers.md, "Assets missing from the database").
   bool asset_unknown = false;
+  /// For a movable object: ids of the stationary items where it is correctly placed (Housekeep's
+  /// end_matrix); empty = not given.
+  std::vector<std::string> acceptable;
 };
 
 /// A robot pose on the floor plane.

@@ -18,6 +18,12 @@ TargetQuery resolve_target(std::string_view request, ChatClient& client, const t
   q.request = std::string(request);
   for (const auto& room : r.room_hints) q.room_hints.push_back(canonical_room_type(room));
   q.category = named.category;
+  if (named.relation != text::CategoryRelation::same) q.name = named.name;
+  q.relation = named.relation;
+  if (named.entry) q.entry = named.entry->key;
+  q.rooms = named.rooms;
+  q.receptacles = named.receptacles;
+  q.described = true;  // the LLM wrote its texts
   q.known = named.known();
   q.matched_by = text::MatchKind::llm;
   q.confidence = named.known() ? named.confidence : 0.0;

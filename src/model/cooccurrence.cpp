@@ -83,12 +83,14 @@ void CooccurrenceTable::add_scene(const Scene& scene, const EdgeRuleOptions& opt
 }
 
 void CooccurrenceTable::add_scene(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts,
-    const std::function<std::string(std::string_view)>& key) {
+    const std::function<std::string(std::string_view)>& key, const std::function<bool(std::string_view)>& count_target) {
   std::vector<std::string> items;
   items.reserve(graph.num_nodes());
   for (const GraphNode& n : graph.nodes()) items.push_back(key(n.category));
   for (const TargetLinks& gt : ground_truth_all(scene, graph, opts)) {
-    TargetCounts& t = targets_[key(scene.objects[gt.target].category)];
+    const std::string tk = key(scene.objects[gt.target].category);
+    if (count_target && !count_target(tk)) continue;
+    TargetCounts& t = targets_[tk];
     for (std::size_t i = 0; i < items.size(); ++i) {
       const bool linked = gt.reasons[i] != kReasonNone;
       add_to(t.all, linked);

@@ -8,6 +8,7 @@
 
 #include "csg/error.hpp"
 #include "csg/io/json.hpp"
+#include "csg/room_kind.hpp"
 #include "csg/text/tokenize.hpp"
 
 namespace csg::model {
@@ -39,14 +40,35 @@ bool parse_edge_numeric(std::string_view s, EdgeNumeric& out) noexcept {
   return false;
 }
 
-const char* to_string(NodeAttributes a) noexcept { return a == NodeAttributes::map ? "map" : "none"; }
-bool parse_node_attributes(std::string_view s, NodeAttributes& out) noexcept {
-  if (s == "none") {
-    out = NodeAttributes::none;
-    return true;
+const char* to_string(NodeAttributes a) noexcept {
+  switch (a) {
+    case NodeAttributes::map: return "map";
+    case NodeAttributes::map_rooms: return "map_rooms";
+    case NodeAttributes::none: break;
   }
-  if (s == "map") {
-    out = NodeAttributes::map;
+  return "none";
+}
+bool parse_node_attributes(std::string_view s, NodeAttributes& out) noexcept {
+  for (NodeAttributes a : {NodeAttributes::none, NodeAttributes::map, NodeAttributes::map_rooms})
+    if (s == to_string(a)) {
+      out = a;
+      return true;
+    }
+  return false;
+}
+int attribute_count(NodeAttributes a) noexcept {
+  switch (a) {
+    case NodeAttributes::map: return kMapAttributes;
+    case NodeAttributes::map_rooms: return 7 + static_cast<int>(room_kinds().size());
+    case NodeAttributes::none: break;
+  }
+  return 0;
+}
+
+const char* to_string(KnowledgeMatch k) noexcept { return k == KnowledgeMatch::lists ? "lists" : "none"; }
+bool parse_knowledge_match(std::string_view s, KnowledgeMatch& out) noexcept {
+  if (s == "none" || s == "lists") {
+    out = s == "lists" ? KnowledgeMatch::lists : KnowledgeMatch::none;
     return true;
   }
   return false;
@@ -61,6 +83,7 @@ nlohmann::ordered_json FeatureOptions::to_json() const {
   if (!attribute_mean.empty()) j["attribute_mean"] = attribute_mean;
   if (!attribute_scale.empty()) j["attribute_scale"] = attribute_scale;
   if (priors) j["priors"] = priors->to_json();
+  if (knowledge != KnowledgeMatch::none) j["knowledge_match"] = to_string(knowledge);
   return j;
 }
 
@@ -89,12 +112,17 @@ FeatureOptions FeatureOptions::from_json(
     text_field(
         "attributes", [](const std::string& s, NodeAttributes& a) { return parse_node_attributes(s, a); },
         o.attributes);
+  if (j.contains("knowledge_match"))
+    text_field(
+        "knowledge_match", [](const std::string& s, KnowledgeMatch& k) { return parse_knowledge_match(s, k); },
+        o.knowledge);
+  const int na = attribute_count(o.attributes);
   auto floats = [&](const char* key, std::vector<float>& out) {
     auto it = j.find(key);
     if (it == j.end()) return;
     const std::string field = std::string("features.") + key;
-    if (!it->is_array() || it->size() != static_cast<std::size_t>(kMapAttributes))
-      throw Error(ErrorCode::invalid, file, field, "expected " + std::to_string(kMapAttributes) + " numbers");
+    if (!it->is_array() || it->size() != static_cast<std::size_t>(na))
+      throw Error(ErrorCode::invalid, file, field, "expected " + std::to_string(na) + " numbers");
     for (const auto& v : *it) {
       if (!v.is_number() || !std::isfinite(v.get<double>()))
         throw Error(ErrorCode::invalid, file, field, "expected finite numbers");
@@ -120,11 +148,22 @@ FeatureOptions FeatureOptions::parse(std::string_view json_text, const std::stri
   return from_json(io::parse_json(json_text, file, limits), file);
 }
 
+namespace {
+struct NodeTexts {
+  std::string name, location, usage;
+  bool fallback = false;
+  std::string stand_in;  // the knowledge-base key that stands in for it (relation same / kind_of), or empty
+};
+
+}  // namespace
+
 struct FeatureBuilder::Cache {
   mutable std::shared_mutex mutex;
   std::unordered_map<std::string, Eigen::VectorXf> texts;  // text -> encoding
   std::unordered_map<std::string, bool> node_fallback;     // category -> had no KB entry
   std::unordered_map<std::string, bool> pair_fallback;     // "a\x1fb" -> had no KB pair
+  std::unordered_map<std::string, NodeTexts> resolved;     // item category the KB lacks -> its resolution's texts
+  NodeTexts item_texts(const text::KnowledgeBase& kb, const text::Resolver* resolver, std::string_view category);
 };
 
 FeatureBuilder::FeatureBuilder(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, FeatureOptions opts)
@@ -137,17 +176,19 @@ int FeatureBuilder::node_width() const noexcept {
 }
 int FeatureBuilder::edge_text_width() const noexcept { return 2 * static_cast<int>(enc_->dim()); }
 int FeatureBuilder::edge_numeric_width() const noexcept { return opts_.numeric == EdgeNumeric::geometry ? 4 : 0; }
-int FeatureBuilder::attribute_width() const noexcept {
-  return opts_.attributes == NodeAttributes::map ? kMapAttributes : 0;
-}
+int FeatureBuilder::attribute_width() const noexcept { return attribute_count(opts_.attributes); }
 int FeatureBuilder::prior_width() const noexcept { return opts_.priors ? opts_.priors->width() : 0; }
+int FeatureBuilder::knowledge_width() const noexcept {
+  return opts_.knowledge == KnowledgeMatch::lists ? kKnowledgeMatchFeatures : 0;
+}
 
 model::ModelConfig FeatureBuilder::model_config(model::ModelConfig base) const {
   base.node_features = node_width();
   base.edge_text_features = edge_text_width();
   base.edge_numeric_features = edge_numeric_width();
   base.node_attributes = attribute_width();
-  base.pair_priors = prior_width();
+  base.pair_priors = pair_width();
+  base.knowledge_features = knowledge_width();
   return base;
 }
 
@@ -166,27 +207,44 @@ Eigen::VectorXf cached_encoding(std::unordered_map<std::string, Eigen::VectorXf>
   return texts.emplace(text, std::move(v)).first->second;
 }
 
-struct NodeTexts {
-  std::string name, location, usage;
-  bool fallback = false;
-};
-
-NodeTexts node_texts(const text::KnowledgeBase& kb, std::string_view category) {
+NodeTexts resolve_texts(const text::KnowledgeBase& kb, const text::Resolver* resolver, std::string_view category) {
   NodeTexts t;
   if (const auto* c = kb.find_category(category)) {
     t.name = c->key;
     t.location = c->location;
     t.usage = c->usage;
-  } else {
-    t.name = text::normalize_name(category);
-    t.location = t.name;
-    t.usage = t.name;
-    t.fallback = true;
+    t.stand_in = c->key;
+    return t;
   }
+  t.name = text::normalize_name(category);
+  t.fallback = true;
+  if (resolver) {
+    // An item the knowledge base lacks keeps its own name and borrows what it resolves to.
+    const text::Resolution r = resolver->resolve(t.name, text::ResolveRole::stationary);
+    t.location = r.location.empty() ? t.name : r.location;
+    t.usage = r.usage.empty() ? t.name : r.usage;
+    if (r.known()) t.stand_in = r.entry->key;
+    return t;
+  }
+  t.location = t.name;
+  t.usage = t.name;
   return t;
 }
 
 }  // namespace
+
+NodeTexts FeatureBuilder::Cache::item_texts(
+    const text::KnowledgeBase& kb, const text::Resolver* resolver, std::string_view category) {
+  if (!resolver || kb.find_category(category)) return resolve_texts(kb, resolver, category);
+  const std::string key(category);
+  {
+    std::shared_lock lock(mutex);
+    if (auto it = resolved.find(key); it != resolved.end()) return it->second;
+  }
+  NodeTexts t = resolve_texts(kb, resolver, category);
+  std::unique_lock lock(mutex);
+  return resolved.emplace(key, std::move(t)).first->second;
+}
 
 Eigen::RowVectorXf FeatureBuilder::target_feature(const TargetQuery& target) const {
   const int d = static_cast<int>(enc_->dim());
@@ -194,7 +252,11 @@ Eigen::RowVectorXf FeatureBuilder::target_feature(const TargetQuery& target) con
   auto enc = [&](const std::string& s) {
     return cached_encoding(cache_->texts, cache_->mutex, *enc_, s, opts_.text_scale);
   };
-  const std::string name = target.category.empty() ? text::normalize_name(target.request) : target.category;
+  // x_cat encodes the thing's own name; its category stands in for the rest only where it is the
+  // same thing (text/query.hpp).
+  const std::string name = !target.name.empty()      ? target.name
+                           : target.category.empty() ? text::normalize_name(target.request)
+                                                     : target.category;
   row.segment(0, d) = enc(name).transpose();
   if (opts_.mode == FeatureMode::commonsense) {
     row.segment(d, d) = enc(target.location.empty() ? name : target.location).transpose();
@@ -230,22 +292,36 @@ std::array<float, kMapAttributes> FeatureBuilder::raw_attributes(const Scene& sc
   return a;
 }
 
+std::vector<float> FeatureBuilder::raw_attributes(const Scene& scene, const Object& item, NodeAttributes mode) {
+  std::vector<float> out;
+  if (mode == NodeAttributes::none) return out;
+  const auto a = raw_attributes(scene, item);
+  if (mode == NodeAttributes::map) return {a.begin(), a.end()};
+  out.assign(a.begin(), a.begin() + 7);
+  out.resize(static_cast<std::size_t>(attribute_count(mode)), 0.0f);
+  const Room* room = item.room.empty() ? nullptr : scene.find_room(item.room);
+  if (!room && scene.rooms.size() == 1) room = &scene.rooms.front();
+  if (room)
+    if (const int k = room_kind_index(room_kind(room->type)); k >= 0) out[static_cast<std::size_t>(7 + k)] = 1.0f;
+  return out;
+}
+
 std::pair<std::vector<float>, std::vector<float>> FeatureBuilder::attribute_statistics(
-    const std::vector<Scene>& scenes) {
-  std::vector<double> sum(kMapAttributes, 0.0), sq(kMapAttributes, 0.0);
+    const std::vector<Scene>& scenes, NodeAttributes mode) {
+  const auto na = static_cast<std::size_t>(attribute_count(mode));
+  std::vector<double> sum(na, 0.0), sq(na, 0.0);
   double n = 0;
   for (const Scene& s : scenes)
     for (const Object& o : s.objects) {
       if (o.role != Role::stationary) continue;
-      const auto a = raw_attributes(s, o);
-      for (int k = 0; k < kMapAttributes; ++k) {
-        sum[static_cast<std::size_t>(k)] += static_cast<double>(a[static_cast<std::size_t>(k)]);
-        sq[static_cast<std::size_t>(k)] +=
-            static_cast<double>(a[static_cast<std::size_t>(k)]) * static_cast<double>(a[static_cast<std::size_t>(k)]);
+      const auto a = raw_attributes(s, o, mode);
+      for (std::size_t k = 0; k < na; ++k) {
+        sum[k] += static_cast<double>(a[k]);
+        sq[k] += static_cast<double>(a[k]) * static_cast<double>(a[k]);
       }
       n += 1;
     }
-  std::vector<float> mean(kMapAttributes, 0.0f), scale(kMapAttributes, 1.0f);
+  std::vector<float> mean(na, 0.0f), scale(na, 1.0f);
   if (n > 0)
     for (std::size_t k = 0; k < mean.size(); ++k) {
       const double m = sum[k] / n;
@@ -256,7 +332,7 @@ std::pair<std::vector<float>, std::vector<float>> FeatureBuilder::attribute_stat
 }
 
 Eigen::RowVectorXf FeatureBuilder::node_feature(std::string_view category) const {
-  const NodeTexts t = node_texts(*kb_, category);
+  const NodeTexts t = cache_->item_texts(*kb_, resolver_, category);
   {
     std::unique_lock lock(cache_->mutex);
     cache_->node_fallback.emplace(t.name, t.fallback);
@@ -297,25 +373,38 @@ model::GraphInput FeatureBuilder::build_scene(const Scene& scene, const SceneGra
   const auto n = static_cast<Eigen::Index>(graph.num_nodes());
   const int d = static_cast<int>(enc_->dim());
   in.node_features.resize(n, node_width());
-  if (attribute_width() > 0) {
-    in.node_attributes.resize(n, attribute_width());
-    const bool standardise = opts_.attribute_mean.size() == static_cast<std::size_t>(kMapAttributes);
+  const int na = attribute_width();
+  if (na > 0) {
+    in.node_attributes.resize(n, na);
+    const bool standardise = opts_.attribute_mean.size() == static_cast<std::size_t>(na);
     for (Eigen::Index i = 0; i < n; ++i) {
       const std::size_t obj = graph.nodes()[static_cast<std::size_t>(i)].object;
       if (obj >= scene.objects.size())
         throw Error(ErrorCode::invalid, scene.id, "graph", "the graph was not built from this scene");
-      const auto a = raw_attributes(scene, scene.objects[obj]);
-      for (int k = 0; k < kMapAttributes; ++k) {
+      const auto a = raw_attributes(scene, scene.objects[obj], opts_.attributes);
+      for (int k = 0; k < na; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         in.node_attributes(i, k) = standardise ? (a[kk] - opts_.attribute_mean[kk]) / opts_.attribute_scale[kk] : a[kk];
       }
+    }
+  }
+  if (knowledge_width() > 0) {
+    in.node_room_kinds.resize(static_cast<std::size_t>(n), -1);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const std::size_t obj = graph.nodes()[static_cast<std::size_t>(i)].object;
+      if (obj >= scene.objects.size())
+        throw Error(ErrorCode::invalid, scene.id, "graph", "the graph was not built from this scene");
+      const Object& item = scene.objects[obj];
+      const Room* room = item.room.empty() ? nullptr : scene.find_room(item.room);
+      if (!room && scene.rooms.size() == 1) room = &scene.rooms.front();
+      if (room) in.node_room_kinds[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(room_kind_index(room_kind(room->type)));
     }
   }
   std::vector<NodeTexts> texts;
   texts.reserve(graph.num_nodes());
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& node = graph.nodes()[static_cast<std::size_t>(i)];
-    texts.push_back(node_texts(*kb_, node.category));
+    texts.push_back(cache_->item_texts(*kb_, resolver_, node.category));
     in.node_features.row(i) = node_feature(node.category);
   }
   auto enc = [&](const std::string& s) {
@@ -390,12 +479,13 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
   std::unordered_map<std::string, std::int32_t> rows;  // item category -> new table row
   std::vector<Eigen::VectorXf> extra;
   out.edge_feature.resize(graph.num_nodes());
-  const int P = prior_width();
-  out.pair_priors.resize(static_cast<Eigen::Index>(P > 0 ? graph.num_nodes() : 0), P);
+  const int P = prior_width(), K = knowledge_width();
+  out.pair_priors.resize(static_cast<Eigen::Index>(P + K > 0 ? graph.num_nodes() : 0), P + K);
   std::vector<float> prior_row(static_cast<std::size_t>(P));
   const auto base = static_cast<std::int32_t>(scene.edge_table.rows());
+  std::unordered_map<std::string, std::array<float, kKnowledgeMatchFeatures>> matches;  // category + room -> features
   for (std::size_t i = 0; i < graph.num_nodes(); ++i) {
-    const NodeTexts item = node_texts(*kb_, graph.nodes()[i].category);
+    const NodeTexts item = cache_->item_texts(*kb_, resolver_, graph.nodes()[i].category);
     auto it = rows.find(item.name);
     if (it == rows.end()) {
       Eigen::VectorXf v(2 * d);
@@ -417,6 +507,15 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
       for (int c = 0; c < P; ++c)
         out.pair_priors(static_cast<Eigen::Index>(i), c) = prior_row[static_cast<std::size_t>(c)];
     }
+    if (K > 0) {
+      const int rk = i < scene.node_room_kinds.size() ? scene.node_room_kinds[i] : -1;
+      const std::string_view room = rk >= 0 ? room_kinds()[static_cast<std::size_t>(rk)] : std::string_view();
+      const std::string key = graph.nodes()[i].category + '\x1f' + std::string(room);
+      auto m = matches.find(key);
+      if (m == matches.end()) m = matches.emplace(key, knowledge_match(target, graph.nodes()[i].category, room)).first;
+      for (int c = 0; c < K; ++c)
+        out.pair_priors(static_cast<Eigen::Index>(i), P + c) = m->second[static_cast<std::size_t>(c)];
+    }
   }
   const Eigen::Index old_rows = scene.edge_table.rows();
   scene.edge_table.conservativeResize(old_rows + static_cast<Eigen::Index>(extra.size()), edge_text_width());
@@ -433,6 +532,60 @@ model::GraphInput FeatureBuilder::build(const Scene& scene, const SceneGraph& gr
   in.target_edge_feature = std::move(t.edge_feature);
   in.pair_priors = std::move(t.pair_priors);
   return in;
+}
+
+std::array<float, kKnowledgeMatchFeatures> FeatureBuilder::knowledge_match(
+    const TargetQuery& target, std::string_view item_category, std::string_view room) const {
+  std::array<float, kKnowledgeMatchFeatures> f{};
+  // The item's category and what it is a kind of ("bottom cabinet": bottom cabinet, cabinet, ...).
+  const NodeTexts item = cache_->item_texts(*kb_, resolver_, item_category);
+  std::vector<std::string> chain;
+  if (!item.stand_in.empty()) {
+    chain.push_back(item.stand_in);
+    for (auto& up : kb_->kinds_of(item.stand_in)) chain.push_back(std::move(up));
+  }
+  auto unit = [&](const std::string& s) {
+    return cached_encoding(cache_->texts, cache_->mutex, *enc_, "\x02" + s, 1.0f);  // unit length, own cache keys
+  };
+  const Eigen::VectorXf item_name = unit(item.name);
+  const auto in_chain = [&](const std::string& k) { return std::find(chain.begin(), chain.end(), k) != chain.end(); };
+  for (const WeightedName& r : target.receptacles) {
+    const float w = r.weight;
+    if (!chain.empty() && r.name == chain.front()) {
+      f[0] = std::max(f[0], w);
+    } else if (in_chain(r.name)) {
+      f[1] = std::max(f[1], w);
+    } else if (!chain.empty()) {
+      // A common broader category: the named receptacle is a kind of the item, or both are kinds
+      // of one thing ("kitchen cabinet" named, a "bottom cabinet" in the scene).
+      bool related = false;
+      for (const std::string& up : kb_->kinds_of(r.name)) related = related || in_chain(up);
+      if (related) f[2] = std::max(f[2], w);
+    }
+    const Eigen::VectorXf rn = unit(r.name);
+    const float cos = item_name.size() == rn.size() ? item_name.dot(rn) : 0.0f;
+    f[3] = std::max(f[3], w * std::max(0.0f, cos));
+  }
+  if (!room.empty())
+    for (const WeightedName& r : target.rooms)
+      if (r.name == room) f[4] = std::max(f[4], r.weight);
+  f[5] = std::max({f[0], f[1], f[2]}) * f[4];
+  return f;
+}
+
+model::TargetInput FeatureBuilder::blur(model::TargetInput t, const SceneGraph& graph) const {
+  const int d = static_cast<int>(enc_->dim());
+  if (t.features.size() >= d) t.features.head(d).setZero();
+  const int P = prior_width();
+  if (P > 0 && t.pair_priors.cols() >= P) {
+    std::vector<float> row(static_cast<std::size_t>(P));
+    for (std::size_t i = 0; i < graph.num_nodes() && static_cast<Eigen::Index>(i) < t.pair_priors.rows(); ++i) {
+      // A key no table has: the features of a category never seen in training.
+      opts_.priors->features("\x01", cache_->item_texts(*kb_, resolver_, graph.nodes()[i].category).name, row);
+      for (int c = 0; c < P; ++c) t.pair_priors(static_cast<Eigen::Index>(i), c) = row[static_cast<std::size_t>(c)];
+    }
+  }
+  return t;
 }
 
 FeatureStats FeatureBuilder::stats() const {

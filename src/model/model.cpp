@@ -69,6 +69,7 @@ void ModelConfig::validate(const std::string& file) const {
   check(node_features, "node_features", 1, 65536);
   check(node_attributes, "node_attributes", 0, 4096);
   check(pair_priors, "pair_priors", 0, 4096);
+  check(knowledge_features, "knowledge_features", 0, pair_priors);
   check(edge_text_features, "edge_text_features", 1, 65536);
   check(edge_numeric_features, "edge_numeric_features", 0, 65536);
   check(gat_layers, "gat_layers", 0, detail::kMaxGatLayers);
@@ -88,9 +89,10 @@ void ModelConfig::validate(const std::string& file) const {
         "is " + prior_use_to_string(prior_use) + " but the model has no pair priors");
   if (pair_priors > 0 && prior_use == kPriorNone)
     throw Error(ErrorCode::invalid, file, "architecture.prior_use", "the model has pair priors but uses them nowhere");
-  if ((prior_use & kPriorLogit) && pair_priors % 3 != 0)
+  if ((prior_use & kPriorLogit) && (pair_priors - knowledge_features) % 3 != 0)
     throw Error(ErrorCode::invalid, file, "architecture.pair_priors",
-        "the prior logit term needs blocks of 3 (log-odds, log trials, seen) per prior table");
+        "the prior logit term needs blocks of 3 (log-odds, log trials, seen) per prior table before the " +
+            std::to_string(knowledge_features) + " knowledge-match columns");
 }
 
 ModelConfig paper_config(int node_features, int edge_text_features, int edge_numeric_features, TargetFlow flow) {
@@ -175,7 +177,16 @@ void BasicModel<S>::init_random(std::uint64_t seed) {
       switch (t.init) {
         case detail::Init::glorot: v = uniform(std::sqrt(6.0 / static_cast<double>(t.rows + t.cols))); break;
         case detail::Init::bias: v = uniform(1.0 / std::sqrt(static_cast<double>(fan_in))); break;
-        case detail::Init::prior_logit: v = i % 3 == 0 ? 3.0 / static_cast<double>(t.cols) : 0.0; break;
+        case detail::Init::prior_logit: {
+          // 1/T on each of the T tables' log-odds, 1 on "receptacle named" (the first knowledge
+          // column): an untrained model ranks like the priors and the lists.
+          const auto tables = static_cast<std::size_t>(cfg_.pair_priors - cfg_.knowledge_features);
+          if (i < tables)
+            v = i % 3 == 0 ? 3.0 / static_cast<double>(tables) : 0.0;
+          else
+            v = i == tables ? 1.0 : 0.0;
+          break;
+        }
       }
       params_[off + i] = static_cast<S>(v);
     }

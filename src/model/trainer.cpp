@@ -107,6 +107,7 @@ void check_options(const TrainOptions& o) {
   rate(o.feature_dropout, "feature_dropout");
   rate(o.input_dropout, "input_dropout");
   rate(o.context_dropout, "context_dropout");
+  rate(o.category_dropout, "category_dropout");
   if (!(o.ema >= 0 && o.ema < 1)) fail("ema", "must be in [0, 1)");
   if (o.patience < 0) fail("patience", "must be >= 0 (0 = no early stopping)");
   if (!valid_criterion(o.select)) fail("select", "unknown criterion '" + o.select + "'");
@@ -317,6 +318,7 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
   const auto B = static_cast<std::size_t>(o.batch_size);
   const std::size_t slots = std::min(B, n);
   std::vector<Workspace<float>> ws(static_cast<std::size_t>(threads));
+  std::vector<GraphInput> scratch(static_cast<std::size_t>(threads));  // a graph with its target blurred
   std::vector<std::vector<float>> graph_grad(slots, std::vector<float>(P));
   std::vector<float> grad(P), graph_loss(slots);
   std::vector<float> best_params(model.parameters().begin(), model.parameters().end());
@@ -365,8 +367,19 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
         noise.feature_dropout = o.feature_dropout;
         noise.input_dropout = o.input_dropout;
         noise.context_dropout = o.context_dropout;
-        graph_loss[j] = loss_and_gradient(
-            model, train_set[k].input, train_set[k].labels, lo, ws[t], std::span<float>(graph_grad[j]), noise);
+        const TrainingExample& ex = train_set[k];
+        const GraphInput* in = &ex.input;
+        // Category dropout: a pure function of (seed, epoch, graph), like the dropout masks.
+        if (ex.blurred && o.category_dropout > 0 &&
+            static_cast<double>(splitmix64(mix(o.seed, static_cast<std::uint64_t>(epoch), k + 1) ^ 0xCA7Eull) >> 11) *
+                    0x1.0p-53 <
+                static_cast<double>(o.category_dropout)) {
+          scratch[t] = ex.input;
+          scratch[t].target_features = ex.blurred->features;
+          scratch[t].pair_priors = ex.blurred->pair_priors;
+          in = &scratch[t];
+        }
+        graph_loss[j] = loss_and_gradient(model, *in, ex.labels, lo, ws[t], std::span<float>(graph_grad[j]), noise);
       });
       float wsum = 0;
       for (std::size_t j = 0; j < nb; ++j) wsum += train_set[order[b0 + j]].weight;

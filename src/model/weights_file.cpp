@@ -53,6 +53,7 @@ ojson architecture_json(const ModelConfig& c) {
   a["node_features"] = c.node_features;
   a["node_attributes"] = c.node_attributes;
   a["pair_priors"] = c.pair_priors;
+  if (c.knowledge_features > 0) a["knowledge_features"] = c.knowledge_features;
   a["prior_use"] = prior_use_to_string(c.prior_use);
   a["edge_text_features"] = c.edge_text_features;
   a["edge_numeric_features"] = c.edge_numeric_features;
@@ -105,6 +106,7 @@ ModelConfig architecture_from_json(const JsonField& a, std::uint32_t version) {
   if (version >= 2) {
     c.node_attributes = int_of(a["node_attributes"]);
     c.pair_priors = int_of(a["pair_priors"]);
+    if (auto k = a.find("knowledge_features")) c.knowledge_features = int_of(*k);
     const std::string use = a["prior_use"].string();
     if (!parse_prior_use(use, c.prior_use))
       a["prior_use"].fail(ErrorCode::invalid, "unknown prior use \"" + use + "\"");

@@ -136,7 +136,9 @@ nlohmann::ordered_json to_json(const LocalizeResult& r, const PreparedScene& ps,
   ordered_json t;
   t["request"] = r.target.request;
   t["category"] = r.target.category;
+  if (!r.target.name.empty()) t["name"] = r.target.name;
   t["matched_by"] = text::to_string(r.target.matched_by);
+  t["relation"] = text::to_string(r.target.relation);
   t["confidence"] = r.target.confidence;
   t["low_confidence"] = r.target.low_confidence;
   if (!r.target.sense.empty()) t["wordnet_sense"] = r.target.sense;

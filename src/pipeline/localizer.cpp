@@ -21,11 +21,7 @@ struct Localizer::Cached {
 namespace {
 
 // Every field a scorer may read: two queries equal here get the same likelihoods.
-bool same_query(const TargetQuery& a, const TargetQuery& b) noexcept {
-  return a.category == b.category && a.request == b.request && a.location == b.location && a.usage == b.usage &&
-         a.room_hints == b.room_hints && a.matched_by == b.matched_by && a.confidence == b.confidence &&
-         a.low_confidence == b.low_confidence && a.matched == b.matched && a.sense == b.sense && a.known == b.known;
-}
+bool same_query(const TargetQuery& a, const TargetQuery& b) noexcept { return a == b; }
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
 #include "csg/io/json.hpp"
+#include "csg/room_kind.hpp"
 #include "csg/text/tokenize.hpp"
 #include "csg/words.hpp"
 
@@ -92,10 +93,11 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
   if (!fmt.raw().is_string() || fmt.raw().get<std::string>() != kKnowledgeFormat)
     fmt.fail(ErrorCode::version, "not a csg-knowledge file (expected \"format\": \"csg-knowledge\")");
   const long long version = root["version"].integer();
-  if (version != kKnowledgeVersion)
+  if (version < kKnowledgeMinVersion || version > kKnowledgeVersion)
     root["version"].fail(ErrorCode::version,
-        "csg-knowledge version " + std::to_string(version) + " is not supported; this libcsg reads version " +
-            std::to_string(kKnowledgeVersion) + " (upgrade libcsg or convert the file)");
+        "csg-knowledge version " + std::to_string(version) + " is not supported; this libcsg reads versions " +
+            std::to_string(kKnowledgeMinVersion) + " to " + std::to_string(kKnowledgeVersion) +
+            " (upgrade libcsg or convert the file)");
   reject_unknown(root, {"format", "version", "provenance", "categories", "pairs"});
 
   KnowledgeBase kb;
@@ -108,7 +110,10 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
     for (const auto& [key, value] : cats->raw().items()) {
       const JsonField c = (*cats)[key];
       if (!c.is_object()) c.expected("an object with location and usage");
-      reject_unknown(c, {"aliases", "role", "wordnet", "location", "usage"});
+      if (version >= 2)
+        reject_unknown(c, {"aliases", "role", "wordnet", "location", "usage", "rooms", "receptacles", "kind_of"});
+      else
+        reject_unknown(c, {"aliases", "role", "wordnet", "location", "usage"});
       CategoryKnowledge ck;
       ck.key = key;
       if (auto al = c.find("aliases")) {
@@ -136,6 +141,30 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
       }
       ck.location = text_field(c["location"]);
       ck.usage = text_field(c["usage"]);
+      if (auto rs = c.find("rooms")) {
+        const std::size_t n = rs->array_size(room_kinds().size());
+        for (std::size_t i = 0; i < n; ++i) {
+          std::string r = rs->at(i).string();
+          if (room_kind_index(r) < 0) {
+            std::string known;
+            for (std::string_view k : room_kinds()) known += (known.empty() ? "" : ", ") + std::string(k);
+            rs->at(i).fail(ErrorCode::invalid, "\"" + r.substr(0, 40) + "\" is not a room kind (known: " + known + ")");
+          }
+          if (std::find(ck.rooms.begin(), ck.rooms.end(), r) != ck.rooms.end())
+            rs->at(i).fail(ErrorCode::invalid, "room kind \"" + r + "\" is listed twice");
+          ck.rooms.push_back(std::move(r));
+        }
+      }
+      if (auto rs = c.find("receptacles")) {
+        const std::size_t n = rs->array_size(100);
+        for (std::size_t i = 0; i < n; ++i) {
+          std::string r = normalised_or_fail(rs->at(i).string(), file, rs->at(i).path(), "receptacle");
+          if (std::find(ck.receptacles.begin(), ck.receptacles.end(), r) != ck.receptacles.end())
+            rs->at(i).fail(ErrorCode::invalid, "receptacle \"" + r + "\" is listed twice");
+          ck.receptacles.push_back(std::move(r));
+        }
+      }
+      if (auto k = c.find("kind_of")) ck.kind_of = normalised_or_fail(k->string(), file, k->path(), "kind_of");
       kb.add_category_at(std::move(ck), MergePolicy::error, file, c.path());
     }
   }
@@ -270,6 +299,25 @@ void KnowledgeBase::relink() {
 }
 
 void KnowledgeBase::validate() const {
+  for (const CategoryKnowledge& c : categories_) {
+    const std::string field = "categories." + c.key;
+    for (std::size_t i = 0; i < c.receptacles.size(); ++i)
+      if (!has_category(c.receptacles[i]))
+        throw Error(ErrorCode::invalid, source_, field + ".receptacles[" + std::to_string(i) + "]",
+            "\"" + c.receptacles[i] + "\" is not a category of the knowledge base (add it under \"categories\")");
+    if (c.kind_of.empty()) continue;
+    const CategoryKnowledge* up = find_category(c.kind_of);
+    if (!up)
+      throw Error(ErrorCode::invalid, source_, field + ".kind_of",
+          "\"" + c.kind_of + "\" is not a category of the knowledge base (add it under \"categories\")");
+    // A chain that comes back is no hierarchy; the walk is bounded by the number of categories.
+    for (std::size_t steps = 0; up; ++steps) {
+      if (up == &c || steps > categories_.size())
+        throw Error(ErrorCode::invalid, source_, field + ".kind_of",
+            "the kind_of chain from \"" + c.key + "\" comes back to it");
+      up = up->kind_of.empty() ? nullptr : find_category(up->kind_of);
+    }
+  }
   for (std::size_t i = 0; i < pairs_.size(); ++i) {
     const PairKnowledge& p = pairs_[i];
     for (const auto& [end, name] : {std::pair{"a", &p.a}, std::pair{"b", &p.b}}) {
@@ -293,6 +341,9 @@ std::string KnowledgeBase::to_json() const {
     if (c.wordnet) e["wordnet"] = *c.wordnet;
     e["location"] = c.location;
     e["usage"] = c.usage;
+    if (!c.rooms.empty()) e["rooms"] = c.rooms;
+    if (!c.receptacles.empty()) e["receptacles"] = c.receptacles;
+    if (!c.kind_of.empty()) e["kind_of"] = c.kind_of;
     cats[c.key] = std::move(e);
   }
   doc["categories"] = std::move(cats);
@@ -327,6 +378,18 @@ const PairKnowledge* KnowledgeBase::find_pair(std::string_view a, std::string_vi
   const std::string kb = resolve(b).value_or(normalize_name(b));
   const auto it = pair_index_.find(pair_key(ka, kb));
   return it == pair_index_.end() ? nullptr : &pairs_[it->second];
+}
+
+std::vector<std::string> KnowledgeBase::kinds_of(std::string_view name) const {
+  std::vector<std::string> out;
+  const CategoryKnowledge* c = find_category(name);
+  // validate() rules out loops; the bound keeps an unvalidated base from spinning.
+  while (c && !c->kind_of.empty() && out.size() < categories_.size()) {
+    c = find_category(c->kind_of);
+    if (!c) break;
+    out.push_back(c->key);
+  }
+  return out;
 }
 
 io::CategoryRole category_role(std::shared_ptr<const KnowledgeBase> kb) {

@@ -27,8 +27,8 @@ std::string pair_name(const std::string& a, const std::string& b) { return a + "
 }  // namespace
 
 ordered_json resolution_json(const Resolution& r) {
-  ordered_json j = {{"category", r.known() ? r.category : ""}, {"matched_by", to_string(r.kind)},
-      {"confidence", r.confidence}, {"low_confidence", r.low_confidence}};
+  ordered_json j = {{"category", r.entry ? r.entry->key : ""}, {"matched_by", to_string(r.kind)},
+      {"relation", to_string(r.relation)}, {"confidence", r.confidence}, {"low_confidence", r.low_confidence}};
   if (!r.matched.empty() && r.matched != r.name) j["matched"] = r.matched;
   if (!r.sense.empty()) j["wordnet_sense"] = r.sense;
   if (!r.category_sense.empty()) j["category_sense"] = r.category_sense;
@@ -38,15 +38,15 @@ ordered_json resolution_json(const Resolution& r) {
 
 std::string resolution_text(const Resolution& r) {
   std::ostringstream o;
-  if (r.known())
-    o << r.category;
+  if (r.entry)
+    o << r.entry->key;
   else
     o << "(none)";
   char conf[32];
   std::snprintf(conf, sizeof conf, "%.2f", r.confidence);
   o << " (" << to_string(r.kind);
-  if (r.known()) o << ", " << conf;
-  if (r.low_confidence && r.known()) o << ", low confidence";
+  if (r.entry) o << ", " << to_string(r.relation) << ", " << conf;
+  if (r.low_confidence && r.entry) o << ", low confidence";
   if (!r.matched.empty() && r.matched != r.name) o << ", via \"" << r.matched << "\"";
   if (!r.sense.empty()) o << ", " << r.sense << (r.category_sense.empty() ? "" : " ~ " + r.category_sense);
   o << ")";

@@ -34,6 +34,25 @@ bool parse_match_kind(std::string_view s, MatchKind& out) noexcept {
   return false;
 }
 
+const char* to_string(CategoryRelation r) noexcept {
+  switch (r) {
+    case CategoryRelation::same: return "same";
+    case CategoryRelation::kind_of: return "kind_of";
+    case CategoryRelation::near: return "near";
+    case CategoryRelation::none: break;
+  }
+  return "none";
+}
+
+bool parse_relation(std::string_view s, CategoryRelation& out) noexcept {
+  for (CategoryRelation r : {CategoryRelation::same, CategoryRelation::kind_of, CategoryRelation::near, CategoryRelation::none})
+    if (s == to_string(r)) {
+      out = r;
+      return true;
+    }
+  return false;
+}
+
 namespace {
 
 // Things a home holds, by WordNet lexicographer file (lexnames(5WN)): animals, artefacts,
@@ -161,6 +180,7 @@ bool eligible(const CategoryKnowledge& c, ResolveRole role) {
 
 struct Resolver::Match {
   MatchKind kind = MatchKind::unknown;
+  CategoryRelation relation = CategoryRelation::none;
   const CategoryKnowledge* entry = nullptr;
   std::string matched;
   double confidence = 0;
@@ -292,6 +312,7 @@ std::optional<Resolver::Match> Resolver::exact(const std::string& name) const {
     if (const CategoryKnowledge* c = kb_->find_category(f)) {
       Match m;
       m.kind = f == c->key ? MatchKind::category : MatchKind::alias;
+      m.relation = CategoryRelation::same;
       m.entry = c;
       m.matched = name;
       m.confidence = 1;
@@ -311,6 +332,7 @@ std::optional<Resolver::Match> Resolver::by_wordnet(const std::string& phrase, R
     double score = -1, wup = 0;
     std::size_t overlap = 0, rank = 0, category = 0, category_sense = 0;
     std::uint32_t offset = 0;
+    CategoryRelation relation = CategoryRelation::near;
   };
   std::vector<Synset> synsets;
   bool any_thing = false, any_domain = false;
@@ -340,16 +362,27 @@ std::optional<Resolver::Match> Resolver::by_wordnet(const std::string& phrase, R
       const auto& cs = ix.categories[c].senses;
       double w = 0;
       std::size_t which = 0;
+      CategoryRelation rel = CategoryRelation::near;
       for (std::size_t k = 0; k < cs.size(); ++k) {
         const double x = wu_palmer(paths, cs[k].paths);
-        if (x > w) {
+        // The category's sense on a hypernym path of the name's: the thing is that category, or
+        // a kind of it ("duct tape" is an adhesive tape), not merely near it.
+        CategoryRelation r = CategoryRelation::near;
+        if (cs[k].offset == senses[rank])
+          r = CategoryRelation::same;
+        else
+          for (const auto& path : paths)
+            if (std::find(path.begin(), path.end(), cs[k].offset) != path.end()) r = CategoryRelation::kind_of;
+        if (x > w || (x == w && r != CategoryRelation::near && rel == CategoryRelation::near)) {
           w = x;
           which = k;
+          rel = r;
         }
       }
       if (w < opts_.wordnet_threshold) continue;
-      const double score =
-          w - opts_.sense_penalty * static_cast<double>(rank) + (&cats[c] == head ? opts_.head_bonus : 0.0);
+      const double score = w - opts_.sense_penalty * static_cast<double>(rank) +
+                           (&cats[c] == head ? opts_.head_bonus : 0.0) +
+                           (rel != CategoryRelation::near ? opts_.kind_of_bonus : 0.0);
       if (here && score < here->score - kTie) continue;
       if (!signature) {
         signature = content_words(synset.definition());
@@ -364,7 +397,7 @@ std::optional<Resolver::Match> Resolver::by_wordnet(const std::string& phrase, R
       } else {
         tied = 1;
       }
-      here = Best{score, w, ov, rank, c, which, senses[rank]};
+      here = Best{score, w, ov, rank, c, which, senses[rank], rel};
     }
     // Three or more categories equally near mean the common ancestor is too general to tell
     // them apart (everything under "device" is 0.875 from "tongs"): no evidence either way.
@@ -383,6 +416,7 @@ std::optional<Resolver::Match> Resolver::by_wordnet(const std::string& phrase, R
     return std::nullopt;
   }
   m.kind = MatchKind::wordnet;
+  m.relation = best->relation;
   m.entry = &cats[best->category];
   m.confidence = best->wup;
   m.sense = wordnet_->sense_name(best->offset);
@@ -395,6 +429,8 @@ std::optional<Resolver::Match> Resolver::by_head(const std::vector<std::string>&
   auto as_head = [&](Match m) {
     m.kind = MatchKind::head_noun;
     m.confidence *= opts_.head_noun_factor;
+    // "bottom cabinet" is a cabinet, "bag of chips" a bag; a head only near a category stays near.
+    if (m.relation == CategoryRelation::same) m.relation = CategoryRelation::kind_of;
     return m;
   };
   // "chest of drawers" is a name (step 1); "bag of chips" and "mug with a chip" are about their
@@ -421,7 +457,15 @@ std::optional<Resolver::Match> Resolver::by_head(const std::vector<std::string>&
   // English compounds put the head last: "bottom cabinet", "tomato soup can".
   for (std::size_t k = 1; k < words.size(); ++k) {
     const std::string suffix = join(words, k, words.size());
-    if (auto m = named(suffix)) return as_head(*m);
+    if (auto m = named(suffix)) {
+      Match h = as_head(*m);
+      // The head is only a short alias of a more specific category ("dispenser" of "soap
+      // dispenser"): a "snack dispenser" is near that category, not a kind of it.
+      if (m->kind == MatchKind::alias && tokenize(m->entry->key).size() > words.size() - k &&
+          !m->entry->key.starts_with(join(words, 0, k)))
+        h.relation = CategoryRelation::near;
+      return h;
+    }
     // A WordNet collocation ("pressure cooker") is specific; a lone last word is ambiguous
     // ("light" of "tea light") and has to be nearer a category to count.
     const bool one_word = k + 1 == words.size();
@@ -452,6 +496,7 @@ std::optional<Resolver::Match> Resolver::by_embedding(const std::string& phrase,
   if (!hit || static_cast<double>(best) < opts_.embedding_min) return std::nullopt;
   Match m;
   m.kind = MatchKind::embedding;
+  m.relation = CategoryRelation::near;
   m.entry = &cats[hit->category];
   m.matched = phrase;
   m.confidence = std::max(0.0, static_cast<double>(best));
@@ -494,8 +539,9 @@ Resolution Resolver::resolve(std::string_view name, ResolveRole role) const {
   if (!m) m = by_embedding(r.name, role);
   if (m) {
     r.kind = m->kind;
+    r.relation = m->relation;
     r.entry = m->entry;
-    r.category = m->entry->key;
+    r.category = m->relation == CategoryRelation::near ? r.name : m->entry->key;
     r.matched = m->matched;
     r.confidence = m->confidence;
     r.sense = m->sense;
@@ -510,16 +556,58 @@ Resolution Resolver::resolve(std::string_view name, ResolveRole role) const {
   return r;
 }
 
+namespace {
+
+// A list of the knowledge base as weighted names: the first 1, the k-th 1 / k, times `scale`.
+std::vector<WeightedName> weighted(const std::vector<std::string>& names, float scale, const KnowledgeBase* kb) {
+  std::vector<WeightedName> out;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    std::string n = kb ? kb->resolve(names[k]).value_or(names[k]) : names[k];
+    out.push_back({std::move(n), scale / static_cast<float>(k + 1)});
+  }
+  return out;
+}
+
+}  // namespace
+
 void Resolver::finish(Resolution& r) const {
   r.low_confidence = r.confidence < opts_.low_confidence;
+  r.described = r.entry != nullptr || !r.gloss.empty() || (encoder_ && encoder_->encode_ex(r.name).known > 0);
   if (!r.entry) {
     // Nothing near: the name itself, and what WordNet says it is when it knows.
     r.location = r.name;
     r.usage = r.gloss.empty() ? r.name : sentence(r.gloss);
     return;
   }
+  // The lists: the entry's own, else those of the nearest broader category that has them ("a
+  // bath sheet is a towel").
+  const CategoryKnowledge* lists = r.entry;
+  for (const std::string& up : kb_->kinds_of(r.entry->key)) {
+    if (!lists->rooms.empty() || !lists->receptacles.empty()) break;
+    lists = kb_->find_category(up);
+  }
+  // A near category lends its lists at the strength of the match; one that stands in gives them whole.
+  const float scale = r.relation == CategoryRelation::near ? static_cast<float>(std::clamp(r.confidence, 0.0, 1.0)) : 1.0f;
+  r.rooms = weighted(lists->rooms, scale, nullptr);
+  r.receptacles = weighted(lists->receptacles, scale, kb_);
   r.location = r.entry->location;
   const bool named = r.kind == MatchKind::category || r.kind == MatchKind::alias;
+  if (r.relation == CategoryRelation::near) {
+    // Another thing: its own name and definition first, what it is a kind of, then what the
+    // nearest category lends (docs/knowledge-format.md, "The target's own commonsense").
+    std::string own = r.gloss.empty() ? sentence(r.name) : sentence(r.gloss);
+    if (wordnet_ && !r.sense.empty())
+      if (const auto o = wordnet_->find_sense(r.sense))
+        for (const WordNetPointer& p : wordnet_->synset(*o).pointers)
+          if (p.symbol == "@" || p.symbol == "@i") {
+            std::string up = wordnet_->synset(p.offset).words.front();
+            std::replace(up.begin(), up.end(), '_', ' ');
+            own += " A kind of " + up + ".";
+            break;
+          }
+    r.usage = own + " " + r.entry->usage;
+    return;
+  }
   r.usage = (named || r.gloss.empty()) ? r.entry->usage : sentence(r.gloss) + " " + r.entry->usage;
 }
 

@@ -168,9 +168,15 @@ TargetQuery to_query(std::string_view request, const Resolution& r, const std::v
   q.request = std::string(request);
   q.room_hints = rooms;
   q.category = r.category;
+  if (r.relation != CategoryRelation::same) q.name = r.name;
   q.location = hint_text(rooms, surfaces) + r.location;
   q.usage = r.usage;
   q.matched_by = r.kind;
+  q.relation = r.relation;
+  if (r.entry) q.entry = r.entry->key;
+  q.rooms = r.rooms;
+  q.receptacles = r.receptacles;
+  q.described = r.described;
   q.confidence = r.confidence;
   q.low_confidence = r.low_confidence;
   q.matched = r.matched;

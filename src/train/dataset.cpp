@@ -35,11 +35,16 @@ std::vector<model::TrainingExample> make_examples(
   // Dedup is decided serially, in scene order, so the kept set does not depend on threads.
   std::vector<Job> jobs;
   std::unordered_set<std::string> seen;
+  const bool placement = opts.labels == Labels::placement;
   for (std::size_t s = 0; s < scenes.size(); ++s)
     for (std::size_t o = 0; o < scenes[s].objects.size(); ++o) {
       const Object& obj = scenes[s].objects[o];
       if (obj.role != Role::movable) continue;
-      if (opts.deduplicate && !seen.insert(placement_key(scenes[s], obj)).second) continue;
+      if (placement && obj.acceptable.empty()) continue;
+      if (opts.keep_target && !opts.keep_target(features.category_key(obj.category))) continue;
+      const std::string key = placement ? base_id(scenes[s].id) + '|' + features.category_key(obj.category)
+                                        : placement_key(scenes[s], obj);
+      if (opts.deduplicate && !seen.insert(key).second) continue;
       jobs.push_back({s, o});
     }
 
@@ -60,18 +65,27 @@ std::vector<model::TrainingExample> make_examples(
       const SceneGraph& g = graphs[jobs[j].scene];
       if (g.num_nodes() == 0) continue;
       const Object& obj = sc.objects[jobs[j].object];
-      const TargetLinks gt = ground_truth_links(sc, g, jobs[j].object, opts.edges);
-      if (opts.skip_unlinked && gt.num_linked() == 0) continue;
+      std::vector<float> labels(g.num_nodes(), 0.0f);
+      if (placement) {
+        for (std::size_t i = 0; i < g.num_nodes(); ++i) {
+          const std::string& id = sc.objects[g.nodes()[i].object].id;
+          labels[i] = std::find(obj.acceptable.begin(), obj.acceptable.end(), id) != obj.acceptable.end() ? 1.0f : 0.0f;
+        }
+      } else {
+        const TargetLinks gt = ground_truth_links(sc, g, jobs[j].object, opts.edges);
+        for (std::size_t i = 0; i < gt.reasons.size(); ++i) labels[i] = gt.reasons[i] ? 1.0f : 0.0f;
+      }
+      if (opts.skip_unlinked && std::find(labels.begin(), labels.end(), 1.0f) == labels.end()) continue;
       model::TrainingExample ex;
       ex.input = bases[jobs[j].scene];
       const TargetQuery query = opts.resolver ? text::category_target(obj.category, *opts.resolver)
                                               : text::category_target(obj.category, features.knowledge_base());
       model::TargetInput ti = features.add_target(g, query, ex.input, excluded[jobs[j].scene]);
+      if (opts.blurred) ex.blurred = features.blur(ti, g);
       ex.input.target_features = std::move(ti.features);
       ex.input.target_edge_feature = std::move(ti.edge_feature);
       ex.input.pair_priors = std::move(ti.pair_priors);
-      ex.labels.resize(gt.reasons.size());
-      for (std::size_t i = 0; i < gt.reasons.size(); ++i) ex.labels[i] = gt.reasons[i] ? 1.0f : 0.0f;
+      ex.labels = std::move(labels);
       ex.name = sc.id + "/" + obj.id;
       ex.weight = opts.weight;
       out[j] = std::move(ex);
@@ -104,7 +118,9 @@ std::vector<model::TrainingExample> make_examples(
   return result;
 }
 
-PriorCounter::PriorCounter(const model::FeatureBuilder& keys, EdgeRuleOptions edges) : keys_(&keys), edges_(edges) {}
+PriorCounter::PriorCounter(
+    const model::FeatureBuilder& keys, EdgeRuleOptions edges, std::function<bool(std::string_view)> keep_target)
+    : keys_(&keys), edges_(edges), keep_target_(std::move(keep_target)) {}
 
 void PriorCounter::add(const std::string& table, const std::vector<Scene>& scenes, int threads) {
   if (threads < 1 || threads > 256)
@@ -122,7 +138,8 @@ void PriorCounter::add(const std::string& table, const std::vector<Scene>& scene
     try {
       for (std::size_t s = t; s < scenes.size(); s += static_cast<std::size_t>(threads)) {
         const SceneGraph g = build_graph(scenes[s], edges_);
-        per[s].add_scene(scenes[s], g, edges_, key);
+        // Held-out categories are left out of the counts, as if no training scene had them.
+        per[s].add_scene(scenes[s], g, edges_, key, keep_target_);
       }
     } catch (...) {
       errors[t] = std::current_exception();

@@ -52,18 +52,18 @@ int main(int argc, char** argv) {
         std::vector<TargetQuery> queries;
         for (const auto& t : jobs[i].targets) queries.push_back(tools::resolve_request(opt, *loc, t));
         // Several targets of one scene are scored together (Localizer::score_targets).
-        std::vector<TargetQuery> known;
+        std::vector<TargetQuery> described;
         for (const TargetQuery& q : queries)
-          if (q.known) known.push_back(q);
-        loc->score_targets(known);
+          if (q.described) described.push_back(q);
+        loc->score_targets(described);
         for (std::size_t k = 0; k < jobs[i].targets.size(); ++k) {
           const std::string& t = jobs[i].targets[k];
           const TargetQuery& q = queries[k];
-          // Nothing of the request names a category (no name, alias, WordNet neighbour or near
-          // word vector): any ranking would be noise, so say so instead of guessing.
-          if (!q.known) {
+          // Nothing of the request says what the thing is (no category, WordNet noun or known
+          // word): any ranking would be noise, so say so instead of guessing.
+          if (!q.described) {
             const Error e(ErrorCode::invalid, jobs[i].scene, "target",
-                "'" + t + "' names no known category (no name, alias, WordNet noun or word vector near one)");
+                "'" + t + "' says nothing the knowledge base, WordNet or the word vectors know");
             if (single || common.fail_fast) throw e;
             os << tools::unresolved_record(scene.id, t, e).dump() << '\n';
             unresolved[i].push_back(e.what());

@@ -66,9 +66,11 @@ class CooccurrenceTable {
   /// Adds one scene: builds its graph with `opts` and counts every (movable, stationary) pair.
   void add_scene(const Scene& scene, const EdgeRuleOptions& opts = {}, const Limits& limits = {});
   /// The same with the scene's graph already built and the categories mapped to table keys by
-  /// `key` (e.g. knowledge-base keys), which must return normalised names.
+  /// `key` (e.g. knowledge-base keys), which must return normalised names. With `count_target`,
+  /// only the targets whose key it accepts are counted (categories held out from training).
   void add_scene(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts,
-      const std::function<std::string(std::string_view)>& key);
+      const std::function<std::string(std::string_view)>& key,
+      const std::function<bool(std::string_view)>& count_target = {});
   /// Adds one pair observation directly (names are normalised here).
   void add(std::string_view target_category, std::string_view item_category, bool linked);
   /// Adds every count of `other`.

@@ -26,7 +26,7 @@
 #include "csg/model/graph_input.hpp"
 #include "csg/model/model.hpp"
 #include "csg/model/priors.hpp"
-#include "csg/pipeline/query.hpp"
+#include "csg/text/query.hpp"
 #include "csg/scene.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
@@ -53,13 +53,27 @@ bool parse_edge_numeric(std::string_view s, EdgeNumeric& out) noexcept;
 
 /// Map attributes of each stationary item (GraphInput::node_attributes; never of the target).
 enum class NodeAttributes : std::uint8_t {
-  none,  ///< A = 0
-  map,   ///< A = 11: log box size x, y, z (m); top and bottom height (m); log footprint area (m²);
-         ///< openable; room type one-hot (kitchen, living_room, bedroom, bathroom)
+  none,       ///< A = 0
+  map,        ///< A = 11: log box size x, y, z (m); top and bottom height (m); log footprint area (m²);
+              ///< openable; room type one-hot (kitchen, living_room, bedroom, bathroom)
+  map_rooms,  ///< A = 26: the same seven, then the room kind one-hot over room_kinds() (19)
 };
 const char* to_string(NodeAttributes a) noexcept;
 bool parse_node_attributes(std::string_view s, NodeAttributes& out) noexcept;
 inline constexpr int kMapAttributes = 11;
+/// A of each NodeAttributes mode.
+int attribute_count(NodeAttributes a) noexcept;
+
+/// Knowledge-match features of each (target, item) pair (docs/method.md §2.4), appended to the
+/// pair priors: how well the item's category and room fit the target's receptacle and room lists.
+enum class KnowledgeMatch : std::uint8_t {
+  none,   ///< K = 0
+  lists,  ///< K = 6: [receptacle named, item is a kind of a named receptacle, related (a common
+          ///< broader category), name similarity to a named receptacle, room named, receptacle x room]
+};
+const char* to_string(KnowledgeMatch k) noexcept;
+bool parse_knowledge_match(std::string_view s, KnowledgeMatch& out) noexcept;
+inline constexpr int kKnowledgeMatchFeatures = 6;
 
 /// The feature configuration; recorded in the weights file so that inference builds the
 /// features the model was trained on.
@@ -75,6 +89,8 @@ struct FeatureOptions {
   std::vector<float> attribute_mean, attribute_scale;
   /// Pair priors (GraphInput::pair_priors); null = none.
   std::shared_ptr<const PriorTables> priors;
+  /// Knowledge-match features, the last K columns of GraphInput::pair_priors.
+  KnowledgeMatch knowledge = KnowledgeMatch::none;
 
   nlohmann::ordered_json to_json() const;
   /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field. `read`: as in
@@ -106,10 +122,14 @@ class FeatureBuilder {
   int edge_text_width() const noexcept;
   /// G: 0 or 4.
   int edge_numeric_width() const noexcept;
-  /// A: 0 or kMapAttributes.
+  /// A: 0, kMapAttributes or 26 (attribute_count()).
   int attribute_width() const noexcept;
-  /// P: the prior tables' width (0 without priors).
+  /// The prior tables' width (0 without priors).
   int prior_width() const noexcept;
+  /// K: the knowledge-match features' width (0 or kKnowledgeMatchFeatures).
+  int knowledge_width() const noexcept;
+  /// P of the model: prior_width() + knowledge_width() (the pair_priors columns).
+  int pair_width() const noexcept { return prior_width() + knowledge_width(); }
   /// `base` with the five widths above filled in.
   model::ModelConfig model_config(model::ModelConfig base = {}) const;
 
@@ -121,11 +141,31 @@ class FeatureBuilder {
   /// The feature row of a target.
   Eigen::RowVectorXf target_feature(const TargetQuery& target) const;
 
-  /// The raw (unstandardised) map attributes of a stationary item of `scene`.
+  /// The raw (unstandardised) map attributes of a stationary item of `scene` (mode `map`).
   static std::array<float, kMapAttributes> raw_attributes(const Scene& scene, const Object& item);
+  /// The raw map attributes of `mode` (attribute_count(mode) values).
+  static std::vector<float> raw_attributes(const Scene& scene, const Object& item, NodeAttributes mode);
   /// Mean and scale (standard deviation, at least 1e-3) of the raw attributes over every
   /// stationary item of `scenes`.
-  static std::pair<std::vector<float>, std::vector<float>> attribute_statistics(const std::vector<Scene>& scenes);
+  static std::pair<std::vector<float>, std::vector<float>> attribute_statistics(
+      const std::vector<Scene>& scenes, NodeAttributes mode = NodeAttributes::map);
+
+  /// Names a resolver for items whose category the knowledge base lacks: such an item then gets
+  /// the texts and lists of its resolution as a stationary thing (docs/knowledge-format.md,
+  /// "The target's own commonsense"), and x_cat of its own name. Null (the default): its
+  /// normalised name for every text. The resolver must outlive the builder.
+  void set_resolver(const text::Resolver* resolver) noexcept { resolver_ = resolver; }
+
+  /// The knowledge-match features (kKnowledgeMatchFeatures values) of `target` against an item
+  /// of category `item_category` in a room of kind `room_kind` (csg/room_kind.hpp; empty when
+  /// unknown). docs/method.md §2.4.
+  std::array<float, kKnowledgeMatchFeatures> knowledge_match(
+      const TargetQuery& target, std::string_view item_category, std::string_view room_kind) const;
+
+  /// `t` as a target whose category is not known (category dropout in training, docs/method.md
+  /// §4.4): its x_cat is zero and its prior columns are those of a category the tables never saw;
+  /// texts, pair texts and knowledge-match features stay.
+  model::TargetInput blur(model::TargetInput t, const SceneGraph& graph) const;
 
   /// The model input for `target` against the stationary items of `graph` (built from `scene`):
   /// node rows in graph order, scene edges as in the graph, one edge-table row per distinct
@@ -149,6 +189,7 @@ class FeatureBuilder {
   struct Cache;
   const text::KnowledgeBase* kb_;
   const text::SentenceEncoder* enc_;
+  const text::Resolver* resolver_ = nullptr;
   FeatureOptions opts_;
   std::unique_ptr<Cache> cache_;
 };

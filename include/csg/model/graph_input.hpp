@@ -26,6 +26,9 @@ struct GraphInput {
   std::vector<std::int32_t> edge_feature;         ///< E: row of edge_table for scene edge k
   std::vector<std::int32_t> target_edge_feature;  ///< N: row of edge_table for pair (target, i)
   Eigen::MatrixXf edge_numeric;                   ///< E x G numeric attributes (G may be 0)
+  /// N room kinds of the items (index into csg::room_kinds(), -1 unknown): the feature builder's
+  /// own record for the target's knowledge-match features; the model does not read it.
+  std::vector<std::int16_t> node_room_kinds;
 
   /// Number of scene nodes N.
   int num_nodes() const noexcept { return static_cast<int>(node_features.rows()); }

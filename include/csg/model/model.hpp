@@ -47,7 +47,9 @@ bool parse_prior_use(std::string_view s, std::uint8_t& out) noexcept;
 struct ModelConfig {
   int node_features = 0;          ///< F, width of node_features / target_features rows
   int node_attributes = 0;        ///< A, width of node_attributes rows (0 = none)
-  int pair_priors = 0;            ///< P, width of pair_priors rows (0 = none); blocks of 3 per prior table
+  int pair_priors = 0;            ///< P, width of pair_priors rows (0 = none): blocks of 3 per prior table, then
+                                  ///< the knowledge_features columns
+  int knowledge_features = 0;     ///< K, the last K of the P columns: knowledge-match features (docs/method.md §2.4)
   int edge_text_features = 0;     ///< D_text, width of edge_table rows
   int edge_numeric_features = 0;  ///< G, width of edge_numeric rows (may be 0)
   int gat_layers = 2;             ///< GATConv layers before the TransformerConv (0..4; the paper: 2)

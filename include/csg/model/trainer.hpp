@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,6 +30,9 @@ struct TrainingExample {
   std::vector<float> labels;  ///< N entries in [0, 1]
   std::string name;           ///< e.g. "FloorPlan1/Mug_3"; used in error messages
   float weight = 1.0f;        ///< weight of the graph in the batch loss (e.g. < 1 for noisy placements)
+  /// The target part of `input` with the target's category blurred (FeatureBuilder::blur): what
+  /// TrainOptions::category_dropout substitutes; empty = never.
+  std::optional<TargetInput> blurred;
 };
 
 /// The figures of one set of graphs after an epoch: the link metrics of eval/metrics.hpp
@@ -96,6 +100,10 @@ struct TrainOptions {
   float feature_dropout = 0.0f;    ///< see TrainingNoise
   float input_dropout = 0.0f;      ///< see TrainingNoise
   float context_dropout = 0.0f;    ///< see TrainingNoise
+  /// Per graph and epoch: with this probability the graph's target is replaced by its blurred
+  /// form (TrainingExample::blurred: no x_cat, the priors of an unseen category), so that the
+  /// model cannot lean on category identity alone (docs/method.md §4.4).
+  float category_dropout = 0.0f;
   double ema = 0.0;                ///< decay of the weights' moving average (0 = off); evaluation uses the average
   std::uint64_t seed = 1;          ///< shuffling and dropout seed (not the initialisation)
   int patience = 0;                ///< stop after this many epochs without improvement; 0 = never

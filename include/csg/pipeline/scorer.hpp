@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "csg/graph.hpp"
-#include "csg/pipeline/query.hpp"
+#include "csg/text/query.hpp"
 #include "csg/scene.hpp"
 
 namespace csg {

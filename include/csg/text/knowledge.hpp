@@ -1,9 +1,10 @@
 #pragma once
 /// @file text/knowledge.hpp
-/// The commonsense knowledge base "csg-knowledge" v1 (docs/knowledge-format.md): per category a
-/// location and a usage text, per unordered category pair a geometric and a functional text;
-/// the texts behind the node features [x_cat, x_loc, x_usage] and edge features [e_geo, e_fun]
-/// of paper Sec. IV-A.
+/// The commonsense knowledge base "csg-knowledge" v2 (docs/knowledge-format.md): per category a
+/// location and a usage text, the rooms and receptacles where it usually is, and what it is a
+/// kind of; per unordered category pair a geometric and a functional text. The texts are behind
+/// the node features [x_cat, x_loc, x_usage] and edge features [e_geo, e_fun] of paper Sec. IV-A,
+/// the lists behind the knowledge-match features (docs/method.md §2.4).
 ///
 /// Every name given to a lookup is normalised first (normalize_name(): "CounterTop",
 /// "counter_top" and "counter top" are the same category) and resolves through aliases.
@@ -25,7 +26,9 @@ namespace csg::text {
 
 /// The format name and version this libcsg reads and writes.
 inline constexpr const char* kKnowledgeFormat = "csg-knowledge";
-inline constexpr int kKnowledgeVersion = 1;
+inline constexpr int kKnowledgeVersion = 2;
+/// The oldest version still read: version 1 has no rooms, receptacles or kind_of.
+inline constexpr int kKnowledgeMinVersion = 1;
 
 /// Whether things of a category are targets one searches for, furniture and fixtures, or either
 /// (docs/knowledge-format.md, `role`). The resolver never maps a movable target to a
@@ -51,6 +54,13 @@ struct CategoryKnowledge {
   /// The WordNet 3.0 noun senses the category stands for ("mouse.n.04"); absent: the resolver
   /// picks them from the category's names and texts; empty: none (never reached via WordNet).
   std::optional<std::vector<std::string>> wordnet = std::nullopt;
+  /// Room kinds (csg/room_kind.hpp) where it is usually found, most likely first; empty: not given.
+  std::vector<std::string> rooms;
+  /// Categories (keys or aliases) it usually rests on, in or at, most likely first; for furniture
+  /// and fixtures, what it stands on, is built into or stands next to. Empty: not given.
+  std::vector<std::string> receptacles;
+  /// The broader category it is a kind of ("saucepan" → "pot"), a key or alias; empty: none.
+  std::string kind_of;
 
   /// role, or `both` when the file does not say.
   CategoryRole effective_role() const noexcept { return role.value_or(CategoryRole::both); }
@@ -94,7 +104,8 @@ class KnowledgeBase {
   /// Adds or (per policy) replaces one pair; a and b are resolved to category keys if known.
   void add_pair(PairKnowledge p, MergePolicy policy = MergePolicy::error);
 
-  /// Checks that every pair's endpoints are categories; Error(invalid) naming the pair.
+  /// Checks that every pair's endpoints, every receptacle and every kind_of are categories and
+  /// that no kind_of chain loops; Error(invalid) naming the pair or the field.
   void validate() const;
 
   /// The document (format, version, provenance, categories in insertion order, pairs).
@@ -111,6 +122,9 @@ class KnowledgeBase {
   std::optional<std::string> resolve(std::string_view name) const;
   /// The pair of the categories `a` and `b` in either order (names resolved as above), or nullptr.
   const PairKnowledge* find_pair(std::string_view a, std::string_view b) const;
+  /// The kind_of chain of `name`'s category, nearest first ("saucepan" → pot, cookware, ...),
+  /// as keys, without the category itself; empty for an unknown name.
+  std::vector<std::string> kinds_of(std::string_view name) const;
 
   const std::vector<CategoryKnowledge>& categories() const noexcept { return categories_; }
   const std::vector<PairKnowledge>& pairs() const noexcept { return pairs_; }

@@ -36,24 +36,11 @@
 
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/match_kind.hpp"
+#include "csg/text/query.hpp"
 #include "csg/text/wordnet.hpp"
 
 namespace csg::text {
-
-/// How a name was matched to a category.
-enum class MatchKind : std::uint8_t {
-  category,   ///< the name (or its singular) is a category key
-  alias,      ///< ... an alias of a category
-  wordnet,    ///< the whole name is a WordNet noun; nearest category by Wu–Palmer similarity
-  head_noun,  ///< a head of the phrase matched by name or through WordNet
-  embedding,  ///< nearest category name by word-vector cosine
-  llm,        ///< an LLM named the category (llm/target.hpp)
-  unknown,    ///< nothing matched
-};
-/// "category", "alias", "wordnet", "head_noun", "embedding", "llm", "unknown".
-const char* to_string(MatchKind k) noexcept;
-/// Inverse of to_string().
-bool parse_match_kind(std::string_view s, MatchKind& out) noexcept;
 
 /// What the thing being resolved is: it restricts the similarity steps (2–4).
 enum class ResolveRole : std::uint8_t {
@@ -66,8 +53,10 @@ enum class ResolveRole : std::uint8_t {
 struct Resolution {
   std::string name;  ///< the normalised input
   MatchKind kind = MatchKind::unknown;
-  const CategoryKnowledge* entry = nullptr;  ///< the category, or nullptr when unknown
-  std::string category;                      ///< entry->key, or `name` when unknown
+  CategoryRelation relation = CategoryRelation::none;        ///< what `entry` is to the thing
+  const CategoryKnowledge* entry = nullptr;  ///< the matched category, or nullptr when unknown
+  /// entry->key when it stands in for the thing (relation same or kind_of), else `name`
+  std::string category;
   std::string matched;                       ///< the words that matched ("cabinet" of "bottom cabinet")
   double confidence = 0;                     ///< 1 for a name, the similarity for wordnet / embedding
   bool low_confidence = false;               ///< confidence below ResolverOptions::low_confidence
@@ -76,8 +65,12 @@ struct Resolution {
   std::string gloss;                         ///< the WordNet definition of `sense` (or of the name's first sense)
   std::string location;                      ///< location text for the model (docs/knowledge-format.md, "Fallbacks")
   std::string usage;                         ///< usage text for the model
+  std::vector<WeightedName> rooms;           ///< room kinds where it usually is (the entry's, inherited or lent)
+  std::vector<WeightedName> receptacles;     ///< knowledge-base keys of what it usually rests on / in
+  bool described = false;                    ///< it has texts of its own: an entry, a gloss or known words
 
-  bool known() const noexcept { return entry != nullptr; }
+  /// A category stands in for the thing (relation same or kind_of).
+  bool known() const noexcept { return entry != nullptr && relation != CategoryRelation::near; }
 };
 
 /// Thresholds of the resolver (defaults as documented above).
@@ -86,6 +79,7 @@ struct ResolverOptions {
   double sense_penalty = 0.02;          ///< subtracted per sense rank (sense 1: 0, sense 2: 0.02, ...)
   double head_bonus = 0.05;             ///< added for the category a compound's last word names ("salad bowl": bowl)
   double head_wordnet_threshold = 0.9;  ///< least Wu–Palmer similarity for a one-word head (step 3) through WordNet
+  double kind_of_bonus = 0.05;          ///< added for a category on the name's hypernym path (it is a kind of it)
   double head_noun_factor = 0.75;       ///< confidence of a head-noun match: this × its own confidence
   double embedding_min = 0.6;           ///< least cosine accepted in step 4
   double low_confidence = 0.5;          ///< below this a match is flagged low_confidence

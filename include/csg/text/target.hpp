@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "csg/pipeline/query.hpp"
+#include "csg/text/query.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg/text/resolver.hpp"

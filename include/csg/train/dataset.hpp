@@ -20,6 +20,12 @@
 
 namespace csg::train {
 
+/// What a training graph's labels are.
+enum class Labels : std::uint8_t {
+  links,      ///< GT[t, i] of Eq. 1 (docs/method.md §1)
+  placement,  ///< 1 for the items of the target's acceptable set (Object::acceptable): where it belongs
+};
+
 /// Options of make_examples().
 struct ExampleOptions {
   EdgeRuleOptions edges;
@@ -31,6 +37,15 @@ struct ExampleOptions {
   /// fallback on).
   bool skip_unlinked = true;
   float weight = 1.0f;  ///< TrainingExample::weight of every example
+  /// The labels. With `placement`, only targets with an acceptable set make graphs, and a target
+  /// is a duplicate when its base scene and category were used already (the acceptable set is a
+  /// category's, whatever the episode).
+  Labels labels = Labels::links;
+  /// Also store each example's blurred target (TrainingExample::blurred, for category dropout).
+  bool blurred = false;
+  /// Targets whose knowledge-base key (FeatureBuilder::category_key) this returns false for make
+  /// no graph (categories held out from training); empty = every target.
+  std::function<bool(std::string_view)> keep_target;
   /// Resolves each target's category exactly as csg-eval and csg-localize do (the same
   /// resolver, with WordNet and word vectors); null = a resolver of the knowledge base alone.
   const text::Resolver* resolver = nullptr;
@@ -51,7 +66,10 @@ std::vector<model::TrainingExample> make_examples(
 /// "FloorPlan1") can leave them out: a training graph then sees the priors an unseen scene would.
 class PriorCounter {
  public:
-  PriorCounter(const model::FeatureBuilder& keys, EdgeRuleOptions edges = {});
+  /// `keep_target`: as ExampleOptions::keep_target, for the targets counted (held-out categories
+  /// then look unseen to the tables); empty = every target.
+  PriorCounter(const model::FeatureBuilder& keys, EdgeRuleOptions edges = {},
+      std::function<bool(std::string_view)> keep_target = {});
   /// Counts `scenes` into the table `table` (created on first use; tables keep their first-use order).
   void add(const std::string& table, const std::vector<Scene>& scenes, int threads = 1);
   /// The tables counted so far.
@@ -68,6 +86,7 @@ class PriorCounter {
   };
   const model::FeatureBuilder* keys_;
   EdgeRuleOptions edges_;
+  std::function<bool(std::string_view)> keep_target_;
   std::vector<Source> sources_;
 };
 

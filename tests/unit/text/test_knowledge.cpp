@@ -233,10 +233,17 @@ TEST(KnowledgeBase, FormatAndVersionChecks) {
   EXPECT_EQ(f.field, "format");
   f = parse_fail(R"({"format": "csg-scene", "version": 1})");
   EXPECT_EQ(f.code, ErrorCode::version);
-  f = parse_fail(R"({"format": "csg-knowledge", "version": 2, "categories": {}})");
+  f = parse_fail(R"({"format": "csg-knowledge", "version": 3, "categories": {}})");
   EXPECT_EQ(f.code, ErrorCode::version);
   EXPECT_EQ(f.field, "version");
-  EXPECT_NE(f.problem.find("version 1"), std::string::npos);
+  EXPECT_NE(f.problem.find("versions 1 to 2"), std::string::npos) << f.problem;
+  f = parse_fail(R"({"format": "csg-knowledge", "version": 0, "categories": {}})");
+  EXPECT_EQ(f.code, ErrorCode::version);
+  // Version 1 has no lists: a "rooms" there is a typo of a field the version lacks.
+  f = parse_fail(
+      R"({"format": "csg-knowledge", "version": 1, "categories": {"mug": {"location": "a b", "usage": "c d", "rooms": ["kitchen"]}}})");
+  EXPECT_EQ(f.code, ErrorCode::parse);
+  EXPECT_EQ(f.field, "categories.mug.rooms");
   f = parse_fail(R"({"format": "csg-knowledge", "version": 1, "categories": {}, "extra": 1})");
   EXPECT_EQ(f.code, ErrorCode::parse);
   EXPECT_EQ(f.field, "extra");
@@ -245,6 +252,53 @@ TEST(KnowledgeBase, FormatAndVersionChecks) {
   f = parse_fail("[1, 2]");
   EXPECT_EQ(f.code, ErrorCode::parse);
   EXPECT_THROW(KnowledgeBase::load("/nonexistent/kb.json"), csg::Error);
+}
+
+// Version 2: rooms, receptacles and kind_of, read, checked, written back and followed.
+TEST(KnowledgeBase, VersionTwoListsAndKinds) {
+  const std::string doc = R"({"format": "csg-knowledge", "version": 2, "categories": {
+    "pot": {"location": "kitchens", "usage": "cooking", "rooms": ["kitchen", "pantry_room"], "receptacles": ["stove", "cabinet"]},
+    "saucepan": {"location": "kitchens", "usage": "sauces", "kind_of": "pot"},
+    "milk pan": {"location": "kitchens", "usage": "milk", "kind_of": "saucepan"},
+    "stove": {"location": "kitchens", "usage": "heat", "role": "stationary"},
+    "cabinet": {"location": "rooms", "usage": "storage", "aliases": ["cupboard"], "role": "stationary"}}})";
+  KnowledgeBase kb = KnowledgeBase::parse(doc, "kb.json");
+  kb.validate();
+  const csg::text::CategoryKnowledge& pot = kb.get_category("pot");
+  EXPECT_EQ(pot.rooms, (std::vector<std::string>{"kitchen", "pantry_room"}));
+  EXPECT_EQ(pot.receptacles, (std::vector<std::string>{"stove", "cabinet"}));
+  EXPECT_EQ(kb.kinds_of("milk pan"), (std::vector<std::string>{"saucepan", "pot"}));
+  EXPECT_TRUE(kb.kinds_of("pot").empty());
+  EXPECT_TRUE(kb.kinds_of("no such thing").empty());
+  // Written back as version 2, read again: the same lists.
+  const KnowledgeBase again = KnowledgeBase::parse(kb.to_json(), "again.json");
+  EXPECT_NE(kb.to_json().find("\"version\": 2"), std::string::npos);
+  EXPECT_EQ(again.get_category("pot").receptacles, pot.receptacles);
+  EXPECT_EQ(again.get_category("milk pan").kind_of, "saucepan");
+
+  auto fails = [](const std::string& cats) {
+    return csg::test::catch_error([&] {
+      KnowledgeBase k = KnowledgeBase::parse(
+          R"({"format": "csg-knowledge", "version": 2, "categories": )" + cats + "}", "kb.json");
+      k.validate();
+    });
+  };
+  csg::Error e = fails(R"({"pot": {"location": "a", "usage": "b", "rooms": ["attic kitchen"]}})");
+  EXPECT_EQ(e.code(), ErrorCode::invalid);
+  EXPECT_EQ(e.field(), "categories.pot.rooms[0]");
+  EXPECT_NE(std::string(e.what()).find("not a room kind"), std::string::npos);
+  e = fails(R"({"pot": {"location": "a", "usage": "b", "rooms": ["kitchen", "kitchen"]}})");
+  EXPECT_EQ(e.field(), "categories.pot.rooms[1]");
+  e = fails(R"({"pot": {"location": "a", "usage": "b", "receptacles": ["stove"]}})");
+  EXPECT_EQ(e.code(), ErrorCode::invalid);
+  EXPECT_EQ(e.field(), "categories.pot.receptacles[0]");
+  e = fails(R"({"pot": {"location": "a", "usage": "b", "receptacles": ["Stove"]}})");
+  EXPECT_NE(std::string(e.what()).find("write \"stove\""), std::string::npos);
+  e = fails(R"({"pot": {"location": "a", "usage": "b", "kind_of": "vessel"}})");
+  EXPECT_EQ(e.field(), "categories.pot.kind_of");
+  e = fails(R"({"a": {"location": "a", "usage": "b", "kind_of": "b"}, "b": {"location": "a", "usage": "b", "kind_of": "a"}})");
+  EXPECT_EQ(e.code(), ErrorCode::invalid);
+  EXPECT_NE(std::string(e.what()).find("comes back"), std::string::npos);
 }
 
 TEST(KnowledgeBase, ShippedKnowledgeLoads) {

@@ -38,7 +38,8 @@ std::vector<Item> read_set(const std::string& file) {
 }
 
 struct Score {
-  std::size_t total = 0, correct = 0, movable_to_stationary = 0;
+  std::size_t total = 0, correct = 0, movable_to_stationary = 0, now_entries = 0;
+  std::size_t unlisted = 0, unlisted_correct = 0;  // names that are no knowledge-base name
   std::map<std::string, std::pair<std::size_t, std::size_t>> by_group;  // correct, total
   std::vector<std::string> wrong;
   double percent() const { return total ? 100.0 * static_cast<double>(correct) / static_cast<double>(total) : 0.0; }
@@ -51,38 +52,75 @@ std::shared_ptr<const text::KnowledgeBundle> shipped_knowledge(const std::string
       wordnet_dir);
 }
 
+// Whether the category `got` is filed under `expected`: it is `expected`, or a kind of it — by its
+// kind_of chain in the knowledge base, or because a WordNet sense of `expected` lies on a
+// hypernym path of one of `got`'s senses.
+bool filed_under(const std::string& got, const std::string& expected, const text::KnowledgeBundle& kn) {
+  if (got == expected) return true;
+  const auto up = kn.kb.kinds_of(got);
+  if (std::find(up.begin(), up.end(), expected) != up.end()) return true;
+  const text::WordNet* wn = kn.resolver->wordnet();
+  const auto* g = kn.kb.find_category(got);
+  const auto* e = kn.kb.find_category(expected);
+  if (!wn || !g || !e) return false;
+  for (const std::string& gs : kn.resolver->category_senses(*g))
+    for (const auto& path : wn->hypernym_paths(*wn->find_sense(gs)))
+      for (const std::string& es : kn.resolver->category_senses(*e))
+        if (std::find(path.begin(), path.end(), *wn->find_sense(es)) != path.end()) return true;
+  return false;
+}
+
+// Scored as a person files the name: the category the resolver matched (whatever its relation to
+// the name), counted right when it is the expected category or a kind of it. The knowledge base
+// has grown since the sets were written (docs/knowledge-format.md): the expectations name the
+// nearest category of the knowledge base of then, and a name that is now an entry of its own
+// resolves to itself, which is right (a person files a lime under lime once there is one).
+// Things that are no household object ("happiness") must stay unknown either way. The
+// resolver's own share, on the names that are still no entry, is reported apart.
 Score score(const std::vector<Item>& items, const text::KnowledgeBundle& kn) {
   Score s;
   for (const Item& it : items) {
-    EXPECT_FALSE(kn.kb.has_category(it.name)) << it.name << " is a knowledge-base name: it does not belong in the set";
     if (it.expected != "unknown") {
       EXPECT_TRUE(kn.kb.has_category(it.expected))
           << it.name << ": expected category " << it.expected << " does not exist";
     }
+    const bool entry = kn.kb.has_category(it.name);
+    s.now_entries += entry ? 1 : 0;
     const bool movable = it.kind == "movable";
     const TargetQuery q = text::resolve_target(
         it.name, *kn.resolver, movable ? text::ResolveRole::movable : text::ResolveRole::stationary);
-    const std::string got = q.known ? q.category : "unknown";
-    const bool ok = got == it.expected;
+    const std::string got = q.entry.empty() ? "unknown" : q.entry;
+    const bool ok = it.group == "not an object" ? got == "unknown"
+                    : entry                     ? q.relation == text::CategoryRelation::same
+                    : it.expected == "unknown"  ? got == "unknown"
+                                                : got != "unknown" && filed_under(got, it.expected, kn);
+    if (!entry) {
+      ++s.unlisted;
+      s.unlisted_correct += ok ? 1 : 0;
+    }
     ++s.total;
     s.correct += ok ? 1 : 0;
     auto& g = s.by_group[it.group];
     g.first += ok ? 1 : 0;
     ++g.second;
-    if (movable && q.known && kn.kb.get_category(q.category).effective_role() == text::CategoryRole::stationary) {
+    if (movable && !q.entry.empty() &&
+        kn.kb.get_category(q.entry).effective_role() == text::CategoryRole::stationary && q.relation != text::CategoryRelation::same) {
       ++s.movable_to_stationary;
-      ADD_FAILURE() << "movable '" << it.name << "' resolved to the stationary-only category '" << q.category << "'";
+      ADD_FAILURE() << "movable '" << it.name << "' resolved to the stationary-only category '" << q.entry << "'";
     }
     if (!ok)
-      s.wrong.push_back(it.name + " -> " + got + " (" + text::to_string(q.matched_by) +
-                        (q.sense.empty() ? "" : " " + q.sense) + "), expected " + it.expected);
+      s.wrong.push_back(it.name + " -> " + got + " (" + text::to_string(q.matched_by) + ", " +
+                        text::to_string(q.relation) + (q.sense.empty() ? "" : " " + q.sense) + "), expected " +
+                        it.expected);
   }
   return s;
 }
 
 void report(const char* title, const Score& s) {
-  std::printf("%s: %zu / %zu correct = %.1f %%, movable -> stationary-only: %zu\n", title, s.correct, s.total,
-      s.percent(), s.movable_to_stationary);
+  std::printf(
+      "%s: %zu / %zu correct = %.1f %%, movable -> stationary-only: %zu; %zu names are now entries, of the other "
+      "%zu the resolver files %zu right\n",
+      title, s.correct, s.total, s.percent(), s.movable_to_stationary, s.now_entries, s.unlisted, s.unlisted_correct);
   for (const auto& [g, ct] : s.by_group) std::printf("  %-16s %3zu / %3zu\n", g.c_str(), ct.first, ct.second);
   if (std::getenv("CSG_RESOLUTION_VERBOSE"))
     for (const auto& w : s.wrong) std::printf("  wrong: %s\n", w.c_str());

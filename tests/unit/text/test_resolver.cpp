@@ -23,6 +23,9 @@ CategoryKnowledge cat(std::string key, CategoryRole role, std::vector<std::strin
   return c;
 }
 
+// The category a name was matched to, whatever its relation to the thing ("" for none).
+std::string entry_of(const Resolution& r) { return r.entry ? r.entry->key : ""; }
+
 // The fake WordNet of wordnet_fixture.hpp and a knowledge base over some of its words.
 struct World {
   test::TempDir dir;
@@ -79,7 +82,11 @@ TEST(Resolver, LaterSensesCountWhenTheFirstMatchesNothing) {
   // the bowl through their common parent "dish".
   const Resolution x = r.resolve("ramekin");
   EXPECT_EQ(x.kind, MatchKind::wordnet);
-  EXPECT_EQ(x.category, "bowl");
+  EXPECT_EQ(entry_of(x), "bowl");
+  // A sibling under "dish": near the bowl, not a kind of it, so the ramekin keeps its own name.
+  EXPECT_EQ(x.relation, CategoryRelation::near);
+  EXPECT_EQ(x.category, "ramekin");
+  EXPECT_FALSE(x.known());
   EXPECT_EQ(x.sense, "ramekin.n.02");
   EXPECT_DOUBLE_EQ(x.confidence, 0.8);
   ResolverOptions strict;
@@ -93,9 +100,9 @@ TEST(Resolver, MovableTargetsNeverReachStationaryCategoriesBySimilarity) {
   loose.wordnet_threshold = 0.7;
   const Resolver r(w.kb, nullptr, w.wn, loose);
   // "table" is 0.75 from the cabinet (both furniture) and 4/9 from the pot.
-  EXPECT_EQ(r.resolve("table", ResolveRole::stationary).category, "cabinet");
-  EXPECT_EQ(r.resolve("table", ResolveRole::any).category, "cabinet");
-  EXPECT_FALSE(r.resolve("table", ResolveRole::movable).known());
+  EXPECT_EQ(entry_of(r.resolve("table", ResolveRole::stationary)), "cabinet");
+  EXPECT_EQ(entry_of(r.resolve("table", ResolveRole::any)), "cabinet");
+  EXPECT_EQ(entry_of(r.resolve("table", ResolveRole::movable)), "");
   // The same holds for a head noun matched by name: a movable "bottom cabinet" is not a cabinet.
   EXPECT_EQ(r.resolve("bottom cabinet", ResolveRole::stationary).kind, MatchKind::head_noun);
   EXPECT_EQ(r.resolve("bottom cabinet", ResolveRole::stationary).category, "cabinet");
@@ -161,7 +168,7 @@ TEST(Resolver, TooGeneralAncestorIsNoEvidence) {
   EXPECT_EQ(Resolver(kb, nullptr, w.wn).resolve("vessel").kind, MatchKind::unknown);
   KnowledgeBase two;
   for (const char* k : {"pot", "kettle"}) two.add_category(cat(k, CategoryRole::movable));
-  EXPECT_EQ(Resolver(two, nullptr, w.wn).resolve("vessel").category, "pot");  // a tie of two: the first
+  EXPECT_EQ(entry_of(Resolver(two, nullptr, w.wn).resolve("vessel")), "pot");  // a tie of two: the first
 }
 
 TEST(Resolver, PinnedSenses) {
@@ -174,7 +181,7 @@ TEST(Resolver, PinnedSenses) {
   ResolverOptions loose;
   loose.wordnet_threshold = 0.7;
   const Resolver r(kb, nullptr, w.wn, loose);
-  EXPECT_EQ(r.resolve("pressure cooker").category, "pot");  // 8/11: the kettle would have been nearer
+  EXPECT_EQ(entry_of(r.resolve("pressure cooker")), "pot");  // 8/11: the kettle would have been nearer
   EXPECT_TRUE(r.category_senses(kb.get_category("kettle")).empty());
   EXPECT_EQ(r.category_senses(kb.get_category("pot")), (std::vector<std::string>{"pot.n.01"}));
   KnowledgeBase bad;
@@ -207,16 +214,19 @@ TEST(Resolver, EmbeddingStepWithConfidence) {
   const Resolver r(kb, &enc, nullptr, half);
   Resolution x = r.resolve("cup");
   EXPECT_EQ(x.kind, MatchKind::embedding);
-  EXPECT_EQ(x.category, "mug");
+  EXPECT_EQ(entry_of(x), "mug");
+  EXPECT_EQ(x.relation, CategoryRelation::near);  // near by its vector: the cup keeps its own name
+  EXPECT_EQ(x.category, "cup");
+  EXPECT_TRUE(x.described);
   EXPECT_NEAR(x.confidence, 0.9 / std::sqrt(0.82), 1e-6);
   EXPECT_FALSE(x.low_confidence);  // the mug is also the nearest of all names
   // (0.6, 0.8) is 0.6 from the mug, 0.8 from the sofa: a movable target gets the mug, at 0.6, and
   // since the sofa it cannot have is nearer, as a guess.
   x = r.resolve("tumbler", ResolveRole::movable);
-  EXPECT_EQ(x.category, "mug");
+  EXPECT_EQ(entry_of(x), "mug");
   EXPECT_NEAR(x.confidence, 0.6, 1e-6);
   EXPECT_TRUE(x.low_confidence);
-  EXPECT_EQ(r.resolve("tumbler", ResolveRole::any).category, "sofa");
+  EXPECT_EQ(entry_of(r.resolve("tumbler", ResolveRole::any)), "sofa");
   ResolverOptions o;
   o.embedding_min = 0.2;
   o.low_confidence = 0.7;
@@ -244,10 +254,10 @@ TEST(Resolver, SameAnswersFromManyThreads) {
   std::vector<std::thread> pool;
   for (std::size_t t = 0; t < got.size(); ++t)
     pool.emplace_back([&, t] {
-      for (const auto& n : names) got[t].push_back(r.resolve(n).category);
+      for (const auto& n : names) got[t].push_back(entry_of(r.resolve(n)));
     });
   for (auto& th : pool) th.join();
-  const std::vector<std::string> want = {"kettle", "bowl", "kettle", "mouse", "happiness"};
+  const std::vector<std::string> want = {"kettle", "bowl", "kettle", "mouse", ""};
   for (const auto& g : got) EXPECT_EQ(g, want);
 }
 

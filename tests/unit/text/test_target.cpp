@@ -44,9 +44,15 @@ TEST(ResolveTarget, NearestEmbeddingWhenNoNameMatches) {
   World w;
   // "cup" is no category; its vector (0.9, 0.1) is nearest to "mug" (1, 0) among the category names.
   const TargetQuery q = text::resolve_target("a cup", w.kb, w.enc);
-  EXPECT_EQ(q.category, "mug");
+  EXPECT_EQ(q.entry, "mug");
   EXPECT_EQ(q.matched_by, text::MatchKind::embedding);
-  EXPECT_TRUE(q.known);
+  // Near, not the same thing: the cup keeps its own name (x_cat, no pair priors of the mug) and
+  // borrows the mug's texts after its own.
+  EXPECT_EQ(q.relation, text::CategoryRelation::near);
+  EXPECT_EQ(q.category, "cup");
+  EXPECT_EQ(q.name, "cup");
+  EXPECT_FALSE(q.known);
+  EXPECT_TRUE(q.described);
 }
 
 TEST(ResolveTarget, RejectsEmptyAndHugeRequests) {
