@@ -43,6 +43,11 @@ struct Object {
   /// The source's asset database did not know `asset`: category, role and box were derived by the
   /// importer's documented fallback (docs/importers.md, "Assets missing from the database").
   bool asset_unknown = false;
+  /// Ids of the stationary items where this (movable) object is correctly placed — where a tidy
+  /// home keeps it (Housekeep's end_matrix); empty when the source does not say. Each id names a
+  /// stationary item of the scene, at most once (validate()). The placement evaluation ranks the
+  /// items against it (eval/placements.hpp).
+  std::vector<std::string> acceptable;
 };
 
 /// A robot pose on the floor plane.
@@ -90,7 +95,8 @@ class Scene {
 
 /// Checks everything the format requires beyond syntax: finite numbers, box sizes >= 0,
 /// unique ids, parents that exist and are not the object itself, no parent cycle, relation
-/// set iff parent set, rooms that exist. Throws csg::Error (invalid) naming `file` and the field.
+/// set iff parent set, rooms that exist, acceptable items only on movable objects, each an
+/// existing stationary item listed once. Throws csg::Error (invalid) naming `file` and the field.
 void validate(const Scene& scene, const std::string& file = {});
 
 /// Canonical room type: "LivingRoom" / "living room" / "Living_Room" -> "living_room".

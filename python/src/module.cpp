@@ -176,6 +176,7 @@ PYBIND11_MODULE(_csg, m) {
       .def_readonly("is_open", &Object::is_open)
       .def_readonly("asset", &Object::asset)
       .def_readonly("asset_unknown", &Object::asset_unknown)
+      .def_readonly("acceptable", &Object::acceptable)
       .def("__repr__",
           [](const Object& o) { return "<csg.Object " + o.id + " (" + o.category + ", " + to_string(o.role) + ")>"; });
   py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene")

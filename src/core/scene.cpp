@@ -178,6 +178,24 @@ void validate(const Scene& s, const std::string& file) {
     if (!ids.count(o.parent))
       throw Error(ErrorCode::invalid, file, at(i) + ".parent", "parent '" + o.parent + "' does not exist");
   }
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const Object& o = s.objects[i];
+    if (o.acceptable.empty()) continue;
+    const std::string f = at(i) + ".acceptable";
+    if (o.role != Role::movable)
+      throw Error(
+          ErrorCode::invalid, file, f, "only a movable object has acceptable items; '" + o.id + "' is stationary");
+    std::unordered_set<std::string_view> seen;
+    for (std::size_t k = 0; k < o.acceptable.size(); ++k) {
+      const std::string& a = o.acceptable[k];
+      const std::string fk = f + "[" + std::to_string(k) + "]";
+      const auto it = ids.find(a);
+      if (it == ids.end()) throw Error(ErrorCode::invalid, file, fk, "item '" + a + "' does not exist");
+      if (s.objects[it->second].role != Role::stationary)
+        throw Error(ErrorCode::invalid, file, fk, "'" + a + "' is not a stationary item");
+      if (!seen.insert(a).second) throw Error(ErrorCode::invalid, file, fk, "'" + a + "' is listed twice");
+    }
+  }
   // Parent cycles: follow each chain at most N steps, with a visited mark per walk start.
   std::vector<int> state(s.objects.size(), 0);  // 0 = unseen, 1 = on current path, 2 = done
   for (std::size_t i = 0; i < s.objects.size(); ++i) {

@@ -99,6 +99,11 @@ Scene scene_from_json(const json& doc, const std::string& file, const Limits& li
     if (auto v = o.find("asset")) obj.asset = v->string();
     if (auto v = o.find("name")) obj.name = v->string();
     if (auto v = o.find("asset_unknown")) obj.asset_unknown = v->boolean();
+    if (auto v = o.find("acceptable")) {
+      const std::size_t m = v->array_size(limits.max_objects);
+      obj.acceptable.reserve(m);
+      for (std::size_t k = 0; k < m; ++k) obj.acceptable.push_back(v->at(k).string());
+    }
     s.objects.push_back(std::move(obj));
   }
   if (s.id.empty()) {
@@ -156,6 +161,7 @@ ordered_json scene_to_json(const Scene& s) {
     if (!o.asset.empty()) j["asset"] = o.asset;
     if (!o.name.empty()) j["name"] = o.name;
     if (o.asset_unknown) j["asset_unknown"] = true;
+    if (!o.acceptable.empty()) j["acceptable"] = o.acceptable;
     objs.push_back(std::move(j));
   }
   doc["objects"] = std::move(objs);

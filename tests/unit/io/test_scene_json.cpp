@@ -151,6 +151,47 @@ TEST(SceneJson, MalformedTextIsAParseError) {
   EXPECT_THROW(parse("{\"header\": \"\xff\xfe\"}"), Error);  // not UTF-8
 }
 
+// The mug belongs on the counter or in the fridge (Object::acceptable).
+std::string with_acceptable(const std::string& list) {
+  return mutate(R"("parent": "counter", "relation": "on", "room": "k"})",
+      R"("parent": "counter", "relation": "on", "room": "k", "acceptable": )" + list + "}");
+}
+
+TEST(SceneJson, AcceptableItemsRoundTrip) {
+  TempDir tmp;
+  const Scene a = parse(with_acceptable(R"(["fridge", "counter"])"));
+  EXPECT_EQ(a.get_object("mug").acceptable, (std::vector<std::string>{"fridge", "counter"}));  // file order
+  EXPECT_TRUE(a.get_object("lighter").acceptable.empty());
+  io::save_scene(a, (tmp / "a.json").string());
+  const Scene b = io::load_scene((tmp / "a.json").string());
+  io::save_scene(b, (tmp / "b.json").string());
+  EXPECT_EQ(csg::test::read_text(tmp / "a.json"), csg::test::read_text(tmp / "b.json"));
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) EXPECT_EQ(a.objects[i].acceptable, b.objects[i].acceptable);
+  // Written only when not empty: the other objects keep their bytes.
+  const std::string text = csg::test::read_text(tmp / "a.json");
+  EXPECT_EQ(text.find("acceptable"), text.rfind("acceptable"));
+  // An empty list reads as "not given" and is not written back.
+  const Scene c = parse(with_acceptable("[]"));
+  EXPECT_TRUE(c.get_object("mug").acceptable.empty());
+  EXPECT_EQ(io::scene_to_json(c).dump().find("acceptable"), std::string::npos);
+}
+
+TEST(SceneJson, AcceptableItemsAreChecked) {
+  expect_error(with_acceptable(R"(["fridge", "attic"])"), ErrorCode::invalid, "objects[1].acceptable[1]",
+      "'attic' does not exist");
+  expect_error(with_acceptable(R"(["lighter"])"), ErrorCode::invalid, "objects[1].acceptable[0]",
+      "'lighter' is not a stationary item");
+  expect_error(with_acceptable(R"(["fridge", "counter", "fridge"])"), ErrorCode::invalid, "objects[1].acceptable[2]",
+      "'fridge' is listed twice");
+  expect_error(with_acceptable(R"(["mug"])"), ErrorCode::invalid, "objects[1].acceptable[0]", "not a stationary item");
+  expect_error(with_acceptable(R"("fridge")"), ErrorCode::parse, "objects[1].acceptable", "expected an array");
+  expect_error(with_acceptable("[3]"), ErrorCode::parse, "objects[1].acceptable[0]", "expected a string");
+  // Only a movable object has acceptable items.
+  expect_error(mutate(R"("asset": "Fridge_1"})", R"("asset": "Fridge_1", "acceptable": ["counter"]})"),
+      ErrorCode::invalid, "objects[2].acceptable", "only a movable object");
+}
+
 TEST(SceneJson, ShippedExampleSceneLoads) {
   const Scene s = io::load_scene((csg::test::source_dir() / "data/scenes/apartment.json").string());
   EXPECT_GE(s.rooms.size(), 3u);
