@@ -26,6 +26,7 @@ CASES = [
      {"scannet_labels": str(ROOT / "tests/data/scannet/scannetv2-labels.fixture.tsv")},
      ["--scannet-labels", ROOT / "tests/data/scannet/scannetv2-labels.fixture.tsv"]),
     ("spark-dsg", lambda: ROOT / "tests/data/spark_dsg/office_dsg.json", {}, []),
+    ("housekeep", lambda: ROOT / "tests/data/housekeep/val_Tiny_0_int.json", {}, []),
     ("ithor", lambda: need_data("ithor", "rooms", "FloorPlan1_physics.json"), {}, []),
     ("procthor-10k", lambda: need_data("procthor_more", "roseh-ai2-tiny", "tiny-train.jsonl.gz"), {}, []),
 ]

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "csg/io/housekeep.hpp"
 #include "csg/io/ithor.hpp"
 #include "csg/io/json.hpp"
 #include "csg/io/lines.hpp"
@@ -26,6 +27,7 @@ const char* to_string(InputFormat f) noexcept {
     case InputFormat::rearrangement: return "rearrangement";
     case InputFormat::scannet: return "scannet";
     case InputFormat::spark_dsg: return "spark-dsg";
+    case InputFormat::housekeep: return "housekeep";
     case InputFormat::automatic: break;
   }
   return "auto";
@@ -33,7 +35,7 @@ const char* to_string(InputFormat f) noexcept {
 
 bool parse_input_format(std::string_view s, InputFormat& out) noexcept {
   for (InputFormat f : {InputFormat::automatic, InputFormat::csg_scene, InputFormat::ithor, InputFormat::procthor,
-           InputFormat::rearrangement, InputFormat::scannet, InputFormat::spark_dsg})
+           InputFormat::rearrangement, InputFormat::scannet, InputFormat::spark_dsg, InputFormat::housekeep})
     if (s == to_string(f)) {
       out = f;
       return true;
@@ -59,6 +61,7 @@ bool is_thor_object(const json& o) { return o.is_object() && o.contains("objectT
 InputFormat detect_json(const json& j) {
   if (is_scene_document(j)) return InputFormat::csg_scene;
   if (is_spark_dsg_document(j)) return InputFormat::spark_dsg;
+  if (is_housekeep_document(j)) return InputFormat::housekeep;
   if (j.is_array()) return (!j.empty() && is_thor_object(j.front())) ? InputFormat::ithor : InputFormat::automatic;
   if (!j.is_object() || j.empty()) return InputFormat::automatic;
   if (j.contains("rooms") && j.contains("objects") && j["objects"].is_array()) return InputFormat::procthor;
@@ -74,7 +77,8 @@ InputFormat detect_json(const json& j) {
 [[noreturn]] void unknown_format(const std::string& path) {
   throw Error(ErrorCode::unsupported, path, "",
       "not a known scene format (csg-scene, AI2-THOR object metadata, ProcTHOR house or JSON Lines of them, "
-      "rearrangement episodes, ScanNet scan folder, Spark-DSG graph); give --format to force one");
+      "rearrangement episodes, ScanNet scan folder, Spark-DSG graph, Housekeep episodes); give --format to force "
+      "one");
 }
 
 /// `name` in `start` or a folder above it; with `procthor_sibling`, also in a `procthor/` folder
@@ -242,6 +246,9 @@ Scene SceneLoader::load_document(
       throw Error(
           ErrorCode::usage, name, "", "rearrangement episodes are one JSON document, not a line of a JSON Lines file");
     case InputFormat::scannet: throw Error(ErrorCode::usage, name, "", "a ScanNet input is a scan folder, not a file");
+    case InputFormat::housekeep:
+      throw Error(
+          ErrorCode::usage, name, "", "Housekeep episodes are one JSON document, not a line of a JSON Lines file");
     case InputFormat::automatic: break;
   }
   unknown_format(name);
@@ -342,6 +349,17 @@ void SceneLoader::for_each(const std::string& path, const std::function<void(Sce
   const json doc = read_json_file(path, opts_.limits);
   if (fmt == InputFormat::automatic) fmt = detect_json(doc);
   if (fmt == InputFormat::rearrangement) return for_each_episode(path, on_scene);
+  if (fmt == InputFormat::housekeep) {
+    HousekeepOptions ho;
+    ho.limits = opts_.limits;
+    ho.episode_first = opts_.episode_first;
+    ho.episode_last = opts_.episode_last;
+    std::vector<Scene> scenes = import_housekeep_json(doc, path, ho);
+    SceneInfo info;
+    info.count = scenes.size();
+    for (Scene& s : scenes) on_scene(std::move(s), info);
+    return;
+  }
   SceneInfo info;
   info.count = 1;
   on_scene(load_document(doc, fmt, path, path, info), info);

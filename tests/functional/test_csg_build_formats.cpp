@@ -183,3 +183,47 @@ TEST(CsgLocalizeData, AnswersOnTheSparkDsgExamples) {
 }
 
 }  // namespace
+
+namespace {
+
+const fs::path kHousekeep = source_dir() / "tests/data/housekeep/val_Tiny_0_int.json";
+
+// csg-build reads a Housekeep episode file (plain or gzip-compressed) and writes one csg-scene
+// per episode, which reads back with its acceptable items.
+TEST(CsgBuildHousekeep, OneSceneFilePerEpisode) {
+  TempDir tmp;
+  const fs::path gz = tmp / "val_Tiny_0_int.json.gz";
+  ASSERT_EQ(run("gzip -c " + quote(kHousekeep.string()) + " > " + quote(gz.string())).exit_code, 0);
+  for (const fs::path& in : {kHousekeep, gz}) {
+    const fs::path out = tmp / ("out-" + in.extension().string().substr(1));
+    const RunResult r = run(build_cmd(quote(in.string()) + " -o " + quote(out.string()) + " --summary json"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto summaries = lines_of(r.out);
+    ASSERT_EQ(summaries.size(), 2u) << r.out;
+    EXPECT_EQ(json::parse(summaries[0])["scene"], "Tiny_0/ep0");
+    EXPECT_EQ(json::parse(summaries[1])["scene"], "Tiny_0/ep7");
+    const csg::Scene s = csg::io::load_scene((out / "Tiny_0_ep0.json").string());
+    EXPECT_EQ(s.source, "housekeep");
+    EXPECT_EQ(s.get_object("mug_1").acceptable,
+        (std::vector<std::string>{"kitchen_0-counter_2_0", "kitchen_0-bottom_cabinet_7_0"}));
+    EXPECT_TRUE(fs::exists(out / "Tiny_0_ep7.json"));
+  }
+  // One episode of the file: --episodes 0 (episodes 0..0).
+  const RunResult one = run(build_cmd(quote(kHousekeep.string()) + " --episodes 0 --summary json"));
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(lines_of(one.out).size(), 1u) << one.out;
+}
+
+TEST(CsgBuildHousekeep, PublicValFile) {
+  CSG_REQUIRE_DATA("housekeep/episodes/val_Ihlen_1_int.json.gz");
+  TempDir tmp;
+  const fs::path in = data_dir() / "housekeep/episodes/val_Ihlen_1_int.json.gz";
+  const RunResult r = run(build_cmd(quote(in.string()) + " -o " + quote((tmp / "out").string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("total: 200 scenes, rooms 1600, stationary 16848, movable 1694"), std::string::npos) << r.out;
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(tmp / "out")) files += e.is_regular_file();
+  EXPECT_EQ(files, 200u);
+}
+
+}  // namespace

@@ -36,8 +36,8 @@ void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
   app.add_option("--top", o.top, "items and regions printed (0 = all)")->capture_default_str();
   app.add_option("-o,--output", o.out, "write the JSON (Lines) here instead of stdout (atomically)");
   app.add_option("--svg", o.svg, "draw the first localization (rooms, items, heat map, top-3 points, robot)");
-  app.add_option(
-         "--format", o.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
+  app.add_option("--format", o.format,
+         "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg, housekeep")
       ->capture_default_str();
   app.add_option("--asset-db", o.load.asset_db, "ProcTHOR asset-database.json");
   add_scene_options(app, o.scene);

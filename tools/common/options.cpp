@@ -102,8 +102,8 @@ double parse_number(const std::string& text, const char* option) {
 
 void add_scene_rule_options(CLI::App& app, SceneRuleOptions& opts, bool format) {
   if (format)
-    app.add_option(
-           "--format", opts.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
+    app.add_option("--format", opts.format,
+           "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg, housekeep")
         ->capture_default_str();
   app.add_option("--d-thre", opts.rule.d_thre, "Eq. 1 distance threshold in metres")->capture_default_str();
   app.add_option("--metric", opts.metric, "Eq. 1 distance: center-3d, center-floor or box-gap")->capture_default_str();
@@ -150,7 +150,8 @@ void add_scene_input_options(CLI::App& app, SceneInputOptions& o, bool overrides
     app.add_option("--room-type", o.load.room_type, "override the room type of single-room inputs");
     app.add_flag("--keep-structural", o.load.keep_structural, "keep AI2-THOR Floor entries as objects");
   }
-  app.add_option("--episodes", o.load.episode_last, "rearrangement: use episodes 0..N of each room (default: all)");
+  app.add_option("--episodes", o.load.episode_last,
+      "rearrangement: use episodes 0..N of each room; Housekeep: of each file (default: all)");
   app.add_option("--poses", o.poses, "rearrangement: start, target or both")
       ->check(CLI::IsMember({"start", "target", "both"}));
 }

@@ -17,8 +17,8 @@ void add_search_options(CLI::App& app, SearchToolOptions& o) {
   app.add_option("inputs", o.inputs, "scenes: files or folders (anything csg-build reads)");
   app.add_option("--summarize", o.summarize,
       "print the table of episode files written by --out (e.g. the --shard runs of one search) and exit");
-  app.add_option(
-         "--format", o.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
+  app.add_option("--format", o.format,
+         "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg, housekeep")
       ->capture_default_str();
   app.add_option(
       "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");

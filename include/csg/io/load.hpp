@@ -2,7 +2,8 @@
 /// @file io/load.hpp
 /// One entry point for every scene input libcsg reads: format detection, folder expansion, and
 /// the importers behind it (csg-scene, AI2-THOR metadata, ProcTHOR houses — also as JSON Lines,
-/// one house per line —, rearrangement episodes, ScanNet scan folders, Spark-DSG graphs).
+/// one house per line —, rearrangement episodes, ScanNet scan folders, Spark-DSG graphs,
+/// Housekeep episode files).
 /// csg-build, csg-localize, csg-search and csg-knowledge all read through it.
 
 #include <functional>
@@ -20,10 +21,10 @@
 namespace csg::io {
 
 /// The input formats. `automatic` detects from the content (and, for folders, their files).
-enum class InputFormat { automatic, csg_scene, ithor, procthor, rearrangement, scannet, spark_dsg };
+enum class InputFormat { automatic, csg_scene, ithor, procthor, rearrangement, scannet, spark_dsg, housekeep };
 
 const char* to_string(InputFormat f) noexcept;
-/// Parses "auto", "csg-scene", "ithor", "procthor", "rearrangement", "scannet", "spark-dsg".
+/// Parses "auto", "csg-scene", "ithor", "procthor", "rearrangement", "scannet", "spark-dsg", "housekeep".
 bool parse_input_format(std::string_view s, InputFormat& out) noexcept;
 
 /// What the loaders need beyond the input path.
@@ -35,10 +36,10 @@ struct LoadOptions {
   std::string scannet_labels;    ///< scannetv2-labels.combined.tsv for ScanNet scans
   std::string room_type;         ///< override the room type (single-room inputs)
   bool keep_structural = false;  ///< keep AI2-THOR Floor entries as objects
-  int episode_first = 0;         ///< rearrangement: first episode index per scene (inclusive)
-  int episode_last = -1;         ///< rearrangement: last episode index per scene (inclusive; -1 = all)
-  bool poses_start = true;       ///< rearrangement: emit the starting-pose scene of each episode
-  bool poses_target = true;      ///< rearrangement: emit the target-pose scene of each episode
+  int episode_first = 0;         ///< rearrangement: first episode index per scene (inclusive); Housekeep: per file
+  int episode_last = -1;     ///< rearrangement: last episode index per scene (inclusive; -1 = all); Housekeep: per file
+  bool poses_start = true;   ///< rearrangement: emit the starting-pose scene of each episode
+  bool poses_target = true;  ///< rearrangement: emit the target-pose scene of each episode
   UnknownAssets unknown_assets = UnknownAssets::keep;  ///< ProcTHOR: assets missing from the database
   /// The usual role of a category (ProcTHOR Static pickup-sized assets and unknown assets,
   /// Spark-DSG labels); unset = default_category_role(). The tools fill it from the knowledge base.
@@ -80,8 +81,8 @@ class SceneLoader {
   SceneLoader(SceneLoader&&) noexcept;
   SceneLoader& operator=(SceneLoader&&) noexcept;
 
-  /// All scenes of one input (file or scan folder). Throws csg::Error naming the file and field;
-  /// for a JSON Lines input, the first bad line throws (its Error names `<path>:<line>`).
+  /// All scenes of one input (file or scan folder; a Housekeep file gives one per episode). Throws csg::Error naming
+  /// the file and field; for a JSON Lines input, the first bad line throws (its Error names `<path>:<line>`).
   std::vector<Scene> load(const std::string& path);
 
   /// Streams the scenes of one input to `on_scene`, in order. A JSON Lines input (one scene per

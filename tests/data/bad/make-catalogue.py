@@ -598,6 +598,50 @@ localize_option("robot-far-away.json", ["--robot", "5000,0"], 5, ["robot", "outs
 localize_option("scene-robot-far-away.json", [], 5, ["robot.position", "outside the map"],
                 mutate=lambda d: d.update(robot={"position": [0, 9000]}))
 
+# ---- Housekeep episodes ({"episodes": [...]}, Habitat frame; detected from the content) ----------
+HK = {"episodes": [{
+    "episode_id": 0, "start_position": [1.0, 0.1, -2.0], "start_rotation": [0, 0, 0, 1],
+    "recs_keys": ["kitchen_0-counter_1_0.urdf", "kitchen_0-fridge_2_0.urdf"], "recs_cats": ["counter", "fridge"],
+    "recs_pos": [[1.0, 0.45, -1.0], [3.0, 0.9, -1.0]],
+    "recs_packers": {"kitchen_0-counter_1_0.urdf": {"bottom_left": [0.5, -1.3], "size": [1.0, 0.6]},
+                     "kitchen_0-fridge_2_0.urdf": {"bottom_left": [2.6, -1.4], "size": [0.8, 0.8]}},
+    "objs_keys": ["milk_1"], "objs_cats": ["milk"], "objs_pos": [[1.0, 0.95, -1.0]],
+    "start_matrix": [[1.0], [0.0]], "end_matrix": [[0.0], [1.0]]}]}
+
+
+def housekeep(mutate):
+    d = copy.deepcopy(HK)
+    mutate(d["episodes"][0])
+    return d
+
+
+def housekeep_entry(name, code, message, doc=None, text=None, args=("{file}",)):
+    add("housekeep/" + name, "csg-build", list(args), code, [name] + message,
+        data=text if text is not None else dumps(doc))
+
+
+housekeep_entry("val_rows_int.json", 5, ["episodes[0].start_matrix", "has 1 rows; recs_keys has 2 receptacles"],
+                housekeep(lambda e: e.update(start_matrix=[[1.0]])))
+housekeep_entry("val_columns_int.json", 5, ["episodes[0].end_matrix[1]", "has 2 entries; objs_keys has 1 objects"],
+                housekeep(lambda e: e.update(end_matrix=[[0.0], [1.0, 0.0]])))
+housekeep_entry("val_entry_int.json", 5, ["episodes[0].end_matrix[0][0]", "expected 0 or 1"],
+                housekeep(lambda e: e.update(end_matrix=[[2.0], [1.0]])))
+housekeep_entry("val_two-starts_int.json", 5, ["episodes[0].start_matrix", "'milk_1' (column 0) has 2 start receptacles"],
+                housekeep(lambda e: e.update(start_matrix=[[1.0], [1.0]])))
+housekeep_entry("val_missing-packer_int.json", 4,
+                ["episodes[0].recs_packers.kitchen_0-fridge_2_0.urdf", "required field is missing"],
+                housekeep(lambda e: e["recs_packers"].pop("kitchen_0-fridge_2_0.urdf")))
+housekeep_entry("val_missing-cats_int.json", 4, ["episodes[0].objs_cats", "required field is missing"],
+                housekeep(lambda e: e.pop("objs_cats")))
+housekeep_entry("val_short-pos_int.json", 5, ["episodes[0].recs_pos", "has 1 entries; recs_keys has 2 receptacles"],
+                housekeep(lambda e: e.update(recs_pos=[[1.0, 0.45, -1.0]])))
+housekeep_entry("val_inf-literal_int.json", 5, ["1e400"],
+                text=dumps(housekeep(lambda e: e["objs_pos"][0].__setitem__(1, "@INF@"))).replace('"@INF@"', "1e400"))
+housekeep_entry("val_key_int.json", 5, ["episodes[0].recs_keys[1]", "is not ROOM-NAME"],
+                housekeep(lambda e: e["recs_keys"].__setitem__(1, "fridge_2_0.urdf")))
+housekeep_entry("val_forced_int.json", 4, ["episodes", "required field is missing"], doc=GOOD,
+                args=("--format", "housekeep", "{file}"))
+
 with open(os.path.join(HERE, "catalogue.json"), "w") as f:
     json.dump({"format": "csg-bad-inputs", "version": 1,
                "about": "Malformed inputs and the error each must give; made by make-catalogue.py, walked by "
