@@ -1,19 +1,16 @@
 #include "csg/eval/links.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <map>
-#include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "csg/error.hpp"
 #include "csg/graph.hpp"
 #include "csg/text/tokenize.hpp"
+#include "parallel.hpp"
 
 namespace csg::eval {
 
@@ -151,40 +148,12 @@ LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const st
       }
     }
 
-    // Scenes are independent; workers take them in turn and write into their own slot.
+    // Scenes are independent; workers take them in turn and write into their own slot (the
+    // failure of the earliest scene is the one reported, whatever `threads`).
     std::vector<std::vector<CaseResult>> per_scene(ds.scenes.size());
-    unsigned threads = opts.threads == 0 ? std::max(1u, std::thread::hardware_concurrency()) : opts.threads;
-    threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, ds.scenes.size())));
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr failure;
-    std::size_t failed_at = ds.scenes.size();
-    std::mutex failure_mutex;
-    auto worker = [&]() {
-      for (;;) {
-        const std::size_t s = next.fetch_add(1);
-        if (s >= ds.scenes.size()) return;
-        if (targets[s].empty()) continue;
-        try {
-          per_scene[s] = run_scene(ds.scenes[s], targets[s], scorers, opts, query);
-        } catch (...) {
-          // Keep the failure of the earliest scene, so the error does not depend on `threads`.
-          std::lock_guard lock(failure_mutex);
-          if (s < failed_at) {
-            failed_at = s;
-            failure = std::current_exception();
-          }
-        }
-      }
-    };
-    if (threads <= 1) {
-      worker();
-    } else {
-      std::vector<std::thread> pool;
-      pool.reserve(threads);
-      for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-      for (std::thread& t : pool) t.join();
-    }
-    if (failure) std::rethrow_exception(failure);
+    detail::for_each_index(ds.scenes.size(), opts.threads, [&](std::size_t s) {
+      if (!targets[s].empty()) per_scene[s] = run_scene(ds.scenes[s], targets[s], scorers, opts, query);
+    });
 
     std::map<std::string, std::vector<LinkSummary>> groups;
     std::vector<LinkSummary> all(scorers.size());
