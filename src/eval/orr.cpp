@@ -55,8 +55,8 @@ OrmVotes OrmVotes::from_json(const io::json& doc, const std::string& file, const
       const io::JsonField list = o[key];
       const std::size_t m = list.array_size(limits.max_objects);
       if (m != n)
-        list.fail(ErrorCode::invalid, "has " + std::to_string(m) + " counts; room_receptacles has " +
-                                          std::to_string(n) + " pairs");
+        list.fail(ErrorCode::invalid,
+            "has " + std::to_string(m) + " counts; room_receptacles has " + std::to_string(n) + " pairs");
       for (std::size_t k = 0; k < m; ++k) {
         const io::JsonField c = list.at(k);
         const long long x = c.integer();
@@ -68,9 +68,9 @@ OrmVotes OrmVotes::from_json(const io::json& doc, const std::string& file, const
     }
     for (std::size_t k = 0; k < n; ++k)
       if (ov.correct[k] + ov.misplaced[k] > v.annotators)
-        o["misplaced"].at(k).fail(ErrorCode::invalid,
-            "correct + misplaced = " + std::to_string(ov.correct[k] + ov.misplaced[k]) + " exceeds the " +
-                std::to_string(v.annotators) + " annotators");
+        o["misplaced"].at(k).fail(
+            ErrorCode::invalid, "correct + misplaced = " + std::to_string(ov.correct[k] + ov.misplaced[k]) +
+                                    " exceeds the " + std::to_string(v.annotators) + " annotators");
     if (v.objects.size() >= limits.max_objects)
       o.fail(ErrorCode::limit, "more than " + std::to_string(limits.max_objects) + " objects");
     v.objects.push_back(std::move(ov));
@@ -184,7 +184,8 @@ const OrrGroupResult* OrrEvaluation::find(const std::string& method, const std::
   return nullptr;
 }
 
-OrrEvaluation evaluate_orr(const OrmVotes& votes, const std::vector<const ItemScorer*>& scorers, const OrrOptions& opts) {
+OrrEvaluation evaluate_orr(
+    const OrmVotes& votes, const std::vector<const ItemScorer*>& scorers, const OrrOptions& opts) {
   if (scorers.empty()) throw Error(ErrorCode::usage, "", "methods", "no method to evaluate");
   OrrEvaluation ev;
   {
@@ -207,8 +208,8 @@ OrrEvaluation evaluate_orr(const OrmVotes& votes, const std::vector<const ItemSc
   if (objects.empty()) {
     std::string have;
     for (const std::string& s : votes.splits()) have += (have.empty() ? "" : ", ") + s;
-    throw Error(ErrorCode::usage, "", "split", "no object of split '" + opts.split + "' (the votes have: " + have +
-                                                   ", or all)");
+    throw Error(ErrorCode::usage, "", "split",
+        "no object of split '" + opts.split + "' (the votes have: " + have + ", or all)");
   }
   ev.split = opts.split;
   ev.votes_threshold = opts.votes_threshold;

@@ -36,8 +36,8 @@ namespace csg::eval {
 /// pair, how many annotators called the pair correct / misplaced.
 struct OrmVotes {
   struct ObjectVotes {
-    std::string name;    ///< "bath_sheet"
-    std::string split;   ///< "train", "val", ...
+    std::string name;                     ///< "bath_sheet"
+    std::string split;                    ///< "train", "val", ...
     std::vector<int> correct, misplaced;  ///< one count per room_receptacles entry
   };
   int annotators = 0;                         ///< votes per pair (10)
@@ -92,7 +92,7 @@ struct OrrOptions {
 /// One method's (or kRandomMethod's) result over one room type or over all ("all").
 struct OrrGroupResult {
   std::string method;
-  std::string group;  ///< a room type or "all"
+  std::string group;       ///< a room type or "all"
   RankingSummary summary;  ///< cases = (object, room type) pairs with a correct receptacle; ap = their mAP
 };
 
@@ -102,8 +102,8 @@ struct OrrEvaluation {
   std::string split;
   int votes_threshold = 6;
   int annotators = 0;
-  std::size_t objects = 0;                  ///< objects of the split
-  std::vector<std::string> room_types;      ///< file order
+  std::size_t objects = 0;              ///< objects of the split
+  std::vector<std::string> room_types;  ///< file order
   /// Per room type (file order), then "all"; within each, the methods in order, then kRandomMethod.
   std::vector<OrrGroupResult> results;
 
