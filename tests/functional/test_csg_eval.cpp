@@ -160,3 +160,135 @@ TEST(CsgEval, IthorSplitsAndHouses) {
 }
 
 }  // namespace
+
+// ---- csg-eval placements and csg-eval orr ------------------------------------------------------
+
+namespace {
+
+std::string csg_eval(const std::string& args) { return quote(tool("csg-eval").string()) + " " + args; }
+
+const std::string kHousekeepFixture = (source_dir() / "tests/data/housekeep/val_Tiny_0_int.json").string();
+
+// The fixture's objects with acceptable items: the mug of episode 0 (counter or cabinet: 2 of 7
+// items), the apple (the fridge: 1 of 7), the mug of episode 7 (2 of 3); the book has none.
+TEST(CsgEvalPlacements, ShippedMethodsOnTheFixture) {
+  TempDir tmp;
+  const std::string json = (tmp / "p.json").string();
+  const RunResult r = run(csg_eval("placements " + quote(kHousekeepFixture) + " --json " + quote(json)));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(
+      r.out.find("| dataset | group | method | objects | top-1 | top-3 | AP | items / object | acceptable / object |"),
+      std::string::npos)
+      << r.out;
+  for (const char* method : {"statistical", "csg-tl-nocs", "csg-tl"})
+    EXPECT_NE(r.out.find(std::string("| val_Tiny_0_int | house | ") + method + " | 3 |"), std::string::npos)
+        << method << "\n"
+        << r.out;
+  // Random: top-1 (2/7 + 1/7 + 2/3) / 3, top-3 (1 - C(5,3)/C(7,3) = 5/7, 3/7, 1) / 3.
+  EXPECT_NE(r.out.find("| val_Tiny_0_int | house | random | 3 | 0.365 | 0.714 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("placements 'val_Tiny_0_int': 2 scenes"), std::string::npos) << r.err;
+  const auto doc = csg::io::read_json_file(json);
+  EXPECT_EQ(doc["format"], "csg-eval-placements");
+  EXPECT_EQ(doc["methods"], (std::vector<std::string>{"statistical", "csg-tl-nocs", "csg-tl"}));
+  // --categories, NAME=PATH pooling and --threads.
+  write_text(tmp / "cats.txt", "# mugs only\nmug\n");
+  const RunResult m =
+      run(csg_eval("placements a=" + quote(kHousekeepFixture) + " a=" + quote(kHousekeepFixture) +
+                   " --methods statistical --categories " + quote((tmp / "cats.txt").string()) + " --threads 2"));
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.out.find("| a | house | statistical | 4 |"), std::string::npos) << m.out;
+  EXPECT_EQ(m.out.find("csg-tl"), std::string::npos) << m.out;
+}
+
+TEST(CsgEvalPlacements, RejectsBadInput) {
+  {
+    const RunResult r = run(csg_eval("placements " + quote(kHousekeepFixture) + " --methods receptacles"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_NE(r.err.find("receptacles needs --receptacles"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run(csg_eval("placements " + quote(kHousekeepFixture) + " --methods magic")).exit_code, 2);
+  EXPECT_EQ(run(csg_eval("placements --methods statistical")).exit_code, 2);  // no scenes
+  EXPECT_EQ(run(csg_eval("placements missing.json --methods statistical")).exit_code, 3);
+  TempDir tmp;
+  write_text(tmp / "empty.txt", "\n");
+  const RunResult r = run(csg_eval("placements " + quote(kHousekeepFixture) + " --methods statistical --categories " +
+                                   quote((tmp / "empty.txt").string())));
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_NE(r.err.find("lists no category name"), std::string::npos) << r.err;
+}
+
+const char* kVotes = R"({"annotators": 10,
+  "room_receptacles": ["kitchen|counter", "kitchen|fridge", "kitchen|sink", "bathroom|sink", "bathroom|shelf"],
+  "objects": {
+    "milk": {"split": "val", "correct": [9, 10, 0, 0, 1], "misplaced": [1, 0, 3, 8, 2]},
+    "soap": {"split": "val", "correct": [2, 0, 7, 8, 6], "misplaced": [5, 9, 1, 0, 1]},
+    "towel": {"split": "train", "correct": [0, 0, 0, 9, 9], "misplaced": [3, 0, 4, 0, 0]}}})";
+
+TEST(CsgEvalOrr, TableJsonAndErrors) {
+  TempDir tmp;
+  write_text(tmp / "votes.json", kVotes);
+  const std::string votes = quote((tmp / "votes.json").string());
+  const std::string json = (tmp / "orr.json").string();
+  const RunResult r = run(csg_eval("orr --votes " + votes + " --methods statistical,csg-tl --json " + quote(json)));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("| split | method | objects | pairs | mAP | top-1 | top-3 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| val | statistical | 2 | 3 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| val | csg-tl | 2 | 3 |"), std::string::npos) << r.out;
+  // Random: (29/36 + 11/18 + 1) / 3 (docs/eval.md, tests/unit/eval/test_orr.cpp).
+  EXPECT_NE(r.out.find("| val | random | 2 | 3 | 0.806 |"), std::string::npos) << r.out;
+  EXPECT_EQ(csg::io::read_json_file(json)["format"], "csg-eval-orr");
+  const RunResult t =
+      run(csg_eval("orr --votes " + votes + " --split train --votes-threshold 9 --methods statistical"));
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("| train | random | 1 | 1 | 1.000 |"), std::string::npos) << t.out;
+  {
+    const RunResult e = run(csg_eval("orr --votes " + votes + " --split test --methods statistical"));
+    EXPECT_EQ(e.exit_code, 2);
+    EXPECT_NE(e.err.find("no object of split 'test'"), std::string::npos) << e.err;
+  }
+  EXPECT_EQ(run(csg_eval("orr --votes " + votes + " --votes-threshold 0 --methods statistical")).exit_code, 2);
+  EXPECT_EQ(run(csg_eval("orr --methods statistical")).exit_code, 2);  // no --votes
+  write_text(tmp / "bad.json", std::string(kVotes).replace(std::string(kVotes).find("[9, 10"), 6, "[9, 11"));
+  const RunResult b = run(csg_eval("orr --votes " + quote((tmp / "bad.json").string()) + " --methods statistical"));
+  EXPECT_EQ(b.exit_code, 5);
+  EXPECT_NE(b.err.find("bad.json: objects.milk.correct[1]: count 11 is not in [0, 10]"), std::string::npos) << b.err;
+}
+
+TEST(CsgEvalOrr, PublicVotes) {
+  CSG_REQUIRE_DATA("housekeep/human/orm_votes_trainval.json");
+  const std::string votes = quote((data_dir() / "housekeep/human/orm_votes_trainval.json").string());
+  const RunResult val = run(csg_eval("orr --votes " + votes + " --methods statistical"));
+  ASSERT_EQ(val.exit_code, 0) << val.err;
+  EXPECT_NE(val.out.find("| val | random | 27 | 202 | 0.459 |"), std::string::npos) << val.out;
+  const RunResult train = run(csg_eval("orr --votes " + votes + " --split train --methods statistical"));
+  ASSERT_EQ(train.exit_code, 0) << train.err;
+  EXPECT_NE(train.out.find("| train | random | 110 | 945 | 0.468 |"), std::string::npos) << train.out;
+}
+
+TEST(CsgEvalPlacements, PublicValHouse) {
+  CSG_REQUIRE_DATA("housekeep/episodes/val_Merom_1_int.json.gz");
+  const fs::path in = data_dir() / "housekeep/episodes/val_Merom_1_int.json.gz";
+  // The random ranking's top-1 is R / n per object: counted here straight from the raw JSON.
+  const auto raw = csg::io::read_json_file(in.string());
+  double sum = 0;
+  std::size_t objects = 0;
+  for (const auto& e : raw["episodes"]) {
+    const std::size_t n = e["recs_keys"].size();
+    for (std::size_t j = 0; j < e["objs_keys"].size(); ++j) {
+      std::size_t r = 0;
+      for (const auto& row : e["end_matrix"]) r += row[j].get<double>() == 1.0;
+      if (r == 0) continue;
+      ++objects;
+      sum += static_cast<double>(r) / static_cast<double>(n);
+    }
+  }
+  const RunResult r = run(csg_eval("placements " + quote(in.string()) + " --methods statistical --json -"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto doc = csg::io::json::parse(r.out.substr(0, r.out.find("| dataset")));
+  ASSERT_EQ(doc["results"].size(), 2u);
+  EXPECT_EQ(doc["results"][1]["method"], "random");
+  EXPECT_EQ(doc["results"][1]["objects"], objects);
+  EXPECT_NEAR(doc["results"][1]["top1"].get<double>(), sum / static_cast<double>(objects), 1e-12);
+}
+
+}  // namespace

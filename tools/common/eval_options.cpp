@@ -12,35 +12,75 @@
 
 namespace csg::tools {
 
+namespace {
+
+/// The method group every subcommand shares.
+void add_method_options(CLI::App& sub, EvalToolOptions& o) {
+  sub.add_option("--methods", o.methods,
+         "methods to evaluate, comma-separated: statistical, receptacles, csg-tl-nocs, csg-tl; a method's own "
+         "option gives its file, else the shipped one (receptacles needs --receptacles)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(kEvalMethods));
+  sub.add_option("--train", o.train, "training scenes for the co-occurrence counts (files or folders)");
+  sub.add_option("--train-rooms", o.train_rooms, "iTHOR rooms kept from --train: FIRST-LAST, or all")
+      ->capture_default_str();
+  sub.add_option(
+      "--cooccurrence", o.cooccurrence, "read the co-occurrence counts (csg-cooccurrence JSON) instead of --train");
+  sub.add_option("--save-cooccurrence", o.save_cooccurrence, "write the counts made from --train to this file");
+  sub.add_option("--unseen", o.unseen_text, "score of a pair unseen in training: marginal or zero")
+      ->check(CLI::IsMember({"marginal", "zero"}))
+      ->capture_default_str();
+  sub.add_option("--receptacles", o.receptacles, "ProcTHOR receptacles.json: adds the receptacle-prior method");
+  sub.add_option("--model", o.model, "CSG-TL weights: adds the csg-tl method");
+  sub.add_option("--model-nocs", o.model_nocs, "no-commonsense CSG-TL weights: adds the csg-tl-nocs method");
+  add_data_options(sub, o.data);
+  sub.add_option(
+      "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
+  add_scene_rule_options(sub, o.rule, /*format=*/false);
+}
+
+}  // namespace
+
 void add_eval_options(CLI::App& app, EvalToolOptions& o) {
   app.require_subcommand(1);
   app.fallthrough();
   auto* links = app.add_subcommand("links", "link-prediction metrics per method, dataset and room type");
+  o.links_cmd = links;
   links->add_option("--test", o.tests, "test scenes as [NAME=]PATH (file or folder; repeat for several datasets)")
       ->required();
   links
       ->add_option(
           "--test-rooms", o.test_rooms, "iTHOR rooms kept from --test: FIRST-LAST within each room type, or all")
       ->capture_default_str();
-  links->add_option("--train", o.train, "training scenes for the co-occurrence counts (files or folders)");
-  links->add_option("--train-rooms", o.train_rooms, "iTHOR rooms kept from --train: FIRST-LAST, or all")
-      ->capture_default_str();
-  links->add_option(
-      "--cooccurrence", o.cooccurrence, "read the co-occurrence counts (csg-cooccurrence JSON) instead of --train");
-  links->add_option("--save-cooccurrence", o.save_cooccurrence, "write the counts made from --train to this file");
-  links->add_option("--unseen", o.unseen_text, "score of a pair unseen in training: marginal or zero")
-      ->check(CLI::IsMember({"marginal", "zero"}))
-      ->capture_default_str();
-  links->add_option("--receptacles", o.receptacles, "ProcTHOR receptacles.json: adds the receptacle-prior method");
-  links->add_option("--model", o.model, "CSG-TL weights: adds the csg-tl method");
-  links->add_option("--model-nocs", o.model_nocs, "no-commonsense CSG-TL weights: adds the csg-tl-nocs method");
-  add_data_options(*links, o.data);
-  links->add_option(
-      "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
-  add_scene_rule_options(*links, o.rule, /*format=*/false);
+  add_method_options(*links, o);
   links->add_option("--threshold", o.links.threshold, "likelihood at which a link is predicted (the paper's 0.5)")
       ->capture_default_str();
   links->add_option("--json", o.json_out, "write the results (csg-eval-links JSON) to this file");
+
+  auto* placements = app.add_subcommand("placements",
+      "ranking of the stationary items against each movable object's acceptable items (Housekeep's end_matrix): "
+      "top-1, top-3, AP and the random ranking's");
+  o.placements_cmd = placements;
+  placements
+      ->add_option("scenes", o.scenes,
+          "scenes with acceptable items as [NAME=]PATH (file or folder; inputs of one NAME form one dataset)")
+      ->required();
+  placements->add_option("--categories", o.categories,
+      "evaluate only objects of the categories listed in this file (one name per line; '#' comments)");
+  add_method_options(*placements, o);
+  placements->add_option("--json", o.json_out, "write the results (csg-eval-placements JSON) to this file");
+
+  auto* orr = app.add_subcommand("orr",
+      "Housekeep's object-room-receptacle protocol: mAP of each room type's receptacles ranked per object, "
+      "against the human votes");
+  o.orr_cmd = orr;
+  orr->add_option("--votes", o.votes, "the votes file (human/orm_votes_trainval.json of the public data)")->required();
+  orr->add_option("--split", o.split, "objects of this split of the votes file, or all")->capture_default_str();
+  orr->add_option("--votes-threshold", o.votes_threshold,
+         "a receptacle is correct when at least this many annotators voted it correct")
+      ->capture_default_str();
+  add_method_options(*orr, o);
+  orr->add_option("--json", o.json_out, "write the results (csg-eval-orr JSON) to this file");
 }
 
 void check_eval_options(EvalToolOptions& o) {
@@ -54,10 +94,25 @@ void check_eval_options(EvalToolOptions& o) {
     throw Error(ErrorCode::usage, "", "--cooccurrence", "give either --train or --cooccurrence, not both");
   if (!o.save_cooccurrence.empty() && o.train.empty())
     throw Error(ErrorCode::usage, "", "--save-cooccurrence", "needs --train SCENES to count on");
+  const bool links = o.links_cmd && o.links_cmd->parsed();
+  const bool any = !o.train.empty() || !o.cooccurrence.empty() || !o.receptacles.empty() || !o.model.empty() ||
+                   !o.model_nocs.empty() || !o.methods.empty();
+  if (!any && !links) o.methods = {"statistical", "csg-tl-nocs", "csg-tl"};  // the shipped files
+  for (const std::string& m : o.methods) {
+    if (m == "statistical" && o.train.empty() && o.cooccurrence.empty())
+      o.cooccurrence = shipped("", kShippedCooccurrence, "--cooccurrence");
+    if (m == "receptacles" && o.receptacles.empty())
+      throw Error(ErrorCode::usage, "", "--methods",
+          "receptacles needs --receptacles FILE (ProcTHOR's receptacles.json; not shipped)");
+    if (m == "csg-tl-nocs" && o.model_nocs.empty()) o.model_nocs = shipped("", kShippedModelNocs, "--model-nocs");
+    if (m == "csg-tl" && o.model.empty()) o.model = shipped("", kShippedModel, "--model");
+  }
   if (o.train.empty() && o.cooccurrence.empty() && o.receptacles.empty() && o.model.empty() && o.model_nocs.empty())
     throw Error(ErrorCode::usage, "", "--train",
-        "no method: pass --train SCENES or --cooccurrence FILE (statistical), --receptacles FILE, --model or "
-        "--model-nocs");
+        "no method: pass --methods, --train SCENES or --cooccurrence FILE (statistical), --receptacles FILE, "
+        "--model or --model-nocs");
+  if (o.orr_cmd && o.orr_cmd->parsed() && o.votes_threshold < 1)
+    throw Error(ErrorCode::usage, "", "--votes-threshold", "must be at least 1");
 }
 
 namespace {
@@ -79,6 +134,24 @@ std::vector<eval::LinkDataset> load_test_datasets(const EvalToolOptions& o) {
       throw Error(ErrorCode::usage, path, "--test", "no scene left after --test-rooms " + o.test_rooms);
     std::cerr << "csg-eval: test '" << name << "': " << datasets.back().scenes.size() << " scenes\n";
   }
+  return datasets;
+}
+
+std::vector<eval::LinkDataset> load_placement_datasets(const EvalToolOptions& o) {
+  std::vector<eval::LinkDataset> datasets;
+  for (const std::string& spec : o.scenes) {
+    auto [name, path] = dataset_spec(spec, "SCENES");
+    if (spec.find('=') == std::string::npos && name.ends_with(".json")) name.resize(name.size() - 5);
+    eval::LinkDataset* ds = nullptr;
+    for (eval::LinkDataset& d : datasets)
+      if (d.name == name) ds = &d;
+    if (!ds) ds = &datasets.emplace_back(eval::LinkDataset{name, {}, {}});
+    std::vector<Scene> scenes = load_all("csg-eval", {path}, o.load, "SCENES");
+    if (scenes.empty()) throw Error(ErrorCode::usage, path, "SCENES", "no scene found");
+    for (Scene& s : scenes) ds->scenes.push_back(std::move(s));
+  }
+  for (const eval::LinkDataset& d : datasets)
+    std::cerr << "csg-eval: placements '" << d.name << "': " << d.scenes.size() << " scenes\n";
   return datasets;
 }
 
@@ -120,6 +193,31 @@ eval::LinkEvalOptions link_eval_options(
       return text::category_target(ob.category, *knowledge->resolver);
     };
   return opts;
+}
+
+eval::PlacementEvalOptions placement_eval_options(
+    const EvalToolOptions& o, unsigned threads, const std::shared_ptr<const text::KnowledgeBundle>& knowledge) {
+  const eval::LinkEvalOptions l = link_eval_options(o, threads, knowledge);
+  eval::PlacementEvalOptions p;
+  p.edges = l.edges;
+  p.threads = l.threads;
+  p.limits = l.limits;
+  p.query = l.query;
+  if (!o.categories.empty()) p.categories = eval::load_category_list(o.categories, o.load.limits);
+  return p;
+}
+
+eval::OrrOptions orr_eval_options(
+    const EvalToolOptions& o, unsigned threads, const std::shared_ptr<const text::KnowledgeBundle>& knowledge) {
+  const eval::LinkEvalOptions l = link_eval_options(o, threads, knowledge);
+  eval::OrrOptions r;
+  r.edges = l.edges;
+  r.threads = l.threads;
+  r.limits = l.limits;
+  r.query = l.query;
+  r.split = o.split;
+  r.votes_threshold = o.votes_threshold;
+  return r;
 }
 
 }  // namespace csg::tools
