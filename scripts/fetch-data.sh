@@ -13,6 +13,7 @@
 #   askforalfred/alfred @ f91f4c0c      iTHOR reachable-position grids (npy -> JSON)  [MIT]
 #   referit3d/referit3d @ 725a5d31      ScanNet metadata (splits, axis alignments)    [MIT]
 #   daveredrum/ScanRefer @ 9d748305     scannetv2-labels.combined.tsv, split lists    [CC BY-NC-SA 3.0]
+#   yashkant/housekeep @ ff57c791       Housekeep train / val episodes, ORM human votes (npy -> JSON) [MIT]
 # ScanNet scans themselves are not public: get them from the ScanNet authors under their terms.
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
@@ -25,6 +26,14 @@ get() {  # get REPO COMMIT PATH OUT
   mkdir -p "$(dirname "$4")"
   [ -s "$4" ] && return 0
   curl -fsSL --retry 3 -o "$4.part" "$raw/$1/$2/$3" && mv "$4.part" "$4"
+}
+
+get_binary() {  # get_binary REPO COMMIT PATH OUT: get, following a Git LFS pointer to GitHub's media host
+  get "$@" || return 1
+  if head -c 64 "$4" | grep -q "^version https://git-lfs"; then
+    rm -f "$4"
+    curl -fsSL --retry 3 -o "$4.part" "https://media.githubusercontent.com/media/$1/$2/$3" && mv "$4.part" "$4"
+  fi
 }
 
 echo "iTHOR rooms" >&2
@@ -80,4 +89,28 @@ get daveredrum/ScanRefer 9d748305 "data/scannet/meta_data/scannetv2-labels.combi
 for f in scannetv2_train.txt scannetv2_val.txt scans_axis_alignment_matrices.json; do
   get referit3d/referit3d 725a5d31 "referit3d/data/${f}" "scannet_meta/referit3d/${f}" || echo "  (could not fetch ${f}; see data/README.md)" >&2
 done
+echo "Housekeep episodes and human votes" >&2
+# The episode files keep their content; the names get their split: val/Ihlen_1_int.json.gz ->
+# housekeep/episodes/val_Ihlen_1_int.json.gz (the test split's houses are not fetched).
+hk=data/datasets/cos_eor_v11_pruned
+for f in train/Benevolence_2_int train/Pomaria_0_int train/Pomaria_2_int val/Ihlen_1_int val/Merom_1_int; do
+  out="housekeep/episodes/${f%%/*}_${f#*/}.json.gz"
+  if get_binary yashkant/housekeep ff57c791 "$hk/$f.json.gz" "$out" && ! gzip -t "$out" 2>/dev/null; then
+    echo "  ($out is not a gzip file: removed)" >&2
+    rm -f "$out"
+  fi
+done
+get yashkant/housekeep ff57c791 LICENSE housekeep/LICENSE || true
+amt=cos_eor/scripts/orm/amt_data
+for f in data.npy objects.txt room_recep.txt splits.yaml; do
+  if [ "$f" = data.npy ]; then get_binary yashkant/housekeep ff57c791 "$amt/$f" "housekeep/amt_data/$f" || true
+  else get yashkant/housekeep ff57c791 "$amt/$f" "housekeep/amt_data/$f" || true; fi
+done
+# The votes per object of the train and val splits, in the JSON csg-eval orr reads (numpy is needed
+# when data.npy is a pickled dict, as Housekeep's data_reader.py reads it).
+if [ ! -s housekeep/human/orm_votes_trainval.json ] && [ -s housekeep/amt_data/data.npy ] \
+  && [ -s housekeep/amt_data/splits.yaml ]; then
+  python3 "$here/scripts/housekeep-orm-votes.py" housekeep/amt_data housekeep/human/orm_votes_trainval.json \
+    || echo "  (could not convert the ORM votes; see scripts/housekeep-orm-votes.py)" >&2
+fi
 echo "data in $dest" >&2

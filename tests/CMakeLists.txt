@@ -107,6 +107,14 @@ if(TARGET csg_model)
   set_tests_properties(model_pytorch_parity PROPERTIES SKIP_RETURN_CODE 77 LABELS "model;parity" TIMEOUT 300)
 endif()
 
+# scripts/housekeep-orm-votes.py (Housekeep's amt_data -> the votes csg-eval orr reads) on synthetic
+# annotations written by the test, read back by csg-eval orr.
+add_test(NAME script_housekeep_orm_votes
+         COMMAND ${CSG_PYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_housekeep_orm_votes.py"
+                 "${PROJECT_SOURCE_DIR}/scripts/housekeep-orm-votes.py"
+                 "$<$<TARGET_EXISTS:csg-eval>:$<TARGET_FILE:csg-eval>>")
+set_tests_properties(script_housekeep_orm_votes PROPERTIES LABELS "scripts")
+
 # The sources follow .clang-format (clang-format 14; skipped when it is not installed).
 add_test(NAME format_check COMMAND "${PROJECT_SOURCE_DIR}/scripts/format.sh" --check)
 set_tests_properties(format_check PROPERTIES SKIP_RETURN_CODE 77 LABELS "style")
