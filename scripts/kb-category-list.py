@@ -12,6 +12,9 @@ Sources (all under the public data folder, default ../shared/data relative to th
      scannet_meta/scanrefer/scannetv2-labels.combined.tsv, ranked by the column "count", ties kept in
      file order.
   5. Spark-DSG: the label names of spark_dsg/label_spaces/*.yaml (uHumans2), except "unknown".
+  6. Housekeep: the object and receptacle categories of housekeep/episodes/*.json.gz (objs_cats,
+     recs_cats) and of the human votes housekeep/human/orm_votes_trainval.json (its objects and the
+     receptacles of its "room|receptacle" pairs).
 
 Each name is normalised as data/knowledge format "csg-knowledge" v1 prescribes (kb-format):
 CamelCase and acronyms split, snake_case and hyphens become spaces, letters and digits split,
@@ -202,6 +205,22 @@ def spark_labels(data):
     return names
 
 
+def housekeep_names(data):
+    """Housekeep's object and receptacle categories (episodes and votes); empty without the data."""
+    names = set()
+    for f in sorted(glob.glob(os.path.join(data, "housekeep", "episodes", "*.json.gz"))):
+        with gzip.open(f, "rt", encoding="utf-8") as fh:
+            for ep in json.load(fh)["episodes"]:
+                names.update(ep["objs_cats"])
+                names.update(ep["recs_cats"])
+    votes = os.path.join(data, "housekeep", "human", "orm_votes_trainval.json")
+    if os.path.exists(votes):
+        v = load_json(votes)
+        names.update(v["objects"])
+        names.update(rr.split("|")[1] for rr in v["room_receptacles"])
+    return sorted(names)
+
+
 def scannet_top(data, n):
     path = os.path.join(data, "scannet_meta", "scanrefer", "scannetv2-labels.combined.tsv")
     try:
@@ -220,7 +239,7 @@ def scannet_top(data, n):
             die("%s: row %d: raw_category: missing" % (path, i + 2))
         ranked.append((-count, i, raw))
     ranked.sort()  # by count descending, then file order
-    return [raw for _, _, raw in ranked[:n]]
+    return [raw for _, _, raw in (ranked[:n] if n > 0 else ranked)]
 
 
 def check_kb(kb_path):
@@ -231,8 +250,8 @@ def check_kb(kb_path):
         return {}, ["top level: expected an object"]
     if kb.get("format") != "csg-knowledge":
         problems.append('format: expected "csg-knowledge"')
-    if kb.get("version") != 1:
-        problems.append("version: expected 1")
+    if kb.get("version") not in (1, 2):
+        problems.append("version: expected 1 or 2")
     cats = kb.get("categories")
     if not isinstance(cats, dict):
         return {}, problems + ["categories: expected an object"]
@@ -255,8 +274,11 @@ def check_kb(kb_path):
                 problems.append("%s.%s: missing or empty text" % (where, field))
             elif not text.isascii():
                 problems.append("%s.%s: not plain ASCII" % (where, field))
+        known_fields = ("aliases", "role", "wordnet", "location", "usage")
+        if kb.get("version") == 2:
+            known_fields += ("rooms", "receptacles", "kind_of")
         for field in entry:
-            if field not in ("aliases", "role", "wordnet", "location", "usage"):
+            if field not in known_fields:
                 problems.append("%s.%s: unknown field" % (where, field))
         if "role" in entry and entry["role"] not in ("movable", "stationary", "both"):
             problems.append("%s.role: %r is not movable, stationary or both" % (where, entry["role"]))
@@ -289,8 +311,8 @@ def main():
                     help="public data folder (default: ../shared/data relative to the repository)")
     ap.add_argument("--kb", default=os.path.join(repo, "data", "knowledge", "categories.json"),
                     help="knowledge base file to check (default: data/knowledge/categories.json)")
-    ap.add_argument("--scannet-top", type=int, default=200, metavar="N",
-                    help="how many of the most frequent ScanNet raw categories (default 200)")
+    ap.add_argument("--scannet-top", type=int, default=0, metavar="N",
+                    help="how many of the most frequent ScanNet raw categories (default 0: all)")
     ap.add_argument("--list", action="store_true",
                     help="print every required name: normalised name, sources, resolving key")
     ap.add_argument("--no-check", action="store_true",
@@ -315,6 +337,9 @@ def main():
     pm = procthor_more_types(args.data)
     sn = scannet_top(args.data, args.scannet_top)
     sp = spark_labels(args.data)
+    hk = housekeep_names(args.data)
+    for t in hk:
+        add("housekeep", t)
     for t in it:
         add("ithor", t)
     for t in pt:
@@ -340,13 +365,15 @@ def main():
     n_alias = sum(len(e.get("aliases", [])) for e in cats.values() if isinstance(e, dict))
     covered = len(names) - len(missing)
     print("required names: %d (iTHOR %d, ProcTHOR %d, ProcTHOR house lists %d, ScanNet top %d: %d, "
-          "Spark-DSG %d)" % (len(names), len(it), len(pt), len(pm), args.scannet_top, len(sn), len(sp)),
+          "Spark-DSG %d, Housekeep %d)" % (len(names), len(it), len(pt), len(pm), args.scannet_top, len(sn),
+                                           len(sp), len(hk)),
           file=sys.stderr)
     print("knowledge base: %d categories, %d aliases" % (len(cats), n_alias), file=sys.stderr)
     print("coverage: %d / %d = %.1f %%" % (covered, len(names),
                                             100.0 * covered / len(names) if names else 100.0),
           file=sys.stderr)
-    for src, raw in (("ithor", it), ("procthor", pt), ("procthor_more", pm), ("scannet", sn), ("spark_dsg", sp)):
+    for src, raw in (("ithor", it), ("procthor", pt), ("procthor_more", pm), ("scannet", sn), ("spark_dsg", sp),
+                     ("housekeep", hk)):
         ns = sorted({normalise(r) for r in raw})
         hit = sum(1 for n in ns if n in resolve)
         print("  %-14s %4d / %4d = %5.1f %%" % (src, hit, len(ns), 100.0 * hit / len(ns) if ns else 100.0),

@@ -242,8 +242,8 @@ class Localizer:
                  top: int = 5) -> Localization:
         """csg-localize for one (scene, target): the same options and defaults, the same numbers."""
         q = target if isinstance(target, TargetQuery) else self._impl.resolve(target)
-        if not q.known:  # as csg-localize: exit code 5, invalid
-            problem = f"'{q.request}' names no known category (no name, alias, WordNet noun or word vector near one)"
+        if not q.described:  # as csg-localize: exit code 5, invalid
+            problem = f"'{q.request}' says nothing the knowledge base, WordNet or the word vectors know"
             raise _error(f"{scene.id}: target: {problem}", 5, scene.id, "target", problem)
         if top < 0:
             problem = f"must be 0 (all) or a positive count, got {top}"

@@ -76,6 +76,10 @@ py::dict query_dict(const TargetQuery& q) {
   d["confidence"] = q.confidence;
   d["low_confidence"] = q.low_confidence;
   d["known"] = q.known;
+  d["described"] = q.described;
+  d["name"] = q.name;
+  d["relation"] = text::to_string(q.relation);
+  d["entry"] = q.entry;
   d["room_hints"] = q.room_hints;
   d["sense"] = q.sense;
   return d;
@@ -337,6 +341,10 @@ PYBIND11_MODULE(_csg, m) {
       .def_readonly("request", &TargetQuery::request)
       .def_readonly("category", &TargetQuery::category)
       .def_readonly("known", &TargetQuery::known)
+      .def_readonly("described", &TargetQuery::described)
+      .def_readonly("name", &TargetQuery::name)
+      .def_readonly("entry", &TargetQuery::entry)
+      .def_property_readonly("relation", [](const TargetQuery& q) { return std::string(text::to_string(q.relation)); })
       .def_readonly("low_confidence", &TargetQuery::low_confidence)
       .def_readonly("confidence", &TargetQuery::confidence)
       .def_readonly("room_hints", &TargetQuery::room_hints)

@@ -1,5 +1,7 @@
 #include "csg/eval/metrics.hpp"
 
+#include "csg/eval/ranking.hpp"
+
 #include "csg/error.hpp"
 
 #include <algorithm>
@@ -104,6 +106,7 @@ LinkMetrics link_metrics(std::span<const double> scores, std::span<const std::ui
   m.auroc = auroc(scores, truth);
   m.top1 = top_k_hit(scores, truth, 1);
   m.top3 = top_k_hit(scores, truth, 3);
+  m.ap = average_precision(scores, truth);
   return m;
 }
 
@@ -162,6 +165,7 @@ void LinkSummary::add(const LinkMetrics& m) noexcept {
   auroc.add(m.auroc);
   top1.add(m.top1);
   top3.add(m.top3);
+  ap.add(m.ap);
 }
 
 void LinkSummary::merge(const LinkSummary& o) noexcept {
@@ -174,7 +178,8 @@ void LinkSummary::merge(const LinkSummary& o) noexcept {
   nodes += o.nodes;
   calibration.merge(o.calibration);
   for (auto [a, b] : {std::pair{&recall, &o.recall}, std::pair{&precision, &o.precision}, std::pair{&f1, &o.f1},
-           std::pair{&auroc, &o.auroc}, std::pair{&top1, &o.top1}, std::pair{&top3, &o.top3}}) {
+           std::pair{&auroc, &o.auroc}, std::pair{&top1, &o.top1}, std::pair{&top3, &o.top3},
+           std::pair{&ap, &o.ap}}) {
     a->sum += b->sum;
     a->count += b->count;
   }
@@ -193,6 +198,7 @@ nlohmann::ordered_json LinkSummary::to_json() const {
   j["auroc"] = value(auroc);
   j["top1"] = value(top1);
   j["top3"] = value(top3);
+  j["ap"] = value(ap);
   const auto num = [](double v) -> nlohmann::ordered_json {
     if (std::isnan(v)) return nullptr;
     return v;

@@ -126,7 +126,8 @@ LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const st
     if (ds.cases.empty()) {
       for (std::size_t s = 0; s < ds.scenes.size(); ++s)
         for (std::size_t o = 0; o < ds.scenes[s].objects.size(); ++o)
-          if (ds.scenes[s].objects[o].role == Role::movable) {
+          if (ds.scenes[s].objects[o].role == Role::movable &&
+              (!opts.keep_target || opts.keep_target(ds.scenes[s].objects[o]))) {
             order.emplace_back(s, targets[s].size());
             targets[s].push_back(o);
           }
@@ -199,8 +200,9 @@ nlohmann::ordered_json LinkEvaluation::to_json() const {
 
 std::string LinkEvaluation::to_markdown() const {
   std::ostringstream out;
-  out << "| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 | Brier | ECE |\n"
-      << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  out << "| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 | MAP | Brier | ECE "
+         "|\n"
+      << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   const auto num = [](double v) {
     if (std::isnan(v)) return std::string("–");
     char b[16];
@@ -211,7 +213,8 @@ std::string LinkEvaluation::to_markdown() const {
     const LinkSummary& s = r.summary;
     out << "| " << r.dataset << " | " << r.group << " | " << r.method << " | " << s.graphs << " | " << fmt(s.recall)
         << " | " << fmt(s.precision) << " | " << fmt(s.f1) << " | " << fmt(s.auroc) << " | " << fmt(s.top1) << " | "
-        << fmt(s.top3) << " | " << num(s.calibration.brier()) << " | " << num(s.calibration.ece()) << " |\n";
+        << fmt(s.top3) << " | " << fmt(s.ap) << " | " << num(s.calibration.brier()) << " | "
+        << num(s.calibration.ece()) << " |\n";
   }
   return out.str();
 }

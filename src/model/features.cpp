@@ -484,6 +484,11 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
   std::vector<float> prior_row(static_cast<std::size_t>(P));
   const auto base = static_cast<std::int32_t>(scene.edge_table.rows());
   std::unordered_map<std::string, std::array<float, kKnowledgeMatchFeatures>> matches;  // category + room -> features
+  // The prior tables' back-off: the target's key, then the broader categories a target that a
+  // category stands in for is a kind of (docs/method.md §2.3).
+  std::vector<std::string> prior_keys{tname};
+  if (P > 0 && target.relation != text::CategoryRelation::near && target.relation != text::CategoryRelation::none)
+    for (auto& up : kb_->kinds_of(tname)) prior_keys.push_back(std::move(up));
   for (std::size_t i = 0; i < graph.num_nodes(); ++i) {
     const NodeTexts item = cache_->item_texts(*kb_, resolver_, graph.nodes()[i].category);
     auto it = rows.find(item.name);
@@ -503,7 +508,7 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
     }
     out.edge_feature[i] = it->second;
     if (P > 0) {
-      opts_.priors->features(tname, item.name, prior_row, exclude);
+      opts_.priors->features(prior_keys, item.name, prior_row, exclude);
       for (int c = 0; c < P; ++c)
         out.pair_priors(static_cast<Eigen::Index>(i), c) = prior_row[static_cast<std::size_t>(c)];
     }
@@ -573,15 +578,21 @@ std::array<float, kKnowledgeMatchFeatures> FeatureBuilder::knowledge_match(
   return f;
 }
 
-model::TargetInput FeatureBuilder::blur(model::TargetInput t, const SceneGraph& graph) const {
+model::TargetInput FeatureBuilder::blur(model::TargetInput t, const SceneGraph& graph, const TargetQuery& target,
+    std::span<const CooccurrenceTable* const> exclude) const {
   const int d = static_cast<int>(enc_->dim());
   if (t.features.size() >= d) t.features.head(d).setZero();
   const int P = prior_width();
   if (P > 0 && t.pair_priors.cols() >= P) {
+    // What a category the tables never saw gets: the back-off to the broader categories of a
+    // target whose category stands in for it, else the features of no counts at all.
+    std::vector<std::string> keys{"\x01"};
+    const std::string tname = target.category.empty() ? text::normalize_name(target.request) : target.category;
+    if (target.relation != text::CategoryRelation::near && target.relation != text::CategoryRelation::none)
+      for (auto& up : kb_->kinds_of(tname)) keys.push_back(std::move(up));
     std::vector<float> row(static_cast<std::size_t>(P));
     for (std::size_t i = 0; i < graph.num_nodes() && static_cast<Eigen::Index>(i) < t.pair_priors.rows(); ++i) {
-      // A key no table has: the features of a category never seen in training.
-      opts_.priors->features("\x01", cache_->item_texts(*kb_, resolver_, graph.nodes()[i].category).name, row);
+      opts_.priors->features(keys, cache_->item_texts(*kb_, resolver_, graph.nodes()[i].category).name, row, exclude);
       for (int c = 0; c < P; ++c) t.pair_priors(static_cast<Eigen::Index>(i), c) = row[static_cast<std::size_t>(c)];
     }
   }

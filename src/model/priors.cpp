@@ -32,22 +32,30 @@ Counts minus(const PairCount* a, const PairCount* b) {
 
 void PriorTables::features(const std::string& target, const std::string& item, std::span<float> out,
     std::span<const CooccurrenceTable* const> exclude) const {
+  features(std::span<const std::string>(&target, 1), item, out, exclude);
+}
+
+void PriorTables::features(std::span<const std::string> targets, const std::string& item, std::span<float> out,
+    std::span<const CooccurrenceTable* const> exclude) const {
   const double a = smoothing_;
   for (std::size_t k = 0; k < tables_.size(); ++k) {
     const CooccurrenceTable& t = tables_[k].counts;
     const CooccurrenceTable* ex = k < exclude.size() ? exclude[k] : nullptr;
     const Counts all = minus(&t.overall(), ex ? &ex->overall() : nullptr);
     const double p_all = all.total > 0 ? all.linked / all.total : 0.0;
-    const TargetCounts* tc = t.find_target(target);
-    const TargetCounts* tx = ex ? ex->find_target(target) : nullptr;
-    const Counts tgt = minus(tc ? &tc->all : nullptr, tx ? &tx->all : nullptr);
     double p = p_all, trials = 0, seen = 0;
-    if (tgt.total > 0) {
-      seen = 1;
+    for (std::size_t c = 0; c < targets.size(); ++c) {
+      const std::string& target = targets[c];
+      const TargetCounts* tc = t.find_target(target);
+      const TargetCounts* tx = ex ? ex->find_target(target) : nullptr;
+      const Counts tgt = minus(tc ? &tc->all : nullptr, tx ? &tx->all : nullptr);
+      if (!(tgt.total > 0)) continue;
+      seen = c == 0 ? 1.0 : 0.5;
       const double p_t = (tgt.linked + a * p_all) / (tgt.total + a);
       const Counts pr = minus(t.find_pair(target, item), ex ? ex->find_pair(target, item) : nullptr);
       trials = pr.total;
       p = (pr.linked + a * p_t) / (pr.total + a);
+      break;
     }
     p = std::clamp(p, 1e-4, 1.0 - 1e-4);
     out[kPerTable * k] = static_cast<float>(std::log(p / (1 - p)));

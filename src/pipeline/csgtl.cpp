@@ -36,6 +36,8 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge,
   if (!knowledge_ || !knowledge_->encoder) throw Error(ErrorCode::usage, "", "knowledge", "no knowledge loaded");
   features_ =
       std::make_unique<model::FeatureBuilder>(knowledge_->kb, *knowledge_->encoder, std::move(weights.features));
+  // Items the knowledge base lacks get their resolution's texts, as in training (run_training).
+  features_->set_resolver(knowledge_->resolver.get());
   check_widths();
 }
 
@@ -51,7 +53,8 @@ void CsgTlScorer::check_widths() const {
   check("edge_text_features", cfg.edge_text_features, features_->edge_text_width());
   check("edge_numeric_features", cfg.edge_numeric_features, features_->edge_numeric_width());
   check("node_attributes", cfg.node_attributes, features_->attribute_width());
-  check("pair_priors", cfg.pair_priors, features_->prior_width());
+  check("pair_priors", cfg.pair_priors, features_->pair_width());
+  check("knowledge_features", cfg.knowledge_features, features_->knowledge_width());
 }
 
 CsgTlScorer::Weights CsgTlScorer::read_weights(const std::string& weights_path, const Limits& limits) {

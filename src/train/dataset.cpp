@@ -81,12 +81,13 @@ std::vector<model::TrainingExample> make_examples(
       const TargetQuery query = opts.resolver ? text::category_target(obj.category, *opts.resolver)
                                               : text::category_target(obj.category, features.knowledge_base());
       model::TargetInput ti = features.add_target(g, query, ex.input, excluded[jobs[j].scene]);
-      if (opts.blurred) ex.blurred = features.blur(ti, g);
+      if (opts.blurred) ex.blurred = features.blur(ti, g, query, excluded[jobs[j].scene]);
       ex.input.target_features = std::move(ti.features);
       ex.input.target_edge_feature = std::move(ti.edge_feature);
       ex.input.pair_priors = std::move(ti.pair_priors);
       ex.labels = std::move(labels);
       ex.name = sc.id + "/" + obj.id;
+      ex.category = features.category_key(obj.category);
       ex.weight = opts.weight;
       out[j] = std::move(ex);
     }

@@ -17,19 +17,21 @@ TrainingOutcome run_training(
     std::vector<Scene> all;
     for (const TrainingSource& s : spec.sources) all.insert(all.end(), s.train.begin(), s.train.end());
     std::tie(out.features.attribute_mean, out.features.attribute_scale) =
-        model::FeatureBuilder::attribute_statistics(all);
+        model::FeatureBuilder::attribute_statistics(all, out.features.attributes);
   }
   // Priors are counted with the keys of a builder that has no priors yet.
-  const model::FeatureBuilder keys(kb, encoder, out.features);
-  PriorCounter prior(keys, spec.edges);
+  model::FeatureBuilder keys(kb, encoder, out.features);
+  keys.set_resolver(spec.resolver);
+  PriorCounter prior(keys, spec.edges, spec.keep_target);
   if (spec.priors) {
     for (const TrainingSource& s : spec.sources)
-      if (s.count_priors && !s.train.empty()) prior.add(s.name, s.train, spec.threads);
+      if (s.count_priors && s.labels == Labels::links && !s.train.empty()) prior.add(s.name, s.train, spec.threads);
     out.features.priors = std::make_shared<const model::PriorTables>(prior.tables(spec.prior_smoothing));
     if (out.features.priors->empty())
       throw Error(ErrorCode::usage, "", "priors", "no source counts priors (every source has count_priors off)");
   }
-  const model::FeatureBuilder fb(kb, encoder, out.features);
+  model::FeatureBuilder fb(kb, encoder, out.features);
+  fb.set_resolver(spec.resolver);
   std::vector<model::TrainingExample> train, val;
   out.sources = nlohmann::ordered_json::array();
   for (const TrainingSource& s : spec.sources) {
@@ -39,16 +41,22 @@ TrainingOutcome run_training(
     eo.resolver = spec.resolver;
     eo.weight = s.weight;
     eo.deduplicate = s.deduplicate;
+    eo.labels = s.labels;
+    eo.keep_target = spec.keep_target;
+    eo.blurred = spec.train.category_dropout > 0;
     if (spec.priors)
       eo.exclude = [&prior, name = s.exclude_from.empty() ? s.name : s.exclude_from](
                        const Scene& sc) { return prior.exclusion(name, sc); };
     auto tr = make_examples(s.train, fb, eo);
     eo.exclude = nullptr;  // validation scenes were never counted
     eo.weight = 1.0f;
+    eo.keep_target = nullptr;  // validation keeps every category, held out or not
+    eo.blurred = false;
     auto va = make_examples(s.val, fb, eo);
     out.sources.push_back({{"name", s.name}, {"training_scenes", s.train.size()}, {"training_graphs", tr.size()},
         {"validation_scenes", s.val.size()}, {"validation_graphs", va.size()}, {"weight", s.weight},
-        {"priors", spec.priors && s.count_priors}});
+        {"priors", spec.priors && s.count_priors && s.labels == Labels::links},
+        {"labels", s.labels == Labels::links ? "links" : "placement"}});
     out.train_scenes += s.train.size();
     out.val_scenes += s.val.size();
     std::move(tr.begin(), tr.end(), std::back_inserter(train));
@@ -57,6 +65,8 @@ TrainingOutcome run_training(
   out.train_graphs = train.size();
   out.val_graphs = val.size();
   if (train.empty()) throw Error(ErrorCode::invalid, "", "training scenes", "no training graph (no movable object?)");
+  if (spec.on_examples) spec.on_examples(train, val);
+  if (spec.examples_only) return out;
   out.model = std::make_unique<model::Model>(fb.model_config(spec.model));
   out.model->init_random(spec.init_seed);
   out.result = model::train(*out.model, train, val, spec.train);

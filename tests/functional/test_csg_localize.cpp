@@ -152,8 +152,10 @@ TEST(CsgLocalize, UnresolvableTargetIsAnErrorRecordAndTheOthersAreAnswered) {
     EXPECT_EQ(e["error"]["request"], "zorblax");
     EXPECT_EQ(lines[3 * s + 2]["target"]["category"], "remote control");
   }
-  EXPECT_NE(r.err.find("'zorblax' names no known category"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("2 targets named no known category"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("'zorblax' says nothing the knowledge base, WordNet or the word vectors know"),
+      std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("2 targets said nothing"), std::string::npos) << r.err;
   // The same target alone is the scene's only query: its own exit code, no document.
   const RunResult one = run(loc(scene + " -t zorblax -q"));
   EXPECT_EQ(one.exit_code, 5);
@@ -171,17 +173,40 @@ TEST(CsgLocalize, ReportsHowTheTargetWasMatched) {
   std::getline(in, a);
   std::getline(in, b);
   const auto ja = csg::io::parse_json(a, "a"), jb = csg::io::parse_json(b, "b");
-  // "bottom cabinet" names no category; its head noun does (a cabinet is stationary, and a target
-  // is movable, so with WordNet off the resolver falls back to the word vectors or nothing).
-  EXPECT_NE(ja["target"]["matched_by"], "category");
-  if (ja["target"]["known"] == true) {
-    EXPECT_EQ(ja["target"]["low_confidence"], true) << a;
-  }
+  // "bottom cabinet" is a category of the knowledge base for homes (stationary, but a name is a
+  // name whatever the role: the request says what it is).
+  EXPECT_EQ(ja["target"]["matched_by"], "category");
+  EXPECT_EQ(ja["target"]["relation"], "same");
+  EXPECT_EQ(ja["target"]["category"], "bottom cabinet");
+  EXPECT_FALSE(ja["target"].contains("name"));
   EXPECT_EQ(jb["target"]["matched_by"], "category");
   EXPECT_EQ(jb["target"]["category"], "mug");
   EXPECT_EQ(jb["target"]["confidence"], 1.0);
   EXPECT_EQ(jb["target"]["low_confidence"], false);
   EXPECT_FALSE(jb["target"].contains("wordnet_sense"));
+}
+
+// A name the knowledge base lacks keeps its own name and is localized, with how it relates to the
+// category it was matched to (docs/knowledge-format.md, "The target's own commonsense").
+TEST(CsgLocalize, UnknownNamesKeepTheirOwnName) {
+  // Near a category by its word vectors only (WordNet off): nothing stands in for it.
+  RunResult r = run(loc(quote(kScene.string()) + " -t \"snack dispenser\" -q --top 1 --wordnet none"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = csg::io::parse_json(r.out, "stdout");
+  EXPECT_EQ(j["target"]["name"], "snack dispenser");
+  EXPECT_EQ(j["target"]["category"], "snack dispenser");
+  EXPECT_EQ(j["target"]["matched_by"], "embedding");
+  EXPECT_EQ(j["target"]["relation"], "near");
+  EXPECT_EQ(j["target"]["known"], false);
+  EXPECT_FALSE(j["items"].empty());
+  // A kind of a category (the compound's head is one): the category stands in, the name stays.
+  r = run(loc(quote(kScene.string()) + " -t \"red pressure cooker\" -q --top 1 --wordnet none"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = csg::io::parse_json(r.out, "stdout");
+  EXPECT_EQ(j["target"]["name"], "red pressure cooker");
+  EXPECT_EQ(j["target"]["category"], "pressure cooker");
+  EXPECT_EQ(j["target"]["relation"], "kind_of");
+  EXPECT_EQ(j["target"]["known"], true);
 }
 
 TEST(CsgTrain, TrainsAModelThatCsgLocalizeLoads) {

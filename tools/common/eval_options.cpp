@@ -2,10 +2,14 @@
 
 #include <functional>
 #include <iostream>
+#include <memory>
+#include <set>
 
 #include "common/scenes.hpp"
 #include "csg/error.hpp"
+#include "csg/eval/placements.hpp"
 #include "csg/eval/statistical.hpp"
+#include "csg/text/tokenize.hpp"
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/text/bundle.hpp"
 #include "csg/text/target.hpp"
@@ -56,6 +60,8 @@ void add_eval_options(CLI::App& app, EvalToolOptions& o) {
   links->add_option("--threshold", o.links.threshold, "likelihood at which a link is predicted (the paper's 0.5)")
       ->capture_default_str();
   links->add_option("--json", o.json_out, "write the results (csg-eval-links JSON) to this file");
+  links->add_option("--targets", o.targets, "evaluate only targets of the categories listed in this file");
+  links->add_option("--exclude-targets", o.exclude_targets, "evaluate only targets of categories not in this file");
 
   auto* placements = app.add_subcommand("placements",
       "ranking of the stationary items against each movable object's acceptable items (Housekeep's end_matrix): "
@@ -192,6 +198,22 @@ eval::LinkEvalOptions link_eval_options(
     opts.query = [knowledge](const Scene&, const Object& ob) {
       return text::category_target(ob.category, *knowledge->resolver);
     };
+  // A category is named by its knowledge-base key where the knowledge base has it, so that a list
+  // of keys (csg-train --exclude-targets) meets the scenes' spellings ("Cellphone": cell phone).
+  auto key = [knowledge](std::string_view name) {
+    if (knowledge)
+      if (auto k = knowledge->kb.resolve(name)) return *k;
+    return text::normalize_name(name);
+  };
+  for (const auto& [file, keep] : {std::pair{o.targets, true}, std::pair{o.exclude_targets, false}}) {
+    if (file.empty()) continue;
+    auto listed = std::make_shared<std::set<std::string>>();
+    for (const std::string& n : eval::load_category_list(file, o.load.limits)) listed->insert(key(n));
+    auto before = opts.keep_target;
+    opts.keep_target = [listed, keep, key, before](const Object& ob) {
+      return (!before || before(ob)) && (listed->count(key(ob.category)) > 0) == keep;
+    };
+  }
   return opts;
 }
 

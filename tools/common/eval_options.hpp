@@ -41,6 +41,7 @@ struct EvalToolOptions {
   // placements
   std::vector<std::string> scenes;  ///< [NAME=]PATH inputs; one NAME pools its inputs
   std::string categories;           ///< --categories FILE
+  std::string targets, exclude_targets;  ///< links: --targets FILE, --exclude-targets FILE
   // orr
   std::string votes, split = "val";
   int votes_threshold = 6;

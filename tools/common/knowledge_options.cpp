@@ -1,5 +1,8 @@
 #include "common/knowledge_options.hpp"
 
+#include <algorithm>
+#include <filesystem>
+
 #include <iostream>
 #include <memory>
 
@@ -38,6 +41,9 @@ void add_knowledge_options(CLI::App& app, KnowledgeToolOptions& o) {
   o.check->add_option("--names", o.name_lists,
       "[LABEL=]PATH of category names: a ProcTHOR asset database (.json), house lists (.jsonl[.gz] or a folder of "
       "them), a ScanNet label map (.tsv), a Spark-DSG label space (.yaml), or a text list");
+  o.check->add_flag("--household", o.household,
+      "add WordNet's household nouns, one data set per domain (the shipped knowledge/lists/wordnet-*.txt, made by "
+      "scripts/kb-household-list.py)");
   o.check->add_option("--scannet-top", o.scannet_top, "ScanNet label maps: the N most frequent raw categories")
       ->capture_default_str();
   o.check->add_option("--knowledge", o.kb_files, "knowledge-base files, merged in order (default: the shipped ones)");
@@ -96,7 +102,23 @@ int knowledge_show(const KnowledgeToolOptions& o) {
 int knowledge_check(const KnowledgeToolOptions& o, const CommonOptions& common) {
   const io::LoadOptions& load = o.input.load;
   const EdgeRuleOptions& rule = o.rule.rule;
-  if (o.inputs.empty() && o.name_lists.empty())
+  std::vector<std::string> name_lists = o.name_lists;
+  if (o.household) {
+    const std::string any = default_data_path("knowledge/lists/wordnet-kitchenware.txt");
+    if (any.empty())
+      throw Error(ErrorCode::io, "knowledge/lists", "--household",
+          "the shipped household lists are not installed (searched the shipped-data folders)");
+    const std::filesystem::path dir = std::filesystem::path(any).parent_path();
+    std::vector<std::string> found;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      const std::string f = e.path().filename().string();
+      if (f.starts_with("wordnet-") && f.ends_with(".txt")) found.push_back(f);
+    }
+    std::sort(found.begin(), found.end());
+    for (const std::string& f : found)
+      name_lists.push_back(f.substr(8, f.size() - 12) + "=" + (dir / f).string());  // "kitchenware=.../wordnet-kitchenware.txt"
+  }
+  if (o.inputs.empty() && name_lists.empty())
     throw Error(ErrorCode::usage, "", "scenes", "give scenes to check and/or --names lists");
   const text::KnowledgeBase kb = load_knowledge_base(o.kb_files);
   text::CoverageCounter total(kb, rule, load.limits);
@@ -112,7 +134,7 @@ int knowledge_check(const KnowledgeToolOptions& o, const CommonOptions& common) 
     total.merge(acc.coverage);
     datasets.push_back({label, path, acc.names.names()});
   }
-  for (const std::string& spec : o.name_lists) {
+  for (const std::string& spec : name_lists) {
     const auto [label, path] = label_spec(spec);
     datasets.push_back({label, path, {}});
     for (auto& n : io::dataset_names(path, o.scannet_top, load.limits))

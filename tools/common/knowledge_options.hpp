@@ -22,7 +22,7 @@ struct KnowledgeToolOptions {
   SceneInputOptions input;
   SceneOptions scene;
   LlmOptions llm;
-  bool as_json = false, dry_run = false;
+  bool as_json = false, dry_run = false, household = false;
   std::size_t list_missing = 20, scannet_top = 200, top = 500, fill_top = 500;
   std::string vectors, wordnet, fill_out, show_role = "any";
   CLI::App *check = nullptr, *pairs = nullptr, *fill = nullptr, *show = nullptr;  ///< set by add_knowledge_options()

@@ -175,7 +175,7 @@ int report_unresolved(const std::string& tool, const std::vector<std::vector<std
     }
   if (failed == 0) return code;
   std::cerr << tool << ": " << failed << " target" << (failed == 1 ? "" : "s")
-            << " named no known category (error records in the output)\n";
+            << " said nothing the knowledge base, WordNet or the word vectors know (error records in the output)\n";
   return code != 0 ? code : 1;
 }
 

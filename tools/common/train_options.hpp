@@ -15,7 +15,7 @@ namespace csg::tools {
 /// The flags that are names or switches until apply_training_options() checks them.
 struct TrainingFlags {
   std::string mode = "commonsense", numeric = "geometry", flow = "both_ways", attributes = "none";
-  std::string prior_use = "none", schedule = "cosine";
+  std::string prior_use = "none", schedule = "cosine", knowledge = "none";
   float text_scale = 10.0f;
   bool priors = false;
 };
@@ -29,10 +29,17 @@ void apply_training_options(const TrainingFlags& flags, train::TrainingSpec& spe
 
 /// Everything csg-train takes besides the common options.
 struct TrainToolOptions {
-  std::vector<std::string> train, val, source_weights, rearrangement;
+  std::vector<std::string> train, val, source_weights, rearrangement, placement_sources;
   std::string out, ithor_rooms, log, curve, plot, rearrangement_of = "ithor";
   int episodes = 1;
   float rearrangement_weight = 0.0f;
+  /// Housekeep's human votes as a source of synthetic-room graphs (eval/orr.hpp): its objects of
+  /// `orm_split` (training) and `orm_val_split` (validation, empty = none).
+  std::string orm_votes, orm_split = "train", orm_val_split;
+  float orm_weight = 1.0f;
+  int orm_threshold = 6;
+  std::string exclude_targets;  ///< a file of target categories held out from training
+  std::string dump;             ///< a folder for the examples' pairwise features (the PyTorch prototype)
   train::TrainingSpec spec;
   TrainingFlags flags;
   DataOptions data;
@@ -44,8 +51,12 @@ void plot_training_log(const TrainToolOptions& o);
 /// Error(usage) for a missing --output or training scenes, or a bad training option
 /// (apply_training_options()); completes `o.spec` with `threads` worker threads.
 void check_train_options(TrainToolOptions& o, unsigned threads);
-/// Loads the scenes of --train, --val and --rearrangement into the sources of `o.spec` and
-/// applies --source-weight; Error(usage) for a weight of a source that has no scenes.
+/// Loads the scenes of --train, --val and --rearrangement into the sources of `o.spec`, marks the
+/// --placement sources, adds the --orm-votes source and applies --source-weight; Error(usage) for
+/// a weight of a source that has no scenes or a placement source no --train names.
 void load_training_sources(TrainToolOptions& o);
+/// The held-out categories of --exclude-targets as `spec.keep_target` (names resolved to
+/// knowledge-base keys by `kb`).
+void apply_exclusions(TrainToolOptions& o, const text::KnowledgeBase& kb);
 
 }  // namespace csg::tools

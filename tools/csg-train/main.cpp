@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "common/example_dump.hpp"
 #include "common/options.hpp"
 #include "common/tool.hpp"
 #include "common/train_options.hpp"
@@ -27,6 +28,9 @@ int main(int argc, char** argv) {
     train::TrainingSpec& spec = opt.spec;
     auto kn = tools::load_knowledge(opt.data);
     spec.resolver = kn->resolver.get();
+    tools::apply_exclusions(opt, kn->kb);
+    if (!opt.dump.empty())
+      spec.on_examples = [&](const auto& tr, const auto& va) { tools::dump_examples(opt.dump, tr, va); };
     std::ofstream log = opt.log.empty() ? std::ofstream() : std::ofstream(opt.log);
     std::vector<nlohmann::json> records;
     spec.train.progress = [&](const model::TrainProgress& p) {
@@ -37,6 +41,10 @@ int main(int argc, char** argv) {
     const train::TrainingOutcome res = train::run_training(kn->kb, *kn->encoder, spec);
     std::cerr << "csg-train: " << res.train_scenes << " training scenes -> " << res.train_graphs << " graphs; "
               << res.val_scenes << " validation scenes -> " << res.val_graphs << " graphs\n";
+    if (spec.examples_only) {
+      std::cout << "wrote the examples to " << opt.dump << "\n";
+      return 0;
+    }
     model::save_model(opt.out, *res.model,
         train::weights_metadata(
             res, spec, opt.data.vectors, kn->encoder->dim(), std::string("csg-train ") + CSG_VERSION_STRING),

@@ -54,6 +54,9 @@ struct LinkEvalOptions {
   unsigned threads = 1;               ///< worker threads over scenes (0 = all cores)
   Limits limits;
   QueryFn query;  ///< empty: plain_query
+  /// Which movable objects are targets (datasets without explicit cases); empty = all. csg-eval's
+  /// --targets / --exclude-targets (categories held out from training, docs/eval.md).
+  std::function<bool(const Object&)> keep_target;
 };
 
 /// The metrics of one method on one group of one dataset.

@@ -50,6 +50,9 @@ struct LinkMetrics {
   std::size_t predicted = 0;       ///< PP: items with p_i >= threshold
   std::size_t true_positives = 0;  ///< TP
   std::optional<double> recall, precision, f1, auroc, top1, top3;
+  /// Average precision of the linked items in the ranking by score, ties broken uniformly at
+  /// random and the expectation taken (eval/ranking.hpp); empty without a positive.
+  std::optional<double> ap;
   CalibrationStats calibration;  ///< of every item, also in graphs without positives
 };
 
@@ -89,7 +92,7 @@ struct LinkSummary {
   std::size_t graphs_without_positives = 0;                                 ///< excluded from every mean
   std::size_t graphs_without_predictions = 0;                               ///< P > 0 but PP = 0 (precision 0)
   std::size_t positives = 0, predicted = 0, true_positives = 0, nodes = 0;  ///< totals (micro)
-  MetricMean recall, precision, f1, auroc, top1, top3;
+  MetricMean recall, precision, f1, auroc, top1, top3, ap;
   CalibrationStats calibration;  ///< pooled over every item of every graph
 
   void add(const LinkMetrics& m) noexcept;

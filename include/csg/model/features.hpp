@@ -162,10 +162,13 @@ class FeatureBuilder {
   std::array<float, kKnowledgeMatchFeatures> knowledge_match(
       const TargetQuery& target, std::string_view item_category, std::string_view room_kind) const;
 
-  /// `t` as a target whose category is not known (category dropout in training, docs/method.md
-  /// §4.4): its x_cat is zero and its prior columns are those of a category the tables never saw;
-  /// texts, pair texts and knowledge-match features stay.
-  model::TargetInput blur(model::TargetInput t, const SceneGraph& graph) const;
+  /// `t`, the target part of `target` (add_target() with `exclude`), as a target whose category is
+  /// not known (category dropout in training, docs/method.md §4.4): its x_cat is zero and its
+  /// prior columns are those of a category the tables never saw (backing off to the broader
+  /// categories `target` is a kind of, as add_target() does for one); texts, pair texts and
+  /// knowledge-match features stay.
+  model::TargetInput blur(model::TargetInput t, const SceneGraph& graph, const TargetQuery& target,
+      std::span<const CooccurrenceTable* const> exclude = {}) const;
 
   /// The model input for `target` against the stationary items of `graph` (built from `scene`):
   /// node rows in graph order, scene edges as in the graph, one edge-table row per distinct

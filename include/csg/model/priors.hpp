@@ -49,6 +49,11 @@ class PriorTables {
   /// out: how a training graph is featurised so that it sees what an unseen scene would see.
   void features(const std::string& target, const std::string& item, std::span<float> out,
       std::span<const CooccurrenceTable* const> exclude = {}) const;
+  /// The same with a back-off (docs/method.md §2.3): per table, the first of `targets` (the
+  /// target's own key, then the broader categories it is a kind of) that the table has seen;
+  /// its "seen" feature is 1 for the first key, 0.5 for a broader one, 0 for none.
+  void features(std::span<const std::string> targets, const std::string& item, std::span<float> out,
+      std::span<const CooccurrenceTable* const> exclude = {}) const;
 
   nlohmann::ordered_json to_json() const;
   /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field under "priors".

@@ -29,6 +29,7 @@ struct TrainingExample {
   GraphInput input;
   std::vector<float> labels;  ///< N entries in [0, 1]
   std::string name;           ///< e.g. "FloorPlan1/Mug_3"; used in error messages
+  std::string category;       ///< the target's knowledge-base key (FeatureBuilder::category_key), for reports
   float weight = 1.0f;        ///< weight of the graph in the batch loss (e.g. < 1 for noisy placements)
   /// The target part of `input` with the target's category blurred (FeatureBuilder::blur): what
   /// TrainOptions::category_dropout substitutes; empty = never.

@@ -27,6 +27,9 @@ struct TrainingSource {
   /// own), e.g. "ithor" for rearrangement placements of iTHOR rooms.
   std::string exclude_from;
   bool deduplicate = true;  ///< ExampleOptions::deduplicate
+  /// Labels of its graphs: Eq. 1 links, or the objects' acceptable sets (Housekeep's placements,
+  /// the human votes); a placement source counts no prior table.
+  Labels labels = Labels::links;
 };
 
 /// What to train.
@@ -42,6 +45,14 @@ struct TrainingSpec {
   int threads = 1;  ///< example building and counting
   /// The resolver of the targets' categories (ExampleOptions::resolver); null = the knowledge base's.
   const text::Resolver* resolver = nullptr;
+  /// Target categories (knowledge-base keys) to train on; false = held out: no training graph
+  /// and no prior count has them (docs/method.md §4.1). Empty = every category.
+  std::function<bool(std::string_view)> keep_target;
+  /// Build the examples (and call on_examples), then return without training: the outcome has no model.
+  bool examples_only = false;
+  /// Called with the examples once they are built, before training (csg-train --dump).
+  std::function<void(const std::vector<model::TrainingExample>& train, const std::vector<model::TrainingExample>& val)>
+      on_examples;
 };
 
 /// What a run produced.

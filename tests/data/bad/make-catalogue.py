@@ -459,7 +459,7 @@ def kb(name, code, message, mutate=None, text=None):
 
 
 kb("other-format.json", 6, ["format", "not a csg-knowledge file"], lambda d: d.update(format="csg-scene"))
-kb("newer-version.json", 6, ["version", "upgrade"], lambda d: d.update(version=2))
+kb("newer-version.json", 6, ["version", "upgrade"], lambda d: d.update(version=3))
 kb("location-number.json", 4, ["categories.mug.location", "expected a string"],
    lambda d: d["categories"]["mug"].update(location=3))
 kb("unknown-endpoint.json", 5, ["pairs[0]", "sofa"], lambda d: d["pairs"][0].update(b="sofa"))
@@ -494,7 +494,7 @@ for name, gen, code, msg in [
 # ---- csg-localize (the shipped model, knowledge and vectors) --------------------------------------
 GOOD_SCENE = dumps(scene(lambda d: None))
 add("localize/unknown-target.json", "csg-localize", ["{file}", "-t", "zorblax"], 5,
-    ["unknown-target.json", "target", "zorblax", "no known category"], data=GOOD_SCENE)
+    ["unknown-target.json", "target", "zorblax", "says nothing"], data=GOOD_SCENE)
 add("localize/huge-coordinate.json", "csg-localize", ["{file}", "-t", "mug"], 5,
     ["huge-coordinate.json", "objects[0].box.center"],
     data=dumps(scene(lambda d: d["objects"][0]["box"].update(center=[0, 0, 1e308]))))

@@ -7,6 +7,7 @@
 
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
+#include "csg/room_kind.hpp"
 
 namespace {
 
@@ -300,3 +301,25 @@ TEST(EdgeRule, EmptyAndSingleItemScenes) {
 }
 
 }  // namespace
+
+TEST(RoomKind, NamesOfRoomsBecomeKinds) {
+  using csg::room_kind;
+  EXPECT_EQ(csg::room_kinds().size(), 19u);
+  EXPECT_EQ(room_kind("LivingRoom"), "living_room");
+  EXPECT_EQ(room_kind("living_room_0"), "living_room");
+  EXPECT_EQ(room_kind("Living room / Lounge"), "living_room");
+  EXPECT_EQ(room_kind("bedroom_2"), "bedroom");
+  EXPECT_EQ(room_kind("Bedroom / Hotel"), "bedroom");
+  EXPECT_EQ(room_kind("laundry"), "utility_room");
+  EXPECT_EQ(room_kind("Laundry Room"), "utility_room");
+  EXPECT_EQ(room_kind("hallway"), "corridor");
+  EXPECT_EQ(room_kind("foyer"), "lobby");
+  EXPECT_EQ(room_kind("childs_room_0"), "childs_room");
+  EXPECT_EQ(room_kind("nursery"), "childs_room");
+  EXPECT_EQ(room_kind("Storage/Basement/Garage"), "storage_room");
+  EXPECT_EQ(room_kind("Misc / Garage"), "garage");  // the first known name
+  EXPECT_EQ(room_kind("unknown"), "");
+  EXPECT_EQ(room_kind(""), "");
+  EXPECT_EQ(csg::room_kind_index("garden"), 18);
+  EXPECT_EQ(csg::room_kind_index("attic"), -1);  // a name of storage_room, not a kind
+}

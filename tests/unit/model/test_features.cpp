@@ -6,6 +6,7 @@
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
 #include "csg/model/features.hpp"
+#include "csg/room_kind.hpp"
 #include "csg/text/target.hpp"
 #include "csg_test.hpp"
 
@@ -220,4 +221,150 @@ TEST(Features, PairPriorsAreSmoothedLogOddsWithOwnCountsLeftOut) {
   EXPECT_NEAR(u.pair_priors(counter, 0), std::log(0.375 / 0.625), 1e-5);
   EXPECT_EQ(u.pair_priors(counter, 1), 0.0f);
   EXPECT_EQ(u.pair_priors(counter, 2), 0.0f);
+}
+
+// The knowledge-match features (docs/method.md §2.4), worked by hand: the mug's lists name the
+// counter top first (weight 1) and the kitchen cabinet second (1/2), the kitchen first and the
+// dining room second.
+TEST(Features, KnowledgeMatchFromTheTargetsLists) {
+  World w;
+  text::CategoryKnowledge cab{"cabinet", {}, "rooms", "storage"};
+  text::CategoryKnowledge kcab{"kitchen cabinet", {}, "kitchen", "storage"};
+  kcab.kind_of = "cabinet";
+  text::CategoryKnowledge bcab{"bottom cabinet", {}, "kitchen", "storage"};
+  bcab.kind_of = "cabinet";
+  w.kb.add_category(cab);
+  w.kb.add_category(kcab);
+  w.kb.add_category(bcab);
+  text::CategoryKnowledge mug = w.kb.get_category("mug");
+  mug.rooms = {"kitchen", "dining_room"};
+  mug.receptacles = {"counter top", "kitchen cabinet"};
+  w.kb.add_category(mug, text::MergePolicy::override);
+  w.kb.validate();
+  model::FeatureOptions o;
+  o.knowledge = model::KnowledgeMatch::lists;
+  const model::FeatureBuilder fb(w.kb, w.enc, o);
+  EXPECT_EQ(fb.knowledge_width(), model::kKnowledgeMatchFeatures);
+  EXPECT_EQ(fb.model_config().pair_priors, model::kKnowledgeMatchFeatures);
+  EXPECT_EQ(fb.model_config().knowledge_features, model::kKnowledgeMatchFeatures);
+  const TargetQuery q = text::category_target("mug", w.kb);
+  ASSERT_EQ(q.receptacles.size(), 2u);
+  EXPECT_FLOAT_EQ(q.receptacles[1].weight, 0.5f);
+  using F = std::array<float, model::kKnowledgeMatchFeatures>;
+  auto near = [](const F& got, const F& want) {
+    for (std::size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(got[k], want[k], 1e-6) << "column " << k;
+  };
+  // Named first, in the named room: exact 1, name similarity 1 (the same name), room 1, joint 1.
+  near(fb.knowledge_match(q, "CounterTop", "kitchen"), F{1, 0, 0, 1, 1, 1});
+  // Named second, in the second room. Name similarity: the larger of 1/2 · cos(kitchen cabinet,
+  // kitchen cabinet) = 1/2 and 1 · cos(counter top, kitchen cabinet), by the tiny vectors.
+  const float cos_ct_kc = w.enc.encode("counter top").dot(w.enc.encode("kitchen cabinet"));
+  ASSERT_GT(cos_ct_kc, 0.5f);
+  near(fb.knowledge_match(q, "kitchen cabinet", "dining_room"), F{0.5f, 0, 0, cos_ct_kc, 0.5f, 0.25f});
+  // A bottom cabinet and the named kitchen cabinet are both cabinets: related at the second weight;
+  // the tiny vectors know neither "bottom" nor "cabinet", so the name similarity is 0; another room.
+  near(fb.knowledge_match(q, "bottom cabinet", "bathroom"), F{0, 0, 0.5f, 0, 0, 0});
+  near(fb.knowledge_match(q, "cabinet", ""), F{0, 0, 0.5f, 0, 0, 0});
+  // The item is a kind of a named receptacle.
+  TargetQuery t;
+  t.category = "thing";
+  t.receptacles = {{"cabinet", 1.0f}};
+  near(fb.knowledge_match(t, "bottom cabinet", "kitchen"), F{0, 1, 0, 0, 0, 0});
+  // No lists, nothing: every feature 0.
+  t.receptacles.clear();
+  near(fb.knowledge_match(t, "CounterTop", "kitchen"), F{0, 0, 0, 0, 0, 0});
+
+  // In a model input: the last K pair columns of each item, the item's room from the scene.
+  const model::GraphInput in = fb.build(w.scene, w.graph, q);
+  ASSERT_EQ(in.pair_priors.cols(), model::kKnowledgeMatchFeatures);
+  ASSERT_EQ(in.node_room_kinds.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const F want = fb.knowledge_match(q, w.graph.nodes()[i].category, "kitchen");
+    for (int k = 0; k < model::kKnowledgeMatchFeatures; ++k)
+      EXPECT_FLOAT_EQ(in.pair_priors(static_cast<Eigen::Index>(i), k), want[static_cast<std::size_t>(k)]);
+  }
+  EXPECT_FLOAT_EQ(in.pair_priors(0, 0), 1.0f);  // the counter
+  EXPECT_FLOAT_EQ(in.pair_priors(1, 0), 0.0f);  // the sofa
+}
+
+// Category dropout's target (docs/method.md §4.4): no x_cat, the priors of a category the tables
+// never saw; the texts and the knowledge-match columns stay.
+TEST(Features, BlurredTargetHasNoCategory) {
+  World w;
+  model::CooccurrenceTable counts;
+  counts.add_scene(w.scene);
+  model::FeatureOptions o;
+  o.knowledge = model::KnowledgeMatch::lists;
+  o.priors = std::make_shared<const model::PriorTables>(std::vector<model::PriorTables::Table>{{"t", counts}});
+  const model::FeatureBuilder fb(w.kb, w.enc, o);
+  model::GraphInput scene = fb.build_scene(w.scene, w.graph);
+  const TargetQuery mug = text::category_target("mug", w.kb);
+  const model::TargetInput t = fb.add_target(w.graph, mug, scene);
+  const model::TargetInput b = fb.blur(t, w.graph, mug);
+  const int d = static_cast<int>(w.enc.dim());
+  for (int c = 0; c < d; ++c) EXPECT_EQ(b.features[c], 0.0f);
+  for (int c = d; c < t.features.size(); ++c) EXPECT_EQ(b.features[c], t.features[c]);
+  const int P = fb.prior_width();
+  ASSERT_EQ(P, 3);
+  std::vector<float> unseen(3);
+  o.priors->features("never seen", "counter top", unseen);
+  for (Eigen::Index i = 0; i < b.pair_priors.rows(); ++i) {
+    for (int c = 0; c < P; ++c) EXPECT_FLOAT_EQ(b.pair_priors(i, c), unseen[static_cast<std::size_t>(c)]);
+    for (int c = P; c < b.pair_priors.cols(); ++c) EXPECT_EQ(b.pair_priors(i, c), t.pair_priors(i, c));
+  }
+  EXPECT_NE(t.pair_priors(0, 0), b.pair_priors(0, 0));  // the mug was seen on the counter
+}
+
+// map_rooms: the seven geometric attributes, then the room kind one-hot.
+TEST(Features, RoomKindAttributes) {
+  World w;
+  const auto a = model::FeatureBuilder::raw_attributes(w.scene, w.scene.objects[0], model::NodeAttributes::map_rooms);
+  ASSERT_EQ(a.size(), static_cast<std::size_t>(model::attribute_count(model::NodeAttributes::map_rooms)));
+  const auto m = model::FeatureBuilder::raw_attributes(w.scene, w.scene.objects[0]);
+  for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(a[k], m[k]);
+  for (std::size_t k = 7; k < a.size(); ++k) EXPECT_EQ(a[k], k == 7 + static_cast<std::size_t>(room_kind_index("kitchen")) ? 1.0f : 0.0f);
+  Scene s = w.scene;
+  s.rooms[0].type = "Laundry room";
+  const auto u = model::FeatureBuilder::raw_attributes(s, s.objects[0], model::NodeAttributes::map_rooms);
+  EXPECT_EQ(u[7 + static_cast<std::size_t>(room_kind_index("utility_room"))], 1.0f);
+}
+
+// The prior tables' back-off (docs/method.md §2.3): a category the tables never saw takes the counts
+// of the first broader category they saw, marked "seen" 0.5.
+TEST(Features, PriorsBackOffToTheBroaderCategory) {
+  World w;
+  model::CooccurrenceTable counts;
+  counts.add_scene(w.scene);
+  const model::PriorTables tables({{"t", counts}});
+  std::vector<float> own(3), unseen(3), backed(3);
+  tables.features("mug", "counter top", own);
+  tables.features("travel mug", "counter top", unseen);
+  const std::vector<std::string> chain{"travel mug", "mug"};
+  tables.features(chain, "counter top", backed);
+  EXPECT_EQ(own[2], 1.0f);
+  EXPECT_EQ(unseen[2], 0.0f);
+  EXPECT_EQ(unseen[1], 0.0f);
+  EXPECT_EQ(backed[0], own[0]);  // the mug's log-odds
+  EXPECT_EQ(backed[1], own[1]);  // and trials
+  EXPECT_EQ(backed[2], 0.5f);    // seen through a broader category
+  const std::vector<std::string> none{"travel mug", "thermos"};
+  tables.features(none, "counter top", backed);
+  EXPECT_EQ(backed, unseen);
+
+  // Through the feature builder: a kind of mug the tables never saw gets the mug's priors.
+  text::CategoryKnowledge tm{"travel mug", {}, "kitchen counter top", "drink coffee"};
+  tm.kind_of = "mug";
+  w.kb.add_category(tm);
+  model::FeatureOptions o;
+  o.priors = std::make_shared<const model::PriorTables>(tables);
+  const model::FeatureBuilder fb(w.kb, w.enc, o);
+  const model::GraphInput in = fb.build(w.scene, w.graph, text::category_target("travel mug", w.kb));
+  EXPECT_EQ(in.pair_priors(0, 0), own[0]);
+  EXPECT_EQ(in.pair_priors(0, 2), 0.5f);
+  // Blurred, the mug itself backs off to nothing broader: the unseen features.
+  model::GraphInput scene = fb.build_scene(w.scene, w.graph);
+  const TargetQuery mug = text::category_target("mug", w.kb);
+  const model::TargetInput b = fb.blur(fb.add_target(w.graph, mug, scene), w.graph, mug);
+  EXPECT_EQ(b.pair_priors(0, 2), 0.0f);
+  EXPECT_EQ(b.pair_priors(0, 0), unseen[0]);
 }

@@ -272,7 +272,7 @@ TEST(Trainer, MetricsOfAConstantModel) {
   auto make = [&](std::vector<float> y) {
     RandomGraphOptions o;
     o.num_nodes = static_cast<int>(y.size());
-    TrainingExample ex{random_graph_input(cfg, o, y.size()), std::move(y), "", 1.0f};
+    TrainingExample ex{random_graph_input(cfg, o, y.size()), std::move(y), "", "", 1.0f};
     return ex;
   };
   const std::vector<TrainingExample> ex = {make({1, 0, 0, 0}), make({1, 1}), make({0, 0, 0})};

@@ -88,3 +88,49 @@ TEST(TrainingSources, IthorRoomsFollowTheStandardSplit) {
   EXPECT_EQ(placements.val.size(), 0u);
   EXPECT_EQ(placements.train[1].id, "FloorPlan415/ep0/start");
 }
+
+// Placement labels: the target's acceptable items, one graph per (base scene, category).
+TEST(Examples, PlacementLabelsFromTheAcceptableSet) {
+  World w;
+  const model::FeatureBuilder fb(w.kb, w.enc);
+  Scene s = test::tiny_scene("house/ep1");
+  s.find_object("mug")->acceptable = {"sofa"};  // where a tidy home keeps it, not where it lies
+  Scene again = test::tiny_scene("house/ep2");
+  again.find_object("mug")->acceptable = {"sofa", "counter"};
+  train::ExampleOptions o;
+  o.labels = train::Labels::placement;
+  const auto ex = train::make_examples({s, again}, fb, o);
+  // The remote has no acceptable set; the second episode's mug is the same (house, category).
+  ASSERT_EQ(ex.size(), 1u);
+  EXPECT_EQ(ex[0].name, "house/ep1/mug");
+  EXPECT_EQ(ex[0].category, "mug");
+  EXPECT_EQ(ex[0].labels, (std::vector<float>{0, 1}));  // counter, sofa
+  o.deduplicate = false;
+  const auto both = train::make_examples({s, again}, fb, o);
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[1].labels, (std::vector<float>{1, 1}));
+}
+
+// Held-out categories make no graph and no prior count; a kept one does. The blurred target is
+// stored for category dropout.
+TEST(Examples, HeldOutCategoriesAndBlurredTargets) {
+  World w;
+  const model::FeatureBuilder keys(w.kb, w.enc);
+  const Scene s = test::tiny_scene();
+  auto keep = [](std::string_view k) { return k != "mug"; };
+  train::ExampleOptions o;
+  o.keep_target = keep;
+  o.blurred = true;
+  const auto ex = train::make_examples({s}, keys, o);
+  ASSERT_EQ(ex.size(), 1u);
+  EXPECT_EQ(ex[0].category, "remote control");
+  ASSERT_TRUE(ex[0].blurred.has_value());
+  EXPECT_EQ(ex[0].blurred->features.head(2).squaredNorm(), 0.0f);
+  train::PriorCounter held(keys, {}, keep), all(keys);
+  held.add("t", {s});
+  all.add("t", {s});
+  const auto h = held.tables(), a = all.tables();
+  EXPECT_EQ(h.tables()[0].counts.find_target("mug"), nullptr);
+  EXPECT_NE(a.tables()[0].counts.find_target("mug"), nullptr);
+  EXPECT_NE(h.tables()[0].counts.find_target("remote control"), nullptr);
+}
