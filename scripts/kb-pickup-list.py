@@ -22,9 +22,9 @@ def main():
             names.add(key)
             names.update(c.get("aliases", []))
     src = open(a.source, encoding="utf-8").read()
-    start = src.index("  static const std::vector<std::string> list = {")
+    start = src.index("constexpr const char* kPickupNames[] = {")
     end = src.index("};", start) + 2
-    body = "  static const std::vector<std::string> list = {" + ", ".join(json.dumps(n) for n in sorted(names)) + "};"
+    body = "constexpr const char* kPickupNames[] = {" + ", ".join(json.dumps(n) for n in sorted(names)) + "};"
     with open(a.source, "w", encoding="utf-8") as f:
         f.write(src[:start] + body + src[end:])
     print(f"{a.source}: {len(names)} movable names")

@@ -106,7 +106,8 @@ def main():
     ap.add_argument("--lr", type=float, default=2e-3)
     ap.add_argument("--batch", type=int, default=32)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--category-dropout", type=float, default=0.0)
+    ap.add_argument("--category-dropout", type=float, default=0.0, help="zero x_cat with this probability")
+    ap.add_argument("--prior-dropout", type=float, default=0.0, help="unseen priors with this probability")
     ap.add_argument("--dropout", type=float, default=0.2)
     ap.add_argument("--no-knowledge", action="store_true", help="drop the knowledge-match columns")
     ap.add_argument("--no-priors", action="store_true", help="drop the prior columns")
@@ -182,8 +183,9 @@ def main():
             sel = np.concatenate([np.arange(starts[g], starts[g + 1]) for g in gs])
             local = np.repeat(np.arange(len(gs)), [starts[g + 1] - starts[g] for g in gs])
             blur = torch.tensor(np.random.rand(len(gs)) < a.category_dropout)
+            pblur = torch.tensor(np.random.rand(len(gs)) < a.prior_dropout)
             gid = torch.tensor(local)
-            bl = blur[gid]
+            bl = pblur[gid]
             xt = torch.where(blur[:, None], T["xtb"][gs], T["xt"][gs])
             p = torch.where(bl[:, None], T["pb"][sel], T["p"][sel])
             z = model(xt, gid, node_rows, T["nid"][sel], T["a"][sel], p, a.dropout)

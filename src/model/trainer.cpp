@@ -108,6 +108,7 @@ void check_options(const TrainOptions& o) {
   rate(o.input_dropout, "input_dropout");
   rate(o.context_dropout, "context_dropout");
   rate(o.category_dropout, "category_dropout");
+  rate(o.prior_dropout, "prior_dropout");
   if (!(o.ema >= 0 && o.ema < 1)) fail("ema", "must be in [0, 1)");
   if (o.patience < 0) fail("patience", "must be >= 0 (0 = no early stopping)");
   if (!valid_criterion(o.select)) fail("select", "unknown criterion '" + o.select + "'");
@@ -369,14 +370,17 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
         noise.context_dropout = o.context_dropout;
         const TrainingExample& ex = train_set[k];
         const GraphInput* in = &ex.input;
-        // Category dropout: a pure function of (seed, epoch, graph), like the dropout masks.
-        if (ex.blurred && o.category_dropout > 0 &&
-            static_cast<double>(splitmix64(mix(o.seed, static_cast<std::uint64_t>(epoch), k + 1) ^ 0xCA7Eull) >> 11) *
-                    0x1.0p-53 <
-                static_cast<double>(o.category_dropout)) {
+        // Category and prior dropout: pure functions of (seed, epoch, graph), like the dropout masks.
+        auto draw = [&](std::uint64_t salt) {
+          return static_cast<double>(splitmix64(mix(o.seed, static_cast<std::uint64_t>(epoch), k + 1) ^ salt) >> 11) *
+                 0x1.0p-53;
+        };
+        const bool drop_cat = ex.blurred && o.category_dropout > 0 && draw(0xCA7Eull) < o.category_dropout;
+        const bool drop_prior = ex.blurred && o.prior_dropout > 0 && draw(0x9210ull) < o.prior_dropout;
+        if (drop_cat || drop_prior) {
           scratch[t] = ex.input;
-          scratch[t].target_features = ex.blurred->features;
-          scratch[t].pair_priors = ex.blurred->pair_priors;
+          if (drop_cat) scratch[t].target_features = ex.blurred->features;
+          if (drop_prior) scratch[t].pair_priors = ex.blurred->pair_priors;
           in = &scratch[t];
         }
         graph_loss[j] = loss_and_gradient(model, *in, ex.labels, lo, ws[t], std::span<float>(graph_grad[j]), noise);

@@ -43,7 +43,7 @@ TrainingOutcome run_training(
     eo.deduplicate = s.deduplicate;
     eo.labels = s.labels;
     eo.keep_target = spec.keep_target;
-    eo.blurred = spec.train.category_dropout > 0;
+    eo.blurred = spec.train.category_dropout > 0 || spec.train.prior_dropout > 0;
     if (spec.priors)
       eo.exclude = [&prior, name = s.exclude_from.empty() ? s.name : s.exclude_from](
                        const Scene& sc) { return prior.exclusion(name, sc); };

@@ -51,7 +51,10 @@ void add_training_options(CLI::App& app, train::TrainingSpec& spec, TrainingFlag
   app.add_option("--context-dropout", t.context_dropout, "drop the whole message-passing output of a graph")
       ->capture_default_str();
   app.add_option("--category-dropout", t.category_dropout,
-         "per graph and epoch, hide the target's category (no x_cat, unseen priors) with this probability")
+         "per graph and epoch, zero the target's category encoding x_cat with this probability")
+      ->capture_default_str();
+  app.add_option("--prior-dropout", t.prior_dropout,
+         "per graph and epoch, give the target the priors of an unseen category with this probability")
       ->capture_default_str();
   app.add_option("--ema", t.ema, "decay of the weights' moving average (0 = off)")->capture_default_str();
   app.add_option("--patience", t.patience, "early stopping patience (epochs; 0 = off)")->capture_default_str();

@@ -101,10 +101,14 @@ struct TrainOptions {
   float feature_dropout = 0.0f;    ///< see TrainingNoise
   float input_dropout = 0.0f;      ///< see TrainingNoise
   float context_dropout = 0.0f;    ///< see TrainingNoise
-  /// Per graph and epoch: with this probability the graph's target is replaced by its blurred
-  /// form (TrainingExample::blurred: no x_cat, the priors of an unseen category), so that the
-  /// model cannot lean on category identity alone (docs/method.md §4.4).
+  /// Per graph and epoch: with this probability the target's x_cat is replaced by the blurred
+  /// form's (TrainingExample::blurred: zero), so that the model cannot lean on the category's
+  /// identity alone (docs/method.md §4.4).
   float category_dropout = 0.0f;
+  /// Per graph and epoch, independently of category_dropout: with this probability the target's
+  /// prior columns are the blurred form's (those of a category the tables never saw, backing off
+  /// to a broader one): what a category held out from training, or a name no data set has, sees.
+  float prior_dropout = 0.0f;
   double ema = 0.0;                ///< decay of the weights' moving average (0 = off); evaluation uses the average
   std::uint64_t seed = 1;          ///< shuffling and dropout seed (not the initialisation)
   int patience = 0;                ///< stop after this many epochs without improvement; 0 = never
