@@ -197,6 +197,79 @@ TEST(Reliability, BuildNeverOverwritesItsInput) {
   EXPECT_FALSE(fs::exists(tmp / "o.json"));
 }
 
+// Every tool, every output option: an output that is one of the run's inputs — by name, through a
+// symbolic link or as a hard link (the same device and inode) — is a usage error and the input
+// stays byte for byte; so are two outputs naming one file.
+TEST(Reliability, NoToolWritesAnOutputOntoOneOfItsInputs) {
+  TempDir tmp;
+  const fs::path x = tmp / "x.json", sym = tmp / "sym.json", hard = tmp / "hard.json";
+  const std::string scene = read_text(kScene);
+  write_text(x, scene);
+  fs::create_symlink("x.json", sym);
+  fs::create_hard_link(x, hard);
+  const std::string X = quote(x.string());
+  const std::string search = X + " --policies frontier --episodes-per-scene 1 --quiet ";
+  const fs::path model = source_dir() / "data/models/csg-tl.csgm";
+  const fs::path kb = tmp / "kb.json";
+  fs::copy_file(source_dir() / "data/knowledge/categories.json", kb);
+  const std::string kb_text = read_text(kb);
+  std::vector<std::pair<std::string, std::string>> cases;  // tool, arguments with @ for the output
+  for (const char* opt : {"--out", "--summary", "--summary-json", "--svg"})
+    cases.push_back({"csg-search", search + opt + " @"});
+  for (const char* opt : {"-o", "--svg"}) cases.push_back({"csg-localize", X + " -t mug -q " + opt + " @"});
+  cases.push_back({"csg-build", X + " -o @"});
+  cases.push_back({"csg-build", X + " --graph @"});
+  cases.push_back({"csg-eval", "links --test " + X + " --model " + quote(model.string()) + " --json @"});
+  cases.push_back({"csg-train", X + " -o " + quote((tmp / "m.csgm").string()) + " --log @ --epochs 1"});
+  for (const fs::path& out : {x, sym, hard})
+    for (const auto& [t, args] : cases) {
+      std::string a = args;
+      a.replace(a.find('@'), 1, quote(out.string()));
+      SCOPED_TRACE(t + " " + a);
+      const RunResult r = run(cmd(t, a));
+      EXPECT_EQ(r.exit_code, 2) << r.err;
+      EXPECT_NE(r.err.find("would overwrite the input"), std::string::npos) << r.err;
+      EXPECT_EQ(read_text(x), scene);
+      EXPECT_TRUE(is_link(sym));
+    }
+  // Another input than the scene: the model, a knowledge file; and csg-search --summarize.
+  EXPECT_EQ(run(cmd("csg-localize", X + " -t mug -q --knowledge " + quote(kb.string()) + " " +
+                                        quote((source_dir() / "data/knowledge/pairs.json").string()) + " -o " +
+                                        quote(kb.string())))
+                .exit_code,
+      2);
+  EXPECT_EQ(read_text(kb), kb_text);
+  const fs::path eps = tmp / "eps.jsonl";
+  ASSERT_EQ(run(cmd("csg-search", search + "--out " + quote(eps.string()))).exit_code, 0);
+  const std::string episodes = read_text(eps);
+  const RunResult sum =
+      run(cmd("csg-search", "--summarize " + quote(eps.string()) + " --summary " + quote(eps.string())));
+  EXPECT_EQ(sum.exit_code, 2) << sum.err;
+  EXPECT_EQ(read_text(eps), episodes);
+  const RunResult twice = run(cmd("csg-search", "--summarize " + quote(eps.string()) + " " + quote(eps.string())));
+  EXPECT_EQ(twice.exit_code, 2) << twice.err;
+  EXPECT_NE(twice.err.find("is given twice"), std::string::npos) << twice.err;
+  // csg-vectors convert: --output onto an --include list.
+  const fs::path words = tmp / "words.txt";
+  write_text(words, "mug\n");
+  const RunResult v = run(cmd("csg-vectors", "convert --input " + quote((tmp / "none.tgz").string()) + " --include " +
+                                                 quote(words.string()) + " --output " + quote(words.string())));
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_EQ(read_text(words), "mug\n");
+  // Two outputs on one file (also through a link).
+  const fs::path o = tmp / "o.jsonl", olink = tmp / "olink.jsonl";
+  fs::create_symlink("o.jsonl", olink);
+  const RunResult two =
+      run(cmd("csg-search", search + "--out " + quote(o.string()) + " --summary " + quote(olink.string())));
+  EXPECT_EQ(two.exit_code, 2) << two.err;
+  EXPECT_NE(two.err.find("is also the output of --out"), std::string::npos) << two.err;
+  EXPECT_FALSE(fs::exists(o));
+  // -o f.JSON is a file, whatever the letter case of its extension (not a folder).
+  const RunResult upper = run(cmd("csg-build", X + " -o " + quote((tmp / "f.JSON").string()) + " --summary none"));
+  EXPECT_EQ(upper.exit_code, 0) << upper.err;
+  EXPECT_TRUE(fs::is_regular_file(tmp / "f.JSON"));
+}
+
 TEST(Reliability, AFifoInAnInputFolderIsSkippedNotWaitedFor) {
   TempDir tmp;
   write_text(tmp / "good.json", scene_with_id(R"("good")"));

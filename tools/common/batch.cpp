@@ -172,15 +172,17 @@ std::string canonical_key(const std::string& path) {
 void OutputClaims::add_input(const std::string& path) {
   const std::lock_guard<std::mutex> lock(mutex_);
   inputs_.emplace(canonical_key(path), path);
+  if (const auto id = io::file_id(path)) input_ids_.emplace(*id, path);
 }
 
 bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
     const std::string& input, const std::function<void()>& write) {
   const std::string key = canonical_key(path);
+  const std::optional<io::FileId> file = io::file_id(path);
   std::shared_ptr<std::mutex> writing;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (inputs_.count(key)) {
+    if (inputs_.count(key) || (file && input_ids_.count(*file))) {
       collisions_.push_back({item, scene,
           input + ": scene '" + id + "': output " + path +
               " is an input of this run; it was not overwritten (choose another output)"});

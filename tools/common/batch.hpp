@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "csg/error.hpp"
+#include "csg/io/files.hpp"
 
 namespace csg::tools {
 
@@ -69,7 +70,8 @@ std::string printable(std::string_view s);
 /// then scene within the input); every other claimant is reported by report().
 class OutputClaims {
  public:
-  /// Marks `path` as an input: claiming it fails (an output would overwrite its input).
+  /// Marks `path` as an input: claiming it fails (an output would overwrite its input), also
+  /// through a symbolic or hard link (the same device and inode).
   void add_input(const std::string& path);
   /// Claims `path` for scene `id` of input `input` at input-order position (`item`, `scene`)
   /// and, if the caller is the earliest claimant so far, calls `write` (serialised with other
@@ -93,6 +95,7 @@ class OutputClaims {
   mutable std::mutex mutex_;
   std::map<std::string, Claim> claims_;
   std::map<std::string, std::string> inputs_;
+  std::map<io::FileId, std::string> input_ids_;
   std::vector<Collision> collisions_;
 };
 

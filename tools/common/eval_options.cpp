@@ -66,6 +66,19 @@ std::function<bool(const Scene&)> rooms_kept(const io::IthorRoomRange& r) {
 }
 }  // namespace
 
+void check_eval_files(const EvalToolOptions& o) {
+  RunFiles files;
+  for (const std::string& spec : o.tests) files.input(dataset_spec(spec, "--test").second);
+  files.inputs(o.train)
+      .input(o.cooccurrence)
+      .input(o.receptacles)
+      .input(o.model)
+      .input(o.model_nocs)
+      .input(o.load.asset_db);
+  if (!o.model.empty() || !o.model_nocs.empty()) add_data_inputs(files, o.data);
+  files.output("--json", o.json_out).output("--save-cooccurrence", o.save_cooccurrence).check();
+}
+
 std::vector<eval::LinkDataset> load_test_datasets(const EvalToolOptions& o) {
   std::vector<eval::LinkDataset> datasets;
   for (const std::string& spec : o.tests) {

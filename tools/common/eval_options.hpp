@@ -33,6 +33,11 @@ void add_eval_options(CLI::App& app, EvalToolOptions& o);
 /// parses --unseen and the room ranges and completes `o.rule.rule`.
 void check_eval_options(EvalToolOptions& o);
 
+/// Error(usage) when --json or --save-cooccurrence would overwrite an input of the run (a test or
+/// training scene, a count, prior, model, vector or knowledge file; through links too) or both
+/// name one file.
+void check_eval_files(const EvalToolOptions& o);
+
 /// The datasets of --test with the rooms of --test-rooms; Error(usage) for two datasets of one
 /// name or one left without scenes.
 std::vector<eval::LinkDataset> load_test_datasets(const EvalToolOptions& o);

@@ -150,6 +150,16 @@ int knowledge_pairs(const KnowledgeToolOptions& o, const CommonOptions& common) 
 }
 
 int knowledge_fill(const KnowledgeToolOptions& o, const CommonOptions& common) {
+  // --out is the input plus the new entries: it may not be one of the inputs (a failed write
+  // would leave neither), nor a scene.
+  RunFiles files;
+  files.inputs(o.kb_files)
+      .inputs(o.inputs)
+      .input(o.input.load.asset_db)
+      .input(o.input.load.scannet_labels)
+      .input(o.scene.labels);
+  if (!o.dry_run) files.output("--out", o.fill_out);
+  files.check();
   int code = 0;
   const text::PairCounter counter = pair_counts(o, common, code);
   if (code != 0) return code;  // counts from a partial scene set would ask for the wrong pairs

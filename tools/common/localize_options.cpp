@@ -86,6 +86,19 @@ std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const s
   return jobs;
 }
 
+void check_localize_files(const LocalizeToolOptions& o, const std::vector<io::LocalizeJob>& jobs) {
+  RunFiles files;
+  files.inputs(o.inputs);  // job lists and scene inputs
+  for (const io::LocalizeJob& j : jobs) files.input(j.scene);
+  files.input(o.model.empty() ? default_data_path(kShippedModel) : o.model)
+      .input(o.load.asset_db)
+      .input(o.load.scannet_labels)
+      .input(o.scene.labels)
+      .input(o.llm_config);
+  add_data_inputs(files, o.files);
+  files.output("-o", o.out).output("--svg", o.svg).check();
+}
+
 Localizer load_localizer(LocalizeToolOptions& o) {
   DataOptions files = o.files;
   resolve_data_paths(files);

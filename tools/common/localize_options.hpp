@@ -41,6 +41,10 @@ void check_localize_options(LocalizeToolOptions& o);
 /// The jobs of the inputs: `.jsonl` lists (io::read_localize_jobs) and scene files / folders
 /// with --target; Error(usage) when a scene input has no target.
 std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const std::string& tool);
+/// Error(usage) when -o or --svg would overwrite one of the run's inputs (a job list, a scene, the
+/// model, vectors, knowledge, WordNet, label or asset files; through links too) or -o and --svg
+/// name one file (RunFiles::check()).
+void check_localize_files(const LocalizeToolOptions& o, const std::vector<io::LocalizeJob>& jobs);
 /// The Localizer of --model and the knowledge files (also completes `o.load` from the scene options).
 Localizer load_localizer(LocalizeToolOptions& o);
 /// Checks --llm / --llm-config and CSG_LLM_* (docs/llm.md) once, before the workers start;

@@ -1,6 +1,7 @@
 #include "common/options.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -48,7 +49,7 @@ std::vector<std::string> expand_all(const char* tool, const std::vector<std::str
 
 std::string output_file(
     const std::string& out, const std::string& id, const char* suffix, std::size_t n_scenes, const std::string& input) {
-  if (out.ends_with(".json")) {
+  if (names_json_file(out)) {
     if (n_scenes != 1)
       throw Error(ErrorCode::usage, input, "",
           "gives " + std::to_string(n_scenes) + " scenes; pass a folder, not a .json file, as the output");
@@ -64,17 +65,17 @@ void claim_inputs(OutputClaims& claims, const std::vector<std::string>& files, c
     const std::string& second, const char* second_option) {
   namespace fs = std::filesystem;
   // The same folder for both is fine (X.json and X.graph.json); the same file is not.
-  if (!output.empty() && output == second && output.ends_with(".json"))
+  if (!output.empty() && output == second && names_json_file(output))
     throw Error(ErrorCode::usage, "", second_option,
         "-o and " + std::string(second_option) + " name the same path '" + output + "'; give them different ones");
   for (const std::string& f : files) {
     claims.add_input(f);
     for (const std::string& o : {output, second})
-      if (!o.empty() && o.ends_with(".json") && fs::exists(o) && fs::exists(f) && fs::equivalent(o, f))
+      if (!o.empty() && names_json_file(o) && fs::exists(o) && fs::exists(f) && fs::equivalent(o, f))
         throw Error(ErrorCode::usage, f, "", "is also the output '" + o + "'; writing it would overwrite the input");
   }
   for (const std::string& f : files)
-    if (io::is_json_lines_path(f) && output.ends_with(".json"))
+    if (io::is_json_lines_path(f) && names_json_file(output))
       throw Error(ErrorCode::usage, f, "",
           "a JSON Lines file gives one scene per line; pass a folder, not a .json file, as the output");
 }
@@ -118,6 +119,28 @@ void apply_scene_rule_options(SceneRuleOptions& opts, io::LoadOptions* load) {
   if (!(opts.rule.d_thre > 0.0 && opts.rule.d_thre < 1000.0))
     throw Error(ErrorCode::usage, "", "--d-thre", "must be in (0, 1000) m");
   opts.rule.nearest_fallback = !opts.no_nearest;
+}
+
+bool names_json_file(const std::string& out) {
+  if (out.size() < 5) return false;
+  std::string ext = out.substr(out.size() - 5);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".json";
+}
+
+void add_data_inputs(RunFiles& files, const DataOptions& opts) {
+  files.input(opts.vectors.empty() ? default_data_path(kShippedVectors) : opts.vectors);
+  if (opts.knowledge.empty()) {
+    files.input(default_data_path(kShippedCategories)).input(default_data_path(kShippedPairs));
+  } else {
+    files.inputs(opts.knowledge);
+  }
+  try {
+    if (const std::string wd = wordnet_dir(opts.wordnet); !wd.empty())
+      for (const char* f : {"/index.noun", "/data.noun", "/noun.exc"}) files.input(wd + f);
+  } catch (const Error&) {
+    // A bad --wordnet is reported where the database is opened.
+  }
 }
 
 void add_data_options(CLI::App& app, DataOptions& opts) {

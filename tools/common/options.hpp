@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/batch.hpp"
+#include "common/run_files.hpp"
 #include "csg/edge_rule.hpp"
 #include "csg/io/load.hpp"
 #include "csg/limits.hpp"
@@ -99,10 +100,15 @@ struct DataOptions {
   std::string wordnet;                 ///< WordNet folder or "none"; empty: found (data_path.hpp)
 };
 
+/// True when `out` names a .json file (any letter case: "-o f.JSON" is a file, not a folder).
+bool names_json_file(const std::string& out);
+
 /// Adds --vectors, --knowledge and --wordnet to `app`.
 void add_data_options(CLI::App& app, DataOptions& opts);
 /// The vector file and knowledge files of `opts`, shipped defaults filled in.
 void resolve_data_paths(DataOptions& opts);
+/// Records the files `opts` reads (the shipped ones filled in, WordNet's three files) as inputs of `files`.
+void add_data_inputs(RunFiles& files, const DataOptions& opts);
 /// Loads the bundle of `opts` (resolve_data_paths() first).
 std::shared_ptr<const text::KnowledgeBundle> load_knowledge(DataOptions& opts, const Limits& limits = {});
 

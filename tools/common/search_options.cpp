@@ -93,7 +93,36 @@ search::PolicyScorers load_scorers(
   return s;
 }
 
+namespace {
+void add_search_outputs(RunFiles& files, const SearchToolOptions& o) {
+  files.output("--out", o.out)
+      .output("--summary", o.summary)
+      .output("--summary-json", o.summary_json)
+      .output("--svg", o.svg)
+      .check();
+}
+}  // namespace
+
+void check_search_files(const SearchToolOptions& o, const std::vector<std::string>& files) {
+  RunFiles run;
+  run.inputs(o.inputs)
+      .inputs(files)
+      .input(o.model)
+      .input(o.model_nocs)
+      .input(o.stat_prior)
+      .input(o.load.asset_db)
+      .input(o.load.scannet_labels)
+      .input(o.scene.labels);
+  add_data_inputs(run, o.files);
+  add_search_outputs(run, o);
+}
+
 int summarize_search(const SearchToolOptions& o) {
+  // The same file twice would count its episodes twice; no output may be one of the files.
+  RunFiles::check_distinct(o.summarize, "--summarize");
+  RunFiles run;
+  run.inputs(o.summarize);
+  add_search_outputs(run, o);
   std::vector<search::PolicyKind> kinds;
   const std::vector<search::EpisodeRow> rows = search::read_episode_rows(o.summarize, kinds, o.load.limits);
   search::SearchSummary summary(kinds);

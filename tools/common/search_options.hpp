@@ -36,6 +36,11 @@ void check_search_options(SearchToolOptions& o);
 /// statistical: --stat-prior), and the knowledge they share (null when no policy needs it).
 search::PolicyScorers load_scorers(const SearchToolOptions& o, std::shared_ptr<const text::KnowledgeBundle>& knowledge);
 
+/// Error(usage) when --out, --summary, --summary-json or --svg would overwrite an input of the run
+/// (a scene of `files`, a model, the prior, vectors, knowledge, WordNet, label or asset files;
+/// through links too) or two of them name one file (RunFiles::check()).
+void check_search_files(const SearchToolOptions& o, const std::vector<std::string>& files);
+
 /// --summarize: prints (and writes --summary / --summary-json) the table of the episode files
 /// that csg-search --out wrote, for instance the --shard runs of one search; returns the exit code.
 int summarize_search(const SearchToolOptions& o);

@@ -109,6 +109,15 @@ void check_train_options(TrainToolOptions& o, unsigned threads) {
   o.spec.train.threads = o.spec.threads;
 }
 
+void check_train_files(const TrainToolOptions& o) {
+  RunFiles files;
+  for (const auto& s : o.train) files.input(split_named(s, "--train", "main").second);
+  for (const auto& s : o.val) files.input(split_named(s, "--val", "main").second);
+  files.inputs(o.rearrangement).input(o.ithor_rooms).input(o.plot);
+  if (o.plot.empty()) add_data_inputs(files, o.data);
+  files.output("-o", o.out).output("--log", o.log).output("--curve", o.curve).check();
+}
+
 void load_training_sources(TrainToolOptions& o) {
   train::TrainingSpec& spec = o.spec;
   io::LoadOptions lo;

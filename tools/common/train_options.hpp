@@ -44,6 +44,10 @@ void plot_training_log(const TrainToolOptions& o);
 /// Error(usage) for a missing --output or training scenes, or a bad training option
 /// (apply_training_options()); completes `o.spec` with `threads` worker threads.
 void check_train_options(TrainToolOptions& o, unsigned threads);
+/// Error(usage) when -o, --log or --curve would overwrite an input of the run (a training or
+/// validation scene, a rearrangement file, the vectors or knowledge, --plot's log; through links
+/// too) or two of them name one file.
+void check_train_files(const TrainToolOptions& o);
 /// Loads the scenes of --train, --val and --rearrangement into the sources of `o.spec` and
 /// applies --source-weight; Error(usage) for a weight of a source that has no scenes.
 void load_training_sources(TrainToolOptions& o);

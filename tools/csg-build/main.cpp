@@ -5,6 +5,7 @@
 #include "common/batch.hpp"
 #include "common/build_options.hpp"
 #include "common/options.hpp"
+#include "common/run_files.hpp"
 #include "common/shard.hpp"
 #include "common/tool.hpp"
 #include "csg/io/graph_summary.hpp"
@@ -27,6 +28,17 @@ int main(int argc, char** argv) {
     // scenes whose outputs share a name, are reported, never silently overwritten.
     tools::OutputClaims claims;
     tools::claim_inputs(claims, files, opt.output, opt.graph_out, "--graph");
+    // Nor is an output any other input (the asset database, a label file), through links too.
+    tools::RunFiles run_files;
+    run_files.inputs(files)
+        .input(opt.input.load.asset_db)
+        .input(opt.input.load.ithor_rooms)
+        .input(opt.input.load.scannet_labels)
+        .input(opt.scene.labels);
+    for (const auto& input : run_files.input_ids()) claims.add_input(input.second);
+    if (tools::names_json_file(opt.output)) run_files.output("-o", opt.output);
+    if (tools::names_json_file(opt.graph_out)) run_files.output("--graph", opt.graph_out);
+    run_files.check();
     std::vector<io::GraphSummary> totals(files.size());
     const auto results = tools::run_items(files.size(), common.threads, common.fail_fast, [&](std::size_t i) {
       return tools::build_input(opt, shard, claims, files[i], i, common.fail_fast, totals[i]);

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
 
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     tools::check_eval_options(opt);
+    tools::check_eval_files(opt);  // no output onto an input
     // Test datasets first, so that a bad --test fails before any training work.
     const std::vector<eval::LinkDataset> datasets = tools::load_test_datasets(opt);
     std::shared_ptr<const text::KnowledgeBundle> kb;

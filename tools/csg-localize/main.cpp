@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     tools::check_localize_options(opt);
     const std::vector<io::LocalizeJob> jobs = tools::localize_jobs(opt, "csg-localize");
+    tools::check_localize_files(opt, jobs);  // no output onto an input, before anything is loaded
     const Localizer& base = tools::keep_until_exit(tools::load_localizer(opt));
     tools::check_llm_options(opt);
 

@@ -29,12 +29,13 @@ int main(int argc, char** argv) {
     if (!opt.summarize.empty()) return tools::summarize_search(opt);
     if (opt.inputs.empty()) throw Error(ErrorCode::usage, "", "inputs", "no scene input given (or --summarize FILES)");
     tools::check_search_options(opt);
-    std::shared_ptr<const text::KnowledgeBundle> kb;
-    const search::PolicyScorers scorers = tools::load_scorers(opt, kb);
     std::vector<std::string> files;
     for (const std::string& in : opt.inputs)
       for (std::string& f : tools::expand_inputs_noted("csg-search", in)) files.push_back(std::move(f));
     if (files.empty()) throw Error(ErrorCode::usage, opt.inputs.front(), "", "no scene files found");
+    tools::check_search_files(opt, files);  // no output onto an input, before anything is loaded
+    std::shared_ptr<const text::KnowledgeBundle> kb;
+    const search::PolicyScorers scorers = tools::load_scorers(opt, kb);
     if (opt.svg_policy.empty()) opt.svg_policy = search::to_string(opt.kinds.front());
     const auto svg_kind = search::parse_policy_kind(opt.svg_policy);
     if (!opt.svg.empty() && (!svg_kind || std::find(opt.kinds.begin(), opt.kinds.end(), *svg_kind) == opt.kinds.end()))

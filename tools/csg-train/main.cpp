@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   tools::add_train_options(app, opt);
 
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
+    tools::check_train_files(opt);  // no output onto an input (a --log is truncated at the start)
     if (!opt.plot.empty()) return tools::plot_training_log(opt), 0;
     tools::check_train_options(opt, common.threads);
     tools::load_training_sources(opt);

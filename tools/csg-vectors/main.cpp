@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "common/run_files.hpp"
 #include "common/tool.hpp"
 #include "csg/error.hpp"
 #include "csg/text/vectors.hpp"
@@ -54,6 +55,8 @@ int main(int argc, char** argv) {
 
   return csg::tools::run_tool(app, argc, argv, common, [&]() -> int {
     if (*convert) {
+      csg::tools::RunFiles files;
+      files.input(input).inputs(include).output("--output", output).check();  // never onto an input
       csg::text::ConvertOptions opts;
       opts.top = top;
       opts.include = csg::text::collect_words(include);
