@@ -16,6 +16,9 @@ import os
 from pathlib import Path
 from typing import Callable, Iterable, Mapping, Sequence
 
+import math
+import numbers
+
 from . import _paths
 from ._csg import (  # noqa: F401  (re-exported)
     Error,
@@ -27,11 +30,6 @@ from ._csg import (  # noqa: F401  (re-exported)
     Scorer,
     TargetQuery,
     __version__,
-    cooccurrence_scorer,
-    receptacle_scorer,
-    save_scene,
-    save_spark_dsg,
-    scene_from_json,
 )
 from . import _csg
 
@@ -60,6 +58,9 @@ def share_dirs() -> list[str]:
 
 def shipped(relative: str) -> str:
     """The first existing share_dirs()/relative, e.g. shipped("models/csg-tl.csgm")."""
+    _text(relative, "relative")
+    if isinstance(relative, bytes):
+        relative = os.fsdecode(relative)
     for d in share_dirs():
         p = Path(d) / relative
         if p.is_file():
@@ -96,15 +97,105 @@ def _load_args(format, asset_db, ithor_rooms, scannet_labels, unknown_assets, la
             knowledge = [shipped("knowledge/categories.json")]
         except Error:
             knowledge = []
-    return dict(format=format, asset_db=asset_db or "", ithor_rooms=ithor_rooms or "",
-                scannet_labels=scannet_labels or "", unknown_assets=unknown_assets, labels=labels or "",
-                knowledge=list(knowledge))
+    return dict(format=_text(format, "format"), asset_db=_opt_path(asset_db, "asset_db"),
+                ithor_rooms=_opt_path(ithor_rooms, "ithor_rooms"),
+                scannet_labels=_opt_path(scannet_labels, "scannet_labels"),
+                unknown_assets=_text(unknown_assets, "unknown_assets"), labels=_opt_path(labels, "labels"),
+                knowledge=_path_list(knowledge, "knowledge"))
 
 
 def _error(message: str, code: int, file: str, field: str, problem: str) -> Error:
     e = Error(message)
     e.code, e.file, e.field, e.problem = code, file, field, problem
+    e.kind = {2: "usage", 3: "io", 4: "parse", 5: "invalid", 6: "version", 7: "limit", 8: "verify", 9: "network",
+              10: "unsupported"}.get(code, "")
     return e
+
+
+# --- argument checks: every public function refuses a wrong argument with csg.Error (code 2,
+# usage), naming the argument, before anything reaches the C++ layer (docs/python.md).
+
+def _usage(field: str, problem: str) -> Error:
+    return _error(f"{field}: {problem}", 2, "", field, problem)
+
+
+def _type_name(value) -> str:
+    return "None" if value is None else type(value).__name__
+
+
+def _path(value, field: str) -> bytes:
+    """A file or folder argument as the bytes the file system uses (a name that is not UTF-8 works)."""
+    if isinstance(value, (str, bytes, os.PathLike)):
+        try:
+            p = os.fsencode(value)
+        except (TypeError, ValueError) as e:
+            raise _usage(field, f"not a path: {e}") from None
+        if b"\0" in p:
+            raise _usage(field, "a path cannot hold a NUL character")
+        return p
+    raise _usage(field, f"expected a path (str or os.PathLike), got {_type_name(value)}")
+
+
+def _opt_path(value, field: str) -> bytes:
+    return b"" if value is None or value == "" else _path(value, field)
+
+
+def _path_list(value, field: str) -> list[bytes]:
+    """One path or a sequence of them (a single "a.json" is one file, not its characters)."""
+    if isinstance(value, (str, bytes, os.PathLike)):
+        return [_path(value, field)]
+    if value is None:
+        return []
+    try:
+        items = list(value)
+    except TypeError:
+        raise _usage(field, f"expected a path or a list of paths, got {_type_name(value)}") from None
+    return [_path(v, f"{field}[{k}]") for k, v in enumerate(items)]
+
+
+def _text(value, field: str) -> str | bytes:
+    if isinstance(value, (str, bytes)):
+        return value
+    raise _usage(field, f"expected a string, got {_type_name(value)}")
+
+
+def _number(value, field: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise _usage(field, f"expected a number, got {_type_name(value)}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise _usage(field, f"expected a finite number, got {value}")
+    return v
+
+
+def _integer(value, field: str, lo: int, hi: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise _usage(field, f"expected an integer, got {_type_name(value)}")
+    v = int(value)
+    if not lo <= v <= hi:
+        raise _usage(field, f"must be in {lo}..{hi}, got {v}")
+    return v
+
+
+def _scene(value, field: str = "scene") -> Scene:
+    if not isinstance(value, Scene):
+        raise _usage(field, f"expected a csg.Scene, got {_type_name(value)}")
+    return value
+
+
+def _callable(value, field: str):
+    if not callable(value):
+        raise _usage(field, f"expected a callable, got {_type_name(value)}")
+    return value
+
+
+def _flag(value, field: str) -> bool:
+    if not isinstance(value, bool):
+        raise _usage(field, f"expected True or False, got {_type_name(value)}")
+    return value
+
+
+_INT32 = 2**31 - 1
 
 
 def load_scenes(path: str | os.PathLike, *, format: str = "auto", asset_db: str | None = None,
@@ -117,8 +208,9 @@ def load_scenes(path: str | os.PathLike, *, format: str = "auto", asset_db: str 
     `on_line_error` is given: it then receives the line's csg.Error (file `<path>:<line>`) and
     reading goes on, as csg-build does."""
     if on_line_error is None:
-        return _csg._load_scenes(os.fspath(path), **_load_args(format, asset_db, ithor_rooms, scannet_labels,
-                                                               unknown_assets, labels, knowledge))
+        return _csg._load_scenes(_path(path, "path"), **_load_args(format, asset_db, ithor_rooms, scannet_labels,
+                                                                   unknown_assets, labels, knowledge))
+    _callable(on_line_error, "on_line_error")
     scenes: list[Scene] = []
     for_each_scene(path, lambda s, line: scenes.append(s), format=format, asset_db=asset_db, ithor_rooms=ithor_rooms,
                    scannet_labels=scannet_labels, unknown_assets=unknown_assets, labels=labels, knowledge=knowledge,
@@ -130,8 +222,9 @@ def load_scene(path: str | os.PathLike, **options) -> Scene:
     """The one scene of an input (csg.Error if it has several or none)."""
     scenes = load_scenes(path, **options)
     if len(scenes) != 1:
+        name = os.fsdecode(_path(path, "path"))
         problem = f"expected one scene, found {len(scenes)}; use load_scenes"
-        raise _error(f"{os.fspath(path)}: {problem}", 2, os.fspath(path), "", problem)
+        raise _error(f"{name}: {problem}", 2, name, "", problem)
     return scenes[0]
 
 
@@ -142,24 +235,59 @@ def for_each_scene(path: str | os.PathLike, callback: Callable[[Scene, int], Non
     """Streams the scenes of an input to callback(scene, line) — a ProcTHOR-10K .jsonl.gz one house
     at a time (line = its 1-based line; 0 for other inputs). A bad line raises, or with
     `on_line_error` is passed to it as a csg.Error and reading goes on."""
+    p = _path(path, "path")
+    _callable(callback, "callback")
+    if on_line_error is not None:
+        _callable(on_line_error, "on_line_error")
     forward = None if on_line_error is None else (lambda *a: on_line_error(_error(*a)))
-    _csg._for_each_scene(os.fspath(path), callback, forward, **_load_args(format, asset_db, ithor_rooms, scannet_labels,
-                                                                 unknown_assets, labels, knowledge))
+    _csg._for_each_scene(p, callback, forward, **_load_args(format, asset_db, ithor_rooms, scannet_labels,
+                                                           unknown_assets, labels, knowledge))
+
+
+def scene_from_json(text: str | bytes, name: str = "<string>") -> Scene:
+    """A scene from csg-scene JSON text (str, or bytes that must be UTF-8)."""
+    return _csg.scene_from_json(_text(text, "text"), _text(name, "name"))
+
+
+def save_scene(scene: Scene, path: str | os.PathLike) -> None:
+    """Writes csg-scene JSON (atomically)."""
+    _csg._save_scene(_scene(scene), _path(path, "path"))
+
+
+def save_spark_dsg(scene: Scene, path: str | os.PathLike) -> None:
+    """Writes a Spark-DSG JSON graph (atomically)."""
+    _csg._save_spark_dsg(_scene(scene), _path(path, "path"))
+
+
+def cooccurrence_scorer(path: str | os.PathLike, unseen: str = "marginal") -> Scorer:
+    """The statistical baseline from a csg-cooccurrence (or receptacles) file, as csg-eval --cooccurrence."""
+    return _csg.cooccurrence_scorer(_path(path, "path"), _text(unseen, "unseen"))
+
+
+def receptacle_scorer(path: str | os.PathLike) -> Scorer:
+    """The receptacle prior of ProcTHOR's receptacles.json, as csg-eval --receptacles."""
+    return _csg.receptacle_scorer(_path(path, "path"))
 
 
 # --- graphs ---------------------------------------------------------------------------------------
 
 def build_graph(scene: Scene, *, d_thre: float = 1.0, metric: str = "center-3d", nearest: bool = True) -> SceneGraph:
-    """The commonsense scene graph of paper Eq. 1 over the scene's stationary items."""
-    return _csg._build_graph(scene, d_thre, metric, nearest)
+    """The commonsense scene graph of paper Eq. 1 over the scene's stationary items. The graph belongs to
+    this scene object: graph_json and Scorer.score refuse it with any other scene."""
+    return _csg._build_graph(_scene(scene), _number(d_thre, "d_thre"), _text(metric, "metric"),
+                             _flag(nearest, "nearest"))
 
 
 def graph_json(scene: Scene, graph: SceneGraph | None = None, *, d_thre: float = 1.0, metric: str = "center-3d",
                nearest: bool = True) -> dict:
     """The csg-graph document csg-build --graph writes (nodes, edges, every movable object's links)."""
+    _scene(scene)
     if graph is None:
         graph = build_graph(scene, d_thre=d_thre, metric=metric, nearest=nearest)
-    return json.loads(_csg._graph_json(scene, graph, d_thre, metric, nearest, -1))
+    elif not isinstance(graph, SceneGraph):
+        raise _usage("graph", f"expected a csg.SceneGraph, got {_type_name(graph)}")
+    return json.loads(_csg._graph_json(scene, graph, _number(d_thre, "d_thre"), _text(metric, "metric"),
+                                       _flag(nearest, "nearest"), -1))
 
 
 # --- localization ---------------------------------------------------------------------------------
@@ -222,11 +350,15 @@ class Localizer:
 
     def __init__(self, model: str | None = None, *, vectors: str | None = None,
                  knowledge: Sequence[str] | None = None, wordnet: str | None = None, name: str = "csg-tl"):
-        self.model_path = model or shipped("models/csg-tl.csgm")
-        self.vectors_path = vectors or shipped("vectors/glove-wink-100d-q8.csgv")
-        self.knowledge_paths = _default_knowledge(knowledge)
-        self._impl = _csg._Localizer(self.vectors_path, self.knowledge_paths, self.model_path,
-                                     _wordnet_dir(wordnet), name)
+        given = lambda v: v is not None and not (isinstance(v, (str, bytes)) and not v)  # noqa: E731
+        self.model_path = os.fsdecode(_path(model, "model")) if given(model) else shipped("models/csg-tl.csgm")
+        self.vectors_path = (os.fsdecode(_path(vectors, "vectors")) if given(vectors)
+                             else shipped("vectors/glove-wink-100d-q8.csgv"))
+        # One path is one file (not its characters); a list is merged in order.
+        self.knowledge_paths = [os.fsdecode(p) for p in _path_list(knowledge, "knowledge")] or _default_knowledge(None)
+        wn = _wordnet_dir(None if wordnet is None else os.fsdecode(_path(wordnet, "wordnet")))
+        self._impl = _csg._Localizer(os.fsencode(self.vectors_path), [os.fsencode(p) for p in self.knowledge_paths],
+                                     os.fsencode(self.model_path), os.fsencode(wn), _text(name, "name"))
 
     @property
     def scorer(self) -> Scorer:
@@ -235,21 +367,29 @@ class Localizer:
 
     def resolve(self, request: str) -> TargetQuery:
         """A category or free-form request ("the remote I left in the living room") -> the target."""
-        return self._impl.resolve(request)
+        return self._impl.resolve(_text(request, "request"))
 
     def localize(self, scene: Scene, target: str | TargetQuery, *, robot: Sequence[float] | None = None,
                  preset: str = "auto", radius: float = 0.75, room_hint_factor: float = 0.25,
                  top: int = 5) -> Localization:
         """csg-localize for one (scene, target): the same options and defaults, the same numbers."""
-        q = target if isinstance(target, TargetQuery) else self._impl.resolve(target)
+        _scene(scene)
+        q = target if isinstance(target, TargetQuery) else self._impl.resolve(_text(target, "target"))
         if not q.known:  # as csg-localize: exit code 5, invalid
             problem = f"'{q.request}' names no known category (no name, alias, WordNet noun or word vector near one)"
             raise _error(f"{scene.id}: target: {problem}", 5, scene.id, "target", problem)
-        if top < 0:
-            problem = f"must be 0 (all) or a positive count, got {top}"
+        if isinstance(top, bool) or not isinstance(top, numbers.Integral) or top < 0:
+            problem = f"must be 0 (all) or a positive count, got {top!r}"
             raise _error(f"top: {problem}", 2, "", "top", problem)
-        r = None if robot is None else (float(robot[0]), float(robot[1]))
-        return Localization(self._impl._localize(scene, q, r, preset, radius, room_hint_factor, top))
+        r = None
+        if robot is not None:
+            try:
+                x, y = robot
+            except (TypeError, ValueError):
+                raise _usage("robot", f"expected (x, y) in metres, got {robot!r}") from None
+            r = (_number(x, "robot[0]"), _number(y, "robot[1]"))
+        return Localization(self._impl._localize(scene, q, r, _text(preset, "preset"), _number(radius, "radius"),
+                                                 _number(room_hint_factor, "room_hint_factor"), int(top)))
 
 
 # --- link evaluation (csg-eval links) ---------------------------------------------------------------
@@ -271,9 +411,28 @@ def evaluate_links(datasets: Mapping[str, Iterable[Scene]], scorers: Sequence[Sc
                    nearest: bool = True, threshold: float = 0.5, threads: int = 1) -> LinkEvaluation:
     """Link-prediction metrics (paper Table I) of each scorer on each named dataset, as csg-eval links.
     With `localizer` the targets go through its resolver (as csg-eval does when a model is given)."""
-    sets = [(name, list(scenes)) for name, scenes in datasets.items()]
-    text, md = _csg._evaluate_links(sets, list(scorers), localizer._impl if localizer else None, d_thre, metric,
-                                    nearest, threshold, threads)
+    if not isinstance(datasets, Mapping):
+        raise _usage("datasets", f"expected a mapping {{name: scenes}}, got {_type_name(datasets)}")
+    sets = []
+    for name, scenes in datasets.items():
+        _text(name, "datasets")
+        if isinstance(scenes, (str, bytes)) or not isinstance(scenes, Iterable):
+            raise _usage(f"datasets[{name!r}]", f"expected scenes, got {_type_name(scenes)}")
+        items = list(scenes)
+        for k, s in enumerate(items):
+            _scene(s, f"datasets[{name!r}][{k}]")
+        sets.append((name, items))
+    if isinstance(scorers, (str, bytes)) or not isinstance(scorers, Iterable):
+        raise _usage("scorers", f"expected a list of csg.Scorer, got {_type_name(scorers)}")
+    scorers = list(scorers)
+    for k, s in enumerate(scorers):
+        if not isinstance(s, Scorer):
+            raise _usage(f"scorers[{k}]", f"expected a csg.Scorer, got {_type_name(s)}")
+    if localizer is not None and not isinstance(localizer, Localizer):
+        raise _usage("localizer", f"expected a csg.Localizer, got {_type_name(localizer)}")
+    text, md = _csg._evaluate_links(sets, scorers, localizer._impl if localizer else None, _number(d_thre, "d_thre"),
+                                    _text(metric, "metric"), _flag(nearest, "nearest"),
+                                    _number(threshold, "threshold"), _integer(threads, "threads", 0, 1024))
     return LinkEvaluation(text, md)
 
 
@@ -287,9 +446,16 @@ def search_scene(scene: Scene, policies: Mapping[str, Scorer | None] | Sequence[
     (episode, policy) — or with as_json the exact JSON line csg-search --out writes. `policies` maps
     csg-search's policy names to their scorers ("csg-os", "csg-os-nocs" and "statistical" rank with
     one; "frontier" and "random" need none); a list of names takes "csg-os" from `localizer`."""
+    _scene(scene)
+    if localizer is not None and not isinstance(localizer, Localizer):
+        raise _usage("localizer", f"expected a csg.Localizer, got {_type_name(localizer)}")
+    if isinstance(policies, (str, bytes)) or not isinstance(policies, (Mapping, Iterable)):
+        raise _usage("policies", f"expected a list of policy names or a mapping {{name: scorer}}, got "
+                                 f"{_type_name(policies)}")
     if not isinstance(policies, Mapping):
         named = {}
         for p in policies:
+            _text(p, "policies")
             if p in ("frontier", "random"):
                 named[p] = None
             elif p == "csg-os" and localizer is not None:
@@ -298,7 +464,14 @@ def search_scene(scene: Scene, policies: Mapping[str, Scorer | None] | Sequence[
                 problem = f"'{p}' needs a scorer; pass a mapping {{name: scorer}}"
                 raise _error(f"policies: {problem}", 2, "", "policies", problem)
         policies = named
+    for name, scorer in policies.items():
+        _text(name, "policies")
+        if scorer is not None and not isinstance(scorer, Scorer):
+            raise _usage(f"policies[{name!r}]", f"expected a csg.Scorer or None, got {_type_name(scorer)}")
     lines = _csg._search_scene(scene, list(policies.items()), localizer._impl if localizer else None,
-                               episodes_per_scene, seed, max_steps, max_steps_house, radius, miss_prob, visibility,
-                               cell_size)
+                               _integer(episodes_per_scene, "episodes_per_scene", 1, 100000),
+                               _integer(seed, "seed", 0, 2**64 - 1), _integer(max_steps, "max_steps", 1, _INT32),
+                               _integer(max_steps_house, "max_steps_house", 1, _INT32), _number(radius, "radius"),
+                               _number(miss_prob, "miss_prob"), _number(visibility, "visibility"),
+                               _number(cell_size, "cell_size"))
     return lines if as_json else [json.loads(s) for s in lines]

@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "csg/edge_rule.hpp"
@@ -121,6 +122,65 @@ struct Localized {
   }
 };
 
+/// A graph with the scene it was built from: a graph is only ever used with that scene (its nodes
+/// are indices into the scene's objects), which the scene's shared pointer also keeps alive.
+struct BoundGraph {
+  std::shared_ptr<const Scene> scene;
+  SceneGraph graph;
+};
+
+/// Error(usage) naming `field` when the pointer a Python caller passed is None.
+template <class T>
+const T& need(const std::shared_ptr<T>& p, const char* field, const char* what) {
+  if (!p) throw Error(ErrorCode::usage, "", field, std::string("expected ") + what + ", got None");
+  return *p;
+}
+
+/// A Python argument as a C++ object, or Error(usage) naming `field` for None or another type
+/// (instead of pybind11's TypeError), for the methods Python calls directly.
+template <class T>
+std::shared_ptr<T> arg(const py::handle& h, const char* field, const char* what) {
+  const std::string got = h.is_none() ? "None" : std::string(py::str(py::type::handle_of(h).attr("__name__")));
+  try {
+    if (!h.is_none()) {
+      if constexpr (std::is_same_v<T, TargetQuery>)
+        return std::make_shared<T>(h.cast<T>());
+      else
+        return h.cast<std::shared_ptr<T>>();
+    }
+  } catch (const py::cast_error&) {
+  }
+  throw Error(ErrorCode::usage, "", field, std::string("expected ") + what + ", got " + got);
+}
+
+/// Error(usage) unless `g` was built from `scene` (the same object, not an equal copy).
+const SceneGraph& graph_of(const std::shared_ptr<BoundGraph>& g, const std::shared_ptr<Scene>& scene) {
+  const BoundGraph& b = need(g, "graph", "a csg.SceneGraph");
+  const Scene& s = need(scene, "scene", "a csg.Scene");
+  if (b.scene.get() != &s)
+    throw Error(ErrorCode::usage, "", "graph",
+        "was built from scene '" + (b.scene ? b.scene->id : std::string()) + "', not from scene '" + s.id +
+            "'; a graph is used with the scene object it was built from (build_graph(scene))");
+  return b.graph;
+}
+
+/// Error(parse) naming `field` for text that is not valid UTF-8 (bytes from Python), as the tools
+/// refuse such a target with exit code 4.
+const std::string& utf8(const std::string& text, const char* field) {
+  std::size_t bad = 0;
+  if (!io::is_valid_utf8(text, &bad))
+    throw Error(ErrorCode::parse, "", field, "not valid UTF-8 at byte " + std::to_string(bad));
+  return text;
+}
+
+/// C++ text as a Python str; bytes that are not UTF-8 (a file name on disk) become \xNN escapes
+/// instead of raising UnicodeDecodeError, so that an error's message and fields always arrive.
+py::str py_text(const std::string& s) {
+  PyObject* o = PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "backslashreplace");
+  if (!o) throw py::error_already_set();
+  return py::reinterpret_steal<py::str>(o);
+}
+
 py::array_t<double> to_array(const std::vector<double>& v) {
   py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
   std::copy(v.begin(), v.end(), a.mutable_data());
@@ -139,12 +199,12 @@ PYBIND11_MODULE(_csg, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
-      py::object exc = py::handle(error.ptr())(py::str(e.what()));
+      py::object exc = py::handle(error.ptr())(py_text(e.what()));
       exc.attr("code") = static_cast<int>(e.code());
       exc.attr("kind") = to_string(e.code());
-      exc.attr("file") = e.file();
-      exc.attr("field") = e.field();
-      exc.attr("problem") = e.problem();
+      exc.attr("file") = py_text(e.file());
+      exc.attr("field") = py_text(e.field());
+      exc.attr("problem") = py_text(e.problem());
       PyErr_SetObject(error.ptr(), exc.ptr());
     }
   });
@@ -215,17 +275,17 @@ PYBIND11_MODULE(_csg, m) {
   m.def(
       "_for_each_scene",
       [](const std::string& path, const std::function<void(std::shared_ptr<Scene>, std::size_t)>& f,
-          const std::function<void(
-              const std::string&, int, const std::string&, const std::string&, const std::string&)>& on_line_error,
-          const std::string& format, const std::string& asset_db, const std::string& ithor_rooms,
-          const std::string& scannet_labels, const std::string& unknown_assets, const std::string& labels,
-          const std::vector<std::string>& knowledge) {
+          const std::function<void(py::str, int, py::str, py::str, py::str)>& on_line_error, const std::string& format,
+          const std::string& asset_db, const std::string& ithor_rooms, const std::string& scannet_labels,
+          const std::string& unknown_assets, const std::string& labels, const std::vector<std::string>& knowledge) {
+        if (!f) throw Error(ErrorCode::usage, "", "callback", "expected a callable, got None");
         io::SceneLoader loader(
             load_options(format, asset_db, ithor_rooms, scannet_labels, unknown_assets, labels, knowledge));
         std::function<void(const Error&)> line_error;
         if (on_line_error)
           line_error = [&](const Error& e) {
-            on_line_error(e.what(), static_cast<int>(e.code()), e.file(), e.field(), e.problem());
+            on_line_error(py_text(e.what()), static_cast<int>(e.code()), py_text(e.file()), py_text(e.field()),
+                py_text(e.problem()));
           };
         loader.for_each(
             path, [&](Scene&& s, const io::SceneInfo& info) { f(std::make_shared<Scene>(std::move(s)), info.line); },
@@ -240,29 +300,44 @@ PYBIND11_MODULE(_csg, m) {
         return std::make_shared<Scene>(io::scene_from_json(io::parse_json(text, name), name));
       },
       py::arg("text"), py::arg("name") = "<string>", "A scene from csg-scene JSON text");
-  m.def("save_scene", &io::save_scene, py::arg("scene"), py::arg("path"), "Writes csg-scene JSON (atomically)");
-  m.def("save_spark_dsg", &io::save_spark_dsg, py::arg("scene"), py::arg("path"),
-      "Writes a Spark-DSG JSON graph (atomically)");
+  m.def(
+      "_save_scene",
+      [](const std::shared_ptr<Scene>& scene, const std::string& path) {
+        io::save_scene(need(scene, "scene", "a csg.Scene"), path);
+      },
+      py::arg("scene"), py::arg("path"));
+  m.def(
+      "_save_spark_dsg",
+      [](const std::shared_ptr<Scene>& scene, const std::string& path) {
+        io::save_spark_dsg(need(scene, "scene", "a csg.Scene"), path);
+      },
+      py::arg("scene"), py::arg("path"));
 
   // --- graphs (Eq. 1) --------------------------------------------------------------------------
-  py::class_<SceneGraph, std::shared_ptr<SceneGraph>>(m, "SceneGraph")
-      .def_property_readonly("num_nodes", &SceneGraph::num_nodes)
-      .def_property_readonly("num_edges", &SceneGraph::num_edges)
+  py::class_<BoundGraph, std::shared_ptr<BoundGraph>>(m, "SceneGraph")
+      .def_property_readonly("num_nodes", [](const BoundGraph& b) { return b.graph.num_nodes(); })
+      .def_property_readonly("num_edges", [](const BoundGraph& b) { return b.graph.num_edges(); })
+      .def_property_readonly(
+          "scene_id", [](const BoundGraph& b) { return b.scene ? b.scene->id : std::string(); },
+          "id of the scene the graph was built from (the one scene it may be used with)")
       .def_property_readonly("node_ids",
-          [](const SceneGraph& g) {
+          [](const BoundGraph& b) {
+            const SceneGraph& g = b.graph;
             std::vector<std::string> ids;
             for (const GraphNode& n : g.nodes()) ids.push_back(n.id);
             return ids;
           })
       .def_property_readonly("node_objects",
-          [](const SceneGraph& g) {
+          [](const BoundGraph& b) {
+            const SceneGraph& g = b.graph;
             std::vector<std::size_t> idx;
             for (const GraphNode& n : g.nodes()) idx.push_back(n.object);
             return idx;
           })
       .def_property_readonly(
           "edge_index",
-          [](const SceneGraph& g) {
+          [](const BoundGraph& b) {
+            const SceneGraph& g = b.graph;
             py::array_t<std::int64_t> a({py::ssize_t{2}, static_cast<py::ssize_t>(g.num_edges())});
             auto w = a.mutable_unchecked<2>();
             for (std::size_t e = 0; e < g.num_edges(); ++e) {
@@ -273,14 +348,16 @@ PYBIND11_MODULE(_csg, m) {
           },
           "(2, E) source / destination node indices, both directions of every Eq. 1 pair")
       .def_property_readonly("edge_distance",
-          [](const SceneGraph& g) {
+          [](const BoundGraph& b) {
+            const SceneGraph& g = b.graph;
             py::array_t<float> a(static_cast<py::ssize_t>(g.num_edges()));
             for (std::size_t e = 0; e < g.num_edges(); ++e) a.mutable_data()[e] = g.edges()[e].distance;
             return a;
           })
       .def_property_readonly(
           "edge_reasons",
-          [](const SceneGraph& g) {
+          [](const BoundGraph& b) {
+            const SceneGraph& g = b.graph;
             py::array_t<std::uint8_t> a(static_cast<py::ssize_t>(g.num_edges()));
             for (std::size_t e = 0; e < g.num_edges(); ++e) a.mutable_data()[e] = g.edges()[e].reasons;
             return a;
@@ -288,16 +365,18 @@ PYBIND11_MODULE(_csg, m) {
           "bit set per edge: 1 distance, 2 receptacle, 4 nearest (Eq. 1 clauses)");
   m.def(
       "_build_graph",
-      [](const Scene& scene, double d_thre, const std::string& metric, bool nearest) {
-        return std::make_shared<SceneGraph>(build_graph(scene, edge_options(d_thre, metric, nearest)));
+      [](const std::shared_ptr<Scene>& scene, double d_thre, const std::string& metric, bool nearest) {
+        const Scene& s = need(scene, "scene", "a csg.Scene");
+        return std::make_shared<BoundGraph>(BoundGraph{scene, build_graph(s, edge_options(d_thre, metric, nearest))});
       },
       py::arg("scene"), py::arg("d_thre"), py::arg("metric"), py::arg("nearest"));
   m.def(
       "_graph_json",
-      [](const Scene& scene, const SceneGraph& graph, double d_thre, const std::string& metric, bool nearest,
-          int indent) {
+      [](const std::shared_ptr<Scene>& scene, const std::shared_ptr<BoundGraph>& bound, double d_thre,
+          const std::string& metric, bool nearest, int indent) {
+        const SceneGraph& graph = graph_of(bound, scene);
         const EdgeRuleOptions e = edge_options(d_thre, metric, nearest);
-        return io::graph_to_json(scene, graph, ground_truth_all(scene, graph, e), e).dump(indent);
+        return io::graph_to_json(*scene, graph, ground_truth_all(*scene, graph, e), e).dump(indent);
       },
       py::arg("scene"), py::arg("graph"), py::arg("d_thre"), py::arg("metric"), py::arg("nearest"), py::arg("indent"));
 
@@ -306,11 +385,15 @@ PYBIND11_MODULE(_csg, m) {
       .def_property_readonly("name", &ItemScorer::name)
       .def(
           "score",
-          [](const ItemScorer& s, const Scene& scene, const SceneGraph& graph, const TargetQuery& q) {
+          [](const ItemScorer& s, const py::object& scene_arg, const py::object& graph_arg,
+              const py::object& target_arg) {
+            const auto scene = arg<Scene>(scene_arg, "scene", "a csg.Scene");
+            const SceneGraph& g = graph_of(arg<BoundGraph>(graph_arg, "graph", "a csg.SceneGraph"), scene);
+            const TargetQuery q = *arg<TargetQuery>(target_arg, "target", "a csg.TargetQuery (Localizer.resolve)");
             std::vector<double> p;
             {
               py::gil_scoped_release release;
-              p = s.score(scene, graph, q);
+              p = s.score(*scene, g, q);
             }
             return to_array(p);
           },
@@ -382,19 +465,22 @@ PYBIND11_MODULE(_csg, m) {
       .def(
           "resolve",
           [](const Localizer& l, const std::string& request) {
-            return resolve_target(request, *l.knowledge().resolver);
+            return resolve_target(utf8(request, "request"), *l.knowledge().resolver);
           },
           py::arg("request"), "a category or free-form request -> the target the model sees (the one resolver)")
       .def(
           "category_target",
           [](const Localizer& l, const std::string& category) {
-            return category_target(category, *l.knowledge().resolver);
+            return category_target(utf8(category, "category"), *l.knowledge().resolver);
           },
           py::arg("category"))
       .def(
           "_localize",
           [](const Localizer& l, std::shared_ptr<Scene> scene, const TargetQuery& q, std::optional<Vec2> robot,
               const std::string& preset, double radius, double room_hint_factor, std::size_t top) {
+            need(scene, "scene", "a csg.Scene");
+            if (robot && !robot->allFinite())
+              throw Error(ErrorCode::usage, "", "robot", "expected finite x, y in metres");
             Localized out;
             out.scene = scene;
             out.top = top;
@@ -434,10 +520,17 @@ PYBIND11_MODULE(_csg, m) {
         std::vector<eval::LinkDataset> datasets;
         for (const auto& [name, scenes] : sets) {
           eval::LinkDataset ds;
-          ds.name = name;
-          for (const auto& s : scenes) ds.scenes.push_back(*s);
+          ds.name = utf8(name, "datasets");
+          for (std::size_t k = 0; k < scenes.size(); ++k) {
+            const std::string field = "datasets['" + io::to_valid_utf8(name) + "'][" + std::to_string(k) + "]";
+            if (!scenes[k]) throw Error(ErrorCode::usage, "", field, "expected a csg.Scene, got None");
+            ds.scenes.push_back(*scenes[k]);
+          }
           datasets.push_back(std::move(ds));
         }
+        for (std::size_t k = 0; k < scorers.size(); ++k)
+          if (!scorers[k])
+            throw Error(ErrorCode::usage, "", "scorers[" + std::to_string(k) + "]", "expected a csg.Scorer, got None");
         eval::LinkEvalOptions opts;
         opts.edges = edge_options(d_thre, metric, nearest);
         opts.threshold = threshold;
@@ -458,9 +551,11 @@ PYBIND11_MODULE(_csg, m) {
   // --- the search simulator (csg-search) ----------------------------------------------------------
   m.def(
       "_search_scene",
-      [](const Scene& scene, const std::vector<std::pair<std::string, ScorerPtr>>& policies,
+      [](const std::shared_ptr<Scene>& scene_ptr, const std::vector<std::pair<std::string, ScorerPtr>>& policies,
           std::shared_ptr<Localizer> knowledge, int per_scene, std::uint64_t seed, int max_steps, int max_steps_house,
           double radius, double miss, double visibility, double cell) {
+        const Scene& scene = need(scene_ptr, "scene", "a csg.Scene");
+        if (policies.empty()) throw Error(ErrorCode::usage, "", "policies", "no policy given");
         if (per_scene < 1 || per_scene > 100000)
           throw Error(ErrorCode::usage, "", "episodes_per_scene", "must be in 1..100000");
         if (max_steps < 1 || max_steps_house < 1) throw Error(ErrorCode::usage, "", "max_steps", "must be positive");

@@ -64,29 +64,38 @@ std::string read_gzip(const std::string& path, const Limits& limits) {
   return out;
 }
 
+// Strict UTF-8 (RFC 3629), as nlohmann's dump and Python's decoder read it: no overlong forms,
+// no surrogates, nothing beyond U+10FFFF.
 bool valid_utf8(std::string_view s, std::size_t& bad_at) {
   const auto* p = reinterpret_cast<const unsigned char*>(s.data());
   const std::size_t n = s.size();
   for (std::size_t i = 0; i < n;) {
     const unsigned char c = p[i];
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
     std::size_t len = 0;
-    if (c < 0x80)
-      len = 1;
-    else if ((c >> 5) == 0x6)
+    unsigned char lo = 0x80, hi = 0xBF;  // the range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) {
       len = 2;
-    else if ((c >> 4) == 0xE)
+    } else if (c >= 0xE0 && c <= 0xEF) {
       len = 3;
-    else if ((c >> 3) == 0x1E)
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
       len = 4;
-    else {
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
       bad_at = i;
       return false;
     }
-    if (i + len > n) {
+    if (i + len > n || p[i + 1] < lo || p[i + 1] > hi) {
       bad_at = i;
       return false;
     }
-    for (std::size_t k = 1; k < len; ++k)
+    for (std::size_t k = 2; k < len; ++k)
       if ((p[i + k] >> 6) != 0x2) {
         bad_at = i;
         return false;
@@ -395,6 +404,29 @@ json parse_json(std::string_view text, const std::string& file, const Limits& li
 
 json read_json_file(const std::string& path, const Limits& limits) {
   return parse_json(read_file(path, limits), path, limits);
+}
+
+bool is_valid_utf8(std::string_view text, std::size_t* bad_at) noexcept {
+  std::size_t bad = 0;
+  const bool ok = valid_utf8(text, bad);
+  if (!ok && bad_at) *bad_at = bad;
+  return ok;
+}
+
+std::string to_valid_utf8(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  while (!text.empty()) {
+    std::size_t bad = 0;
+    if (valid_utf8(text, bad)) {
+      out.append(text);
+      break;
+    }
+    out.append(text.substr(0, bad));
+    out += "\xEF\xBF\xBD";
+    text.remove_prefix(bad + 1);
+  }
+  return out;
 }
 
 void check_utf8(std::string_view text, const std::string& file) {

@@ -286,13 +286,20 @@ std::vector<Scene> SceneLoader::load(const std::string& path) {
   return out;
 }
 
-void SceneLoader::for_each(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene,
+void SceneLoader::for_each(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& deliver,
     const std::function<void(const Error&)>& on_line_error) {
+  // Ids made from file names (a non-UTF-8 name on disk) must still be UTF-8: they end up in JSON.
+  const std::function<void(Scene&&, const SceneInfo&)> on_scene = [&](Scene&& s, const SceneInfo& info) {
+    if (!is_valid_utf8(s.id)) s.id = to_valid_utf8(s.id);
+    deliver(std::move(s), info);
+  };
   std::error_code ec;
   InputFormat fmt = opts_.format;
   if (fs::is_directory(path, ec)) {
     if (fmt == InputFormat::automatic && is_scan_folder(path)) fmt = InputFormat::scannet;
-    if (fmt != InputFormat::scannet) unknown_format(path);
+    if (fmt != InputFormat::scannet)
+      throw Error(ErrorCode::io, path, "",
+          "is a folder, not a scene file or a ScanNet scan folder (a folder of scenes is read file by file)");
     if (opts_.scannet_labels.empty())
       throw Error(ErrorCode::usage, path, "",
           "a ScanNet scan needs the label map: give --scannet-labels <scannetv2-labels.combined.tsv>");
@@ -311,7 +318,7 @@ void SceneLoader::for_each(const std::string& path, const std::function<void(Sce
   if (is_json_lines_path(path)) {
     // One scene per line; the stem names the scenes that have no id of their own.
     LineReader in(path, opts_.limits.max_file_bytes);
-    const std::string stem = file_stem(path);
+    const std::string stem = to_valid_utf8(file_stem(path));
     std::string line;
     while (in.next(line)) {
       if (line.find_first_not_of(" \t") == std::string::npos) continue;

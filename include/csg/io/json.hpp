@@ -72,6 +72,14 @@ json read_json_file(const std::string& path, const Limits& limits = {});
 /// text formats (label maps, label spaces) end up in JSON output, which must be UTF-8.
 void check_utf8(std::string_view text, const std::string& file);
 
+/// True when `text` is valid UTF-8; otherwise false, with the offset of the first bad byte in
+/// `bad_at` when given.
+bool is_valid_utf8(std::string_view text, std::size_t* bad_at = nullptr) noexcept;
+
+/// `text` with every byte that is not part of valid UTF-8 replaced by U+FFFD: for names made
+/// from file names (scene ids), which end up in JSON output and must be UTF-8.
+std::string to_valid_utf8(std::string_view text);
+
 /// Name of a JSON value's type for messages ("a string", "an object", ...).
 const char* type_name(const json& j) noexcept;
 
