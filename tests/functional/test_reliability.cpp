@@ -270,6 +270,28 @@ TEST(Reliability, NoToolWritesAnOutputOntoOneOfItsInputs) {
   EXPECT_TRUE(fs::is_regular_file(tmp / "f.JSON"));
 }
 
+// A file of many bad lines: the first 100 messages and a count, not one message per line held
+// until the end (5 M bad lines in 15 KB of gzip took 1.45 GB); every line is still counted.
+TEST(Reliability, ManyBadLinesKeepTheFirstMessagesAndACount) {
+  TempDir tmp;
+  std::string text = json::parse(read_text(source_dir() / "tests/data/bad/localize/unknown-target.json")).dump() + "\n";
+  for (int i = 0; i < 300; ++i) text += "{\n";
+  write_text(tmp / "bad.jsonl", text);
+  for (const char* t : {"csg-build", "csg-search"}) {
+    SCOPED_TRACE(t);
+    const std::string extra =
+        std::string(t) == "csg-search" ? " --policies frontier --episodes-per-scene 1 --quiet" : "";
+    const RunResult r = run(cmd(t, quote((tmp / "bad.jsonl").string()) + extra));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    std::size_t errors = 0;
+    for (std::size_t at = r.err.find("error: "); at != std::string::npos; at = r.err.find("error: ", at + 1)) ++errors;
+    EXPECT_EQ(errors, 101u) << r.err.substr(0, 500);  // 100 messages and the count of the rest
+    EXPECT_NE(
+        r.err.find("... and 200 more failed lines of the same input (the first 100 are listed)"), std::string::npos);
+    EXPECT_NE(r.err.find("300 of 301 inputs failed"), std::string::npos) << r.err.substr(r.err.size() - 300);
+  }
+}
+
 TEST(Reliability, AFifoInAnInputFolderIsSkippedNotWaitedFor) {
   TempDir tmp;
   write_text(tmp / "good.json", scene_with_id(R"("good")"));

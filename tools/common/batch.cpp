@@ -26,7 +26,10 @@ constexpr const char* kOutOfMemory =
 void record_part(const csg::Error* error) {
   if (!current_item) return;
   ++current_item->parts;
-  if (error) current_item->part_failures.push_back({static_cast<int>(error->code()), error->what()});
+  if (!error) return;
+  ++current_item->failed_parts;
+  if (current_item->part_failures.size() < kKeptPartFailures)
+    current_item->part_failures.push_back({static_cast<int>(error->code()), error->what()});
 }
 
 std::vector<ItemResult> run_items(
@@ -83,28 +86,35 @@ std::vector<ItemResult> run_items(
 }
 
 int report_items(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast) {
+  for (const ItemResult& r : results)
+    if (r.ok) std::cout << r.output;
+  std::cout.flush();
+  return report_failures(tool, results, fail_fast);
+}
+
+int report_failures(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast) {
   std::size_t failed = 0, inputs = 0;
   bool all_done = true;
   int first_code = 0;
   for (const ItemResult& r : results) {
     inputs += std::max<std::size_t>(r.parts, 1);
     for (const PartFailure& p : r.part_failures) {
-      ++failed;
       if (!first_code) first_code = p.code;
       std::cerr << tool << ": error: " << printable(p.message) << '\n';
     }
-    if (r.ok) {
-      std::cout << r.output;
-    } else if (r.code != 0) {
+    failed += r.failed_parts;
+    if (r.failed_parts > r.part_failures.size())
+      std::cerr << tool << ": error: ... and " << r.failed_parts - r.part_failures.size()
+                << " more failed lines of the same input (the first " << r.part_failures.size() << " are listed)\n";
+    if (!r.ok && r.code != 0) {
       ++failed;
       if (!first_code) first_code = r.code;
       std::cerr << tool << ": error: " << (r.message.empty() ? std::string(kOutOfMemory) : printable(r.message))
                 << '\n';
-    } else {
+    } else if (!r.ok) {
       all_done = false;
     }
   }
-  std::cout.flush();
   if (failed == 0) return 0;
   if (inputs > 1)
     std::cerr << tool << ": " << failed << " of " << inputs << " inputs failed"
@@ -130,8 +140,8 @@ namespace csg::tools {
 bool batch_output_wanted(const std::vector<ItemResult>& results, bool fail_fast) {
   bool any_ok = false, any_failed = false;
   for (const ItemResult& r : results) {
-    if (r.ok && (r.parts == 0 || r.part_failures.size() < r.parts)) any_ok = true;
-    if ((!r.ok && r.code != 0) || !r.part_failures.empty()) any_failed = true;
+    if (r.ok && (r.parts == 0 || r.failed_parts < r.parts)) any_ok = true;
+    if ((!r.ok && r.code != 0) || r.failed_parts > 0) any_failed = true;
   }
   return any_ok && !(fail_fast && any_failed);
 }

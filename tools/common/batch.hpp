@@ -21,6 +21,10 @@ struct PartFailure {
   std::string message;  ///< the error message
 };
 
+/// The failed parts of one input whose messages are kept (the first ones, in order); the others
+/// are only counted, so that a file of 5 M bad lines costs no memory per line.
+inline constexpr std::size_t kKeptPartFailures = 100;
+
 /// Outcome of one input.
 struct ItemResult {
   bool ok = false;
@@ -28,7 +32,8 @@ struct ItemResult {
   std::string message;    ///< the error message when !ok
   std::string output;     ///< what the item wants printed on stdout, in input order
   std::size_t parts = 0;  ///< inputs inside this one (lines of a JSON Lines file) counted by record_part; 0 = none
-  std::vector<PartFailure> part_failures;  ///< those of them that failed; the item's output is kept
+  std::size_t failed_parts = 0;            ///< those of them that failed; the item's output is kept
+  std::vector<PartFailure> part_failures;  ///< the first kKeptPartFailures of the failed parts
 };
 
 /// Runs `work(i)` for i in [0, n) on `threads` workers (0 = all cores). Each call's csg::Error
@@ -47,6 +52,10 @@ void record_part(const csg::Error* error = nullptr);
 /// input or --fail-fast stopped the run; 1 if some of several inputs failed. An item with parts
 /// counts as that many inputs, and each failed part as a failed input.
 int report_items(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast);
+
+/// report_items() without the outputs: prints the errors (the kept part failures, then how many
+/// more there were), "N of M inputs failed", and returns the same exit code.
+int report_failures(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast);
 
 /// A file name made from a scene id ("FloorPlan1/ep3/start" -> "FloorPlan1_ep3_start").
 std::string file_stem(const std::string& id);

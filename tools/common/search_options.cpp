@@ -136,24 +136,14 @@ int summarize_search(const SearchToolOptions& o) {
 
 int finish_search(const SearchToolOptions& o, const std::vector<ItemResult>& results,
     const std::vector<SearchInputOutput>& outputs, bool fail_fast) {
-  std::size_t failed = 0;
-  int code = 0;
+  // Failed inputs and failed lines of a JSON Lines input, counted as csg-build counts them
+  // ("1 of 3 inputs failed", exit 1).
+  int code = report_failures("csg-search", results, fail_fast);
   std::string jsonl, svg;
   search::SearchSummary summary(o.kinds);
   for (std::size_t i = 0; i < results.size(); ++i) {
     const ItemResult& r = results[i];
-    for (const PartFailure& p : r.part_failures) {  // bad houses of a JSON Lines input
-      ++failed;
-      if (code == 0) code = p.code;
-      std::cerr << "csg-search: error: " << printable(p.message) << '\n';
-    }
-    if (!r.ok) {
-      if (r.code == 0) continue;  // skipped after --fail-fast
-      ++failed;
-      code = r.code;
-      std::cerr << "csg-search: error: " << printable(r.message) << '\n';
-      continue;
-    }
+    if (!r.ok) continue;
     jsonl += r.output;
     if (svg.empty()) svg = outputs[i].svg;
     for (const search::EpisodeRow& row : outputs[i].rows) summary.add(row);
@@ -176,8 +166,7 @@ int finish_search(const SearchToolOptions& o, const std::vector<ItemResult>& res
       io::write_file_atomic(o.svg, svg);
     }
   }
-  if (failed == 0) return code;
-  return (results.size() == 1 || fail_fast) ? code : 1;
+  return code;
 }
 
 }  // namespace csg::tools
