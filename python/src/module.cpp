@@ -20,6 +20,7 @@
 #include "csg/eval/links.hpp"
 #include "csg/eval/statistical.hpp"
 #include "csg/io/graph_json.hpp"
+#include "csg/io/lines.hpp"
 #include "csg/io/load.hpp"
 #include "csg/io/scene_json.hpp"
 #include "csg/io/spark_dsg.hpp"
@@ -281,15 +282,28 @@ PYBIND11_MODULE(_csg, m) {
         if (!f) throw Error(ErrorCode::usage, "", "callback", "expected a callable, got None");
         io::SceneLoader loader(
             load_options(format, asset_db, ithor_rooms, scannet_labels, unknown_assets, labels, knowledge));
+        std::size_t lines = 0;  // lines read (scenes and bad lines)
         std::function<void(const Error&)> line_error;
         if (on_line_error)
           line_error = [&](const Error& e) {
+            ++lines;
             on_line_error(py_text(e.what()), static_cast<int>(e.code()), py_text(e.file()), py_text(e.field()),
                 py_text(e.problem()));
           };
-        loader.for_each(
-            path, [&](Scene&& s, const io::SceneInfo& info) { f(std::make_shared<Scene>(std::move(s)), info.line); },
-            line_error);
+        try {
+          loader.for_each(
+              path,
+              [&](Scene&& s, const io::SceneInfo& info) {
+                ++lines;
+                f(std::make_shared<Scene>(std::move(s)), info.line);
+              },
+              line_error);
+        } catch (const Error& e) {
+          // As the tools: an error of the whole file (a corrupt gzip member) after some lines were
+          // read is one more failed part, passed to on_line_error; the scenes before it stay.
+          if (!line_error || lines == 0 || e.code() == ErrorCode::usage || !io::is_json_lines_path(path)) throw;
+          line_error(e);
+        }
       },
       py::arg("path"), py::arg("callback"), py::arg("on_line_error"), py::arg("format"), py::arg("asset_db"),
       py::arg("ithor_rooms"), py::arg("scannet_labels"), py::arg("unknown_assets"), py::arg("labels"),

@@ -152,3 +152,29 @@ def test_empty_values_are_refused_by_name(scenes, localizer):
     refused(2, csg.search_scene, a, {})
     refused(2, csg.evaluate_links, {}, [])
     assert csg.evaluate_links({"a": []}, [localizer.scorer]).doc  # nothing to count is not an error
+
+
+def test_a_folder_given_as_a_file_is_an_io_error(tmp_path):
+    e = refused(3, csg.load_scene, tmp_path)
+    assert e.code == 3
+    refused(3, csg.cooccurrence_scorer, tmp_path)
+    refused(3, csg.load_scene, ROOT / "tests/data/spark_dsg/office_dsg.json", labels=tmp_path)
+    refused(3, csg.Localizer, model=tmp_path)
+
+
+def test_a_corrupt_gzip_member_after_some_houses_goes_to_on_line_error(tmp_path):
+    import gzip
+    line = APARTMENT.read_text().replace("\n", " ")
+    good = gzip.compress((line + "\n").encode())
+    bad = bytearray(gzip.compress((line.replace("apartment", "second") + "\n").encode()))
+    bad[len(bad) // 2] ^= 0x55
+    p = tmp_path / "houses.jsonl.gz"
+    p.write_bytes(good + bytes(bad))
+    seen = []
+    scenes = csg.load_scenes(p, on_line_error=seen.append)
+    assert [s.id for s in scenes] == ["apartment"]
+    # The damaged member's bytes before its check fails may come as a bad line first.
+    assert seen and seen[-1].code == 4 and "member 2" in seen[-1].problem
+    with pytest.raises(csg.Error) as e:  # without on_line_error the whole file raises
+        csg.load_scenes(p)
+    assert e.value.code == 4

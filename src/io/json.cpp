@@ -2,7 +2,6 @@
 
 #include <sys/resource.h>
 #include <unistd.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,56 +11,14 @@
 #include <limits>
 #include <sstream>
 
+#include "inflate.hpp"
+
 namespace csg::io {
 
 namespace {
 
 bool ends_with(std::string_view s, std::string_view suffix) {
   return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
-}
-
-std::string read_gzip(const std::string& path, const Limits& limits) {
-  std::error_code ec;
-  const auto packed = std::filesystem::file_size(path, ec);
-  gzFile f = gzopen(path.c_str(), "rb");
-  if (!f) throw Error(ErrorCode::io, path, "", "cannot open gzip file for reading");
-  // The inflated size is capped by a ratio to the compressed size, so that a small gzip bomb is
-  // refused early instead of filling memory up to max_file_bytes.
-  std::size_t cap = limits.max_file_bytes;
-  if (!ec && limits.max_inflate_ratio > 0) {
-    const double by_ratio = static_cast<double>(packed) * static_cast<double>(limits.max_inflate_ratio);
-    const double floor = static_cast<double>(std::size_t{64} << 20);
-    cap = static_cast<std::size_t>(std::min(static_cast<double>(cap), std::max(by_ratio, floor)));
-  }
-  std::string out;
-  char buf[1 << 16];
-  for (;;) {
-    const int n = gzread(f, buf, sizeof buf);
-    if (n < 0) {
-      int err = 0;
-      const std::string msg = gzerror(f, &err);
-      gzclose(f);
-      throw Error(ErrorCode::parse, path, "", "corrupt gzip stream: " + msg);
-    }
-    if (n == 0) break;
-    out.append(buf, static_cast<std::size_t>(n));
-    if (out.size() > cap) {
-      gzclose(f);
-      throw Error(ErrorCode::limit, path, "",
-          cap < limits.max_file_bytes
-              ? "inflates to more than " + std::to_string(cap) + " bytes, " + std::to_string(limits.max_inflate_ratio) +
-                    " times its compressed size of " + std::to_string(packed) + " bytes (a gzip bomb?)"
-              : "inflated size exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
-    }
-  }
-  // gzread returns 0 both at a clean end and at a truncated stream; gzclose_r reports the latter.
-  int err = 0;
-  const char* msg = gzerror(f, &err);
-  const std::string tail = (err != Z_OK && err != Z_STREAM_END && msg) ? msg : "";
-  const int rc = gzclose(f);
-  if (!tail.empty() || rc == Z_BUF_ERROR)
-    throw Error(ErrorCode::parse, path, "", "truncated gzip stream" + (tail.empty() ? "" : ": " + tail));
-  return out;
 }
 
 // Strict UTF-8 (RFC 3629), as nlohmann's dump and Python's decoder read it: no overlong forms,
@@ -108,19 +65,43 @@ bool valid_utf8(std::string_view s, std::size_t& bad_at) {
 }  // namespace
 
 std::string read_file(const std::string& path, const Limits& limits) {
-  if (ends_with(path, ".gz")) return read_gzip(path, limits);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorCode::io, path, "", "cannot open file for reading (does it exist?)");
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw Error(ErrorCode::io, path, "", "cannot determine file size (is it a directory?)");
-  if (static_cast<unsigned long long>(size) > limits.max_file_bytes)
-    throw Error(ErrorCode::limit, path, "",
-        "file size " + std::to_string(size) + " exceeds the limit of " + std::to_string(limits.max_file_bytes) +
-            " bytes");
-  in.seekg(0, std::ios::beg);
-  std::string out(static_cast<std::size_t>(size), '\0');
-  if (size > 0 && !in.read(out.data(), size)) throw Error(ErrorCode::io, path, "", "read failed");
+  // A folder, FIFO or device is Error(io) before anything is opened; .gz content is inflated
+  // member by member with the ratio cap (src/io/inflate.hpp).
+  detail::FileBytes in(path, ends_with(path, ".gz"), limits, limits.max_file_bytes);
+  std::string out;
+  if (!in.compressed()) {
+    if (in.file_size() > limits.max_file_bytes)
+      throw Error(ErrorCode::limit, path, "",
+          "file size " + std::to_string(in.file_size()) + " exceeds the limit of " +
+              std::to_string(limits.max_file_bytes) + " bytes");
+    out.resize(static_cast<std::size_t>(in.file_size()));
+    std::size_t have = 0;
+    for (;;) {
+      if (have == out.size()) {
+        // The file grew while it was read: read on, within the limit.
+        char more[4096];
+        const std::size_t n = in.read(more, sizeof more);
+        if (n == 0) break;
+        if (out.size() + n > limits.max_file_bytes)
+          throw Error(ErrorCode::limit, path, "",
+              "file grew beyond the limit of " + std::to_string(limits.max_file_bytes) + " bytes while it was read");
+        out.append(more, n);
+        have += n;
+        continue;
+      }
+      const std::size_t n = in.read(out.data() + have, out.size() - have);
+      if (n == 0) break;
+      have += n;
+    }
+    out.resize(have);
+    return out;
+  }
+  char buf[1 << 16];
+  for (;;) {
+    const std::size_t n = in.read(buf, sizeof buf);
+    if (n == 0) break;
+    out.append(buf, n);
+  }
   return out;
 }
 
@@ -193,15 +174,19 @@ void check_json_depth(std::string_view text, const std::string& file, std::size_
 namespace {
 
 // nlohmann's messages start with "[json.exception.parse_error.101] parse error at line 1, column 5: ...".
-[[noreturn]] void malformed(std::string_view text, const std::string& file, int id, const std::string& what) {
+Error malformed_error(std::string_view text, const std::string& file, int id, const std::string& what) {
   const auto pos = what.find("] ");
   const std::string message = pos == std::string::npos ? what : what.substr(pos + 2);
   // Out-of-range literals such as 1e400 (nlohmann's out_of_range.406): well-formed, but no
   // finite number, which is what every numeric field requires.
-  if (id == 406) throw Error(ErrorCode::invalid, file, "", "number out of range (" + message + ")");
+  if (id == 406) return Error(ErrorCode::invalid, file, "", "number out of range (" + message + ")");
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
-    throw Error(ErrorCode::parse, file, "", "malformed JSON (the file is empty)");
-  throw Error(ErrorCode::parse, file, "", "malformed JSON (" + message + ")");
+    return Error(ErrorCode::parse, file, "", "malformed JSON (the file is empty)");
+  return Error(ErrorCode::parse, file, "", "malformed JSON (" + message + ")");
+}
+
+[[noreturn]] void malformed(std::string_view text, const std::string& file, int id, const std::string& what) {
+  throw malformed_error(text, file, id, what);
 }
 
 /// nlohmann's tree built from its SAX events, with what its own builder lacks: an object key
@@ -343,6 +328,29 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
 
 namespace {
 
+/// The first syntax error of a document, from nlohmann's SAX events (no tree, no exception).
+struct ErrorCollector final : nlohmann::json_sax<json> {
+  int id = 0;
+  std::string what;
+  bool null() override { return true; }
+  bool boolean(bool) override { return true; }
+  bool number_integer(number_integer_t) override { return true; }
+  bool number_unsigned(number_unsigned_t) override { return true; }
+  bool number_float(number_float_t, const string_t&) override { return true; }
+  bool string(string_t&) override { return true; }
+  bool binary(binary_t&) override { return true; }
+  bool start_object(std::size_t) override { return true; }
+  bool key(string_t&) override { return true; }
+  bool end_object() override { return true; }
+  bool start_array(std::size_t) override { return true; }
+  bool end_array() override { return true; }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    id = e.id;
+    what = e.what();
+    return false;
+  }
+};
+
 // parse_json()'s checks before anything is built: size, depth, the tree's memory, UTF-8.
 void check_before_parse(std::string_view text, const std::string& file, const Limits& limits) {
   if (text.size() > limits.max_file_bytes)
@@ -384,8 +392,8 @@ std::optional<json> parse_json_with(
 }
 
 json parse_json(std::string_view text, const std::string& file, const Limits& limits, DuplicateKeys duplicates) {
-  check_before_parse(text, file, limits);
   if (duplicates == DuplicateKeys::reject) {
+    check_before_parse(text, file, limits);
     json root;
     TreeBuilder builder(root);
     if (!json::sax_parse(text.begin(), text.end(), &builder))
@@ -393,13 +401,26 @@ json parse_json(std::string_view text, const std::string& file, const Limits& li
     if (!builder.duplicate().empty()) throw Error(ErrorCode::invalid, file, builder.duplicate(), "duplicate key");
     return root;
   }
+  json j;
+  if (auto e = try_parse_json(text, file, limits, j)) throw *e;
+  return j;
+}
+
+std::optional<Error> try_parse_json(std::string_view text, const std::string& file, const Limits& limits, json& out) {
+  out = json();
   try {
-    return json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    malformed(text, file, e.id, e.what());
-  } catch (const json::exception& e) {
-    malformed(text, file, 406, e.what());
+    check_before_parse(text, file, limits);
+  } catch (const Error& e) {
+    return e;
   }
+  // Without exceptions: a file of millions of bad lines would otherwise spend most of its time
+  // unwinding nlohmann's exception, then ours.
+  out = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  if (!out.is_discarded()) return std::nullopt;
+  ErrorCollector why;
+  (void)json::sax_parse(text.begin(), text.end(), &why);
+  out = json();
+  return malformed_error(text, file, why.id, why.what.empty() ? std::string("] invalid JSON") : why.what);
 }
 
 json read_json_file(const std::string& path, const Limits& limits) {

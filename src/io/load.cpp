@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "csg/io/files.hpp"
 #include "csg/io/ithor.hpp"
 #include "csg/io/json.hpp"
 #include "csg/io/lines.hpp"
@@ -95,11 +96,11 @@ namespace {
 
 /// The first non-blank line of a JSON Lines file, parsed; nullopt if the file has none.
 std::optional<json> first_line(const std::string& path, const Limits& limits) {
-  LineReader in(path, limits.max_file_bytes);
+  LineReader in(path, limits);
   std::string line;
   while (in.next(line))
     if (line.find_first_not_of(" \t") != std::string::npos)
-      return parse_json(line, path + ":" + std::to_string(in.line_number()));
+      return parse_json(line, path + ":" + std::to_string(in.line_number()), limits);
   return std::nullopt;
 }
 
@@ -133,7 +134,7 @@ bool is_scene_lines(const std::string& path, const Limits& limits) {
 
 std::vector<std::string> expand_inputs(const std::string& path, std::vector<std::string>* skipped) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(ErrorCode::io, path, "", "no such file or folder");
+  require_exists(path);  // "no such file or folder", a link loop, ... by name
   if (!fs::is_directory(path, ec) || is_scan_folder(path)) return {path};
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(path, ec)) {
@@ -317,17 +318,24 @@ void SceneLoader::for_each(const std::string& path, const std::function<void(Sce
 
   if (is_json_lines_path(path)) {
     // One scene per line; the stem names the scenes that have no id of their own.
-    LineReader in(path, opts_.limits.max_file_bytes);
+    LineReader in(path, opts_.limits);
     const std::string stem = to_valid_utf8(file_stem(path));
     std::string line;
+    bool any = false;
     while (in.next(line)) {
       if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      any = true;
       const std::string name = path + ":" + std::to_string(in.line_number());
       SceneInfo info;
       info.line = in.line_number();
       Scene s;
+      json doc;
+      if (std::optional<Error> bad = try_parse_json(line, name, opts_.limits, doc)) {
+        if (!on_line_error) throw *bad;
+        on_line_error(*bad);  // no exception per bad line: a file may hold millions
+        continue;
+      }
       try {
-        const json doc = parse_json(line, name);
         const InputFormat f = fmt == InputFormat::automatic ? detect_json(doc) : fmt;
         s = load_document(doc, f, path, name, info);
         const std::string own = own_id(doc, f);
@@ -340,6 +348,11 @@ void SceneLoader::for_each(const std::string& path, const std::function<void(Sce
       }
       on_scene(std::move(s), info);
     }
+    // A list of no scene is a mistake (a wrong or truncated file), not a run with nothing to do.
+    if (!any)
+      throw Error(ErrorCode::parse, path, "",
+          in.line_number() == 0 ? "the JSON Lines file is empty: no scene lines"
+                                : "the JSON Lines file has only blank lines: no scene");
     return;
   }
 

@@ -1,4 +1,5 @@
 #include "csg/text/vectors.hpp"
+#include "csg/io/files.hpp"
 
 #include <zlib.h>
 
@@ -356,6 +357,7 @@ std::string VectorTable::serialize(Quantization q, std::uint32_t version) const 
 void VectorTable::save(const std::string& path, Quantization q) const { io::write_file_atomic(path, serialize(q)); }
 
 VectorFileInfo VectorTable::read_info(const std::string& path) {
+  io::require_regular_file(path);  // a folder, FIFO or device by name, never opened
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCode::io, path, "", "cannot open for reading");
   std::string head(kHeaderBytes, '\0');
@@ -373,6 +375,7 @@ VectorFileInfo VectorTable::read_info(const std::string& path) {
 }
 
 VectorTable VectorTable::load(const std::string& path, const Limits& limits) {
+  io::require_regular_file(path);  // a folder, FIFO or device by name, never opened
 #if defined(__linux__)
   // Memory-mapped: the parse reads the page cache directly instead of a copy of the file.
   if (const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {

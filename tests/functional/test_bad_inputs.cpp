@@ -150,6 +150,25 @@ std::string generate(const std::string& recipe, const TempDir& tmp) {
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return read_bytes(p);
   }
+  if (recipe == "gzip:line-bomb") {  // one line of 100 MB from ~100 KB
+    const fs::path p = tmp / "line-bomb.gz";
+    const RunResult r = run("head -c 104857600 /dev/zero | tr '\\0' x | gzip -c > " + quote(p.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return read_bytes(p);
+  }
+  if (recipe == "gzip:second-member-corrupt" || recipe == "gzip:trailing-garbage") {
+    // A good csg-scene line as one gzip member, then a damaged member or bytes that are none.
+    const std::string line = json::parse(read_bytes(kBad / "localize/unknown-target.json")).dump() + "\n";
+    const fs::path p = tmp / "member.gz";
+    write_bytes(tmp / "member.txt", line);
+    const RunResult r = run("gzip -c " + quote((tmp / "member.txt").string()) + " > " + quote(p.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const std::string member = read_bytes(p);
+    if (recipe == "gzip:trailing-garbage") return member + "this is no gzip member\n";
+    std::string bad = member;
+    for (std::size_t k = bad.size() / 3; k < bad.size() / 3 + 4; ++k) bad[k] ^= 0x5a;  // inside the deflate data
+    return member + bad;
+  }
   if (recipe.rfind("vectors:", 0) == 0) {
     std::string v = good_vectors();
     if (recipe == "vectors:magic")

@@ -39,6 +39,11 @@ enum class DuplicateKeys : std::uint8_t {
 json parse_json(std::string_view text, const std::string& file, const Limits& limits = {},
     DuplicateKeys duplicates = DuplicateKeys::keep_last);
 
+/// parse_json() (its checks, keep_last) that returns the error instead of throwing it: for
+/// readers of many small documents (JSON Lines), where a bad line is an expected outcome and an
+/// exception per line would cost more than the line. `out` is left null on error.
+std::optional<Error> try_parse_json(std::string_view text, const std::string& file, const Limits& limits, json& out);
+
 /// Reads one kind of subtree of a document straight from the parser's events, for data too
 /// large to be worth a tree (the pair-count tables of a weights file: a tree of them costs more
 /// to build and free than the tables themselves). See parse_json_with().

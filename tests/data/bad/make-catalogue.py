@@ -598,6 +598,44 @@ localize_option("robot-far-away.json", ["--robot", "5000,0"], 5, ["robot", "outs
 localize_option("scene-robot-far-away.json", [], 5, ["robot.position", "outside the map"],
                 mutate=lambda d: d.update(robot={"position": [0, 9000]}))
 
+# ---- hostile and unlucky inputs, round three (issue 25) -----------------------------------------
+GOOD_LINE = json.dumps(GOOD) + "\n"
+# JSON Lines of no scene: an error, not a run with nothing to do.
+add("jsonl/empty.jsonl", "csg-build", ["{file}"], 4, ["empty.jsonl", "empty", "no scene lines"], data="")
+add("jsonl/blank.jsonl", "csg-build", ["{file}"], 4, ["blank.jsonl", "only blank lines"], data="\n  \n\t\r\n")
+add("jsonl/zero-bytes.jsonl.gz", "csg-build", ["{file}"], 4, ["zero-bytes.jsonl.gz", "empty (0 bytes)", "not a gzip"],
+    data=b"")
+# gzip members: every one is read; a corrupt one, or trailing bytes that are no member, fail (the
+# lines before them stay); the inflated size is capped as for every .gz input.
+add("jsonl/second-member-corrupt.jsonl.gz", "csg-build", ["{file}", "--summary", "none"], 1,
+    ["second-member-corrupt.jsonl.gz", "corrupt gzip stream (member 2", "1 of 2 inputs failed"],
+    generate="gzip:second-member-corrupt")
+add("jsonl/trailing-garbage.jsonl.gz", "csg-build", ["{file}", "--summary", "none"], 1,
+    ["trailing-garbage.jsonl.gz", "trailing data after gzip member 1"], generate="gzip:trailing-garbage")
+add("jsonl/line-bomb.jsonl.gz", "csg-build", ["{file}"], 7,
+    ["line-bomb.jsonl.gz", "times its compressed size", "gzip bomb"], generate="gzip:line-bomb")
+# csg-search counts a failed line as csg-build does: one of the file's inputs.
+add("jsonl/search-bad-line.jsonl", "csg-search", ["{file}", "--policies", "frontier", "--episodes-per-scene", "1",
+                                                  "--quiet"], 1,
+    ["search-bad-line.jsonl:2", "1 of 2 inputs failed"], data=GOOD_LINE + '{"header": {"format": "csg-scene"\n')
+
+# A folder given to a file option: exit 3 naming it ("is a folder"), not "file size
+# 9223372036854775807" (exit 7). Each folder holds only a README, so that git keeps it.
+SCENE_IN = "{dir}/localize/unknown-target.json"
+FOLDER_README = "A folder given where a file is expected (make-catalogue.py, round three).\n"
+for name, tool, args in [
+        ("labels", "csg-build", ["{dir}/spark_dsg/ok_dsg.json", "--labels", "{file}"]),
+        ("asset-db", "csg-build", ["--format", "procthor", "--asset-db", "{file}", "{dir}/procthor/house_duplicate-id.json"]),
+        ("scannet-labels", "csg-build", ["{dir}/../scannet/scene0999_00", "--scannet-labels", "{file}"]),
+        ("knowledge", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--knowledge", "{file}"]),
+        ("model", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--model", "{file}"]),
+        ("vectors", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--vectors", "{file}"]),
+        ("llm-config", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--llm-config", "{file}"]),
+        ("stat-prior", "csg-search", [SCENE_IN, "--policies", "statistical", "--stat-prior", "{file}", "--quiet"]),
+        ("summarize", "csg-search", ["--summarize", "{file}"])]:
+    write("folders/" + name + "/README.md", FOLDER_README)
+    add("folders/" + name, tool, args, 3, ["folders/" + name, "is a folder"])
+
 with open(os.path.join(HERE, "catalogue.json"), "w") as f:
     json.dump({"format": "csg-bad-inputs", "version": 1,
                "about": "Malformed inputs and the error each must give; made by make-catalogue.py, walked by "
