@@ -359,14 +359,27 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
     throw Error(ErrorCode::invalid, in.segs, "segIndices",
         "has " + std::to_string(n_seg) + " entries but " + in.ply + " has " + std::to_string(verts.size()) +
             " vertices; the segs file must belong to this mesh (_vh_clean_2)");
-  std::unordered_map<long long, std::vector<std::size_t>> seg_vertices;
+  // Each segment's vertices summed once (count, box, sum): an instance is the union of its
+  // segments, so its box and centroid come from theirs. The work is vertices + listed segments,
+  // not instances x vertices (2,000 instances sharing the segments of a 1 M vertex scan).
+  struct SegmentStats {
+    std::size_t count = 0;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 sum = Vec3::Zero();
+  };
+  std::unordered_map<long long, SegmentStats> segments_of;
   {
     const json& arr = seg_indices.raw();
     for (std::size_t i = 0; i < n_seg; ++i) {
       const json& v = arr[i];
       // The fast path covers real files; anything else goes through JsonField for its message.
-      const long long s = v.is_number_integer() ? v.get<long long>() : seg_indices.at(i).integer();
-      seg_vertices[s].push_back(i);
+      const long long seg = v.is_number_integer() ? v.get<long long>() : seg_indices.at(i).integer();
+      SegmentStats& st = segments_of[seg];
+      ++st.count;
+      st.lo = st.lo.cwiseMin(verts[i]);
+      st.hi = st.hi.cwiseMax(verts[i]);
+      st.sum += verts[i];
     }
   }
 
@@ -401,37 +414,35 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
     const JsonField segments = g["segments"];
     const std::size_t n_s = segments.array_size(n_seg);
 
-    // Collect the instance's vertices once each (a segment may be listed twice).
-    std::vector<std::size_t> members;
+    // The instance's segments, each once (a segment may be listed twice).
+    std::size_t members = 0;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -lo;
+    Vec3 sum = Vec3::Zero();
     std::unordered_set<long long> used;
     for (std::size_t k = 0; k < n_s; ++k) {
       const JsonField sf = segments.at(k);
-      const long long s = sf.integer();
-      if (!used.insert(s).second) continue;
-      const auto it = seg_vertices.find(s);
-      if (it == seg_vertices.end())
-        sf.fail(ErrorCode::invalid, "segment " + std::to_string(s) + " does not occur in segIndices of " + in.segs);
-      members.insert(members.end(), it->second.begin(), it->second.end());
+      const long long seg = sf.integer();
+      if (!used.insert(seg).second) continue;
+      const auto it = segments_of.find(seg);
+      if (it == segments_of.end())
+        sf.fail(ErrorCode::invalid, "segment " + std::to_string(seg) + " does not occur in segIndices of " + in.segs);
+      members += it->second.count;
+      lo = lo.cwiseMin(it->second.lo);
+      hi = hi.cwiseMax(it->second.hi);
+      sum += it->second.sum;
     }
-    if (members.empty()) continue;  // an instance without geometry cannot be placed
+    if (members == 0) continue;  // an instance without geometry cannot be placed
 
     const ScanNetLabel* row = labels.find(raw);
     const std::string category = row ? row->category : raw;
     const std::string structural = lower(row ? row->nyu40class : raw);
     if (!opts.keep_structure && (structural == "wall" || structural == "floor" || structural == "ceiling")) continue;
 
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-    Vec3 hi = -lo;
-    Vec3 sum = Vec3::Zero();
-    for (std::size_t v : members) {
-      lo = lo.cwiseMin(verts[v]);
-      hi = hi.cwiseMax(verts[v]);
-      sum += verts[v];
-    }
     Object o;
     o.id = std::to_string(oid);
     o.category = category;
-    o.position = sum / static_cast<double>(members.size());
+    o.position = sum / static_cast<double>(members);
     o.box = Box{0.5 * (lo + hi), hi - lo};
     o.role = listed_movable(movable, lower(category)) ? Role::movable : Role::stationary;
     o.room = "room";

@@ -25,18 +25,38 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-std::vector<std::string_view> split_lines(std::string_view text) {
-  std::vector<std::string_view> out;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t end = text.find('\n', start);
-    std::string_view line = text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start);
+/// The lines of a text one at a time ("\r\n" or "\n"), without a vector of them: a file of 100 M
+/// empty lines must not cost 1.6 GB of line views.
+class LineCursor {
+ public:
+  explicit LineCursor(std::string_view text) : text_(text) {}
+  /// The next line and its 1-based number; false after the last.
+  bool next(std::string_view& line) {
+    if (done_) return false;
+    const std::size_t end = text_.find('\n', pos_);
+    line = text_.substr(pos_, end == std::string_view::npos ? std::string_view::npos : end - pos_);
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    out.push_back(line);
-    if (end == std::string_view::npos) break;
-    start = end + 1;
+    ++number_;
+    if (end == std::string_view::npos)
+      done_ = true;
+    else
+      pos_ = end + 1;
+    return true;
   }
-  return out;
+  std::size_t number() const noexcept { return number_; }
+
+ private:
+  std::string_view text_;
+  std::size_t pos_ = 0, number_ = 0;
+  bool done_ = false;
+};
+
+/// At most the first 60 bytes of input text quoted in a message: a message never copies a
+/// 100 MB line.
+std::string excerpt(std::string_view s) {
+  constexpr std::size_t kMax = 60;
+  if (s.size() <= kMax) return std::string(s);
+  return std::string(s.substr(0, kMax)) + "... (" + std::to_string(s.size()) + " bytes)";
 }
 
 /// The line without a `#` comment (one at the start or after white space, outside quotes).
@@ -79,9 +99,10 @@ std::string unquote(std::string_view v) {
   return std::string(v);
 }
 
-/// Splits "a: 1, b: 'x, y'" at the commas outside quotes.
-std::vector<std::string_view> split_flow(std::string_view s) {
-  std::vector<std::string_view> out;
+/// Calls `f(piece)` for the pieces of "a: 1, b: 'x, y'" between the commas outside quotes, in
+/// order, until `f` returns false; nothing is stored, so a line of 100 M commas costs no memory.
+template <class F>
+void for_each_flow(std::string_view s, F&& f) {
   char quote = 0;
   std::size_t start = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
@@ -91,12 +112,11 @@ std::vector<std::string_view> split_flow(std::string_view s) {
     } else if (c == '"' || c == '\'') {
       quote = c;
     } else if (c == ',') {
-      out.push_back(s.substr(start, i - start));
+      if (!f(s.substr(start, i - start))) return;
       start = i + 1;
     }
   }
-  out.push_back(s.substr(start));
-  return out;
+  (void)f(s.substr(start));
 }
 
 class LabelParser {
@@ -109,7 +129,7 @@ class LabelParser {
     std::int64_t label = 0;
     const auto [p, ec] = std::from_chars(lt.data(), lt.data() + lt.size(), label);
     if (lt.empty() || ec != std::errc() || p != lt.data() + lt.size())
-      throw Error(ErrorCode::parse, file_, where + ".label", "'" + std::string(lt) + "' is not an integer label");
+      throw Error(ErrorCode::parse, file_, where + ".label", "'" + excerpt(lt) + "' is not an integer label");
     if (name.empty())
       throw Error(
           ErrorCode::invalid, file_, where + ".name", "the name of label " + std::to_string(label) + " is empty");
@@ -118,7 +138,8 @@ class LabelParser {
     const auto [it, fresh] = names_.emplace(label, name);
     if (!fresh && it->second != name)
       throw Error(ErrorCode::invalid, file_, where + ".label",
-          "label " + std::to_string(label) + " is named twice: '" + it->second + "' and '" + name + "'");
+          "label " + std::to_string(label) + " is named twice: '" + excerpt(it->second) + "' and '" + excerpt(name) +
+              "'");
     if (names_.size() > limits_.max_objects)
       throw Error(
           ErrorCode::limit, file_, where, "more labels than the limit of " + std::to_string(limits_.max_objects));
@@ -141,18 +162,22 @@ bool key_value(std::string_view s, std::string_view& key, std::string_view& valu
   return !key.empty();
 }
 
+bool is_label_names_key(std::string_view line) {
+  const std::string_view l = strip_comment(line);
+  return indent_of(l) == 0 && trim(l).starts_with("label_names") && trim(trim(l).substr(11)).starts_with(":");
+}
+
 LabelNames parse_label_yaml(std::string_view text, const std::string& file, const Limits& limits) {
-  const auto lines = split_lines(text);
-  std::size_t k = 0;
-  for (; k < lines.size(); ++k) {
-    const std::string_view l = strip_comment(lines[k]);
-    if (indent_of(l) == 0 && trim(l).starts_with("label_names") && trim(l.substr(11)).starts_with(":")) break;
-  }
-  if (k == lines.size())
+  LineCursor lines(text);
+  std::string_view raw;
+  bool found = false;
+  while (!found && lines.next(raw)) found = is_label_names_key(raw);
+  if (!found)
     throw Error(ErrorCode::parse, file, "label_names",
         "no top-level 'label_names:' list (a Hydra label space lists {label, name} entries)");
-  if (!trim(trim(strip_comment(lines[k])).substr(12)).empty())
-    throw Error(ErrorCode::parse, file, "line " + std::to_string(k + 1),
+  const std::size_t key_line = lines.number();
+  if (!trim(trim(strip_comment(raw)).substr(12)).empty())
+    throw Error(ErrorCode::parse, file, "line " + std::to_string(key_line),
         "expected the entries of label_names on the following lines ('- {label: N, name: S}')");
   LabelParser out(file, limits);
   // An entry: "- {label: N, name: S}" on one line, or "- label: N" with "name: S" indented below.
@@ -172,7 +197,7 @@ LabelNames parse_label_yaml(std::string_view text, const std::string& file, cons
     std::string_view key, value;
     if (!key_value(pair, key, value))
       throw Error(ErrorCode::parse, file, "line " + std::to_string(line),
-          "expected 'key: value', got '" + std::string(trim(pair)) + "'");
+          "expected 'key: value', got '" + excerpt(trim(pair)) + "'");
     if (key == "label") {
       label = unquote(value);
       have_label = true;
@@ -181,52 +206,80 @@ LabelNames parse_label_yaml(std::string_view text, const std::string& file, cons
       have_name = true;
     }
   };
-  for (std::size_t i = k + 1; i < lines.size(); ++i) {
-    const std::string_view raw = strip_comment(lines[i]);
-    if (trim(raw).empty()) continue;
-    const std::size_t ind = indent_of(raw);
-    const std::string_view body = trim(raw);
+  bool ended = false;  // the list ended at the next top-level key
+  while (lines.next(raw)) {
+    const std::size_t n = lines.number();
+    if (ended) {
+      // The rest of the file is ignored, but a second list would be ignored silently too.
+      if (is_label_names_key(raw))
+        throw Error(ErrorCode::invalid, file, "line " + std::to_string(n),
+            "a second top-level 'label_names:' list (the first is at line " + std::to_string(key_line) +
+                "); a label space has one");
+      continue;
+    }
+    const std::string_view l = strip_comment(raw);
+    if (trim(l).empty()) continue;
+    const std::size_t ind = indent_of(l);
+    const std::string_view body = trim(l);
     const bool item = body == "-" || body.starts_with("- ");
-    if (ind == 0 && !item) break;  // the next top-level key
+    if (ind == 0 && !item) {  // the next top-level key
+      ended = true;
+      if (is_label_names_key(raw))
+        throw Error(ErrorCode::invalid, file, "line " + std::to_string(n),
+            "a second top-level 'label_names:' list (the first is at line " + std::to_string(key_line) +
+                "); a label space has one");
+      continue;
+    }
     if (item) {
       finish();
       open = true;
-      entry_line = i + 1;
+      entry_line = n;
       entry_indent = ind;
       std::string_view rest = trim(body.substr(1));
       if (rest.starts_with("{")) {
         if (!rest.ends_with("}"))
-          throw Error(
-              ErrorCode::parse, file, "line " + std::to_string(i + 1), "unterminated '{' in a label_names entry");
-        for (std::string_view pair : split_flow(rest.substr(1, rest.size() - 2)))
-          if (!trim(pair).empty()) take(pair, i + 1);
+          throw Error(ErrorCode::parse, file, "line " + std::to_string(n), "unterminated '{' in a label_names entry");
+        for_each_flow(rest.substr(1, rest.size() - 2), [&](std::string_view pair) {
+          if (!trim(pair).empty()) take(pair, n);
+          return true;
+        });
         finish();
       } else if (!rest.empty()) {
-        take(rest, i + 1);
+        take(rest, n);
       }
     } else {
       if (!open || ind <= entry_indent)
-        throw Error(ErrorCode::parse, file, "line " + std::to_string(i + 1),
-            "expected a label_names entry ('- {label: N, name: S}'), got '" + std::string(body) + "'");
-      take(body, i + 1);
+        throw Error(ErrorCode::parse, file, "line " + std::to_string(n),
+            "expected a label_names entry ('- {label: N, name: S}'), got '" + excerpt(body) + "'");
+      take(body, n);
     }
   }
   finish();
-  return out.take();
+  LabelNames names = out.take();
+  if (names.empty())
+    throw Error(ErrorCode::invalid, file, "label_names",
+        "the list has no entries; without labels every object would be 'label_N' (give a label space that names them)");
+  return names;
 }
 
 LabelNames parse_label_csv(std::string_view text, const std::string& file, const Limits& limits) {
-  const auto lines = split_lines(text);
+  LineCursor lines(text);
   LabelParser out(file, limits);
   bool first = true;
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    const std::string_view l = trim(lines[i]);
+  std::string_view raw;
+  while (lines.next(raw)) {
+    const std::string_view l = trim(raw);
     if (l.empty() || l.front() == '#') continue;
-    const auto fields = split_flow(l);
-    const std::string where = "line " + std::to_string(i + 1);
-    if (fields.size() != 2)
+    const std::string where = "line " + std::to_string(lines.number());
+    std::string_view fields[2];
+    std::size_t count = 0;
+    for_each_flow(l, [&](std::string_view piece) {
+      if (count < 2) fields[count] = piece;
+      return ++count <= 2;  // a third field is enough to refuse the line
+    });
+    if (count != 2)
       throw Error(ErrorCode::parse, file, where,
-          "expected two comma-separated fields 'label,name', got " + std::to_string(fields.size()));
+          "expected two comma-separated fields 'label,name', got " + (count > 2 ? std::string("more") : "1"));
     const std::string_view lt = trim(fields[0]);
     std::int64_t probe = 0;
     const auto [p, ec] = std::from_chars(lt.data(), lt.data() + lt.size(), probe);
@@ -236,9 +289,13 @@ LabelNames parse_label_csv(std::string_view text, const std::string& file, const
       continue;
     }
     first = false;
-    out.add(i + 1, lt, unquote(fields[1]));
+    out.add(lines.number(), lt, unquote(fields[1]));
   }
-  return out.take();
+  LabelNames names = out.take();
+  if (names.empty())
+    throw Error(ErrorCode::invalid, file, "",
+        "no 'label,name' rows (an empty file or only a header); without labels every object would be 'label_N'");
+  return names;
 }
 
 // ---- reading a graph ----------------------------------------------------------------------------
@@ -417,9 +474,11 @@ LabelNames parse_label_names(std::string_view text, const std::string& file, con
   std::transform(
       lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   bool yaml = lower == ".yaml" || lower == ".yml";
-  if (lower != ".csv" && !yaml)
-    for (std::string_view l : split_lines(text))
-      yaml = yaml || (indent_of(l) == 0 && trim(l).starts_with("label_names"));
+  if (lower != ".csv" && !yaml) {
+    LineCursor lines(text);
+    std::string_view l;
+    while (!yaml && lines.next(l)) yaml = indent_of(l) == 0 && trim(l).starts_with("label_names");
+  }
   return yaml ? parse_label_yaml(text, file, limits) : parse_label_csv(text, file, limits);
 }
 
