@@ -16,6 +16,7 @@
 #include <unordered_set>
 
 #include "csg/error.hpp"
+#include "csg/io/files.hpp"
 #include "csg/io/json.hpp"
 
 namespace csg::text {
@@ -27,6 +28,10 @@ constexpr std::size_t kMaxPaths = 1000;
 // A synset line lists at most 255 words (2 hex digits) and 999 pointers (3 digits); a real
 // line is under 20 KB, so anything longer is a damaged file, not a reason to read on.
 constexpr std::size_t kMaxLineBytes = 1 << 20;
+// noun.exc: WordNet 3.0's is 36 KB, its longest line under 100 bytes.
+constexpr std::uint64_t kMaxExceptionFileBytes = std::uint64_t{4} << 20;
+constexpr std::size_t kMaxExceptionLineBytes = 4096;
+constexpr std::size_t kMaxBaseForms = 64;  // per inflected form (WordNet 3.0: at most 3)
 
 std::string line_field(const std::string& where, const char* what) { return where + "." + what; }
 
@@ -225,7 +230,8 @@ struct WordNet::Mapped {
   const char* data = nullptr;
   std::size_t size = 0;
   Mapped(std::string file, const Limits& limits) : path(std::move(file)) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    io::require_regular_file(path);  // a FIFO is refused, not waited on
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) throw Error(ErrorCode::io, path, "", std::string("cannot open: ") + std::strerror(errno));
     struct stat st {};
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
@@ -283,8 +289,35 @@ std::shared_ptr<const WordNet> WordNet::open(const std::string& dir, const Limit
     throw Error(ErrorCode::version, index_path, "header",
         "not a WordNet index (no licence header naming WordNet); expected the WordNet 3.0 database files");
   wn->index_begin_ = std::min(pos, iv.size());
+  // A file cut short would make every lemma after the cut unknown, and the first sense the
+  // knowledge base pins would be blamed: check that both files end with a whole line, and that
+  // the index's last line reads and points inside data.noun.
+  const std::string data_path = dir + "/data.noun";
+  for (const Mapped* m : {wn->index_.get(), wn->data_.get()})
+    if (m->view().back() != '\n')
+      throw Error(ErrorCode::parse, m->path, "end of file",
+          "the last line has no end (the file is truncated?); expected the WordNet 3.0 database files");
+  if (wn->index_begin_ < iv.size()) {
+    std::size_t last = iv.size() - 1;
+    while (last > wn->index_begin_ && iv[last - 1] != '\n') --last;
+    const std::string_view l = wn->index_->line_at(last);
+    if (l.size() > kMaxLineBytes)
+      throw Error(ErrorCode::parse, index_path, "line at byte " + std::to_string(last), "line too long");
+    const WordNetIndexEntry e = parse_wordnet_index_line(l, index_path, "line at byte " + std::to_string(last));
+    for (const std::uint32_t off : e.offsets)
+      if (off >= wn->data_->size)
+        throw Error(ErrorCode::parse, index_path, "line at byte " + std::to_string(last) + ".synset_offset",
+            "offset " + std::to_string(off) + " is beyond the end of " + data_path + " (" +
+                std::to_string(wn->data_->size) + " bytes): a truncated or mismatched data.noun");
+  }
 
   const std::string exc_path = dir + "/noun.exc";
+  // WordNet 3.0's noun.exc is 36 KB of 2,054 short lines; far larger is no exception list, and
+  // parsing it would cost tens of times its size in memory.
+  if (const std::uint64_t bytes = io::regular_file_size(exc_path); bytes > kMaxExceptionFileBytes)
+    throw Error(ErrorCode::limit, exc_path, "",
+        "file of " + std::to_string(bytes) + " bytes; a WordNet exception list is far smaller (limit " +
+            std::to_string(kMaxExceptionFileBytes) + " bytes)");
   const std::string exc = io::read_file(exc_path, limits);
   std::size_t line_no = 0;
   for (std::size_t b = 0; b < exc.size();) {
@@ -292,11 +325,19 @@ std::shared_ptr<const WordNet> WordNet::open(const std::string& dir, const Limit
     if (e == std::string::npos) e = exc.size();
     ++line_no;
     const std::string_view l = std::string_view(exc).substr(b, e - b);
+    if (l.size() > kMaxExceptionLineBytes)
+      throw Error(ErrorCode::parse, exc_path, "line " + std::to_string(line_no),
+          "line of " + std::to_string(l.size()) + " bytes; an exception line is a word and its base forms (limit " +
+              std::to_string(kMaxExceptionLineBytes) + " bytes)");
     if (l.find_first_not_of(" \r") != std::string_view::npos) {
       auto [form, bases] = parse_wordnet_exception_line(l, exc_path, "line " + std::to_string(line_no));
       auto& v = wn->exceptions_[form];
       for (auto& b2 : bases)
         if (std::find(v.begin(), v.end(), b2) == v.end()) v.push_back(std::move(b2));
+      if (v.size() > kMaxBaseForms)
+        throw Error(ErrorCode::parse, exc_path, "line " + std::to_string(line_no),
+            "'" + form.substr(0, 40) + "' has more than " + std::to_string(kMaxBaseForms) +
+                " base forms; not a WordNet exception list");
     }
     b = e + 1;
   }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <cstdlib>
 
 #include "csg/error.hpp"
@@ -233,6 +235,44 @@ TEST(WordNetOpen, ErrorsNameTheFile) {
   small.max_file_bytes = 100;
   test::write_fake_wordnet(dir.path(), test::fake_taxonomy());
   EXPECT_EQ(test::catch_error([&] { WordNet::open(dir.path().string(), small); }).code(), ErrorCode::limit);
+}
+
+// A damaged database is blamed on its own file, and an exception list costs in proportion to a
+// real one (a 50 MB line in noun.exc took 1.1 GB; a FIFO as noun.exc hung).
+TEST(WordNetOpen, DamagedOrHostileFilesAreRefusedByName) {
+  test::TempDir dir;
+  test::write_fake_wordnet(dir.path(), test::fake_taxonomy());
+  const std::string index = test::read_text(dir / "index.noun");
+  // index.noun cut in its last line: refused here, not as an unknown sense of the knowledge base.
+  test::write_text(dir / "index.noun", index.substr(0, index.size() - 5));
+  Error e = test::catch_error([&] { WordNet::open(dir.path().string()); });
+  EXPECT_EQ(e.code(), ErrorCode::parse);
+  EXPECT_NE(e.file().find("index.noun"), std::string::npos) << e.what();
+  EXPECT_NE(e.problem().find("truncated"), std::string::npos) << e.what();
+  test::write_text(dir / "index.noun", index);
+  const std::string data = test::read_text(dir / "data.noun");
+  test::write_text(dir / "data.noun", data.substr(0, data.size() / 2));
+  e = test::catch_error([&] { WordNet::open(dir.path().string()); });
+  EXPECT_EQ(e.code(), ErrorCode::parse);
+  EXPECT_NE(e.file().find("data.noun"), std::string::npos) << e.what();
+  test::write_fake_wordnet(dir.path(), test::fake_taxonomy());
+  // noun.exc: a line of 1 MiB, a file of 8 MiB, a form with 100 base forms, a FIFO.
+  test::write_text(dir / "noun.exc", "mice mouse\n" + std::string(1 << 20, 'a') + " b\n");
+  e = test::catch_error([&] { WordNet::open(dir.path().string()); });
+  EXPECT_EQ(e.code(), ErrorCode::parse);
+  EXPECT_EQ(e.field(), "line 2");
+  std::string many = "geese";
+  for (int i = 0; i < 100; ++i) many += " goose" + std::to_string(i);
+  test::write_text(dir / "noun.exc", many + "\n");
+  EXPECT_EQ(test::catch_error([&] { WordNet::open(dir.path().string()); }).code(), ErrorCode::parse);
+  test::write_text(dir / "noun.exc", std::string(8 << 20, '\n'));
+  e = test::catch_error([&] { WordNet::open(dir.path().string()); });
+  EXPECT_EQ(e.code(), ErrorCode::limit);
+  std::filesystem::remove(dir / "noun.exc");
+  ASSERT_EQ(::mkfifo((dir / "noun.exc").c_str(), 0600), 0);
+  e = test::catch_error([&] { WordNet::open(dir.path().string()); });
+  EXPECT_EQ(e.code(), ErrorCode::io);
+  EXPECT_NE(e.problem().find("FIFO"), std::string::npos) << e.what();
 }
 
 TEST(WordNetLocate, ExplicitEnvironmentAndSearchFolders) {
