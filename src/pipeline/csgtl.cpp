@@ -37,6 +37,41 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge,
   features_ =
       std::make_unique<model::FeatureBuilder>(knowledge_->kb, *knowledge_->encoder, std::move(weights.features));
   check_widths();
+  check_vocabulary();
+}
+
+void CsgTlScorer::check_vocabulary() const {
+  // The weights file names its vectors but holds no digest of them, and any file of the right
+  // width passes check_widths(): a vector file of 6 random words scored every item from zero
+  // vectors without a word. The vectors a model was trained with cover the words of the
+  // knowledge base's names (scripts/make-vectors.sh keeps them); far fewer is another file.
+  std::size_t words = 0, known = 0;
+  for (const text::CategoryKnowledge& c : knowledge_->kb.categories()) {
+    auto count = [&](const std::string& name) {
+      for (std::size_t b = 0; b < name.size();) {
+        std::size_t e = name.find(' ', b);
+        if (e == std::string::npos) e = name.size();
+        if (e > b) {
+          ++words;
+          known += knowledge_->vectors.index(std::string_view(name).substr(b, e - b)).has_value();
+        }
+        b = e + 1;
+      }
+    };
+    count(c.key);
+    for (const std::string& a : c.aliases) count(a);
+  }
+  if (words >= 20 && 2 * known < words) {
+    std::string trained;
+    const nlohmann::json f = nlohmann::json::parse(model_.features_json, nullptr, /*allow_exceptions=*/false);
+    if (f.is_object())
+      if (const auto it = f.find("vectors"); it != f.end() && it->is_string()) trained = it->get<std::string>();
+    throw Error(ErrorCode::invalid, "word vectors", "",
+        "cover only " + std::to_string(known) + " of the " + std::to_string(words) +
+            " words of the knowledge base's names; this model was trained with " +
+            (trained.empty() ? std::string("other vectors") : "'" + trained + "'") +
+            " (give --vectors that file, or the model trained with these vectors)");
+  }
 }
 
 void CsgTlScorer::check_widths() const {

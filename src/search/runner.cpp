@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "csg/error.hpp"
@@ -18,6 +19,25 @@ namespace {
 
 constexpr std::array<PolicyKind, 5> kKinds = {
     PolicyKind::csg_os, PolicyKind::csg_os_nocs, PolicyKind::statistical, PolicyKind::frontier, PolicyKind::random};
+
+/// A room type as a Markdown table cell: control characters (an ESC, a newline from a scene
+/// file) as \xNN, so that they never reach a terminal, and '|' escaped.
+std::string table_cell(std::string_view s) {
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    } else if (ch == '|') {
+      out += "\\|";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
 
 std::string pct(double v) {
   std::ostringstream s;
@@ -57,6 +77,9 @@ std::vector<PolicyKind> parse_policy_list(std::string_view list, const std::stri
     if (!k)
       throw Error(ErrorCode::usage, "", field,
           "unknown policy '" + cur + "' (csg-os, csg-os-nocs, statistical, frontier, random)");
+    // Twice would run every episode twice and print two columns of one policy.
+    if (std::find(out.begin(), out.end(), *k) != out.end())
+      throw Error(ErrorCode::usage, "", field, "policy '" + cur + "' is given twice");
     out.push_back(*k);
     cur.clear();
   };
@@ -102,6 +125,9 @@ SceneRun run_scene_episodes(const Scene& truth, const std::vector<PolicyKind>& p
   gopt.limits = o.limits;
   const nav::OccupancyGrid grid = nav::OccupancyGrid::from_scene(truth, gopt, file);
   const Visibility vis(truth, grid);
+  if (room_type_of(truth) == kAllRoomTypes)
+    throw Error(ErrorCode::invalid, file, "rooms[0].type",
+        "the room type 'all' is the name of the summary's total row; give the room another type");
   EpisodeOptions eo;
   eo.per_scene = o.per_scene;
   const std::vector<Episode> episodes = make_episodes(truth, vis, eo, o.seed);
@@ -160,6 +186,9 @@ std::vector<EpisodeRow> read_episode_rows(
       };
       EpisodeRow r;
       r.room_type = need("room_type", &nlohmann::json::is_string).get<std::string>();
+      if (r.room_type == kAllRoomTypes)
+        throw Error(
+            ErrorCode::invalid, at, "room_type", "'all' is the name of the summary's total row, not a room type");
       const std::string policy = need("policy", &nlohmann::json::is_string).get<std::string>();
       const auto kind = parse_policy_kind(policy);
       if (!kind) throw Error(ErrorCode::invalid, at, "policy", "'" + policy + "' is not a csg-search policy");
@@ -185,8 +214,10 @@ SearchSummary::SearchSummary(std::vector<PolicyKind> policies) : policies_(std::
 }
 
 void SearchSummary::add(const EpisodeRow& row) {
+  if (row.room_type == kAllRoomTypes)
+    throw Error(ErrorCode::invalid, "", "room_type", "'all' is the name of the summary's total row, not a room type");
   cells_[{row.room_type, row.policy}].add(row.success, row.shortest, row.path);
-  cells_[{"all", row.policy}].add(row.success, row.shortest, row.path);
+  cells_[{kAllRoomTypes, row.policy}].add(row.success, row.shortest, row.path);
   if (std::find(seen_.begin(), seen_.end(), row.room_type) == seen_.end()) seen_.push_back(row.room_type);
 }
 
@@ -196,7 +227,7 @@ std::vector<std::string> SearchSummary::room_types() const {
     if (std::find(seen_.begin(), seen_.end(), t) != seen_.end()) order.push_back(t);
   for (const std::string& t : seen_)
     if (std::find(order.begin(), order.end(), t) == order.end()) order.push_back(t);
-  if (!order.empty()) order.push_back("all");
+  if (!order.empty()) order.push_back(kAllRoomTypes);
   return order;
 }
 
@@ -213,7 +244,7 @@ std::string SearchSummary::markdown() const {
   for (std::size_t k = 0; k < policies_.size(); ++k) md << "---:|---:|";
   md << '\n';
   for (const std::string& t : room_types()) {
-    md << "| " << t << " | " << metrics(t, policies_.front()).episodes << " |";
+    md << "| " << table_cell(t) << " | " << metrics(t, policies_.front()).episodes << " |";
     for (const PolicyKind p : policies_) {
       const Metrics m = metrics(t, p);
       md << ' ' << pct(m.sr) << " | " << pct(m.spl) << " |";

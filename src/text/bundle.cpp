@@ -8,7 +8,7 @@ std::shared_ptr<const KnowledgeBundle> KnowledgeBundle::load(const std::string& 
   auto k = std::make_shared<KnowledgeBundle>();
   k->vectors = VectorTable::load(vectors_path, limits);
   k->encoder = std::make_unique<SentenceEncoder>(k->vectors);
-  k->kb = KnowledgeBase::load(knowledge_paths, MergePolicy::override, limits);
+  k->kb = KnowledgeBase::load(knowledge_paths, MergePolicy::error, limits);
   if (!wordnet_dir.empty()) k->wordnet = WordNet::open(wordnet_dir, limits);
   // The resolver points into *k, which make_shared never moves.
   k->resolver = std::make_unique<Resolver>(k->kb, k->encoder.get(), k->wordnet, resolver_options);

@@ -213,7 +213,7 @@ void KnowledgeBase::add_category_at(
     if (policy == MergePolicy::error)
       throw Error(ErrorCode::invalid, file, field,
           "duplicate category \"" + c.key + "\" (also in " + (source_.empty() ? "an earlier file" : source_) +
-              "); remove one or merge with override");
+              "); remove one of them");
     replace = it->second;
   }
   for (std::size_t i = 0; i < c.aliases.size(); ++i) {

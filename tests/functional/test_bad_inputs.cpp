@@ -169,6 +169,16 @@ std::string generate(const std::string& recipe, const TempDir& tmp) {
     for (std::size_t k = bad.size() / 3; k < bad.size() / 3 + 4; ++k) bad[k] ^= 0x5a;  // inside the deflate data
     return member + bad;
   }
+  if (recipe == "vectors:six-random-words") {
+    // The shipped model's width (100) with six made-up words: passes every width check.
+    csg::text::VectorTable t(100, 1000);
+    std::vector<float> v(100);
+    for (int w = 0; w < 6; ++w) {
+      for (int k = 0; k < 100; ++k) v[static_cast<std::size_t>(k)] = static_cast<float>((w * 37 + k * 11) % 17) - 8.0f;
+      t.add("zqx" + std::to_string(w), static_cast<std::uint32_t>(w), v);
+    }
+    return t.serialize(csg::text::Quantization::int8);
+  }
   if (recipe.rfind("vectors:", 0) == 0) {
     std::string v = good_vectors();
     if (recipe == "vectors:magic")

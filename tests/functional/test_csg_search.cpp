@@ -122,12 +122,21 @@ TEST(CsgSearch, BadOptionsAreUsageErrors) {
   RunResult r = run(search_cmd("--policies teleport " + apartment()));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--policies"), std::string::npos) << r.err;
-  r = run(search_cmd("--policies csg-os " + apartment()));
+  // A policy twice would double its column and its episodes; a seed out of range or negative
+  // became 2^64 - 1; a shard of -18446744073709551615/2 wrapped to 1/2.
+  r = run(search_cmd("--policies frontier,frontier " + apartment()));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--model"), std::string::npos) << r.err;
-  r = run(search_cmd("--policies statistical " + apartment()));
+  EXPECT_NE(r.err.find("given twice"), std::string::npos) << r.err;
+  for (const char* seed : {"-1", "18446744073709551616", "99999999999999999999999", "1e30", "+3", "0x10"}) {
+    r = run(search_cmd("--policies frontier --seed " + std::string(seed) + " " + apartment()));
+    EXPECT_EQ(r.exit_code, 2) << seed;
+    EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
+  }
+  r = run(search_cmd("--policies frontier --seed 18446744073709551615 --episodes-per-scene 1 " + apartment()));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run(search_cmd("--policies frontier --shard -18446744073709551615/2 " + apartment()));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--stat-prior"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--shard"), std::string::npos) << r.err;
   r = run(search_cmd("--policies frontier --episodes-per-scene 0 " + apartment()));
   EXPECT_EQ(r.exit_code, 2);
   TempDir tmp;
@@ -136,3 +145,34 @@ TEST(CsgSearch, BadOptionsAreUsageErrors) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("broken.json"), std::string::npos) << r.err;
 }
+
+namespace {
+
+// The summary's total row is "all": a scene whose room type is "all" made two such rows, and a
+// room type with an ESC or a newline reached the terminal raw.
+TEST(CsgSearch, RoomTypeAllIsRefusedAndControlCharactersNeverReachTheTable) {
+  TempDir tmp;
+  std::string all = kitchen();
+  all.replace(all.find(R"("type": "kitchen")"), 17, R"("type": "all")");
+  write_text(tmp / "all.json", all);
+  RunResult r = run(search_cmd("--policies frontier --episodes-per-scene 1 " + quote((tmp / "all.json").string())));
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_NE(r.err.find("rooms[0].type"), std::string::npos) << r.err;
+  std::string esc = kitchen();
+  esc.replace(esc.find(R"("type": "kitchen")"), 17, R"("type": "kit\u001b[31mchen\nfake | row")");
+  write_text(tmp / "esc.json", esc);
+  r = run(search_cmd("--policies frontier --episodes-per-scene 1 " + quote((tmp / "esc.json").string()) +
+                     " --summary " + quote((tmp / "sum.md").string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("kit\\x1b[31mchen\\x0afake_\\|_row"), std::string::npos) << r.out;
+  EXPECT_EQ(read_text(tmp / "sum.md"), r.out);
+  // An episode file whose room type is "all" cannot be summarized either.
+  write_text(tmp / "eps.jsonl",
+      R"({"room_type": "all", "policy": "frontier", "success": true, "shortest_path_length": 1, "path_length": 2})"
+      "\n");
+  r = run(search_cmd("--summarize " + quote((tmp / "eps.jsonl").string())));
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+}
+
+}  // namespace

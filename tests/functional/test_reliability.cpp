@@ -292,6 +292,64 @@ TEST(Reliability, ManyBadLinesKeepTheFirstMessagesAndACount) {
   }
 }
 
+// --knowledge C C, or one category in two files, silently overrode in csg-localize while
+// csg-knowledge refused it: every tool refuses it now (the bundle merges with MergePolicy::error).
+TEST(Reliability, ACategoryInTwoKnowledgeFilesIsRefusedByEveryTool) {
+  TempDir tmp;
+  const std::string cats = quote((source_dir() / "data/knowledge/categories.json").string());
+  const std::string pairs = quote((source_dir() / "data/knowledge/pairs.json").string());
+  write_text(tmp / "extra.json",
+      R"({"format": "csg-knowledge", "version": 1, "categories": {"mug": {"role": "movable", )"
+      R"("location": "On the moon.", "usage": "Holding moon dust."}}})");
+  const std::string extra = quote((tmp / "extra.json").string());
+  for (const std::string& kb : {cats + " " + cats + " " + pairs, cats + " " + pairs + " " + extra}) {
+    SCOPED_TRACE(kb);
+    const RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q --knowledge " + kb));
+    EXPECT_EQ(r.exit_code, 5) << r.err;
+    EXPECT_NE(r.err.find("duplicate category"), std::string::npos) << r.err;
+    const RunResult k = run(cmd("csg-knowledge", "check " + quote(kScene.string()) + " --knowledge " + kb));
+    EXPECT_EQ(k.exit_code, 5) << k.err;
+  }
+}
+
+// --svg with several localizations draws the first one and says so.
+TEST(Reliability, SvgOfSeveralLocalizationsSaysWhichItDrew) {
+  TempDir tmp;
+  const RunResult r =
+      run(cmd("csg-localize", quote(kScene.string()) + " " + quote(kScene.string()) +
+                                  " -t mug -t book -q -o /dev/null --svg " + quote((tmp / "a.svg").string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(tmp / "a.svg"));
+  EXPECT_NE(r.err.find("draws the first localization only"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3 others were not drawn"), std::string::npos) << r.err;
+}
+
+// Sharded csg-build runs writing one folder: scenes whose ids give one file name (room/1, room_1,
+// room?1) in different shards each wrote it and exited 0; now every shard claims every scene's
+// names in input order, the first keeps the file and the others' shards exit 1.
+TEST(Reliability, CollidingOutputNamesAcrossShardsAreReported) {
+  TempDir tmp;
+  const json base = json::parse(scene_with_id(R"("x")"));
+  std::string lines;
+  for (const char* id : {"room/1", "room_1", "room?1"}) {
+    json s = base;
+    s["scene"]["id"] = id;
+    lines += s.dump() + "\n";
+  }
+  write_text(tmp / "three.jsonl", lines);
+  std::vector<int> codes;
+  for (const char* k : {"1/3", "2/3", "3/3"})
+    codes.push_back(
+        run(cmd("csg-build", quote((tmp / "three.jsonl").string()) + " -o " + quote((tmp / "out").string()) +
+                                 " --summary none --threads 2 --shard " + k))
+            .exit_code);
+  EXPECT_EQ(codes, (std::vector<int>{0, 1, 1}));
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(tmp / "out")) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);
+  EXPECT_NE(read_text(tmp / "out/room_1.json").find("\"room/1\""), std::string::npos);
+}
+
 TEST(Reliability, AFifoInAnInputFolderIsSkippedNotWaitedFor) {
   TempDir tmp;
   write_text(tmp / "good.json", scene_with_id(R"("good")"));

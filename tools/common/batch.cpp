@@ -187,18 +187,28 @@ void OutputClaims::add_input(const std::string& path) {
 
 bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
     const std::string& input, const std::function<void()>& write) {
+  return claim(path, item, scene, id, input, false, &write);
+}
+
+void OutputClaims::reserve(
+    const std::string& path, std::size_t item, std::size_t scene, const std::string& id, const std::string& input) {
+  (void)claim(path, item, scene, id, input, true, nullptr);
+}
+
+bool OutputClaims::claim(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
+    const std::string& input, bool reserved, const std::function<void()>* write) {
   const std::string key = canonical_key(path);
   const std::optional<io::FileId> file = io::file_id(path);
   std::shared_ptr<std::mutex> writing;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (inputs_.count(key) || (file && input_ids_.count(*file))) {
+    if (!reserved && (inputs_.count(key) || (file && input_ids_.count(*file)))) {
       collisions_.push_back({item, scene,
           input + ": scene '" + id + "': output " + path +
               " is an input of this run; it was not overwritten (choose another output)"});
       return false;
     }
-    const Claim me{item, scene, id, input, nullptr};
+    const Claim me{item, scene, id, input, nullptr, reserved};
     const auto [it, fresh] = claims_.try_emplace(key, me);
     Claim& owner = it->second;
     if (fresh) {
@@ -207,18 +217,22 @@ bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t 
       const bool earlier = std::pair(item, scene) < std::pair(owner.item, owner.scene);
       const Claim& loser = earlier ? owner : me;
       const Claim& winner = earlier ? me : owner;
-      collisions_.push_back({loser.item, loser.scene,
-          loser.input + ": scene '" + loser.id + "': output name collision: scene '" + winner.id + "' of " +
-              winner.input + " writes the same file " + path +
-              (loser.id == winner.id ? " (the same scene id)"
-                                     : " (the ids differ only in characters a file name cannot hold)") +
-              "; the first in input order keeps it"});
+      if (!loser.reserved)  // a reserved loser is the other run's to report
+        collisions_.push_back({loser.item, loser.scene,
+            loser.input + ": scene '" + loser.id + "': output name collision: scene '" + winner.id + "' of " +
+                winner.input + (winner.reserved ? " (written by another --shard run)" : "") + " writes the same file " +
+                path +
+                (loser.id == winner.id ? " (the same scene id)"
+                                       : " (the ids differ only in characters a file name cannot hold)") +
+                "; the first in input order keeps it"});
       if (!earlier) return false;
       owner.item = item;
       owner.scene = scene;
       owner.id = id;
       owner.input = input;
+      owner.reserved = reserved;
     }
+    if (reserved) return false;
     writing = owner.writing;
   }
   const std::lock_guard<std::mutex> w(*writing);
@@ -228,7 +242,7 @@ bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t 
     const Claim& owner = claims_.at(key);
     if (owner.item != item || owner.scene != scene) return false;
   }
-  write();
+  (*write)();
   return true;
 }
 

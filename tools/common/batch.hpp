@@ -88,6 +88,13 @@ class OutputClaims {
   /// input; the collision is recorded and nothing is written.
   bool write(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
       const std::string& input, const std::function<void()>& write);
+  /// Claims `path` for a scene that another --shard run writes: nothing is written here, but the
+  /// name is taken in input order like any other claim, so that a scene of this run whose output
+  /// name collides with an earlier scene of another run is reported and not written (the runs
+  /// would overwrite each other's files, each exiting 0). A collision in which the reserved
+  /// scene is the later one is that other run's to report.
+  void reserve(
+      const std::string& path, std::size_t item, std::size_t scene, const std::string& id, const std::string& input);
   /// Prints every collision ("<tool>: error: ...") in input order and returns how many there were.
   std::size_t report(const std::string& tool) const;
 
@@ -96,7 +103,10 @@ class OutputClaims {
     std::size_t item, scene;
     std::string id, input;
     std::shared_ptr<std::mutex> writing;
+    bool reserved = false;  ///< another --shard run's scene: never written here
   };
+  bool claim(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
+      const std::string& input, bool reserved, const std::function<void()>* write);
   struct Collision {
     std::size_t item, scene;
     std::string message;

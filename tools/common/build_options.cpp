@@ -43,15 +43,22 @@ std::string build_input(const BuildToolOptions& o, const Shard& shard, OutputCla
   std::size_t scene_no = 0;
   for_each_scene(*loader, file, fail_fast, [&](const Scene& s, const io::SceneInfo& info) {
     const std::size_t seq = scene_no++;
-    if (!shard.keeps(i, seq)) return;  // another --shard's scene
+    // A streamed input gives an unknown number of scenes: name its outputs per scene.
+    const std::size_t n_scenes = info.count == 0 ? 2 : info.count;
+    if (!shard.keeps(i, seq)) {
+      // Another --shard's scene: its output names are taken all the same, so that two runs never
+      // write one file (room/1 and room_1 in two shards).
+      if (!o.output.empty()) claims.reserve(output_file(o.output, s.id, ".json", n_scenes, file), i, seq, s.id, file);
+      if (!o.graph_out.empty())
+        claims.reserve(output_file(o.graph_out, s.id, ".graph.json", n_scenes, file), i, seq, s.id, file);
+      return;
+    }
     // A graph without nodes leaves the localizer nothing to rank: refuse it by name.
     if (s.count(Role::stationary) == 0)
       throw Error(ErrorCode::invalid, file, "objects",
           s.objects.empty() ? "the scene has no objects"
                             : "the scene has no stationary item (the graph would have no nodes)");
     const SceneGraph g = build_graph(s, rule, load.limits);
-    // A streamed input gives an unknown number of scenes: name its outputs per scene.
-    const std::size_t n_scenes = info.count == 0 ? 2 : info.count;
     if (!o.output.empty()) {
       const std::string at = output_file(o.output, s.id, ".json", n_scenes, file);
       claims.write(at, i, seq, s.id, file, [&] {

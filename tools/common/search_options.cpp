@@ -1,6 +1,7 @@
 #include "common/search_options.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <iostream>
 
 #include "csg/error.hpp"
@@ -31,7 +32,17 @@ void add_search_options(CLI::App& app, SearchToolOptions& o) {
       "--stat-prior", o.stat_prior, "statistical prior file (csg-cooccurrence JSON) for the statistical policy");
   add_data_options(app, o.files);
   app.add_option("--episodes-per-scene", r.per_scene, "episodes drawn per scene")->capture_default_str();
-  app.add_option("--seed", r.seed, "seed of episodes, detector misses and the random walk")->capture_default_str();
+  app.add_option_function<std::string>(
+      "--seed",
+      [&r](const std::string& s) {
+        // Digits only, within 0..2^64-1: CLI11 took -1 and out-of-range values for 2^64-1.
+        std::uint64_t v = 0;
+        const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || s.front() == '-' || s.front() == '+' || ec != std::errc() || p != s.data() + s.size())
+          throw CLI::ValidationError("--seed", "expected an integer in 0..18446744073709551615, got '" + s + "'");
+        r.seed = v;
+      },
+      "seed of episodes, detector misses and the random walk (default 1)");
   app.add_option("--max-steps", r.max_steps, "step limit in a single room")->capture_default_str();
   app.add_option("--max-steps-house", r.max_steps_house, "step limit in a multi-room house")->capture_default_str();
   app.add_option("--radius", r.radius, "r of Eq. 5 / 6 in metres")->capture_default_str();

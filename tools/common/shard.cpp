@@ -1,6 +1,7 @@
 #include "common/shard.hpp"
 
-#include <cstdio>
+#include <charconv>
+#include <string_view>
 
 namespace csg::tools {
 
@@ -8,11 +9,16 @@ void add_shard_option(CLI::App& app, Shard& shard) {
   app.add_option_function<std::string>(
       "--shard",
       [&shard](const std::string& s) {
+        // Digits only: sscanf's %llu took "-18446744073709551615/2" for 1/2.
+        auto number = [](std::string_view t, unsigned long long& v) {
+          const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+          return !t.empty() && t.front() != '-' && t.front() != '+' && ec == std::errc() && p == t.data() + t.size();
+        };
+        const auto slash = s.find('/');
         unsigned long long k = 0, n = 0;
-        char slash = 0, extra = 0;
-        if (std::sscanf(s.c_str(), "%llu%c%llu%c", &k, &slash, &n, &extra) != 3 || slash != '/' || k < 1 || n < 1 ||
-            k > n || n > 1000000)
-          throw CLI::ValidationError("--shard", "expected K/N with 1 <= K <= N, got '" + s + "'");
+        if (slash == std::string::npos || !number(std::string_view(s).substr(0, slash), k) ||
+            !number(std::string_view(s).substr(slash + 1), n) || k < 1 || n < 1 || k > n || n > 1000000)
+          throw CLI::ValidationError("--shard", "expected K/N with 1 <= K <= N <= 1000000, got '" + s + "'");
         shard.index = static_cast<std::size_t>(k - 1);
         shard.count = static_cast<std::size_t>(n);
       },

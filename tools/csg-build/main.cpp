@@ -40,7 +40,12 @@ int main(int argc, char** argv) {
     if (tools::names_json_file(opt.graph_out)) run_files.output("--graph", opt.graph_out);
     run_files.check();
     std::vector<io::GraphSummary> totals(files.size());
-    const auto results = tools::run_items(files.size(), common.threads, common.fail_fast, [&](std::size_t i) {
+    // A sharded run that writes files claims every scene's names, its own and the other shards',
+    // in input order, one input at a time: which scene keeps a colliding name is then the same in
+    // every shard, whatever the timing of threads.
+    const bool ordered = shard.count > 1 && (!opt.output.empty() || !opt.graph_out.empty());
+    const unsigned threads = ordered ? 1 : common.threads;
+    const auto results = tools::run_items(files.size(), threads, common.fail_fast, [&](std::size_t i) {
       return tools::build_input(opt, shard, claims, files[i], i, common.fail_fast, totals[i]);
     });
     const int code = tools::claims_exit_code(

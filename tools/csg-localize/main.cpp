@@ -1,6 +1,7 @@
 // csg-localize: where to look for a target (paper Sec. IV): scores the scene's items with CSG-TL,
 // ranks square regions by Eq. 5–7 and prints the next goal. One scene and one target print one
 // JSON document; several print JSON Lines, one per (scene, target), in input order.
+#include <atomic>
 #include <iostream>
 #include <sstream>
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
     tools::check_llm_options(opt);
 
     std::string first_svg;
+    std::atomic<std::size_t> localized{0};
     const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1;
     // Targets that named nothing, per job: reported after the run; the job's other targets and
     // every other job are still answered (docs/localize-format.md, "Error records").
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
             continue;
           }
           const LocalizeResult r = loc->localize(q, jobs[i].robot);
+          ++localized;
           os << to_json(r, loc->scene(), loc->options()).dump(single ? 2 : -1) << '\n';
           if (!opt.svg.empty() && i == 0 && first_svg.empty()) first_svg = viz::localization_svg(r, loc->scene());
           if (!opt.quiet) summary << tools::localize_summary(scene.id, t, r);
@@ -88,7 +91,14 @@ int main(int argc, char** argv) {
         if (r.ok) all += r.output;
       io::write_file_atomic(opt.out, all);
     }
-    if (!opt.svg.empty() && !first_svg.empty() && write_outputs) io::write_file_atomic(opt.svg, first_svg);
+    if (!opt.svg.empty() && !first_svg.empty() && write_outputs) {
+      io::write_file_atomic(opt.svg, first_svg);
+      // One picture of several localizations: say which one, not nothing.
+      if (localized > 1)
+        std::cerr << "csg-localize: warning: --svg " << tools::printable(opt.svg)
+                  << " draws the first localization only (of the first input's first target); " << localized - 1
+                  << " other" << (localized == 2 ? " was" : "s were") << " not drawn\n";
+    }
     auto printed = results;
     if (!opt.out.empty())
       for (auto& r : printed) r.output.clear();

@@ -62,6 +62,9 @@ class CsgTlScorer final : public ItemScorer {
   CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, Weights weights, std::string name);
   static Weights weights_of(model::LoadedModel model);
   void check_widths() const;
+  /// Error(invalid) when the word vectors know fewer than half of the words of the knowledge
+  /// base's names (a vector file the model was not trained with).
+  void check_vocabulary() const;
   void check_work(const Scene& scene, const SceneGraph& graph) const;
   Limits limits_;
   std::shared_ptr<const text::KnowledgeBundle> knowledge_;

@@ -40,7 +40,7 @@ std::optional<PolicyKind> parse_policy_kind(std::string_view name) noexcept;
 /// Every kind, in the order of the paper's tables.
 std::span<const PolicyKind> all_policy_kinds() noexcept;
 /// "csg-os,frontier" → {csg_os, frontier} (spaces ignored, empty entries skipped). Error(usage)
-/// naming `field` for an unknown name or an empty list.
+/// naming `field` for an unknown name, a name given twice or an empty list.
 std::vector<PolicyKind> parse_policy_list(std::string_view list, const std::string& field = "--policies");
 /// Whether the kind ranks items with a scorer (the three RankingPolicy kinds).
 bool uses_scorer(PolicyKind kind) noexcept;
@@ -112,7 +112,12 @@ SceneRun run_scene_episodes(const Scene& truth, const std::vector<PolicyKind>& p
 std::vector<EpisodeRow> read_episode_rows(
     const std::vector<std::string>& files, std::vector<PolicyKind>& policies, const Limits& limits = {});
 
-/// SR and SPL (episodes.hpp) per room type and policy.
+/// The room type of the summary's total row; no scene or episode line may have it (a room type
+/// "all" made two "all" rows).
+inline constexpr const char* kAllRoomTypes = "all";
+
+/// SR and SPL (episodes.hpp) per room type and policy. Room types are printed with control
+/// characters as \xNN and '|' escaped (markdown()); add() refuses the room type "all" (Error(invalid)).
 class SearchSummary {
  public:
   explicit SearchSummary(std::vector<PolicyKind> policies);

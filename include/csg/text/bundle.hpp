@@ -26,8 +26,10 @@ struct KnowledgeBundle {
   std::shared_ptr<const WordNet> wordnet;  ///< null when no database was given
   std::unique_ptr<Resolver> resolver;      ///< over kb, encoder and wordnet
 
-  /// Loads the vector file and the knowledge files (merged in order, later ones override), and
-  /// the WordNet database in `wordnet_dir` if not empty (locate_wordnet() finds one).
+  /// Loads the vector file and the knowledge files (merged in order; a category or pair in two of
+  /// them, or one file given twice, is Error(invalid) naming both, as csg-knowledge reads them:
+  /// one silently overriding the other hid mistakes), and the WordNet database in `wordnet_dir`
+  /// if not empty (locate_wordnet() finds one).
   static std::shared_ptr<const KnowledgeBundle> load(const std::string& vectors_path,
       const std::vector<std::string>& knowledge_paths, const Limits& limits = {}, const std::string& wordnet_dir = {},
       ResolverOptions resolver_options = {});

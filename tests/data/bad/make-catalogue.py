@@ -636,6 +636,11 @@ for name, tool, args in [
     write("folders/" + name + "/README.md", FOLDER_README)
     add("folders/" + name, tool, args, 3, ["folders/" + name, "is a folder"])
 
+# Word vectors of the model's width that are not the ones it was trained with (6 made-up words):
+# every width check passes, so the vocabulary is checked against the knowledge base's names.
+add("vectors/six-random-words.csgv", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--vectors", "{file}"], 5,
+    ["word vectors", "cover only 0 of the", "glove-wink-100d-q8.csgv"], generate="vectors:six-random-words")
+
 with open(os.path.join(HERE, "catalogue.json"), "w") as f:
     json.dump({"format": "csg-bad-inputs", "version": 1,
                "about": "Malformed inputs and the error each must give; made by make-catalogue.py, walked by "
