@@ -133,9 +133,14 @@ void validate(const Scene& s, const std::string& file) {
       throw Error(ErrorCode::invalid, file, f + ".id", "duplicate room id '" + r.id + "'");
     if (!r.polygon.empty() && r.polygon.size() < 3)
       throw Error(ErrorCode::invalid, file, f + ".polygon", "a floor polygon needs at least 3 vertices");
-    for (std::size_t k = 0; k < r.polygon.size(); ++k)
+    for (std::size_t k = 0; k < r.polygon.size(); ++k) {
       if (!r.polygon[k].allFinite())
         throw Error(ErrorCode::invalid, file, f + ".polygon[" + std::to_string(k) + "]", "coordinate is not finite");
+      // As for objects below: 100 km is a unit or parsing error (a floor no grid could hold).
+      if ((r.polygon[k].cwiseAbs().array() > 1e5).any())
+        throw Error(ErrorCode::invalid, file, f + ".polygon[" + std::to_string(k) + "]",
+            "coordinate beyond 1e5 m; the format is in metres");
+    }
     // A room of no area contains no point: nothing could be placed in it or searched there.
     if (r.polygon.size() >= 3 && !(std::abs(polygon_area(r.polygon)) > 1e-9))
       throw Error(ErrorCode::invalid, file, f + ".polygon",

@@ -1,5 +1,7 @@
 #include "csg/io/scannet.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -50,12 +52,19 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   return out;
 }
 
-/// Checks what every ScanNet alignment is: finite, affine (last row 0 0 0 1).
+/// Checks what every ScanNet alignment is: finite, a rotation and a translation (last row 0 0 0
+/// 1). An all-zero matrix passed before and collapsed every object to one point; the 1,513
+/// matrices of referit3d are orthonormal to 1.4e-6, so 1e-3 only refuses what is no rotation.
 void check_alignment(const Eigen::Matrix4d& m, const std::string& file, const std::string& field) {
   if (!m.allFinite()) throw Error(ErrorCode::invalid, file, field, "the axis alignment has a non-finite entry");
   const Eigen::RowVector4d last(0.0, 0.0, 0.0, 1.0);
   if ((m.row(3) - last).cwiseAbs().maxCoeff() > 1e-9)
     throw Error(ErrorCode::invalid, file, field, "the axis alignment's last row must be 0 0 0 1 (a rigid transform)");
+  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 || r.determinant() < 0.0)
+    throw Error(ErrorCode::invalid, file, field,
+        "the axis alignment's upper 3 x 3 block is not a rotation (determinant " + std::to_string(r.determinant()) +
+            "): it would collapse or mirror the scan (an all-zero matrix?)");
 }
 
 /// 16 numbers, row-major, separated by whitespace.
@@ -269,6 +278,10 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
     if (!map.rows_.emplace(key, std::move(row)).second)
       throw Error(ErrorCode::invalid, file, where + "." + raw_name, "duplicate " + raw_name + " '" + key + "'");
   }
+  // A header alone maps nothing: every instance would keep its raw label without a word.
+  if (map.rows_.empty())
+    throw Error(ErrorCode::invalid, file, "line " + std::to_string(first + 2),
+        "the label map has a header row but no label rows");
   return map;
 }
 

@@ -301,6 +301,7 @@ LabelNames parse_label_csv(std::string_view text, const std::string& file, const
 // ---- reading a graph ----------------------------------------------------------------------------
 
 constexpr std::int64_t kObjectsLayer = 2, kPlacesLayer = 3, kRoomsLayer = 4;
+constexpr double kMaxCoordinate = 1e5;  // 100 km, as core validate(): beyond is a unit or parse error
 
 std::string symbol_label(std::uint64_t id) {
   const auto c = static_cast<unsigned char>(id >> 56);
@@ -353,6 +354,15 @@ std::optional<std::int64_t> read_label(const JsonField& a) {
   return label;
 }
 
+/// Adds label -> name to a graph's label space; a label named twice differently is
+/// Error(invalid), as in label files (the last name silently won).
+void put_label(LabelNames& out, std::int64_t label, std::string name, const JsonField& at) {
+  const auto [it, fresh] = out.emplace(label, name);
+  if (!fresh && it->second != name)
+    at.fail(ErrorCode::invalid, "label " + std::to_string(label) + " is named twice: '" + excerpt(it->second) +
+                                    "' and '" + excerpt(name) + "'");
+}
+
 /// A label space: {"<label>": "name"} or Spark-DSG's own [[label, "name"], ...].
 LabelNames read_labelspace(const JsonField& f) {
   LabelNames out;
@@ -363,8 +373,8 @@ LabelNames read_labelspace(const JsonField& f) {
       const std::string& key = it.key();
       const auto [p, ec] = std::from_chars(key.data(), key.data() + key.size(), label);
       if (key.empty() || ec != std::errc() || p != key.data() + key.size())
-        name.fail(ErrorCode::parse, "label space key '" + key + "' is not an integer label");
-      out[label] = name.string();
+        name.fail(ErrorCode::parse, "label space key '" + excerpt(key) + "' is not an integer label");
+      put_label(out, label, name.string(), name);
     }
     return out;
   }
@@ -372,15 +382,20 @@ LabelNames read_labelspace(const JsonField& f) {
   for (std::size_t i = 0; i < n; ++i) {
     const JsonField e = f.at(i);
     if (!e.is_array() || e.raw().size() != 2) e.expected("a [label, name] pair");
-    out[e.at(0).integer()] = e.at(1).string();
+    put_label(out, e.at(0).integer(), e.at(1).string(), e);
   }
   return out;
 }
 
 Vec3 read_quaternion_rotated_half_extents(const JsonField& q, const Vec3& half) {
-  const double w = q["w"].number(), x = q["x"].number(), y = q["y"].number(), z = q["z"].number();
+  double w = q["w"].number(), x = q["x"].number(), y = q["y"].number(), z = q["z"].number();
+  // Scaled by the largest component first: the squares of components of 1e200 overflow to
+  // infinity, which left the box unrotated.
+  const double m = std::max({std::abs(w), std::abs(x), std::abs(y), std::abs(z)});
+  if (!(m > 0.0)) q.fail(ErrorCode::invalid, "the rotation quaternion is zero");
+  w /= m, x /= m, y /= m, z /= m;
   const double n = std::sqrt(w * w + x * x + y * y + z * z);
-  if (!(n > 1e-9)) q.fail(ErrorCode::invalid, "the rotation quaternion is zero");
+  if (!(m * n > 1e-9)) q.fail(ErrorCode::invalid, "the rotation quaternion is zero");
   const double a = w / n, b = x / n, c = y / n, d = z / n;
   Eigen::Matrix3d r;
   r << 1 - 2 * (c * c + d * d), 2 * (b * c - a * d), 2 * (b * d + a * c),  //
@@ -632,7 +647,12 @@ Scene import_spark_dsg_json(const json& doc, const std::string& file, const Spar
   std::unordered_map<std::uint64_t, std::ptrdiff_t> place_room;
   std::vector<std::vector<Vec2>> hull_points(rooms.size());
   for (const Node& p : places) {
-    const Vec3 pos = attrs_of(p)["position"].vec3();
+    const JsonField pf = attrs_of(p)["position"];
+    const Vec3 pos = pf.vec3();
+    // Places shape the room polygons: one at 1e300 emptied its room's hull, one at 1e7 m made a
+    // floor no grid can hold. The same bound as for objects (core validate()).
+    if ((pos.cwiseAbs().array() > kMaxCoordinate).any())
+      pf.fail(ErrorCode::invalid, "coordinate beyond 1e5 m; Spark-DSG positions are in metres");
     place_pos.emplace(p.id, pos);
     std::ptrdiff_t room = -1;
     // A place has one parent room in Spark-DSG; should a file give several, the first edge wins.
@@ -843,11 +863,25 @@ ordered_json spark_dsg_to_json(const Scene& scene) {
   }
   std::unordered_map<std::string, std::size_t> room_of;
   for (std::size_t k = 0; k < scene.rooms.size(); ++k) room_of.emplace(scene.rooms[k].id, k);
+  // Names are what the importer reads ids from (when all are set and distinct; else the node
+  // symbols). Ids that are all symbols come from a graph whose names did not qualify: its names
+  // are written as they are ("" included), so that the importer falls back to the same symbols
+  // again (writing an id for the one empty name changed 7 of 8 ids). Any other ids are written
+  // as the names.
+  std::vector<std::string> names;
+  {
+    std::uint64_t symbol = 0;
+    bool symbols = !scene.objects.empty();
+    for (const Object& o : scene.objects) symbols = symbols && parse_symbol(o.id, symbol);
+    std::unordered_set<std::string> seen;
+    bool names_qualify = true;
+    for (const Object& o : scene.objects)
+      names_qualify = names_qualify && !o.name.empty() && seen.insert(o.name).second;
+    for (const Object& o : scene.objects) names.push_back(symbols && !names_qualify ? o.name : o.id);
+  }
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& o = scene.objects[i];
-    // Names are what the importer reads ids from; a graph whose ids were node symbols keeps its names.
-    std::uint64_t symbol = 0;
-    const std::string& name = !o.name.empty() && parse_symbol(o.id, symbol) ? o.name : o.id;
+    const std::string& name = names[i];
     ordered_json a =
         semantic_attributes("ObjectNodeAttributes", name, o.position, &o.box, category_label.at(o.category));
     a["registered"] = false;

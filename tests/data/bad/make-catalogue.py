@@ -619,6 +619,31 @@ add("jsonl/search-bad-line.jsonl", "csg-search", ["{file}", "--policies", "front
                                                   "--quiet"], 1,
     ["search-bad-line.jsonl:2", "1 of 2 inputs failed"], data=GOOD_LINE + '{"header": {"format": "csg-scene"\n')
 
+# Spark-DSG: a place far away (1e300 emptied the room polygon, 1e7 m passed and then no grid
+# could hold the floor), a label named twice in the graph's own label space (the last won), and
+# label files that name no label or hold a second list (both fell back or were ignored silently).
+dsg_entry("place-far-away.json", 5, ["nodes[1].attributes.position", "beyond 1e5 m"],
+          lambda d: d["nodes"][1]["attributes"].update(position=[1e7, 0, 1]))
+dsg_entry("place-1e300.json", 5, ["nodes[2].attributes.position", "beyond 1e5 m"],
+          lambda d: d["nodes"][2]["attributes"].update(position=[3, 1e300, 1]))
+dsg_entry("labelspace-twice.json", 5, ["metadata.labelspaces._l2p0[2]", "label 1 is named twice"],
+          lambda d: d["metadata"]["labelspaces"]["_l2p0"].append([1, "desk"]))
+labels_entry("labels-empty-list.yaml", 5, ["label_names", "no entries"], "label_names:\nother: 3\n")
+labels_entry("labels-header-only.csv", 5, ["no 'label,name' rows"], "label,name\n")
+labels_entry("labels-two-lists.yaml", 5, ["line 4", "a second top-level 'label_names:'"],
+             "label_names:\n  - {label: 1, name: table}\nother: 3\nlabel_names:\n  - {label: 2, name: mug}\n")
+
+# ScanNet: an all-zero axisAlignment collapsed every object to one point (exit 0); a label map of
+# a header alone mapped nothing without a word.
+def m_zero_alignment(files, s):
+    files[s + ".txt"] = b"axisAlignment = 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1\nsceneType = Kitchen\n"
+
+
+scan("scene0912_00", 5, ["scene0912_00.txt", "axisAlignment", "not a rotation"], m_zero_alignment)
+write("scannet/labels-header-only.tsv", "id\traw_category\tcategory\tcount\tnyu40id\tnyu40class\n")
+add("scannet/labels-header-only.tsv", "csg-build", ["{dir}/../scannet/scene0999_00", "--scannet-labels", "{file}"], 5,
+    ["labels-header-only.tsv", "line 2", "no label rows"])
+
 # A folder given to a file option: exit 3 naming it ("is a folder"), not "file size
 # 9223372036854775807" (exit 7). Each folder holds only a README, so that git keeps it.
 SCENE_IN = "{dir}/localize/unknown-target.json"

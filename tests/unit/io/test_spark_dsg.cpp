@@ -310,3 +310,64 @@ TEST(SparkDsgData, SharedExamplesImportWithRoomsAndLabelledObjects) {
 }
 
 }  // namespace
+
+namespace {
+
+json fixture_doc() { return csg::io::read_json_file(kFixture.string()); }
+
+json& node_named(json& doc, const std::string& name) {
+  for (auto& n : doc["nodes"])
+    if (n["attributes"].value("name", "") == name) return n;
+  ADD_FAILURE() << "no node " << name;
+  return doc["nodes"][0];
+}
+
+// One object without a name made every id a node symbol and, written back, 7 of 8 ids changed.
+TEST(SparkDsg, AnEmptyObjectNameKeepsEveryIdThroughARoundTrip) {
+  json doc = fixture_doc();
+  node_named(doc, "mug_1")["attributes"]["name"] = "";
+  const Scene a = csg::io::import_spark_dsg_json(doc, "unnamed_dsg.json");
+  EXPECT_TRUE(a.has_object("O(0)"));
+  const Scene b = csg::io::import_spark_dsg_json(json::parse(csg::io::spark_dsg_to_json(a).dump()), "unnamed_dsg.json");
+  EXPECT_EQ(csg::io::scene_to_json(a).dump(1), csg::io::scene_to_json(b).dump(1));
+}
+
+TEST(SparkDsg, PlacesFarAwayAreRefusedNotAnEmptyRoom) {
+  for (const double far : {1e300, 1e7, -2e5}) {
+    json doc = fixture_doc();
+    std::size_t k = 0;
+    for (; k < doc["nodes"].size(); ++k)
+      if (doc["nodes"][k]["layer"] == 3) break;
+    ASSERT_LT(k, doc["nodes"].size());
+    doc["nodes"][k]["attributes"]["position"][0] = far;
+    const Error e = catch_error([&] { csg::io::import_spark_dsg_json(doc, "far.json"); });
+    EXPECT_EQ(e.code(), ErrorCode::invalid) << far << ": " << e.what();
+    EXPECT_EQ(e.field(), "nodes[" + std::to_string(k) + "].attributes.position") << e.what();
+  }
+}
+
+TEST(SparkDsg, AQuaternionOfHugeComponentsStillRotatesTheBox) {
+  const Scene ref = fixture();
+  json doc = fixture_doc();
+  json& q = node_named(doc, "shelf_1")["attributes"]["bounding_box"]["world_R_center"];
+  for (const char* c : {"w", "x", "y", "z"}) q[c] = q[c].get<double>() * 1e200;  // squares overflow
+  const Scene s = csg::io::import_spark_dsg_json(doc, "office_dsg.json");
+  EXPECT_NEAR(s.get_object("shelf_1").box.size.x(), ref.get_object("shelf_1").box.size.x(), 1e-9);
+  EXPECT_NEAR(s.get_object("shelf_1").box.size.x(), 1.4 / std::sqrt(2.0), 1e-9);
+}
+
+TEST(SparkDsg, ALabelNamedTwiceInTheGraphsLabelSpaceIsRefused) {
+  json doc = fixture_doc();
+  json& ls = doc["metadata"]["labelspaces"]["_l2p0"];
+  ls.push_back(json::array({ls[0][0], "something else"}));
+  const Error e = catch_error([&] { csg::io::import_spark_dsg_json(doc, "twice.json"); });
+  EXPECT_EQ(e.code(), ErrorCode::invalid);
+  EXPECT_NE(e.problem().find("is named twice"), std::string::npos) << e.what();
+  // The same name twice is harmless.
+  json same = fixture_doc();
+  json& l2 = same["metadata"]["labelspaces"]["_l2p0"];
+  l2.push_back(l2[0]);
+  EXPECT_NO_THROW(csg::io::import_spark_dsg_json(same, "office_dsg.json"));
+}
+
+}  // namespace

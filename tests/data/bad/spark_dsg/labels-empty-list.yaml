@@ -1,0 +1,2 @@
+label_names:
+other: 3
