@@ -96,4 +96,8 @@ void validate(const Scene& scene, const std::string& file = {});
 /// Canonical room type: "LivingRoom" / "living room" / "Living_Room" -> "living_room".
 std::string canonical_room_type(std::string_view s);
 
+/// `s` (a room type, a data set's name) as a cell of a Markdown table printed on a terminal:
+/// control characters (ESC, newline, ...) as \xNN and '|' as \|, the rest as it is.
+std::string table_cell(std::string_view s);
+
 }  // namespace csg

@@ -204,6 +204,25 @@ void validate(const Scene& s, const std::string& file) {
     throw Error(ErrorCode::invalid, file, "robot", "robot pose is not finite");
 }
 
+std::string table_cell(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x20 || c == 0x7f) {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else if (ch == '|') {
+      out += "\\|";
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 std::string canonical_room_type(std::string_view s) {
   std::string out;
   for (std::size_t i = 0; i < s.size(); ++i) {

@@ -240,9 +240,10 @@ std::string LinkEvaluation::to_markdown() const {
   };
   for (const LinkGroupResult& r : results) {
     const LinkSummary& s = r.summary;
-    out << "| " << r.dataset << " | " << r.group << " | " << r.method << " | " << s.graphs << " | " << fmt(s.recall)
-        << " | " << fmt(s.precision) << " | " << fmt(s.f1) << " | " << fmt(s.auroc) << " | " << fmt(s.top1) << " | "
-        << fmt(s.top3) << " | " << num(s.calibration.brier()) << " | " << num(s.calibration.ece()) << " |\n";
+    out << "| " << table_cell(r.dataset) << " | " << table_cell(r.group) << " | " << table_cell(r.method) << " | "
+        << s.graphs << " | " << fmt(s.recall) << " | " << fmt(s.precision) << " | " << fmt(s.f1) << " | "
+        << fmt(s.auroc) << " | " << fmt(s.top1) << " | " << fmt(s.top3) << " | " << num(s.calibration.brier()) << " | "
+        << num(s.calibration.ece()) << " |\n";
   }
   return out.str();
 }

@@ -1,14 +1,19 @@
 #include "csg/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <charconv>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <set>
 
 #include "csg/error.hpp"
 
@@ -60,6 +65,43 @@ void write_stream(int fd, bool close_it, const std::string& path, std::string_vi
   if (!closed) throw Error(ErrorCode::io, path, "", "close failed: " + errno_text());
 }
 
+// Removes the temporary files that runs killed mid-write (SIGKILL, a power cut) left in `dir`:
+// ".<name>.tmp.<pid>.<n>" owned by this user, whose process no longer exists, untouched for a
+// minute (a run in another PID namespace may be writing one). Once per folder per process, so a
+// batch writing 10^5 files into one folder lists it once.
+void clean_stale_temporaries(const fs::path& dir) {
+  static std::mutex mutex;
+  static std::set<std::string> cleaned;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (!cleaned.insert(dir.string()).second) return;
+  }
+  const auto now = std::chrono::system_clock::now();
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() < 8 || name[0] != '.') continue;
+    // .<target>.tmp.<pid>.<counter>
+    const auto last = name.rfind('.');
+    if (last == std::string::npos || last + 1 == name.size()) continue;
+    const auto mid = name.rfind('.', last - 1);
+    if (mid == std::string::npos || mid < 5 || name.compare(mid - 4, 4, ".tmp") != 0) continue;
+    const std::string_view pid_text = std::string_view(name).substr(mid + 1, last - mid - 1);
+    const std::string_view n_text = std::string_view(name).substr(last + 1);
+    long pid = 0;
+    unsigned long n = 0;
+    if (std::from_chars(pid_text.data(), pid_text.data() + pid_text.size(), pid).ptr != pid_text.end() ||
+        std::from_chars(n_text.data(), n_text.data() + n_text.size(), n).ptr != n_text.end() || pid <= 0 ||
+        pid == ::getpid())
+      continue;
+    struct stat st {};
+    if (::lstat(e.path().c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_uid != ::getuid()) continue;
+    if (now - std::chrono::system_clock::from_time_t(st.st_mtime) < std::chrono::minutes(1)) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+    ::unlink(e.path().c_str());
+  }
+}
+
 }  // namespace
 
 void write_file_atomic(const std::string& path, std::string_view content) {
@@ -84,6 +126,7 @@ void write_file_atomic(const std::string& path, std::string_view content) {
     }
   }
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  clean_stale_temporaries(dir);
   // Same folder as the target so that rename() never crosses a file system.
   std::string name = ".";
   name += target.filename().string();

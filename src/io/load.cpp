@@ -72,6 +72,12 @@ InputFormat detect_json(const json& j) {
   return InputFormat::automatic;
 }
 
+}  // namespace
+
+InputFormat detect_document(const json& doc) { return detect_json(doc); }
+
+namespace {
+
 [[noreturn]] void unknown_format(const std::string& path) {
   throw Error(ErrorCode::unsupported, path, "",
       "not a known scene format (csg-scene, AI2-THOR object metadata, ProcTHOR house or JSON Lines of them, "

@@ -4,8 +4,23 @@
 
 #include "csg/error.hpp"
 #include "csg/io/json.hpp"
+#include "csg/io/lines.hpp"
+#include "csg/io/load.hpp"
 
 namespace csg::io {
+
+bool is_localize_job_list(const std::string& path, const Limits& limits) {
+  LineReader in(path, limits);
+  std::string line;
+  for (int tried = 0; tried < 16 && in.next(line);) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    ++tried;
+    json j;
+    if (try_parse_json(line, path, limits, j)) continue;  // a broken line decides nothing
+    return j.is_object() && j.contains("scene") && detect_document(j) == InputFormat::automatic;
+  }
+  return false;
+}
 
 std::vector<LocalizeJob> read_localize_jobs(const std::string& path, const std::vector<std::string>& default_targets,
     const std::optional<Vec2>& default_robot) {
@@ -43,6 +58,7 @@ std::vector<LocalizeJob> read_localize_jobs(const std::string& path, const std::
     if (job.targets.empty()) throw Error(ErrorCode::usage, path, field + ".targets", "no target (and no --target)");
     jobs.push_back(std::move(job));
   }
+  if (jobs.empty()) throw Error(ErrorCode::parse, path, "", "the job list is empty: no {\"scene\": ...} line");
   return jobs;
 }
 

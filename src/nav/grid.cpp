@@ -226,8 +226,10 @@ OccupancyGrid OccupancyGrid::from_scene(const Scene& scene, const GridOptions& o
   const double wd = ix1 - ix0 + 1.0, hd = iy1 - iy0 + 1.0;
   if (!(wd * hd <= double(opt.limits.max_map_cells)) || wd > 1e9 || hd > 1e9)
     throw Error(ErrorCode::limit, file, "rooms",
-        "the floor needs " + std::to_string(wd) + " x " + std::to_string(hd) + " cells of " + std::to_string(c) +
-            " m, more than max_map_cells (" + std::to_string(opt.limits.max_map_cells) + "); use a larger cell size");
+        "the floor spans " + std::to_string(hi.x() - lo.x()) + " x " + std::to_string(hi.y() - lo.y()) +
+            " m: " + std::to_string(wd) + " x " + std::to_string(hd) + " cells of " + std::to_string(c) +
+            " m, more than max_map_cells (" + std::to_string(opt.limits.max_map_cells) +
+            "); is a coordinate wrong (metres are expected)?");
   OccupancyGrid g(static_cast<int>(wd), static_cast<int>(hd), c, Vec2((ix0 - 0.5) * c, (iy0 - 0.5) * c), opt.limits);
   const int W = g.width_, H = g.height_;
 

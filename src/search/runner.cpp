@@ -20,25 +20,6 @@ namespace {
 constexpr std::array<PolicyKind, 5> kKinds = {
     PolicyKind::csg_os, PolicyKind::csg_os_nocs, PolicyKind::statistical, PolicyKind::frontier, PolicyKind::random};
 
-/// A room type as a Markdown table cell: control characters (an ESC, a newline from a scene
-/// file) as \xNN, so that they never reach a terminal, and '|' escaped.
-std::string table_cell(std::string_view s) {
-  std::string out;
-  for (const char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\x%02x", c);
-      out += buf;
-    } else if (ch == '|') {
-      out += "\\|";
-    } else {
-      out += ch;
-    }
-  }
-  return out;
-}
-
 std::string pct(double v) {
   std::ostringstream s;
   s.setf(std::ios::fixed);

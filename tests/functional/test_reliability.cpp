@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <chrono>
 #include <fstream>
 #include <set>
 #include <thread>
@@ -348,6 +349,57 @@ TEST(Reliability, CollidingOutputNamesAcrossShardsAreReported) {
   for (const auto& e : fs::directory_iterator(tmp / "out")) files += e.is_regular_file();
   EXPECT_EQ(files, 1u);
   EXPECT_NE(read_text(tmp / "out/room_1.json").find("\"room/1\""), std::string::npos);
+}
+
+// Misleading errors of csg-localize: a target that is not UTF-8 is exit 4 (README: "not UTF-8"),
+// not 5; --robot with trailing junk is a usage error; a .jsonl whose first line is {} is scene
+// lines (its other houses are localized), not a job list of which nothing runs.
+TEST(Reliability, LocalizeTargetsRobotAndJobListsAreReadAsDocumented) {
+  TempDir tmp;
+  RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -q -t \"$(printf 'mu\\377g')\""));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("--target"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not valid UTF-8 at byte 2"), std::string::npos) << r.err;
+  for (const char* robot : {"1,2junk", "1,,2", "1", "1,2,3", "nan,1", ",1", "1e999,0"}) {
+    r = run(cmd("csg-localize", quote(kScene.string()) + " -q -t mug --robot '" + robot + "'"));
+    EXPECT_EQ(r.exit_code, 2) << robot << ": " << r.err;
+    EXPECT_NE(r.err.find("--robot"), std::string::npos) << r.err;
+  }
+  r = run(cmd("csg-localize", quote(kScene.string()) + " -q -t mug --robot ' 1.5 , 1.0 '"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string line = json::parse(scene_with_id(R"("house")")).dump();
+  write_text(tmp / "houses.jsonl", "{}\n" + line + "\n" + line + "\n");
+  r = run(cmd("csg-localize", quote((tmp / "houses.jsonl").string()) + " -q -t mug"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("1 of 3 inputs failed"), std::string::npos) << r.err;
+  std::size_t records = 0;
+  for (const char c : r.out) records += c == '\n';
+  EXPECT_EQ(records, 2u) << r.out;
+  // An empty list, or one of blank lines, is an error, not a run of nothing.
+  write_text(tmp / "blank.jsonl", "\n\n");
+  r = run(cmd("csg-localize", quote((tmp / "blank.jsonl").string()) + " -q -t mug"));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+}
+
+// SIGKILLed runs leave their hidden temporary outputs: the next write into the folder removes
+// those of dead processes of this user (untouched for a minute), and only those.
+TEST(Reliability, StaleTemporaryOutputsOfKilledRunsAreCleaned) {
+  TempDir tmp;
+  // A process id that is gone: a child that has exited.
+  const RunResult child = run("sh -c 'echo $$'");
+  const std::string dead = child.out.substr(0, child.out.find('\n'));
+  const fs::path stale = tmp / (".loc.json.tmp." + dead + ".0"), fresh = tmp / (".loc.json.tmp." + dead + ".1"),
+                 alive = tmp / (".loc.json.tmp.1.0"), other = tmp / ".notes.tmp.txt";
+  for (const fs::path& p : {stale, fresh, alive, other}) write_text(p, "partial");
+  for (const fs::path& p : {stale, alive, other})
+    fs::last_write_time(p, fs::file_time_type::clock::now() - std::chrono::minutes(10));
+  const RunResult r =
+      run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q -o " + quote((tmp / "loc.json").string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(fresh));  // written in the last minute: perhaps a run elsewhere
+  EXPECT_TRUE(fs::exists(alive));  // pid 1 is alive
+  EXPECT_TRUE(fs::exists(other));  // not one of ours
 }
 
 TEST(Reliability, AFifoInAnInputFolderIsSkippedNotWaitedFor) {

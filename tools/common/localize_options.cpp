@@ -1,5 +1,6 @@
 #include "common/localize_options.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <future>
 #include <iostream>
@@ -9,6 +10,8 @@
 #include "common/data_path.hpp"
 #include "common/options.hpp"
 #include "csg/error.hpp"
+#include "csg/io/json.hpp"
+#include "csg/io/lines.hpp"
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/text/bundle.hpp"
 #if CSG_WITH_LLM
@@ -50,12 +53,29 @@ void check_localize_options(LocalizeToolOptions& o) {
   if (!io::parse_input_format(o.format, o.load.format))
     throw Error(ErrorCode::usage, "", "--format", "unknown format '" + o.format + "'");
   if (!o.robot_text.empty()) {
-    double x = 0, y = 0;
-    char comma = 0;
-    std::istringstream rs(o.robot_text);
-    if (!(rs >> x >> comma >> y) || comma != ',' || !std::isfinite(x) || !std::isfinite(y))
-      throw Error(ErrorCode::usage, "", "--robot", "expected x,y in metres, got '" + o.robot_text + "'");
-    o.robot = Vec2(x, y);
+    // Exactly two numbers: "1,2junk" was taken for (1, 2).
+    const auto comma = o.robot_text.find(',');
+    auto number = [&](const std::string& t) {
+      std::string_view v(t);
+      while (!v.empty() && v.front() == ' ') v.remove_prefix(1);
+      while (!v.empty() && v.back() == ' ') v.remove_suffix(1);
+      double d = 0;
+      const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), d);
+      if (v.empty() || ec != std::errc() || p != v.data() + v.size() || !std::isfinite(d))
+        throw Error(ErrorCode::usage, "", "--robot", "expected x,y in metres, got '" + printable(o.robot_text) + "'");
+      return d;
+    };
+    if (comma == std::string::npos)
+      throw Error(ErrorCode::usage, "", "--robot", "expected x,y in metres, got '" + printable(o.robot_text) + "'");
+    o.robot = Vec2(number(o.robot_text.substr(0, comma)), number(o.robot_text.substr(comma + 1)));
+  }
+  // A target is text the model reads and the output repeats: it must be UTF-8 (exit 4, as for
+  // every input that is not; README "Exit codes").
+  for (std::size_t k = 0; k < o.targets.size(); ++k) {
+    std::size_t bad = 0;
+    if (!io::is_valid_utf8(o.targets[k], &bad))
+      throw Error(ErrorCode::parse, "", "--target",
+          "'" + printable(io::to_valid_utf8(o.targets[k])) + "' is not valid UTF-8 at byte " + std::to_string(bad));
   }
   if (o.preset != "auto" && !nav::preset_by_name(o.preset))
     throw Error(ErrorCode::usage, "", "--preset", "unknown preset '" + o.preset + "'");
@@ -76,7 +96,7 @@ void check_localize_options(LocalizeToolOptions& o) {
 std::vector<io::LocalizeJob> localize_jobs(const LocalizeToolOptions& o, const std::string& tool) {
   std::vector<io::LocalizeJob> jobs;
   for (const auto& in : o.inputs) {
-    if (in.ends_with(".jsonl") && !io::is_scene_lines(in, o.load.limits)) {
+    if (in.ends_with(".jsonl") && io::is_localize_job_list(in, o.load.limits)) {
       for (auto& j : io::read_localize_jobs(in, o.targets, o.robot)) jobs.push_back(std::move(j));
       continue;
     }

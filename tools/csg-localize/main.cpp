@@ -11,6 +11,7 @@
 #include "common/shard.hpp"
 #include "common/tool.hpp"
 #include "csg/io/atomic_file.hpp"
+#include "csg/io/lines.hpp"
 #include "csg/localizer.hpp"
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/viz/localization.hpp"
@@ -35,7 +36,8 @@ int main(int argc, char** argv) {
 
     std::string first_svg;
     std::atomic<std::size_t> localized{0};
-    const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1;
+    // A JSON Lines input holds any number of scenes: its results are always JSON Lines.
+    const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1 && !io::is_json_lines_path(jobs[0].scene);
     // Targets that named nothing, per job: reported after the run; the job's other targets and
     // every other job are still answered (docs/localize-format.md, "Error records").
     std::vector<std::vector<std::string>> unresolved(jobs.size());
@@ -49,7 +51,14 @@ int main(int argc, char** argv) {
       tools::for_each_scene(*loader, jobs[i].scene, common.fail_fast, [&](const Scene& scene, const io::SceneInfo&) {
         if (!shard.keeps(i, scene_no++)) return;  // another --shard's scene
         loc->options() = tools::localize_options_for(opt, scene);
-        loc->prepare(scene);
+        try {
+          loc->prepare(scene);
+        } catch (const Error& e) {
+          // The grid and the graph name the scene by its id: name its file too.
+          if (e.file() == scene.id && scene.id != jobs[i].scene)
+            throw e.with_file(jobs[i].scene + " (scene '" + scene.id + "')");
+          throw;
+        }
         if (loc->scene().graph.num_nodes() == 0)
           throw Error(ErrorCode::invalid, jobs[i].scene, "objects", "the scene has no stationary item to search near");
         std::vector<TargetQuery> queries;

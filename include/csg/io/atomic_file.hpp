@@ -16,6 +16,9 @@ namespace csg::io {
 /// into a regular file; a symbolic link is followed and the file it names (even through a
 /// chain of links, or not existing yet) is written atomically, the link itself stays. A folder is
 /// Error(io).
+///
+/// The first write into a folder removes the temporary files of runs killed mid-write
+/// (".<name>.tmp.<pid>.<n>" of this user whose process is gone, untouched for a minute).
 void write_file_atomic(const std::string& path, std::string_view content);
 
 /// Builds an output in memory piece by piece and commits it atomically; if the object is

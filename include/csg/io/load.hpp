@@ -51,6 +51,10 @@ struct LoadOptions {
 /// Error(io) when it cannot be read.
 InputFormat detect_format(const std::string& path, const Limits& limits = {});
 
+/// The format of a parsed JSON document (a file's or a JSON Lines line's), from its content;
+/// InputFormat::automatic when it is none of the known scene formats.
+InputFormat detect_document(const json& doc);
+
 /// True if `path` is a JSON Lines file (`*.jsonl`, `*.jsonl.gz`) whose first non-blank line is a
 /// scene of a known format, i.e. a scene list the loader reads (one scene per line).
 bool is_scene_lines(const std::string& path, const Limits& limits = {});

@@ -644,6 +644,17 @@ write("scannet/labels-header-only.tsv", "id\traw_category\tcategory\tcount\tnyu4
 add("scannet/labels-header-only.tsv", "csg-build", ["{dir}/../scannet/scene0999_00", "--scannet-labels", "{file}"], 5,
     ["labels-header-only.tsv", "line 2", "no label rows"])
 
+# A floor far larger than any grid (90 km): exit 7 that asks whether a coordinate is wrong, not
+# for a --cell-size csg-localize does not have.
+localize_option("huge-floor.json", [], 7, ["huge-floor.json", "rooms", "is a coordinate wrong"],
+                mutate=lambda d: d["rooms"][0].update(polygon=[[-2, -2], [90000, -2], [90000, 90000], [-2, 90000]]))
+# A truncated index.noun was blamed on categories.json (every lemma after the cut unknown).
+_wn = wordnet_files(WN)
+for name, text in dict(_wn, **{"index.noun": _wn["index.noun"][:-7]}).items():
+    write("wordnet/truncated-index/" + name, text)
+add("wordnet/truncated-index", "csg-localize", ["{dir}/localize/unknown-target.json", "-t", "mug", "--wordnet", "{file}"],
+    4, ["truncated-index/index.noun", "truncated"])
+
 # A folder given to a file option: exit 3 naming it ("is a folder"), not "file size
 # 9223372036854775807" (exit 7). Each folder holds only a README, so that git keeps it.
 SCENE_IN = "{dir}/localize/unknown-target.json"
