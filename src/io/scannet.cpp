@@ -232,7 +232,8 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
   map.version_ = column("raw_category") >= 0 ? 2 : 1;
   enum { kId, kRaw, kCategory, kNyu40id, kNyu40class, kColumns };
   const char* names[kColumns] = {"id", "raw_category", "category", "nyu40id", "nyu40class"};
-  const bool required[kColumns] = {true, map.version_ == 2, true, true, map.version_ == 2};
+  // v1 as released (2017) may lack the id column: a row is then numbered by its line.
+  const bool required[kColumns] = {map.version_ == 2, map.version_ == 2, true, true, map.version_ == 2};
   std::array<std::ptrdiff_t, kColumns> col{};
   for (int r = 0; r < kColumns; ++r) {
     col[r] = column(names[r]);
@@ -243,7 +244,12 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
   }
   if (map.version_ == 1) col[kRaw] = col[kCategory];
   const std::string raw_name = map.version_ == 2 ? "raw_category" : "category";
-  const std::size_t need = static_cast<std::size_t>(*std::max_element(col.begin(), col.end())) + 1;
+  // A v2 row has every column it names; a v1 row needs its id and label columns, later ones may
+  // be missing (empty), as in rows of the v1 map whose NYU columns are empty.
+  const std::size_t need =
+      static_cast<std::size_t>(map.version_ == 2 ? *std::max_element(col.begin(), col.end())
+                                                 : std::max({col[kId], col[kRaw], col[kCategory]})) +
+      1;
 
   for (std::size_t li = first + 1; li < lines.size(); ++li) {
     if (trim(lines[li]).empty()) continue;
@@ -253,7 +259,7 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
       throw Error(ErrorCode::parse, file, where,
           "expected at least " + std::to_string(need) + " tab-separated fields, got " + std::to_string(f.size()));
     auto field = [&](int r) -> std::string_view {
-      if (col[r] < 0) return {};
+      if (col[r] < 0 || static_cast<std::size_t>(col[r]) >= f.size()) return {};
       const std::string_view v = trim(f[static_cast<std::size_t>(col[r])]);
       if (v.size() > limits.max_text_bytes)
         throw Error(ErrorCode::limit, file, where + "." + names[r], "field exceeds the text limit");
@@ -262,9 +268,13 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
     ScanNetLabel row;
     const std::string_view id = field(kId);
     const std::string_view nyu = field(kNyu40id);
-    if (!parse_int(id, row.id))
+    if (col[kId] < 0)
+      row.id = static_cast<int>(li + 1);
+    else if (!parse_int(id, row.id))
       throw Error(ErrorCode::parse, file, where + ".id", "'" + std::string(id) + "' is not an integer");
-    if (!parse_int(nyu, row.nyu40id))
+    // An empty nyu40id is a label without an NYU40 class (the v1 map has hundreds of them): the
+    // row is kept with its other columns and nyu40id 0. Anything else must be an integer.
+    if (!nyu.empty() && !parse_int(nyu, row.nyu40id))
       throw Error(ErrorCode::parse, file, where + ".nyu40id", "'" + std::string(nyu) + "' is not an integer");
     row.raw_category = std::string(field(kRaw));
     row.category = std::string(field(kCategory));

@@ -148,6 +148,16 @@ TEST(CsgSearch, BadOptionsAreUsageErrors) {
 
 namespace {
 
+// csg-search with no option beyond the scene runs its default policies with the shipped model,
+// no-commonsense model and prior, as csg-localize uses the shipped model (it failed with "the
+// csg-os policy needs --model").
+TEST(CsgSearch, WorksWithNoOptionBeyondTheScene) {
+  const RunResult r = run(search_cmd("--episodes-per-scene 1 " + apartment()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* p : {"csg-os SR %", "csg-os-nocs SR %", "statistical SR %", "frontier SR %", "random SR %"})
+    EXPECT_NE(r.out.find(p), std::string::npos) << p << "\n" << r.out;
+}
+
 // The summary's total row is "all": a scene whose room type is "all" made two such rows, and a
 // room type with an ESC or a newline reached the terminal raw.
 TEST(CsgSearch, RoomTypeAllIsRefusedAndControlCharactersNeverReachTheTable) {

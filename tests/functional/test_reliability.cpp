@@ -535,3 +535,35 @@ TEST(Reliability, CredentialsInTheLlmUrlAreNeverPrinted) {
 #endif  // CSG_WITH_LLM
 
 }  // namespace
+
+namespace {
+
+// csg-localize, csg-search and csg-knowledge check told the user to "give --scannet-labels" and
+// two of them had no such option; all three read ScanNet scans with it, also with a label map in
+// the v1 shape (rows without NYU ids).
+TEST(Reliability, EveryScanReadingToolTakesScannetLabels) {
+  const fs::path scan = source_dir() / "tests/data/scannet/scene0999_00";
+  for (const char* labels : {"scannetv2-labels.fixture.tsv", "scannet-labels.v1-fixture.tsv"}) {
+    SCOPED_TRACE(labels);
+    const std::string l = " --scannet-labels " + quote((source_dir() / "tests/data/scannet" / labels).string());
+    const std::string s = quote(scan.string());
+    RunResult r = run(cmd("csg-localize", s + " -t cup -q" + l));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(json::parse(r.out)["format"], "csg-localization");
+    r = run(cmd("csg-search", s + " --policies frontier,csg-os --episodes-per-scene 1 --quiet" + l));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = run(cmd("csg-knowledge", "check " + s + l));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = run(cmd("csg-build", s + " --summary none" + l));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* t : {"csg-localize", "csg-search"}) {
+    const RunResult r =
+        run(cmd(t, quote(scan.string()) + (std::string(t) == "csg-localize" ? " -t cup -q" : " --quiet")));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("give --scannet-labels"), std::string::npos) << r.err;
+    EXPECT_NE(run(cmd(t, "--help")).out.find("--scannet-labels"), std::string::npos) << t;
+  }
+}
+
+}  // namespace

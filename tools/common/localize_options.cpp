@@ -43,6 +43,7 @@ void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
          "--format", o.format, "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg")
       ->capture_default_str();
   app.add_option("--asset-db", o.load.asset_db, "ProcTHOR asset-database.json");
+  app.add_option("--scannet-labels", o.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scan folders)");
   add_scene_options(app, o.scene);
   app.add_flag("--llm", o.llm, "resolve free-form targets with the LLM configured by CSG_LLM_* (docs/llm.md)");
   app.add_option("--llm-config", o.llm_config, "LLM config JSON (docs/llm.md); implies --llm");

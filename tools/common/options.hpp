@@ -28,6 +28,8 @@ inline constexpr const char* kShippedVectors = "vectors/glove-wink-100d-q8.csgv"
 inline constexpr const char* kShippedCategories = "knowledge/categories.json";
 inline constexpr const char* kShippedPairs = "knowledge/pairs.json";
 inline constexpr const char* kShippedModel = "models/csg-tl.csgm";
+inline constexpr const char* kShippedNocsModel = "models/csg-tl-nocs.csgm";
+inline constexpr const char* kShippedPrior = "models/cooccurrence.json";
 
 /// `given` when not empty, else the shipped file `relative`; Error(io) naming `relative` and
 /// `option` when it is not installed.

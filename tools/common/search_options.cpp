@@ -24,12 +24,15 @@ void add_search_options(CLI::App& app, SearchToolOptions& o) {
   app.add_option(
       "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
   add_scene_options(app, o.scene);
+  app.add_option("--scannet-labels", o.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scan folders)");
   app.add_option("--policies", o.policies, "comma-separated: csg-os, csg-os-nocs, statistical, frontier, random")
       ->capture_default_str();
-  app.add_option("--model", o.model, "CSG-TL weights for csg-os");
-  app.add_option("--model-nocs", o.model_nocs, "no-commonsense CSG-TL weights for csg-os-nocs");
-  app.add_option(
-      "--stat-prior", o.stat_prior, "statistical prior file (csg-cooccurrence JSON) for the statistical policy");
+  app.add_option("--model", o.model, "CSG-TL weights for csg-os (default: the shipped data/models/csg-tl.csgm)");
+  app.add_option("--model-nocs", o.model_nocs,
+      "no-commonsense CSG-TL weights for csg-os-nocs (default: the shipped data/models/csg-tl-nocs.csgm)");
+  app.add_option("--stat-prior", o.stat_prior,
+      "statistical prior file (csg-cooccurrence JSON) for the statistical policy (default: the shipped "
+      "data/models/cooccurrence.json)");
   add_data_options(app, o.files);
   app.add_option("--episodes-per-scene", r.per_scene, "episodes drawn per scene")->capture_default_str();
   app.add_option_function<std::string>(
@@ -76,13 +79,12 @@ void check_search_options(SearchToolOptions& o) {
     throw Error(ErrorCode::usage, "", "--visibility", "must be in (0, 100) m");
   if (!(r.cell_size >= 0.01 && r.cell_size <= 0.25))
     throw Error(ErrorCode::usage, "", "--cell-size", "must be in [0.01, 0.25] m");
+  // As csg-localize: the shipped model (and no-commonsense model, and prior) unless one is given,
+  // so that csg-search works with no option beyond the scenes.
   auto wants = [&](PolicyKind k) { return std::find(o.kinds.begin(), o.kinds.end(), k) != o.kinds.end(); };
-  if (wants(PolicyKind::csg_os) && o.model.empty())
-    throw Error(ErrorCode::usage, "", "--model", "the csg-os policy needs --model WEIGHTS");
-  if (wants(PolicyKind::csg_os_nocs) && o.model_nocs.empty())
-    throw Error(ErrorCode::usage, "", "--model-nocs", "the csg-os-nocs policy needs --model-nocs WEIGHTS");
-  if (wants(PolicyKind::statistical) && o.stat_prior.empty())
-    throw Error(ErrorCode::usage, "", "--stat-prior", "the statistical policy needs --stat-prior FILE");
+  if (wants(PolicyKind::csg_os)) o.model = shipped(o.model, kShippedModel, "--model");
+  if (wants(PolicyKind::csg_os_nocs)) o.model_nocs = shipped(o.model_nocs, kShippedNocsModel, "--model-nocs");
+  if (wants(PolicyKind::statistical)) o.stat_prior = shipped(o.stat_prior, kShippedPrior, "--stat-prior");
   o.run.limits = o.load.limits;
 }
 

@@ -34,7 +34,7 @@ struct ScanNetLabel {
   int id = 0;                ///< the ScanNet label id (column `id`)
   std::string raw_category;  ///< the label annotators typed ("books", "kitchen cabinets")
   std::string category;      ///< its normalised form ("book", "kitchen cabinet")
-  int nyu40id = 0;           ///< NYUv2 40-class id (1 = wall ... 40 = otherprop)
+  int nyu40id = 0;           ///< NYUv2 40-class id (1 = wall ... 40 = otherprop); 0 = none (an empty field)
   std::string nyu40class;    ///< NYUv2 40-class name ("books", "cabinet", "otherprop")
 };
 
@@ -43,13 +43,17 @@ class ScanNetLabelMap {
  public:
   /// Reads the tab-separated label map, v2 or v1. A v2 header (it has a raw_category column) must
   /// name, in any order, at least id, raw_category, category, nyu40id and nyu40class. A v1 header
-  /// (`id category count nyuId nyu40id ...`, no raw_category) must name id, category and nyu40id:
-  /// its category is the raw label and the category alike, and without a nyu40class column the
-  /// structure classes come from nyu40id (1 wall, 2 floor, 22 ceiling). Other columns are ignored;
-  /// fields are trimmed; CRLF line ends are accepted.
+  /// (`[id] category count nyuId nyu40id ...`, no raw_category) must name category and nyu40id
+  /// (without an id column a row's id is its line number): its category is the raw label and
+  /// the category alike, and without a nyu40class column the structure classes come from nyu40id
+  /// (1 wall, 2 floor, 22 ceiling). An empty nyu40id is a label without an NYU40 class (nyu40id
+  /// 0): the real v1 map of 2017 has such rows, kept with their other columns; columns missing at
+  /// the end of a row are empty. Other columns are ignored; fields are trimmed; CRLF line ends
+  /// are accepted.
   /// Throws Error(io) if unreadable, Error(parse) naming `line N.<column>` for a missing column or
-  /// a non-integer id, Error(invalid) for a duplicate raw_category, Error(limit) for a field longer
-  /// than Limits::max_text_bytes or more rows than Limits::max_objects.
+  /// an id or nyu40id that is no integer, Error(invalid) for a duplicate raw_category or a map of
+  /// no rows, Error(limit) for a field longer than Limits::max_text_bytes or more rows than
+  /// Limits::max_objects.
   static ScanNetLabelMap load(const std::string& tsv_path, const Limits& limits = {});
   /// Same, from text already in memory (`file` names it in errors).
   static ScanNetLabelMap parse(std::string_view text, const std::string& file, const Limits& limits = {});

@@ -76,6 +76,20 @@ TSV_ROWS = [
     ("7", "chair", "chair", "0", "5", "chair"),
 ]
 
+TSV_V1_HEADER = ["id", "category", "count", "nyuId", "nyu40id", "eigen13id", "nyuClass", "nyu40class", "eigen13class",
+                 "ModelNet40", "ModelNet10", "ShapeNetCore55", "synsetoffset", "wnsynsetid", "wnsynsetkey"]
+TSV_V1_ROWS = [
+    # id, category (the raw label), count, nyuId, nyu40id, eigen13id, nyuClass, nyu40class
+    ("1", "floor", "1", "11", "2", "5", "floor", "floor"),
+    ("2", "table", "1", "19", "7", "9", "table", "table"),
+    ("3", "coffee table with drawers", "0"),  # no NYU mapping: the ids and classes are empty
+    ("4", "cup", "1", "35", "40", "7", "cup", "otherprop"),
+    ("5", "office chair", "1", "5", "5", "4", "chair", "chair"),
+    ("6", "nightstand", "1", "158", "32", "6", "night stand", "night stand"),
+    ("7", "books", "1", "1", "23", "2", "book", "books"),
+    ("8", "sock pile", "0", "", "", "", "", ""),
+]
+
 
 def inverse_apply(p):
     """raw = R^T (p - t) for the rigid A above."""
@@ -166,6 +180,15 @@ def main():
         for rid, raw, cat, count, nyu40id, nyu40class in TSV_ROWS:
             fields = [rid, raw, cat, count, nyu40id, "", "", nyu40class] + [""] * (len(TSV_HEADER) - 8)
             fh.write("\t".join(fields) + "\r\n")
+
+    # The same labels in the shape of ScanNet v1's map (scannet-labels.combined.tsv, 2017 release):
+    # no raw_category column, the annotators' label in `category`, and, as in the real map, rows
+    # whose NYU ids and classes are empty (labels no NYU class was assigned to). Hand-written
+    # rows again, nothing copied from the real map.
+    with open(os.path.join(HERE, "scannet-labels.v1-fixture.tsv"), "w", newline="") as fh:
+        fh.write("\t".join(TSV_V1_HEADER) + "\n")
+        for row in TSV_V1_ROWS:
+            fh.write("\t".join(row + ("",) * (len(TSV_V1_HEADER) - len(row))) + "\n")
 
 
 if __name__ == "__main__":

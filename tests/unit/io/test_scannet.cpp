@@ -355,13 +355,43 @@ TEST(ScanNet, ImportsWithAV1LabelMap) {
   }
 }
 
+// The real v1 map (scannet-labels.combined.tsv of the 2017 release) has rows whose NYU ids and
+// classes are empty: the whole map was refused at the first. The fixture in that shape
+// (make_fixture.py, scannet-labels.v1-fixture.tsv) keeps them with their other columns.
+TEST(ScanNet, TheV1MapWithEmptyNyu40IdsImports) {
+  const std::string v1 = (fixture_root() / "scannet-labels.v1-fixture.tsv").string();
+  const ScanNetLabelMap m = ScanNetLabelMap::load(v1);
+  EXPECT_EQ(m.version(), 1);
+  EXPECT_EQ(m.size(), 8u);
+  for (const char* raw : {"coffee table with drawers", "sock pile"}) {
+    const csg::io::ScanNetLabel* row = m.find(raw);
+    ASSERT_NE(row, nullptr) << raw;
+    EXPECT_EQ(row->nyu40id, 0);
+    EXPECT_EQ(row->nyu40class, "");
+    EXPECT_EQ(row->category, raw);
+  }
+  EXPECT_EQ(m.find("books")->nyu40id, 23);
+  EXPECT_EQ(m.find("floor")->nyu40class, "floor");
+  const csg::Scene s = csg::io::import_scannet(fixture_inputs(fixture_scan(), v1));
+  const csg::Scene v2 = csg::io::import_scannet(fixture_inputs());
+  ASSERT_EQ(s.objects.size(), v2.objects.size());
+  // Without an id column (as v1 maps may come) rows are numbered by their lines; a nyu40id that
+  // is present must still be an integer.
+  const ScanNetLabelMap no_id =
+      ScanNetLabelMap::parse("category\tcount\tnyuId\tnyu40id\ncup\t3\t\t\nmug\t1\t2\t40\n", "v1.tsv");
+  EXPECT_EQ(no_id.find("mug")->id, 3);
+  EXPECT_EQ(no_id.find("cup")->nyu40id, 0);
+  expect_error([&] { ScanNetLabelMap::parse("category\tcount\tnyuId\tnyu40id\ncup\t3\t\tforty\n", "v1.tsv"); },
+      ErrorCode::parse, "v1.tsv", "line 2.nyu40id");
+}
+
 TEST(ScanNet, LabelMapErrors) {
   const std::string f = "labels.tsv";
   const std::string head = "id\traw_category\tcategory\tcount\tnyu40id\teigen13id\tnyuClass\tnyu40class\n";
   expect_error([&] { ScanNetLabelMap::parse("id\traw_category\tcategory\tnyu40id\n1\tcup\tcup\t40\n", f); },
       ErrorCode::parse, f, "line 1.nyu40class");
   expect_error([&] { ScanNetLabelMap::parse("id,raw_category,category,nyu40id,nyu40class\n", f); }, ErrorCode::parse, f,
-      "line 1.id");
+      "line 1.category");
   expect_error(
       [&] {
         ScanNetLabelMap::parse(head + "1\tcup\tcup\t3\t40\t7\tcup\totherprop\n2\tmug\tcup\t1\tforty\t\t\tx\n", f);
