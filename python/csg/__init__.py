@@ -378,8 +378,8 @@ class Localizer:
         if not q.known:  # as csg-localize: exit code 5, invalid
             problem = f"'{q.request}' names no known category (no name, alias, WordNet noun or word vector near one)"
             raise _error(f"{scene.id}: target: {problem}", 5, scene.id, "target", problem)
-        if isinstance(top, bool) or not isinstance(top, numbers.Integral) or top < 0:
-            problem = f"must be 0 (all) or a positive count, got {top!r}"
+        if isinstance(top, bool) or not isinstance(top, numbers.Integral) or not 0 <= top <= _INT32:
+            problem = f"must be 0 (all) or a positive count up to {_INT32}, got {top!r}"
             raise _error(f"top: {problem}", 2, "", "top", problem)
         r = None
         if robot is not None:
