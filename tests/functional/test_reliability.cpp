@@ -567,3 +567,41 @@ TEST(Reliability, EveryScanReadingToolTakesScannetLabels) {
 }
 
 }  // namespace
+
+namespace {
+
+// An explicit FIFO given as a scene, as --labels or as WordNet's noun.exc hung; /dev/zero was read
+// as empty; a symbolic-link loop was "no such file or folder". Every one is exit 3 by name, at once.
+TEST(Reliability, FifosDevicesAndLinkLoopsGivenAsInputsAreRefusedAtOnce) {
+  TempDir tmp;
+  ASSERT_EQ(::mkfifo((tmp / "scene.json").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((tmp / "labels.csv").c_str(), 0600), 0);
+  fs::create_symlink("loop-b.json", tmp / "loop-a.json");
+  fs::create_symlink("loop-a.json", tmp / "loop-b.json");
+  fs::create_directories(tmp / "wn");
+  for (const char* f : {"index.noun", "data.noun"}) {
+    const fs::path real = fs::path("/usr/share/wordnet") / f;
+    if (fs::exists(real)) fs::create_symlink(real, tmp / "wn" / f);
+  }
+  ASSERT_EQ(::mkfifo((tmp / "wn/noun.exc").c_str(), 0600), 0);
+  const std::string dsg = quote((source_dir() / "tests/data/bad/spark_dsg/ok_dsg.json").string());
+  struct Case {
+    std::string tool, args, problem;
+  };
+  std::vector<Case> cases = {{"csg-build", quote((tmp / "scene.json").string()), "FIFO"},
+      {"csg-build", dsg + " --labels " + quote((tmp / "labels.csv").string()), "FIFO"},
+      {"csg-build", dsg + " --labels /dev/zero", "character device"},
+      {"csg-build", quote((tmp / "loop-a.json").string()), "too many levels of symbolic links"},
+      {"csg-localize", quote(kScene.string()) + " -t mug -q --vectors /dev/urandom", "character device"}};
+  if (fs::exists(tmp / "wn/index.noun"))
+    cases.push_back(
+        {"csg-localize", quote(kScene.string()) + " -t mug -q --wordnet " + quote((tmp / "wn").string()), "FIFO"});
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.tool + " " + c.args);
+    const RunResult r = run("timeout 60 " + cmd(c.tool, c.args));
+    EXPECT_EQ(r.exit_code, 3) << r.err;  // 124 would be the timeout: a hang
+    EXPECT_NE(r.err.find(c.problem), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
