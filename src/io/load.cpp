@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 
+#include "csg/io/files.hpp"
 #include "csg/io/housekeep.hpp"
 #include "csg/io/ithor.hpp"
 #include "csg/io/json.hpp"
@@ -74,6 +75,12 @@ InputFormat detect_json(const json& j) {
   return InputFormat::automatic;
 }
 
+}  // namespace
+
+InputFormat detect_document(const json& doc) { return detect_json(doc); }
+
+namespace {
+
 [[noreturn]] void unknown_format(const std::string& path) {
   throw Error(ErrorCode::unsupported, path, "",
       "not a known scene format (csg-scene, AI2-THOR object metadata, ProcTHOR house or JSON Lines of them, "
@@ -99,11 +106,11 @@ namespace {
 
 /// The first non-blank line of a JSON Lines file, parsed; nullopt if the file has none.
 std::optional<json> first_line(const std::string& path, const Limits& limits) {
-  LineReader in(path, limits.max_file_bytes);
+  LineReader in(path, limits);
   std::string line;
   while (in.next(line))
     if (line.find_first_not_of(" \t") != std::string::npos)
-      return parse_json(line, path + ":" + std::to_string(in.line_number()));
+      return parse_json(line, path + ":" + std::to_string(in.line_number()), limits);
   return std::nullopt;
 }
 
@@ -137,7 +144,7 @@ bool is_scene_lines(const std::string& path, const Limits& limits) {
 
 std::vector<std::string> expand_inputs(const std::string& path, std::vector<std::string>* skipped) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(ErrorCode::io, path, "", "no such file or folder");
+  require_exists(path);  // "no such file or folder", a link loop, ... by name
   if (!fs::is_directory(path, ec) || is_scan_folder(path)) return {path};
   std::vector<std::string> out;
   for (const auto& e : fs::directory_iterator(path, ec)) {
@@ -293,13 +300,20 @@ std::vector<Scene> SceneLoader::load(const std::string& path) {
   return out;
 }
 
-void SceneLoader::for_each(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene,
+void SceneLoader::for_each(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& deliver,
     const std::function<void(const Error&)>& on_line_error) {
+  // Ids made from file names (a non-UTF-8 name on disk) must still be UTF-8: they end up in JSON.
+  const std::function<void(Scene&&, const SceneInfo&)> on_scene = [&](Scene&& s, const SceneInfo& info) {
+    if (!is_valid_utf8(s.id)) s.id = to_valid_utf8(s.id);
+    deliver(std::move(s), info);
+  };
   std::error_code ec;
   InputFormat fmt = opts_.format;
   if (fs::is_directory(path, ec)) {
     if (fmt == InputFormat::automatic && is_scan_folder(path)) fmt = InputFormat::scannet;
-    if (fmt != InputFormat::scannet) unknown_format(path);
+    if (fmt != InputFormat::scannet)
+      throw Error(ErrorCode::io, path, "",
+          "is a folder, not a scene file or a ScanNet scan folder (a folder of scenes is read file by file)");
     if (opts_.scannet_labels.empty())
       throw Error(ErrorCode::usage, path, "",
           "a ScanNet scan needs the label map: give --scannet-labels <scannetv2-labels.combined.tsv>");
@@ -317,17 +331,24 @@ void SceneLoader::for_each(const std::string& path, const std::function<void(Sce
 
   if (is_json_lines_path(path)) {
     // One scene per line; the stem names the scenes that have no id of their own.
-    LineReader in(path, opts_.limits.max_file_bytes);
-    const std::string stem = file_stem(path);
+    LineReader in(path, opts_.limits);
+    const std::string stem = to_valid_utf8(file_stem(path));
     std::string line;
+    bool any = false;
     while (in.next(line)) {
       if (line.find_first_not_of(" \t") == std::string::npos) continue;
+      any = true;
       const std::string name = path + ":" + std::to_string(in.line_number());
       SceneInfo info;
       info.line = in.line_number();
       Scene s;
+      json doc;
+      if (std::optional<Error> bad = try_parse_json(line, name, opts_.limits, doc)) {
+        if (!on_line_error) throw *bad;
+        on_line_error(*bad);  // no exception per bad line: a file may hold millions
+        continue;
+      }
       try {
-        const json doc = parse_json(line, name);
         const InputFormat f = fmt == InputFormat::automatic ? detect_json(doc) : fmt;
         s = load_document(doc, f, path, name, info);
         const std::string own = own_id(doc, f);
@@ -340,6 +361,11 @@ void SceneLoader::for_each(const std::string& path, const std::function<void(Sce
       }
       on_scene(std::move(s), info);
     }
+    // A list of no scene is a mistake (a wrong or truncated file), not a run with nothing to do.
+    if (!any)
+      throw Error(ErrorCode::parse, path, "",
+          in.line_number() == 0 ? "the JSON Lines file is empty: no scene lines"
+                                : "the JSON Lines file has only blank lines: no scene");
     return;
   }
 

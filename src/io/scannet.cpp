@@ -1,5 +1,7 @@
 #include "csg/io/scannet.hpp"
 
+#include <Eigen/LU>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -50,12 +52,19 @@ std::vector<std::string_view> split(std::string_view s, char sep) {
   return out;
 }
 
-/// Checks what every ScanNet alignment is: finite, affine (last row 0 0 0 1).
+/// Checks what every ScanNet alignment is: finite, a rotation and a translation (last row 0 0 0
+/// 1). An all-zero matrix passed before and collapsed every object to one point; the 1,513
+/// matrices of referit3d are orthonormal to 1.4e-6, so 1e-3 only refuses what is no rotation.
 void check_alignment(const Eigen::Matrix4d& m, const std::string& file, const std::string& field) {
   if (!m.allFinite()) throw Error(ErrorCode::invalid, file, field, "the axis alignment has a non-finite entry");
   const Eigen::RowVector4d last(0.0, 0.0, 0.0, 1.0);
   if ((m.row(3) - last).cwiseAbs().maxCoeff() > 1e-9)
     throw Error(ErrorCode::invalid, file, field, "the axis alignment's last row must be 0 0 0 1 (a rigid transform)");
+  const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+  if ((r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 || r.determinant() < 0.0)
+    throw Error(ErrorCode::invalid, file, field,
+        "the axis alignment's upper 3 x 3 block is not a rotation (determinant " + std::to_string(r.determinant()) +
+            "): it would collapse or mirror the scan (an all-zero matrix?)");
 }
 
 /// 16 numbers, row-major, separated by whitespace.
@@ -223,7 +232,8 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
   map.version_ = column("raw_category") >= 0 ? 2 : 1;
   enum { kId, kRaw, kCategory, kNyu40id, kNyu40class, kColumns };
   const char* names[kColumns] = {"id", "raw_category", "category", "nyu40id", "nyu40class"};
-  const bool required[kColumns] = {true, map.version_ == 2, true, true, map.version_ == 2};
+  // v1 as released (2017) may lack the id column: a row is then numbered by its line.
+  const bool required[kColumns] = {map.version_ == 2, map.version_ == 2, true, true, map.version_ == 2};
   std::array<std::ptrdiff_t, kColumns> col{};
   for (int r = 0; r < kColumns; ++r) {
     col[r] = column(names[r]);
@@ -234,7 +244,12 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
   }
   if (map.version_ == 1) col[kRaw] = col[kCategory];
   const std::string raw_name = map.version_ == 2 ? "raw_category" : "category";
-  const std::size_t need = static_cast<std::size_t>(*std::max_element(col.begin(), col.end())) + 1;
+  // A v2 row has every column it names; a v1 row needs its id and label columns, later ones may
+  // be missing (empty), as in rows of the v1 map whose NYU columns are empty.
+  const std::size_t need =
+      static_cast<std::size_t>(map.version_ == 2 ? *std::max_element(col.begin(), col.end())
+                                                 : std::max({col[kId], col[kRaw], col[kCategory]})) +
+      1;
 
   for (std::size_t li = first + 1; li < lines.size(); ++li) {
     if (trim(lines[li]).empty()) continue;
@@ -244,7 +259,7 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
       throw Error(ErrorCode::parse, file, where,
           "expected at least " + std::to_string(need) + " tab-separated fields, got " + std::to_string(f.size()));
     auto field = [&](int r) -> std::string_view {
-      if (col[r] < 0) return {};
+      if (col[r] < 0 || static_cast<std::size_t>(col[r]) >= f.size()) return {};
       const std::string_view v = trim(f[static_cast<std::size_t>(col[r])]);
       if (v.size() > limits.max_text_bytes)
         throw Error(ErrorCode::limit, file, where + "." + names[r], "field exceeds the text limit");
@@ -253,9 +268,13 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
     ScanNetLabel row;
     const std::string_view id = field(kId);
     const std::string_view nyu = field(kNyu40id);
-    if (!parse_int(id, row.id))
+    if (col[kId] < 0)
+      row.id = static_cast<int>(li + 1);
+    else if (!parse_int(id, row.id))
       throw Error(ErrorCode::parse, file, where + ".id", "'" + std::string(id) + "' is not an integer");
-    if (!parse_int(nyu, row.nyu40id))
+    // An empty nyu40id is a label without an NYU40 class (the v1 map has hundreds of them): the
+    // row is kept with its other columns and nyu40id 0. Anything else must be an integer.
+    if (!nyu.empty() && !parse_int(nyu, row.nyu40id))
       throw Error(ErrorCode::parse, file, where + ".nyu40id", "'" + std::string(nyu) + "' is not an integer");
     row.raw_category = std::string(field(kRaw));
     row.category = std::string(field(kCategory));
@@ -269,6 +288,10 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
     if (!map.rows_.emplace(key, std::move(row)).second)
       throw Error(ErrorCode::invalid, file, where + "." + raw_name, "duplicate " + raw_name + " '" + key + "'");
   }
+  // A header alone maps nothing: every instance would keep its raw label without a word.
+  if (map.rows_.empty())
+    throw Error(ErrorCode::invalid, file, "line " + std::to_string(first + 2),
+        "the label map has a header row but no label rows");
   return map;
 }
 
@@ -359,14 +382,27 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
     throw Error(ErrorCode::invalid, in.segs, "segIndices",
         "has " + std::to_string(n_seg) + " entries but " + in.ply + " has " + std::to_string(verts.size()) +
             " vertices; the segs file must belong to this mesh (_vh_clean_2)");
-  std::unordered_map<long long, std::vector<std::size_t>> seg_vertices;
+  // Each segment's vertices summed once (count, box, sum): an instance is the union of its
+  // segments, so its box and centroid come from theirs. The work is vertices + listed segments,
+  // not instances x vertices (2,000 instances sharing the segments of a 1 M vertex scan).
+  struct SegmentStats {
+    std::size_t count = 0;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 sum = Vec3::Zero();
+  };
+  std::unordered_map<long long, SegmentStats> segments_of;
   {
     const json& arr = seg_indices.raw();
     for (std::size_t i = 0; i < n_seg; ++i) {
       const json& v = arr[i];
       // The fast path covers real files; anything else goes through JsonField for its message.
-      const long long s = v.is_number_integer() ? v.get<long long>() : seg_indices.at(i).integer();
-      seg_vertices[s].push_back(i);
+      const long long seg = v.is_number_integer() ? v.get<long long>() : seg_indices.at(i).integer();
+      SegmentStats& st = segments_of[seg];
+      ++st.count;
+      st.lo = st.lo.cwiseMin(verts[i]);
+      st.hi = st.hi.cwiseMax(verts[i]);
+      st.sum += verts[i];
     }
   }
 
@@ -401,37 +437,35 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
     const JsonField segments = g["segments"];
     const std::size_t n_s = segments.array_size(n_seg);
 
-    // Collect the instance's vertices once each (a segment may be listed twice).
-    std::vector<std::size_t> members;
+    // The instance's segments, each once (a segment may be listed twice).
+    std::size_t members = 0;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 hi = -lo;
+    Vec3 sum = Vec3::Zero();
     std::unordered_set<long long> used;
     for (std::size_t k = 0; k < n_s; ++k) {
       const JsonField sf = segments.at(k);
-      const long long s = sf.integer();
-      if (!used.insert(s).second) continue;
-      const auto it = seg_vertices.find(s);
-      if (it == seg_vertices.end())
-        sf.fail(ErrorCode::invalid, "segment " + std::to_string(s) + " does not occur in segIndices of " + in.segs);
-      members.insert(members.end(), it->second.begin(), it->second.end());
+      const long long seg = sf.integer();
+      if (!used.insert(seg).second) continue;
+      const auto it = segments_of.find(seg);
+      if (it == segments_of.end())
+        sf.fail(ErrorCode::invalid, "segment " + std::to_string(seg) + " does not occur in segIndices of " + in.segs);
+      members += it->second.count;
+      lo = lo.cwiseMin(it->second.lo);
+      hi = hi.cwiseMax(it->second.hi);
+      sum += it->second.sum;
     }
-    if (members.empty()) continue;  // an instance without geometry cannot be placed
+    if (members == 0) continue;  // an instance without geometry cannot be placed
 
     const ScanNetLabel* row = labels.find(raw);
     const std::string category = row ? row->category : raw;
     const std::string structural = lower(row ? row->nyu40class : raw);
     if (!opts.keep_structure && (structural == "wall" || structural == "floor" || structural == "ceiling")) continue;
 
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
-    Vec3 hi = -lo;
-    Vec3 sum = Vec3::Zero();
-    for (std::size_t v : members) {
-      lo = lo.cwiseMin(verts[v]);
-      hi = hi.cwiseMax(verts[v]);
-      sum += verts[v];
-    }
     Object o;
     o.id = std::to_string(oid);
     o.category = category;
-    o.position = sum / static_cast<double>(members.size());
+    o.position = sum / static_cast<double>(members);
     o.box = Box{0.5 * (lo + hi), hi - lo};
     o.role = listed_movable(movable, lower(category)) ? Role::movable : Role::stationary;
     o.room = "room";

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <chrono>
 #include <fstream>
 #include <set>
 #include <thread>
@@ -197,6 +198,210 @@ TEST(Reliability, BuildNeverOverwritesItsInput) {
   EXPECT_FALSE(fs::exists(tmp / "o.json"));
 }
 
+// Every tool, every output option: an output that is one of the run's inputs — by name, through a
+// symbolic link or as a hard link (the same device and inode) — is a usage error and the input
+// stays byte for byte; so are two outputs naming one file.
+TEST(Reliability, NoToolWritesAnOutputOntoOneOfItsInputs) {
+  TempDir tmp;
+  const fs::path x = tmp / "x.json", sym = tmp / "sym.json", hard = tmp / "hard.json";
+  const std::string scene = read_text(kScene);
+  write_text(x, scene);
+  fs::create_symlink("x.json", sym);
+  fs::create_hard_link(x, hard);
+  const std::string X = quote(x.string());
+  const std::string search = X + " --policies frontier --episodes-per-scene 1 --quiet ";
+  const fs::path model = source_dir() / "data/models/csg-tl.csgm";
+  const fs::path kb = tmp / "kb.json";
+  fs::copy_file(source_dir() / "data/knowledge/categories.json", kb);
+  const std::string kb_text = read_text(kb);
+  std::vector<std::pair<std::string, std::string>> cases;  // tool, arguments with @ for the output
+  for (const char* opt : {"--out", "--summary", "--summary-json", "--svg"})
+    cases.push_back({"csg-search", search + opt + " @"});
+  for (const char* opt : {"-o", "--svg"}) cases.push_back({"csg-localize", X + " -t mug -q " + opt + " @"});
+  cases.push_back({"csg-build", X + " -o @"});
+  cases.push_back({"csg-build", X + " --graph @"});
+  cases.push_back({"csg-eval", "links --test " + X + " --model " + quote(model.string()) + " --json @"});
+  cases.push_back({"csg-train", X + " -o " + quote((tmp / "m.csgm").string()) + " --log @ --epochs 1"});
+  for (const fs::path& out : {x, sym, hard})
+    for (const auto& [t, args] : cases) {
+      std::string a = args;
+      a.replace(a.find('@'), 1, quote(out.string()));
+      SCOPED_TRACE(t + " " + a);
+      const RunResult r = run(cmd(t, a));
+      EXPECT_EQ(r.exit_code, 2) << r.err;
+      EXPECT_NE(r.err.find("would overwrite the input"), std::string::npos) << r.err;
+      EXPECT_EQ(read_text(x), scene);
+      EXPECT_TRUE(is_link(sym));
+    }
+  // Another input than the scene: the model, a knowledge file; and csg-search --summarize.
+  EXPECT_EQ(run(cmd("csg-localize", X + " -t mug -q --knowledge " + quote(kb.string()) + " " +
+                                        quote((source_dir() / "data/knowledge/pairs.json").string()) + " -o " +
+                                        quote(kb.string())))
+                .exit_code,
+      2);
+  EXPECT_EQ(read_text(kb), kb_text);
+  const fs::path eps = tmp / "eps.jsonl";
+  ASSERT_EQ(run(cmd("csg-search", search + "--out " + quote(eps.string()))).exit_code, 0);
+  const std::string episodes = read_text(eps);
+  const RunResult sum =
+      run(cmd("csg-search", "--summarize " + quote(eps.string()) + " --summary " + quote(eps.string())));
+  EXPECT_EQ(sum.exit_code, 2) << sum.err;
+  EXPECT_EQ(read_text(eps), episodes);
+  const RunResult twice = run(cmd("csg-search", "--summarize " + quote(eps.string()) + " " + quote(eps.string())));
+  EXPECT_EQ(twice.exit_code, 2) << twice.err;
+  EXPECT_NE(twice.err.find("is given twice"), std::string::npos) << twice.err;
+  // csg-vectors convert: --output onto an --include list.
+  const fs::path words = tmp / "words.txt";
+  write_text(words, "mug\n");
+  const RunResult v = run(cmd("csg-vectors", "convert --input " + quote((tmp / "none.tgz").string()) + " --include " +
+                                                 quote(words.string()) + " --output " + quote(words.string())));
+  EXPECT_EQ(v.exit_code, 2) << v.err;
+  EXPECT_EQ(read_text(words), "mug\n");
+  // Two outputs on one file (also through a link).
+  const fs::path o = tmp / "o.jsonl", olink = tmp / "olink.jsonl";
+  fs::create_symlink("o.jsonl", olink);
+  const RunResult two =
+      run(cmd("csg-search", search + "--out " + quote(o.string()) + " --summary " + quote(olink.string())));
+  EXPECT_EQ(two.exit_code, 2) << two.err;
+  EXPECT_NE(two.err.find("is also the output of --out"), std::string::npos) << two.err;
+  EXPECT_FALSE(fs::exists(o));
+  // -o f.JSON is a file, whatever the letter case of its extension (not a folder).
+  const RunResult upper = run(cmd("csg-build", X + " -o " + quote((tmp / "f.JSON").string()) + " --summary none"));
+  EXPECT_EQ(upper.exit_code, 0) << upper.err;
+  EXPECT_TRUE(fs::is_regular_file(tmp / "f.JSON"));
+}
+
+// A file of many bad lines: the first 100 messages and a count, not one message per line held
+// until the end (5 M bad lines in 15 KB of gzip took 1.45 GB); every line is still counted.
+TEST(Reliability, ManyBadLinesKeepTheFirstMessagesAndACount) {
+  TempDir tmp;
+  std::string text = json::parse(read_text(source_dir() / "tests/data/bad/localize/unknown-target.json")).dump() + "\n";
+  for (int i = 0; i < 300; ++i) text += "{\n";
+  write_text(tmp / "bad.jsonl", text);
+  for (const char* t : {"csg-build", "csg-search"}) {
+    SCOPED_TRACE(t);
+    const std::string extra =
+        std::string(t) == "csg-search" ? " --policies frontier --episodes-per-scene 1 --quiet" : "";
+    const RunResult r = run(cmd(t, quote((tmp / "bad.jsonl").string()) + extra));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    std::size_t errors = 0;
+    for (std::size_t at = r.err.find("error: "); at != std::string::npos; at = r.err.find("error: ", at + 1)) ++errors;
+    EXPECT_EQ(errors, 101u) << r.err.substr(0, 500);  // 100 messages and the count of the rest
+    EXPECT_NE(
+        r.err.find("... and 200 more failed lines of the same input (the first 100 are listed)"), std::string::npos);
+    EXPECT_NE(r.err.find("300 of 301 inputs failed"), std::string::npos) << r.err.substr(r.err.size() - 300);
+  }
+}
+
+// --knowledge C C, or one category in two files, silently overrode in csg-localize while
+// csg-knowledge refused it: every tool refuses it now (the bundle merges with MergePolicy::error).
+TEST(Reliability, ACategoryInTwoKnowledgeFilesIsRefusedByEveryTool) {
+  TempDir tmp;
+  const std::string cats = quote((source_dir() / "data/knowledge/categories.json").string());
+  const std::string pairs = quote((source_dir() / "data/knowledge/pairs.json").string());
+  write_text(tmp / "extra.json",
+      R"({"format": "csg-knowledge", "version": 1, "categories": {"mug": {"role": "movable", )"
+      R"("location": "On the moon.", "usage": "Holding moon dust."}}})");
+  const std::string extra = quote((tmp / "extra.json").string());
+  for (const std::string& kb : {cats + " " + cats + " " + pairs, cats + " " + pairs + " " + extra}) {
+    SCOPED_TRACE(kb);
+    const RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q --knowledge " + kb));
+    EXPECT_EQ(r.exit_code, 5) << r.err;
+    EXPECT_NE(r.err.find("duplicate category"), std::string::npos) << r.err;
+    const RunResult k = run(cmd("csg-knowledge", "check " + quote(kScene.string()) + " --knowledge " + kb));
+    EXPECT_EQ(k.exit_code, 5) << k.err;
+  }
+}
+
+// --svg with several localizations draws the first one and says so.
+TEST(Reliability, SvgOfSeveralLocalizationsSaysWhichItDrew) {
+  TempDir tmp;
+  const RunResult r =
+      run(cmd("csg-localize", quote(kScene.string()) + " " + quote(kScene.string()) +
+                                  " -t mug -t book -q -o /dev/null --svg " + quote((tmp / "a.svg").string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::is_regular_file(tmp / "a.svg"));
+  EXPECT_NE(r.err.find("draws the first localization only"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3 others were not drawn"), std::string::npos) << r.err;
+}
+
+// Sharded csg-build runs writing one folder: scenes whose ids give one file name (room/1, room_1,
+// room?1) in different shards each wrote it and exited 0; now every shard claims every scene's
+// names in input order, the first keeps the file and the others' shards exit 1.
+TEST(Reliability, CollidingOutputNamesAcrossShardsAreReported) {
+  TempDir tmp;
+  const json base = json::parse(scene_with_id(R"("x")"));
+  std::string lines;
+  for (const char* id : {"room/1", "room_1", "room?1"}) {
+    json s = base;
+    s["scene"]["id"] = id;
+    lines += s.dump() + "\n";
+  }
+  write_text(tmp / "three.jsonl", lines);
+  std::vector<int> codes;
+  for (const char* k : {"1/3", "2/3", "3/3"})
+    codes.push_back(
+        run(cmd("csg-build", quote((tmp / "three.jsonl").string()) + " -o " + quote((tmp / "out").string()) +
+                                 " --summary none --threads 2 --shard " + k))
+            .exit_code);
+  EXPECT_EQ(codes, (std::vector<int>{0, 1, 1}));
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(tmp / "out")) files += e.is_regular_file();
+  EXPECT_EQ(files, 1u);
+  EXPECT_NE(read_text(tmp / "out/room_1.json").find("\"room/1\""), std::string::npos);
+}
+
+// Misleading errors of csg-localize: a target that is not UTF-8 is exit 4 (README: "not UTF-8"),
+// not 5; --robot with trailing junk is a usage error; a .jsonl whose first line is {} is scene
+// lines (its other houses are localized), not a job list of which nothing runs.
+TEST(Reliability, LocalizeTargetsRobotAndJobListsAreReadAsDocumented) {
+  TempDir tmp;
+  RunResult r = run(cmd("csg-localize", quote(kScene.string()) + " -q -t \"$(printf 'mu\\377g')\""));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("--target"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not valid UTF-8 at byte 2"), std::string::npos) << r.err;
+  for (const char* robot : {"1,2junk", "1,,2", "1", "1,2,3", "nan,1", ",1", "1e999,0"}) {
+    r = run(cmd("csg-localize", quote(kScene.string()) + " -q -t mug --robot '" + robot + "'"));
+    EXPECT_EQ(r.exit_code, 2) << robot << ": " << r.err;
+    EXPECT_NE(r.err.find("--robot"), std::string::npos) << r.err;
+  }
+  r = run(cmd("csg-localize", quote(kScene.string()) + " -q -t mug --robot ' 1.5 , 1.0 '"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string line = json::parse(scene_with_id(R"("house")")).dump();
+  write_text(tmp / "houses.jsonl", "{}\n" + line + "\n" + line + "\n");
+  r = run(cmd("csg-localize", quote((tmp / "houses.jsonl").string()) + " -q -t mug"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("1 of 3 inputs failed"), std::string::npos) << r.err;
+  std::size_t records = 0;
+  for (const char c : r.out) records += c == '\n';
+  EXPECT_EQ(records, 2u) << r.out;
+  // An empty list, or one of blank lines, is an error, not a run of nothing.
+  write_text(tmp / "blank.jsonl", "\n\n");
+  r = run(cmd("csg-localize", quote((tmp / "blank.jsonl").string()) + " -q -t mug"));
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+}
+
+// SIGKILLed runs leave their hidden temporary outputs: the next write into the folder removes
+// those of dead processes of this user (untouched for a minute), and only those.
+TEST(Reliability, StaleTemporaryOutputsOfKilledRunsAreCleaned) {
+  TempDir tmp;
+  // A process id that is gone: a child that has exited.
+  const RunResult child = run("sh -c 'echo $$'");
+  const std::string dead = child.out.substr(0, child.out.find('\n'));
+  const fs::path stale = tmp / (".loc.json.tmp." + dead + ".0"), fresh = tmp / (".loc.json.tmp." + dead + ".1"),
+                 alive = tmp / (".loc.json.tmp.1.0"), other = tmp / ".notes.tmp.txt";
+  for (const fs::path& p : {stale, fresh, alive, other}) write_text(p, "partial");
+  for (const fs::path& p : {stale, alive, other})
+    fs::last_write_time(p, fs::file_time_type::clock::now() - std::chrono::minutes(10));
+  const RunResult r =
+      run(cmd("csg-localize", quote(kScene.string()) + " -t mug -q -o " + quote((tmp / "loc.json").string())));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(fresh));  // written in the last minute: perhaps a run elsewhere
+  EXPECT_TRUE(fs::exists(alive));  // pid 1 is alive
+  EXPECT_TRUE(fs::exists(other));  // not one of ours
+}
+
 TEST(Reliability, AFifoInAnInputFolderIsSkippedNotWaitedFor) {
   TempDir tmp;
   write_text(tmp / "good.json", scene_with_id(R"("good")"));
@@ -328,5 +533,75 @@ TEST(Reliability, CredentialsInTheLlmUrlAreNeverPrinted) {
   EXPECT_NE(r.err.find("http://***@127.0.0.1:1"), std::string::npos) << r.err;
 }
 #endif  // CSG_WITH_LLM
+
+}  // namespace
+
+namespace {
+
+// csg-localize, csg-search and csg-knowledge check told the user to "give --scannet-labels" and
+// two of them had no such option; all three read ScanNet scans with it, also with a label map in
+// the v1 shape (rows without NYU ids).
+TEST(Reliability, EveryScanReadingToolTakesScannetLabels) {
+  const fs::path scan = source_dir() / "tests/data/scannet/scene0999_00";
+  for (const char* labels : {"scannetv2-labels.fixture.tsv", "scannet-labels.v1-fixture.tsv"}) {
+    SCOPED_TRACE(labels);
+    const std::string l = " --scannet-labels " + quote((source_dir() / "tests/data/scannet" / labels).string());
+    const std::string s = quote(scan.string());
+    RunResult r = run(cmd("csg-localize", s + " -t cup -q" + l));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(json::parse(r.out)["format"], "csg-localization");
+    r = run(cmd("csg-search", s + " --policies frontier,csg-os --episodes-per-scene 1 --quiet" + l));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = run(cmd("csg-knowledge", "check " + s + l));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = run(cmd("csg-build", s + " --summary none" + l));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  for (const char* t : {"csg-localize", "csg-search"}) {
+    const RunResult r =
+        run(cmd(t, quote(scan.string()) + (std::string(t) == "csg-localize" ? " -t cup -q" : " --quiet")));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("give --scannet-labels"), std::string::npos) << r.err;
+    EXPECT_NE(run(cmd(t, "--help")).out.find("--scannet-labels"), std::string::npos) << t;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// An explicit FIFO given as a scene, as --labels or as WordNet's noun.exc hung; /dev/zero was read
+// as empty; a symbolic-link loop was "no such file or folder". Every one is exit 3 by name, at once.
+TEST(Reliability, FifosDevicesAndLinkLoopsGivenAsInputsAreRefusedAtOnce) {
+  TempDir tmp;
+  ASSERT_EQ(::mkfifo((tmp / "scene.json").c_str(), 0600), 0);
+  ASSERT_EQ(::mkfifo((tmp / "labels.csv").c_str(), 0600), 0);
+  fs::create_symlink("loop-b.json", tmp / "loop-a.json");
+  fs::create_symlink("loop-a.json", tmp / "loop-b.json");
+  fs::create_directories(tmp / "wn");
+  for (const char* f : {"index.noun", "data.noun"}) {
+    const fs::path real = fs::path("/usr/share/wordnet") / f;
+    if (fs::exists(real)) fs::create_symlink(real, tmp / "wn" / f);
+  }
+  ASSERT_EQ(::mkfifo((tmp / "wn/noun.exc").c_str(), 0600), 0);
+  const std::string dsg = quote((source_dir() / "tests/data/bad/spark_dsg/ok_dsg.json").string());
+  struct Case {
+    std::string tool, args, problem;
+  };
+  std::vector<Case> cases = {{"csg-build", quote((tmp / "scene.json").string()), "FIFO"},
+      {"csg-build", dsg + " --labels " + quote((tmp / "labels.csv").string()), "FIFO"},
+      {"csg-build", dsg + " --labels /dev/zero", "character device"},
+      {"csg-build", quote((tmp / "loop-a.json").string()), "too many levels of symbolic links"},
+      {"csg-localize", quote(kScene.string()) + " -t mug -q --vectors /dev/urandom", "character device"}};
+  if (fs::exists(tmp / "wn/index.noun"))
+    cases.push_back(
+        {"csg-localize", quote(kScene.string()) + " -t mug -q --wordnet " + quote((tmp / "wn").string()), "FIFO"});
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.tool + " " + c.args);
+    const RunResult r = run("timeout 60 " + cmd(c.tool, c.args));
+    EXPECT_EQ(r.exit_code, 3) << r.err;  // 124 would be the timeout: a hang
+    EXPECT_NE(r.err.find(c.problem), std::string::npos) << r.err;
+  }
+}
 
 }  // namespace

@@ -26,7 +26,10 @@ constexpr const char* kOutOfMemory =
 void record_part(const csg::Error* error) {
   if (!current_item) return;
   ++current_item->parts;
-  if (error) current_item->part_failures.push_back({static_cast<int>(error->code()), error->what()});
+  if (!error) return;
+  ++current_item->failed_parts;
+  if (current_item->part_failures.size() < kKeptPartFailures)
+    current_item->part_failures.push_back({static_cast<int>(error->code()), error->what()});
 }
 
 std::vector<ItemResult> run_items(
@@ -83,28 +86,35 @@ std::vector<ItemResult> run_items(
 }
 
 int report_items(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast) {
+  for (const ItemResult& r : results)
+    if (r.ok) std::cout << r.output;
+  std::cout.flush();
+  return report_failures(tool, results, fail_fast);
+}
+
+int report_failures(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast) {
   std::size_t failed = 0, inputs = 0;
   bool all_done = true;
   int first_code = 0;
   for (const ItemResult& r : results) {
     inputs += std::max<std::size_t>(r.parts, 1);
     for (const PartFailure& p : r.part_failures) {
-      ++failed;
       if (!first_code) first_code = p.code;
       std::cerr << tool << ": error: " << printable(p.message) << '\n';
     }
-    if (r.ok) {
-      std::cout << r.output;
-    } else if (r.code != 0) {
+    failed += r.failed_parts;
+    if (r.failed_parts > r.part_failures.size())
+      std::cerr << tool << ": error: ... and " << r.failed_parts - r.part_failures.size()
+                << " more failed lines of the same input (the first " << r.part_failures.size() << " are listed)\n";
+    if (!r.ok && r.code != 0) {
       ++failed;
       if (!first_code) first_code = r.code;
       std::cerr << tool << ": error: " << (r.message.empty() ? std::string(kOutOfMemory) : printable(r.message))
                 << '\n';
-    } else {
+    } else if (!r.ok) {
       all_done = false;
     }
   }
-  std::cout.flush();
   if (failed == 0) return 0;
   if (inputs > 1)
     std::cerr << tool << ": " << failed << " of " << inputs << " inputs failed"
@@ -130,8 +140,8 @@ namespace csg::tools {
 bool batch_output_wanted(const std::vector<ItemResult>& results, bool fail_fast) {
   bool any_ok = false, any_failed = false;
   for (const ItemResult& r : results) {
-    if (r.ok && (r.parts == 0 || r.part_failures.size() < r.parts)) any_ok = true;
-    if ((!r.ok && r.code != 0) || !r.part_failures.empty()) any_failed = true;
+    if (r.ok && (r.parts == 0 || r.failed_parts < r.parts)) any_ok = true;
+    if ((!r.ok && r.code != 0) || r.failed_parts > 0) any_failed = true;
   }
   return any_ok && !(fail_fast && any_failed);
 }
@@ -172,21 +182,33 @@ std::string canonical_key(const std::string& path) {
 void OutputClaims::add_input(const std::string& path) {
   const std::lock_guard<std::mutex> lock(mutex_);
   inputs_.emplace(canonical_key(path), path);
+  if (const auto id = io::file_id(path)) input_ids_.emplace(*id, path);
 }
 
 bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
     const std::string& input, const std::function<void()>& write) {
+  return claim(path, item, scene, id, input, false, &write);
+}
+
+void OutputClaims::reserve(
+    const std::string& path, std::size_t item, std::size_t scene, const std::string& id, const std::string& input) {
+  (void)claim(path, item, scene, id, input, true, nullptr);
+}
+
+bool OutputClaims::claim(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
+    const std::string& input, bool reserved, const std::function<void()>* write) {
   const std::string key = canonical_key(path);
+  const std::optional<io::FileId> file = io::file_id(path);
   std::shared_ptr<std::mutex> writing;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
-    if (inputs_.count(key)) {
+    if (!reserved && (inputs_.count(key) || (file && input_ids_.count(*file)))) {
       collisions_.push_back({item, scene,
           input + ": scene '" + id + "': output " + path +
               " is an input of this run; it was not overwritten (choose another output)"});
       return false;
     }
-    const Claim me{item, scene, id, input, nullptr};
+    const Claim me{item, scene, id, input, nullptr, reserved};
     const auto [it, fresh] = claims_.try_emplace(key, me);
     Claim& owner = it->second;
     if (fresh) {
@@ -195,18 +217,22 @@ bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t 
       const bool earlier = std::pair(item, scene) < std::pair(owner.item, owner.scene);
       const Claim& loser = earlier ? owner : me;
       const Claim& winner = earlier ? me : owner;
-      collisions_.push_back({loser.item, loser.scene,
-          loser.input + ": scene '" + loser.id + "': output name collision: scene '" + winner.id + "' of " +
-              winner.input + " writes the same file " + path +
-              (loser.id == winner.id ? " (the same scene id)"
-                                     : " (the ids differ only in characters a file name cannot hold)") +
-              "; the first in input order keeps it"});
+      if (!loser.reserved)  // a reserved loser is the other run's to report
+        collisions_.push_back({loser.item, loser.scene,
+            loser.input + ": scene '" + loser.id + "': output name collision: scene '" + winner.id + "' of " +
+                winner.input + (winner.reserved ? " (written by another --shard run)" : "") + " writes the same file " +
+                path +
+                (loser.id == winner.id ? " (the same scene id)"
+                                       : " (the ids differ only in characters a file name cannot hold)") +
+                "; the first in input order keeps it"});
       if (!earlier) return false;
       owner.item = item;
       owner.scene = scene;
       owner.id = id;
       owner.input = input;
+      owner.reserved = reserved;
     }
+    if (reserved) return false;
     writing = owner.writing;
   }
   const std::lock_guard<std::mutex> w(*writing);
@@ -216,7 +242,7 @@ bool OutputClaims::write(const std::string& path, std::size_t item, std::size_t 
     const Claim& owner = claims_.at(key);
     if (owner.item != item || owner.scene != scene) return false;
   }
-  write();
+  (*write)();
   return true;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "csg/error.hpp"
+#include "csg/io/files.hpp"
 
 namespace csg::tools {
 
@@ -20,6 +21,10 @@ struct PartFailure {
   std::string message;  ///< the error message
 };
 
+/// The failed parts of one input whose messages are kept (the first ones, in order); the others
+/// are only counted, so that a file of 5 M bad lines costs no memory per line.
+inline constexpr std::size_t kKeptPartFailures = 100;
+
 /// Outcome of one input.
 struct ItemResult {
   bool ok = false;
@@ -27,7 +32,8 @@ struct ItemResult {
   std::string message;    ///< the error message when !ok
   std::string output;     ///< what the item wants printed on stdout, in input order
   std::size_t parts = 0;  ///< inputs inside this one (lines of a JSON Lines file) counted by record_part; 0 = none
-  std::vector<PartFailure> part_failures;  ///< those of them that failed; the item's output is kept
+  std::size_t failed_parts = 0;            ///< those of them that failed; the item's output is kept
+  std::vector<PartFailure> part_failures;  ///< the first kKeptPartFailures of the failed parts
 };
 
 /// Runs `work(i)` for i in [0, n) on `threads` workers (0 = all cores). Each call's csg::Error
@@ -46,6 +52,10 @@ void record_part(const csg::Error* error = nullptr);
 /// input or --fail-fast stopped the run; 1 if some of several inputs failed. An item with parts
 /// counts as that many inputs, and each failed part as a failed input.
 int report_items(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast);
+
+/// report_items() without the outputs: prints the errors (the kept part failures, then how many
+/// more there were), "N of M inputs failed", and returns the same exit code.
+int report_failures(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast);
 
 /// A file name made from a scene id ("FloorPlan1/ep3/start" -> "FloorPlan1_ep3_start").
 std::string file_stem(const std::string& id);
@@ -69,7 +79,8 @@ std::string printable(std::string_view s);
 /// then scene within the input); every other claimant is reported by report().
 class OutputClaims {
  public:
-  /// Marks `path` as an input: claiming it fails (an output would overwrite its input).
+  /// Marks `path` as an input: claiming it fails (an output would overwrite its input), also
+  /// through a symbolic or hard link (the same device and inode).
   void add_input(const std::string& path);
   /// Claims `path` for scene `id` of input `input` at input-order position (`item`, `scene`)
   /// and, if the caller is the earliest claimant so far, calls `write` (serialised with other
@@ -77,6 +88,13 @@ class OutputClaims {
   /// input; the collision is recorded and nothing is written.
   bool write(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
       const std::string& input, const std::function<void()>& write);
+  /// Claims `path` for a scene that another --shard run writes: nothing is written here, but the
+  /// name is taken in input order like any other claim, so that a scene of this run whose output
+  /// name collides with an earlier scene of another run is reported and not written (the runs
+  /// would overwrite each other's files, each exiting 0). A collision in which the reserved
+  /// scene is the later one is that other run's to report.
+  void reserve(
+      const std::string& path, std::size_t item, std::size_t scene, const std::string& id, const std::string& input);
   /// Prints every collision ("<tool>: error: ...") in input order and returns how many there were.
   std::size_t report(const std::string& tool) const;
 
@@ -85,7 +103,10 @@ class OutputClaims {
     std::size_t item, scene;
     std::string id, input;
     std::shared_ptr<std::mutex> writing;
+    bool reserved = false;  ///< another --shard run's scene: never written here
   };
+  bool claim(const std::string& path, std::size_t item, std::size_t scene, const std::string& id,
+      const std::string& input, bool reserved, const std::function<void()>* write);
   struct Collision {
     std::size_t item, scene;
     std::string message;
@@ -93,6 +114,7 @@ class OutputClaims {
   mutable std::mutex mutex_;
   std::map<std::string, Claim> claims_;
   std::map<std::string, std::string> inputs_;
+  std::map<io::FileId, std::string> input_ids_;
   std::vector<Collision> collisions_;
 };
 

@@ -1,6 +1,7 @@
 #include "common/search_options.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <iostream>
 
 #include "csg/error.hpp"
@@ -23,15 +24,28 @@ void add_search_options(CLI::App& app, SearchToolOptions& o) {
   app.add_option(
       "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
   add_scene_options(app, o.scene);
+  app.add_option("--scannet-labels", o.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scan folders)");
   app.add_option("--policies", o.policies, "comma-separated: csg-os, csg-os-nocs, statistical, frontier, random")
       ->capture_default_str();
-  app.add_option("--model", o.model, "CSG-TL weights for csg-os");
-  app.add_option("--model-nocs", o.model_nocs, "no-commonsense CSG-TL weights for csg-os-nocs");
-  app.add_option(
-      "--stat-prior", o.stat_prior, "statistical prior file (csg-cooccurrence JSON) for the statistical policy");
+  app.add_option("--model", o.model, "CSG-TL weights for csg-os (default: the shipped data/models/csg-tl.csgm)");
+  app.add_option("--model-nocs", o.model_nocs,
+      "no-commonsense CSG-TL weights for csg-os-nocs (default: the shipped data/models/csg-tl-nocs.csgm)");
+  app.add_option("--stat-prior", o.stat_prior,
+      "statistical prior file (csg-cooccurrence JSON) for the statistical policy (default: the shipped "
+      "data/models/cooccurrence.json)");
   add_data_options(app, o.files);
   app.add_option("--episodes-per-scene", r.per_scene, "episodes drawn per scene")->capture_default_str();
-  app.add_option("--seed", r.seed, "seed of episodes, detector misses and the random walk")->capture_default_str();
+  app.add_option_function<std::string>(
+      "--seed",
+      [&r](const std::string& s) {
+        // Digits only, within 0..2^64-1: CLI11 took -1 and out-of-range values for 2^64-1.
+        std::uint64_t v = 0;
+        const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || s.front() == '-' || s.front() == '+' || ec != std::errc() || p != s.data() + s.size())
+          throw CLI::ValidationError("--seed", "expected an integer in 0..18446744073709551615, got '" + s + "'");
+        r.seed = v;
+      },
+      "seed of episodes, detector misses and the random walk (default 1)");
   app.add_option("--max-steps", r.max_steps, "step limit in a single room")->capture_default_str();
   app.add_option("--max-steps-house", r.max_steps_house, "step limit in a multi-room house")->capture_default_str();
   app.add_option("--radius", r.radius, "r of Eq. 5 / 6 in metres")->capture_default_str();
@@ -65,13 +79,12 @@ void check_search_options(SearchToolOptions& o) {
     throw Error(ErrorCode::usage, "", "--visibility", "must be in (0, 100) m");
   if (!(r.cell_size >= 0.01 && r.cell_size <= 0.25))
     throw Error(ErrorCode::usage, "", "--cell-size", "must be in [0.01, 0.25] m");
+  // As csg-localize: the shipped model (and no-commonsense model, and prior) unless one is given,
+  // so that csg-search works with no option beyond the scenes.
   auto wants = [&](PolicyKind k) { return std::find(o.kinds.begin(), o.kinds.end(), k) != o.kinds.end(); };
-  if (wants(PolicyKind::csg_os) && o.model.empty())
-    throw Error(ErrorCode::usage, "", "--model", "the csg-os policy needs --model WEIGHTS");
-  if (wants(PolicyKind::csg_os_nocs) && o.model_nocs.empty())
-    throw Error(ErrorCode::usage, "", "--model-nocs", "the csg-os-nocs policy needs --model-nocs WEIGHTS");
-  if (wants(PolicyKind::statistical) && o.stat_prior.empty())
-    throw Error(ErrorCode::usage, "", "--stat-prior", "the statistical policy needs --stat-prior FILE");
+  if (wants(PolicyKind::csg_os)) o.model = shipped(o.model, kShippedModel, "--model");
+  if (wants(PolicyKind::csg_os_nocs)) o.model_nocs = shipped(o.model_nocs, kShippedNocsModel, "--model-nocs");
+  if (wants(PolicyKind::statistical)) o.stat_prior = shipped(o.stat_prior, kShippedPrior, "--stat-prior");
   o.run.limits = o.load.limits;
 }
 
@@ -93,7 +106,36 @@ search::PolicyScorers load_scorers(
   return s;
 }
 
+namespace {
+void add_search_outputs(RunFiles& files, const SearchToolOptions& o) {
+  files.output("--out", o.out)
+      .output("--summary", o.summary)
+      .output("--summary-json", o.summary_json)
+      .output("--svg", o.svg)
+      .check();
+}
+}  // namespace
+
+void check_search_files(const SearchToolOptions& o, const std::vector<std::string>& files) {
+  RunFiles run;
+  run.inputs(o.inputs)
+      .inputs(files)
+      .input(o.model)
+      .input(o.model_nocs)
+      .input(o.stat_prior)
+      .input(o.load.asset_db)
+      .input(o.load.scannet_labels)
+      .input(o.scene.labels);
+  add_data_inputs(run, o.files);
+  add_search_outputs(run, o);
+}
+
 int summarize_search(const SearchToolOptions& o) {
+  // The same file twice would count its episodes twice; no output may be one of the files.
+  RunFiles::check_distinct(o.summarize, "--summarize");
+  RunFiles run;
+  run.inputs(o.summarize);
+  add_search_outputs(run, o);
   std::vector<search::PolicyKind> kinds;
   const std::vector<search::EpisodeRow> rows = search::read_episode_rows(o.summarize, kinds, o.load.limits);
   search::SearchSummary summary(kinds);
@@ -107,24 +149,14 @@ int summarize_search(const SearchToolOptions& o) {
 
 int finish_search(const SearchToolOptions& o, const std::vector<ItemResult>& results,
     const std::vector<SearchInputOutput>& outputs, bool fail_fast) {
-  std::size_t failed = 0;
-  int code = 0;
+  // Failed inputs and failed lines of a JSON Lines input, counted as csg-build counts them
+  // ("1 of 3 inputs failed", exit 1).
+  int code = report_failures("csg-search", results, fail_fast);
   std::string jsonl, svg;
   search::SearchSummary summary(o.kinds);
   for (std::size_t i = 0; i < results.size(); ++i) {
     const ItemResult& r = results[i];
-    for (const PartFailure& p : r.part_failures) {  // bad houses of a JSON Lines input
-      ++failed;
-      if (code == 0) code = p.code;
-      std::cerr << "csg-search: error: " << printable(p.message) << '\n';
-    }
-    if (!r.ok) {
-      if (r.code == 0) continue;  // skipped after --fail-fast
-      ++failed;
-      code = r.code;
-      std::cerr << "csg-search: error: " << printable(r.message) << '\n';
-      continue;
-    }
+    if (!r.ok) continue;
     jsonl += r.output;
     if (svg.empty()) svg = outputs[i].svg;
     for (const search::EpisodeRow& row : outputs[i].rows) summary.add(row);
@@ -147,8 +179,7 @@ int finish_search(const SearchToolOptions& o, const std::vector<ItemResult>& res
       io::write_file_atomic(o.svg, svg);
     }
   }
-  if (failed == 0) return code;
-  return (results.size() == 1 || fail_fast) ? code : 1;
+  return code;
 }
 
 }  // namespace csg::tools

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
 
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     tools::check_eval_options(opt);
+    tools::check_eval_files(opt);  // no output onto an input
     std::shared_ptr<const text::KnowledgeBundle> kb;
     auto raw_of = [](const std::vector<std::unique_ptr<eval::TimedScorer>>& scorers) {
       std::vector<const ItemScorer*> raw;

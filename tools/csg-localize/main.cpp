@@ -1,6 +1,7 @@
 // csg-localize: where to look for a target (paper Sec. IV): scores the scene's items with CSG-TL,
 // ranks square regions by Eq. 5–7 and prints the next goal. One scene and one target print one
 // JSON document; several print JSON Lines, one per (scene, target), in input order.
+#include <atomic>
 #include <iostream>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include "common/shard.hpp"
 #include "common/tool.hpp"
 #include "csg/io/atomic_file.hpp"
+#include "csg/io/lines.hpp"
 #include "csg/localizer.hpp"
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/viz/localization.hpp"
@@ -28,11 +30,14 @@ int main(int argc, char** argv) {
   return tools::run_tool(app, argc, argv, common, [&]() -> int {
     tools::check_localize_options(opt);
     const std::vector<io::LocalizeJob> jobs = tools::localize_jobs(opt, "csg-localize");
+    tools::check_localize_files(opt, jobs);  // no output onto an input, before anything is loaded
     const Localizer& base = tools::keep_until_exit(tools::load_localizer(opt));
     tools::check_llm_options(opt);
 
     std::string first_svg;
-    const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1;
+    std::atomic<std::size_t> localized{0};
+    // A JSON Lines input holds any number of scenes: its results are always JSON Lines.
+    const bool single = jobs.size() == 1 && jobs[0].targets.size() == 1 && !io::is_json_lines_path(jobs[0].scene);
     // Targets that named nothing, per job: reported after the run; the job's other targets and
     // every other job are still answered (docs/localize-format.md, "Error records").
     std::vector<std::vector<std::string>> unresolved(jobs.size());
@@ -46,7 +51,14 @@ int main(int argc, char** argv) {
       tools::for_each_scene(*loader, jobs[i].scene, common.fail_fast, [&](const Scene& scene, const io::SceneInfo&) {
         if (!shard.keeps(i, scene_no++)) return;  // another --shard's scene
         loc->options() = tools::localize_options_for(opt, scene);
-        loc->prepare(scene);
+        try {
+          loc->prepare(scene);
+        } catch (const Error& e) {
+          // The grid and the graph name the scene by its id: name its file too.
+          if (e.file() == scene.id && scene.id != jobs[i].scene)
+            throw e.with_file(jobs[i].scene + " (scene '" + scene.id + "')");
+          throw;
+        }
         if (loc->scene().graph.num_nodes() == 0)
           throw Error(ErrorCode::invalid, jobs[i].scene, "objects", "the scene has no stationary item to search near");
         std::vector<TargetQuery> queries;
@@ -70,6 +82,7 @@ int main(int argc, char** argv) {
             continue;
           }
           const LocalizeResult r = loc->localize(q, jobs[i].robot);
+          ++localized;
           os << to_json(r, loc->scene(), loc->options()).dump(single ? 2 : -1) << '\n';
           if (!opt.svg.empty() && i == 0 && first_svg.empty()) first_svg = viz::localization_svg(r, loc->scene());
           if (!opt.quiet) summary << tools::localize_summary(scene.id, t, r);
@@ -87,7 +100,14 @@ int main(int argc, char** argv) {
         if (r.ok) all += r.output;
       io::write_file_atomic(opt.out, all);
     }
-    if (!opt.svg.empty() && !first_svg.empty() && write_outputs) io::write_file_atomic(opt.svg, first_svg);
+    if (!opt.svg.empty() && !first_svg.empty() && write_outputs) {
+      io::write_file_atomic(opt.svg, first_svg);
+      // One picture of several localizations: say which one, not nothing.
+      if (localized > 1)
+        std::cerr << "csg-localize: warning: --svg " << tools::printable(opt.svg)
+                  << " draws the first localization only (of the first input's first target); " << localized - 1
+                  << " other" << (localized == 2 ? " was" : "s were") << " not drawn\n";
+    }
     auto printed = results;
     if (!opt.out.empty())
       for (auto& r : printed) r.output.clear();

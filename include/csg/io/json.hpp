@@ -39,6 +39,11 @@ enum class DuplicateKeys : std::uint8_t {
 json parse_json(std::string_view text, const std::string& file, const Limits& limits = {},
     DuplicateKeys duplicates = DuplicateKeys::keep_last);
 
+/// parse_json() (its checks, keep_last) that returns the error instead of throwing it: for
+/// readers of many small documents (JSON Lines), where a bad line is an expected outcome and an
+/// exception per line would cost more than the line. `out` is left null on error.
+std::optional<Error> try_parse_json(std::string_view text, const std::string& file, const Limits& limits, json& out);
+
 /// Reads one kind of subtree of a document straight from the parser's events, for data too
 /// large to be worth a tree (the pair-count tables of a weights file: a tree of them costs more
 /// to build and free than the tables themselves). See parse_json_with().
@@ -71,6 +76,14 @@ json read_json_file(const std::string& path, const Limits& limits = {});
 /// Throws Error(parse) naming `file` and the byte offset when `text` is not valid UTF-8: the
 /// text formats (label maps, label spaces) end up in JSON output, which must be UTF-8.
 void check_utf8(std::string_view text, const std::string& file);
+
+/// True when `text` is valid UTF-8; otherwise false, with the offset of the first bad byte in
+/// `bad_at` when given.
+bool is_valid_utf8(std::string_view text, std::size_t* bad_at = nullptr) noexcept;
+
+/// `text` with every byte that is not part of valid UTF-8 replaced by U+FFFD: for names made
+/// from file names (scene ids), which end up in JSON output and must be UTF-8.
+std::string to_valid_utf8(std::string_view text);
 
 /// Name of a JSON value's type for messages ("a string", "an object", ...).
 const char* type_name(const json& j) noexcept;

@@ -642,6 +642,86 @@ housekeep_entry("val_key_int.json", 5, ["episodes[0].recs_keys[1]", "is not ROOM
 housekeep_entry("val_forced_int.json", 4, ["episodes", "required field is missing"], doc=GOOD,
                 args=("--format", "housekeep", "{file}"))
 
+
+# ---- hostile and unlucky inputs, round three (issue 25) -----------------------------------------
+GOOD_LINE = json.dumps(GOOD) + "\n"
+# JSON Lines of no scene: an error, not a run with nothing to do.
+add("jsonl/empty.jsonl", "csg-build", ["{file}"], 4, ["empty.jsonl", "empty", "no scene lines"], data="")
+add("jsonl/blank.jsonl", "csg-build", ["{file}"], 4, ["blank.jsonl", "only blank lines"], data="\n  \n\t\r\n")
+add("jsonl/zero-bytes.jsonl.gz", "csg-build", ["{file}"], 4, ["zero-bytes.jsonl.gz", "empty (0 bytes)", "not a gzip"],
+    data=b"")
+# gzip members: every one is read; a corrupt one, or trailing bytes that are no member, fail (the
+# lines before them stay); the inflated size is capped as for every .gz input.
+add("jsonl/second-member-corrupt.jsonl.gz", "csg-build", ["{file}", "--summary", "none"], 1,
+    ["second-member-corrupt.jsonl.gz", "corrupt gzip stream (member 2", "1 of 2 inputs failed"],
+    generate="gzip:second-member-corrupt")
+add("jsonl/trailing-garbage.jsonl.gz", "csg-build", ["{file}", "--summary", "none"], 1,
+    ["trailing-garbage.jsonl.gz", "trailing data after gzip member 1"], generate="gzip:trailing-garbage")
+add("jsonl/line-bomb.jsonl.gz", "csg-build", ["{file}"], 7,
+    ["line-bomb.jsonl.gz", "times its compressed size", "gzip bomb"], generate="gzip:line-bomb")
+# csg-search counts a failed line as csg-build does: one of the file's inputs.
+add("jsonl/search-bad-line.jsonl", "csg-search", ["{file}", "--policies", "frontier", "--episodes-per-scene", "1",
+                                                  "--quiet"], 1,
+    ["search-bad-line.jsonl:2", "1 of 2 inputs failed"], data=GOOD_LINE + '{"header": {"format": "csg-scene"\n')
+
+# Spark-DSG: a place far away (1e300 emptied the room polygon, 1e7 m passed and then no grid
+# could hold the floor), a label named twice in the graph's own label space (the last won), and
+# label files that name no label or hold a second list (both fell back or were ignored silently).
+dsg_entry("place-far-away.json", 5, ["nodes[1].attributes.position", "beyond 1e5 m"],
+          lambda d: d["nodes"][1]["attributes"].update(position=[1e7, 0, 1]))
+dsg_entry("place-1e300.json", 5, ["nodes[2].attributes.position", "beyond 1e5 m"],
+          lambda d: d["nodes"][2]["attributes"].update(position=[3, 1e300, 1]))
+dsg_entry("labelspace-twice.json", 5, ["metadata.labelspaces._l2p0[2]", "label 1 is named twice"],
+          lambda d: d["metadata"]["labelspaces"]["_l2p0"].append([1, "desk"]))
+labels_entry("labels-empty-list.yaml", 5, ["label_names", "no entries"], "label_names:\nother: 3\n")
+labels_entry("labels-header-only.csv", 5, ["no 'label,name' rows"], "label,name\n")
+labels_entry("labels-two-lists.yaml", 5, ["line 4", "a second top-level 'label_names:'"],
+             "label_names:\n  - {label: 1, name: table}\nother: 3\nlabel_names:\n  - {label: 2, name: mug}\n")
+
+# ScanNet: an all-zero axisAlignment collapsed every object to one point (exit 0); a label map of
+# a header alone mapped nothing without a word.
+def m_zero_alignment(files, s):
+    files[s + ".txt"] = b"axisAlignment = 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 1\nsceneType = Kitchen\n"
+
+
+scan("scene0912_00", 5, ["scene0912_00.txt", "axisAlignment", "not a rotation"], m_zero_alignment)
+write("scannet/labels-header-only.tsv", "id\traw_category\tcategory\tcount\tnyu40id\tnyu40class\n")
+add("scannet/labels-header-only.tsv", "csg-build", ["{dir}/../scannet/scene0999_00", "--scannet-labels", "{file}"], 5,
+    ["labels-header-only.tsv", "line 2", "no label rows"])
+
+# A floor far larger than any grid (90 km): exit 7 that asks whether a coordinate is wrong, not
+# for a --cell-size csg-localize does not have.
+localize_option("huge-floor.json", [], 7, ["huge-floor.json", "rooms", "is a coordinate wrong"],
+                mutate=lambda d: d["rooms"][0].update(polygon=[[-2, -2], [90000, -2], [90000, 90000], [-2, 90000]]))
+# A truncated index.noun was blamed on categories.json (every lemma after the cut unknown).
+_wn = wordnet_files(WN)
+for name, text in dict(_wn, **{"index.noun": _wn["index.noun"][:-7]}).items():
+    write("wordnet/truncated-index/" + name, text)
+add("wordnet/truncated-index", "csg-localize", ["{dir}/localize/unknown-target.json", "-t", "mug", "--wordnet", "{file}"],
+    4, ["truncated-index/index.noun", "truncated"])
+
+# A folder given to a file option: exit 3 naming it ("is a folder"), not "file size
+# 9223372036854775807" (exit 7). Each folder holds only a README, so that git keeps it.
+SCENE_IN = "{dir}/localize/unknown-target.json"
+FOLDER_README = "A folder given where a file is expected (make-catalogue.py, round three).\n"
+for name, tool, args in [
+        ("labels", "csg-build", ["{dir}/spark_dsg/ok_dsg.json", "--labels", "{file}"]),
+        ("asset-db", "csg-build", ["--format", "procthor", "--asset-db", "{file}", "{dir}/procthor/house_duplicate-id.json"]),
+        ("scannet-labels", "csg-build", ["{dir}/../scannet/scene0999_00", "--scannet-labels", "{file}"]),
+        ("knowledge", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--knowledge", "{file}"]),
+        ("model", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--model", "{file}"]),
+        ("vectors", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--vectors", "{file}"]),
+        ("llm-config", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--llm-config", "{file}"]),
+        ("stat-prior", "csg-search", [SCENE_IN, "--policies", "statistical", "--stat-prior", "{file}", "--quiet"]),
+        ("summarize", "csg-search", ["--summarize", "{file}"])]:
+    write("folders/" + name + "/README.md", FOLDER_README)
+    add("folders/" + name, tool, args, 3, ["folders/" + name, "is a folder"])
+
+# Word vectors of the model's width that are not the ones it was trained with (6 made-up words):
+# every width check passes, so the vocabulary is checked against the knowledge base's names.
+add("vectors/six-random-words.csgv", "csg-localize", [SCENE_IN, "-t", "mug", "-q", "--vectors", "{file}"], 5,
+    ["word vectors", "cover only 0 of the", "glove-wink-100d-q8.csgv"], generate="vectors:six-random-words")
+
 with open(os.path.join(HERE, "catalogue.json"), "w") as f:
     json.dump({"format": "csg-bad-inputs", "version": 1,
                "about": "Malformed inputs and the error each must give; made by make-catalogue.py, walked by "
