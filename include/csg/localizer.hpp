@@ -28,9 +28,9 @@
 
 #include "csg/limits.hpp"
 #include "csg/pipeline/localize.hpp"
-#include "csg/text/query.hpp"
 #include "csg/pipeline/scorer.hpp"
 #include "csg/scene.hpp"
+#include "csg/text/query.hpp"
 
 namespace csg {
 

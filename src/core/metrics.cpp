@@ -178,8 +178,7 @@ void LinkSummary::merge(const LinkSummary& o) noexcept {
   nodes += o.nodes;
   calibration.merge(o.calibration);
   for (auto [a, b] : {std::pair{&recall, &o.recall}, std::pair{&precision, &o.precision}, std::pair{&f1, &o.f1},
-           std::pair{&auroc, &o.auroc}, std::pair{&top1, &o.top1}, std::pair{&top3, &o.top3},
-           std::pair{&ap, &o.ap}}) {
+           std::pair{&auroc, &o.auroc}, std::pair{&top1, &o.top1}, std::pair{&top3, &o.top3}, std::pair{&ap, &o.ap}}) {
     a->sum += b->sum;
     a->count += b->count;
   }

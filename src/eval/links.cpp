@@ -200,7 +200,8 @@ nlohmann::ordered_json LinkEvaluation::to_json() const {
 
 std::string LinkEvaluation::to_markdown() const {
   std::ostringstream out;
-  out << "| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 | MAP | Brier | ECE "
+  out << "| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 | MAP | Brier | "
+         "ECE "
          "|\n"
       << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   const auto num = [](double v) {
@@ -214,8 +215,7 @@ std::string LinkEvaluation::to_markdown() const {
     out << "| " << table_cell(r.dataset) << " | " << table_cell(r.group) << " | " << table_cell(r.method) << " | "
         << s.graphs << " | " << fmt(s.recall) << " | " << fmt(s.precision) << " | " << fmt(s.f1) << " | "
         << fmt(s.auroc) << " | " << fmt(s.top1) << " | " << fmt(s.top3) << " | " << fmt(s.ap) << " | "
-        << num(s.calibration.brier()) << " | "
-        << num(s.calibration.ece()) << " |\n";
+        << num(s.calibration.brier()) << " | " << num(s.calibration.ece()) << " |\n";
   }
   return out.str();
 }

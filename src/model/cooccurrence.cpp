@@ -83,7 +83,8 @@ void CooccurrenceTable::add_scene(const Scene& scene, const EdgeRuleOptions& opt
 }
 
 void CooccurrenceTable::add_scene(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts,
-    const std::function<std::string(std::string_view)>& key, const std::function<bool(std::string_view)>& count_target) {
+    const std::function<std::string(std::string_view)>& key,
+    const std::function<bool(std::string_view)>& count_target) {
   std::vector<std::string> items;
   items.reserve(graph.num_nodes());
   for (const GraphNode& n : graph.nodes()) items.push_back(key(n.category));

@@ -397,7 +397,9 @@ model::GraphInput FeatureBuilder::build_scene(const Scene& scene, const SceneGra
       const Object& item = scene.objects[obj];
       const Room* room = item.room.empty() ? nullptr : scene.find_room(item.room);
       if (!room && scene.rooms.size() == 1) room = &scene.rooms.front();
-      if (room) in.node_room_kinds[static_cast<std::size_t>(i)] = static_cast<std::int16_t>(room_kind_index(room_kind(room->type)));
+      if (room)
+        in.node_room_kinds[static_cast<std::size_t>(i)] =
+            static_cast<std::int16_t>(room_kind_index(room_kind(room->type)));
     }
   }
   std::vector<NodeTexts> texts;

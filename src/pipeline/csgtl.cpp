@@ -43,10 +43,18 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge,
 }
 
 void CsgTlScorer::check_vocabulary() const {
-  // The weights file names its vectors but holds no digest of them, and any file of the right
-  // width passes check_widths(): a vector file of 6 random words scored every item from zero
-  // vectors without a word. The vectors a model was trained with cover the words of the
-  // knowledge base's names (scripts/make-vectors.sh keeps them); far fewer is another file.
+  // Any vector file of the right width passes check_widths(). The vectors a model was trained
+  // with cover the words of the knowledge base's names (scripts/make-vectors.sh keeps them), so
+  // far fewer is another file, said in those terms; any other file of theirs is caught by the
+  // digest the weights file records (older weights files have none).
+  const nlohmann::json f = nlohmann::json::parse(model_.features_json, nullptr, /*allow_exceptions=*/false);
+  auto field = [&](const char* key) {
+    if (f.is_object())
+      if (const auto it = f.find(key); it != f.end() && it->is_string()) return it->get<std::string>();
+    return std::string();
+  };
+  const std::string trained = field("vectors");
+  const std::string trained_with = trained.empty() ? std::string("other vectors") : "'" + trained + "'";
   std::size_t words = 0, known = 0;
   for (const text::CategoryKnowledge& c : knowledge_->kb.categories()) {
     auto count = [&](const std::string& name) {
@@ -63,16 +71,18 @@ void CsgTlScorer::check_vocabulary() const {
     count(c.key);
     for (const std::string& a : c.aliases) count(a);
   }
-  if (words >= 20 && 2 * known < words) {
-    std::string trained;
-    const nlohmann::json f = nlohmann::json::parse(model_.features_json, nullptr, /*allow_exceptions=*/false);
-    if (f.is_object())
-      if (const auto it = f.find("vectors"); it != f.end() && it->is_string()) trained = it->get<std::string>();
+  if (words >= 20 && 2 * known < words)
     throw Error(ErrorCode::invalid, "word vectors", "",
         "cover only " + std::to_string(known) + " of the " + std::to_string(words) +
-            " words of the knowledge base's names; this model was trained with " +
-            (trained.empty() ? std::string("other vectors") : "'" + trained + "'") +
+            " words of the knowledge base's names; this model was trained with " + trained_with +
             " (give --vectors that file, or the model trained with these vectors)");
+  const std::string digest = field("vectors_digest");
+  if (!digest.empty() && knowledge_->vectors.digest() != 0) {
+    const std::string have = text::vectors_digest_string(knowledge_->vectors.digest());
+    if (have != digest)
+      throw Error(ErrorCode::invalid, "word vectors", "vectors_digest",
+          "are not the file this model was trained with: " + trained_with + " had digest " + digest + ", these have " +
+              have + " (give --vectors that file, or the model trained with these vectors)");
   }
 }
 

@@ -45,7 +45,8 @@ const char* to_string(CategoryRelation r) noexcept {
 }
 
 bool parse_relation(std::string_view s, CategoryRelation& out) noexcept {
-  for (CategoryRelation r : {CategoryRelation::same, CategoryRelation::kind_of, CategoryRelation::near, CategoryRelation::none})
+  for (CategoryRelation r :
+      {CategoryRelation::same, CategoryRelation::kind_of, CategoryRelation::near, CategoryRelation::none})
     if (s == to_string(r)) {
       out = r;
       return true;
@@ -587,7 +588,8 @@ void Resolver::finish(Resolution& r) const {
     lists = kb_->find_category(up);
   }
   // A near category lends its lists at the strength of the match; one that stands in gives them whole.
-  const float scale = r.relation == CategoryRelation::near ? static_cast<float>(std::clamp(r.confidence, 0.0, 1.0)) : 1.0f;
+  const float scale =
+      r.relation == CategoryRelation::near ? static_cast<float>(std::clamp(r.confidence, 0.0, 1.0)) : 1.0f;
   r.rooms = weighted(lists->rooms, scale, nullptr);
   r.receptacles = weighted(lists->receptacles, scale, kb_);
   r.location = r.entry->location;

@@ -123,6 +123,7 @@ VectorFileInfo parse_header(std::string_view bytes, const std::string& name) {
             std::to_string(kVectorFormatVersion) + "); regenerate the file with scripts/make-vectors.sh");
   if (get_u32(p + kHeaderCrcOffset) != crc32_of(bytes.substr(0, kHeaderCrcOffset)))
     throw Error(ErrorCode::verify, name, "header.checksum", "header checksum mismatch: the file is corrupt");
+  info.digest = get_u32(p + kHeaderCrcOffset);
   info.dim = get_u32(p + 12);
   info.count = get_u32(p + 16);
   const std::uint32_t q = get_u32(p + 20);
@@ -356,6 +357,13 @@ std::string VectorTable::serialize(Quantization q, std::uint32_t version) const 
 
 void VectorTable::save(const std::string& path, Quantization q) const { io::write_file_atomic(path, serialize(q)); }
 
+std::string vectors_digest_string(std::uint32_t digest) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string s = "crc32:";
+  for (int i = 7; i >= 0; --i) s.push_back(kHex[(digest >> (4 * i)) & 0xF]);
+  return s;
+}
+
 VectorFileInfo VectorTable::read_info(const std::string& path) {
   io::require_regular_file(path);  // a folder, FIFO or device by name, never opened
   std::ifstream in(path, std::ios::binary);
@@ -451,6 +459,7 @@ VectorTable VectorTable::parse_owned(
 
   VectorTable t(info.dim, info.source_vocabulary);
   t.quantization_ = info.quantization;
+  t.digest_ = info.digest;
   const std::size_t n = info.count;
   const std::size_t dim = info.dim;
   const std::uint64_t vocab_bytes = get_u64(p + 32);

@@ -42,8 +42,8 @@ std::vector<model::TrainingExample> make_examples(
       if (obj.role != Role::movable) continue;
       if (placement && obj.acceptable.empty()) continue;
       if (opts.keep_target && !opts.keep_target(features.category_key(obj.category))) continue;
-      const std::string key = placement ? base_id(scenes[s].id) + '|' + features.category_key(obj.category)
-                                        : placement_key(scenes[s], obj);
+      const std::string key =
+          placement ? base_id(scenes[s].id) + '|' + features.category_key(obj.category) : placement_key(scenes[s], obj);
       if (opts.deduplicate && !seen.insert(key).second) continue;
       jobs.push_back({s, o});
     }

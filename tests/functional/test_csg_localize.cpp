@@ -152,8 +152,8 @@ TEST(CsgLocalize, UnresolvableTargetIsAnErrorRecordAndTheOthersAreAnswered) {
     EXPECT_EQ(e["error"]["request"], "zorblax");
     EXPECT_EQ(lines[3 * s + 2]["target"]["category"], "remote control");
   }
-  EXPECT_NE(r.err.find("'zorblax' says nothing the knowledge base, WordNet or the word vectors know"),
-      std::string::npos)
+  EXPECT_NE(
+      r.err.find("'zorblax' says nothing the knowledge base, WordNet or the word vectors know"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("2 targets said nothing"), std::string::npos) << r.err;
   // The same target alone is the scene's only query: its own exit code, no document.

@@ -9,10 +9,10 @@
 #include "csg/error.hpp"
 #include "csg/eval/placements.hpp"
 #include "csg/eval/statistical.hpp"
-#include "csg/text/tokenize.hpp"
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/text/bundle.hpp"
 #include "csg/text/target.hpp"
+#include "csg/text/tokenize.hpp"
 
 namespace csg::tools {
 

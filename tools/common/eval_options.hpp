@@ -39,8 +39,8 @@ struct EvalToolOptions {
   model::Unseen unseen = model::Unseen::marginal;  ///< --unseen, parsed by check_eval_options()
   io::IthorRoomRange train_range, test_range;      ///< --train-rooms, --test-rooms, parsed by check_eval_options()
   // placements
-  std::vector<std::string> scenes;  ///< [NAME=]PATH inputs; one NAME pools its inputs
-  std::string categories;           ///< --categories FILE
+  std::vector<std::string> scenes;       ///< [NAME=]PATH inputs; one NAME pools its inputs
+  std::string categories;                ///< --categories FILE
   std::string targets, exclude_targets;  ///< links: --targets FILE, --exclude-targets FILE
   // orr
   std::string votes, split = "val";

@@ -116,7 +116,8 @@ int knowledge_check(const KnowledgeToolOptions& o, const CommonOptions& common) 
     }
     std::sort(found.begin(), found.end());
     for (const std::string& f : found)
-      name_lists.push_back(f.substr(8, f.size() - 12) + "=" + (dir / f).string());  // "kitchenware=.../wordnet-kitchenware.txt"
+      name_lists.push_back(
+          f.substr(8, f.size() - 12) + "=" + (dir / f).string());  // "kitchenware=.../wordnet-kitchenware.txt"
   }
   if (o.inputs.empty() && name_lists.empty())
     throw Error(ErrorCode::usage, "", "scenes", "give scenes to check and/or --names lists");

@@ -179,7 +179,8 @@ void apply_exclusions(TrainToolOptions& o, const text::KnowledgeBase& kb) {
   auto held = std::make_shared<std::set<std::string>>();
   for (const std::string& name : eval::load_category_list(o.exclude_targets))
     held->insert(kb.resolve(name).value_or(text::normalize_name(name)));
-  if (held->empty()) throw Error(ErrorCode::usage, o.exclude_targets, "--exclude-targets", "the file names no category");
+  if (held->empty())
+    throw Error(ErrorCode::usage, o.exclude_targets, "--exclude-targets", "the file names no category");
   o.spec.keep_target = [held](std::string_view key) { return held->count(std::string(key)) == 0; };
 }
 

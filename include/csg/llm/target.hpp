@@ -7,9 +7,9 @@
 #include <string_view>
 
 #include "csg/llm/client.hpp"
-#include "csg/text/query.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/query.hpp"
 #include "csg/text/resolver.hpp"
 
 namespace csg::llm {

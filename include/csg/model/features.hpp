@@ -26,10 +26,10 @@
 #include "csg/model/graph_input.hpp"
 #include "csg/model/model.hpp"
 #include "csg/model/priors.hpp"
-#include "csg/text/query.hpp"
 #include "csg/scene.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/query.hpp"
 #include "csg/text/resolver.hpp"
 
 namespace csg::model {

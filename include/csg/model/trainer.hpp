@@ -109,10 +109,10 @@ struct TrainOptions {
   /// prior columns are the blurred form's (those of a category the tables never saw, backing off
   /// to a broader one): what a category held out from training, or a name no data set has, sees.
   float prior_dropout = 0.0f;
-  double ema = 0.0;                ///< decay of the weights' moving average (0 = off); evaluation uses the average
-  std::uint64_t seed = 1;          ///< shuffling and dropout seed (not the initialisation)
-  int patience = 0;                ///< stop after this many epochs without improvement; 0 = never
-  std::string select = "rank";     ///< criterion that picks the best epoch (ties: the earlier one); see valid_criterion
+  double ema = 0.0;             ///< decay of the weights' moving average (0 = off); evaluation uses the average
+  std::uint64_t seed = 1;       ///< shuffling and dropout seed (not the initialisation)
+  int patience = 0;             ///< stop after this many epochs without improvement; 0 = never
+  std::string select = "rank";  ///< criterion that picks the best epoch (ties: the earlier one); see valid_criterion
   std::size_t train_eval_graphs = 2000;  ///< training graphs evaluated per epoch (a fixed seeded subset; 0 = all)
   bool calibrate = true;                 ///< fit the Calibration on the validation graphs at the end
   int threads = 1;                       ///< threads computing the graphs of a batch (0 = all cores, max 256)

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "csg/graph.hpp"
-#include "csg/text/query.hpp"
 #include "csg/scene.hpp"
+#include "csg/text/query.hpp"
 
 namespace csg {
 

@@ -29,9 +29,9 @@ struct TargetQuery {
   std::string name;      ///< the thing's own normalised name ("duct tape"); x_cat encodes it (empty: `category`)
   std::string location;  ///< location text (the KB's, refined by hints)
   std::string usage;     ///< usage text
-  std::vector<std::string> room_hints;                     ///< canonical room types named by the request
-  text::MatchKind matched_by = text::MatchKind::unknown;  ///< how the category was found
-  text::CategoryRelation relation = text::CategoryRelation::none;         ///< what the matched category is to the thing
+  std::vector<std::string> room_hints;                             ///< canonical room types named by the request
+  text::MatchKind matched_by = text::MatchKind::unknown;           ///< how the category was found
+  text::CategoryRelation relation = text::CategoryRelation::none;  ///< what the matched category is to the thing
   double confidence = 0;        ///< 1 for a name or alias, the similarity otherwise (text/resolver.hpp)
   bool low_confidence = false;  ///< the match is a guess (confidence below the resolver's bar)
   std::string matched;          ///< the words of the request that matched ("cabinet" of "bottom cabinet")

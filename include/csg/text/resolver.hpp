@@ -53,21 +53,21 @@ enum class ResolveRole : std::uint8_t {
 struct Resolution {
   std::string name;  ///< the normalised input
   MatchKind kind = MatchKind::unknown;
-  CategoryRelation relation = CategoryRelation::none;        ///< what `entry` is to the thing
-  const CategoryKnowledge* entry = nullptr;  ///< the matched category, or nullptr when unknown
+  CategoryRelation relation = CategoryRelation::none;  ///< what `entry` is to the thing
+  const CategoryKnowledge* entry = nullptr;            ///< the matched category, or nullptr when unknown
   /// entry->key when it stands in for the thing (relation same or kind_of), else `name`
   std::string category;
-  std::string matched;                       ///< the words that matched ("cabinet" of "bottom cabinet")
-  double confidence = 0;                     ///< 1 for a name, the similarity for wordnet / embedding
-  bool low_confidence = false;               ///< confidence below ResolverOptions::low_confidence
-  std::string sense;                         ///< WordNet sense of `matched` when WordNet was used ("ramekin.n.02")
-  std::string category_sense;                ///< the category's sense it was closest to ("dish.n.01")
-  std::string gloss;                         ///< the WordNet definition of `sense` (or of the name's first sense)
-  std::string location;                      ///< location text for the model (docs/knowledge-format.md, "Fallbacks")
-  std::string usage;                         ///< usage text for the model
-  std::vector<WeightedName> rooms;           ///< room kinds where it usually is (the entry's, inherited or lent)
-  std::vector<WeightedName> receptacles;     ///< knowledge-base keys of what it usually rests on / in
-  bool described = false;                    ///< it has texts of its own: an entry, a gloss or known words
+  std::string matched;                    ///< the words that matched ("cabinet" of "bottom cabinet")
+  double confidence = 0;                  ///< 1 for a name, the similarity for wordnet / embedding
+  bool low_confidence = false;            ///< confidence below ResolverOptions::low_confidence
+  std::string sense;                      ///< WordNet sense of `matched` when WordNet was used ("ramekin.n.02")
+  std::string category_sense;             ///< the category's sense it was closest to ("dish.n.01")
+  std::string gloss;                      ///< the WordNet definition of `sense` (or of the name's first sense)
+  std::string location;                   ///< location text for the model (docs/knowledge-format.md, "Fallbacks")
+  std::string usage;                      ///< usage text for the model
+  std::vector<WeightedName> rooms;        ///< room kinds where it usually is (the entry's, inherited or lent)
+  std::vector<WeightedName> receptacles;  ///< knowledge-base keys of what it usually rests on / in
+  bool described = false;                 ///< it has texts of its own: an entry, a gloss or known words
 
   /// A category stands in for the thing (relation same or kind_of).
   bool known() const noexcept { return entry != nullptr && relation != CategoryRelation::near; }

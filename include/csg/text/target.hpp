@@ -8,9 +8,9 @@
 #include <string_view>
 #include <vector>
 
-#include "csg/text/query.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
+#include "csg/text/query.hpp"
 #include "csg/text/resolver.hpp"
 
 namespace csg::text {

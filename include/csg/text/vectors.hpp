@@ -61,7 +61,13 @@ struct VectorFileInfo {
   std::uint32_t source_vocabulary = 0;  ///< words in the vocabulary the file was trimmed from
   std::uint64_t file_bytes = 0;
   std::uint64_t index_slots = 0;  ///< slots of the stored word index (version 2; 0 for version 1)
+  /// The header's CRC-32, which covers the body's: a digest of the whole file, recorded in the
+  /// weights files trained with it (docs/vectors-format.md).
+  std::uint32_t digest = 0;
 };
+
+/// A digest as weights files record it: "crc32:" and 8 lower-case hex digits.
+std::string vectors_digest_string(std::uint32_t digest);
 
 /// Word -> vector table.
 class VectorTable {
@@ -97,6 +103,8 @@ class VectorTable {
   std::size_t source_vocabulary() const noexcept { return source_vocabulary_; }
   /// How the loaded file stored its vectors (float32 for a table built in memory).
   Quantization quantization() const noexcept { return quantization_; }
+  /// VectorFileInfo::digest of the file loaded; 0 for a table built in memory.
+  std::uint32_t digest() const noexcept { return digest_; }
 
   /// Index of `word`, tried as given and then lower-cased (the vocabulary is lower-case).
   std::optional<std::size_t> index(std::string_view word) const;
@@ -121,6 +129,7 @@ class VectorTable {
   std::size_t dim_ = 0;
   std::size_t source_vocabulary_ = 0;
   Quantization quantization_ = Quantization::float32;
+  std::uint32_t digest_ = 0;
   // Words back to back in one buffer and an open-addressing index into it: loading builds no
   // per-word heap objects, which is most of what keeps load() fast.
   std::string pool_;

@@ -322,7 +322,8 @@ TEST(Features, RoomKindAttributes) {
   ASSERT_EQ(a.size(), static_cast<std::size_t>(model::attribute_count(model::NodeAttributes::map_rooms)));
   const auto m = model::FeatureBuilder::raw_attributes(w.scene, w.scene.objects[0]);
   for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(a[k], m[k]);
-  for (std::size_t k = 7; k < a.size(); ++k) EXPECT_EQ(a[k], k == 7 + static_cast<std::size_t>(room_kind_index("kitchen")) ? 1.0f : 0.0f);
+  for (std::size_t k = 7; k < a.size(); ++k)
+    EXPECT_EQ(a[k], k == 7 + static_cast<std::size_t>(room_kind_index("kitchen")) ? 1.0f : 0.0f);
   Scene s = w.scene;
   s.rooms[0].type = "Laundry room";
   const auto u = model::FeatureBuilder::raw_attributes(s, s.objects[0], model::NodeAttributes::map_rooms);

@@ -4,8 +4,11 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <unistd.h>
+
 #include "csg/error.hpp"
 #include "csg/localizer.hpp"
+#include "csg/text/vectors.hpp"
 #include "pipeline_fixture.hpp"
 
 using namespace csg;
@@ -272,4 +275,30 @@ TEST(Localizer, ScoreTargetsOfTheShippedModelsEqualOneAtATime) {
     }
     EXPECT_EQ(many.scorer_calls(), targets.size()) << model;  // once each either way
   }
+}
+
+// Vectors of the right width and words that are not the file the model was trained with (here
+// the shipped file re-stored as float32: same words, slightly different values) are refused by
+// the digest the weights file records, naming the field.
+TEST(Localizer, RefusesVectorsOtherThanTheModelsOwn) {
+  const std::string share = std::string(CSG_SOURCE_DIR) + "/data";
+  if (!std::filesystem::exists(share + "/models/csg-tl.csgm")) GTEST_SKIP() << "no shipped model";
+  LocalizerFiles files = LocalizerFiles::in_share(share);
+  files.wordnet.clear();
+  const text::VectorTable shipped = text::VectorTable::load(files.vectors);
+  EXPECT_EQ(shipped.digest(), text::VectorTable::read_info(files.vectors).digest);
+  const std::string other =
+      (std::filesystem::temp_directory_path() / ("csg-other-vectors-" + std::to_string(::getpid()) + ".csgv")).string();
+  shipped.save(other, text::Quantization::float32);
+  EXPECT_NE(text::VectorTable::read_info(other).digest, shipped.digest());
+  files.vectors = other;
+  try {
+    (void)Localizer::load(files);
+    ADD_FAILURE() << "other vectors were accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::invalid);
+    EXPECT_EQ(e.field(), "vectors_digest");
+    EXPECT_NE(std::string(e.what()).find("glove-wink-100d-q8.csgv"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove(other);
 }

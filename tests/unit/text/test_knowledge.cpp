@@ -278,8 +278,8 @@ TEST(KnowledgeBase, VersionTwoListsAndKinds) {
 
   auto fails = [](const std::string& cats) {
     return csg::test::catch_error([&] {
-      KnowledgeBase k = KnowledgeBase::parse(
-          R"({"format": "csg-knowledge", "version": 2, "categories": )" + cats + "}", "kb.json");
+      KnowledgeBase k =
+          KnowledgeBase::parse(R"({"format": "csg-knowledge", "version": 2, "categories": )" + cats + "}", "kb.json");
       k.validate();
     });
   };
@@ -296,7 +296,8 @@ TEST(KnowledgeBase, VersionTwoListsAndKinds) {
   EXPECT_NE(std::string(e.what()).find("write \"stove\""), std::string::npos);
   e = fails(R"({"pot": {"location": "a", "usage": "b", "kind_of": "vessel"}})");
   EXPECT_EQ(e.field(), "categories.pot.kind_of");
-  e = fails(R"({"a": {"location": "a", "usage": "b", "kind_of": "b"}, "b": {"location": "a", "usage": "b", "kind_of": "a"}})");
+  e = fails(
+      R"({"a": {"location": "a", "usage": "b", "kind_of": "b"}, "b": {"location": "a", "usage": "b", "kind_of": "a"}})");
   EXPECT_EQ(e.code(), ErrorCode::invalid);
   EXPECT_NE(std::string(e.what()).find("comes back"), std::string::npos);
 }

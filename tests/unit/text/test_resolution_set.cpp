@@ -39,7 +39,7 @@ std::vector<Item> read_set(const std::string& file) {
 
 struct Score {
   std::size_t total = 0, correct = 0, movable_to_stationary = 0, now_entries = 0;
-  std::size_t unlisted = 0, unlisted_correct = 0;  // names that are no knowledge-base name
+  std::size_t unlisted = 0, unlisted_correct = 0;                       // names that are no knowledge-base name
   std::map<std::string, std::pair<std::size_t, std::size_t>> by_group;  // correct, total
   std::vector<std::string> wrong;
   double percent() const { return total ? 100.0 * static_cast<double>(correct) / static_cast<double>(total) : 0.0; }
@@ -103,8 +103,8 @@ Score score(const std::vector<Item>& items, const text::KnowledgeBundle& kn) {
     auto& g = s.by_group[it.group];
     g.first += ok ? 1 : 0;
     ++g.second;
-    if (movable && !q.entry.empty() &&
-        kn.kb.get_category(q.entry).effective_role() == text::CategoryRole::stationary && q.relation != text::CategoryRelation::same) {
+    if (movable && !q.entry.empty() && kn.kb.get_category(q.entry).effective_role() == text::CategoryRole::stationary &&
+        q.relation != text::CategoryRelation::same) {
       ++s.movable_to_stationary;
       ADD_FAILURE() << "movable '" << it.name << "' resolved to the stationary-only category '" << q.entry << "'";
     }
@@ -138,9 +138,9 @@ TEST(ResolutionSet, HouseholdNames) {
   const Score s = score(items, *kn);
   report("household-names.tsv", s);
   EXPECT_EQ(s.movable_to_stationary, 0u);
-  // The goal is 90 %; the resolver reaches 67.4 % (188 / 279), and that is asserted so that it
-  // cannot silently get worse (README, "Targets and resolution", discusses the gap).
-  EXPECT_GE(s.percent(), 67.0);
+  // The goal is 90 %; with knowledge base v2 it measured 92.5 % (258 / 279), the resolver alone
+  // 54 / 75 on the names the knowledge base lacks.
+  EXPECT_GE(s.percent(), 90.0);
 }
 
 TEST(ResolutionSet, HeldOutNames) {
@@ -151,7 +151,7 @@ TEST(ResolutionSet, HeldOutNames) {
   const Score s = score(read_set("household-names-heldout.tsv"), *kn);
   report("household-names-heldout.tsv", s);
   EXPECT_EQ(s.movable_to_stationary, 0u);
-  EXPECT_GE(s.percent(), 84.0);  // measured 84.7 % (116 / 137) when the set was first run
+  EXPECT_GE(s.percent(), 90.0);  // measured 93.4 % (128 / 137) with knowledge base v2
 }
 
 TEST(ResolutionSet, WithoutWordNetNothingMovableBecomesFurniture) {
