@@ -105,7 +105,8 @@ nlohmann::ordered_json weights_metadata(const TrainingOutcome& res, const Traini
   feat["vectors"] = vectors_path.substr(vectors_path.find_last_of('/') + 1);
   feat["vectors_dim"] = vectors_dim;
   // The scorer refuses other vectors of the same width by this (CsgTlScorer::check_vocabulary).
-  if (!vectors_path.empty()) feat["vectors_digest"] = text::vectors_digest_string(text::VectorTable::read_info(vectors_path).digest);
+  if (!vectors_path.empty())
+    feat["vectors_digest"] = text::vectors_digest_string(text::VectorTable::read_info(vectors_path).digest);
   const model::TrainOptions& t = spec.train;
   feat["training"] = {{"tool", tool}, {"sources", res.sources}, {"epochs_run", res.result.history.size()},
       {"best_epoch", res.result.best_epoch}, {"pos_weight", res.result.pos_weight}, {"seed", t.seed},

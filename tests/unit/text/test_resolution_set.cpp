@@ -138,8 +138,8 @@ TEST(ResolutionSet, HouseholdNames) {
   const Score s = score(items, *kn);
   report("household-names.tsv", s);
   EXPECT_EQ(s.movable_to_stationary, 0u);
-  // The goal is 90 %; with knowledge base v2 it measured 92.5 % (258 / 279), the resolver alone
-  // 54 / 75 on the names the knowledge base lacks.
+  // The goal is 90 %; with knowledge base v2 it measured 95.7 % (267 / 279), the resolver alone
+  // 39 / 51 on the names the knowledge base lacks.
   EXPECT_GE(s.percent(), 90.0);
 }
 
@@ -151,7 +151,7 @@ TEST(ResolutionSet, HeldOutNames) {
   const Score s = score(read_set("household-names-heldout.tsv"), *kn);
   report("household-names-heldout.tsv", s);
   EXPECT_EQ(s.movable_to_stationary, 0u);
-  EXPECT_GE(s.percent(), 90.0);  // measured 93.4 % (128 / 137) with knowledge base v2
+  EXPECT_GE(s.percent(), 90.0);  // measured 94.2 % (129 / 137) with knowledge base v2
 }
 
 TEST(ResolutionSet, WithoutWordNetNothingMovableBecomesFurniture) {
