@@ -13,7 +13,7 @@
 namespace csg {
 
 /// What kind of failure an Error reports. The numeric value is the tools' exit code
-/// (documented in README.md, "Exit codes").
+/// (documented in docs/tools.md, "Exit codes").
 enum class ErrorCode : int {
   usage = 2,         ///< bad command line
   io = 3,            ///< a file cannot be opened, read or written

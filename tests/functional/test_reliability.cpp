@@ -351,7 +351,7 @@ TEST(Reliability, CollidingOutputNamesAcrossShardsAreReported) {
   EXPECT_NE(read_text(tmp / "out/room_1.json").find("\"room/1\""), std::string::npos);
 }
 
-// Misleading errors of csg-localize: a target that is not UTF-8 is exit 4 (README: "not UTF-8"),
+// Misleading errors of csg-localize: a target that is not UTF-8 is exit 4 (docs/tools.md: "not UTF-8"),
 // not 5; --robot with trailing junk is a usage error; a .jsonl whose first line is {} is scene
 // lines (its other houses are localized), not a job list of which nothing runs.
 TEST(Reliability, LocalizeTargetsRobotAndJobListsAreReadAsDocumented) {

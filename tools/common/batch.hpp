@@ -1,6 +1,6 @@
 #pragma once
 // Batch processing shared by the tools: every input is tried, a bad one is reported and counted,
-// and the run's exit code says what happened (README.md, "Exit codes").
+// and the run's exit code says what happened (docs/tools.md, "Exit codes").
 
 #include <functional>
 #include <map>

@@ -71,7 +71,7 @@ void check_localize_options(LocalizeToolOptions& o) {
     o.robot = Vec2(number(o.robot_text.substr(0, comma)), number(o.robot_text.substr(comma + 1)));
   }
   // A target is text the model reads and the output repeats: it must be UTF-8 (exit 4, as for
-  // every input that is not; README "Exit codes").
+  // every input that is not; docs/tools.md, "Exit codes").
   for (std::size_t k = 0; k < o.targets.size(); ++k) {
     std::size_t bad = 0;
     if (!io::is_valid_utf8(o.targets[k], &bad))

@@ -1,6 +1,6 @@
 #pragma once
 // What every csg-* tool shares: common options, logging set-up, and the single place where
-// exceptions become exit codes (README.md, "Exit codes").
+// exceptions become exit codes (docs/tools.md, "Exit codes").
 
 #include <CLI/CLI.hpp>
 #include <functional>
