@@ -375,8 +375,10 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
           return static_cast<double>(splitmix64(mix(o.seed, static_cast<std::uint64_t>(epoch), k + 1) ^ salt) >> 11) *
                  0x1.0p-53;
         };
-        const bool drop_cat = ex.blurred && o.category_dropout > 0 && draw(0xCA7Eull) < o.category_dropout;
-        const bool drop_prior = ex.blurred && o.prior_dropout > 0 && draw(0x9210ull) < o.prior_dropout;
+        const bool drop_cat =
+            ex.blurred && o.category_dropout > 0 && draw(0xCA7Eull) < static_cast<double>(o.category_dropout);
+        const bool drop_prior =
+            ex.blurred && o.prior_dropout > 0 && draw(0x9210ull) < static_cast<double>(o.prior_dropout);
         if (drop_cat || drop_prior) {
           scratch[t] = ex.input;
           if (drop_cat) scratch[t].target_features = ex.blurred->features;
