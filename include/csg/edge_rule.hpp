@@ -45,6 +45,18 @@ std::ptrdiff_t supporting_item(const Scene& scene, std::size_t object);
 /// `scene` must be indexed (Scene::reindex; the loaders do it).
 SceneGraph build_graph(const Scene& scene, const EdgeRuleOptions& opts = {}, const Limits& limits = {});
 
+/// The CSG with the scene's known movable objects (Object::known; issue 26, docs/method.md
+/// "Known movable objects"): build_graph()'s nodes and edges, unchanged and first, then one node
+/// of type NodeType::known_movable per known movable object (scene order) with its Eq. (1) edges:
+///  - to each stationary item i, the links GT[m, i] of ground_truth_links() (the rule a target's
+///    links follow: distance, receptacle through movable ancestors, nearest-item fallback);
+///  - to each other known movable object, clause (1) distance and clause (2) a direct parent;
+///    clause (3) never links two movable objects.
+/// A known movable never takes the place of a stationary item's nearest-item fallback, so the
+/// stationary part (SceneGraph::stationary_part()) equals build_graph() of the same scene.
+/// Throws csg::Error(limit) past Limits::max_edges.
+SceneGraph build_graph_with_known(const Scene& scene, const EdgeRuleOptions& opts = {}, const Limits& limits = {});
+
 /// GT[t, i] for one target: the EdgeReason bits of (t, node i) for every node (0 = not linked).
 struct TargetLinks {
   std::size_t target = 0;             ///< index into Scene::objects
@@ -53,7 +65,8 @@ struct TargetLinks {
 };
 
 /// Eq. (1) between a movable target and every node of `graph` (built from the same scene with the
-/// same options): the ground truth that link prediction learns and is evaluated on.
+/// same options): the ground truth that link prediction learns and is evaluated on. A graph with
+/// known movable nodes is read as its stationary part: `reasons` has one entry per stationary node.
 TargetLinks ground_truth_links(
     const Scene& scene, const SceneGraph& graph, std::size_t target, const EdgeRuleOptions& opts = {});
 

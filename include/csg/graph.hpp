@@ -1,7 +1,8 @@
 #pragma once
 /// @file graph.hpp
-/// The commonsense scene graph's structure: stationary items as nodes, Eq. (1) edges stored in
-/// both directions with why each exists and its geometry.
+/// The commonsense scene graph's structure: stationary items as nodes (and, issue 26, known
+/// movable objects after them), Eq. (1) edges stored in both directions with why each exists and
+/// its geometry.
 ///
 /// Thread-safety: immutable after construction; concurrent reads are safe.
 
@@ -38,12 +39,21 @@ const char* to_string(EdgeRelation r) noexcept;
 /// "distance+receptacle" style names of a reason set.
 std::string reasons_to_string(std::uint8_t reasons);
 
-/// A node: one stationary item.
+/// What a node stands for (issue 26, docs/method.md "Known movable objects").
+enum class NodeType : std::uint8_t {
+  stationary,     ///< a stationary item: a candidate answer, scored
+  known_movable,  ///< a movable object already seen or given in the map (Object::known): context, never an answer
+};
+
+const char* to_string(NodeType t) noexcept;
+
+/// A node: one stationary item, or one known movable object.
 struct GraphNode {
   std::size_t object = 0;  ///< index into Scene::objects
   std::string id;
   std::string category;
   Vec3 center = Vec3::Zero();  ///< box centre, the point Eq. (1) measures from
+  NodeType type = NodeType::stationary;
 };
 
 /// A directed edge; the graph stores (i, j) and (j, i) for every Eq. (1) pair.
@@ -63,12 +73,24 @@ struct ReasonCounts {
 
 /// The graph. Edges are sorted by (dst, src), so the incoming edges of a node are contiguous
 /// (what message passing aggregates over).
+///
+/// The stationary nodes come first (nodes 0 .. num_stationary() - 1), the known movable nodes
+/// after them, so a stationary item has the same node index with or without known objects, and
+/// scores (one per stationary node) index the first num_stationary() nodes.
 class SceneGraph {
  public:
   SceneGraph() = default;
+  /// Error(invalid) if a stationary node follows a known movable one.
   SceneGraph(std::vector<GraphNode> nodes, std::vector<GraphEdge> edges);
 
   std::size_t num_nodes() const noexcept { return nodes_.size(); }
+  /// Stationary nodes: the items that are scored and ranked.
+  std::size_t num_stationary() const noexcept { return num_stationary_; }
+  /// Known movable nodes (issue 26): context only.
+  std::size_t num_known() const noexcept { return nodes_.size() - num_stationary_; }
+  /// The graph without its known movable nodes and their edges: the stationary nodes and the
+  /// edges between them, in the same order (equal to build_graph() of the same scene). A copy.
+  SceneGraph stationary_part() const;
   /// Directed edges (twice the number of Eq. (1) pairs).
   std::size_t num_edges() const noexcept { return edges_.size(); }
   const std::vector<GraphNode>& nodes() const noexcept { return nodes_; }
@@ -97,6 +119,7 @@ class SceneGraph {
   std::vector<GraphEdge> edges_;
   std::vector<std::size_t> offsets_{0};
   std::unordered_map<std::string, std::size_t> index_;
+  std::size_t num_stationary_ = 0;
 };
 
 }  // namespace csg

@@ -12,8 +12,10 @@
 /// (SceneScorer: the model workspace). The link likelihoods p_i (Eq. 2) of a target are computed
 /// once per *scene state* and reused by every later localize() of the same target: only the
 /// Eq. 5–7 part, which depends on the robot position, runs again. The scene state changes when
-/// update() adds a stationary item (the graph is rebuilt); movable objects never enter the graph
-/// (Eq. 1 links stationary items only), so seeing one keeps the likelihoods.
+/// update() adds a stationary item (the graph is rebuilt). A movable object seen becomes a known
+/// object and joins the graph as a known movable node (issue 26); it changes the scene state only
+/// for a scorer that reads_known_nodes(). No shipped model does (none has a node-type input), so
+/// for them seeing one keeps the likelihoods, bit for bit.
 ///
 /// **Threads.** A Localizer is not thread-safe; the loaded model and knowledge are immutable and
 /// shared, so fork() gives each thread its own Localizer (own scene, own workspace) cheaply.
@@ -53,8 +55,15 @@ struct LocalizerFiles {
 
 /// What the robot perceived since the last update() (SearchLoop's detections, a robot's detector).
 struct Observations {
-  /// Objects seen, with id, category, position (box centre) and role. Ids the scene already has
-  /// are ignored; new ones are added to the scene. A new stationary item changes the scene state.
+  /// Objects seen, with category, position, role and an id (optional for a movable object:
+  /// "<category>#seen<k>" is made up). A box of size 0 is centred on `position` (a point
+  /// detection). New ids are added to the scene; a movable object (new, or one the scene had) is
+  /// marked known (Object::known) and becomes a known movable node of the graph; a stationary
+  /// item the scene already has is ignored. A new stationary item changes the scene state.
+  /// update() checks every object before changing anything: Error(invalid) naming the field
+  /// ("observations.objects[2].position") for an empty category, a coordinate or size that is not
+  /// finite (a size < 0), a stationary item without an id, a relation without a parent (or the
+  /// reverse), an object that is its own parent.
   std::vector<Object> objects;
   /// Ids of graph items the robot checked without finding the target: their likelihood is 0 in
   /// every later localization of this scene (they stay in the ranking, last).
@@ -98,7 +107,7 @@ class Localizer {
   /// texts, the room hints. Error(usage) without knowledge.
   TargetQuery resolve(std::string_view request) const;
 
-  /// p_i of Eq. 2 for every graph item, in graph order, for the current scene state (computed on
+  /// p_i of Eq. 2 for every stationary graph item, in graph order, for the current scene state (computed on
   /// the first call for `target`, then reused; checked items are not zeroed here). The span is
   /// valid until the next prepare() or update(). No allocation once `target` has been scored.
   std::span<const double> likelihoods(const TargetQuery& target);
@@ -116,10 +125,12 @@ class Localizer {
   /// localize(resolve(request), robot).
   LocalizeResult localize(std::string_view request, const std::optional<Vec2>& robot = std::nullopt);
 
-  /// Adds what the robot saw (see Observations); Error(usage) before prepare().
+  /// Adds what the robot saw (see Observations): seen movable objects become known objects, and
+  /// the graph is rebuilt with them as known movable nodes; localize() then uses that graph
+  /// (results still rank stationary items only). Error(usage) before prepare().
   void update(const Observations& seen);
   /// Incremented whenever the scene state the likelihoods depend on changes (prepare, a new
-  /// stationary item).
+  /// stationary item, a new known object for a scorer that reads_known_nodes()).
   std::uint64_t scene_version() const noexcept { return version_; }
   /// How many times the scorer ran since construction (a measure of the cache, for tests).
   std::size_t scorer_calls() const noexcept { return scorer_calls_; }
@@ -130,7 +141,8 @@ class Localizer {
 
  private:
   struct Cached;
-  void rebuild_graph();
+  // scores_change: the scorer's graph changed (a stationary item, or a scorer reading known nodes).
+  void rebuild_graph(bool scores_change);
   void mark_checked();
   const Cached& score_cached(const TargetQuery& target);
   const Cached* find_cached(const TargetQuery& target) const;

@@ -48,6 +48,10 @@ struct Object {
   /// stationary item of the scene, at most once (validate()). The placement evaluation ranks the
   /// items against it (eval/placements.hpp).
   std::vector<std::string> acceptable;
+  /// A movable object that is already known — seen during the search, or given in the map
+  /// (issue 26): it enters the CSG as a node of type known_movable (build_graph_with_known,
+  /// edge_rule.hpp), yet is never an answer. Only a movable object can be known (validate()).
+  bool known = false;
 };
 
 /// A robot pose on the floor plane.
@@ -96,8 +100,15 @@ class Scene {
 /// Checks everything the format requires beyond syntax: finite numbers, box sizes >= 0,
 /// unique ids, parents that exist and are not the object itself, no parent cycle, relation
 /// set iff parent set, rooms that exist, acceptable items only on movable objects, each an
-/// existing stationary item listed once. Throws csg::Error (invalid) naming `file` and the field.
+/// existing stationary item listed once, `known` only on movable objects. Throws csg::Error (invalid) naming `file` and the field.
 void validate(const Scene& scene, const std::string& file = {});
+
+/// Marks movable objects of `scene` known (Object::known; issue 26): every object named in `ids`,
+/// or, with `all`, every movable object. Error(usage) naming `file` (default: the scene id) and
+/// `field` (csg-localize: "--known") for an id the scene lacks or a stationary item (stationary
+/// items are always graph nodes); nothing is changed then. `scene` must be indexed.
+void mark_known(Scene& scene, const std::vector<std::string>& ids, bool all = false, const std::string& file = {},
+    const std::string& field = "known");
 
 /// Canonical room type: "LivingRoom" / "living room" / "Living_Room" -> "living_room".
 std::string canonical_room_type(std::string_view s);

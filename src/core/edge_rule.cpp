@@ -376,23 +376,101 @@ std::vector<Box> node_boxes(const Scene& scene, const SceneGraph& graph) {
 }  // namespace
 
 TargetLinks ground_truth_links(
-    const Scene& scene, const SceneGraph& graph, std::size_t target, const EdgeRuleOptions& opts) {
+    const Scene& scene, const SceneGraph& full, std::size_t target, const EdgeRuleOptions& opts) {
   check_options(opts);
   check_indexed(scene);
+  const SceneGraph stationary = full.num_known() ? full.stationary_part() : SceneGraph();
+  const SceneGraph& graph = full.num_known() ? stationary : full;
   const std::vector<Box> boxes = node_boxes(scene, graph);
   SpatialIndex index(boxes, opts.metric, opts.d_thre);
   return links_with_index(scene, graph, target, opts, index);
 }
 
-std::vector<TargetLinks> ground_truth_all(const Scene& scene, const SceneGraph& graph, const EdgeRuleOptions& opts) {
+std::vector<TargetLinks> ground_truth_all(const Scene& scene, const SceneGraph& full, const EdgeRuleOptions& opts) {
   check_options(opts);
   check_indexed(scene);
+  const SceneGraph stationary = full.num_known() ? full.stationary_part() : SceneGraph();
+  const SceneGraph& graph = full.num_known() ? stationary : full;
   const std::vector<Box> boxes = node_boxes(scene, graph);
   SpatialIndex index(boxes, opts.metric, opts.d_thre);
   std::vector<TargetLinks> out;
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
     if (scene.objects[i].role == Role::movable) out.push_back(links_with_index(scene, graph, i, opts, index));
   return out;
+}
+
+SceneGraph build_graph_with_known(const Scene& scene, const EdgeRuleOptions& opts, const Limits& limits) {
+  SceneGraph base = build_graph(scene, opts, limits);  // checks the options and the index
+  std::vector<std::size_t> known;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    if (scene.objects[i].known && scene.objects[i].role == Role::movable) known.push_back(i);
+  if (known.empty()) return base;
+
+  const std::size_t ns = base.num_nodes();
+  std::vector<GraphNode> nodes = base.nodes();
+  std::vector<GraphEdge> edges = base.edges();
+  for (std::size_t k = 0; k < known.size(); ++k) {
+    const Object& o = scene.objects[known[k]];
+    nodes.push_back({known[k], o.id, o.category, o.box.center, NodeType::known_movable});
+  }
+  auto center = [&](std::int32_t node) -> const Vec3& { return nodes[static_cast<std::size_t>(node)].center; };
+  auto add = [&](std::int32_t a, std::int32_t b, std::uint8_t reasons, EdgeRelation rel_ab, double dist) {
+    const auto dz = static_cast<float>(center(b).z() - center(a).z());
+    edges.push_back({a, b, reasons, rel_ab, static_cast<float>(dist), dz});
+    edges.push_back({b, a, reasons, reverse(rel_ab), static_cast<float>(dist), -dz});
+    if (edges.size() > limits.max_edges)
+      throw Error(ErrorCode::limit, scene.id, "edges",
+          "the graph exceeds the limit of " + std::to_string(limits.max_edges) + " directed edges");
+  };
+
+  // Known movable -> stationary: the target rule (ground_truth_links) against the stationary part.
+  const std::vector<Box> boxes = node_boxes(scene, base);
+  SpatialIndex index(boxes, opts.metric, opts.d_thre);
+  for (std::size_t k = 0; k < known.size(); ++k) {
+    const std::size_t m = known[k];
+    const auto node = static_cast<std::int32_t>(ns + k);
+    const TargetLinks links = links_with_index(scene, base, m, opts, index);
+    // The relation along the receptacle chain: the link of the chain that rests on the item.
+    const std::ptrdiff_t sup = supporting_item(scene, m);
+    EdgeRelation sup_rel = EdgeRelation::none;
+    if (sup >= 0) {
+      std::size_t cur = m;
+      while (scene.objects[cur].parent != scene.objects[static_cast<std::size_t>(sup)].id)
+        cur = static_cast<std::size_t>(scene.object_index(scene.objects[cur].parent));
+      sup_rel = relation_of(scene.objects[cur].relation);
+    }
+    for (std::size_t j = 0; j < ns; ++j) {
+      if (!links.reasons[j]) continue;
+      EdgeRelation rel = EdgeRelation::none;
+      if (links.reasons[j] & kReasonReceptacle) {
+        const Object& item = scene.objects[base.nodes()[j].object];
+        if (sup >= 0 && static_cast<std::size_t>(sup) == base.nodes()[j].object)
+          rel = sup_rel;
+        else if (item.parent == scene.objects[m].id)
+          rel = reverse(relation_of(item.relation));  // the item rests on / in the movable object
+      }
+      add(node, static_cast<std::int32_t>(j), links.reasons[j], rel, rule_distance(scene.objects[m].box, boxes[j], opts.metric));
+    }
+  }
+  // Known movable -- known movable: clause (1) and a direct parent (clause (2)); no fallback.
+  for (std::size_t a = 0; a < known.size(); ++a) {
+    const Object& oa = scene.objects[known[a]];
+    for (std::size_t b = a + 1; b < known.size(); ++b) {
+      const Object& ob = scene.objects[known[b]];
+      const double dist = rule_distance(oa.box, ob.box, opts.metric);
+      std::uint8_t reasons = dist < opts.d_thre ? kReasonDistance : kReasonNone;
+      EdgeRelation rel = EdgeRelation::none;
+      if (oa.parent == ob.id) {
+        reasons |= kReasonReceptacle;
+        rel = relation_of(oa.relation);
+      } else if (ob.parent == oa.id) {
+        reasons |= kReasonReceptacle;
+        rel = reverse(relation_of(ob.relation));
+      }
+      if (reasons) add(static_cast<std::int32_t>(ns + a), static_cast<std::int32_t>(ns + b), reasons, rel, dist);
+    }
+  }
+  return SceneGraph(std::move(nodes), std::move(edges));
 }
 
 }  // namespace csg

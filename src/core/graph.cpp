@@ -17,6 +17,10 @@ const char* to_string(EdgeRelation r) noexcept {
   return "none";
 }
 
+const char* to_string(NodeType t) noexcept {
+  return t == NodeType::known_movable ? "known_movable" : "stationary";
+}
+
 std::string reasons_to_string(std::uint8_t reasons) {
   std::string s;
   auto add = [&](std::uint8_t bit, const char* name) {
@@ -32,6 +36,11 @@ std::string reasons_to_string(std::uint8_t reasons) {
 
 SceneGraph::SceneGraph(std::vector<GraphNode> nodes, std::vector<GraphEdge> edges)
     : nodes_(std::move(nodes)), edges_(std::move(edges)) {
+  while (num_stationary_ < nodes_.size() && nodes_[num_stationary_].type == NodeType::stationary) ++num_stationary_;
+  for (std::size_t i = num_stationary_; i < nodes_.size(); ++i)
+    if (nodes_[i].type == NodeType::stationary)
+      throw Error(ErrorCode::invalid, "", "nodes",
+          "stationary item '" + nodes_[i].id + "' follows a known movable node; stationary nodes come first");
   std::sort(edges_.begin(), edges_.end(),
       [](const GraphEdge& a, const GraphEdge& b) { return a.dst != b.dst ? a.dst < b.dst : a.src < b.src; });
   offsets_.assign(nodes_.size() + 1, 0);
@@ -39,6 +48,17 @@ SceneGraph::SceneGraph(std::vector<GraphNode> nodes, std::vector<GraphEdge> edge
   for (std::size_t i = 0; i < nodes_.size(); ++i) offsets_[i + 1] += offsets_[i];
   index_.reserve(nodes_.size());
   for (std::size_t i = 0; i < nodes_.size(); ++i) index_.emplace(nodes_[i].id, i);
+}
+
+SceneGraph SceneGraph::stationary_part() const {
+  if (num_known() == 0) return *this;
+  std::vector<GraphNode> nodes(nodes_.begin(), nodes_.begin() + static_cast<std::ptrdiff_t>(num_stationary_));
+  std::vector<GraphEdge> edges;
+  edges.reserve(edges_.size());
+  const auto s = static_cast<std::int32_t>(num_stationary_);
+  for (const GraphEdge& e : edges_)
+    if (e.src < s && e.dst < s) edges.push_back(e);
+  return SceneGraph(std::move(nodes), std::move(edges));
 }
 
 std::ptrdiff_t SceneGraph::node_index(std::string_view object_id) const {

@@ -174,6 +174,9 @@ void validate(const Scene& s, const std::string& file) {
           "relation must be 'on' or 'in' when a parent is given, and absent otherwise");
     if (!o.room.empty() && !room_ids.count(o.room))
       throw Error(ErrorCode::invalid, file, at(i) + ".room", "room '" + o.room + "' does not exist");
+    if (o.known && o.role != Role::movable)
+      throw Error(ErrorCode::invalid, file, at(i) + ".known",
+          "only a movable object can be known; '" + o.id + "' is stationary, and stationary items are always graph nodes");
   }
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const Object& o = s.objects[i];
@@ -239,6 +242,23 @@ std::string table_cell(std::string_view s) {
     }
   }
   return out;
+}
+
+void mark_known(
+    Scene& scene, const std::vector<std::string>& ids, bool all, const std::string& file, const std::string& field) {
+  for (const std::string& id : ids) {
+    const Object* o = scene.find_object(id);
+    if (!o)
+      throw Error(ErrorCode::usage, file.empty() ? scene.id : file, field,
+          "scene '" + scene.id + "' has no object with id '" + id + "'");
+    if (o->role != Role::movable)
+      throw Error(ErrorCode::usage, file.empty() ? scene.id : file, field,
+          "'" + id + "' is a stationary item; only movable objects can be known (stationary items are always graph nodes)");
+  }
+  for (const std::string& id : ids) scene.find_object(id)->known = true;
+  if (all)
+    for (Object& o : scene.objects)
+      if (o.role == Role::movable) o.known = true;
 }
 
 std::string canonical_room_type(std::string_view s) {

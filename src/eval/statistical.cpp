@@ -39,9 +39,10 @@ std::vector<double> StatisticalScorer::score(
     const Scene& /*scene*/, const SceneGraph& graph, const TargetQuery& target) const {
   const std::string cat = resolve_target(target);
   std::vector<double> p;
-  p.reserve(graph.num_nodes());
+  p.reserve(graph.num_stationary());
   for (const GraphNode& n : graph.nodes())
-    p.push_back(receptacles_ ? prior_.probability(cat, n.category) : table_.probability(cat, n.category, unseen_));
+    if (n.type == NodeType::stationary)  // known movable nodes (issue 26) are never scored
+      p.push_back(receptacles_ ? prior_.probability(cat, n.category) : table_.probability(cat, n.category, unseen_));
   return p;
 }
 

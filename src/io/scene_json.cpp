@@ -99,6 +99,7 @@ Scene scene_from_json(const json& doc, const std::string& file, const Limits& li
     if (auto v = o.find("asset")) obj.asset = v->string();
     if (auto v = o.find("name")) obj.name = v->string();
     if (auto v = o.find("asset_unknown")) obj.asset_unknown = v->boolean();
+    if (auto v = o.find("known")) obj.known = v->boolean();
     if (auto v = o.find("acceptable")) {
       const std::size_t m = v->array_size(limits.max_objects);
       obj.acceptable.reserve(m);
@@ -162,6 +163,7 @@ ordered_json scene_to_json(const Scene& s) {
     if (!o.name.empty()) j["name"] = o.name;
     if (o.asset_unknown) j["asset_unknown"] = true;
     if (!o.acceptable.empty()) j["acceptable"] = o.acceptable;
+    if (o.known) j["known"] = true;
     objs.push_back(std::move(j));
   }
   doc["objects"] = std::move(objs);

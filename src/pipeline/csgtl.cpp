@@ -147,6 +147,9 @@ void CsgTlScorer::check_work(const Scene& scene, const SceneGraph& graph) const 
 }
 
 std::vector<double> CsgTlScorer::score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const {
+  // No shipped model has a node-type input (reads_known_nodes() is false): a graph with known
+  // movable nodes is scored as its stationary part, exactly as without them (issue 26).
+  if (graph.num_known()) return score(scene, graph.stationary_part(), target);
   if (graph.num_nodes() == 0) return {};
   check_work(scene, graph);
   const model::GraphInput in = features_->build(scene, graph, target);
@@ -160,7 +163,10 @@ namespace {
 class CsgTlSceneScorer final : public SceneScorer {
  public:
   CsgTlSceneScorer(const CsgTlScorer& owner, std::shared_ptr<const Scene> scene, const SceneGraph& graph)
-      : owner_(owner), scene_(std::move(scene)), graph_(graph) {}
+      : owner_(owner),
+        scene_(std::move(scene)),
+        own_(graph.num_known() ? graph.stationary_part() : SceneGraph()),
+        graph_(graph.num_known() ? own_ : graph) {}
   void score(const TargetQuery& target, std::vector<double>& out) override {
     out.clear();
     if (graph_.num_nodes() == 0) return;
@@ -173,6 +179,7 @@ class CsgTlSceneScorer final : public SceneScorer {
  private:
   const CsgTlScorer& owner_;
   std::shared_ptr<const Scene> scene_;
+  SceneGraph own_;  // the stationary part of a graph given with known movable nodes
   const SceneGraph& graph_;
   model::Workspace<float> ws_;
 };
@@ -181,12 +188,13 @@ class CsgTlSceneScorer final : public SceneScorer {
 
 std::unique_ptr<SceneScorer> CsgTlScorer::prepare(std::shared_ptr<const Scene> scene, const SceneGraph& graph) const {
   if (!scene) throw Error(ErrorCode::usage, "", "scene", "no scene to prepare");
-  check_work(*scene, graph);
+  check_work(*scene, graph);  // with known nodes an overestimate; the stationary part is what is scored
   return std::make_unique<CsgTlSceneScorer>(*this, std::move(scene), graph);
 }
 
 std::vector<std::vector<double>> CsgTlScorer::score_many(
     const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const {
+  if (graph.num_known()) return score_many(scene, graph.stationary_part(), targets);
   if (targets.size() < 2 || graph.num_nodes() == 0) return ItemScorer::score_many(scene, graph, targets);
   check_work(scene, graph);
   model::GraphInput in = features_->build_scene(scene, graph);

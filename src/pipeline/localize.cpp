@@ -12,7 +12,7 @@ namespace csg {
 PreparedScene PreparedScene::make(const Scene& scene, const LocalizeOptions& opts, const Limits& limits) {
   PreparedScene p;
   p.scene = std::make_shared<const Scene>(scene);
-  p.graph = build_graph(scene, opts.edges, limits);
+  p.rebuild_graph(opts.edges, limits);
   p.grid = nav::OccupancyGrid::from_scene(scene, opts.grid, scene.id);
   return p;
 }
@@ -21,10 +21,16 @@ PreparedScene PreparedScene::make(
     std::shared_ptr<const Scene> scene, nav::OccupancyGrid grid, const LocalizeOptions& opts, const Limits& limits) {
   if (!scene) throw Error(ErrorCode::usage, "", "scene", "no scene to prepare");
   PreparedScene p;
-  p.graph = build_graph(*scene, opts.edges, limits);
-  p.grid = std::move(grid);
   p.scene = std::move(scene);
+  p.rebuild_graph(opts.edges, limits);
+  p.grid = std::move(grid);
   return p;
+}
+
+void PreparedScene::rebuild_graph(const EdgeRuleOptions& edges, const Limits& limits) {
+  if (!scene) throw Error(ErrorCode::usage, "", "scene", "no scene to prepare");
+  graph = build_graph_with_known(*scene, edges, limits);
+  stationary = graph.stationary_part();
 }
 
 namespace {
@@ -69,11 +75,11 @@ void check_robot_in_map(const nav::OccupancyGrid& grid, const Vec2& robot, const
 LocalizeResult localize(const PreparedScene& ps, const ItemScorer& scorer, const TargetQuery& target,
     const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
   if (!ps.scene) throw Error(ErrorCode::usage, "", "scene", "PreparedScene without a scene");
-  const std::vector<double> p = scorer.score(*ps.scene, ps.graph, target);
-  if (p.size() != ps.graph.num_nodes())
+  const std::vector<double> p = scorer.score(*ps.scene, ps.scoring_graph(scorer), target);
+  if (p.size() != ps.graph.num_stationary())
     throw Error(ErrorCode::invalid, ps.scene->id, "scores",
         "scorer '" + scorer.name() + "' returned " + std::to_string(p.size()) + " scores for " +
-            std::to_string(ps.graph.num_nodes()) + " items");
+            std::to_string(ps.graph.num_stationary()) + " items");
   return localize_scored(ps, p, target, robot, opts);
 }
 
@@ -81,9 +87,10 @@ LocalizeResult localize_scored(const PreparedScene& ps, std::span<const double> 
     const std::optional<Vec2>& robot, const LocalizeOptions& opts) {
   if (!ps.scene) throw Error(ErrorCode::usage, "", "scene", "PreparedScene without a scene");
   const Scene& scene = *ps.scene;
-  if (p.size() != ps.graph.num_nodes())
+  // One value per stationary node: the known movable nodes (after them) are never ranked.
+  if (p.size() != ps.graph.num_stationary())
     throw Error(ErrorCode::invalid, scene.id, "scores",
-        std::to_string(p.size()) + " likelihoods for " + std::to_string(ps.graph.num_nodes()) + " items");
+        std::to_string(p.size()) + " likelihoods for " + std::to_string(ps.graph.num_stationary()) + " items");
   LocalizeResult r;
   r.target = target;
   // Room hints: a user who says where the object was expects the search to start there.

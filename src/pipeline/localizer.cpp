@@ -1,6 +1,7 @@
 #include "csg/localizer.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <future>
 
@@ -80,24 +81,30 @@ void Localizer::prepare(Scene scene, nav::OccupancyGrid grid) {
   checked_ids_.clear();
   mark_checked();
   cache_.clear();
-  session_ = scorer_->prepare(scene_, prepared_->graph);
+  session_ = scorer_->prepare(scene_, prepared_->scoring_graph(*scorer_));
   ++version_;
 }
 
-void Localizer::rebuild_graph() {
+void Localizer::rebuild_graph(bool scores_change) {
+  if (!scores_change) {
+    // Only known movable nodes were added and the scorer does not read them: its graph, the
+    // stationary part, stays as it is (the session refers to it), and so do the likelihoods.
+    prepared_->graph = build_graph_with_known(*scene_, opts_.edges, limits_);
+    return;
+  }
   session_.reset();
-  prepared_->graph = build_graph(*scene_, opts_.edges, limits_);
+  prepared_->rebuild_graph(opts_.edges, limits_);
   mark_checked();
   cache_.clear();
-  session_ = scorer_->prepare(scene_, prepared_->graph);
+  session_ = scorer_->prepare(scene_, prepared_->scoring_graph(*scorer_));
   ++version_;
 }
 
 // Node order may change when the graph is rebuilt: the checked items are kept by id.
 void Localizer::mark_checked() {
   const auto& nodes = prepared_->graph.nodes();
-  checked_.assign(nodes.size(), 0);
-  for (std::size_t i = 0; i < nodes.size(); ++i)
+  checked_.assign(prepared_->graph.num_stationary(), 0);
+  for (std::size_t i = 0; i < checked_.size(); ++i)
     if (std::find(checked_ids_.begin(), checked_ids_.end(), nodes[i].id) != checked_ids_.end()) checked_[i] = 1;
 }
 
@@ -120,10 +127,10 @@ const Localizer::Cached* Localizer::find_cached(const TargetQuery& target) const
 
 const Localizer::Cached& Localizer::add_cached(TargetQuery target, std::vector<double> p) {
   ++scorer_calls_;
-  if (p.size() != prepared_->graph.num_nodes())
+  if (p.size() != prepared_->graph.num_stationary())
     throw Error(ErrorCode::invalid, scene_->id, "scores",
         "scorer '" + scorer_->name() + "' returned " + std::to_string(p.size()) + " scores for " +
-            std::to_string(prepared_->graph.num_nodes()) + " items");
+            std::to_string(prepared_->graph.num_stationary()) + " items");
   auto c = std::make_unique<Cached>();
   c->target = std::move(target);
   c->p = std::move(p);
@@ -148,7 +155,7 @@ void Localizer::score_targets(std::span<const TargetQuery> targets) {
         std::none_of(todo.begin(), todo.end(), [&](const TargetQuery& q) { return same_query(q, t); }))
       todo.push_back(t);
   if (todo.size() < 2) return;
-  std::vector<std::vector<double>> scores = scorer_->score_many(*scene_, prepared_->graph, todo);
+  std::vector<std::vector<double>> scores = scorer_->score_many(*scene_, prepared_->scoring_graph(*scorer_), todo);
   if (scores.size() != todo.size())
     throw Error(ErrorCode::invalid, scene_->id, "scores",
         "scorer '" + scorer_->name() + "' returned " + std::to_string(scores.size()) + " score lists for " +
@@ -172,18 +179,70 @@ LocalizeResult Localizer::localize(std::string_view request, const std::optional
   return localize(resolve(request), robot);
 }
 
+namespace {
+
+bool finite3(const Vec3& v) noexcept { return v.allFinite(); }
+
+// Checks one observed object before anything is changed; errors name the field.
+void check_observed(const Object& o, std::size_t k, const Scene& scene) {
+  const std::string at = "observations.objects[" + std::to_string(k) + "]";
+  if (o.category.empty()) throw Error(ErrorCode::invalid, scene.id, at + ".category", "an observed object needs a category");
+  if (o.id.empty() && o.role == Role::stationary)
+    throw Error(ErrorCode::invalid, scene.id, at + ".id", "an observed stationary item needs an id");
+  if (!finite3(o.position)) throw Error(ErrorCode::invalid, scene.id, at + ".position", "coordinate is NaN or infinite");
+  if (!finite3(o.box.center))
+    throw Error(ErrorCode::invalid, scene.id, at + ".box.center", "coordinate is NaN or infinite");
+  if (!finite3(o.box.size) || (o.box.size.array() < 0).any())
+    throw Error(ErrorCode::invalid, scene.id, at + ".box.size", "sizes must be finite and >= 0");
+  if (o.yaw && !std::isfinite(*o.yaw)) throw Error(ErrorCode::invalid, scene.id, at + ".yaw", "yaw is not finite");
+  if (o.parent.empty() != (o.relation == Relation::none))
+    throw Error(ErrorCode::invalid, scene.id, at + ".relation",
+        "relation must be 'on' or 'in' when a parent is given, and absent otherwise");
+  // A parent the scene lacks is kept as given (the search loop may see an apple before its bowl):
+  // the receptacle clause ignores it until the parent is known.
+  if (!o.parent.empty() && o.parent == o.id)
+    throw Error(ErrorCode::invalid, scene.id, at + ".parent", "an object cannot be its own parent");
+}
+
+// A fresh id for an observed object given without one: "<category>#seen<k>", unused in the scene.
+std::string fresh_id(const Scene& scene, const std::string& category) {
+  for (std::size_t k = 1;; ++k) {
+    std::string id = category + "#seen" + std::to_string(k);
+    if (!scene.has_object(id)) return id;
+  }
+}
+
+}  // namespace
+
 void Localizer::update(const Observations& seen) {
   scene();  // throws before prepare()
-  bool graph_changed = false;
-  for (const Object& o : seen.objects) {
-    if (o.id.empty())
-      throw Error(ErrorCode::invalid, scene_->id, "observations.objects.id", "an observed object needs an id");
-    if (scene_->has_object(o.id)) continue;
-    scene_->objects.push_back(o);
+  for (std::size_t k = 0; k < seen.objects.size(); ++k) check_observed(seen.objects[k], k, *scene_);
+  bool stationary_added = false, known_added = false;
+  for (const Object& obs : seen.objects) {
+    if (!obs.id.empty()) {
+      if (Object* have = scene_->find_object(obs.id)) {
+        // Already in the scene: a movable object becomes known; anything else stays as it is.
+        if (have->role == Role::movable && !have->known) {
+          have->known = true;
+          known_added = true;
+        }
+        continue;
+      }
+    }
+    Object o = obs;
+    if (o.id.empty()) o.id = fresh_id(*scene_, o.category);
+    if (o.box.size.isZero()) o.box.center = o.position;  // a point detection: the box is its position
+    if (o.role == Role::movable) {
+      o.known = true;
+      known_added = true;
+    } else {
+      o.known = false;
+      stationary_added = true;
+    }
+    scene_->objects.push_back(std::move(o));
     scene_->reindex();
-    graph_changed = graph_changed || o.role == Role::stationary;
   }
-  if (graph_changed) rebuild_graph();
+  if (stationary_added || known_added) rebuild_graph(stationary_added || scorer_->reads_known_nodes());
   for (const std::string& id : seen.checked)
     if (std::find(checked_ids_.begin(), checked_ids_.end(), id) == checked_ids_.end()) checked_ids_.push_back(id);
   if (!seen.checked.empty()) mark_checked();

@@ -2,6 +2,7 @@
 // output, determinism across --threads, and bad input with its exit code and message.
 #include <gtest/gtest.h>
 
+#include <set>
 #include <sstream>
 
 #include <fstream>
@@ -126,6 +127,51 @@ TEST(CsgLocalize, BadInputHasItsExitCodeAndNamesTheProblem) {
     EXPECT_NE(r.exit_code, 0);
     EXPECT_NE(r.err.find("model.csgm"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
+  }
+}
+
+// --known / --known-all (issue 26): the objects join the graph as known movable nodes; the shipped
+// model has no node-type input, so the output is the same as without them, and no movable object
+// is ever an answer. An id the scene lacks, or a stationary item, is refused with exit code 2.
+TEST(CsgLocalize, KnownObjectsJoinTheGraphButAreNeverAnswers) {
+  const std::string common = quote(kScene.string()) + " -q --wordnet none --top 0 -t mug -t \"remote control\"";
+  const RunResult plain = run(loc(common));
+  const RunResult some = run(loc(common + " --known knife_1,bowl_1 --known apple_1"));
+  const RunResult all = run(loc(common + " --known-all"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  ASSERT_EQ(some.exit_code, 0) << some.err;
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_EQ(some.out, plain.out);  // bit for bit: the documented contract for today's models
+  EXPECT_EQ(all.out, plain.out);
+  const auto scene = csg::io::parse_json(read_text(kScene), kScene.string());
+  std::set<std::string> movable;
+  for (const auto& o : scene["objects"])
+    if (o["role"] == "movable") movable.insert(o["id"].get<std::string>());
+  std::istringstream lines(all.out);
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(lines, line)) {
+    const auto j = csg::io::parse_json(line, "out");
+    ASSERT_FALSE(j["items"].empty());
+    for (const auto& it : j["items"]) EXPECT_FALSE(movable.count(it["id"].get<std::string>())) << it["id"];
+    ++n;
+  }
+  EXPECT_EQ(n, 2u);
+  {
+    const RunResult r = run(loc(common + " --known knife_1,nope"));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("--known"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("no object with id 'nope'"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  {
+    const RunResult r = run(loc(common + " --known counter_1"));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("'counter_1' is a stationary item"), std::string::npos) << r.err;
+  }
+  {
+    const RunResult r = run(loc(common + " --known knife_1 --known-all"));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
   }
 }
 

@@ -45,6 +45,11 @@ void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
   app.add_option("--asset-db", o.load.asset_db, "ProcTHOR asset-database.json");
   app.add_option("--scannet-labels", o.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scan folders)");
   add_scene_options(app, o.scene);
+  auto* known = app.add_option("--known", o.known,
+                       "ids of movable objects of the scene to mark known (already seen): they join the graph as "
+                       "known movable nodes, never as answers (ID[,ID...])")
+                    ->delimiter(',');
+  app.add_flag("--known-all", o.known_all, "mark every movable object of the scene known")->excludes(known);
   app.add_flag("--llm", o.llm, "resolve free-form targets with the LLM configured by CSG_LLM_* (docs/llm.md)");
   app.add_option("--llm-config", o.llm_config, "LLM config JSON (docs/llm.md); implies --llm");
   app.add_flag("-q,--quiet", o.quiet, "no text summary on stderr");

@@ -32,6 +32,8 @@ struct LocalizeToolOptions {
   LocalizeOptions localize;
   long long top = 5;
   bool quiet = false, llm = false;
+  std::vector<std::string> known;  ///< --known: ids of movable objects to mark known (issue 26)
+  bool known_all = false;          ///< --known-all
   std::optional<Vec2> robot;  ///< --robot, parsed by check_localize_options()
 };
 void add_localize_options(CLI::App& app, LocalizeToolOptions& o);

@@ -52,14 +52,20 @@ int main(int argc, char** argv) {
         if (!shard.keeps(i, scene_no++)) return;  // another --shard's scene
         loc->options() = tools::localize_options_for(opt, scene);
         try {
-          loc->prepare(scene);
+          if (opt.known.empty() && !opt.known_all) {
+            loc->prepare(scene);
+          } else {
+            Scene with_known = scene;
+            mark_known(with_known, opt.known, opt.known_all, jobs[i].scene, "--known");
+            loc->prepare(std::move(with_known));
+          }
         } catch (const Error& e) {
           // The grid and the graph name the scene by its id: name its file too.
           if (e.file() == scene.id && scene.id != jobs[i].scene)
             throw e.with_file(jobs[i].scene + " (scene '" + scene.id + "')");
           throw;
         }
-        if (loc->scene().graph.num_nodes() == 0)
+        if (loc->scene().graph.num_stationary() == 0)
           throw Error(ErrorCode::invalid, jobs[i].scene, "objects", "the scene has no stationary item to search near");
         std::vector<TargetQuery> queries;
         for (const auto& t : jobs[i].targets) queries.push_back(tools::resolve_request(opt, *loc, t));

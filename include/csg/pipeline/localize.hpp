@@ -37,8 +37,21 @@ struct LocalizeOptions {
 /// never outlives it), its Eq. 1 graph and its occupancy grid.
 struct PreparedScene {
   std::shared_ptr<const Scene> scene;
+  /// The CSG: the stationary items, then the scene's known movable objects (Object::known) as
+  /// NodeType::known_movable nodes (build_graph_with_known; issue 26). Scores, rankings and
+  /// results cover the stationary nodes only.
   SceneGraph graph;
   nav::OccupancyGrid grid;
+  /// graph.stationary_part(): the stationary items and the edges between them (equal to
+  /// build_graph() of the scene).
+  SceneGraph stationary;
+  /// The graph `scorer` is given: `graph` if it reads_known_nodes(), else `stationary` (so that a
+  /// model without a node-type input scores exactly as without known objects).
+  const SceneGraph& scoring_graph(const ItemScorer& scorer) const noexcept {
+    return scorer.reads_known_nodes() ? graph : stationary;
+  }
+  /// Builds `graph` and `stationary` again from `scene` (after the scene changed).
+  void rebuild_graph(const EdgeRuleOptions& edges, const Limits& limits = {});
   /// Copies `scene`; builds the graph with `opts.edges` and the grid with `opts.grid`.
   static PreparedScene make(const Scene& scene, const LocalizeOptions& opts, const Limits& limits = {});
   /// Shares `scene`; the grid is given (a robot's own map, the search loop's grid).
@@ -48,7 +61,7 @@ struct PreparedScene {
 
 /// One item's score.
 struct ScoredItem {
-  std::size_t node = 0;  ///< index into the graph's nodes
+  std::size_t node = 0;  ///< index into the graph's nodes (always a stationary node)
   std::string id;
   std::string category;
   Vec3 position = Vec3::Zero();
@@ -70,9 +83,10 @@ struct LocalizeResult {
 LocalizeResult localize(const PreparedScene& scene, const ItemScorer& scorer, const TargetQuery& target,
     const std::optional<Vec2>& robot, const LocalizeOptions& opts);
 
-/// The part of localize() after scoring: `likelihoods` (p_i of Eq. 2 per graph node, in node
-/// order) times the room-hint factor, ranked, then the Eq. 5 map, Eq. 6 regions and Eq. 7 goal
-/// (nav::localize_regions; docs/method.md). Error(invalid) if there is not one value per node.
+/// The part of localize() after scoring: `likelihoods` (p_i of Eq. 2 per stationary graph node,
+/// in node order; known movable nodes have none) times the room-hint factor, ranked, then the Eq. 5 map, Eq. 6 regions and Eq. 7 goal
+/// (nav::localize_regions; docs/method.md). Error(invalid) if there is not one value per
+/// stationary node.
 LocalizeResult localize_scored(const PreparedScene& scene, std::span<const double> likelihoods,
     const TargetQuery& target, const std::optional<Vec2>& robot, const LocalizeOptions& opts);
 

@@ -27,6 +27,9 @@ class SceneScorer {
 
 /// Scores how likely a target is linked to (on or near) each stationary item of a scene.
 ///
+/// `graph` below has stationary nodes only, unless reads_known_nodes() (then known movable nodes
+/// may follow them); scores are always one per stationary node.
+///
 /// Implementations are immutable after construction and thread-safe: score() may be called
 /// concurrently.
 class ItemScorer {
@@ -44,6 +47,14 @@ class ItemScorer {
   /// Whether score_many() does per-scene work once for all targets, so that several targets cost
   /// much less together than one by one (what Localizer::score_targets asks). Default false.
   virtual bool shares_scene_work() const noexcept { return false; }
+  /// The extension point of issue 26 (docs/method.md "Known movable objects"): whether this scorer
+  /// reads the known movable nodes of a graph (NodeType::known_movable) as context. Default false,
+  /// and false for every model so far (none has a node-type input): callers then give it the
+  /// graph's stationary part (PreparedScene::scoring_graph), so that its scores with known
+  /// objects are exactly its scores without them. A scorer that returns true is given the whole
+  /// graph, stationary nodes first, and still returns one score per stationary node
+  /// (graph.num_stationary()): a known movable object is never an answer.
+  virtual bool reads_known_nodes() const noexcept { return false; }
   /// A SceneScorer for `scene` and its graph; `graph` must outlive it, and may only change by
   /// building a new SceneScorer. The default calls score() per target; CSG-TL reuses its model
   /// workspace.

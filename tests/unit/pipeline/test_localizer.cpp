@@ -70,23 +70,28 @@ TEST(Localizer, ScoresATargetOncePerSceneState) {
   mug.category = "mug";
   loc.localize(mug, Vec2(1.0, 1.0));
   EXPECT_EQ(scorer->calls, 2);
-  // A movable object seen does not enter the graph: the likelihoods stay.
+  // A movable object seen becomes a known movable node (issue 26); this scorer does not read
+  // known nodes, so the likelihoods stay.
   Observations seen;
   seen.objects.push_back(test::make_object("cup7", "Cup", Role::movable, {2.0, 2.0, 0.8}));
   loc.update(seen);
   EXPECT_EQ(loc.scene_version(), v0);
   EXPECT_TRUE(loc.scene().scene->has_object("cup7"));
+  EXPECT_TRUE(loc.scene().scene->get_object("cup7").known);
+  ASSERT_TRUE(loc.scene().graph.has_node("cup7"));
+  EXPECT_EQ(loc.scene().graph.get_node("cup7").type, NodeType::known_movable);
   loc.localize(remote(), Vec2(2.0, 1.5));
   EXPECT_EQ(scorer->calls, 2);
   // A stationary item is a new graph node: the scene state changed, the target is scored again
   // and the new item is ranked.
-  const std::size_t before = loc.scene().graph.num_nodes();
+  const std::size_t before = loc.scene().graph.num_stationary();
   Observations table;
   table.objects.push_back(test::make_object("table9", "Sofa", Role::stationary, {2.0, 0.5, 0.4}));
   table.objects.push_back(table.objects.back());  // seen twice: added once
   loc.update(table);
   EXPECT_GT(loc.scene_version(), v0);
-  EXPECT_EQ(loc.scene().graph.num_nodes(), before + 1);
+  EXPECT_EQ(loc.scene().graph.num_stationary(), before + 1);
+  EXPECT_EQ(loc.scene().graph.num_known(), 1u);
   const LocalizeResult r = loc.localize(remote(), Vec2(2.0, 1.5));
   EXPECT_EQ(scorer->calls, 3);
   EXPECT_EQ(r.items.size(), before + 1);
@@ -131,7 +136,7 @@ TEST(Localizer, ErrorsAreCsgErrors) {
   EXPECT_THROW(Localizer(nullptr), Error);
   loc.prepare(test::tiny_scene());
   Observations bad;
-  bad.objects.push_back(test::make_object("", "Cup", Role::movable, {1, 1, 1}));
+  bad.objects.push_back(test::make_object("", "Table", Role::stationary, {1, 1, 1}));  // an item needs an id
   EXPECT_THROW(loc.update(bad), Error);
   try {
     loc.localize(remote(), Vec2(100.0, 100.0));
