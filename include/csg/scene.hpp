@@ -100,7 +100,8 @@ class Scene {
 /// Checks everything the format requires beyond syntax: finite numbers, box sizes >= 0,
 /// unique ids, parents that exist and are not the object itself, no parent cycle, relation
 /// set iff parent set, rooms that exist, acceptable items only on movable objects, each an
-/// existing stationary item listed once, `known` only on movable objects. Throws csg::Error (invalid) naming `file` and the field.
+/// existing stationary item listed once, `known` only on movable objects. Throws csg::Error (invalid) naming `file` and
+/// the field.
 void validate(const Scene& scene, const std::string& file = {});
 
 /// Marks movable objects of `scene` known (Object::known; issue 26): every object named in `ids`,

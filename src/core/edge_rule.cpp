@@ -449,7 +449,8 @@ SceneGraph build_graph_with_known(const Scene& scene, const EdgeRuleOptions& opt
         else if (item.parent == scene.objects[m].id)
           rel = reverse(relation_of(item.relation));  // the item rests on / in the movable object
       }
-      add(node, static_cast<std::int32_t>(j), links.reasons[j], rel, rule_distance(scene.objects[m].box, boxes[j], opts.metric));
+      add(node, static_cast<std::int32_t>(j), links.reasons[j], rel,
+          rule_distance(scene.objects[m].box, boxes[j], opts.metric));
     }
   }
   // Known movable -- known movable: clause (1) and a direct parent (clause (2)); no fallback.

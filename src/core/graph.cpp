@@ -17,9 +17,7 @@ const char* to_string(EdgeRelation r) noexcept {
   return "none";
 }
 
-const char* to_string(NodeType t) noexcept {
-  return t == NodeType::known_movable ? "known_movable" : "stationary";
-}
+const char* to_string(NodeType t) noexcept { return t == NodeType::known_movable ? "known_movable" : "stationary"; }
 
 std::string reasons_to_string(std::uint8_t reasons) {
   std::string s;

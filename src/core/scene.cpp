@@ -176,7 +176,8 @@ void validate(const Scene& s, const std::string& file) {
       throw Error(ErrorCode::invalid, file, at(i) + ".room", "room '" + o.room + "' does not exist");
     if (o.known && o.role != Role::movable)
       throw Error(ErrorCode::invalid, file, at(i) + ".known",
-          "only a movable object can be known; '" + o.id + "' is stationary, and stationary items are always graph nodes");
+          "only a movable object can be known; '" + o.id +
+              "' is stationary, and stationary items are always graph nodes");
   }
   for (std::size_t i = 0; i < s.objects.size(); ++i) {
     const Object& o = s.objects[i];
@@ -253,7 +254,8 @@ void mark_known(
           "scene '" + scene.id + "' has no object with id '" + id + "'");
     if (o->role != Role::movable)
       throw Error(ErrorCode::usage, file.empty() ? scene.id : file, field,
-          "'" + id + "' is a stationary item; only movable objects can be known (stationary items are always graph nodes)");
+          "'" + id +
+              "' is a stationary item; only movable objects can be known (stationary items are always graph nodes)");
   }
   for (const std::string& id : ids) scene.find_object(id)->known = true;
   if (all)

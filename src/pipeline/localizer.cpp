@@ -186,10 +186,12 @@ bool finite3(const Vec3& v) noexcept { return v.allFinite(); }
 // Checks one observed object before anything is changed; errors name the field.
 void check_observed(const Object& o, std::size_t k, const Scene& scene) {
   const std::string at = "observations.objects[" + std::to_string(k) + "]";
-  if (o.category.empty()) throw Error(ErrorCode::invalid, scene.id, at + ".category", "an observed object needs a category");
+  if (o.category.empty())
+    throw Error(ErrorCode::invalid, scene.id, at + ".category", "an observed object needs a category");
   if (o.id.empty() && o.role == Role::stationary)
     throw Error(ErrorCode::invalid, scene.id, at + ".id", "an observed stationary item needs an id");
-  if (!finite3(o.position)) throw Error(ErrorCode::invalid, scene.id, at + ".position", "coordinate is NaN or infinite");
+  if (!finite3(o.position))
+    throw Error(ErrorCode::invalid, scene.id, at + ".position", "coordinate is NaN or infinite");
   if (!finite3(o.box.center))
     throw Error(ErrorCode::invalid, scene.id, at + ".box.center", "coordinate is NaN or infinite");
   if (!finite3(o.box.size) || (o.box.size.array() < 0).any())

@@ -34,7 +34,7 @@ struct LocalizeToolOptions {
   bool quiet = false, llm = false;
   std::vector<std::string> known;  ///< --known: ids of movable objects to mark known (issue 26)
   bool known_all = false;          ///< --known-all
-  std::optional<Vec2> robot;  ///< --robot, parsed by check_localize_options()
+  std::optional<Vec2> robot;       ///< --robot, parsed by check_localize_options()
 };
 void add_localize_options(CLI::App& app, LocalizeToolOptions& o);
 /// Error(usage) naming the option for a bad value; parses --robot, --format and --top into

@@ -84,9 +84,9 @@ LocalizeResult localize(const PreparedScene& scene, const ItemScorer& scorer, co
     const std::optional<Vec2>& robot, const LocalizeOptions& opts);
 
 /// The part of localize() after scoring: `likelihoods` (p_i of Eq. 2 per stationary graph node,
-/// in node order; known movable nodes have none) times the room-hint factor, ranked, then the Eq. 5 map, Eq. 6 regions and Eq. 7 goal
-/// (nav::localize_regions; docs/method.md). Error(invalid) if there is not one value per
-/// stationary node.
+/// in node order; known movable nodes have none) times the room-hint factor, ranked, then the Eq. 5 map, Eq. 6 regions
+/// and Eq. 7 goal (nav::localize_regions; docs/method.md). Error(invalid) if there is not one value per stationary
+/// node.
 LocalizeResult localize_scored(const PreparedScene& scene, std::span<const double> likelihoods,
     const TargetQuery& target, const std::optional<Vec2>& robot, const LocalizeOptions& opts);
 

@@ -97,15 +97,18 @@ TEST(KnownGraph, HandWorkedEdgesOfEq1) {
   // book: 2.502 m from the sofa, 5.5 from the table, no parent: the nearest stationary item.
   expect_pair(g, "book", "sofa", kReasonNearest, N, N, std::sqrt(6.26));
   // Movable -- movable: clause (1) and a direct parent only.
-  expect_pair(g, "cup", "plate", kReasonDistance, N, N, 0.5);                  // |(0.4, 0.3, 0)|
-  expect_pair(g, "cup", "apple", kReasonDistance, N, N, std::sqrt(0.2525));    // |(0.4, 0.3, 0.05)|
-  expect_pair(g, "plate", "apple", dr, con, in, 0.05);                         // the apple is in it
+  expect_pair(g, "cup", "plate", kReasonDistance, N, N, 0.5);                // |(0.4, 0.3, 0)|
+  expect_pair(g, "cup", "apple", kReasonDistance, N, N, std::sqrt(0.2525));  // |(0.4, 0.3, 0.05)|
+  expect_pair(g, "plate", "apple", dr, con, in, 0.05);                       // the apple is in it
   // Nothing else: 8 pairs, 16 directed edges (no book -- table, no movable fallback pairs).
   EXPECT_EQ(g.num_edges(), 16u);
-  EXPECT_FALSE(g.has_edge(static_cast<std::size_t>(g.node_index("book")), static_cast<std::size_t>(g.node_index("table"))));
-  EXPECT_FALSE(g.has_edge(static_cast<std::size_t>(g.node_index("cup")), static_cast<std::size_t>(g.node_index("sofa"))));
+  EXPECT_FALSE(
+      g.has_edge(static_cast<std::size_t>(g.node_index("book")), static_cast<std::size_t>(g.node_index("table"))));
+  EXPECT_FALSE(
+      g.has_edge(static_cast<std::size_t>(g.node_index("cup")), static_cast<std::size_t>(g.node_index("sofa"))));
   // dz is destination minus source.
-  EXPECT_FLOAT_EQ(g.get_edge(static_cast<std::size_t>(g.node_index("table")), static_cast<std::size_t>(g.node_index("cup"))).dz,
+  EXPECT_FLOAT_EQ(
+      g.get_edge(static_cast<std::size_t>(g.node_index("table")), static_cast<std::size_t>(g.node_index("cup"))).dz,
       0.45f);
 }
 

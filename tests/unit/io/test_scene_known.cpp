@@ -13,7 +13,7 @@ using csg::test::TempDir;
 
 const char* kScene = R"({
   "header": {"format": "csg-scene", "version": 1, "units": "m", "up_axis": "z", "floor_plane": "xy"},
-  "scene": {"id": "known"},
+  "scene": {"id": "k1"},
   "objects": [
     {"id": "counter", "category": "CounterTop", "role": "stationary",
      "box": {"center": [1, 0.3, 0.45], "size": [2, 0.6, 0.9]}},
@@ -91,7 +91,6 @@ TEST(SceneKnown, MarkKnownByIdOrAll) {
   mark_known(s, {"mug"});
   EXPECT_TRUE(s.get_object("mug").known);
   Scene t = parse(kScene);
-  t.get_object("cup");  // indexed
   mark_known(t, {}, /*all=*/true);
   EXPECT_TRUE(t.get_object("mug").known);
   EXPECT_TRUE(t.get_object("cup").known);

@@ -3,6 +3,7 @@
 // node-type input scores exactly as without them, and Localizer::update() adds and checks them.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "csg/edge_rule.hpp"
@@ -89,8 +90,8 @@ TEST(KnownObjects, PreparedGraphHasThemAndResultsNeverDo) {
   for (const auto& item : j["items"]) EXPECT_NE(item["id"], "remote");
   // The one-shot pipeline agrees.
   const PreparedScene ps = PreparedScene::make(s, loc.options());
-  EXPECT_EQ(to_json(localize(ps, *scorer, query("mug"), Vec2(2.0, 1.5), loc.options()), ps, loc.options()).dump(),
-      j.dump());
+  EXPECT_EQ(
+      to_json(localize(ps, *scorer, query("mug"), Vec2(2.0, 1.5), loc.options()), ps, loc.options()).dump(), j.dump());
 }
 
 TEST(KnownObjects, TodaysScorersSeeTheStationaryPart) {
@@ -136,7 +137,7 @@ TEST(KnownObjects, ShippedModelScoresEqualWithAndWithoutKnownObjects) {
     const auto direct = loc.scorer().score(*b.scene().scene, b.scene().graph, q);
     ASSERT_EQ(direct.size(), va.size());
     for (std::size_t i = 0; i < va.size(); ++i) EXPECT_EQ(va[i], direct[i]) << request << " item " << i;
-    const LocalizeResult ra = a.localize(q, Vec2(2.0, 2.0)), rb = b.localize(q, Vec2(2.0, 2.0));
+    const LocalizeResult ra = a.localize(q), rb = b.localize(q);
     EXPECT_EQ(to_json(ra, a.scene(), a.options()).dump(), to_json(rb, b.scene(), b.options()).dump()) << request;
   }
   // update(): a cup seen on the dining table joins the graph; the likelihoods stay, unscored.
@@ -177,7 +178,7 @@ TEST(KnownObjects, UpdateAddsSeenObjectsAsKnownNodes) {
   ASSERT_TRUE(s.has_object("Cup#seen1"));
   EXPECT_TRUE(s.get_object("Cup#seen1").known);
   EXPECT_EQ(s.get_object("Cup#seen1").box.center, Vec3(0.5, 1.2, 0.95));
-  EXPECT_TRUE(s.get_object("mug").known);          // the scene's own mug, now known
+  EXPECT_TRUE(s.get_object("mug").known);  // the scene's own mug, now known
   EXPECT_FALSE(s.get_object("remote").known);
   const SceneGraph& g = loc.scene().graph;
   EXPECT_EQ(g.num_stationary(), 2u);
@@ -208,7 +209,8 @@ TEST(KnownObjects, UpdateRejectsBadObservationsNamingTheField) {
     std::string field, words;
   };
   std::vector<Case> cases;
-  cases.push_back({test::make_object("c1", "", Role::movable, {1, 1, 1}), "observations.objects[1].category", "category"});
+  cases.push_back(
+      {test::make_object("c1", "", Role::movable, {1, 1, 1}), "observations.objects[1].category", "category"});
   cases.push_back(
       {test::make_object("c2", "Cup", Role::movable, {nan, 1, 1}), "observations.objects[1].position", "NaN"});
   Object inf_box = test::make_object("c3", "Cup", Role::movable, {1, 1, 1});
