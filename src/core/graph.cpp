@@ -73,7 +73,7 @@ const GraphNode* SceneGraph::find_node(std::string_view object_id) const {
 
 const GraphNode& SceneGraph::get_node(std::string_view object_id) const {
   if (const GraphNode* n = find_node(object_id)) return *n;
-  throw Error(ErrorCode::invalid, "", "node", "'" + std::string(object_id) + "' is not a stationary item of the graph");
+  throw Error(ErrorCode::invalid, "", "node", "'" + std::string(object_id) + "' is not a node of the graph");
 }
 
 const GraphEdge* SceneGraph::find_edge(std::size_t src, std::size_t dst) const {
