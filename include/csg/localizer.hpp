@@ -56,10 +56,11 @@ struct LocalizerFiles {
 /// What the robot perceived since the last update() (SearchLoop's detections, a robot's detector).
 struct Observations {
   /// Objects seen, with category, position, role and an id (optional for a movable object:
-  /// "<category>#seen<k>" is made up). A box of size 0 is centred on `position` (a point
-  /// detection). New ids are added to the scene; a movable object (new, or one the scene had) is
-  /// marked known (Object::known) and becomes a known movable node of the graph; a stationary
-  /// item the scene already has is ignored. A new stationary item changes the scene state.
+  /// "<category>#seen<k>" is made up). A box not given (size and centre 0) is put at
+  /// `position` (a point detection). New ids are added to the scene; a movable object (new, or
+  /// one the scene had, whose entry is kept as it is) is marked known (Object::known) and
+  /// becomes a known movable node of the graph; a stationary item the scene already has is
+  /// ignored. A new stationary item changes the scene state.
   /// update() checks every object before changing anything: Error(invalid) naming the field
   /// ("observations.objects[2].position") for an empty category, a coordinate or size that is not
   /// finite (a size < 0), a stationary item without an id, a relation without a parent (or the

@@ -233,7 +233,8 @@ void Localizer::update(const Observations& seen) {
     }
     Object o = obs;
     if (o.id.empty()) o.id = fresh_id(*scene_, o.category);
-    if (o.box.size.isZero()) o.box.center = o.position;  // a point detection: the box is its position
+    // A point detection (no box given): the box is its position.
+    if (o.box.size.isZero() && o.box.center.isZero()) o.box.center = o.position;
     if (o.role == Role::movable) {
       o.known = true;
       known_added = true;
