@@ -83,7 +83,6 @@ class Scene {
   /// Index into `objects`, or -1.
   std::ptrdiff_t object_index(std::string_view id) const;
 
-  bool has_room(std::string_view id) const;
   const Room* find_room(std::string_view id) const;
   const Room& get_room(std::string_view id) const;
 

@@ -86,8 +86,6 @@ const Object& Scene::get_object(std::string_view key) const {
   throw Error(ErrorCode::invalid, id, "objects", "no object with id '" + std::string(key) + "'");
 }
 
-bool Scene::has_room(std::string_view key) const { return find_room(key) != nullptr; }
-
 const Room* Scene::find_room(std::string_view key) const {
   const auto it = room_index_.find(std::string(key));
   return it == room_index_.end() ? nullptr : &rooms[it->second];

@@ -54,18 +54,6 @@ const char* to_string(IthorSplit s) noexcept {
   return "?";
 }
 
-bool parse_ithor_split(std::string_view s, IthorSplit& out) noexcept {
-  if (s == "train")
-    out = IthorSplit::train;
-  else if (s == "val")
-    out = IthorSplit::val;
-  else if (s == "test")
-    out = IthorSplit::test;
-  else
-    return false;
-  return true;
-}
-
 std::optional<IthorSplit> ithor_split(std::string_view scene_id) {
   const auto n = ithor_floorplan(scene_id);
   if (!n) return std::nullopt;

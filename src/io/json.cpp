@@ -167,10 +167,6 @@ double available_memory() {
 
 }  // namespace
 
-void check_json_depth(std::string_view text, const std::string& file, std::size_t max_depth) {
-  (void)scan_json(text, file, max_depth);
-}
-
 namespace {
 
 // nlohmann's messages start with "[json.exception.parse_error.101] parse error at line 1, column 5: ...".

@@ -64,8 +64,6 @@ TargetRequest ask_target(ChatClient& client, std::string_view text, const std::v
   return t;
 }
 
-json to_kb_entry(const NodeKnowledge& k) { return {{"location", k.location}, {"usage", k.usage}}; }
-
 json to_kb_pair(const PairKnowledge& k) {
   return {{"a", k.a}, {"b", k.b}, {"geometric", k.geometric}, {"functional", k.functional}};
 }

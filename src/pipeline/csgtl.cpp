@@ -22,15 +22,6 @@ auto naming(const std::string& weights_path, F&& f) {
 
 }  // namespace
 
-CsgTlScorer::Weights CsgTlScorer::weights_of(model::LoadedModel model) {
-  model::FeatureOptions f = model::FeatureOptions::parse(model.features_json, "weights file");
-  return {std::move(model), std::move(f), "weights file"};
-}
-
-CsgTlScorer::CsgTlScorer(
-    std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name)
-    : CsgTlScorer(std::move(knowledge), weights_of(std::move(model)), std::move(name)) {}
-
 CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, Weights weights, std::string name)
     : knowledge_(std::move(knowledge)), model_(std::move(weights.model)), name_(std::move(name)) {
   if (!knowledge_ || !knowledge_->encoder) throw Error(ErrorCode::usage, "", "knowledge", "no knowledge loaded");

@@ -88,7 +88,6 @@ std::string ithor_room_type(std::string_view scene_id);
 /// validation, x26-x30 test.
 enum class IthorSplit : std::uint8_t { train, val, test };
 const char* to_string(IthorSplit s) noexcept;
-bool parse_ithor_split(std::string_view s, IthorSplit& out) noexcept;
 /// The split of an iTHOR scene id or of a scene made from one; nullopt for other scenes.
 std::optional<IthorSplit> ithor_split(std::string_view scene_id);
 

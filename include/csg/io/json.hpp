@@ -66,10 +66,6 @@ class SubtreeReader : public nlohmann::json_sax<json> {
 std::optional<json> parse_json_with(
     std::string_view text, const std::string& file, const Limits& limits, SubtreeReader& reader);
 
-/// Throws Error(limit) when `text` nests arrays / objects deeper than `max_depth` (strings are
-/// skipped; the text need not be well-formed). For SAX parsers, which build no tree.
-void check_json_depth(std::string_view text, const std::string& file, std::size_t max_depth);
-
 /// read_file + parse_json (with the same limits).
 json read_json_file(const std::string& path, const Limits& limits = {});
 

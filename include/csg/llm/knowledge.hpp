@@ -51,8 +51,6 @@ PairKnowledge ask_pair(ChatClient& client, std::string_view a, std::string_view 
 TargetRequest ask_target(
     ChatClient& client, std::string_view text, const std::vector<std::string>& known_categories = {});
 
-/// The entry in knowledge-base shape: {"location": .., "usage": ..} (the category is its key).
-json to_kb_entry(const NodeKnowledge& k);
 /// The pair in knowledge-base shape: {"a", "b", "geometric", "functional"}.
 json to_kb_pair(const PairKnowledge& k);
 

@@ -18,8 +18,6 @@ namespace csg {
 /// CSG-TL scorer. The feature configuration is read from the weights file.
 class CsgTlScorer final : public ItemScorer {
  public:
-  CsgTlScorer(
-      std::shared_ptr<const text::KnowledgeBundle> knowledge, model::LoadedModel model, std::string name = "csg-tl");
   /// Loads and verifies `weights_path`; `limits.max_work_bytes` bounds the memory of scoring
   /// one scene (score() throws Error(limit) before allocating for a graph that needs more).
   static std::unique_ptr<CsgTlScorer> load(std::shared_ptr<const text::KnowledgeBundle> knowledge,
@@ -64,7 +62,6 @@ class CsgTlScorer final : public ItemScorer {
 
  private:
   CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge, Weights weights, std::string name);
-  static Weights weights_of(model::LoadedModel model);
   void check_widths() const;
   /// Error(invalid) when the word vectors know fewer than half of the words of the knowledge
   /// base's names (a vector file the model was not trained with).
