@@ -220,8 +220,9 @@ eval::LinkEvalOptions link_eval_options(
       if (auto k = knowledge->kb.resolve(name)) return *k;
     return text::normalize_name(name);
   };
-  for (const auto& [file, keep] : {std::pair{o.targets, true}, std::pair{o.exclude_targets, false}}) {
+  for (const auto& [file, listed_means_keep] : {std::pair{o.targets, true}, std::pair{o.exclude_targets, false}}) {
     if (file.empty()) continue;
+    const bool keep = listed_means_keep;  // Clang 14 cannot capture a structured binding
     auto listed = std::make_shared<std::set<std::string>>();
     for (const std::string& n : eval::load_category_list(file, o.load.limits)) listed->insert(key(n));
     auto before = opts.keep_target;

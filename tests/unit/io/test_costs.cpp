@@ -42,9 +42,11 @@ TEST(LabelFiles, ALongLineIsRefusedWithoutSplittingItAndTheMessageQuotesLittle) 
 TEST(LabelFiles, NoLabelsAtAllIsAnErrorNotASilentFallback) {
   // Millions of empty lines, a header-only CSV, an empty label_names list: the graph's own
   // label space would be used without a word.
-  for (const auto& [text, file] : std::vector<std::pair<std::string, std::string>>{
+  for (const auto& [text_, file_] : std::vector<std::pair<std::string, std::string>>{
            {std::string(10 << 20, '\n'), "empty-lines.csv"}, {"label,name\n", "header-only.csv"}, {"", "empty.csv"},
            {"label_names:\nother: 1\n", "no-entries.yaml"}, {"# comment\nlabel_names:\n", "nothing.yaml"}}) {
+    const std::string& text = text_;  // Clang 14 cannot capture a structured binding
+    const std::string& file = file_;
     SCOPED_TRACE(file);
     const Error e = catch_error([&] { (void)csg::io::parse_label_names(text, file); });
     EXPECT_EQ(e.code(), ErrorCode::invalid) << e.what();
