@@ -45,7 +45,7 @@ std::ptrdiff_t supporting_item(const Scene& scene, std::size_t object);
 /// `scene` must be indexed (Scene::reindex; the loaders do it).
 SceneGraph build_graph(const Scene& scene, const EdgeRuleOptions& opts = {}, const Limits& limits = {});
 
-/// The CSG with the scene's known movable objects (Object::known; issue 26, docs/method.md
+/// The CSG with the scene's known movable objects (Object::known; docs/method.md
 /// "Known movable objects"): build_graph()'s nodes and edges, unchanged and first, then one node
 /// of type NodeType::known_movable per known movable object (scene order) with its Eq. (1) edges:
 ///  - to each stationary item i, the links GT[m, i] of ground_truth_links() (the rule a target's

@@ -1,6 +1,6 @@
 #pragma once
 /// @file graph.hpp
-/// The commonsense scene graph's structure: stationary items as nodes (and, issue 26, known
+/// The commonsense scene graph's structure: stationary items as nodes (and known
 /// movable objects after them), Eq. (1) edges stored in both directions with why each exists and
 /// its geometry.
 ///
@@ -39,7 +39,7 @@ const char* to_string(EdgeRelation r) noexcept;
 /// "distance+receptacle" style names of a reason set.
 std::string reasons_to_string(std::uint8_t reasons);
 
-/// What a node stands for (issue 26, docs/method.md "Known movable objects").
+/// What a node stands for (docs/method.md "Known movable objects").
 enum class NodeType : std::uint8_t {
   stationary,     ///< a stationary item: a candidate answer, scored
   known_movable,  ///< a movable object already seen or given in the map (Object::known): context, never an answer
@@ -86,7 +86,7 @@ class SceneGraph {
   std::size_t num_nodes() const noexcept { return nodes_.size(); }
   /// Stationary nodes: the items that are scored and ranked.
   std::size_t num_stationary() const noexcept { return num_stationary_; }
-  /// Known movable nodes (issue 26): context only.
+  /// Known movable nodes: context only.
   std::size_t num_known() const noexcept { return nodes_.size() - num_stationary_; }
   /// The graph without its known movable nodes and their edges: the stationary nodes and the
   /// edges between them, in the same order (equal to build_graph() of the same scene). A copy.

@@ -13,7 +13,7 @@
 /// once per *scene state* and reused by every later localize() of the same target: only the
 /// Eq. 5–7 part, which depends on the robot position, runs again. The scene state changes when
 /// update() adds a stationary item (the graph is rebuilt). A movable object seen becomes a known
-/// object and joins the graph as a known movable node (issue 26); it changes the scene state only
+/// object and joins the graph as a known movable node; it changes the scene state only
 /// for a scorer that reads_known_nodes(). No shipped model does (none has a node-type input), so
 /// for them seeing one keeps the likelihoods, bit for bit.
 ///

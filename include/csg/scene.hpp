@@ -49,7 +49,7 @@ struct Object {
   /// items against it (eval/placements.hpp).
   std::vector<std::string> acceptable;
   /// A movable object that is already known — seen during the search, or given in the map
-  /// (issue 26): it enters the CSG as a node of type known_movable (build_graph_with_known,
+  ///: it enters the CSG as a node of type known_movable (build_graph_with_known,
   /// edge_rule.hpp), yet is never an answer. Only a movable object can be known (validate()).
   bool known = false;
 };
@@ -103,7 +103,7 @@ class Scene {
 /// the field.
 void validate(const Scene& scene, const std::string& file = {});
 
-/// Marks movable objects of `scene` known (Object::known; issue 26): every object named in `ids`,
+/// Marks movable objects of `scene` known (Object::known): every object named in `ids`,
 /// or, with `all`, every movable object. Error(usage) naming `file` (default: the scene id) and
 /// `field` (csg-localize: "--known") for an id the scene lacks or a stationary item (stationary
 /// items are always graph nodes); nothing is changed then. `scene` must be indexed.

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "checks.hpp"
 #include "csg/error.hpp"
 #include "csg/graph.hpp"
 #include "csg/io/housekeep.hpp"
@@ -186,19 +187,8 @@ const OrrGroupResult* OrrEvaluation::find(const std::string& method, const std::
 
 OrrEvaluation evaluate_orr(
     const OrmVotes& votes, const std::vector<const ItemScorer*>& scorers, const OrrOptions& opts) {
-  if (scorers.empty()) throw Error(ErrorCode::usage, "", "methods", "no method to evaluate");
   OrrEvaluation ev;
-  {
-    std::set<std::string> seen;
-    for (const ItemScorer* s : scorers) {
-      if (s == nullptr) throw Error(ErrorCode::usage, "", "methods", "a method is missing (null scorer)");
-      if (s->name() == kRandomMethod)
-        throw Error(ErrorCode::usage, "", "methods", "'random' names the baseline row; call the method otherwise");
-      if (!seen.insert(s->name()).second)
-        throw Error(ErrorCode::usage, "", "methods", "two methods are called '" + s->name() + "'");
-      ev.methods.push_back(s->name());
-    }
-  }
+  ev.methods = detail::method_names(scorers, kRandomMethod);
   if (opts.votes_threshold < 1 || opts.votes_threshold > votes.annotators)
     throw Error(ErrorCode::usage, "", "votes_threshold",
         std::to_string(opts.votes_threshold) + " is not in 1.." + std::to_string(votes.annotators) + " (annotators)");
@@ -244,22 +234,10 @@ OrrEvaluation evaluate_orr(
     std::vector<RankingSummary>& sums = per_room[r];
     sums.resize(scorers.size());
     for (std::size_t m = 0; m < scorers.size(); ++m) {
-      const std::vector<std::vector<double>> scores = scorers[m]->score_many(scene, graph, queries);
-      if (scores.size() != objects.size())
-        throw Error(ErrorCode::invalid, scorers[m]->name(), scene.id,
-            "returned " + std::to_string(scores.size()) + " score lists for " + std::to_string(objects.size()) +
-                " targets");
+      const std::vector<std::vector<double>> scores = detail::checked_scores(
+          *scorers[m], scene, graph, queries, [&](std::size_t c) { return scene.id + "/" + objects[c]->name; });
       for (std::size_t c = 0; c < objects.size(); ++c) {
         const std::vector<double>& p = scores[c];
-        const std::string where = scene.id + "/" + objects[c]->name;
-        if (p.size() != graph.num_nodes())
-          throw Error(ErrorCode::invalid, scorers[m]->name(), where,
-              "returned " + std::to_string(p.size()) + " likelihoods for " + std::to_string(graph.num_nodes()) +
-                  " items");
-        for (std::size_t i = 0; i < p.size(); ++i)
-          if (!(p[i] >= 0.0 && p[i] <= 1.0))
-            throw Error(ErrorCode::invalid, scorers[m]->name(), where + "[" + std::to_string(i) + "]",
-                "likelihood " + std::to_string(p[i]) + " is not in [0, 1]");
         sums[m].add(ranking_metrics(p, truth[c]));
       }
     }

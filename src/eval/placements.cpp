@@ -7,6 +7,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "checks.hpp"
 #include "csg/error.hpp"
 #include "csg/graph.hpp"
 #include "csg/io/json.hpp"
@@ -109,22 +110,10 @@ std::vector<CaseResult> run_scene(const Scene& scene, const std::vector<std::siz
     c.metrics.resize(scorers.size());
   }
   for (std::size_t m = 0; m < scorers.size(); ++m) {
-    const std::vector<std::vector<double>> scores = scorers[m]->score_many(scene, graph, queries);
-    if (scores.size() != targets.size())
-      throw Error(ErrorCode::invalid, scorers[m]->name(), scene.id,
-          "returned " + std::to_string(scores.size()) + " score lists for " + std::to_string(targets.size()) +
-              " targets");
+    const std::vector<std::vector<double>> scores = detail::checked_scores(
+        *scorers[m], scene, graph, queries, [&](std::size_t c) { return case_name(scene, scene.objects[targets[c]]); });
     for (std::size_t c = 0; c < targets.size(); ++c) {
-      const Object& target = scene.objects[targets[c]];
       const std::vector<double>& p = scores[c];
-      if (p.size() != graph.num_nodes())
-        throw Error(ErrorCode::invalid, scorers[m]->name(), case_name(scene, target),
-            "returned " + std::to_string(p.size()) + " likelihoods for " + std::to_string(graph.num_nodes()) +
-                " items");
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (!(p[i] >= 0.0 && p[i] <= 1.0))
-          throw Error(ErrorCode::invalid, scorers[m]->name(), case_name(scene, target) + "[" + std::to_string(i) + "]",
-              "likelihood " + std::to_string(p[i]) + " is not in [0, 1]");
       out[c].metrics[m] = ranking_metrics(p, truth[c]);
     }
   }
@@ -169,21 +158,10 @@ const PlacementGroupResult* PlacementEvaluation::find(
 
 PlacementEvaluation evaluate_placements(const std::vector<LinkDataset>& datasets,
     const std::vector<const ItemScorer*>& scorers, const PlacementEvalOptions& opts) {
-  if (scorers.empty()) throw Error(ErrorCode::usage, "", "methods", "no method to evaluate");
   PlacementEvaluation ev;
+  ev.methods = detail::method_names(scorers, kRandomMethod);
   ev.edges = opts.edges;
   ev.categories = opts.categories;
-  {
-    std::set<std::string> seen;
-    for (const ItemScorer* s : scorers) {
-      if (s == nullptr) throw Error(ErrorCode::usage, "", "methods", "a method is missing (null scorer)");
-      if (s->name() == kRandomMethod)
-        throw Error(ErrorCode::usage, "", "methods", "'random' names the baseline row; call the method otherwise");
-      if (!seen.insert(s->name()).second)
-        throw Error(ErrorCode::usage, "", "methods", "two methods are called '" + s->name() + "'");
-      ev.methods.push_back(s->name());
-    }
-  }
   const QueryFn query = opts.query ? opts.query : QueryFn(plain_query);
   for (const LinkDataset& ds : datasets) {
     if (!ds.cases.empty())

@@ -41,7 +41,7 @@ std::vector<double> StatisticalScorer::score(
   std::vector<double> p;
   p.reserve(graph.num_stationary());
   for (const GraphNode& n : graph.nodes())
-    if (n.type == NodeType::stationary)  // known movable nodes (issue 26) are never scored
+    if (n.type == NodeType::stationary)  // known movable nodes are never scored
       p.push_back(receptacles_ ? prior_.probability(cat, n.category) : table_.probability(cat, n.category, unseen_));
   return p;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "csg/llm/knowledge.hpp"
 
@@ -36,7 +37,11 @@ FillResult fill(text::KnowledgeBase& kb, ChatClient& client, const FillPlan& pla
   FillResult r;
   for (const std::string& c : plan.categories) {
     const NodeKnowledge k = ask_node(client, c);
-    kb.add_category({c, {}, k.location, k.usage}, text::MergePolicy::keep);
+    text::CategoryKnowledge entry;
+    entry.key = c;
+    entry.location = k.location;
+    entry.usage = k.usage;
+    kb.add_category(std::move(entry), text::MergePolicy::keep);
     ++(client.last_call().from_cache ? r.cached : r.asked);
   }
   for (const auto& [a, b] : plan.pairs) {

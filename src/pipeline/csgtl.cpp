@@ -139,7 +139,7 @@ void CsgTlScorer::check_work(const Scene& scene, const SceneGraph& graph) const 
 
 std::vector<double> CsgTlScorer::score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const {
   // No shipped model has a node-type input (reads_known_nodes() is false): a graph with known
-  // movable nodes is scored as its stationary part, exactly as without them (issue 26).
+  // movable nodes is scored as its stationary part, exactly as without them.
   if (graph.num_known()) return score(scene, graph.stationary_part(), target);
   if (graph.num_nodes() == 0) return {};
   check_work(scene, graph);

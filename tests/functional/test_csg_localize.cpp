@@ -130,7 +130,7 @@ TEST(CsgLocalize, BadInputHasItsExitCodeAndNamesTheProblem) {
   }
 }
 
-// --known / --known-all (issue 26): the objects join the graph as known movable nodes; the shipped
+// --known / --known-all: the objects join the graph as known movable nodes; the shipped
 // model has no node-type input, so the output is the same as without them, and no movable object
 // is ever an answer. An id the scene lacks, or a stationary item, is refused with exit code 2.
 TEST(CsgLocalize, KnownObjectsJoinTheGraphButAreNeverAnswers) {

@@ -32,7 +32,7 @@ struct LocalizeToolOptions {
   LocalizeOptions localize;
   long long top = 5;
   bool quiet = false, llm = false;
-  std::vector<std::string> known;  ///< --known: ids of movable objects to mark known (issue 26)
+  std::vector<std::string> known;  ///< --known: ids of movable objects to mark known
   bool known_all = false;          ///< --known-all
   std::optional<Vec2> robot;       ///< --robot, parsed by check_localize_options()
 };

@@ -47,7 +47,7 @@ class CsgTlScorer final : public ItemScorer {
   bool shares_scene_work() const noexcept override { return model_.model.config().scene_cacheable(); }
   /// False: no model format so far has a node-type input (model::ModelConfig), so a graph with
   /// known movable nodes is scored as its stationary part, bit for bit as without them. The hook
-  /// of issue 26 part 2: true exactly when the weights' config has the node-type feature.
+  /// for a node-type input (docs/method.md §1.1): true exactly when the weights' config has it.
   bool reads_known_nodes() const noexcept override { return false; }
   /// Keeps one model workspace for the scene, so that scoring allocates only the features.
   std::unique_ptr<SceneScorer> prepare(std::shared_ptr<const Scene> scene, const SceneGraph& graph) const override;

@@ -38,7 +38,7 @@ struct LocalizeOptions {
 struct PreparedScene {
   std::shared_ptr<const Scene> scene;
   /// The CSG: the stationary items, then the scene's known movable objects (Object::known) as
-  /// NodeType::known_movable nodes (build_graph_with_known; issue 26). Scores, rankings and
+  /// NodeType::known_movable nodes (build_graph_with_known). Scores, rankings and
   /// results cover the stationary nodes only.
   SceneGraph graph;
   nav::OccupancyGrid grid;

@@ -47,7 +47,7 @@ class ItemScorer {
   /// Whether score_many() does per-scene work once for all targets, so that several targets cost
   /// much less together than one by one (what Localizer::score_targets asks). Default false.
   virtual bool shares_scene_work() const noexcept { return false; }
-  /// The extension point of issue 26 (docs/method.md "Known movable objects"): whether this scorer
+  /// The extension point for known movable objects (docs/method.md §1.1): whether this scorer
   /// reads the known movable nodes of a graph (NodeType::known_movable) as context. Default false,
   /// and false for every model so far (none has a node-type input): callers then give it the
   /// graph's stationary part (PreparedScene::scoring_graph), so that its scores with known

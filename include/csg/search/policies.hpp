@@ -9,7 +9,7 @@
 ///    cheapest one's candidate point, then looks around. Re-localizes at every decision from the
 ///    robot's new position; the objects the loop adds to the known scene are passed to
 ///    Localizer::update() (they become known movable nodes of its graph, which no shipped model
-///    reads yet: issue 26), and the items are scored once per scene state (once per episode
+///    reads yet), and the items are scored once per scene state (once per episode
 ///    unless a stationary item appears). When every square with W_R > 0 has been visited it falls
 ///    back to frontier exploration (below).
 ///  - FrontierPolicy: greedy nearest-frontier exploration: look around at the start, then go to

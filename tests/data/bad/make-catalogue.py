@@ -643,7 +643,7 @@ housekeep_entry("val_forced_int.json", 4, ["episodes", "required field is missin
                 args=("--format", "housekeep", "{file}"))
 
 
-# ---- hostile and unlucky inputs, round three (issue 25) -----------------------------------------
+# ---- hostile and unlucky inputs, round three -----------------------------------------
 GOOD_LINE = json.dumps(GOOD) + "\n"
 # JSON Lines of no scene: an error, not a run with nothing to do.
 add("jsonl/empty.jsonl", "csg-build", ["{file}"], 4, ["empty.jsonl", "empty", "no scene lines"], data="")

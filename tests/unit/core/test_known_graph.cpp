@@ -1,4 +1,4 @@
-// Known movable objects as CSG nodes (issue 26): the Eq. (1) edges of a hand-worked scene, the
+// Known movable objects as CSG nodes: the Eq. (1) edges of a hand-worked scene, the
 // stationary part equal to build_graph(), and the ground truth read on the stationary part.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The csg-scene `known` field (issue 26): read, written only when true, round-tripped; a
+// The csg-scene `known` field: read, written only when true, round-tripped; a
 // non-boolean or a known stationary item is an error naming the file and the field; mark_known().
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Known movable objects (issue 26, docs/method.md "Known movable objects"): they join the
+// Known movable objects (docs/method.md "Known movable objects"): they join the
 // prepared graph as known movable nodes, results rank stationary items only, a model without a
 // node-type input scores exactly as without them, and Localizer::update() adds and checks them.
 #include <gtest/gtest.h>

@@ -70,7 +70,7 @@ TEST(Localizer, ScoresATargetOncePerSceneState) {
   mug.category = "mug";
   loc.localize(mug, Vec2(1.0, 1.0));
   EXPECT_EQ(scorer->calls, 2);
-  // A movable object seen becomes a known movable node (issue 26); this scorer does not read
+  // A movable object seen becomes a known movable node; this scorer does not read
   // known nodes, so the likelihoods stay.
   Observations seen;
   seen.objects.push_back(test::make_object("cup7", "Cup", Role::movable, {2.0, 2.0, 0.8}));
