@@ -23,6 +23,7 @@ endforeach()
 target_include_directories(csg_bench_model PRIVATE "${PROJECT_SOURCE_DIR}/src/model")
 target_compile_definitions(csg_bench_model PRIVATE CSG_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(csg_bench_text PRIVATE CSG_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(csg_bench_localizer PRIVATE CSG_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(csg_bench_nav PRIVATE CSG_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CSG_BENCH_DATA_DIR="${CSG_DATA_DIR}")
 
 # Plain programs: the degree distribution of the real scenes, and the PyTorch comparison's driver

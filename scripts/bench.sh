@@ -27,7 +27,7 @@ else
 fi
 "$bench/csg_bench_degrees" || true
 echo
-for b in model nav graph text; do
+for b in model nav graph text localizer; do
   "$bench/csg_bench_$b" "${args[@]}"
 done
 echo

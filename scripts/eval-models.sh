@@ -5,7 +5,9 @@
 #   out/eval/train.md      iTHOR training rooms x01-x20 and the rearrangement test placements
 #   out/eval/paper.md      the paper preset on the test sets
 #   out/eval/cacheable-test.md, cacheable-train.md   csg-tl-cacheable on the same sets
-# (and the JSON of each next to it). About a minute on 2 cores.
+#   out/eval/known.md      evaluation with context: iTHOR test rooms, the 27 houses and tiny-test
+#                          with 0, 25, 50 and 100 % of each target's other movable objects known
+# (and the JSON of each next to it). A few minutes on 2 cores.
 #   scripts/eval-models.sh [build-folder]       CSG_DATA_DIR (default ../shared/data): the public data
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,5 +40,11 @@ mkdir -p out/eval
 "${eval[@]}" --cooccurrence data/models/cooccurrence.json --test "ithor-train=$data/ithor/rooms" --test-rooms 1-20 \
   --test "rearrangement-test=$data/ithor_rearrangement/test.json.gz" --model data/models/csg-tl-cacheable.csgm \
   --json out/eval/cacheable-train.json > out/eval/cacheable-train.md
+# Evaluation with context: a row per fraction of each target's other movable objects known
+# (docs/method.md §1.1); the statistical method does not read them and repeats its row.
+"${eval[@]}" --train "$data/ithor/rooms" --test "ithor-test=$data/ithor/rooms" \
+  --test "procthor-houses=$data/procthor/houses" --test "tiny-test=$more/roseh-ai2-tiny/tiny-test.jsonl.gz" \
+  --model data/models/csg-tl.csgm --model-nocs data/models/csg-tl-nocs.csgm --known-fraction 0,0.25,0.5,1 \
+  --json out/eval/known.json > out/eval/known.md
 grep -h -E '\| all \||\| house \|' out/eval/test.md out/eval/train.md
-echo "eval-models.sh: tables in out/eval/ (paper preset: out/eval/paper.md, its csg-tl rows)"
+echo "eval-models.sh: tables in out/eval/ (paper preset: out/eval/paper.md, its csg-tl rows; known objects: out/eval/known.md)"

@@ -53,7 +53,9 @@ want() { [[ " $models " == *" $1 "* ]]; }
 # Commonsense that transfers (docs/method.md §2.4, §4.4): room kinds on the map's items, the
 # knowledge-match features, and category dropout so that the texts carry the signal.
 knowledge=(--knowledge-match lists --category-dropout 0.3)
-shipped=(--attributes map_rooms --priors --prior-use node_input+target_edge+head+logit --bilinear 32
+# Known movable objects are graph nodes (docs/method.md §1.1): each training graph gets a
+# random fraction of its scene's other movable objects as known context.
+shipped=(--known-context --attributes map_rooms --priors --prior-use node_input+target_edge+head+logit --bilinear 32
   --listwise 1 --bce 0.3 --dropout 0.3 --attention-dropout 0.2 --context-dropout 0.5
   --weight-decay 0.01 --ema 0.99 --lr 1e-3 --schedule cosine --epochs "${CSG_TRAIN_EPOCHS:-12}")
 mkdir -p "$dest" "$logs"

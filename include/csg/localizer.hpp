@@ -14,8 +14,8 @@
 /// Eq. 5–7 part, which depends on the robot position, runs again. The scene state changes when
 /// update() adds a stationary item (the graph is rebuilt). A movable object seen becomes a known
 /// object and joins the graph as a known movable node; it changes the scene state only
-/// for a scorer that reads_known_nodes(). No shipped model does (none has a node-type input), so
-/// for them seeing one keeps the likelihoods, bit for bit.
+/// for a scorer that reads_known_nodes() (the shipped CSG-TL does: the next localize() scores the
+/// grown graph). For a scorer that does not, seeing one keeps the likelihoods, bit for bit.
 ///
 /// **Threads.** A Localizer is not thread-safe; the loaded model and knowledge are immutable and
 /// shared, so fork() gives each thread its own Localizer (own scene, own workspace) cheaply.

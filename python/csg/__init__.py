@@ -153,6 +153,18 @@ def _path_list(value, field: str) -> list[bytes]:
     return [_path(v, f"{field}[{k}]") for k, v in enumerate(items)]
 
 
+def _ids(value, field: str) -> list:
+    """None (none), one string (one id), or a sequence."""
+    if value is None:
+        return []
+    if isinstance(value, (str, bytes)):
+        return [value]
+    try:
+        return list(value)
+    except TypeError:
+        raise _usage(field, f"expected a list, got {_type_name(value)}") from None
+
+
 def _text(value, field: str) -> str | bytes:
     if isinstance(value, (str, bytes)):
         return value
@@ -371,8 +383,10 @@ class Localizer:
 
     def localize(self, scene: Scene, target: str | TargetQuery, *, robot: Sequence[float] | None = None,
                  preset: str = "auto", radius: float = 0.75, room_hint_factor: float = 0.25,
-                 top: int = 5) -> Localization:
-        """csg-localize for one (scene, target): the same options and defaults, the same numbers."""
+                 top: int = 5, known: Sequence[str] | None = None, known_all: bool = False) -> Localization:
+        """csg-localize for one (scene, target): the same options and defaults, the same numbers.
+        `known` / `known_all` (csg-localize --known / --known-all): movable objects already seen,
+        which join the graph as context and are never answers."""
         _scene(scene)
         q = target if isinstance(target, TargetQuery) else self._impl.resolve(_text(target, "target"))
         if not q.described:  # as csg-localize: exit code 5, invalid
@@ -388,8 +402,10 @@ class Localizer:
             except (TypeError, ValueError):
                 raise _usage("robot", f"expected (x, y) in metres, got {robot!r}") from None
             r = (_number(x, "robot[0]"), _number(y, "robot[1]"))
+        ids = [_text(k, f"known[{i}]") for i, k in enumerate(_ids(known, "known"))]
         return Localization(self._impl._localize(scene, q, r, _text(preset, "preset"), _number(radius, "radius"),
-                                                 _number(room_hint_factor, "room_hint_factor"), int(top)))
+                                                 _number(room_hint_factor, "room_hint_factor"), int(top), ids,
+                                                 _flag(known_all, "known_all")))
 
 
 # --- link evaluation (csg-eval links) ---------------------------------------------------------------
@@ -408,9 +424,12 @@ class LinkEvaluation:
 
 def evaluate_links(datasets: Mapping[str, Iterable[Scene]], scorers: Sequence[Scorer], *,
                    localizer: Localizer | None = None, d_thre: float = 1.0, metric: str = "center-3d",
-                   nearest: bool = True, threshold: float = 0.5, threads: int = 1) -> LinkEvaluation:
+                   nearest: bool = True, threshold: float = 0.5, threads: int = 1,
+                   known_fractions: Sequence[float] = (), known_seed: int = 1) -> LinkEvaluation:
     """Link-prediction metrics (paper Table I) of each scorer on each named dataset, as csg-eval links.
-    With `localizer` the targets go through its resolver (as csg-eval does when a model is given)."""
+    With `localizer` the targets go through its resolver (as csg-eval does when a model is given).
+    `known_fractions` (csg-eval links --known-fraction): a row per fraction of each target's other
+    movable objects known, drawn with `known_seed`."""
     if not isinstance(datasets, Mapping):
         raise _usage("datasets", f"expected a mapping {{name: scenes}}, got {_type_name(datasets)}")
     sets = []
@@ -432,7 +451,9 @@ def evaluate_links(datasets: Mapping[str, Iterable[Scene]], scorers: Sequence[Sc
         raise _usage("localizer", f"expected a csg.Localizer, got {_type_name(localizer)}")
     text, md = _csg._evaluate_links(sets, scorers, localizer._impl if localizer else None, _number(d_thre, "d_thre"),
                                     _text(metric, "metric"), _flag(nearest, "nearest"),
-                                    _number(threshold, "threshold"), _integer(threads, "threads", 0, 1024))
+                                    _number(threshold, "threshold"), _integer(threads, "threads", 0, 1024),
+                                    [_number(f, f"known_fractions[{k}]") for k, f in enumerate(_ids(known_fractions, "known_fractions"))],
+                                    _integer(known_seed, "known_seed", 0, 2**63))
     return LinkEvaluation(text, md)
 
 

@@ -242,6 +242,7 @@ PYBIND11_MODULE(_csg, m) {
       .def_readonly("asset", &Object::asset)
       .def_readonly("asset_unknown", &Object::asset_unknown)
       .def_readonly("acceptable", &Object::acceptable)
+      .def_readonly("known", &Object::known)
       .def("__repr__",
           [](const Object& o) { return "<csg.Object " + o.id + " (" + o.category + ", " + to_string(o.role) + ")>"; });
   py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene")
@@ -500,7 +501,8 @@ PYBIND11_MODULE(_csg, m) {
       .def(
           "_localize",
           [](const Localizer& l, std::shared_ptr<Scene> scene, const TargetQuery& q, std::optional<Vec2> robot,
-              const std::string& preset, double radius, double room_hint_factor, std::size_t top) {
+              const std::string& preset, double radius, double room_hint_factor, std::size_t top,
+              const std::vector<std::string>& known, bool known_all) {
             need(scene, "scene", "a csg.Scene");
             if (robot && !robot->allFinite())
               throw Error(ErrorCode::usage, "", "robot", "expected finite x, y in metres");
@@ -524,21 +526,29 @@ PYBIND11_MODULE(_csg, m) {
                   "must be in [0, 1], got " + std::to_string(room_hint_factor));
             out.opts.top_items = 0;
             out.opts.top_regions = 0;
-            out.prepared = std::make_shared<PreparedScene>(PreparedScene::make(*scene, out.opts));
+            if (!known.empty() || known_all) {
+              // Known movable objects join the graph (docs/method.md §1.1); the caller's scene stays as it is.
+              auto copy = std::make_shared<Scene>(*scene);
+              mark_known(*copy, known, known_all, scene->id, "known");
+              out.scene = copy;
+            }
+            out.prepared = std::make_shared<PreparedScene>(PreparedScene::make(*out.scene, out.opts));
             if (out.prepared->graph.num_nodes() == 0)
               throw Error(ErrorCode::invalid, scene->id, "objects", "the scene has no stationary item to search near");
             out.full = localize(*out.prepared, *l.scorer(), q, robot, out.opts);
             return out;
           },
           py::arg("scene"), py::arg("target"), py::arg("robot"), py::arg("preset"), py::arg("radius"),
-          py::arg("room_hint_factor"), py::arg("top"), py::call_guard<py::gil_scoped_release>());
+          py::arg("room_hint_factor"), py::arg("top"), py::arg("known"), py::arg("known_all"),
+          py::call_guard<py::gil_scoped_release>());
 
   // --- link evaluation (csg-eval links) -----------------------------------------------------------
   m.def(
       "_evaluate_links",
       [](const std::vector<std::pair<std::string, std::vector<std::shared_ptr<Scene>>>>& sets,
           const std::vector<ScorerPtr>& scorers, std::shared_ptr<Localizer> knowledge, double d_thre,
-          const std::string& metric, bool nearest, double threshold, unsigned threads) {
+          const std::string& metric, bool nearest, double threshold, unsigned threads,
+          const std::vector<double>& known_fractions, std::uint64_t known_seed) {
         if (!(threshold > 0.0 && threshold <= 1.0)) throw Error(ErrorCode::usage, "", "threshold", "must be in (0, 1]");
         std::vector<eval::LinkDataset> datasets;
         for (const auto& [name, scenes] : sets) {
@@ -558,6 +568,8 @@ PYBIND11_MODULE(_csg, m) {
         opts.edges = edge_options(d_thre, metric, nearest);
         opts.threshold = threshold;
         opts.threads = threads;
+        opts.known_fractions = known_fractions;
+        opts.known_seed = known_seed;
         // As csg-eval: with a knowledge base the targets go through the resolver, else plain names.
         if (knowledge) {
           std::shared_ptr<const text::KnowledgeBundle> kb = knowledge->knowledge_ptr();
@@ -569,7 +581,8 @@ PYBIND11_MODULE(_csg, m) {
         return std::make_pair(ev.to_json().dump(1), ev.to_markdown());
       },
       py::arg("datasets"), py::arg("scorers"), py::arg("knowledge"), py::arg("d_thre"), py::arg("metric"),
-      py::arg("nearest"), py::arg("threshold"), py::arg("threads"), py::call_guard<py::gil_scoped_release>());
+      py::arg("nearest"), py::arg("threshold"), py::arg("threads"), py::arg("known_fractions"), py::arg("known_seed"),
+      py::call_guard<py::gil_scoped_release>());
 
   // --- the search simulator (csg-search) ----------------------------------------------------------
   m.def(

@@ -81,3 +81,27 @@ def test_unknown_target_is_an_error(localizer):
     with pytest.raises(csg.Error) as e:
         localizer.localize(csg.load_scene(APARTMENT), "mug", preset="mars")
     assert e.value.code == 2
+
+
+def test_known_objects_as_csg_localize_known(localizer):
+    """known= is csg-localize --known: the same document, known objects never among the items."""
+    scene = csg.load_scene(APARTMENT)
+    movable = [o.id for o in scene.objects if o.role == "movable"]
+    ids = movable[:3]
+    p = tool("csg-localize", APARTMENT, "-t", "mug", "-q", "--top", "0", "--known", ",".join(ids))
+    r = localizer.localize(scene, "mug", top=0, known=ids)
+    assert r.to_json(2) + "\n" == p.stdout
+    assert not set(ids) & {i["id"] for i in r.items}
+    assert not any(o.known for o in scene.objects)  # the caller's scene is not changed
+    with pytest.raises(csg.Error) as e:
+        localizer.localize(scene, "mug", known=["no-such-object"])
+    assert e.value.field == "known"
+
+
+def test_evaluate_links_with_known_fractions(localizer):
+    scene = csg.load_scene(APARTMENT)
+    ev = csg.evaluate_links({"apartment": [scene]}, [localizer.scorer], localizer=localizer,
+                            known_fractions=[0, 0.5])
+    rows = [r for r in ev.doc["results"] if r["group"] == "house"] or ev.doc["results"]
+    assert sorted({r["known"] for r in rows}) == [0, 0.5]
+    assert ev.doc["known_fractions"] == [0, 0.5]

@@ -32,7 +32,8 @@ inline std::vector<std::string> method_names(
 }
 
 /// `scorer.score_many` of the queries, checked: one list per query, one likelihood in [0, 1] per
-/// graph node; Error(invalid) naming the scorer and `case_name(c)` of the case that is wrong.
+/// stationary node of the graph (known movable nodes are never scored); Error(invalid) naming the scorer and
+/// `case_name(c)` of the case that is wrong.
 template <class CaseName>
 std::vector<std::vector<double>> checked_scores(const ItemScorer& scorer, const Scene& scene, const SceneGraph& graph,
     const std::vector<TargetQuery>& queries, CaseName&& case_name) {
@@ -43,9 +44,10 @@ std::vector<std::vector<double>> checked_scores(const ItemScorer& scorer, const 
             " targets");
   for (std::size_t c = 0; c < scores.size(); ++c) {
     const std::vector<double>& p = scores[c];
-    if (p.size() != graph.num_nodes())
+    if (p.size() != graph.num_stationary())
       throw Error(ErrorCode::invalid, scorer.name(), case_name(c),
-          "returned " + std::to_string(p.size()) + " likelihoods for " + std::to_string(graph.num_nodes()) + " items");
+          "returned " + std::to_string(p.size()) + " likelihoods for " + std::to_string(graph.num_stationary()) +
+              " items");
     for (std::size_t i = 0; i < p.size(); ++i)
       if (!(p[i] >= 0.0 && p[i] <= 1.0))
         throw Error(ErrorCode::invalid, scorer.name(), case_name(c) + "[" + std::to_string(i) + "]",

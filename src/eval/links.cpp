@@ -10,6 +10,7 @@
 #include "checks.hpp"
 #include "csg/error.hpp"
 #include "csg/graph.hpp"
+#include "csg/known.hpp"
 #include "csg/text/tokenize.hpp"
 #include "parallel.hpp"
 
@@ -27,7 +28,7 @@ std::string case_name(const Scene& s, const Object& o) { return s.id + "/" + o.i
 
 /// All cases of one scene, scored by every method.
 std::vector<CaseResult> run_scene(const Scene& scene, const std::vector<std::size_t>& targets,
-    const std::vector<const ItemScorer*>& scorers, const LinkEvalOptions& opts, const QueryFn& query) {
+    const std::vector<const ItemScorer*>& scorers, const LinkEvalOptions& opts, const QueryFn& query, double known) {
   const SceneGraph graph = build_graph(scene, opts.edges, opts.limits);
   const std::string group = link_group(scene);
   std::vector<TargetQuery> queries;
@@ -46,6 +47,23 @@ std::vector<CaseResult> run_scene(const Scene& scene, const std::vector<std::siz
   if (targets.empty()) return out;
 
   std::vector<std::uint8_t> gt(graph.num_nodes());
+  if (known > 0) {
+    // Each target's own graph: the stationary items, then its draw of known movable objects.
+    for (std::size_t c = 0; c < targets.size(); ++c) {
+      Scene copy = scene;
+      const Object& obj = scene.objects[targets[c]];
+      mark_known_fraction(copy, targets[c], known, known_seed(opts.known_seed, scene.id, obj.id));
+      const SceneGraph with_known = build_graph_with_known(copy, opts.edges, opts.limits);
+      for (std::size_t i = 0; i < gt.size(); ++i) gt[i] = truth[c].reasons[i] != kReasonNone ? 1 : 0;
+      for (std::size_t m = 0; m < scorers.size(); ++m) {
+        const SceneGraph& g = scorers[m]->reads_known_nodes() ? with_known : graph;
+        const auto scores = detail::checked_scores(
+            *scorers[m], copy, g, {queries[c]}, [&](std::size_t) { return case_name(scene, obj); });
+        out[c].metrics[m] = link_metrics(scores.front(), gt, opts.threshold);
+      }
+    }
+    return out;
+  }
   for (std::size_t m = 0; m < scorers.size(); ++m) {
     const std::vector<std::vector<double>> scores = detail::checked_scores(
         *scorers[m], scene, graph, queries, [&](std::size_t c) { return case_name(scene, scene.objects[targets[c]]); });
@@ -85,9 +103,9 @@ std::string link_group(const Scene& scene) {
 }
 
 const LinkGroupResult* LinkEvaluation::find(
-    const std::string& method, const std::string& dataset, const std::string& group) const {
+    const std::string& method, const std::string& dataset, const std::string& group, double known) const {
   for (const LinkGroupResult& r : results)
-    if (r.method == method && r.dataset == dataset && r.group == group) return &r;
+    if (r.method == method && r.dataset == dataset && r.group == group && r.known == known) return &r;
   return nullptr;
 }
 
@@ -98,61 +116,68 @@ LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const st
   ev.edges = opts.edges;
   ev.threshold = opts.threshold;
   const QueryFn query = opts.query ? opts.query : QueryFn(plain_query);
+  for (const double f : opts.known_fractions)
+    if (!(f >= 0 && f <= 1))
+      throw Error(ErrorCode::usage, "", "known fractions", "must be in [0, 1], got " + std::to_string(f));
+  ev.known_fractions = opts.known_fractions;
+  const std::vector<double> fractions = opts.known_fractions.empty() ? std::vector<double>{0.0} : opts.known_fractions;
 
-  for (const LinkDataset& ds : datasets) {
-    // Targets per scene, in case order within each scene.
-    std::vector<std::vector<std::size_t>> targets(ds.scenes.size());
-    std::vector<std::pair<std::size_t, std::size_t>> order;  // (scene, position in targets[scene])
-    if (ds.cases.empty()) {
-      for (std::size_t s = 0; s < ds.scenes.size(); ++s)
-        for (std::size_t o = 0; o < ds.scenes[s].objects.size(); ++o)
-          if (ds.scenes[s].objects[o].role == Role::movable &&
-              (!opts.keep_target || opts.keep_target(ds.scenes[s].objects[o]))) {
-            order.emplace_back(s, targets[s].size());
-            targets[s].push_back(o);
-          }
-    } else {
-      for (std::size_t c = 0; c < ds.cases.size(); ++c) {
-        const LinkCase& lc = ds.cases[c];
-        const std::string field = "cases[" + std::to_string(c) + "]";
-        if (lc.scene >= ds.scenes.size())
-          throw Error(ErrorCode::invalid, ds.name, field + ".scene", "no scene " + std::to_string(lc.scene));
-        const Scene& s = ds.scenes[lc.scene];
-        if (lc.target >= s.objects.size())
-          throw Error(ErrorCode::invalid, ds.name, field + ".target",
-              "scene " + s.id + " has no object " + std::to_string(lc.target));
-        if (s.objects[lc.target].role != Role::movable)
-          throw Error(ErrorCode::invalid, ds.name, field + ".target",
-              "object " + s.objects[lc.target].id + " of " + s.id + " is not movable");
-        order.emplace_back(lc.scene, targets[lc.scene].size());
-        targets[lc.scene].push_back(lc.target);
+  for (const LinkDataset& ds : datasets)
+    for (const double known : fractions) {
+      // Targets per scene, in case order within each scene.
+      std::vector<std::vector<std::size_t>> targets(ds.scenes.size());
+      std::vector<std::pair<std::size_t, std::size_t>> order;  // (scene, position in targets[scene])
+      if (ds.cases.empty()) {
+        for (std::size_t s = 0; s < ds.scenes.size(); ++s)
+          for (std::size_t o = 0; o < ds.scenes[s].objects.size(); ++o)
+            if (ds.scenes[s].objects[o].role == Role::movable &&
+                (!opts.keep_target || opts.keep_target(ds.scenes[s].objects[o]))) {
+              order.emplace_back(s, targets[s].size());
+              targets[s].push_back(o);
+            }
+      } else {
+        for (std::size_t c = 0; c < ds.cases.size(); ++c) {
+          const LinkCase& lc = ds.cases[c];
+          const std::string field = "cases[" + std::to_string(c) + "]";
+          if (lc.scene >= ds.scenes.size())
+            throw Error(ErrorCode::invalid, ds.name, field + ".scene", "no scene " + std::to_string(lc.scene));
+          const Scene& s = ds.scenes[lc.scene];
+          if (lc.target >= s.objects.size())
+            throw Error(ErrorCode::invalid, ds.name, field + ".target",
+                "scene " + s.id + " has no object " + std::to_string(lc.target));
+          if (s.objects[lc.target].role != Role::movable)
+            throw Error(ErrorCode::invalid, ds.name, field + ".target",
+                "object " + s.objects[lc.target].id + " of " + s.id + " is not movable");
+          order.emplace_back(lc.scene, targets[lc.scene].size());
+          targets[lc.scene].push_back(lc.target);
+        }
       }
-    }
 
-    // Scenes are independent; workers take them in turn and write into their own slot (the
-    // failure of the earliest scene is the one reported, whatever `threads`).
-    std::vector<std::vector<CaseResult>> per_scene(ds.scenes.size());
-    detail::for_each_index(ds.scenes.size(), opts.threads, [&](std::size_t s) {
-      if (!targets[s].empty()) per_scene[s] = run_scene(ds.scenes[s], targets[s], scorers, opts, query);
-    });
+      // Scenes are independent; workers take them in turn and write into their own slot (the
+      // failure of the earliest scene is the one reported, whatever `threads`).
+      std::vector<std::vector<CaseResult>> per_scene(ds.scenes.size());
+      detail::for_each_index(ds.scenes.size(), opts.threads, [&](std::size_t s) {
+        if (!targets[s].empty()) per_scene[s] = run_scene(ds.scenes[s], targets[s], scorers, opts, query, known);
+      });
 
-    std::map<std::string, std::vector<LinkSummary>> groups;
-    std::vector<LinkSummary> all(scorers.size());
-    for (const auto& [s, k] : order) {
-      const CaseResult& c = per_scene[s][k];
-      auto& g = groups[c.group];
-      if (g.empty()) g.resize(scorers.size());
-      for (std::size_t m = 0; m < scorers.size(); ++m) {
-        g[m].add(c.metrics[m]);
-        all[m].add(c.metrics[m]);
+      std::map<std::string, std::vector<LinkSummary>> groups;
+      std::vector<LinkSummary> all(scorers.size());
+      for (const auto& [s, k] : order) {
+        const CaseResult& c = per_scene[s][k];
+        auto& g = groups[c.group];
+        if (g.empty()) g.resize(scorers.size());
+        for (std::size_t m = 0; m < scorers.size(); ++m) {
+          g[m].add(c.metrics[m]);
+          all[m].add(c.metrics[m]);
+        }
       }
+      auto emit = [&](const std::string& group, const std::vector<LinkSummary>& sums) {
+        for (std::size_t m = 0; m < scorers.size(); ++m)
+          ev.results.push_back({ev.methods[m], ds.name, group, known, sums[m]});
+      };
+      for (const auto& [name, sums] : groups) emit(name, sums);
+      if (groups.size() != 1) emit("all", all);
     }
-    auto emit = [&](const std::string& group, const std::vector<LinkSummary>& sums) {
-      for (std::size_t m = 0; m < scorers.size(); ++m) ev.results.push_back({ev.methods[m], ds.name, group, sums[m]});
-    };
-    for (const auto& [name, sums] : groups) emit(name, sums);
-    if (groups.size() != 1) emit("all", all);
-  }
   return ev;
 }
 
@@ -164,12 +189,14 @@ nlohmann::ordered_json LinkEvaluation::to_json() const {
   doc["edge_rule"] = {
       {"d_thre", edges.d_thre}, {"metric", to_string(edges.metric)}, {"nearest_fallback", edges.nearest_fallback}};
   doc["methods"] = methods;
+  if (!known_fractions.empty()) doc["known_fractions"] = known_fractions;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const LinkGroupResult& r : results) {
     nlohmann::ordered_json row;
     row["method"] = r.method;
     row["dataset"] = r.dataset;
     row["group"] = r.group;
+    if (!known_fractions.empty()) row["known"] = r.known;
     const nlohmann::ordered_json summary = r.summary.to_json();
     for (const auto& [k, v] : summary.items()) row[k] = v;
     rows.push_back(std::move(row));
@@ -180,10 +207,10 @@ nlohmann::ordered_json LinkEvaluation::to_json() const {
 
 std::string LinkEvaluation::to_markdown() const {
   std::ostringstream out;
-  out << "| dataset | group | method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 | MAP | Brier | "
-         "ECE "
-         "|\n"
-      << "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  const bool with_known = !known_fractions.empty();
+  out << "| dataset | group | " << (with_known ? "known | " : "")
+      << "method | graphs | recall@0.5 | precision | F1 | AUROC | top-1 | top-3 | MAP | Brier | ECE |\n"
+      << "|---|---|" << (with_known ? "---:|" : "") << "---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   const auto num = [](double v) {
     if (std::isnan(v)) return std::string("–");
     char b[16];
@@ -192,10 +219,11 @@ std::string LinkEvaluation::to_markdown() const {
   };
   for (const LinkGroupResult& r : results) {
     const LinkSummary& s = r.summary;
-    out << "| " << table_cell(r.dataset) << " | " << table_cell(r.group) << " | " << table_cell(r.method) << " | "
-        << s.graphs << " | " << fmt(s.recall) << " | " << fmt(s.precision) << " | " << fmt(s.f1) << " | "
-        << fmt(s.auroc) << " | " << fmt(s.top1) << " | " << fmt(s.top3) << " | " << fmt(s.ap) << " | "
-        << num(s.calibration.brier()) << " | " << num(s.calibration.ece()) << " |\n";
+    out << "| " << table_cell(r.dataset) << " | " << table_cell(r.group) << " | ";
+    if (with_known) out << num(r.known).substr(0, 4) << " | ";
+    out << table_cell(r.method) << " | " << s.graphs << " | " << fmt(s.recall) << " | " << fmt(s.precision) << " | "
+        << fmt(s.f1) << " | " << fmt(s.auroc) << " | " << fmt(s.top1) << " | " << fmt(s.top3) << " | " << fmt(s.ap)
+        << " | " << num(s.calibration.brier()) << " | " << num(s.calibration.ece()) << " |\n";
   }
   return out.str();
 }

@@ -84,6 +84,7 @@ nlohmann::ordered_json FeatureOptions::to_json() const {
   if (!attribute_scale.empty()) j["attribute_scale"] = attribute_scale;
   if (priors) j["priors"] = priors->to_json();
   if (knowledge != KnowledgeMatch::none) j["knowledge_match"] = to_string(knowledge);
+  if (known_nodes) j["known_nodes"] = true;
   return j;
 }
 
@@ -135,6 +136,10 @@ FeatureOptions FeatureOptions::from_json(
     throw Error(ErrorCode::invalid, file, "features.attribute_scale", "must come with attribute_mean");
   for (const float v : o.attribute_scale)
     if (!(v > 0)) throw Error(ErrorCode::invalid, file, "features.attribute_scale", "must be > 0");
+  if (auto it = j.find("known_nodes"); it != j.end()) {
+    if (!it->is_boolean()) throw Error(ErrorCode::parse, file, "features.known_nodes", "expected true or false");
+    o.known_nodes = it->get<bool>();
+  }
   if (auto it = j.find("priors"); it != j.end())
     o.priors = std::make_shared<const PriorTables>(PriorTables::from_json(*it, file, read));
   return o;
@@ -176,7 +181,9 @@ int FeatureBuilder::node_width() const noexcept {
 }
 int FeatureBuilder::edge_text_width() const noexcept { return 2 * static_cast<int>(enc_->dim()); }
 int FeatureBuilder::edge_numeric_width() const noexcept { return opts_.numeric == EdgeNumeric::geometry ? 4 : 0; }
-int FeatureBuilder::attribute_width() const noexcept { return attribute_count(opts_.attributes); }
+int FeatureBuilder::attribute_width() const noexcept {
+  return attribute_count(opts_.attributes) + (opts_.known_nodes ? 1 : 0);
+}
 int FeatureBuilder::prior_width() const noexcept { return opts_.priors ? opts_.priors->width() : 0; }
 int FeatureBuilder::knowledge_width() const noexcept {
   return opts_.knowledge == KnowledgeMatch::lists ? kKnowledgeMatchFeatures : 0;
@@ -188,7 +195,7 @@ model::ModelConfig FeatureBuilder::model_config(model::ModelConfig base) const {
   base.edge_numeric_features = edge_numeric_width();
   base.node_attributes = attribute_width();
   base.pair_priors = pair_width();
-  base.knowledge_features = knowledge_width();
+  base.knowledge_features = knowledge_width() + context_width();
   return base;
 }
 
@@ -370,22 +377,27 @@ std::string unordered_key(const std::string& a, const std::string& b) {
 
 model::GraphInput FeatureBuilder::build_scene(const Scene& scene, const SceneGraph& graph) const {
   model::GraphInput in;
+  if (graph.num_known() > 0 && !opts_.known_nodes)
+    throw Error(ErrorCode::invalid, scene.id, "graph",
+        "has known movable nodes, but these features have no node-type input (FeatureOptions::known_nodes)");
   const auto n = static_cast<Eigen::Index>(graph.num_nodes());
   const int d = static_cast<int>(enc_->dim());
   in.node_features.resize(n, node_width());
-  const int na = attribute_width();
+  if (graph.num_known() > 0) in.scored = static_cast<int>(graph.num_stationary());
+  const int na = attribute_width(), nm = attribute_count(opts_.attributes);
   if (na > 0) {
     in.node_attributes.resize(n, na);
-    const bool standardise = opts_.attribute_mean.size() == static_cast<std::size_t>(na);
+    const bool standardise = opts_.attribute_mean.size() == static_cast<std::size_t>(nm);
     for (Eigen::Index i = 0; i < n; ++i) {
-      const std::size_t obj = graph.nodes()[static_cast<std::size_t>(i)].object;
-      if (obj >= scene.objects.size())
+      const GraphNode& node = graph.nodes()[static_cast<std::size_t>(i)];
+      if (node.object >= scene.objects.size())
         throw Error(ErrorCode::invalid, scene.id, "graph", "the graph was not built from this scene");
-      const auto a = raw_attributes(scene, scene.objects[obj], opts_.attributes);
-      for (int k = 0; k < na; ++k) {
+      const auto a = raw_attributes(scene, scene.objects[node.object], opts_.attributes);
+      for (int k = 0; k < nm; ++k) {
         const auto kk = static_cast<std::size_t>(k);
         in.node_attributes(i, k) = standardise ? (a[kk] - opts_.attribute_mean[kk]) / opts_.attribute_scale[kk] : a[kk];
       }
+      if (opts_.known_nodes) in.node_attributes(i, nm) = node.type == NodeType::known_movable ? 1.0f : 0.0f;
     }
   }
   if (knowledge_width() > 0) {
@@ -481,8 +493,9 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
   std::unordered_map<std::string, std::int32_t> rows;  // item category -> new table row
   std::vector<Eigen::VectorXf> extra;
   out.edge_feature.resize(graph.num_nodes());
-  const int P = prior_width(), K = knowledge_width();
-  out.pair_priors.resize(static_cast<Eigen::Index>(P + K > 0 ? graph.num_nodes() : 0), P + K);
+  const int P = prior_width(), K = knowledge_width(), C = context_width();
+  out.pair_priors.resize(static_cast<Eigen::Index>(P + K + C > 0 ? graph.num_nodes() : 0), P + K + C);
+  if (C > 0) out.pair_priors.rightCols(C).setZero();
   std::vector<float> prior_row(static_cast<std::size_t>(P));
   const auto base = static_cast<std::int32_t>(scene.edge_table.rows());
   std::unordered_map<std::string, std::array<float, kKnowledgeMatchFeatures>> matches;  // category + room -> features
@@ -523,6 +536,35 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
       for (int c = 0; c < K; ++c)
         out.pair_priors(static_cast<Eigen::Index>(i), P + c) = m->second[static_cast<std::size_t>(c)];
     }
+  }
+  if (C > 0 && graph.num_known() > 0) {
+    // What the known movable objects linked to each item say of the target (kContextFeatures).
+    auto unit = [&](const std::string& s) {
+      return cached_encoding(cache_->texts, cache_->mutex, *enc_, "\x02" + s, 1.0f);
+    };
+    const std::string own = !target.name.empty() ? target.name : tname;
+    const Eigen::VectorXf t_unit = unit(own);
+    const bool same_ok =
+        target.relation == text::CategoryRelation::same || target.relation == text::CategoryRelation::kind_of;
+    const std::size_t S = graph.num_stationary();
+    std::vector<float> sim(graph.num_nodes(), 0.0f), same(graph.num_nodes(), 0.0f);
+    for (std::size_t j = S; j < graph.num_nodes(); ++j) {
+      const NodeTexts kt = cache_->item_texts(*kb_, resolver_, graph.nodes()[j].category);
+      const Eigen::VectorXf u = unit(kt.name);
+      sim[j] = u.size() == t_unit.size() ? std::max(0.0f, u.dot(t_unit)) : 0.0f;
+      same[j] = (kt.name == own || (same_ok && kt.name == tname)) ? 1.0f : 0.0f;
+    }
+    std::vector<int> count(S, 0);
+    for (const GraphEdge& ge : graph.edges()) {
+      const auto j = static_cast<std::size_t>(ge.src), i = static_cast<std::size_t>(ge.dst);
+      if (j < S || i >= S) continue;  // known movable -> stationary item
+      const auto r = static_cast<Eigen::Index>(i);
+      out.pair_priors(r, P + K) = std::max(out.pair_priors(r, P + K), sim[j]);
+      out.pair_priors(r, P + K + 1) = std::max(out.pair_priors(r, P + K + 1), same[j]);
+      ++count[i];
+    }
+    for (std::size_t i = 0; i < S; ++i)
+      out.pair_priors(static_cast<Eigen::Index>(i), P + K + 2) = std::log1p(static_cast<float>(count[i]));
   }
   const Eigen::Index old_rows = scene.edge_table.rows();
   scene.edge_table.conservativeResize(old_rows + static_cast<Eigen::Index>(extra.size()), edge_text_width());

@@ -16,15 +16,15 @@ void head_nodes(
 
 template <typename S>
 void head_target(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
-    const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
+    const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib, Index scored,
     HeadState<S>& st) noexcept {
   head_target_rows(cfg, P, vhat_t, nodes.a.view(N, cfg.mlp_hidden).data(),
-      cfg.bilinear_rank > 0 ? nodes.bi.view(N, cfg.bilinear_rank).data() : nullptr, N, priors, calib, st);
+      cfg.bilinear_rank > 0 ? nodes.bi.view(N, cfg.bilinear_rank).data() : nullptr, N, priors, calib, scored, st);
 }
 
 template <typename S>
 void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
-    const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
+    const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors, const Calibration& calib, Index scored,
     HeadState<S>& st) noexcept {
   const Index D = cfg.fused_width(), M = cfg.mlp_hidden, R = cfg.bilinear_rank, Pn = cfg.pair_priors;
   const bool ph = cfg.uses(kPriorHead), pl = cfg.uses(kPriorLogit);
@@ -52,7 +52,8 @@ void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, 
     for (Index i = 0; i < N; ++i)
       for (Index c = 0; c < Pn; ++c) logits(i, 0) += static_cast<S>(priors(i, c)) * P.prior_w(0, c);
   const S sc = static_cast<S>(calib.scale);
-  const S bs = static_cast<S>(calib.bias + (N > 0 ? calib.log_items * std::log(static_cast<double>(N)) : 0.0));
+  const S bs =
+      static_cast<S>(calib.bias + (scored > 0 ? calib.log_items * std::log(static_cast<double>(scored)) : 0.0));
   for (Index i = 0; i < N; ++i) prob(i, 0) = sigmoid(sc * logits(i, 0) + bs);
 }
 
@@ -113,9 +114,9 @@ void head_backward(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, con
   template void head_nodes<S>(                                                                                      \
       const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&, HeadState<S>&) noexcept;                \
   template void head_target<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&,                \
-      const HeadState<S>&, Index, const Eigen::MatrixXf&, const Calibration&, HeadState<S>&) noexcept;              \
+      const HeadState<S>&, Index, const Eigen::MatrixXf&, const Calibration&, Index, HeadState<S>&) noexcept;       \
   template void head_target_rows<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&, const S*, \
-      const S*, Index, const Eigen::MatrixXf&, const Calibration&, HeadState<S>&) noexcept;                         \
+      const S*, Index, const Eigen::MatrixXf&, const Calibration&, Index, HeadState<S>&) noexcept;                  \
   template void head_backward<S>(const ModelConfig&, const HeadTensors<CMatMap<S>>&, const MatMap<S>&, Index,       \
       const Eigen::MatrixXf&, const HeadState<S>&, std::span<const S>, HeadTensors<MatMap<S>>&, HeadScratch<S>&,    \
       MatMap<S>&) noexcept;

@@ -36,17 +36,18 @@ void head_nodes(
 
 /// Target half from v̂_t (1 x D), then logits and probabilities of every scene node from the node
 /// half in `nodes` (which may be `st` itself or a scene cache's state); `priors` is N x P (used
-/// with kPriorHead / kPriorLogit). Results go to `st`.
+/// with kPriorHead / kPriorLogit). `scored`: the number of scored items, the N of the
+/// calibration's ln N term (GraphInput::num_scored). Results go to `st`.
 template <typename S>
 void head_target(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
-    const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
+    const HeadState<S>& nodes, Index N, const Eigen::MatrixXf& priors, const Calibration& calib, Index scored,
     HeadState<S>& st) noexcept;
 
 /// head_target with the node half given as N x M rows `a_rows` (and N x R rows `bi_rows` with
 /// a bilinear term), e.g. one target's block of a batched forward.
 template <typename S>
 void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat_t,
-    const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors, const Calibration& calib,
+    const S* a_rows, const S* bi_rows, Index N, const Eigen::MatrixXf& priors, const Calibration& calib, Index scored,
     HeadState<S>& st) noexcept;
 
 /// Reverse of head_nodes + head_target with the full-graph state `st` (calibration is not part

@@ -20,7 +20,9 @@ void check_inputs(std::size_t grad_size, std::size_t params, std::span<const flo
   if (grad_size != params)
     throw Error(ErrorCode::invalid, "loss_and_gradient", "grad", "must have num_parameters() entries");
   if (labels.size() != static_cast<std::size_t>(N))
-    throw Error(ErrorCode::invalid, "loss_and_gradient", "labels", "must have one entry per scene node");
+    throw Error(ErrorCode::invalid, "loss_and_gradient", "labels",
+        "must have one entry per scored node (GraphInput::num_scored() = " + std::to_string(N) + "), got " +
+            std::to_string(labels.size()));
   for (std::size_t i = 0; i < labels.size(); ++i)
     if (!(labels[i] >= 0.0f && labels[i] <= 1.0f))
       throw Error(ErrorCode::invalid, "loss_and_gradient", "labels[" + std::to_string(i) + "]", "must be in [0, 1]");
@@ -92,7 +94,7 @@ namespace {
 template <typename S>
 S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::span<const float> labels,
     const LossOptions& lo, Workspace<S>& ws, std::span<S> grad, const TrainingNoise& noise) {
-  check_inputs(grad.size(), model.num_parameters(), labels, in.num_nodes(), lo, noise);
+  check_inputs(grad.size(), model.num_parameters(), labels, in.num_scored(), lo, noise);
   model.validate(in);
   auto& w = ws.impl();
   detail::forward_graph(model, in, w, noise);
@@ -101,10 +103,13 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
   auto Gd = detail::make_tensors<MatMap<S>>(cfg, grad.data());
   const Index N = w.N, n = w.g.n, T = cfg.tc_width(), D = cfg.fused_width();
   if (N == 0) return S(0);
-  // Loss and dL/dz (the calibration is not trained).
+  // Loss and dL/dz (the calibration is not trained) over the scored nodes; known movable nodes
+  // (after them) are context only, their logits take no gradient.
   auto dlog = w.d_logits.mat(N, 1);
-  const S loss = detail::graph_loss<S>(std::span<const S>(w.head.logits.v.data(), static_cast<std::size_t>(N)), labels,
-      lo, std::span<S>(dlog.data(), static_cast<std::size_t>(N)));
+  dlog.setZero();
+  const auto Ns = static_cast<std::size_t>(in.num_scored());
+  const S loss =
+      detail::graph_loss<S>(std::span<const S>(w.head.logits.v.data(), Ns), labels, lo, std::span<S>(dlog.data(), Ns));
   // Link head -> dL/dv̂ (n x D).
   auto dvhat = w.d_vhat.mat(n, D);
   detail::head_backward(cfg, P.head, w.vhat.view(n, D), N, in.pair_priors, w.head,

@@ -216,6 +216,8 @@ void BasicModel<S>::validate(const GraphInput& in) const {
   if (in.target_features.size() != cfg_.node_features)
     fail("target_features", "has " + std::to_string(in.target_features.size()) + " entries, the model expects " +
                                 std::to_string(cfg_.node_features));
+  if (in.scored < -1 || in.scored > N)
+    fail("scored", "must be -1 or in 0.." + std::to_string(N) + ", got " + std::to_string(in.scored));
   width(in.node_attributes, "node_attributes", cfg_.node_attributes);
   width(in.pair_priors, "pair_priors", cfg_.pair_priors);
   if (in.edge_table.cols() != cfg_.edge_text_features && U > 0)
@@ -373,7 +375,7 @@ void detail::forward_graph(
   auto vhat = w.vhat.view(n, cfg.fused_width());
   head_nodes(cfg, P.head, MatMap<S>(vhat.data(), N, vhat.cols()), w.head);
   auto vt = MatMap<S>(vhat.data() + N * vhat.cols(), 1, vhat.cols());
-  head_target(cfg, P.head, vt, w.head, N, in.pair_priors, model.calibration(), w.head);
+  head_target(cfg, P.head, vt, w.head, N, in.pair_priors, model.calibration(), in.num_scored(), w.head);
 }
 
 template void detail::forward_graph<float>(
@@ -422,6 +424,7 @@ void BasicModel<S>::prepare_scene(const GraphInput& in, SceneCache<S>& cache) co
   detail::tc_forward(cfg_, P.tc, X, w.g, w.tc);
   fuse(cfg_, w, n);
   detail::head_nodes(cfg_, P.head, w.vhat.view(n, cfg_.fused_width()), w.head);
+  cache.impl().scored = in.num_scored();
   cache.impl().ready = true;
 }
 
@@ -450,7 +453,7 @@ std::span<const S> BasicModel<S>::forward_target(
   auto out = MatMap<S>(vt.data(), 1, T);
   detail::tc_target_row(cfg_, P.tc, X, c.ws.tc, t.edge_feature, t.pair_priors, w.t_tc, out);
   vt.rightCols(FA) = x0.leftCols(FA);
-  detail::head_target(cfg_, P.head, vt, c.ws.head, N, t.pair_priors, calib_, w.head);
+  detail::head_target(cfg_, P.head, vt, c.ws.head, N, t.pair_priors, calib_, c.scored, w.head);
   return {w.head.prob.v.data(), static_cast<std::size_t>(N)};
 }
 
@@ -540,7 +543,7 @@ std::span<const S> BasicModel<S>::forward_many(
   for (Index t = 0; t < Tn; ++t) {
     const auto vt = MatMap<S>(const_cast<S*>(vhat.data()) + (t * n1 + N) * D, 1, D);
     detail::head_target_rows(cfg_, P.head, vt, a.data() + t * n1 * M, R > 0 ? w.head.bi.v.data() + t * n1 * R : nullptr,
-        N, targets[static_cast<std::size_t>(t)].pair_priors, calib_, w.head);
+        N, targets[static_cast<std::size_t>(t)].pair_priors, calib_, scene.num_scored(), w.head);
     out.row(t) = w.head.prob.view(N, 1).transpose();
   }
   return {out.data(), static_cast<std::size_t>(Tn * N)};

@@ -71,10 +71,10 @@ void check_examples(const Model& model, const std::vector<TrainingExample>& ex, 
     } catch (const Error& e) {
       throw Error(e.code(), "TrainingExample", at + ".input." + e.field(), e.problem() + who);
     }
-    if (ex[k].labels.size() != static_cast<std::size_t>(ex[k].input.num_nodes()))
+    if (ex[k].labels.size() != static_cast<std::size_t>(ex[k].input.num_scored()))
       throw Error(ErrorCode::invalid, "TrainingExample", at + ".labels",
-          "has " + std::to_string(ex[k].labels.size()) + " entries for " + std::to_string(ex[k].input.num_nodes()) +
-              " scene nodes" + who);
+          "has " + std::to_string(ex[k].labels.size()) + " entries for " + std::to_string(ex[k].input.num_scored()) +
+              " scored nodes" + who);
     for (std::size_t i = 0; i < ex[k].labels.size(); ++i)
       if (!(ex[k].labels[i] >= 0.0f && ex[k].labels[i] <= 1.0f))
         throw Error(ErrorCode::invalid, "TrainingExample", at + ".labels[" + std::to_string(i) + "]",
@@ -215,8 +215,8 @@ SetFigures evaluate_set(
   parallel_for(examples.size(), threads, [&](std::size_t t, std::size_t k) {
     const auto p = model.forward(examples[k].input, ws[t]);
     const auto& y = examples[k].labels;
-    loss[k] = static_cast<double>(detail::graph_loss<float>(model.last_logits(ws[t]), y, lo, {}));
-    scores[t].assign(p.begin(), p.end());
+    loss[k] = static_cast<double>(detail::graph_loss<float>(model.last_logits(ws[t]).first(y.size()), y, lo, {}));
+    scores[t].assign(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(y.size()));
     truth[t].resize(y.size());
     for (std::size_t i = 0; i < y.size(); ++i) truth[t][i] = y[i] >= 0.5f ? 1 : 0;
     per[k] = eval::link_metrics(scores[t], truth[t]);
@@ -236,7 +236,7 @@ Calibration fit_calibration(const Model& model, const std::vector<TrainingExampl
   std::vector<std::vector<float>> logits(examples.size());
   parallel_for(examples.size(), threads, [&](std::size_t t, std::size_t k) {
     model.forward(examples[k].input, ws[t]);
-    const auto z = model.last_logits(ws[t]);
+    const auto z = model.last_logits(ws[t]).first(examples[k].labels.size());
     logits[k].assign(z.begin(), z.end());
   });
   // Newton's method on the negative log-likelihood of σ(θ·x), x = (z, 1, ln N); it is convex in θ.

@@ -170,6 +170,7 @@ ojson graph_input_to_json(const GraphInput& in) {
   j["edge_feature"] = in.edge_feature;
   j["target_edge_feature"] = in.target_edge_feature;
   j["edge_numeric"] = matrix_json(in.edge_numeric);
+  if (in.scored >= 0) j["scored"] = in.scored;
   return j;
 }
 
@@ -191,6 +192,12 @@ GraphInput graph_input_from_json(
   in.edge_feature = ints_from(f["edge_feature"], limits);
   in.target_edge_feature = ints_from(f["target_edge_feature"], limits);
   in.edge_numeric = matrix_from(f["edge_numeric"], 0, limits);
+  if (const auto s = f.find("scored")) {
+    const double v = s->number();
+    if (!(v >= 0 && v == std::floor(v) && v <= static_cast<double>(in.node_features.rows())))
+      throw Error(ErrorCode::invalid, file, path + ".scored", "must be a whole number in 0..the number of nodes");
+    in.scored = static_cast<int>(v);
+  }
   return in;
 }
 

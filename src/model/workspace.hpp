@@ -46,6 +46,7 @@ struct WorkspaceImpl {
 template <typename S>
 struct SceneCacheImpl {
   WorkspaceImpl<S> ws;  // scene-only forward state (graph of the N scene nodes)
+  Index scored = 0;     // GraphInput::num_scored of the prepared scene
   bool ready = false;
 };
 

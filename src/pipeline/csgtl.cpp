@@ -90,7 +90,7 @@ void CsgTlScorer::check_widths() const {
   check("edge_numeric_features", cfg.edge_numeric_features, features_->edge_numeric_width());
   check("node_attributes", cfg.node_attributes, features_->attribute_width());
   check("pair_priors", cfg.pair_priors, features_->pair_width());
-  check("knowledge_features", cfg.knowledge_features, features_->knowledge_width());
+  check("knowledge_features", cfg.knowledge_features, features_->knowledge_width() + features_->context_width());
 }
 
 CsgTlScorer::Weights CsgTlScorer::read_weights(const std::string& weights_path, const Limits& limits) {
@@ -138,15 +138,15 @@ void CsgTlScorer::check_work(const Scene& scene, const SceneGraph& graph) const 
 }
 
 std::vector<double> CsgTlScorer::score(const Scene& scene, const SceneGraph& graph, const TargetQuery& target) const {
-  // No shipped model has a node-type input (reads_known_nodes() is false): a graph with known
-  // movable nodes is scored as its stationary part, exactly as without them.
-  if (graph.num_known()) return score(scene, graph.stationary_part(), target);
-  if (graph.num_nodes() == 0) return {};
+  // A model without a node-type input scores a graph with known movable nodes as its stationary
+  // part, exactly as without them.
+  if (graph.num_known() && !reads_known_nodes()) return score(scene, graph.stationary_part(), target);
+  if (graph.num_stationary() == 0) return {};
   check_work(scene, graph);
   const model::GraphInput in = features_->build(scene, graph, target);
   model::Workspace<float> ws;
   const auto p = model_.model.forward(in, ws);
-  return {p.begin(), p.end()};
+  return {p.begin(), p.begin() + static_cast<std::ptrdiff_t>(graph.num_stationary())};
 }
 
 namespace {
@@ -156,15 +156,15 @@ class CsgTlSceneScorer final : public SceneScorer {
   CsgTlSceneScorer(const CsgTlScorer& owner, std::shared_ptr<const Scene> scene, const SceneGraph& graph)
       : owner_(owner),
         scene_(std::move(scene)),
-        own_(graph.num_known() ? graph.stationary_part() : SceneGraph()),
-        graph_(graph.num_known() ? own_ : graph) {}
+        own_(graph.num_known() && !owner.reads_known_nodes() ? graph.stationary_part() : SceneGraph()),
+        graph_(graph.num_known() && !owner.reads_known_nodes() ? own_ : graph) {}
   void score(const TargetQuery& target, std::vector<double>& out) override {
     out.clear();
-    if (graph_.num_nodes() == 0) return;
+    if (graph_.num_stationary() == 0) return;
     // The same input and model pass as CsgTlScorer::score(), so the two agree to the bit.
     const model::GraphInput in = owner_.features().build(*scene_, graph_, target);
     const auto p = owner_.model().forward(in, ws_);
-    out.assign(p.begin(), p.end());
+    out.assign(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(graph_.num_stationary()));
   }
 
  private:
@@ -185,8 +185,8 @@ std::unique_ptr<SceneScorer> CsgTlScorer::prepare(std::shared_ptr<const Scene> s
 
 std::vector<std::vector<double>> CsgTlScorer::score_many(
     const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const {
-  if (graph.num_known()) return score_many(scene, graph.stationary_part(), targets);
-  if (targets.size() < 2 || graph.num_nodes() == 0) return ItemScorer::score_many(scene, graph, targets);
+  if (graph.num_known() && !reads_known_nodes()) return score_many(scene, graph.stationary_part(), targets);
+  if (targets.size() < 2 || graph.num_stationary() == 0) return ItemScorer::score_many(scene, graph, targets);
   check_work(scene, graph);
   model::GraphInput in = features_->build_scene(scene, graph);
   std::vector<model::TargetInput> inputs;
@@ -204,11 +204,11 @@ std::vector<std::vector<double>> CsgTlScorer::score_many(
     const std::size_t kGroup =
         static_cast<std::size_t>(std::clamp(static_cast<double>(limits_.max_work_bytes) / one, 1.0, 8.0));
     model::Workspace<float> ws;
-    const auto N = static_cast<std::size_t>(in.num_nodes());
+    const auto N = static_cast<std::size_t>(in.num_nodes()), S = graph.num_stationary();
     for (std::size_t b = 0; b < inputs.size(); b += kGroup) {
       const auto group = std::span(inputs).subspan(b, std::min(kGroup, inputs.size() - b));
       const auto p = model_.model.forward_many(in, group, ws);
-      for (std::size_t t = 0; t < group.size(); ++t) out.emplace_back(p.begin() + t * N, p.begin() + (t + 1) * N);
+      for (std::size_t t = 0; t < group.size(); ++t) out.emplace_back(p.begin() + t * N, p.begin() + t * N + S);
     }
     return out;
   }
@@ -218,7 +218,7 @@ std::vector<std::vector<double>> CsgTlScorer::score_many(
   model::Workspace<float> ws;
   for (const model::TargetInput& t : inputs) {
     const auto p = model_.model.forward_target(cache, t, ws);
-    out.emplace_back(p.begin(), p.end());
+    out.emplace_back(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(graph.num_stationary()));
   }
   return out;
 }

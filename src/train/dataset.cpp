@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "csg/error.hpp"
+#include "csg/known.hpp"
 #include "csg/text/target.hpp"
 
 namespace csg::train {
@@ -32,6 +33,10 @@ std::vector<model::TrainingExample> make_examples(
     const std::vector<Scene>& scenes, const model::FeatureBuilder& features, const ExampleOptions& opts) {
   if (opts.threads < 1 || opts.threads > 256)
     throw Error(ErrorCode::usage, "", "threads", "must be in 1..256, got " + std::to_string(opts.threads));
+  if (opts.known_context && !features.options().known_nodes)
+    throw Error(ErrorCode::usage, "", "known_context", "the features have no node-type input (known_nodes)");
+  if (!(opts.known_none >= 0.0 && opts.known_none <= 1.0))
+    throw Error(ErrorCode::usage, "", "known_none", "must be in [0, 1]");
   // Dedup is decided serially, in scene order, so the kept set does not depend on threads.
   std::vector<Job> jobs;
   std::unordered_set<std::string> seen;
@@ -77,11 +82,31 @@ std::vector<model::TrainingExample> make_examples(
       }
       if (opts.skip_unlinked && std::find(labels.begin(), labels.end(), 1.0f) == labels.end()) continue;
       model::TrainingExample ex;
-      ex.input = bases[jobs[j].scene];
+      // With known context the graph is this target's own: the stationary part, then the
+      // movable objects drawn as known.
+      SceneGraph own;
+      if (opts.known_context) {
+        std::uint64_t s = known_seed(opts.known_seed, sc.id, obj.id);
+        auto uniform = [&s] {
+          s = s * 6364136223846793005ull + 1442695040888963407ull;
+          return static_cast<double>(s >> 11) * 0x1.0p-53;
+        };
+        const double u = uniform();
+        if (u >= opts.known_none) {
+          const double f = 1.0 - uniform();  // (0, 1]
+          Scene copy = sc;
+          if (mark_known_fraction(copy, jobs[j].object, f, s) > 0) {
+            own = build_graph_with_known(copy, opts.edges);
+            ex.input = features.build_scene(copy, own);
+          }
+        }
+      }
+      const SceneGraph& gi = own.num_known() ? own : g;
+      if (!own.num_known()) ex.input = bases[jobs[j].scene];
       const TargetQuery query = opts.resolver ? text::category_target(obj.category, *opts.resolver)
                                               : text::category_target(obj.category, features.knowledge_base());
-      model::TargetInput ti = features.add_target(g, query, ex.input, excluded[jobs[j].scene]);
-      if (opts.blurred) ex.blurred = features.blur(ti, g, query, excluded[jobs[j].scene]);
+      model::TargetInput ti = features.add_target(gi, query, ex.input, excluded[jobs[j].scene]);
+      if (opts.blurred) ex.blurred = features.blur(ti, gi, query, excluded[jobs[j].scene]);
       ex.input.target_features = std::move(ti.features);
       ex.input.target_edge_feature = std::move(ti.edge_feature);
       ex.input.pair_priors = std::move(ti.pair_priors);

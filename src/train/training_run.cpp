@@ -45,6 +45,8 @@ TrainingOutcome run_training(
     eo.labels = s.labels;
     eo.keep_target = spec.keep_target;
     eo.blurred = spec.train.category_dropout > 0 || spec.train.prior_dropout > 0;
+    eo.known_context = spec.known_context;
+    eo.known_none = spec.known_none;
     if (spec.priors)
       eo.exclude = [&prior, name = s.exclude_from.empty() ? s.name : s.exclude_from](
                        const Scene& sc) { return prior.exclusion(name, sc); };

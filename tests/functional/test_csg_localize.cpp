@@ -90,7 +90,11 @@ TEST(CsgLocalize, SeveralTargetsWithTheCacheableModelMatchEachAlone) {
       const double a = want["items"][k]["likelihood"].get<double>(), b = got["items"][k]["likelihood"].get<double>();
       EXPECT_NEAR(b, a, 1e-6 * std::max(1.0, a)) << t << " rank " << k;
     }
-    EXPECT_EQ(got["goal"], want["goal"]) << t;
+    // The same goal; its Eq. 7 cost is a sum of the likelihoods, so it agrees as they do.
+    EXPECT_EQ(got["goal"]["point"], want["goal"]["point"]) << t;
+    EXPECT_EQ(got["goal"]["distance"], want["goal"]["distance"]) << t;
+    const double ca = want["goal"]["cost"].get<double>(), cb = got["goal"]["cost"].get<double>();
+    EXPECT_NEAR(cb, ca, 1e-6 * std::max(1.0, std::abs(ca))) << t;
   }
 }
 
@@ -130,9 +134,10 @@ TEST(CsgLocalize, BadInputHasItsExitCodeAndNamesTheProblem) {
   }
 }
 
-// --known / --known-all: the objects join the graph as known movable nodes; the shipped
-// model has no node-type input, so the output is the same as without them, and no movable object
-// is ever an answer. An id the scene lacks, or a stationary item, is refused with exit code 2.
+// --known / --known-all: the objects join the graph as known movable nodes. The shipped model
+// reads them (the likelihoods change); a model without the node-type input (the paper preset)
+// gives the same output as without them. No movable object is ever an answer. An id the scene
+// lacks, or a stationary item, is refused with exit code 2.
 TEST(CsgLocalize, KnownObjectsJoinTheGraphButAreNeverAnswers) {
   const std::string common = quote(kScene.string()) + " -q --wordnet none --top 0 -t mug -t \"remote control\"";
   const RunResult plain = run(loc(common));
@@ -141,8 +146,12 @@ TEST(CsgLocalize, KnownObjectsJoinTheGraphButAreNeverAnswers) {
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
   ASSERT_EQ(some.exit_code, 0) << some.err;
   ASSERT_EQ(all.exit_code, 0) << all.err;
-  EXPECT_EQ(some.out, plain.out);  // bit for bit: the documented contract for today's models
-  EXPECT_EQ(all.out, plain.out);
+  EXPECT_NE(some.out, plain.out);  // context: the shipped model reads known nodes
+  EXPECT_NE(all.out, plain.out);
+  const std::string paper = " --model " + quote((source_dir() / "data/models/csg-tl-paper.csgm").string());
+  const RunResult paper_plain = run(loc(common + paper)), paper_all = run(loc(common + paper + " --known-all"));
+  ASSERT_EQ(paper_plain.exit_code, 0) << paper_plain.err;
+  EXPECT_EQ(paper_all.out, paper_plain.out);  // bit for bit without the node-type input
   const auto scene = csg::io::parse_json(read_text(kScene), kScene.string());
   std::set<std::string> movable;
   for (const auto& o : scene["objects"])

@@ -58,7 +58,7 @@ def main():
             g = ref.graph_from_json(rec["input"], torch.float32)
             with torch.no_grad():
                 logits = ref.forward(header, T32, g)
-            prob = ref.probabilities(header, logits)
+            prob = ref.probabilities(header, logits, g["scored"])
             want = torch.tensor(rec["prob"], dtype=torch.float32)
             ok = close(want, prob, FWD_REL, 1e-3)
             checked += 1
@@ -74,7 +74,8 @@ def main():
                 g64 = ref.graph_from_json(rec["input"], torch.float64)
                 params = {n: t.clone().requires_grad_(True) for n, t in T64.items()}
                 labels = torch.tensor(rec["labels"], dtype=torch.float64)
-                loss = ref.training_loss(ref.forward(header, params, g64), labels, rec.get("pos_weight", 1.0),
+                # the loss reads the scored nodes; known movable nodes after them are context
+                loss = ref.training_loss(ref.forward(header, params, g64)[:g64["scored"]], labels, rec.get("pos_weight", 1.0),
                                          rec.get("bce_weight", 1.0), rec.get("listwise_weight", 0.0))
                 loss.backward()
                 grads_checked += 1
@@ -102,7 +103,7 @@ def main():
         for k, case in enumerate(header["test_cases"]):
             g = ref.graph_from_json(case["input"], torch.float32)
             with torch.no_grad():
-                prob = ref.probabilities(header, ref.forward(header, T32, g))
+                prob = ref.probabilities(header, ref.forward(header, T32, g), g["scored"])
             want = torch.tensor(case["output"], dtype=torch.float32)
             real += 1
             if len(want):

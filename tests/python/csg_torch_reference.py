@@ -51,7 +51,7 @@ def graph_from_json(j, dtype=torch.float32):
                 dst=torch.tensor(j["edge_dst"], dtype=torch.long), table=table,
                 efeat=torch.tensor(j["edge_feature"], dtype=torch.long),
                 tfeat=torch.tensor(j["target_edge_feature"], dtype=torch.long), numeric=numeric,
-                attrs=attrs, priors=priors)
+                attrs=attrs, priors=priors, scored=j.get("scored", x.shape[0]))
 
 
 def group_softmax(e, index, n):
@@ -170,11 +170,12 @@ def forward(header, T, g):
     return z
 
 
-def probabilities(header, logits):
+def probabilities(header, logits, scored=None):
     """The calibrated likelihoods sigmoid(scale * z + bias + log_items * ln N), N the number of
-    scored items (identity calibration in version 1)."""
+    scored items (`scored`: the stationary items, before any known movable node; default every
+    node; identity calibration in version 1)."""
     c = header.get("calibration", {"scale": 1.0, "bias": 0.0})
-    n = logits.shape[-1]
+    n = logits.shape[-1] if scored is None else scored
     return torch.sigmoid(c["scale"] * logits + c["bias"] + c.get("log_items", 0.0) * math.log(max(n, 1)))
 
 

@@ -119,8 +119,11 @@ int main(int argc, char** argv) {
         o.num_nodes = N;
         o.table_rows = N > 10 ? 9 : 3;
         o.isolated_node = (k % 2 == 0);
-        const GraphInput in =
-            random_graph_input(c, o, 77 * static_cast<std::uint64_t>(id) + static_cast<std::uint64_t>(k));
+        GraphInput in = random_graph_input(c, o, 77 * static_cast<std::uint64_t>(id) + static_cast<std::uint64_t>(k));
+        // The larger graphs end with 4 known movable nodes: context, not scored (the calibration's
+        // ln N and the loss read the scored ones).
+        if (N >= 17) in.scored = N - 4;
+        const int S = in.num_scored();
         const auto p = m.forward(in, ws);
         const std::vector<float> prob(p.begin(), p.end());
         const auto l = m.last_logits(ws);
@@ -128,8 +131,8 @@ int main(int argc, char** argv) {
         nlohmann::ordered_json rec = {{"input", graph_input_to_json(in)}, {"prob", prob}, {"logits", logits}};
         if (N <= 17) {
           // Loss gradients in double precision (the file's float weights, converted exactly)
-          std::vector<float> labels(static_cast<std::size_t>(N));
-          for (int i = 0; i < N; ++i) labels[static_cast<std::size_t>(i)] = ((i * 7 + k + id) % 3 == 0) ? 1.0f : 0.0f;
+          std::vector<float> labels(static_cast<std::size_t>(S));
+          for (int i = 0; i < S; ++i) labels[static_cast<std::size_t>(i)] = ((i * 7 + k + id) % 3 == 0) ? 1.0f : 0.0f;
           LossOptions lo;
           lo.pos_weight = (id % 2) ? 2.5 : 1.0;
           if (label != "paper") lo.bce_weight = 0.4, lo.listwise_weight = 0.8;
@@ -166,7 +169,7 @@ int main(int argc, char** argv) {
         const GraphInput& in = lm.tests[k].input;
         const auto p = lm.model.forward(in, ws);
         const std::vector<float> prob(p.begin(), p.end());
-        std::vector<float> labels(prob.size());
+        std::vector<float> labels(static_cast<std::size_t>(in.num_scored()));
         for (std::size_t i = 0; i < labels.size(); ++i) labels[i] = (i % 4 == k % 4) ? 1.0f : 0.0f;
         std::vector<double> grad(md.num_parameters(), 0.0);
         LossOptions lo;

@@ -62,6 +62,13 @@ void add_eval_options(CLI::App& app, EvalToolOptions& o) {
   links->add_option("--json", o.json_out, "write the results (csg-eval-links JSON) to this file");
   links->add_option("--targets", o.targets, "evaluate only targets of the categories listed in this file");
   links->add_option("--exclude-targets", o.exclude_targets, "evaluate only targets of categories not in this file");
+  links
+      ->add_option("--known-fraction", o.links.known_fractions,
+          "evaluation with context: this fraction of each target's other movable objects is known (comma-separated "
+          "list, each in [0, 1]; a row per fraction)")
+      ->delimiter(',')
+      ->check(CLI::Range(0.0, 1.0));
+  links->add_option("--known-seed", o.links.known_seed, "seed of the known objects' draw")->capture_default_str();
 
   auto* placements = app.add_subcommand("placements",
       "ranking of the stationary items against each movable object's acceptable items (Housekeep's end_matrix): "

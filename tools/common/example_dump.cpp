@@ -51,7 +51,9 @@ void dump_examples(const std::string& dir, const std::vector<model::TrainingExam
     nlohmann::json names = nlohmann::json::array(), categories = nlohmann::json::array();
     for (const model::TrainingExample& ex : *set) {
       const model::GraphInput& in = ex.input;
-      const auto n = in.node_features.rows();
+      // The scored nodes only (the stationary items; labels have one entry each): known movable
+      // nodes are context, which a pairwise prototype cannot read.
+      const auto n = static_cast<Eigen::Index>(in.num_scored());
       if (F < 0) F = in.node_features.cols(), A = in.node_attributes.cols(), P = in.pair_priors.cols();
       graph.push_back(static_cast<std::int32_t>(label.size()));
       graph.push_back(static_cast<std::int32_t>(n));

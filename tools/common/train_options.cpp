@@ -56,6 +56,11 @@ void add_training_options(CLI::App& app, train::TrainingSpec& spec, TrainingFlag
   app.add_option("--prior-dropout", t.prior_dropout,
          "per graph and epoch, give the target the priors of an unseen category with this probability")
       ->capture_default_str();
+  app.add_flag("--known-context", spec.known_context,
+      "known movable objects are graph nodes: each training graph gets a random fraction of the other movable "
+      "objects as known (features known_nodes)");
+  app.add_option("--known-none", spec.known_none, "with --known-context, the share of graphs with none known")
+      ->capture_default_str();
   app.add_option("--ema", t.ema, "decay of the weights' moving average (0 = off)")->capture_default_str();
   app.add_option("--patience", t.patience, "early stopping patience (epochs; 0 = off)")->capture_default_str();
   app.add_option("--select", t.select, "best-epoch criterion: top1, top3, auroc, f1, recall, loss or rank")
@@ -82,6 +87,7 @@ void apply_training_options(const TrainingFlags& f, train::TrainingSpec& spec) {
   if (f.priors != (cfg.prior_use != model::kPriorNone))
     throw Error(ErrorCode::usage, "", "--prior-use", "--priors and --prior-use go together");
   spec.priors = f.priors;
+  fo.known_nodes = spec.known_context;
   cfg.tc_heads = cfg.gat_heads;
   cfg.tc_channels = cfg.gat_channels;
 }

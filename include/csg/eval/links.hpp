@@ -57,6 +57,13 @@ struct LinkEvalOptions {
   /// Which movable objects are targets (datasets without explicit cases); empty = all. csg-eval's
   /// --targets / --exclude-targets (categories held out from training, docs/eval.md).
   std::function<bool(const Object&)> keep_target;
+  /// Evaluation with context (docs/eval.md): for each fraction f, each graph gets round(f · M) of
+  /// the M other movable objects of its scene (known_candidates) as known nodes, drawn by
+  /// mark_known_fraction() with known_seed(known_seed, scene id, target id). A scorer that
+  /// reads_known_nodes() sees them; the others score the stationary items as at 0. The ground
+  /// truth does not change. Empty: none known, and no "known" column.
+  std::vector<double> known_fractions;
+  std::uint64_t known_seed = 1;
 };
 
 /// The metrics of one method on one group of one dataset.
@@ -64,6 +71,7 @@ struct LinkGroupResult {
   std::string method;
   std::string dataset;
   std::string group;  ///< a room type, "house", "scene", or "all" (the whole dataset)
+  double known = 0;   ///< the known fraction (LinkEvalOptions::known_fractions)
   LinkSummary summary;
 };
 
@@ -73,12 +81,14 @@ struct LinkEvaluation {
   std::vector<LinkGroupResult> results;  ///< per dataset (input order), group (sorted, "all" last), method
   EdgeRuleOptions edges;
   double threshold = kLinkThreshold;
+  std::vector<double> known_fractions;  ///< as asked (empty: none known, no "known" column)
 
-  /// The result or nullptr.
-  const LinkGroupResult* find(const std::string& method, const std::string& dataset, const std::string& group) const;
+  /// The result or nullptr (at known fraction `known`).
+  const LinkGroupResult* find(
+      const std::string& method, const std::string& dataset, const std::string& group, double known = 0) const;
   /// The "csg-eval-links" v1 document (docs/eval.md).
   nlohmann::ordered_json to_json() const;
-  /// A Markdown table: dataset, group, method, graphs, recall@0.5, precision, F1, AUROC, top-1, top-3.
+  /// A Markdown table: dataset, group, (known,) method, graphs, recall@0.5, precision, F1, AUROC, top-1, top-3.
   std::string to_markdown() const;
 };
 
@@ -102,6 +112,8 @@ class TimedScorer final : public ItemScorer {
  public:
   explicit TimedScorer(std::unique_ptr<ItemScorer> inner);
   std::string name() const override { return inner_->name(); }
+  bool reads_known_nodes() const noexcept override { return inner_->reads_known_nodes(); }
+  bool shares_scene_work() const noexcept override { return inner_->shares_scene_work(); }
   std::vector<double> score(const Scene& scene, const SceneGraph& graph, const TargetQuery& t) const override;
   std::vector<std::vector<double>> score_many(
       const Scene& scene, const SceneGraph& graph, const std::vector<TargetQuery>& targets) const override;

@@ -75,6 +75,14 @@ const char* to_string(KnowledgeMatch k) noexcept;
 bool parse_knowledge_match(std::string_view s, KnowledgeMatch& out) noexcept;
 inline constexpr int kKnowledgeMatchFeatures = 6;
 
+/// Context features of each (target, item) pair from the known movable objects linked to the item
+/// (docs/method.md §1.1), appended after the knowledge-match features when
+/// FeatureOptions::known_nodes is set. With s_j = max(0, cosine) of the target's and known object
+/// j's names: [max s_j over the j linked to the item, 1 if one of them is of the target's own
+/// category, ln(1 + their number)]. Zero for an item no known object is linked to, and on the
+/// known nodes' own rows.
+inline constexpr int kContextFeatures = 3;
+
 /// The feature configuration; recorded in the weights file so that inference builds the
 /// features the model was trained on.
 struct FeatureOptions {
@@ -91,6 +99,11 @@ struct FeatureOptions {
   std::shared_ptr<const PriorTables> priors;
   /// Knowledge-match features, the last K columns of GraphInput::pair_priors.
   KnowledgeMatch knowledge = KnowledgeMatch::none;
+  /// Known movable objects are graph nodes (docs/method.md §1.1): each node's attributes end
+  /// with a node-type column (1 for a known movable object, 0 for a stationary item; never
+  /// standardised), and the pair features end with the kContextFeatures context columns. Off:
+  /// a model that reads the stationary items only.
+  bool known_nodes = false;
 
   nlohmann::ordered_json to_json() const;
   /// Inverse of to_json(); Error(parse / invalid) naming `file` and the field. `read`: as in
@@ -122,14 +135,18 @@ class FeatureBuilder {
   int edge_text_width() const noexcept;
   /// G: 0 or 4.
   int edge_numeric_width() const noexcept;
-  /// A: 0, kMapAttributes or 26 (attribute_count()).
+  /// A: attribute_count() of the mode (0, kMapAttributes or 26), plus the node-type column
+  /// with known_nodes.
   int attribute_width() const noexcept;
   /// The prior tables' width (0 without priors).
   int prior_width() const noexcept;
   /// K: the knowledge-match features' width (0 or kKnowledgeMatchFeatures).
   int knowledge_width() const noexcept;
-  /// P of the model: prior_width() + knowledge_width() (the pair_priors columns).
-  int pair_width() const noexcept { return prior_width() + knowledge_width(); }
+  /// C: the context features' width (kContextFeatures with known_nodes, else 0).
+  int context_width() const noexcept { return opts_.known_nodes ? kContextFeatures : 0; }
+  /// P of the model: prior_width() + knowledge_width() + context_width() (the pair_priors columns;
+  /// the model's knowledge_features are the last K + C).
+  int pair_width() const noexcept { return prior_width() + knowledge_width() + context_width(); }
   /// `base` with the five widths above filled in.
   model::ModelConfig model_config(model::ModelConfig base = {}) const;
 
@@ -170,9 +187,10 @@ class FeatureBuilder {
   model::TargetInput blur(model::TargetInput t, const SceneGraph& graph, const TargetQuery& target,
       std::span<const CooccurrenceTable* const> exclude = {}) const;
 
-  /// The model input for `target` against the stationary items of `graph` (built from `scene`):
-  /// node rows in graph order, scene edges as in the graph, one edge-table row per distinct
-  /// category pair (scene pairs first, then the target's pairs). `exclude`: see add_target().
+  /// The model input for `target` against the nodes of `graph` (built from `scene`; known movable
+  /// nodes only with known_nodes, Error(invalid) otherwise): node rows in graph order, scene edges as in the graph, one
+  /// edge-table row per distinct category pair (scene pairs first, then the target's pairs). `exclude`: see
+  /// add_target().
   model::GraphInput build(const Scene& scene, const SceneGraph& graph, const TargetQuery& target,
       std::span<const CooccurrenceTable* const> exclude = {}) const;
   /// The scene part only (target fields empty): for model::BasicModel::prepare_scene().

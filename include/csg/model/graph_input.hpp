@@ -29,9 +29,15 @@ struct GraphInput {
   /// N room kinds of the items (index into csg::room_kinds(), -1 unknown): the feature builder's
   /// own record for the target's knowledge-match features; the model does not read it.
   std::vector<std::int16_t> node_room_kinds;
+  /// The scored nodes: the first `scored` of the N (the stationary items); the rest are known
+  /// movable objects, context that is never an answer (docs/method.md §1.1). -1: all N. Only the
+  /// calibration's ln N term reads it (N = the number of scored items).
+  int scored = -1;
 
   /// Number of scene nodes N.
   int num_nodes() const noexcept { return static_cast<int>(node_features.rows()); }
+  /// Number of scored nodes (the stationary items).
+  int num_scored() const noexcept { return scored < 0 ? num_nodes() : scored; }
   /// Number of directed scene edges E.
   int num_edges() const noexcept { return static_cast<int>(edge_src.size()); }
 };

@@ -27,7 +27,7 @@ namespace csg::model {
 /// truth GT[t, i] (Eq. 1) of every scene node.
 struct TrainingExample {
   GraphInput input;
-  std::vector<float> labels;  ///< N entries in [0, 1]
+  std::vector<float> labels;  ///< input.num_scored() entries in [0, 1]: the stationary items, not known movables
   std::string name;           ///< e.g. "FloorPlan1/Mug_3"; used in error messages
   std::string category;       ///< the target's knowledge-base key (FeatureBuilder::category_key), for reports
   float weight = 1.0f;        ///< weight of the graph in the batch loss (e.g. < 1 for noisy placements)

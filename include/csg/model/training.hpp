@@ -43,7 +43,8 @@ struct LossOptions {
 
 /// Runs the forward pass on `in` (any configuration), then the backward pass, and ADDS the
 /// gradient of the loss with respect to every parameter to `grad` (same layout as parameters();
-/// size num_parameters(), Error(invalid) otherwise). `labels` has N entries in [0, 1]. Returns the
+/// size num_parameters(), Error(invalid) otherwise). `labels` has in.num_scored() entries in [0, 1]
+/// (the loss reads the scored nodes; known movable nodes after them are context). Returns the
 /// loss. A graph with N = 0 contributes 0. With `noise`, the forward pass uses the dropout masks
 /// it draws and the gradient is exact for those masks. The model's calibration is not part of the
 /// loss (it is fitted after training).

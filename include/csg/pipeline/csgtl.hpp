@@ -45,10 +45,10 @@ class CsgTlScorer final : public ItemScorer {
   /// both_ways model's grouped passes are cheaper only in the model's own products, not end to
   /// end: 30 targets in csg-localize took 99.7 ms one by one, 105.6 ms grouped (their workspaces).
   bool shares_scene_work() const noexcept override { return model_.model.config().scene_cacheable(); }
-  /// False: no model format so far has a node-type input (model::ModelConfig), so a graph with
-  /// known movable nodes is scored as its stationary part, bit for bit as without them. The hook
-  /// for a node-type input (docs/method.md §1.1): true exactly when the weights' config has it.
-  bool reads_known_nodes() const noexcept override { return false; }
+  /// True when the weights' features have the node-type input (model::FeatureOptions::known_nodes;
+  /// docs/method.md §1.1): known movable nodes are then context of the scores. Otherwise a graph
+  /// with known movable nodes is scored as its stationary part, bit for bit as without them.
+  bool reads_known_nodes() const noexcept override { return features_->options().known_nodes; }
   /// Keeps one model workspace for the scene, so that scoring allocates only the features.
   std::unique_ptr<SceneScorer> prepare(std::shared_ptr<const Scene> scene, const SceneGraph& graph) const override;
 

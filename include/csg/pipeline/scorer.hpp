@@ -48,8 +48,8 @@ class ItemScorer {
   /// much less together than one by one (what Localizer::score_targets asks). Default false.
   virtual bool shares_scene_work() const noexcept { return false; }
   /// The extension point for known movable objects (docs/method.md §1.1): whether this scorer
-  /// reads the known movable nodes of a graph (NodeType::known_movable) as context. Default false,
-  /// and false for every model so far (none has a node-type input): callers then give it the
+  /// reads the known movable nodes of a graph (NodeType::known_movable) as context. Default false
+  /// (the statistical baselines, CSG-TL weights without the node-type input): callers then give it the
   /// graph's stationary part (PreparedScene::scoring_graph), so that its scores with known
   /// objects are exactly its scores without them. A scorer that returns true is given the whole
   /// graph, stationary nodes first, and still returns one score per stationary node

@@ -8,9 +8,9 @@
 ///    place where the robot looked around), recomputes Eq. 7 over the rest and goes to the
 ///    cheapest one's candidate point, then looks around. Re-localizes at every decision from the
 ///    robot's new position; the objects the loop adds to the known scene are passed to
-///    Localizer::update() (they become known movable nodes of its graph, which no shipped model
-///    reads yet), and the items are scored once per scene state (once per episode
-///    unless a stationary item appears). When every square with W_R > 0 has been visited it falls
+///    Localizer::update() (they become known movable nodes of its graph, which the shipped CSG-TL
+///    models read as context), and the items are scored once per scene state (again after
+///    every update that adds an object the scorer reads). When every square with W_R > 0 has been visited it falls
 ///    back to frontier exploration (below).
 ///  - FrontierPolicy: greedy nearest-frontier exploration: look around at the start, then go to
 ///    the nearest (path length) free, unseen cell next to a seen free cell, skipping cells within

@@ -52,6 +52,13 @@ struct ExampleOptions {
   /// The prior counts a scene's graphs leave out of their pair priors (one entry per prior
   /// table, see FeatureBuilder::add_target); empty = none.
   std::function<std::vector<const model::CooccurrenceTable*>(const Scene&)> exclude;
+  /// Known movable objects as context (docs/method.md §1.1): each graph gets a fraction of the
+  /// scene's other movable objects (known_candidates) as known nodes: none in a share
+  /// `known_none` of the graphs, else a fraction uniform in (0, 1]; drawn from
+  /// known_seed(known_seed, scene id, target id). Needs features with known_nodes.
+  bool known_context = false;
+  double known_none = 0.25;
+  std::uint64_t known_seed = 1;
   int threads = 1;
 };
 

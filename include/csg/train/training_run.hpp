@@ -48,6 +48,10 @@ struct TrainingSpec {
   /// Target categories (knowledge-base keys) to train on; false = held out: no training graph
   /// and no prior count has them (docs/method.md §4.1). Empty = every category.
   std::function<bool(std::string_view)> keep_target;
+  /// Known movable objects as context in the training and validation graphs (ExampleOptions::
+  /// known_context; the features get known_nodes).
+  bool known_context = false;
+  double known_none = 0.25;  ///< ExampleOptions::known_none
   /// Build the examples (and call on_examples), then return without training: the outcome has no model.
   bool examples_only = false;
   /// Called with the examples once they are built, before training (csg-train --dump).

@@ -2,6 +2,8 @@
 // constant), determinism across thread counts, and the errors it raises for bad scorers / cases.
 #include <gtest/gtest.h>
 
+#include <mutex>
+
 #include "csg/edge_rule.hpp"
 #include "csg/error.hpp"
 #include "csg/eval/links.hpp"
@@ -240,4 +242,50 @@ TEST(EvaluateLinks, TimedScorerForwardsAndCounts) {
   EXPECT_GE(timed.seconds(), 0.0);
   EXPECT_EQ(timed.report().rfind("const: 3 graphs scored in ", 0), 0u) << timed.report();
   EXPECT_THROW(eval::TimedScorer(nullptr), Error);
+}
+
+namespace {
+// Sees known movable nodes (reads_known_nodes) and records how many each graph had.
+class KnownCountScorer final : public ItemScorer {
+ public:
+  std::string name() const override { return "context"; }
+  bool reads_known_nodes() const noexcept override { return true; }
+  std::vector<double> score(const Scene&, const SceneGraph& graph, const TargetQuery&) const override {
+    std::lock_guard lock(mutex);
+    seen.push_back(graph.num_known());
+    return std::vector<double>(graph.num_stationary(), 0.5);
+  }
+  mutable std::mutex mutex;
+  mutable std::vector<std::size_t> seen;
+};
+}  // namespace
+
+// Evaluation with context: a row per known fraction; a scorer that reads known nodes gets
+// round(f · M) of the M other movables; one that does not scores as at 0.
+TEST(EvaluateLinks, KnownFractionsGiveARowEach) {
+  LinkDataset ds{"k", {line_scene("K", {room("k", "kitchen", 0)}, 4, 4)}, {}};  // 4 targets, M = 3 others each
+  const OracleScorer oracle;
+  const KnownCountScorer context;
+  LinkEvalOptions o = id_query_options();
+  o.known_fractions = {0, 0.25, 0.5, 1};
+  const LinkEvaluation ev = evaluate_links({ds}, {&oracle, &context}, o);
+  ASSERT_EQ(ev.results.size(), 4u * 2u);
+  ASSERT_EQ(context.seen.size(), 16u);
+  const std::size_t want[4] = {0, 1, 2, 3};  // llround(0.75) = 1, llround(1.5) = 2
+  for (std::size_t f = 0; f < 4; ++f)
+    for (std::size_t t = 0; t < 4; ++t) EXPECT_EQ(context.seen[f * 4 + t], want[f]) << "fraction " << f;
+  for (const double f : o.known_fractions) {
+    const LinkGroupResult* r = ev.find("oracle", "k", "kitchen", f);
+    ASSERT_NE(r, nullptr) << f;
+    EXPECT_DOUBLE_EQ(r->summary.top1.mean(), 1.0) << f;  // the ground truth does not change
+  }
+  const std::string md = ev.to_markdown();
+  EXPECT_NE(md.find("| dataset | group | known | method |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| k | kitchen | 0.50 | oracle | 4 |"), std::string::npos) << md;
+  EXPECT_EQ(ev.to_json()["results"][2]["known"], 0.25);
+  o.known_fractions = {1.5};
+  EXPECT_THROW(evaluate_links({ds}, {&oracle}, o), Error);
+  // csg-eval times its scorers through TimedScorer, which must say what the scorer reads.
+  EXPECT_TRUE(TimedScorer(std::make_unique<KnownCountScorer>()).reads_known_nodes());
+  EXPECT_FALSE(TimedScorer(std::make_unique<OracleScorer>()).reads_known_nodes());
 }

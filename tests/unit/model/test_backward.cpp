@@ -26,6 +26,7 @@ struct GradCase {
   std::uint8_t prior_use = kPriorNone;
   int bilinear = 0, gat_layers = 2;
   double listwise = 0.0;
+  int known = 0;  ///< trailing known movable nodes: in the graph, not in the loss
 };
 
 ModelConfig config_of(const GradCase& gc) {
@@ -48,8 +49,9 @@ TEST_P(GradientCheck, EveryTensorMatchesFiniteDifferences) {
   RandomGraphOptions o;
   o.num_nodes = 7;
   o.scale = 1.5f;
-  const GraphInput in = random_graph_input(cfg, o, 5);
-  const auto y = csg::test::random_labels(7, 3);
+  GraphInput in = random_graph_input(cfg, o, 5);
+  in.scored = 7 - gc.known;
+  const auto y = csg::test::random_labels(7 - gc.known, 3);
   Workspace<double> ws;
   std::vector<double> grad(m.num_parameters(), 0.0);
   const LossOptions lo{gc.pos_weight, 1.0, gc.listwise};
@@ -60,7 +62,7 @@ TEST_P(GradientCheck, EveryTensorMatchesFiniteDifferences) {
   double want = 0;
   for (std::size_t i = 0; i < y.size(); ++i)
     want -= gc.pos_weight * y[i] * std::log(p[i]) + (1 - y[i]) * std::log(1 - p[i]);
-  want /= 7.0;
+  want /= static_cast<double>(y.size());
   if (gc.listwise > 0) {
     const auto z = m.last_logits(ws);
     double se = 0, ysum = 0, ce = 0;
@@ -112,7 +114,40 @@ INSTANTIATE_TEST_SUITE_P(Model, GradientCheck,
             kPriorNodeInput | kPriorTargetEdge | kPriorHead | kPriorLogit, 4, 2, 0.5},
         GradCase{false, TargetFlow::both_ways, 2, 1.0, 2, 0, kPriorNone, 3, 0, 0.0},
         GradCase{false, TargetFlow::into_target, 2, 1.0, 0, 0, kPriorNone, 0, 1, 1.0},
-        GradCase{false, TargetFlow::both_ways, 2, 1.0, 1, 3, kPriorHead, 2, 3, 0.0}));
+        GradCase{false, TargetFlow::both_ways, 2, 1.0, 1, 3, kPriorHead, 2, 3, 0.0},
+        // three known movable nodes: their states shape the scored nodes' logits, and no loss term is theirs
+        GradCase{true, TargetFlow::both_ways, 2, 1.5, 3, 6, kPriorNodeInput | kPriorHead | kPriorLogit, 4, 2, 0.5, 3}));
+
+// The loss must not read a known node's logit: labels on the scored nodes only, and a loss that
+// does not move when a known node's logit would.
+TEST(Backward, KnownNodesTakeNoLossTerm) {
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::both_ways, 2);
+  BasicModel<double> m(cfg);
+  m.init_random(3);
+  RandomGraphOptions o;
+  o.num_nodes = 6;
+  GraphInput in = random_graph_input(cfg, o, 9);
+  in.scored = 4;
+  Workspace<double> ws;
+  std::vector<double> grad(m.num_parameters(), 0.0);
+  const LossOptions lo{1.0, 1.0, 0.5};
+  EXPECT_THROW(loss_and_gradient(m, in, csg::test::random_labels(6, 1), lo, ws, grad), csg::Error);
+  const auto y = csg::test::random_labels(4, 1);
+  const double loss = loss_and_gradient(m, in, y, lo, ws, grad);
+  m.forward(in, ws);
+  const auto z = m.last_logits(ws);
+  ASSERT_EQ(z.size(), 6u);
+  // Eq. 4 and the listwise term over the four scored logits, by hand.
+  double bce = 0, se = 0, ysum = 0, ce = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const double p = 1 / (1 + std::exp(-z[i]));
+    bce -= y[i] * std::log(p) + (1 - y[i]) * std::log(1 - p);
+    se += std::exp(z[i]);
+    ysum += y[i];
+  }
+  for (std::size_t i = 0; i < 4; ++i) ce -= y[i] / ysum * (z[i] - std::log(se));
+  EXPECT_NEAR(loss, bce / 4 + 0.5 * ce, 1e-12);
+}
 
 TEST(Backward, GradientAccumulates) {
   const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);

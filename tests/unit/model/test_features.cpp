@@ -369,3 +369,60 @@ TEST(Features, PriorsBackOffToTheBroaderCategory) {
   EXPECT_EQ(b.pair_priors(0, 2), 0.0f);
   EXPECT_EQ(b.pair_priors(0, 0), unseen[0]);
 }
+
+// Known movable objects as nodes (docs/method.md §1.1): the node-type column, the scored count,
+// and the context features, worked by hand from the tiny world's 2-d word vectors.
+TEST(Features, KnownNodesCarryTheirTypeAndContext) {
+  World w;
+  // A known cup on the counter; a known remote and a known second mug on the sofa.
+  w.scene.objects.push_back(test::make_object("cup", "Cup", Role::movable, {0.5, 1.2, 0.95}, {0.1, 0.1, 0.1}));
+  w.scene.objects.back().parent = "counter";
+  w.scene.objects.back().relation = Relation::on;
+  w.scene.objects.push_back(test::make_object("mug2", "Mug", Role::movable, {3.5, 1.2, 0.85}, {0.1, 0.1, 0.1}));
+  w.scene.objects.back().parent = "sofa";
+  w.scene.objects.back().relation = Relation::on;
+  w.scene.reindex();
+  mark_known(w.scene, {"cup", "mug2", "remote"});
+  const SceneGraph g = build_graph_with_known(w.scene);
+  ASSERT_EQ(g.num_stationary(), 2u);
+  ASSERT_EQ(g.num_known(), 3u);
+
+  // Without the node-type input a graph with known nodes is refused.
+  EXPECT_THROW(model::FeatureBuilder(w.kb, w.enc).build_scene(w.scene, g), Error);
+
+  model::FeatureOptions o;
+  o.attributes = model::NodeAttributes::map;
+  o.known_nodes = true;
+  const model::FeatureBuilder fb(w.kb, w.enc, o);
+  EXPECT_EQ(fb.attribute_width(), model::kMapAttributes + 1);
+  EXPECT_EQ(fb.context_width(), model::kContextFeatures);
+  EXPECT_EQ(fb.model_config().knowledge_features, model::kContextFeatures);
+  const TargetQuery mug = text::category_target("Mug", w.kb);
+  model::GraphInput in = fb.build(w.scene, g, mug);
+  EXPECT_EQ(in.num_nodes(), 5);
+  EXPECT_EQ(in.num_scored(), 2);
+  for (Eigen::Index i = 0; i < 5; ++i)
+    EXPECT_EQ(in.node_attributes(i, model::kMapAttributes), i < 2 ? 0.0f : 1.0f) << "node " << i;
+  ASSERT_EQ(in.pair_priors.cols(), model::kContextFeatures);
+
+  // By hand: one-word names encode to their unit vectors; mug (1, 0), cup (0.9, 0.1).
+  const float cos_mug_cup = 0.9f / std::sqrt(0.82f);
+  const Eigen::Index counter = g.node_index("counter"), sofa = g.node_index("sofa");
+  EXPECT_NEAR(in.pair_priors(counter, 0), cos_mug_cup, 1e-5);  // the cup
+  EXPECT_EQ(in.pair_priors(counter, 1), 0.0f);                 // no mug on the counter
+  EXPECT_NEAR(in.pair_priors(counter, 2), std::log(2.0f), 1e-6);
+  EXPECT_NEAR(in.pair_priors(sofa, 0), 1.0f, 1e-5);  // the second mug; the remote points away (cos < 0)
+  EXPECT_EQ(in.pair_priors(sofa, 1), 1.0f);
+  EXPECT_NEAR(in.pair_priors(sofa, 2), std::log(3.0f), 1e-6);
+  for (Eigen::Index i = 2; i < 5; ++i)
+    for (int c = 0; c < model::kContextFeatures; ++c) EXPECT_EQ(in.pair_priors(i, c), 0.0f) << i << "," << c;
+
+  // Options round trip; the flag is absent when off (older files read as before).
+  const auto j = fb.options().to_json();
+  EXPECT_TRUE(j.at("known_nodes").get<bool>());
+  EXPECT_TRUE(model::FeatureOptions::from_json(nlohmann::json::parse(j.dump()), "f").known_nodes);
+  EXPECT_FALSE(model::FeatureOptions{}.to_json().contains("known_nodes"));
+  nlohmann::json bad = nlohmann::json::parse(j.dump());
+  bad["known_nodes"] = "yes";
+  EXPECT_THROW(model::FeatureOptions::from_json(bad, "f"), Error);
+}

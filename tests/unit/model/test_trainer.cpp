@@ -424,4 +424,32 @@ TEST(Trainer, CalibrationFitRecoversTheItemCountTerm) {
     EXPECT_NEAR(p[i], 1 / (1 + std::exp(-(c.scale * z[i] + c.bias + c.log_items * std::log(n)))), 1e-6);
 }
 
+// With known movable nodes the N of ln N is the number of scored items, in every forward path.
+TEST(Trainer, CalibrationCountsTheScoredItems) {
+  const ModelConfig cfg = csg::test::gradient_config(false, TargetFlow::into_target, 0);
+  Model m(cfg);
+  m.init_random(5);
+  m.set_calibration({0.9, 0.2, -0.7});
+  RandomGraphOptions o;
+  o.num_nodes = 12;
+  GraphInput in = random_graph_input(cfg, o, 3);
+  in.scored = 8;
+  Workspace<float> ws;
+  const auto p = m.forward(in, ws);
+  const std::vector<float> pf(p.begin(), p.end());
+  const auto z = m.last_logits(ws);
+  ASSERT_EQ(pf.size(), 12u);
+  for (std::size_t i = 0; i < pf.size(); ++i)
+    EXPECT_NEAR(pf[i], 1 / (1 + std::exp(-(0.9 * z[i] + 0.2 - 0.7 * std::log(8.0)))), 1e-6) << i;
+  SceneCache<float> cache;
+  m.prepare_scene(in, cache);
+  const auto pt = m.forward_target(cache, target_input(in), ws);
+  for (std::size_t i = 0; i < pf.size(); ++i) EXPECT_NEAR(pt[i], pf[i], 1e-5) << i;
+  const TargetInput t = target_input(in);
+  const auto pm = m.forward_many(in, std::span<const TargetInput>(&t, 1), ws);
+  for (std::size_t i = 0; i < pf.size(); ++i) EXPECT_NEAR(pm[i], pf[i], 1e-5) << i;
+  in.scored = 13;
+  EXPECT_THROW(m.forward(in, ws), csg::Error);
+}
+
 }  // namespace

@@ -111,11 +111,15 @@ TEST(KnownObjects, TodaysScorersSeeTheStationaryPart) {
   EXPECT_EQ(scorer->seen_known, 0u);
 }
 
-// The documented contract: the shipped model has no node-type input, so known objects leave
-// every score as it is, bit for bit, whether marked in the scene or added by update().
-TEST(KnownObjects, ShippedModelScoresEqualWithAndWithoutKnownObjects) {
-  if (!shipped_model_present()) GTEST_SKIP() << "no shipped model";
-  Localizer loc = shipped();
+// A model without the node-type input (the shipped paper preset): known objects leave every
+// score as it is, bit for bit, whether marked in the scene or added by update().
+TEST(KnownObjects, ModelWithoutNodeTypesScoresEqualWithAndWithoutKnownObjects) {
+  const std::string paper = std::string(CSG_SOURCE_DIR) + "/data/models/csg-tl-paper.csgm";
+  if (!shipped_model_present() || !std::filesystem::exists(paper)) GTEST_SKIP() << "no shipped model";
+  LocalizerFiles files = LocalizerFiles::in_share(std::string(CSG_SOURCE_DIR) + "/data");
+  files.wordnet.clear();
+  files.model = paper;
+  Localizer loc = Localizer::load(files);
   EXPECT_FALSE(loc.scorer().reads_known_nodes());
   const Scene plain = apartment();
   Scene known = plain;
@@ -159,6 +163,42 @@ TEST(KnownObjects, ShippedModelScoresEqualWithAndWithoutKnownObjects) {
   EXPECT_EQ(a.scorer_calls(), calls);
   ASSERT_EQ(after.size(), vb.size());
   for (std::size_t i = 0; i < vb.size(); ++i) EXPECT_EQ(vb[i], after[i]) << i;
+}
+
+// The shipped model reads known nodes: a seen object is a new scene state, the target is scored
+// again on the grown graph (one score per stationary item, the same as scoring that graph
+// directly), and the scores change.
+TEST(KnownObjects, ShippedModelRescoresWithWhatWasSeen) {
+  if (!shipped_model_present()) GTEST_SKIP() << "no shipped model";
+  Localizer loc = shipped();
+  ASSERT_TRUE(loc.scorer().reads_known_nodes());
+  Localizer a = loc.fork();
+  a.prepare(apartment());
+  const TargetQuery mug = loc.resolve("mug");
+  const auto before = a.likelihoods(mug);
+  const std::vector<double> vb(before.begin(), before.end());
+  const std::size_t calls = a.scorer_calls();
+  const std::uint64_t version = a.scene_version();
+  Observations seen;
+  Object cup;
+  cup.category = "Cup";
+  cup.role = Role::movable;
+  cup.position = a.scene().scene->get_object("dining_table_1").box.center + Vec3(0, 0, 0.45);
+  seen.objects.push_back(cup);
+  a.update(seen);
+  EXPECT_EQ(a.scene().graph.num_known(), 1u);
+  EXPECT_GT(a.scene_version(), version);
+  const auto after = a.likelihoods(mug);
+  EXPECT_EQ(a.scorer_calls(), calls + 1);
+  ASSERT_EQ(after.size(), vb.size());
+  ASSERT_EQ(after.size(), a.scene().graph.num_stationary());
+  const auto direct = loc.scorer().score(*a.scene().scene, a.scene().graph, mug);
+  bool changed = false;
+  for (std::size_t i = 0; i < vb.size(); ++i) {
+    EXPECT_EQ(after[i], direct[i]) << i;
+    changed = changed || after[i] != vb[i];
+  }
+  EXPECT_TRUE(changed);
 }
 
 TEST(KnownObjects, UpdateAddsSeenObjectsAsKnownNodes) {

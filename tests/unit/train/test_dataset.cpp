@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "../pipeline/pipeline_fixture.hpp"
+#include "csg/error.hpp"
 #include "csg/train/dataset.hpp"
 #include "csg/train/training_run.hpp"
 
@@ -133,4 +134,56 @@ TEST(Examples, HeldOutCategoriesAndBlurredTargets) {
   EXPECT_EQ(h.tables()[0].counts.find_target("mug"), nullptr);
   EXPECT_NE(a.tables()[0].counts.find_target("mug"), nullptr);
   EXPECT_NE(h.tables()[0].counts.find_target("remote control"), nullptr);
+}
+
+// Known context (docs/method.md §1.1): a graph's known nodes follow its stationary items, the
+// labels stay on the items, the target and what rests on it are never known, and the draw is
+// the same for any thread count.
+TEST(Examples, KnownContextGraphs) {
+  World w;
+  model::FeatureOptions fo;
+  fo.known_nodes = true;
+  const model::FeatureBuilder fb(w.kb, w.enc, fo);
+  std::vector<Scene> scenes;
+  for (int i = 1; i <= 40; ++i) {
+    Scene s = test::tiny_scene("FloorPlan" + std::to_string(i));
+    // Two more movables on the counter; the first of them holds the second.
+    s.objects.push_back(test::make_object("bowl", "Bowl", Role::movable, {0.5, 1.0, 0.95}, {0.2, 0.2, 0.1}));
+    s.objects.back().parent = "counter";
+    s.objects.back().relation = Relation::on;
+    s.objects.push_back(test::make_object("apple", "Apple", Role::movable, {0.5, 1.0, 1.0}, {0.1, 0.1, 0.1}));
+    s.objects.back().parent = "bowl";
+    s.objects.back().relation = Relation::in;
+    s.reindex();
+    scenes.push_back(std::move(s));
+  }
+  train::ExampleOptions o;
+  o.known_context = true;
+  o.known_none = 0.25;
+  const auto ex = train::make_examples(scenes, fb, o);
+  ASSERT_EQ(ex.size(), 160u);
+  const train::ExampleOptions plain;
+  const auto without = train::make_examples(scenes, fb, plain);
+  std::size_t none = 0;
+  for (std::size_t k = 0; k < ex.size(); ++k) {
+    const auto& in = ex[k].input;
+    EXPECT_EQ(in.num_scored(), 2) << ex[k].name;
+    EXPECT_EQ(ex[k].labels, without[k].labels) << ex[k].name;
+    const int known = in.num_nodes() - 2;
+    // Four movables: the target and at most three others; the bowl's apple is never known with it.
+    EXPECT_LE(known, ex[k].name.ends_with("/bowl") ? 2 : 3) << ex[k].name;
+    for (int i = 0; i < in.num_nodes(); ++i)
+      EXPECT_EQ(in.node_attributes(i, 0), i < 2 ? 0.0f : 1.0f) << ex[k].name << " node " << i;
+    if (known == 0) ++none;
+  }
+  // A quarter with none known by the draw, plus those whose uniform fraction rounds to zero.
+  EXPECT_GE(none, 20u);
+  EXPECT_LE(none, 100u);
+  EXPECT_LT(none, ex.size());
+  o.threads = 3;
+  const auto again = train::make_examples(scenes, fb, o);
+  ASSERT_EQ(again.size(), ex.size());
+  for (std::size_t k = 0; k < ex.size(); ++k) EXPECT_TRUE(again[k].input.node_features == ex[k].input.node_features);
+  // Known context needs the node-type input.
+  EXPECT_THROW(train::make_examples(scenes, model::FeatureBuilder(w.kb, w.enc), o), Error);
 }
