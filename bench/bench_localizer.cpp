@@ -32,8 +32,8 @@ Object object(const std::string& id, const std::string& category, Role role, Vec
 // 50 stationary items on a 10 x 5 grid 1.2 m apart in one living room, and a movable object on
 // each of the first 10, known.
 Scene base_scene() {
-  static const char* kItems[] = {"sofa", "coffee table", "shelf", "tv stand", "armchair", "side table", "cabinet",
-      "desk", "bookshelf", "dresser"};
+  static const char* kItems[] = {
+      "sofa", "coffee table", "shelf", "tv stand", "armchair", "side table", "cabinet", "desk", "bookshelf", "dresser"};
   static const char* kMovables[] = {
       "book", "remote control", "vase", "laptop", "pillow", "magazine", "plate", "bowl", "candle", "keys"};
   Scene s;

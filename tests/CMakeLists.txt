@@ -62,6 +62,11 @@ foreach(_comp text model nav llm pipeline train eval viz search)
     csg_add_test_suite(${_comp} DIRS unit/${_comp} LABELS unit)
   endif()
 endforeach()
+# The tools' own helpers (tools/common: csg-build's summary, csg-localize's job lists,
+# csg-knowledge's reports), built with the tools.
+if(TARGET csg_tools_common)
+  csg_add_test_suite(tools DIRS unit/tools LIBS csg_tools_common LABELS unit)
+endif()
 # The dispatch tests call the model's internal kernel table (src/model/dispatch.hpp).
 if(TARGET csg_test_model)
   target_include_directories(csg_test_model PRIVATE "${PROJECT_SOURCE_DIR}/src/model")

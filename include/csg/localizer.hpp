@@ -1,7 +1,9 @@
 #pragma once
 /// @file localizer.hpp
 /// The robot-facing seam of libcsg: from "scene + robot pose + request" to "goal" in one object
-/// (paper Sec. IV; docs/method.md §1–5). A robot stack includes this header only.
+/// (paper Sec. IV; docs/method.md §1–5). A robot stack includes this header only: it brings the
+/// errors (csg::Error, csg/error.hpp) and scene loading (io::load_scene for csg-scene JSON,
+/// io::load_scenes for every importer's format) with it.
 ///
 ///     csg::Localizer loc = csg::Localizer::load("/usr/share/csg");   // model, knowledge, vectors
 ///     loc.prepare(scene);                                              // graph, grid, scorer state
@@ -28,6 +30,9 @@
 #include <string_view>
 #include <vector>
 
+#include "csg/error.hpp"
+#include "csg/io/load.hpp"
+#include "csg/io/scene_json.hpp"
 #include "csg/limits.hpp"
 #include "csg/pipeline/localize.hpp"
 #include "csg/pipeline/scorer.hpp"
@@ -137,6 +142,8 @@ class Localizer {
   std::size_t scorer_calls() const noexcept { return scorer_calls_; }
 
   const ItemScorer& scorer() const noexcept { return *scorer_; }
+  /// The same scorer, shared (for callers that score outside a Localizer: csg-eval, Python).
+  const std::shared_ptr<const ItemScorer>& scorer_ptr() const noexcept { return scorer_; }
   /// The knowledge the requests are resolved with; null if none was given.
   const std::shared_ptr<const text::KnowledgeBundle>& knowledge() const noexcept { return knowledge_; }
 

@@ -32,4 +32,8 @@ std::string words_of(std::string_view name);
 /// knowledge base and the co-occurrence tables, tens of thousands of them at start-up.
 bool is_words(std::string_view name);
 
+/// `s` without the ASCII white space (space, \t, \n, \v, \f, \r) at either end: the one trim
+/// of the file readers (WordNet, ScanNet and Spark-DSG label files, LLM replies).
+std::string_view trim_space(std::string_view s) noexcept;
+
 }  // namespace csg

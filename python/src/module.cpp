@@ -7,7 +7,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <future>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -24,6 +23,7 @@
 #include "csg/io/load.hpp"
 #include "csg/io/scene_json.hpp"
 #include "csg/io/spark_dsg.hpp"
+#include "csg/localizer.hpp"
 #include "csg/model/features.hpp"
 #include "csg/pipeline/csgtl.hpp"
 #include "csg/pipeline/localize.hpp"
@@ -87,15 +87,22 @@ py::dict query_dict(const TargetQuery& q) {
   return d;
 }
 
-/// Knowledge + CSG-TL scorer, loaded once; localize() is const and thread-safe.
-class Localizer {
+/// csg::Localizer::load's knowledge and CSG-TL scorer, loaded once and shared: localize() is const
+/// and thread-safe (each call prepares its own scene).
+class PyLocalizer {
  public:
-  Localizer(const std::string& vectors, const std::vector<std::string>& knowledge, const std::string& model,
+  PyLocalizer(const std::string& vectors, const std::vector<std::string>& knowledge, const std::string& model,
       const std::string& wordnet, const std::string& name) {
-    // As csg::Localizer::load: the weights on a second thread while the knowledge loads.
-    auto weights = std::async(std::launch::async, [&] { return CsgTlScorer::read_weights(model); });
-    knowledge_ = text::KnowledgeBundle::load(vectors, knowledge, {}, wordnet);
-    scorer_ = CsgTlScorer::load(knowledge_, weights.get(), name);
+    LocalizerFiles files;
+    files.model = model;
+    files.vectors = vectors;
+    files.knowledge = knowledge;
+    files.wordnet = wordnet;
+    files.model_name = name;
+    const csg::Localizer loc = csg::Localizer::load(files, Limits{});  // the tools' loader and limits
+    knowledge_ = loc.knowledge();
+    // pybind11 holders cannot be of const types; Python never changes a scorer.
+    scorer_ = std::const_pointer_cast<ItemScorer>(loc.scorer_ptr());
   }
   const text::KnowledgeBundle& knowledge() const { return *knowledge_; }
   ScorerPtr scorer() const { return scorer_; }
@@ -103,7 +110,7 @@ class Localizer {
 
  private:
   std::shared_ptr<const text::KnowledgeBundle> knowledge_;
-  std::shared_ptr<CsgTlScorer> scorer_;
+  ScorerPtr scorer_;
 };
 
 /// One localization, with the prepared scene it refers to (the JSON needs the grid).
@@ -480,27 +487,27 @@ PYBIND11_MODULE(_csg, m) {
       .def("to_json", &Localized::to_json, py::arg("indent") = -1,
           "the csg-localization document csg-localize prints (docs/localize-format.md)");
 
-  py::class_<Localizer, std::shared_ptr<Localizer>>(m, "_Localizer")
+  py::class_<PyLocalizer, std::shared_ptr<PyLocalizer>>(m, "_Localizer")
       .def(py::init<const std::string&, const std::vector<std::string>&, const std::string&, const std::string&,
                const std::string&>(),
           py::arg("vectors"), py::arg("knowledge"), py::arg("model"), py::arg("wordnet"), py::arg("name"),
           py::call_guard<py::gil_scoped_release>())
-      .def_property_readonly("scorer", &Localizer::scorer)
+      .def_property_readonly("scorer", &PyLocalizer::scorer)
       .def(
           "resolve",
-          [](const Localizer& l, const std::string& request) {
+          [](const PyLocalizer& l, const std::string& request) {
             return resolve_target(utf8(request, "request"), *l.knowledge().resolver);
           },
           py::arg("request"), "a category or free-form request -> the target the model sees (the one resolver)")
       .def(
           "category_target",
-          [](const Localizer& l, const std::string& category) {
+          [](const PyLocalizer& l, const std::string& category) {
             return category_target(utf8(category, "category"), *l.knowledge().resolver);
           },
           py::arg("category"))
       .def(
           "_localize",
-          [](const Localizer& l, std::shared_ptr<Scene> scene, const TargetQuery& q, std::optional<Vec2> robot,
+          [](const PyLocalizer& l, std::shared_ptr<Scene> scene, const TargetQuery& q, std::optional<Vec2> robot,
               const std::string& preset, double radius, double room_hint_factor, std::size_t top,
               const std::vector<std::string>& known, bool known_all) {
             need(scene, "scene", "a csg.Scene");
@@ -511,19 +518,9 @@ PYBIND11_MODULE(_csg, m) {
             out.top = top;
             out.opts.params.radius = radius;
             out.opts.room_hint_factor = room_hint_factor;
-            // csg-localize's preset choice: AI2-THOR for one room, ProcTHOR multi-room for several.
-            if (preset == "auto")
-              out.opts.params.hyper = scene->rooms.size() > 1 ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{})
-                                                              : nav::Hyperparameters(nav::Ai2thorPreset{});
-            else if (auto h = nav::preset_by_name(preset))
-              out.opts.params.hyper = *h;
-            else
-              throw Error(ErrorCode::usage, "", "preset", "unknown preset '" + preset + "'");
-            if (!(radius >= 0.05 && radius <= 100.0))
-              throw Error(ErrorCode::usage, "", "radius", "must be in [0.05, 100] m, got " + std::to_string(radius));
-            if (!(room_hint_factor >= 0.0 && room_hint_factor <= 1.0))
-              throw Error(ErrorCode::usage, "", "room_hint_factor",
-                  "must be in [0, 1], got " + std::to_string(room_hint_factor));
+            // csg-localize's rules, from the library: the preset for the scene, the ranges checked.
+            out.opts.params.hyper = preset_for(preset, *scene, "preset");
+            check_localize_options(out.opts, "radius", "room_hint_factor");
             out.opts.top_items = 0;
             out.opts.top_regions = 0;
             if (!known.empty() || known_all) {
@@ -546,7 +543,7 @@ PYBIND11_MODULE(_csg, m) {
   m.def(
       "_evaluate_links",
       [](const std::vector<std::pair<std::string, std::vector<std::shared_ptr<Scene>>>>& sets,
-          const std::vector<ScorerPtr>& scorers, std::shared_ptr<Localizer> knowledge, double d_thre,
+          const std::vector<ScorerPtr>& scorers, std::shared_ptr<PyLocalizer> knowledge, double d_thre,
           const std::string& metric, bool nearest, double threshold, unsigned threads,
           const std::vector<double>& known_fractions, std::uint64_t known_seed) {
         if (!(threshold > 0.0 && threshold <= 1.0)) throw Error(ErrorCode::usage, "", "threshold", "must be in (0, 1]");
@@ -588,7 +585,7 @@ PYBIND11_MODULE(_csg, m) {
   m.def(
       "_search_scene",
       [](const std::shared_ptr<Scene>& scene_ptr, const std::vector<std::pair<std::string, ScorerPtr>>& policies,
-          std::shared_ptr<Localizer> knowledge, int per_scene, std::uint64_t seed, int max_steps, int max_steps_house,
+          std::shared_ptr<PyLocalizer> knowledge, int per_scene, std::uint64_t seed, int max_steps, int max_steps_house,
           double radius, double miss, double visibility, double cell) {
         const Scene& scene = need(scene_ptr, "scene", "a csg.Scene");
         if (policies.empty()) throw Error(ErrorCode::usage, "", "policies", "no policy given");

@@ -92,4 +92,11 @@ std::string words_of(std::string_view name) {
 
 bool is_words(std::string_view name) { return simple_words(name) || words_of(name) == name; }
 
+std::string_view trim_space(std::string_view s) noexcept {
+  constexpr std::string_view kSpace = " \t\n\v\f\r";
+  const auto b = s.find_first_not_of(kSpace);
+  if (b == std::string_view::npos) return {};
+  return s.substr(b, s.find_last_not_of(kSpace) - b + 1);
+}
+
 }  // namespace csg

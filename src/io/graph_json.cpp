@@ -29,8 +29,11 @@ ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const st
   doc["edge_rule"] = {
       {"d_thre", rule.d_thre}, {"metric", to_string(rule.metric)}, {"nearest_fallback", rule.nearest_fallback}};
   ordered_json nodes = ordered_json::array();
-  for (const GraphNode& n : graph.nodes())
-    nodes.push_back({{"id", n.id}, {"category", n.category}, {"center", to_json_array(n.center)}});
+  for (const GraphNode& n : graph.nodes()) {
+    ordered_json j = {{"id", n.id}, {"category", n.category}, {"center", to_json_array(n.center)}};
+    if (n.type == NodeType::known_movable) j["type"] = "known_movable";
+    nodes.push_back(std::move(j));
+  }
   doc["nodes"] = std::move(nodes);
   ordered_json edges = ordered_json::array();
   for (const GraphEdge& e : graph.edges()) {

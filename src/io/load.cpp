@@ -186,6 +186,18 @@ std::string file_stem(const std::string& path) {
   return stem;
 }
 
+/// What the AI2-THOR importers (iTHOR rooms, ProcTHOR houses, the rearrangement episodes' base
+/// rooms) take from the load options: one conversion, so that no importer misses an option.
+ThorImportOptions thor_options(const LoadOptions& o) {
+  ThorImportOptions thor;
+  thor.limits = o.limits;
+  thor.room_type = o.room_type;
+  thor.keep_structural = o.keep_structural;
+  thor.unknown_assets = o.unknown_assets;
+  thor.category_role = o.category_role;
+  return thor;
+}
+
 /// A house's own id (a non-empty top-level "id" string), if it has one.
 std::string own_id(const json& doc, InputFormat fmt) {
   if (fmt == InputFormat::csg_scene) {
@@ -205,12 +217,7 @@ std::string own_id(const json& doc, InputFormat fmt) {
 
 Scene SceneLoader::load_document(
     const json& doc, InputFormat fmt, const std::string& path, const std::string& name, SceneInfo& info) {
-  ThorImportOptions thor;
-  thor.limits = opts_.limits;
-  thor.room_type = opts_.room_type;
-  thor.keep_structural = opts_.keep_structural;
-  thor.unknown_assets = opts_.unknown_assets;
-  thor.category_role = opts_.category_role;
+  ThorImportOptions thor = thor_options(opts_);
   switch (fmt) {
     case InputFormat::csg_scene: return scene_from_json(doc, name, opts_.limits);
     case InputFormat::ithor: {
@@ -262,7 +269,7 @@ Scene SceneLoader::load_document(
 }
 
 void SceneLoader::for_each_episode(
-    const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene) {
+    const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene, const json* doc) {
   std::error_code ec;
   std::string rooms = opts_.ithor_rooms;
   if (rooms.empty()) {
@@ -273,11 +280,10 @@ void SceneLoader::for_each_episode(
     throw Error(ErrorCode::usage, path, "",
         "rearrangement episodes need their base iTHOR rooms: give --ithor-rooms <folder of FloorPlan*_physics.json>");
   std::vector<Scene> out;
-  ThorImportOptions thor;
-  thor.limits = opts_.limits;
-  thor.room_type = opts_.room_type;
-  thor.keep_structural = opts_.keep_structural;
-  for (const RearrangementEpisode& ep : load_rearrangement(path, opts_.limits)) {
+  const ThorImportOptions thor = thor_options(opts_);  // the base rooms read as an iTHOR room would be
+  const std::vector<RearrangementEpisode> episodes =
+      doc ? rearrangement_from_json(*doc, path, opts_.limits) : load_rearrangement(path, opts_.limits);
+  for (const RearrangementEpisode& ep : episodes) {
     if (ep.index < opts_.episode_first || (opts_.episode_last >= 0 && ep.index > opts_.episode_last)) continue;
     auto it = cache_->ithor_rooms.find(ep.scene);
     if (it == cache_->ithor_rooms.end()) {
@@ -374,7 +380,7 @@ void SceneLoader::for_each(const std::string& path, const std::function<void(Sce
 
   const json doc = read_json_file(path, opts_.limits);
   if (fmt == InputFormat::automatic) fmt = detect_json(doc);
-  if (fmt == InputFormat::rearrangement) return for_each_episode(path, on_scene);
+  if (fmt == InputFormat::rearrangement) return for_each_episode(path, on_scene, &doc);  // parsed once
   if (fmt == InputFormat::housekeep) {
     HousekeepOptions ho;
     ho.limits = opts_.limits;

@@ -43,7 +43,11 @@ double wrap(double a) {
 
 std::vector<RearrangementEpisode> load_rearrangement(
     const std::string& path, const Limits& limits, std::string_view scene) {
-  const json root = read_json_file(path, limits);
+  return rearrangement_from_json(read_json_file(path, limits), path, limits, scene);
+}
+
+std::vector<RearrangementEpisode> rearrangement_from_json(
+    const json& root, const std::string& path, const Limits& limits, std::string_view scene) {
   const JsonField top(root, path, "", &limits);
   if (!top.is_object()) top.expected("an object (scene -> list of episodes)");
   std::vector<RearrangementEpisode> out;

@@ -15,19 +15,13 @@
 #include "csg/io/json.hpp"
 #include "csg/io/ply.hpp"
 #include "csg/support.hpp"
+#include "csg/words.hpp"
 
 namespace csg::io {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string_view trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
 
 std::string lower(std::string_view s) {
   std::string out(s);
@@ -106,8 +100,8 @@ InfoTxt read_info_txt(const std::string& path, const Limits& limits) {
   for (std::string_view line : split(text, '\n')) {
     const auto eq = line.find('=');
     if (eq == std::string_view::npos) continue;
-    const std::string_view key = trim(line.substr(0, eq));
-    const std::string_view value = trim(line.substr(eq + 1));
+    const std::string_view key = trim_space(line.substr(0, eq));
+    const std::string_view value = trim_space(line.substr(eq + 1));
     if (key == "axisAlignment") {
       info.alignment = parse_matrix16(value, path, "axisAlignment");
     } else if (key == "sceneType") {
@@ -126,7 +120,7 @@ std::string room_type_from_scene_type(std::string_view scene_type) {
   std::string cleaned;
   for (char c : first)
     if (std::isalnum(static_cast<unsigned char>(c)) || c == ' ' || c == '_' || c == '-') cleaned += c;
-  std::string t = canonical_room_type(trim(cleaned));
+  std::string t = canonical_room_type(trim_space(cleaned));
   return t.empty() ? "unknown" : t;
 }
 
@@ -142,7 +136,7 @@ std::unordered_set<std::string> load_roles(const std::string& path, const Limits
   const JsonField list = root["movable"];
   std::unordered_set<std::string> out;
   const std::size_t n = list.array_size(limits.max_objects);
-  for (std::size_t i = 0; i < n; ++i) out.insert(lower(trim(list.at(i).string())));
+  for (std::size_t i = 0; i < n; ++i) out.insert(lower(trim_space(list.at(i).string())));
   return out;
 }
 
@@ -218,11 +212,12 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
   check_utf8(text, file);
   const auto lines = split(text, '\n');
   std::size_t first = 0;
-  while (first < lines.size() && trim(lines[first]).empty()) ++first;
+  while (first < lines.size() && trim_space(lines[first]).empty()) ++first;
   if (first == lines.size()) throw Error(ErrorCode::parse, file, "line 1", "the label map is empty (no header row)");
   const auto header = split(lines[first], '\t');
   auto column = [&](const char* name) -> std::ptrdiff_t {
-    const auto it = std::find_if(header.begin(), header.end(), [&](std::string_view h) { return trim(h) == name; });
+    const auto it =
+        std::find_if(header.begin(), header.end(), [&](std::string_view h) { return trim_space(h) == name; });
     return it == header.end() ? -1 : it - header.begin();
   };
   // v2 (scannetv2-labels.combined.tsv) maps the annotators' raw_category to a normalised category;
@@ -252,7 +247,7 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
       1;
 
   for (std::size_t li = first + 1; li < lines.size(); ++li) {
-    if (trim(lines[li]).empty()) continue;
+    if (trim_space(lines[li]).empty()) continue;
     const std::string where = "line " + std::to_string(li + 1);
     const auto f = split(lines[li], '\t');
     if (f.size() < need)
@@ -260,7 +255,7 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
           "expected at least " + std::to_string(need) + " tab-separated fields, got " + std::to_string(f.size()));
     auto field = [&](int r) -> std::string_view {
       if (col[r] < 0 || static_cast<std::size_t>(col[r]) >= f.size()) return {};
-      const std::string_view v = trim(f[static_cast<std::size_t>(col[r])]);
+      const std::string_view v = trim_space(f[static_cast<std::size_t>(col[r])]);
       if (v.size() > limits.max_text_bytes)
         throw Error(ErrorCode::limit, file, where + "." + names[r], "field exceeds the text limit");
       return v;
@@ -296,7 +291,7 @@ ScanNetLabelMap ScanNetLabelMap::parse(std::string_view text, const std::string&
 }
 
 const ScanNetLabel* ScanNetLabelMap::find(std::string_view raw) const {
-  const auto it = rows_.find(std::string(trim(raw)));
+  const auto it = rows_.find(std::string(trim_space(raw)));
   return it == rows_.end() ? nullptr : &it->second;
 }
 
@@ -432,7 +427,7 @@ Scene import_scannet(const ScanNetInputs& in, const ScanNetOptions& opts) {
     if (!object_ids.insert(oid).second) oid_field.fail(ErrorCode::invalid, "duplicate objectId " + std::to_string(oid));
     if (const auto gid = g.find("id")) (void)gid->integer();  // type check only
     const JsonField label_field = g["label"];
-    const std::string raw = std::string(trim(label_field.string()));
+    const std::string raw = std::string(trim_space(label_field.string()));
     if (raw.empty()) label_field.fail(ErrorCode::invalid, "the instance label is empty");
     const JsonField segments = g["segments"];
     const std::size_t n_s = segments.array_size(n_seg);

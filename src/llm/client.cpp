@@ -19,6 +19,7 @@
 
 #include "csg/io/atomic_file.hpp"
 #include "csg/sha256.hpp"
+#include "csg/words.hpp"
 
 namespace csg::llm {
 
@@ -30,12 +31,7 @@ constexpr const char* kCacheFormat = "csg-llm-cache";
 constexpr int kCacheVersion = 1;
 constexpr std::size_t kMaxListItems = 64;
 
-std::string trim(std::string_view s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return std::string(s.substr(b, e - b));
-}
+std::string trim(std::string_view s) { return std::string(trim_space(s)); }
 
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

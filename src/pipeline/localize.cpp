@@ -9,6 +9,27 @@
 
 namespace csg {
 
+nav::Hyperparameters preset_for(std::string_view preset, const Scene& scene, const std::string& field) {
+  if (preset == "auto")
+    return scene.rooms.size() > 1 ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{})
+                                  : nav::Hyperparameters(nav::Ai2thorPreset{});
+  if (auto h = nav::preset_by_name(preset)) return *h;
+  throw Error(ErrorCode::usage, "", field, "unknown preset '" + std::string(preset) + "'");
+}
+
+bool is_preset_name(std::string_view preset) { return preset == "auto" || nav::preset_by_name(preset).has_value(); }
+
+void check_localize_options(
+    const LocalizeOptions& opts, const std::string& radius_field, const std::string& hint_field) {
+  const double r = opts.params.radius;
+  if (!(r >= 0.05 && r <= 100.0))
+    throw Error(ErrorCode::usage, "", radius_field, "must be in [0.05, 100] m, got " + std::to_string(r));
+  const double f = opts.room_hint_factor;
+  if (!(f >= 0.0 && f <= 1.0))
+    throw Error(ErrorCode::usage, "", hint_field,
+        "must be in [0, 1] (a factor on the likelihood of items outside the named rooms), got " + std::to_string(f));
+}
+
 PreparedScene PreparedScene::make(const Scene& scene, const LocalizeOptions& opts, const Limits& limits) {
   PreparedScene p;
   p.scene = std::make_shared<const Scene>(scene);

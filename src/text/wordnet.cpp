@@ -18,6 +18,7 @@
 #include "csg/error.hpp"
 #include "csg/io/files.hpp"
 #include "csg/io/json.hpp"
+#include "csg/words.hpp"
 
 namespace csg::text {
 
@@ -61,12 +62,7 @@ bool parse_number(std::string_view s, T& out, int base = 10) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
-std::string trim(std::string_view s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string_view::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return std::string(s.substr(b, e - b + 1));
-}
+std::string trim(std::string_view s) { return std::string(trim_space(s)); }
 
 std::string lower_key(std::string_view s) {
   std::string k(s);

@@ -90,6 +90,24 @@ TEST(CsgBuild, WritesSceneAndGraph) {
   EXPECT_EQ(g["targets"][0]["links"].size(), 2u);
 }
 
+// A known movable object (scene field `known`) is a graph node after the stationary items, marked
+// by its type; the ground truth still links it to the stationary items only.
+TEST(CsgBuild, GraphHasTheKnownMovableObjects) {
+  TempDir tmp;
+  write_text(tmp / "in.json", replace(kGood, "\"relation\": \"on\",", "\"relation\": \"on\", \"known\": true,"));
+  const RunResult r = run(build_cmd(
+      quote((tmp / "in.json").string()) + " --graph " + quote((tmp / "g.json").string()) + " --summary none"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto g = csg::io::read_json_file((tmp / "g.json").string());
+  ASSERT_EQ(g["nodes"].size(), 3u);
+  EXPECT_FALSE(g["nodes"][0].contains("type"));
+  EXPECT_EQ(g["nodes"][2]["id"], "m");
+  EXPECT_EQ(g["nodes"][2]["type"], "known_movable");
+  ASSERT_EQ(g["targets"].size(), 1u);
+  for (const auto& l : g["targets"][0]["links"]) EXPECT_LT(l["node"].get<int>(), 2) << l;
+  EXPECT_EQ(g["targets"][0]["links"].size(), 2u);
+}
+
 struct BadCase {
   const char* name;
   std::string text;

@@ -1,8 +1,7 @@
 // Localizes a target through the installed libcsg and its installed data (share/csg): what a robot
 // stack that links csg::csg does (README, "Using the library"). The body of main() between the
 // markers is the README's example, kept compiling here.
-#include <csg/csg.hpp>
-#include <csg/localizer.hpp>
+#include <csg/localizer.hpp>  // the one header a robot stack needs (load, prepare, localize, update, errors, scenes)
 #include <iostream>
 
 int main(int argc, char** argv) {

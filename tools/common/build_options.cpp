@@ -58,7 +58,7 @@ std::string build_input(const BuildToolOptions& o, const Shard& shard, OutputCla
       throw Error(ErrorCode::invalid, file, "objects",
           s.objects.empty() ? "the scene has no objects"
                             : "the scene has no stationary item (the graph would have no nodes)");
-    const SceneGraph g = build_graph(s, rule, load.limits);
+    const SceneGraph g = build_graph_with_known(s, rule, load.limits);  // known movables after the items
     if (!o.output.empty()) {
       const std::string at = output_file(o.output, s.id, ".json", n_scenes, file);
       claims.write(at, i, seq, s.id, file, [&] {

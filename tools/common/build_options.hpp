@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "common/batch.hpp"
+#include "common/graph_summary.hpp"
 #include "common/options.hpp"
 #include "common/scenes.hpp"
 #include "common/shard.hpp"
-#include "csg/io/graph_summary.hpp"
 
 namespace csg::tools {
 

@@ -38,8 +38,7 @@ void add_method_options(CLI::App& sub, EvalToolOptions& o) {
   sub.add_option("--model", o.model, "CSG-TL weights: adds the csg-tl method");
   sub.add_option("--model-nocs", o.model_nocs, "no-commonsense CSG-TL weights: adds the csg-tl-nocs method");
   add_data_options(sub, o.data);
-  sub.add_option(
-      "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
+  add_importer_options(sub, o.load);
   add_scene_rule_options(sub, o.rule, /*format=*/false);
 }
 

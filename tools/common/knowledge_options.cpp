@@ -7,9 +7,9 @@
 #include <memory>
 
 #include "common/data_path.hpp"
+#include "common/knowledge_report.hpp"
 #include "csg/error.hpp"
 #include "csg/io/category_names.hpp"
-#include "csg/text/knowledge_report.hpp"
 #include "csg/text/tokenize.hpp"
 #if CSG_WITH_LLM
 #include "csg/llm/fill.hpp"

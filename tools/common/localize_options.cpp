@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <cmath>
-#include <future>
 #include <iostream>
 #include <sstream>
 
@@ -12,7 +11,6 @@
 #include "csg/error.hpp"
 #include "csg/io/json.hpp"
 #include "csg/io/lines.hpp"
-#include "csg/pipeline/csgtl.hpp"
 #include "csg/text/bundle.hpp"
 #if CSG_WITH_LLM
 #include "csg/llm/client.hpp"
@@ -39,11 +37,8 @@ void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
   app.add_option("--top", o.top, "items and regions printed (0 = all)")->capture_default_str();
   app.add_option("-o,--output", o.out, "write the JSON (Lines) here instead of stdout (atomically)");
   app.add_option("--svg", o.svg, "draw the first localization (rooms, items, heat map, top-3 points, robot)");
-  app.add_option("--format", o.format,
-         "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg, housekeep")
-      ->capture_default_str();
-  app.add_option("--asset-db", o.load.asset_db, "ProcTHOR asset-database.json");
-  app.add_option("--scannet-labels", o.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scan folders)");
+  add_format_option(app, o.format);
+  add_importer_options(app, o.load);
   add_scene_options(app, o.scene);
   auto* known = app.add_option("--known", o.known,
                        "ids of movable objects of the scene to mark known (already seen): they join the graph as "
@@ -56,8 +51,7 @@ void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
 }
 
 void check_localize_options(LocalizeToolOptions& o) {
-  if (!io::parse_input_format(o.format, o.load.format))
-    throw Error(ErrorCode::usage, "", "--format", "unknown format '" + o.format + "'");
+  apply_format_option(o.format, o.load);
   if (!o.robot_text.empty()) {
     // Exactly two numbers: "1,2junk" was taken for (1, 2).
     const auto comma = o.robot_text.find(',');
@@ -83,18 +77,10 @@ void check_localize_options(LocalizeToolOptions& o) {
       throw Error(ErrorCode::parse, "", "--target",
           "'" + printable(io::to_valid_utf8(o.targets[k])) + "' is not valid UTF-8 at byte " + std::to_string(bad));
   }
-  if (o.preset != "auto" && !nav::preset_by_name(o.preset))
-    throw Error(ErrorCode::usage, "", "--preset", "unknown preset '" + o.preset + "'");
+  if (!is_preset_name(o.preset)) throw Error(ErrorCode::usage, "", "--preset", "unknown preset '" + o.preset + "'");
   if (o.top < 0)
     throw Error(ErrorCode::usage, "", "--top", "must be 0 (all) or a positive count, got " + std::to_string(o.top));
-  // r sets the size of the ranked squares: below a grid cell or beyond a house it is a typo.
-  const double r = o.localize.params.radius;
-  if (!(r >= 0.05 && r <= 100.0))
-    throw Error(ErrorCode::usage, "", "--radius", "must be in [0.05, 100] m, got " + std::to_string(r));
-  const double f = o.localize.room_hint_factor;
-  if (!(f >= 0.0 && f <= 1.0))
-    throw Error(ErrorCode::usage, "", "--room-hint-factor",
-        "must be in [0, 1] (a factor on the likelihood of items outside the named rooms), got " + std::to_string(f));
+  csg::check_localize_options(o.localize, "--radius", "--room-hint-factor");
   o.localize.top_items = static_cast<std::size_t>(o.top);
   o.localize.top_regions = static_cast<std::size_t>(o.top);
 }
@@ -126,15 +112,17 @@ void check_localize_files(const LocalizeToolOptions& o, const std::vector<io::Lo
 }
 
 Localizer load_localizer(LocalizeToolOptions& o) {
-  DataOptions files = o.files;
-  resolve_data_paths(files);
-  // As Localizer::load: the weights on a second thread while the knowledge loads.
-  const std::string model = shipped(o.model, kShippedModel, "--model");
-  auto weights = std::async(std::launch::async, [&] { return CsgTlScorer::read_weights(model, o.load.limits); });
-  std::shared_ptr<const text::KnowledgeBundle> kn = load_knowledge(files, o.load.limits);
-  apply_scene_options(o.scene, o.load, kn);  // the roles of the knowledge just loaded: parsed once
-  std::shared_ptr<const ItemScorer> scorer = CsgTlScorer::load(kn, weights.get(), "csg-tl", o.load.limits);
-  return Localizer(std::move(scorer), std::move(kn), o.localize, o.load.limits);
+  DataOptions data = o.files;
+  resolve_data_paths(data);
+  LocalizerFiles files;
+  files.model = shipped(o.model, kShippedModel, "--model");
+  files.vectors = data.vectors;
+  files.knowledge = data.knowledge;
+  files.wordnet = wordnet_dir(data.wordnet);
+  Localizer loc = Localizer::load(files, o.load.limits);  // the library's one loader
+  apply_scene_options(o.scene, o.load, loc.knowledge());  // the roles of the knowledge just loaded: parsed once
+  loc.options() = o.localize;
+  return loc;
 }
 
 #if CSG_WITH_LLM
@@ -171,11 +159,7 @@ TargetQuery resolve_request(const LocalizeToolOptions& o, const Localizer& loc, 
 
 LocalizeOptions localize_options_for(const LocalizeToolOptions& o, const Scene& scene) {
   LocalizeOptions lo = o.localize;
-  if (o.preset == "auto")
-    lo.params.hyper = scene.rooms.size() > 1 ? nav::Hyperparameters(nav::ProcthorMultiRoomPreset{})
-                                             : nav::Hyperparameters(nav::Ai2thorPreset{});
-  else
-    lo.params.hyper = *nav::preset_by_name(o.preset);
+  lo.params.hyper = preset_for(o.preset, scene, "--preset");
   return lo;
 }
 

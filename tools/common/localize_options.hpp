@@ -10,10 +10,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/localize_jobs.hpp"
 #include "common/options.hpp"
 #include "common/scenes.hpp"
 #include "csg/io/load.hpp"
-#include "csg/io/localize_jobs.hpp"
 #include "csg/localizer.hpp"
 
 namespace csg::text {

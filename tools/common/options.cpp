@@ -101,19 +101,37 @@ double parse_number(const std::string& text, const char* option) {
   return v;
 }
 
+void add_format_option(CLI::App& app, std::string& format) {
+  std::string names;
+  for (const io::InputFormat f : {io::InputFormat::automatic, io::InputFormat::csg_scene, io::InputFormat::ithor,
+           io::InputFormat::procthor, io::InputFormat::rearrangement, io::InputFormat::scannet,
+           io::InputFormat::spark_dsg, io::InputFormat::housekeep})
+    names += (names.empty() ? "" : ", ") + std::string(io::to_string(f));
+  app.add_option("--format", format, "input format: " + names)->capture_default_str();
+}
+
+void apply_format_option(const std::string& format, io::LoadOptions& load) {
+  if (!io::parse_input_format(format, load.format))
+    throw Error(ErrorCode::usage, "", "--format", "unknown format '" + format + "'");
+}
+
+void add_importer_options(CLI::App& app, io::LoadOptions& load) {
+  app.add_option(
+      "--asset-db", load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
+  app.add_option(
+      "--ithor-rooms", load.ithor_rooms, "folder of iTHOR FloorPlan*_physics.json (rearrangement base rooms)");
+  app.add_option("--scannet-labels", load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scan folders)");
+}
+
 void add_scene_rule_options(CLI::App& app, SceneRuleOptions& opts, bool format) {
-  if (format)
-    app.add_option("--format", opts.format,
-           "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg, housekeep")
-        ->capture_default_str();
+  if (format) add_format_option(app, opts.format);
   app.add_option("--d-thre", opts.rule.d_thre, "Eq. 1 distance threshold in metres")->capture_default_str();
   app.add_option("--metric", opts.metric, "Eq. 1 distance: center-3d, center-floor or box-gap")->capture_default_str();
   app.add_flag("--no-nearest", opts.no_nearest, "disable Eq. 1's nearest-item fallback (clause 3)");
 }
 
 void apply_scene_rule_options(SceneRuleOptions& opts, io::LoadOptions* load) {
-  if (load && !io::parse_input_format(opts.format, load->format))
-    throw Error(ErrorCode::usage, "", "--format", "unknown format '" + opts.format + "'");
+  if (load) apply_format_option(opts.format, *load);
   if (!parse_distance_metric(opts.metric, opts.rule.metric))
     throw Error(ErrorCode::usage, "", "--metric", "unknown metric '" + opts.metric + "'");
   if (!(opts.rule.d_thre > 0.0 && opts.rule.d_thre < 1000.0))
@@ -164,11 +182,7 @@ std::shared_ptr<const text::KnowledgeBundle> load_knowledge(DataOptions& opts, c
 }
 
 void add_scene_input_options(CLI::App& app, SceneInputOptions& o, bool overrides) {
-  app.add_option(
-      "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
-  app.add_option(
-      "--ithor-rooms", o.load.ithor_rooms, "folder of iTHOR FloorPlan*_physics.json (rearrangement base rooms)");
-  app.add_option("--scannet-labels", o.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scans)");
+  add_importer_options(app, o.load);
   if (overrides) {
     app.add_option("--room-type", o.load.room_type, "override the room type of single-room inputs");
     app.add_flag("--keep-structural", o.load.keep_structural, "keep AI2-THOR Floor entries as objects");

@@ -79,6 +79,14 @@ struct SceneRuleOptions {
   EdgeRuleOptions rule;              ///< filled by apply_scene_rule_options()
 };
 
+/// --format, declared once for every scene-reading tool: its help lists io::InputFormat's names.
+void add_format_option(CLI::App& app, std::string& format);
+/// Parses --format into `load.format`; Error(usage) "unknown format '<s>'" naming --format.
+void apply_format_option(const std::string& format, io::LoadOptions& load);
+/// The options an importer reads besides the path, declared once for every scene-reading tool:
+/// --asset-db (ProcTHOR), --ithor-rooms (rearrangement), --scannet-labels (ScanNet).
+void add_importer_options(CLI::App& app, io::LoadOptions& load);
+
 /// Adds --metric, --d-thre, --no-nearest and (with `format`) --format to `app`.
 void add_scene_rule_options(CLI::App& app, SceneRuleOptions& opts, bool format = true);
 /// Checks the values and completes `opts.rule` (and `load.format` when given); Error(usage)

@@ -18,13 +18,9 @@ void add_search_options(CLI::App& app, SearchToolOptions& o) {
   app.add_option("inputs", o.inputs, "scenes: files or folders (anything csg-build reads)");
   app.add_option("--summarize", o.summarize,
       "print the table of episode files written by --out (e.g. the --shard runs of one search) and exit");
-  app.add_option("--format", o.format,
-         "input format: auto, csg-scene, ithor, procthor, rearrangement, scannet, spark-dsg, housekeep")
-      ->capture_default_str();
-  app.add_option(
-      "--asset-db", o.load.asset_db, "ProcTHOR asset-database.json (default: found next to or above the house)");
+  add_format_option(app, o.format);
+  add_importer_options(app, o.load);
   add_scene_options(app, o.scene);
-  app.add_option("--scannet-labels", o.load.scannet_labels, "scannetv2-labels.combined.tsv (ScanNet scan folders)");
   app.add_option("--policies", o.policies, "comma-separated: csg-os, csg-os-nocs, statistical, frontier, random")
       ->capture_default_str();
   app.add_option("--model", o.model, "CSG-TL weights for csg-os (default: the shipped data/models/csg-tl.csgm)");
@@ -64,8 +60,7 @@ void add_search_options(CLI::App& app, SearchToolOptions& o) {
 }
 
 void check_search_options(SearchToolOptions& o) {
-  if (!io::parse_input_format(o.format, o.load.format))
-    throw Error(ErrorCode::usage, "", "--format", "unknown format '" + o.format + "'");
+  apply_format_option(o.format, o.load);
   apply_scene_options(o.scene, o.load);
   o.kinds = search::parse_policy_list(o.policies);
   const search::RunOptions& r = o.run;

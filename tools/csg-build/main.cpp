@@ -4,11 +4,11 @@
 
 #include "common/batch.hpp"
 #include "common/build_options.hpp"
+#include "common/graph_summary.hpp"
 #include "common/options.hpp"
 #include "common/run_files.hpp"
 #include "common/shard.hpp"
 #include "common/tool.hpp"
-#include "csg/io/graph_summary.hpp"
 
 using namespace csg;
 

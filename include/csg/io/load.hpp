@@ -103,7 +103,9 @@ class SceneLoader {
   struct Cache;
   Scene load_document(
       const json& doc, InputFormat fmt, const std::string& path, const std::string& name, SceneInfo& info);
-  void for_each_episode(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene);
+  /// `doc`: the file's document when it was parsed already (format detection), else null.
+  void for_each_episode(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene,
+      const json* doc = nullptr);
   LoadOptions opts_;
   std::unique_ptr<Cache> cache_;
 };

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "csg/io/json.hpp"
 #include "csg/limits.hpp"
 #include "csg/scene.hpp"
 
@@ -44,6 +45,10 @@ struct RearrangementEpisode {
 /// Error(io/parse/invalid/limit) naming the file and field (`FloorPlan21[3].starting_poses[2].position.x`).
 std::vector<RearrangementEpisode> load_rearrangement(
     const std::string& path, const Limits& limits = {}, std::string_view scene = {});
+/// The same from the file's document, already parsed (`path` names it in errors): a loader that
+/// parsed the file to detect its format does not parse it again.
+std::vector<RearrangementEpisode> rearrangement_from_json(
+    const json& root, const std::string& path, const Limits& limits = {}, std::string_view scene = {});
 
 enum class PoseSet { start, target };
 

@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -32,6 +33,20 @@ struct LocalizeOptions {
   /// in the paper, where hints refine the location text alone).
   double room_hint_factor = 0.25;
 };
+
+/// The Eq. 5–7 hyperparameters a preset name gives for `scene`: "auto" is the AI2-THOR preset for
+/// a scene of one room (or none) and ProcTHOR's multi-room preset for a house; any other name is
+/// nav::preset_by_name's. Error(usage) naming `field` for an unknown name. The one rule of
+/// csg-localize --preset and Python's Localizer.localize(preset=).
+nav::Hyperparameters preset_for(std::string_view preset, const Scene& scene, const std::string& field = "preset");
+/// True for "auto" and every name nav::preset_by_name knows.
+bool is_preset_name(std::string_view preset);
+
+/// Checks the options a caller sets before localizing: r of Eq. 5–6 in [0.05, 100] m (below a
+/// grid cell or beyond a house it is a typo) and room_hint_factor in [0, 1]. Error(usage) naming
+/// `radius_field` / `hint_field` (csg-localize: "--radius", "--room-hint-factor").
+void check_localize_options(const LocalizeOptions& opts, const std::string& radius_field = "radius",
+    const std::string& hint_field = "room_hint_factor");
 
 /// A scene prepared once for many localizations: the scene (shared, so that the prepared scene
 /// never outlives it), its Eq. 1 graph and its occupancy grid.

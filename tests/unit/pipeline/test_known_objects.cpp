@@ -57,6 +57,17 @@ bool shipped_model_present() {
   return std::filesystem::exists(std::string(CSG_SOURCE_DIR) + "/data/models/csg-tl.csgm");
 }
 
+// What the robot saw: a cup on the apartment's dining table (a point detection, no id).
+Observations cup_on_the_dining_table(const Localizer& loc) {
+  Observations seen;
+  Object cup;
+  cup.category = "Cup";
+  cup.role = Role::movable;
+  cup.position = loc.scene().scene->get_object("dining_table_1").box.center + Vec3(0, 0, 0.45);
+  seen.objects.push_back(cup);
+  return seen;
+}
+
 Localizer shipped() {
   LocalizerFiles files = LocalizerFiles::in_share(std::string(CSG_SOURCE_DIR) + "/data");
   files.wordnet.clear();  // the test must not depend on an installed WordNet
@@ -150,13 +161,7 @@ TEST(KnownObjects, ModelWithoutNodeTypesScoresEqualWithAndWithoutKnownObjects) {
   const std::vector<double> vb(before.begin(), before.end());
   const std::size_t calls = a.scorer_calls();
   const std::uint64_t version = a.scene_version();
-  Observations seen;
-  Object cup;
-  cup.category = "Cup";
-  cup.role = Role::movable;
-  cup.position = a.scene().scene->get_object("dining_table_1").box.center + Vec3(0, 0, 0.45);
-  seen.objects.push_back(cup);
-  a.update(seen);
+  a.update(cup_on_the_dining_table(a));
   EXPECT_EQ(a.scene().graph.num_known(), 1u);
   EXPECT_EQ(a.scene_version(), version);
   const auto after = a.likelihoods(mug);
@@ -179,13 +184,7 @@ TEST(KnownObjects, ShippedModelRescoresWithWhatWasSeen) {
   const std::vector<double> vb(before.begin(), before.end());
   const std::size_t calls = a.scorer_calls();
   const std::uint64_t version = a.scene_version();
-  Observations seen;
-  Object cup;
-  cup.category = "Cup";
-  cup.role = Role::movable;
-  cup.position = a.scene().scene->get_object("dining_table_1").box.center + Vec3(0, 0, 0.45);
-  seen.objects.push_back(cup);
-  a.update(seen);
+  a.update(cup_on_the_dining_table(a));
   EXPECT_EQ(a.scene().graph.num_known(), 1u);
   EXPECT_GT(a.scene_version(), version);
   const auto after = a.likelihoods(mug);

@@ -1,5 +1,5 @@
 #pragma once
-/// @file io/localize_jobs.hpp
+/// @file common/localize_jobs.hpp (csg-localize only; not installed)
 /// csg-localize's job lists: a `.jsonl` file with one `{"scene": path, "targets": [...],
 /// "robot": [x, y]}` per line (docs/localize-format.md).
 

@@ -2,7 +2,7 @@
 // a category entry and a name that is none, worked out by hand on a two-entry knowledge base.
 #include <gtest/gtest.h>
 
-#include "csg/text/knowledge_report.hpp"
+#include "common/knowledge_report.hpp"
 
 using namespace csg;
 

@@ -1,5 +1,5 @@
 #pragma once
-/// @file io/graph_summary.hpp
+/// @file common/graph_summary.hpp (csg-build only; not installed)
 /// What csg-build reports per scene and in total: rooms, stationary items (graph nodes), movable
 /// objects, Eq. 1 edges by reason, and the ProcTHOR assets the database lacked.
 

@@ -1,4 +1,4 @@
-#include "csg/io/graph_summary.hpp"
+#include "common/graph_summary.hpp"
 
 #include <initializer_list>
 #include <sstream>

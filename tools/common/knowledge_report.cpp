@@ -1,4 +1,4 @@
-#include "csg/text/knowledge_report.hpp"
+#include "common/knowledge_report.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,5 +1,5 @@
 #pragma once
-/// @file text/knowledge_report.hpp
+/// @file common/knowledge_report.hpp (csg-knowledge only; not installed)
 /// The reports of csg-knowledge (docs/knowledge-format.md): how the categories of data sets
 /// resolve (check), the Eq. 1 pair counts with the pairs the knowledge base has (pairs), and one
 /// entry or what a name that is no entry falls back to (show). Each comes as text and as JSON.

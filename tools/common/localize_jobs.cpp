@@ -1,4 +1,4 @@
-#include "csg/io/localize_jobs.hpp"
+#include "common/localize_jobs.hpp"
 
 #include <sstream>
 

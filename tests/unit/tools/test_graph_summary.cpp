@@ -3,8 +3,8 @@
 #include <gtest/gtest.h>
 
 #include "../pipeline/pipeline_fixture.hpp"
+#include "common/graph_summary.hpp"
 #include "csg/edge_rule.hpp"
-#include "csg/io/graph_summary.hpp"
 
 using namespace csg;
 

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "common/localize_jobs.hpp"
 #include "csg/error.hpp"
-#include "csg/io/localize_jobs.hpp"
 #include "csg_test.hpp"
 
 using namespace csg;
