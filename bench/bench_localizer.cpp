@@ -84,13 +84,13 @@ struct Shipped {
   }
 };
 
-Shipped& shipped() {
+Shipped& shipped_world() {
   static Shipped s;
   return s;
 }
 
 void BM_LocalizeGrown(benchmark::State& st) {
-  Shipped& s = shipped();
+  Shipped& s = shipped_world();
   if (!s.loc) return st.SkipWithError("no shipped model");
   Localizer loc = s.loc->fork();
   for (auto _ : st) {
@@ -105,7 +105,7 @@ void BM_LocalizeGrown(benchmark::State& st) {
 BENCHMARK(BM_LocalizeGrown)->Unit(benchmark::kMicrosecond);
 
 void BM_Relocalize(benchmark::State& st) {
-  Shipped& s = shipped();
+  Shipped& s = shipped_world();
   if (!s.loc) return st.SkipWithError("no shipped model");
   Localizer loc = s.loc->fork();
   Observations seen;

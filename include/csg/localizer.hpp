@@ -37,6 +37,7 @@
 #include "csg/pipeline/localize.hpp"
 #include "csg/pipeline/scorer.hpp"
 #include "csg/scene.hpp"
+#include "csg/shipped.hpp"
 #include "csg/text/query.hpp"
 
 namespace csg {

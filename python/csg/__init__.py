@@ -37,8 +37,12 @@ __all__ = [
     "Error", "Object", "Room", "Scene", "SceneGraph", "Scorer", "TargetQuery", "Localizer", "Localization",
     "load_scenes", "load_scene", "for_each_scene", "scene_from_json", "save_scene", "save_spark_dsg",
     "build_graph", "graph_json", "evaluate_links", "LinkEvaluation", "search_scene", "cooccurrence_scorer",
-    "receptacle_scorer", "share_dirs", "shipped", "__version__",
+    "receptacle_scorer", "share_dirs", "shipped", "SHIPPED_FILES", "__version__",
 ]
+
+#: Where the shipped files are inside a share folder (the library's list, csg/shipped.hpp):
+#: {"model": "models/csg-tl.csgm", "vectors": ..., "categories": ..., "pairs": ..., ...}.
+SHIPPED_FILES = dict(_csg.SHIPPED_FILES)
 
 
 # --- shipped data ---------------------------------------------------------------------------------
@@ -84,7 +88,7 @@ def _wordnet_dir(wordnet: str | None) -> str:
 def _default_knowledge(knowledge: Sequence[str] | None) -> list[str]:
     if knowledge:
         return list(knowledge)
-    return [shipped("knowledge/categories.json"), shipped("knowledge/pairs.json")]
+    return [shipped(SHIPPED_FILES["categories"]), shipped(SHIPPED_FILES["pairs"])]
 
 
 # --- scenes ---------------------------------------------------------------------------------------
@@ -94,7 +98,7 @@ def _load_args(format, asset_db, ithor_rooms, scannet_labels, unknown_assets, la
     # knowledge base, as in csg-build; without a shipped one the library's built-in list is used.
     if knowledge is None:
         try:
-            knowledge = [shipped("knowledge/categories.json")]
+            knowledge = [shipped(SHIPPED_FILES["categories"])]
         except Error:
             knowledge = []
     return dict(format=_text(format, "format"), asset_db=_opt_path(asset_db, "asset_db"),
@@ -363,9 +367,10 @@ class Localizer:
     def __init__(self, model: str | None = None, *, vectors: str | None = None,
                  knowledge: Sequence[str] | None = None, wordnet: str | None = None, name: str = "csg-tl"):
         given = lambda v: v is not None and not (isinstance(v, (str, bytes)) and not v)  # noqa: E731
-        self.model_path = os.fsdecode(_path(model, "model")) if given(model) else shipped("models/csg-tl.csgm")
+        self.model_path = (os.fsdecode(_path(model, "model")) if given(model)
+                           else shipped(SHIPPED_FILES["model"]))
         self.vectors_path = (os.fsdecode(_path(vectors, "vectors")) if given(vectors)
-                             else shipped("vectors/glove-wink-100d-q8.csgv"))
+                             else shipped(SHIPPED_FILES["vectors"]))
         # One path is one file (not its characters); a list is merged in order.
         self.knowledge_paths = [os.fsdecode(p) for p in _path_list(knowledge, "knowledge")] or _default_knowledge(None)
         wn = _wordnet_dir(None if wordnet is None else os.fsdecode(_path(wordnet, "wordnet")))

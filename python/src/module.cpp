@@ -204,6 +204,15 @@ py::array_t<double> to_array(const std::vector<double>& v) {
 PYBIND11_MODULE(_csg, m) {
   m.doc() = "libcsg: commonsense scene graphs for target localization and object search (C++ core)";
   m.attr("__version__") = CSG_VERSION_STRING;
+  // Where the shipped files are in a share folder: the library's list (csg/shipped.hpp).
+  py::dict files;
+  files["model"] = shipped_files::kModel;
+  files["model_nocs"] = shipped_files::kModelNocs;
+  files["cooccurrence"] = shipped_files::kCooccurrence;
+  files["vectors"] = shipped_files::kVectors;
+  files["categories"] = shipped_files::kCategories;
+  files["pairs"] = shipped_files::kPairs;
+  m.attr("SHIPPED_FILES") = files;
 
   // csg::Error -> csg.Error with the code (the tools' exit code), its kind, the file and field.
   static py::exception<Error> error(m, "Error");

@@ -105,3 +105,11 @@ def test_evaluate_links_with_known_fractions(localizer):
     rows = [r for r in ev.doc["results"] if r["group"] == "house"] or ev.doc["results"]
     assert sorted({r["known"] for r in rows}) == [0, 0.5]
     assert ev.doc["known_fractions"] == [0, 0.5]
+
+
+def test_shipped_files_are_the_libraries_list(localizer):
+    """One list of the shipped files (include/csg/shipped.hpp): the Python defaults are its paths."""
+    assert localizer.model_path.endswith(csg.SHIPPED_FILES["model"])
+    assert localizer.vectors_path.endswith(csg.SHIPPED_FILES["vectors"])
+    assert [p.endswith(csg.SHIPPED_FILES[k]) for p, k in zip(localizer.knowledge_paths, ("categories", "pairs"))] == [
+        True, True]

@@ -373,30 +373,35 @@ std::vector<Box> node_boxes(const Scene& scene, const SceneGraph& graph) {
   return boxes;
 }
 
+// `fn(graph, index)` on the stationary part of `full` (a graph with known movable nodes is read as
+// its stationary part) and a spatial index of its boxes: what the ground truth is computed on.
+template <class F>
+auto on_stationary_index(const Scene& scene, const SceneGraph& full, const EdgeRuleOptions& opts, F&& fn) {
+  check_options(opts);
+  check_indexed(scene);
+  const SceneGraph stationary = full.num_known() ? full.stationary_part() : SceneGraph();
+  const SceneGraph& graph = full.num_known() ? stationary : full;
+  const std::vector<Box> boxes = node_boxes(scene, graph);
+  SpatialIndex index(boxes, opts.metric, opts.d_thre);
+  return fn(graph, index);
+}
+
 }  // namespace
 
 TargetLinks ground_truth_links(
     const Scene& scene, const SceneGraph& full, std::size_t target, const EdgeRuleOptions& opts) {
-  check_options(opts);
-  check_indexed(scene);
-  const SceneGraph stationary = full.num_known() ? full.stationary_part() : SceneGraph();
-  const SceneGraph& graph = full.num_known() ? stationary : full;
-  const std::vector<Box> boxes = node_boxes(scene, graph);
-  SpatialIndex index(boxes, opts.metric, opts.d_thre);
-  return links_with_index(scene, graph, target, opts, index);
+  return on_stationary_index(scene, full, opts, [&](const SceneGraph& graph, SpatialIndex& index) {
+    return links_with_index(scene, graph, target, opts, index);
+  });
 }
 
 std::vector<TargetLinks> ground_truth_all(const Scene& scene, const SceneGraph& full, const EdgeRuleOptions& opts) {
-  check_options(opts);
-  check_indexed(scene);
-  const SceneGraph stationary = full.num_known() ? full.stationary_part() : SceneGraph();
-  const SceneGraph& graph = full.num_known() ? stationary : full;
-  const std::vector<Box> boxes = node_boxes(scene, graph);
-  SpatialIndex index(boxes, opts.metric, opts.d_thre);
-  std::vector<TargetLinks> out;
-  for (std::size_t i = 0; i < scene.objects.size(); ++i)
-    if (scene.objects[i].role == Role::movable) out.push_back(links_with_index(scene, graph, i, opts, index));
-  return out;
+  return on_stationary_index(scene, full, opts, [&](const SceneGraph& graph, SpatialIndex& index) {
+    std::vector<TargetLinks> out;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i)
+      if (scene.objects[i].role == Role::movable) out.push_back(links_with_index(scene, graph, i, opts, index));
+    return out;
+  });
 }
 
 SceneGraph build_graph_with_known(const Scene& scene, const EdgeRuleOptions& opts, const Limits& limits) {

@@ -29,9 +29,9 @@ bool same_query(const TargetQuery& a, const TargetQuery& b) noexcept { return a 
 LocalizerFiles LocalizerFiles::in_share(const std::string& share_dir) {
   LocalizerFiles f;
   const std::string d = share_dir.empty() ? std::string(".") : share_dir;
-  f.model = d + "/models/csg-tl.csgm";
-  f.vectors = d + "/vectors/glove-wink-100d-q8.csgv";
-  f.knowledge = {d + "/knowledge/categories.json", d + "/knowledge/pairs.json"};
+  f.model = d + "/" + shipped_files::kModel;
+  f.vectors = d + "/" + shipped_files::kVectors;
+  f.knowledge = {d + "/" + shipped_files::kCategories, d + "/" + shipped_files::kPairs};
   std::error_code ec;
   for (const std::string* p : {&f.model, &f.vectors, &f.knowledge[0], &f.knowledge[1]})
     if (!std::filesystem::is_regular_file(*p, ec))

@@ -112,11 +112,11 @@ void check_eval_options(EvalToolOptions& o) {
   if (!any && !links) o.methods = {"statistical", "csg-tl-nocs", "csg-tl"};  // the shipped files
   for (const std::string& m : o.methods) {
     if (m == "statistical" && o.train.empty() && o.cooccurrence.empty())
-      o.cooccurrence = shipped("", kShippedCooccurrence, "--cooccurrence");
+      o.cooccurrence = shipped("", kShippedPrior, "--cooccurrence");
     if (m == "receptacles" && o.receptacles.empty())
       throw Error(ErrorCode::usage, "", "--methods",
           "receptacles needs --receptacles FILE (ProcTHOR's receptacles.json; not shipped)");
-    if (m == "csg-tl-nocs" && o.model_nocs.empty()) o.model_nocs = shipped("", kShippedModelNocs, "--model-nocs");
+    if (m == "csg-tl-nocs" && o.model_nocs.empty()) o.model_nocs = shipped("", kShippedNocsModel, "--model-nocs");
     if (m == "csg-tl" && o.model.empty()) o.model = shipped("", kShippedModel, "--model");
   }
   if (o.train.empty() && o.cooccurrence.empty() && o.receptacles.empty() && o.model.empty() && o.model_nocs.empty())

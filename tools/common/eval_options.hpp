@@ -19,10 +19,6 @@
 
 namespace csg::tools {
 
-/// The shipped files --methods defaults to.
-inline constexpr const char* kShippedCooccurrence = "models/cooccurrence.json";
-inline constexpr const char* kShippedModelNocs = "models/csg-tl-nocs.csgm";
-
 /// The methods csg-eval knows, in the order of its tables.
 inline const std::vector<std::string> kEvalMethods = {"statistical", "receptacles", "csg-tl-nocs", "csg-tl"};
 

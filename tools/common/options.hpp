@@ -15,6 +15,7 @@
 #include "csg/edge_rule.hpp"
 #include "csg/io/load.hpp"
 #include "csg/limits.hpp"
+#include "csg/shipped.hpp"
 #include "csg/text/bundle.hpp"
 
 #if CSG_WITH_LLM
@@ -24,12 +25,12 @@
 namespace csg::tools {
 
 /// The shipped data files the tools default to (tools/common/data_path.hpp finds them).
-inline constexpr const char* kShippedVectors = "vectors/glove-wink-100d-q8.csgv";
-inline constexpr const char* kShippedCategories = "knowledge/categories.json";
-inline constexpr const char* kShippedPairs = "knowledge/pairs.json";
-inline constexpr const char* kShippedModel = "models/csg-tl.csgm";
-inline constexpr const char* kShippedNocsModel = "models/csg-tl-nocs.csgm";
-inline constexpr const char* kShippedPrior = "models/cooccurrence.json";
+inline constexpr const char* kShippedVectors = ::csg::shipped_files::kVectors;
+inline constexpr const char* kShippedCategories = ::csg::shipped_files::kCategories;
+inline constexpr const char* kShippedPairs = ::csg::shipped_files::kPairs;
+inline constexpr const char* kShippedModel = ::csg::shipped_files::kModel;
+inline constexpr const char* kShippedNocsModel = ::csg::shipped_files::kModelNocs;
+inline constexpr const char* kShippedPrior = ::csg::shipped_files::kCooccurrence;
 
 /// `given` when not empty, else the shipped file `relative`; Error(io) naming `relative` and
 /// `option` when it is not installed.

@@ -9,6 +9,7 @@
 #include "common/batch.hpp"
 #include "common/data_path.hpp"
 #include "csg/io/lines.hpp"
+#include "csg/shipped.hpp"
 #include "csg/text/knowledge.hpp"
 
 namespace csg::tools {
@@ -44,12 +45,12 @@ void apply_scene_options(const SceneOptions& opts, io::LoadOptions& load, const 
   apply_load_options(opts, load);
   std::vector<std::string> files = knowledge;
   if (files.empty()) {
-    const std::string shipped = default_data_path("knowledge/categories.json");
-    if (shipped.empty()) {
+    const std::string categories = default_data_path(::csg::shipped_files::kCategories);
+    if (categories.empty()) {
       spdlog::debug("no shipped knowledge base found: category roles come from the built-in list");
       return;
     }
-    files.push_back(shipped);
+    files.push_back(categories);
   }
   load.category_role = text::category_role(std::make_shared<const text::KnowledgeBase>(
       text::KnowledgeBase::load(files, text::MergePolicy::error, load.limits)));

@@ -68,7 +68,7 @@ Observations cup_on_the_dining_table(const Localizer& loc) {
   return seen;
 }
 
-Localizer shipped() {
+Localizer shipped_localizer() {
   LocalizerFiles files = LocalizerFiles::in_share(std::string(CSG_SOURCE_DIR) + "/data");
   files.wordnet.clear();  // the test must not depend on an installed WordNet
   return Localizer::load(files);
@@ -175,7 +175,7 @@ TEST(KnownObjects, ModelWithoutNodeTypesScoresEqualWithAndWithoutKnownObjects) {
 // directly), and the scores change.
 TEST(KnownObjects, ShippedModelRescoresWithWhatWasSeen) {
   if (!shipped_model_present()) GTEST_SKIP() << "no shipped model";
-  Localizer loc = shipped();
+  Localizer loc = shipped_localizer();
   ASSERT_TRUE(loc.scorer().reads_known_nodes());
   Localizer a = loc.fork();
   a.prepare(apartment());
