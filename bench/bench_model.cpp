@@ -19,8 +19,8 @@
 
 #include "csg/model/cpu.hpp"
 #include "csg/model/features.hpp"
+#include "csg/model/gradients.hpp"
 #include "csg/model/model.hpp"
-#include "csg/model/training.hpp"
 #include "csg/model/weights_file.hpp"
 #include "kernels.hpp"  // src/model: the model's own blocked GEMM
 #include "synthetic_graph.hpp"

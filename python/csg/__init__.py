@@ -37,12 +37,14 @@ __all__ = [
     "Error", "Object", "Room", "Scene", "SceneGraph", "Scorer", "TargetQuery", "Localizer", "Localization",
     "load_scenes", "load_scene", "for_each_scene", "scene_from_json", "save_scene", "save_spark_dsg",
     "build_graph", "graph_json", "evaluate_links", "LinkEvaluation", "search_scene", "cooccurrence_scorer",
-    "receptacle_scorer", "share_dirs", "shipped", "SHIPPED_FILES", "__version__",
+    "receptacle_scorer", "share_dirs", "shipped", "SHIPPED_FILES", "INPUT_FORMATS", "__version__",
 ]
 
 #: Where the shipped files are inside a share folder (the library's list, csg/shipped.hpp):
 #: {"model": "models/csg-tl.csgm", "vectors": ..., "categories": ..., "pairs": ..., ...}.
 SHIPPED_FILES = dict(_csg.SHIPPED_FILES)
+#: The names `format=` takes: "auto" and the library's importer table, in detection order.
+INPUT_FORMATS = tuple(_csg.INPUT_FORMATS)
 
 
 # --- shipped data ---------------------------------------------------------------------------------

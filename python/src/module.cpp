@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -44,8 +45,8 @@ io::LoadOptions load_options(const std::string& format, const std::string& asset
     const std::string& scannet_labels, const std::string& unknown_assets, const std::string& labels,
     const std::vector<std::string>& knowledge) {
   io::LoadOptions o;
-  if (!io::parse_input_format(format, o.format))
-    throw Error(ErrorCode::usage, "", "format", "unknown format '" + format + "'");
+  io::check_format(format, "format");
+  o.format = format;
   if (!io::parse_unknown_assets(unknown_assets, o.unknown_assets))
     throw Error(ErrorCode::usage, "", "unknown_assets", "expected import, skip or error, got '" + unknown_assets + "'");
   o.asset_db = asset_db;
@@ -87,36 +88,38 @@ py::dict query_dict(const TargetQuery& q) {
   return d;
 }
 
-/// csg::Localizer::load's knowledge and CSG-TL scorer, loaded once and shared: localize() is const
-/// and thread-safe (each call prepares its own scene).
+/// A loaded csg::Localizer (csg::Localizer::load: the tools' loader and limits). Each localization
+/// runs in a fork of it, so localize() is const and thread-safe and the knowledge and scorer are
+/// loaded once and shared.
 class PyLocalizer {
  public:
   PyLocalizer(const std::string& vectors, const std::vector<std::string>& knowledge, const std::string& model,
-      const std::string& wordnet, const std::string& name) {
-    LocalizerFiles files;
-    files.model = model;
-    files.vectors = vectors;
-    files.knowledge = knowledge;
-    files.wordnet = wordnet;
-    files.model_name = name;
-    const csg::Localizer loc = csg::Localizer::load(files, Limits{});  // the tools' loader and limits
-    knowledge_ = loc.knowledge();
-    // pybind11 holders cannot be of const types; Python never changes a scorer.
-    scorer_ = std::const_pointer_cast<ItemScorer>(loc.scorer_ptr());
-  }
-  const text::KnowledgeBundle& knowledge() const { return *knowledge_; }
-  ScorerPtr scorer() const { return scorer_; }
-  std::shared_ptr<const text::KnowledgeBundle> knowledge_ptr() const { return knowledge_; }
+      const std::string& wordnet, const std::string& name)
+      : loc_(csg::Localizer::load(files(vectors, knowledge, model, wordnet, name), Limits{})) {}
+  const csg::Localizer& localizer() const { return loc_; }
+  const text::KnowledgeBundle& knowledge() const { return *loc_.knowledge(); }
+  // pybind11 holders cannot be of const types; Python never changes a scorer.
+  ScorerPtr scorer() const { return std::const_pointer_cast<ItemScorer>(loc_.scorer_ptr()); }
+  std::shared_ptr<const text::KnowledgeBundle> knowledge_ptr() const { return loc_.knowledge(); }
 
  private:
-  std::shared_ptr<const text::KnowledgeBundle> knowledge_;
-  ScorerPtr scorer_;
+  static LocalizerFiles files(const std::string& vectors, const std::vector<std::string>& knowledge,
+      const std::string& model, const std::string& wordnet, const std::string& name) {
+    LocalizerFiles f;
+    f.model = model;
+    f.vectors = vectors;
+    f.knowledge = knowledge;
+    f.wordnet = wordnet;
+    f.model_name = name;
+    return f;
+  }
+  csg::Localizer loc_;
 };
 
-/// One localization, with the prepared scene it refers to (the JSON needs the grid).
+/// One localization, with the session whose prepared scene it refers to (the JSON needs the grid).
 struct Localized {
   std::shared_ptr<Scene> scene;
-  std::shared_ptr<PreparedScene> prepared;
+  std::shared_ptr<const csg::Localizer> session;
   LocalizeResult full;  // every item, not only the top ones
   LocalizeOptions opts;
   std::size_t top = 5;
@@ -130,7 +133,7 @@ struct Localized {
     LocalizeOptions o = opts;
     o.top_items = top;
     o.top_regions = top;
-    return csg::to_json(trimmed(), *prepared, o).dump(indent);
+    return csg::to_json(trimmed(), session->scene(), o).dump(indent);
   }
 };
 
@@ -213,6 +216,11 @@ PYBIND11_MODULE(_csg, m) {
   files["categories"] = shipped_files::kCategories;
   files["pairs"] = shipped_files::kPairs;
   m.attr("SHIPPED_FILES") = files;
+  // The input formats, from the importer table (csg/io/importers.hpp), "auto" first.
+  py::list formats;
+  formats.append("auto");
+  for (const io::Importer& i : io::importers()) formats.append(i.name);
+  m.attr("INPUT_FORMATS") = formats;
 
   // csg::Error -> csg.Error with the code (the tools' exit code), its kind, the file and field.
   static py::exception<Error> error(m, "Error");
@@ -479,7 +487,7 @@ PYBIND11_MODULE(_csg, m) {
       .def_property_readonly("node_ids",
           [](const Localized& l) {
             std::vector<std::string> ids;
-            for (const GraphNode& n : l.prepared->graph.nodes()) ids.push_back(n.id);
+            for (const GraphNode& n : l.session->scene().graph.nodes()) ids.push_back(n.id);
             return ids;
           })
       .def_property_readonly(
@@ -538,10 +546,16 @@ PYBIND11_MODULE(_csg, m) {
               mark_known(*copy, known, known_all, scene->id, "known");
               out.scene = copy;
             }
-            out.prepared = std::make_shared<PreparedScene>(PreparedScene::make(*out.scene, out.opts));
-            if (out.prepared->graph.num_nodes() == 0)
+            auto session = std::make_shared<csg::Localizer>(l.localizer().fork());
+            session->options() = out.opts;
+            if (!std::any_of(out.scene->objects.begin(), out.scene->objects.end(),
+                    [](const Object& o) { return o.role == Role::stationary; }))
               throw Error(ErrorCode::invalid, scene->id, "objects", "the scene has no stationary item to search near");
-            out.full = localize(*out.prepared, *l.scorer(), q, robot, out.opts);
+            session->prepare(*out.scene);
+            if (session->scene().graph.num_nodes() == 0)
+              throw Error(ErrorCode::invalid, scene->id, "objects", "the scene has no stationary item to search near");
+            out.full = session->localize(q, robot);
+            out.session = std::move(session);
             return out;
           },
           py::arg("scene"), py::arg("target"), py::arg("robot"), py::arg("preset"), py::arg("radius"),

@@ -99,3 +99,22 @@ def test_errors_name_file_and_field(tmp_path):
     assert e.value.code == 2 and e.value.field == "unknown_assets"
     with pytest.raises(csg.Error):
         csg.build_graph(csg.load_scene(APARTMENT), metric="manhattan")
+
+
+def test_input_formats_follow_the_importer_table():
+    # The same list as the tools' --format help (both read the library's importer table).
+    help_text = tool("csg-build", "--help").stdout
+    line = next(ln for ln in help_text.splitlines() if "--format" in ln)
+    for name in csg.INPUT_FORMATS:
+        assert name in line, (name, line)
+    assert csg.INPUT_FORMATS[0] == "auto" and "procthor" in csg.INPUT_FORMATS
+    # Every name is accepted (the apartment forced as a csg-scene loads; forced as others it is refused
+    # for its content, not for the name); an unknown name is refused by name.
+    assert csg.load_scenes(APARTMENT, format="csg-scene")[0].id == csg.load_scene(APARTMENT).id
+    for name in csg.INPUT_FORMATS:
+        try:
+            csg.load_scenes(APARTMENT, format=name)
+        except csg.Error as e:
+            assert "unknown format" not in str(e), (name, e)
+    with pytest.raises(csg.Error, match="unknown format 'pins'"):
+        csg.load_scenes(APARTMENT, format="pins")

@@ -1,4 +1,5 @@
 #include "csg/eval/links.hpp"
+#include "csg/io/graph_json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -186,8 +187,7 @@ nlohmann::ordered_json LinkEvaluation::to_json() const {
   doc["format"] = "csg-eval-links";
   doc["version"] = 1;
   doc["threshold"] = threshold;
-  doc["edge_rule"] = {
-      {"d_thre", edges.d_thre}, {"metric", to_string(edges.metric)}, {"nearest_fallback", edges.nearest_fallback}};
+  doc["edge_rule"] = io::edge_rule_to_json(edges);
   doc["methods"] = methods;
   if (!known_fractions.empty()) doc["known_fractions"] = known_fractions;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();

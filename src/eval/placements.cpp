@@ -1,4 +1,5 @@
 #include "csg/eval/placements.hpp"
+#include "csg/io/graph_json.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -198,8 +199,7 @@ nlohmann::ordered_json PlacementEvaluation::to_json() const {
   nlohmann::ordered_json doc;
   doc["format"] = "csg-eval-placements";
   doc["version"] = 1;
-  doc["edge_rule"] = {
-      {"d_thre", edges.d_thre}, {"metric", to_string(edges.metric)}, {"nearest_fallback", edges.nearest_fallback}};
+  doc["edge_rule"] = io::edge_rule_to_json(edges);
   doc["methods"] = methods;
   doc["categories"] = categories;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();

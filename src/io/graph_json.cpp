@@ -12,6 +12,10 @@ ordered_json reason_list(std::uint8_t r) {
 }
 }  // namespace
 
+ordered_json edge_rule_to_json(const EdgeRuleOptions& rule) {
+  return {{"d_thre", rule.d_thre}, {"metric", to_string(rule.metric)}, {"nearest_fallback", rule.nearest_fallback}};
+}
+
 ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const std::vector<TargetLinks>& targets,
     const EdgeRuleOptions& rule, const Limits& limits) {
   // An ordered_json object of an edge (5-6 members, a reason array) takes about 700 bytes.
@@ -26,8 +30,7 @@ ordered_json graph_to_json(const Scene& scene, const SceneGraph& graph, const st
   ordered_json doc;
   doc["header"] = {{"format", kGraphFormat}, {"version", kGraphFormatVersion}};
   doc["scene"] = scene.id;
-  doc["edge_rule"] = {
-      {"d_thre", rule.d_thre}, {"metric", to_string(rule.metric)}, {"nearest_fallback", rule.nearest_fallback}};
+  doc["edge_rule"] = edge_rule_to_json(rule);
   ordered_json nodes = ordered_json::array();
   for (const GraphNode& n : graph.nodes()) {
     ordered_json j = {{"id", n.id}, {"category", n.category}, {"center", to_json_array(n.center)}};

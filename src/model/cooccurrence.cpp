@@ -1,4 +1,5 @@
 #include "csg/model/cooccurrence.hpp"
+#include "csg/io/graph_json.hpp"
 
 #include "count_reader.hpp"
 
@@ -144,8 +145,7 @@ std::string CooccurrenceTable::to_json() const {
   nlohmann::ordered_json doc;
   doc["format"] = kCooccurrenceFormat;
   doc["version"] = kCooccurrenceVersion;
-  doc["edge_rule"] = {
-      {"d_thre", rule_.d_thre}, {"metric", csg::to_string(rule_.metric)}, {"nearest_fallback", rule_.nearest_fallback}};
+  doc["edge_rule"] = io::edge_rule_to_json(rule_);
   doc["scenes"] = scenes_;
   doc["overall"] = pair_json(overall_);
   nlohmann::ordered_json targets = nlohmann::ordered_json::object();

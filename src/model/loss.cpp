@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "csg/error.hpp"
-#include "csg/model/training.hpp"
+#include "csg/model/gradients.hpp"
 #include "loss.hpp"
 #include "workspace.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <span>
 
-#include "csg/model/training.hpp"
+#include "csg/model/gradients.hpp"
 
 namespace csg::model::detail {
 

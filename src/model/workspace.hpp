@@ -4,8 +4,8 @@
 
 #include <array>
 
+#include "csg/model/gradients.hpp"
 #include "csg/model/model.hpp"
-#include "csg/model/training.hpp"
 #include "gat.hpp"
 #include "graph.hpp"
 #include "kernels.hpp"

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "csg/model/gradients.hpp"
 #include "csg/model/model.hpp"
-#include "csg/model/training.hpp"
 #include "csg/model/weights_file.hpp"
 
 using namespace csg::model;

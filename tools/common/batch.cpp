@@ -122,7 +122,7 @@ int report_failures(const std::string& tool, const std::vector<ItemResult>& resu
   return (inputs == 1 || fail_fast) ? first_code : 1;
 }
 
-std::string file_stem(const std::string& id) {
+std::string file_name_for_id(const std::string& id) {
   std::string s;
   for (char c : id) {
     const bool ok =

@@ -58,7 +58,7 @@ int report_items(const std::string& tool, const std::vector<ItemResult>& results
 int report_failures(const std::string& tool, const std::vector<ItemResult>& results, bool fail_fast);
 
 /// A file name made from a scene id ("FloorPlan1/ep3/start" -> "FloorPlan1_ep3_start").
-std::string file_stem(const std::string& id);
+std::string file_name_for_id(const std::string& id);
 
 /// Whether a run's combined outputs (csg-localize -o, csg-search --out / --summary) may be
 /// written: some input succeeded and --fail-fast did not stop the run. A run in which every

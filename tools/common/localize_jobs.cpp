@@ -17,7 +17,7 @@ bool is_localize_job_list(const std::string& path, const Limits& limits) {
     ++tried;
     json j;
     if (try_parse_json(line, path, limits, j)) continue;  // a broken line decides nothing
-    return j.is_object() && j.contains("scene") && detect_document(j) == InputFormat::automatic;
+    return j.is_object() && j.contains("scene") && detect_document(j) == nullptr;
   }
   return false;
 }

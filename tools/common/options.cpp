@@ -58,7 +58,7 @@ std::string output_file(
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw Error(ErrorCode::io, out, "", "cannot create the output folder: " + ec.message());
-  return (std::filesystem::path(out) / (file_stem(id) + suffix)).string();
+  return (std::filesystem::path(out) / (file_name_for_id(id) + suffix)).string();
 }
 
 void claim_inputs(OutputClaims& claims, const std::vector<std::string>& files, const std::string& output,
@@ -102,17 +102,12 @@ double parse_number(const std::string& text, const char* option) {
 }
 
 void add_format_option(CLI::App& app, std::string& format) {
-  std::string names;
-  for (const io::InputFormat f : {io::InputFormat::automatic, io::InputFormat::csg_scene, io::InputFormat::ithor,
-           io::InputFormat::procthor, io::InputFormat::rearrangement, io::InputFormat::scannet,
-           io::InputFormat::spark_dsg, io::InputFormat::housekeep})
-    names += (names.empty() ? "" : ", ") + std::string(io::to_string(f));
-  app.add_option("--format", format, "input format: " + names)->capture_default_str();
+  app.add_option("--format", format, "input format: " + io::format_names())->capture_default_str();
 }
 
 void apply_format_option(const std::string& format, io::LoadOptions& load) {
-  if (!io::parse_input_format(format, load.format))
-    throw Error(ErrorCode::usage, "", "--format", "unknown format '" + format + "'");
+  io::check_format(format, "--format");
+  load.format = format;
 }
 
 void add_importer_options(CLI::App& app, io::LoadOptions& load) {

@@ -53,7 +53,7 @@ std::vector<std::string> expand_all(const char* tool, const std::vector<std::str
 
 /// Where one scene's output goes: `out` ending in .json is that file (only valid when the input
 /// gives one scene, `n_scenes`); anything else a folder, created if needed, holding
-/// file_stem(id) + `suffix`. Error(usage / io) naming `input` or the folder otherwise.
+/// file_name_for_id(id) + `suffix`. Error(usage / io) naming `input` or the folder otherwise.
 std::string output_file(
     const std::string& out, const std::string& id, const char* suffix, std::size_t n_scenes, const std::string& input);
 
@@ -74,13 +74,13 @@ double parse_number(const std::string& text, const char* option);
 
 /// How scenes are read and linked (Eq. 1).
 struct SceneRuleOptions {
-  std::string format = "auto";       ///< input format (io::parse_input_format)
+  std::string format = "auto";       ///< input format (an io::importers() name or "auto")
   std::string metric = "center-3d";  ///< Eq. 1 distance metric
   bool no_nearest = false;           ///< disables Eq. 1's nearest-item clause
   EdgeRuleOptions rule;              ///< filled by apply_scene_rule_options()
 };
 
-/// --format, declared once for every scene-reading tool: its help lists io::InputFormat's names.
+/// --format, declared once for every scene-reading tool: its help lists the importer table's names.
 void add_format_option(CLI::App& app, std::string& format);
 /// Parses --format into `load.format`; Error(usage) "unknown format '<s>'" naming --format.
 void apply_format_option(const std::string& format, io::LoadOptions& load);

@@ -213,7 +213,7 @@ void load_training_sources(TrainToolOptions& o) {
   }
   if (!o.rearrangement.empty() && o.rearrangement_weight > 0) {
     io::LoadOptions ro = lo;
-    ro.format = io::InputFormat::rearrangement;
+    ro.format = "rearrangement";
     if (o.episodes > 0) ro.episode_last = o.episodes - 1;
     train::TrainingSource& r = train::source(spec, "rearrangement");
     r.weight = o.rearrangement_weight, r.count_priors = false, r.exclude_from = o.rearrangement_of;

@@ -15,6 +15,10 @@ namespace csg::io {
 inline constexpr std::string_view kGraphFormat = "csg-graph";
 inline constexpr int kGraphFormatVersion = 1;
 
+/// The edge rule's parameters as every document that records them writes them
+/// (`{"d_thre", "metric", "nearest_fallback"}`).
+ordered_json edge_rule_to_json(const EdgeRuleOptions& rule);
+
 /// Serialises a graph (each undirected pair once, src < dst) and the targets' links. Throws
 /// Error(limit) before building anything when the document's estimated memory (about 700 bytes
 /// per edge in the JSON tree) exceeds `limits.max_work_bytes`.

@@ -3,15 +3,17 @@
 /// One entry point for every scene input libcsg reads: format detection, folder expansion, and
 /// the importers behind it (csg-scene, AI2-THOR metadata, ProcTHOR houses — also as JSON Lines,
 /// one house per line —, rearrangement episodes, ScanNet scan folders, Spark-DSG graphs,
-/// Housekeep episode files).
+/// Housekeep episode files; the table of them is io/importers.hpp).
 /// csg-build, csg-localize, csg-search and csg-knowledge all read through it.
 
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "csg/error.hpp"
+#include "csg/io/importers.hpp"
 #include "csg/io/ithor.hpp"
 #include "csg/io/json.hpp"
 #include "csg/io/roles.hpp"
@@ -20,16 +22,11 @@
 
 namespace csg::io {
 
-/// The input formats. `automatic` detects from the content (and, for folders, their files).
-enum class InputFormat { automatic, csg_scene, ithor, procthor, rearrangement, scannet, spark_dsg, housekeep };
-
-const char* to_string(InputFormat f) noexcept;
-/// Parses "auto", "csg-scene", "ithor", "procthor", "rearrangement", "scannet", "spark-dsg", "housekeep".
-bool parse_input_format(std::string_view s, InputFormat& out) noexcept;
-
 /// What the loaders need beyond the input path.
 struct LoadOptions {
-  InputFormat format = InputFormat::automatic;
+  /// An importer's name (io/importers.hpp: "csg-scene", "ithor", "procthor", ...) forces that
+  /// format; "auto" detects it from the content (and, for folders, their files).
+  std::string format = "auto";
   Limits limits;
   std::string asset_db;          ///< ProcTHOR asset database; default: asset-database.json next to or above the house
   std::string ithor_rooms;       ///< folder of FloorPlan*_physics.json, the rearrangement episodes' base rooms
@@ -45,25 +42,27 @@ struct LoadOptions {
   /// Spark-DSG labels); unset = default_category_role(). The tools fill it from the knowledge base.
   CategoryRole category_role;
   std::string labels;  ///< Spark-DSG: label file (Hydra label-space YAML or label,name CSV); empty = the file's own
+  /// A program's own formats: rows tried before the built-in ones, in detection and by name.
+  std::vector<Importer> extra_importers;
 };
 
-/// Detects the format of a file or folder from its content (for a JSON Lines file, from its first
-/// line). Throws csg::Error(unsupported) naming the path when it is none of the known formats,
-/// Error(io) when it cannot be read.
-InputFormat detect_format(const std::string& path, const Limits& limits = {});
+/// The importer of a file or folder, from its content (for a JSON Lines file, from its first
+/// line); `extra` rows are tried first. Throws csg::Error(unsupported) naming the path when it is
+/// none of the known formats, Error(io) when it cannot be read.
+const Importer& detect_format(const std::string& path, const Limits& limits = {}, std::span<const Importer> extra = {});
 
-/// The format of a parsed JSON document (a file's or a JSON Lines line's), from its content;
-/// InputFormat::automatic when it is none of the known scene formats.
-InputFormat detect_document(const json& doc);
+/// The importer of a parsed JSON document (a file's or a JSON Lines line's), from its content;
+/// null when it is none of the known scene formats.
+const Importer* detect_document(const json& doc, std::span<const Importer> extra = {});
 
 /// True if `path` is a JSON Lines file (`*.jsonl`, `*.jsonl.gz`) whose first non-blank line is a
 /// scene of a known format, i.e. a scene list the loader reads (one scene per line).
 bool is_scene_lines(const std::string& path, const Limits& limits = {});
 
 /// The inputs inside a folder, sorted by name: scene files (*.json, *.json.gz, *.jsonl,
-/// *.jsonl.gz) and ScanNet scan folders. A path that is a file or a scan folder expands to itself.
-/// Entries of a folder that are not regular files (a FIFO or device named *.json, which would
-/// block or never end) are left out and, when `skipped` is given, appended to it.
+/// *.jsonl.gz) and folders a built-in importer reads (ScanNet scan folders). A path that is a file or a scan folder
+/// expands to itself. Entries of a folder that are not regular files (a FIFO or device named *.json, which would block
+/// or never end) are left out and, when `skipped` is given, appended to it.
 std::vector<std::string> expand_inputs(const std::string& path, std::vector<std::string>* skipped = nullptr);
 
 /// What the loader reports about one scene beyond the scene itself.
@@ -100,14 +99,8 @@ class SceneLoader {
   const LoadOptions& options() const noexcept { return opts_; }
 
  private:
-  struct Cache;
-  Scene load_document(
-      const json& doc, InputFormat fmt, const std::string& path, const std::string& name, SceneInfo& info);
-  /// `doc`: the file's document when it was parsed already (format detection), else null.
-  void for_each_episode(const std::string& path, const std::function<void(Scene&&, const SceneInfo&)>& on_scene,
-      const json* doc = nullptr);
   LoadOptions opts_;
-  std::unique_ptr<Cache> cache_;
+  std::unique_ptr<ImportCache> cache_;
 };
 
 /// Convenience: SceneLoader(opts).load(path).

@@ -17,9 +17,9 @@
 #include <nlohmann/json.hpp>
 
 #include "csg/eval/metrics.hpp"
+#include "csg/model/gradients.hpp"
 #include "csg/model/graph_input.hpp"
 #include "csg/model/model.hpp"
-#include "csg/model/training.hpp"
 
 namespace csg::model {
 

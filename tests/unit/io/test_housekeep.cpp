@@ -150,11 +150,7 @@ TEST(Housekeep, FixtureEpisode) {
 }
 
 TEST(Housekeep, DetectedAndLoadedThroughSceneLoader) {
-  EXPECT_EQ(csg::io::detect_format(kFixture.string()), csg::io::InputFormat::housekeep);
-  csg::io::InputFormat f{};
-  ASSERT_TRUE(csg::io::parse_input_format("housekeep", f));
-  EXPECT_EQ(f, csg::io::InputFormat::housekeep);
-  EXPECT_STREQ(csg::io::to_string(f), "housekeep");
+  EXPECT_EQ(&csg::io::detect_format(kFixture.string()), csg::io::find_importer("housekeep"));
   // The gzip-compressed file reads the same.
   TempDir tmp;
   const fs::path gz = tmp / "val_Tiny_0_int.json.gz";

@@ -150,7 +150,7 @@ TEST(JsonLines, GzipFileFolderExpansionAndDetection) {
   ASSERT_EQ(inputs.size(), 2u);
   EXPECT_EQ(fs::path(inputs[0]).filename(), "train.jsonl.gz");
   EXPECT_EQ(fs::path(inputs[1]).filename(), "val.jsonl");
-  EXPECT_EQ(csg::io::detect_format((tmp / "val.jsonl").string()), csg::io::InputFormat::procthor);
+  EXPECT_STREQ(csg::io::detect_format((tmp / "val.jsonl").string()).name, "procthor");
   EXPECT_TRUE(csg::io::is_scene_lines((tmp / "val.jsonl").string()));
   write_text(tmp / "list.jsonl", "{\"scene\": \"a.json\", \"targets\": [\"mug\"]}\n");
   EXPECT_FALSE(csg::io::is_scene_lines((tmp / "list.jsonl").string()));

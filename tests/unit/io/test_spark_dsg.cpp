@@ -262,7 +262,7 @@ TEST(SparkDsg, LoaderDetectsTheFormatAndUsesTheLabelFile) {
   TempDir tmp;
   write_text(tmp / "legacy_dsg.json", legacy_doc().dump());
   write_text(tmp / "labels.csv", "16,table\n2,books\n");
-  EXPECT_EQ(csg::io::detect_format((tmp / "legacy_dsg.json").string()), csg::io::InputFormat::spark_dsg);
+  EXPECT_STREQ(csg::io::detect_format((tmp / "legacy_dsg.json").string()).name, "spark-dsg");
   csg::io::LoadOptions opts;
   opts.labels = (tmp / "labels.csv").string();
   const auto scenes = csg::io::load_scenes((tmp / "legacy_dsg.json").string(), opts);

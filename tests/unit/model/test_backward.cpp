@@ -7,8 +7,8 @@
 #include <random>
 
 #include "csg/error.hpp"
+#include "csg/model/gradients.hpp"
 #include "csg/model/model.hpp"
-#include "csg/model/training.hpp"
 #include "csg/model/weights_file.hpp"
 #include "gradient_fixture.hpp"
 

@@ -1,7 +1,9 @@
 #pragma once
-/// @file model/training.hpp
+/// @file model/gradients.hpp
 /// Hand-written backward pass of CSG-TL and its loss (paper Eq. 4, plus an optional listwise
-/// term), and the Adam optimiser. Training loops live elsewhere; these are their building blocks.
+/// term), and the Adam optimiser: the building blocks of training. Three layers, one job each:
+/// these gradients; the loop over epochs (model/trainer.hpp); and the end-to-end run from scenes to
+/// a weights file (train/training_run.hpp, with the training-set assembly in train/dataset.hpp).
 
 #include <cstddef>
 #include <cstdint>
