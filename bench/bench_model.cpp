@@ -294,6 +294,56 @@ std::vector<TargetInput> shipped_targets(const GraphInput& scene, int count) {
   return out;
 }
 
+// One whole forward (BasicModel::forward) of the benchmark model (range(0) = 0, both_ways) or the
+// shipped one (1) at N = range(1), with the stages timed (Workspace::time_stages): per-stage
+// microseconds per query, each stage's share, the whole forward's share of the FMA peak (of_peak,
+// from the wall time with timing on; BM_Forward / BM_ShippedForward give it without) and the
+// dense products' own share (dense_of_peak: their FLOP over the projections' time).
+void BM_ForwardStages(benchmark::State& st) {
+  const bool shipped = st.range(0) == 1;
+  const int N = static_cast<int>(st.range(1));
+  Model bench(bench_config(TargetFlow::both_ways));
+  bench.init_random(1);
+  const Model& m = shipped ? shipped_model() : bench;
+  const GraphInput in = shipped ? shipped_query(N, 1234) : synthetic_query(m.config(), N, kRealProfile, 1234);
+  Workspace<float> ws;
+  ws.time_stages(true);
+  m.forward(in, ws);
+  ForwardStageTimes sum;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(m.forward(in, ws).data());
+    const ForwardStageTimes t = ws.stage_times();
+    sum.inputs += t.inputs;
+    sum.projections += t.projections;
+    sum.gathers += t.gathers;
+    sum.attention += t.attention;
+    sum.head += t.head;
+  }
+  const double q = static_cast<double>(st.iterations()), total = sum.total();
+  const auto f = flops(m.config(), in.num_nodes(), in.num_edges(), static_cast<double>(in.edge_table.rows()));
+  for (const auto& [name, v] : {std::pair<const char*, double>{"inputs", sum.inputs}, {"projections", sum.projections},
+           {"gathers", sum.gathers}, {"attention", sum.attention}, {"head", sum.head}}) {
+    st.counters[std::string(name) + "_us"] = v / q * 1e6;
+    st.counters[std::string(name) + "_share"] = v / total;
+  }
+  st.counters["dense_of_peak"] = f.dense / (sum.projections / q) / 1e9 / peak_gflops();
+  flop_counters(st, f.total());
+}
+BENCHMARK(BM_ForwardStages)->ArgsProduct({{0, 1}, {50, 1000}})->Unit(benchmark::kMicrosecond);
+
+// The shipped model's whole forward at N = range(0) (no stage timing): its share of the FMA peak.
+void BM_ShippedForward(benchmark::State& st) {
+  const Model& m = shipped_model();
+  const GraphInput in = shipped_query(static_cast<int>(st.range(0)), 1234);
+  Workspace<float> ws;
+  m.forward(in, ws);
+  for (auto _ : st) benchmark::DoNotOptimize(m.forward(in, ws).data());
+  graph_counters(st, in);
+  flop_counters(
+      st, flops(m.config(), in.num_nodes(), in.num_edges(), static_cast<double>(in.edge_table.rows())).total());
+}
+BENCHMARK(BM_ShippedForward)->Arg(50)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
 void BM_ShippedTargetsLoop(benchmark::State& st) {
   const Model& m = shipped_model();
   const int N = static_cast<int>(st.range(0)), targets = static_cast<int>(st.range(1));

@@ -166,7 +166,8 @@ inline FlopCount flops(const model::ModelConfig& c, double N, double E, double U
   const double n = N + 1;                                                      // + target
   const double Et = E + N + (c.flow == model::TargetFlow::both_ways ? N : 0);  // TC edges
   const double Eg = Et + n;                                                    // + self-loops
-  const double F = c.node_features, G1 = c.gat_width(), H = c.gat_heads, T = c.tc_width(), Ht = c.tc_heads;
+  // F: the first layer's input width (node features, attributes and node-input priors).
+  const double F = c.input_width(), G1 = c.gat_width(), H = c.gat_heads, T = c.tc_width(), Ht = c.tc_heads;
   const double Dt = c.edge_text_features, G = c.edge_numeric_features, M = c.mlp_hidden, D = c.fused_width();
   FlopCount f;
   // GATConv: h = W x; attention scores a_s.h, a_d.h; softmax (~5 per edge and head); alpha * h_j.
@@ -181,6 +182,11 @@ inline FlopCount flops(const model::ModelConfig& c, double N, double E, double U
   // Link head: node half W1[:, D:] v̂_i for every node, target half once, then hidden + output.
   f.dense += 2 * N * D * M;
   f.sparse += 2 * D * M + N * (2 * M + 2 * M);
+  // Bilinear head term (rank R): item and target projections, then one dot per item.
+  if (c.bilinear_rank > 0) {
+    f.dense += 2 * N * D * c.bilinear_rank;
+    f.sparse += 2 * D * c.bilinear_rank + 2 * N * c.bilinear_rank;
+  }
   return f;
 }
 

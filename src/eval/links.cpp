@@ -123,62 +123,103 @@ LinkEvaluation evaluate_links(const std::vector<LinkDataset>& datasets, const st
   ev.known_fractions = opts.known_fractions;
   const std::vector<double> fractions = opts.known_fractions.empty() ? std::vector<double>{0.0} : opts.known_fractions;
 
-  for (const LinkDataset& ds : datasets)
-    for (const double known : fractions) {
+  // One fraction's sums over a dataset's cases, in case order.
+  struct Sums {
+    std::map<std::string, std::vector<LinkSummary>> groups;
+    std::vector<LinkSummary> all;
+    void add(const CaseResult& c) {
+      auto& g = groups[c.group];
+      if (g.empty()) g.resize(c.metrics.size());
+      for (std::size_t m = 0; m < c.metrics.size(); ++m) {
+        g[m].add(c.metrics[m]);
+        all[m].add(c.metrics[m]);
+      }
+    }
+  };
+  const auto targets_of = [&](const Scene& s) {
+    std::vector<std::size_t> t;
+    for (std::size_t o = 0; o < s.objects.size(); ++o)
+      if (s.objects[o].role == Role::movable && (!opts.keep_target || opts.keep_target(s.objects[o]))) t.push_back(o);
+    return t;
+  };
+
+  for (const LinkDataset& ds : datasets) {
+    std::vector<Sums> sums(fractions.size());
+    for (Sums& f : sums) f.all.resize(scorers.size());
+    if (ds.cases.empty()) {
+      // Every movable object of every scene, scene by scene: a batch of scenes at a time, so that a
+      // streamed dataset (`source`) holds one batch in memory. Workers take a batch's scenes in turn
+      // and write into their own slot (the failure of the earliest scene is the one reported,
+      // whatever `threads`); sums are added in scene order, so results do not depend on the batch.
+      std::vector<const Scene*> batch;
+      std::vector<Scene> owned;
+      const auto run_batch = [&] {
+        for (std::size_t f = 0; f < fractions.size(); ++f) {
+          std::vector<std::vector<CaseResult>> per_scene(batch.size());
+          detail::for_each_index(batch.size(), opts.threads, [&](std::size_t s) {
+            const std::vector<std::size_t> t = targets_of(*batch[s]);
+            if (!t.empty()) per_scene[s] = run_scene(*batch[s], t, scorers, opts, query, fractions[f]);
+          });
+          for (const auto& cases : per_scene)
+            for (const CaseResult& c : cases) sums[f].add(c);
+        }
+        batch.clear();
+        owned.clear();
+      };
+      if (ds.source) {
+        const std::size_t size = std::max<std::size_t>(1, opts.stream_batch);
+        owned.reserve(size);
+        ds.source([&](Scene&& s) {
+          owned.push_back(std::move(s));
+          if (owned.size() == size) {
+            for (const Scene& o : owned) batch.push_back(&o);
+            run_batch();
+          }
+        });
+        for (const Scene& o : owned) batch.push_back(&o);
+      } else {
+        for (const Scene& sc : ds.scenes) batch.push_back(&sc);
+      }
+      run_batch();
+    } else {
+      if (ds.source)
+        throw Error(ErrorCode::usage, ds.name, "cases", "a streamed dataset (source) takes no explicit cases");
       // Targets per scene, in case order within each scene.
       std::vector<std::vector<std::size_t>> targets(ds.scenes.size());
       std::vector<std::pair<std::size_t, std::size_t>> order;  // (scene, position in targets[scene])
-      if (ds.cases.empty()) {
-        for (std::size_t s = 0; s < ds.scenes.size(); ++s)
-          for (std::size_t o = 0; o < ds.scenes[s].objects.size(); ++o)
-            if (ds.scenes[s].objects[o].role == Role::movable &&
-                (!opts.keep_target || opts.keep_target(ds.scenes[s].objects[o]))) {
-              order.emplace_back(s, targets[s].size());
-              targets[s].push_back(o);
-            }
-      } else {
-        for (std::size_t c = 0; c < ds.cases.size(); ++c) {
-          const LinkCase& lc = ds.cases[c];
-          const std::string field = "cases[" + std::to_string(c) + "]";
-          if (lc.scene >= ds.scenes.size())
-            throw Error(ErrorCode::invalid, ds.name, field + ".scene", "no scene " + std::to_string(lc.scene));
-          const Scene& s = ds.scenes[lc.scene];
-          if (lc.target >= s.objects.size())
-            throw Error(ErrorCode::invalid, ds.name, field + ".target",
-                "scene " + s.id + " has no object " + std::to_string(lc.target));
-          if (s.objects[lc.target].role != Role::movable)
-            throw Error(ErrorCode::invalid, ds.name, field + ".target",
-                "object " + s.objects[lc.target].id + " of " + s.id + " is not movable");
-          order.emplace_back(lc.scene, targets[lc.scene].size());
-          targets[lc.scene].push_back(lc.target);
-        }
+      for (std::size_t c = 0; c < ds.cases.size(); ++c) {
+        const LinkCase& lc = ds.cases[c];
+        const std::string field = "cases[" + std::to_string(c) + "]";
+        if (lc.scene >= ds.scenes.size())
+          throw Error(ErrorCode::invalid, ds.name, field + ".scene", "no scene " + std::to_string(lc.scene));
+        const Scene& s = ds.scenes[lc.scene];
+        if (lc.target >= s.objects.size())
+          throw Error(ErrorCode::invalid, ds.name, field + ".target",
+              "scene " + s.id + " has no object " + std::to_string(lc.target));
+        if (s.objects[lc.target].role != Role::movable)
+          throw Error(ErrorCode::invalid, ds.name, field + ".target",
+              "object " + s.objects[lc.target].id + " of " + s.id + " is not movable");
+        order.emplace_back(lc.scene, targets[lc.scene].size());
+        targets[lc.scene].push_back(lc.target);
       }
-
-      // Scenes are independent; workers take them in turn and write into their own slot (the
-      // failure of the earliest scene is the one reported, whatever `threads`).
-      std::vector<std::vector<CaseResult>> per_scene(ds.scenes.size());
-      detail::for_each_index(ds.scenes.size(), opts.threads, [&](std::size_t s) {
-        if (!targets[s].empty()) per_scene[s] = run_scene(ds.scenes[s], targets[s], scorers, opts, query, known);
-      });
-
-      std::map<std::string, std::vector<LinkSummary>> groups;
-      std::vector<LinkSummary> all(scorers.size());
-      for (const auto& [s, k] : order) {
-        const CaseResult& c = per_scene[s][k];
-        auto& g = groups[c.group];
-        if (g.empty()) g.resize(scorers.size());
-        for (std::size_t m = 0; m < scorers.size(); ++m) {
-          g[m].add(c.metrics[m]);
-          all[m].add(c.metrics[m]);
-        }
+      for (std::size_t f = 0; f < fractions.size(); ++f) {
+        std::vector<std::vector<CaseResult>> per_scene(ds.scenes.size());
+        detail::for_each_index(ds.scenes.size(), opts.threads, [&](std::size_t s) {
+          if (!targets[s].empty())
+            per_scene[s] = run_scene(ds.scenes[s], targets[s], scorers, opts, query, fractions[f]);
+        });
+        for (const auto& [s, k] : order) sums[f].add(per_scene[s][k]);
       }
-      auto emit = [&](const std::string& group, const std::vector<LinkSummary>& sums) {
-        for (std::size_t m = 0; m < scorers.size(); ++m)
-          ev.results.push_back({ev.methods[m], ds.name, group, known, sums[m]});
-      };
-      for (const auto& [name, sums] : groups) emit(name, sums);
-      if (groups.size() != 1) emit("all", all);
     }
+    for (std::size_t f = 0; f < fractions.size(); ++f) {
+      auto emit = [&](const std::string& group, const std::vector<LinkSummary>& g) {
+        for (std::size_t m = 0; m < scorers.size(); ++m)
+          ev.results.push_back({ev.methods[m], ds.name, group, fractions[f], g[m]});
+      };
+      for (const auto& [name, g] : sums[f].groups) emit(name, g);
+      if (sums[f].groups.size() != 1) emit("all", sums[f].all);
+    }
+  }
   return ev;
 }
 

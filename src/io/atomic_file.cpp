@@ -104,24 +104,30 @@ void clean_stale_temporaries(const fs::path& dir) {
 
 }  // namespace
 
-void write_file_atomic(const std::string& path, std::string_view content) {
-  static std::atomic<unsigned> counter{0};
-  if (path == "-") {
+namespace {
+constexpr std::size_t kStreamBuffer = std::size_t(1) << 20;
+std::atomic<unsigned> temp_counter{0};
+}  // namespace
+
+AtomicStream::AtomicStream(std::string path) : path_(std::move(path)) {
+  if (path_ == "-") {
     // stdout: whatever buffered text the tool printed before goes first.
     if (std::fflush(stdout) != 0) throw Error(ErrorCode::io, "stdout", "", "write failed: " + errno_text());
-    write_stream(STDOUT_FILENO, false, "stdout", content);
+    fd_ = STDOUT_FILENO;
+    through_ = true;
     return;
   }
-  if (path.empty()) throw Error(ErrorCode::io, path, "", "empty output path");
+  if (path_.empty()) throw Error(ErrorCode::io, path_, "", "empty output path");
   // A symbolic link is followed, never replaced: the file it names is written (atomically).
-  const fs::path target = resolve_links(path);
+  const fs::path target = resolve_links(path_);
   struct stat st {};
   if (::stat(target.c_str(), &st) == 0) {
-    if (S_ISDIR(st.st_mode)) throw Error(ErrorCode::io, path, "", "is a folder, not a file");
+    if (S_ISDIR(st.st_mode)) throw Error(ErrorCode::io, path_, "", "is a folder, not a file");
     if (!S_ISREG(st.st_mode)) {
-      const int fd = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
-      if (fd < 0) throw Error(ErrorCode::io, path, "", "cannot open for writing: " + errno_text());
-      write_stream(fd, true, path, content);
+      fd_ = ::open(target.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+      if (fd_ < 0) throw Error(ErrorCode::io, path_, "", "cannot open for writing: " + errno_text());
+      through_ = true;
+      own_fd_ = true;
       return;
     }
   }
@@ -133,29 +139,84 @@ void write_file_atomic(const std::string& path, std::string_view content) {
   name += ".tmp.";
   name += std::to_string(::getpid());
   name += '.';
-  name += std::to_string(counter.fetch_add(1));
-  const fs::path tmp = dir / name;
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error(ErrorCode::io, path, "", "cannot create a temporary file next to it: " + errno_text());
-  if (!write_all(fd, content)) {
+  name += std::to_string(temp_counter.fetch_add(1));
+  target_ = target.string();
+  temp_ = (dir / name).string();
+  fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(ErrorCode::io, path_, "", "cannot create a temporary file next to it: " + errno_text());
+  own_fd_ = true;
+}
+
+AtomicStream::~AtomicStream() {
+  if (own_fd_ && fd_ >= 0) ::close(fd_);
+  if (!committed_ && !temp_.empty()) ::unlink(temp_.c_str());
+}
+
+void AtomicStream::write_out(std::string_view s) {
+  if (!write_all(fd_, s)) {
     const std::string why = errno_text();
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw Error(ErrorCode::io, path, "", "write failed: " + why);
+    throw Error(ErrorCode::io, path_, "", "write failed: " + why);
   }
-  const bool synced = ::fsync(fd) == 0;
+  written_ += s.size();
+}
+
+void AtomicStream::append(std::string_view s) {
+  if (committed_) throw Error(ErrorCode::io, path_, "", "appended to after commit()");
+  if (buf_.size() + s.size() <= kStreamBuffer) {
+    buf_.append(s);
+    return;
+  }
+  write_out(buf_);
+  buf_.clear();
+  if (s.size() >= kStreamBuffer)
+    write_out(s);
+  else
+    buf_.assign(s);
+}
+
+void AtomicStream::truncate(std::uint64_t size) {
+  if (size >= written_) {
+    if (size - written_ < buf_.size()) buf_.resize(static_cast<std::size_t>(size - written_));
+    return;
+  }
+  if (through_) throw Error(ErrorCode::io, path_, "", "cannot take back output already written to a stream or device");
+  buf_.clear();
+  if (::ftruncate(fd_, static_cast<off_t>(size)) != 0 || ::lseek(fd_, static_cast<off_t>(size), SEEK_SET) < 0)
+    throw Error(ErrorCode::io, path_, "", "cannot truncate the temporary file: " + errno_text());
+  written_ = size;
+}
+
+void AtomicStream::commit() {
+  if (committed_) return;
+  write_out(buf_);
+  buf_.clear();
+  if (through_) {
+    committed_ = true;
+    if (own_fd_) {
+      own_fd_ = false;
+      if (::close(fd_) != 0) throw Error(ErrorCode::io, path_, "", "close failed: " + errno_text());
+    }
+    return;
+  }
+  const bool synced = ::fsync(fd_) == 0;
   const std::string sync_error = synced ? "" : errno_text();
-  const bool closed = ::close(fd) == 0;
+  own_fd_ = false;
+  const bool closed = ::close(fd_) == 0;
   if (!synced || !closed) {
     const std::string why = synced ? errno_text() : sync_error;
-    ::unlink(tmp.c_str());
-    throw Error(ErrorCode::io, path, "", "flush failed: " + why);
+    throw Error(ErrorCode::io, path_, "", "flush failed: " + why);  // the destructor removes the temporary
   }
-  if (std::rename(tmp.c_str(), target.c_str()) != 0) {
+  if (std::rename(temp_.c_str(), target_.c_str()) != 0) {
     const std::string why = errno_text();
-    ::unlink(tmp.c_str());
-    throw Error(ErrorCode::io, path, "", "cannot rename the temporary file into place: " + why);
+    throw Error(ErrorCode::io, path_, "", "cannot rename the temporary file into place: " + why);
   }
+  committed_ = true;
+}
+
+void write_file_atomic(const std::string& path, std::string_view content) {
+  AtomicStream out(path);
+  out.append(content);
+  out.commit();
 }
 
 }  // namespace csg::io

@@ -126,6 +126,18 @@ Workspace<S>::Workspace(Workspace&&) noexcept = default;
 template <typename S>
 Workspace<S>& Workspace<S>::operator=(Workspace&&) noexcept = default;
 template <typename S>
+void Workspace<S>::time_stages(bool on) noexcept {
+  impl_->clock.on = on;
+  impl_->clock.ns.fill(0);
+}
+template <typename S>
+ForwardStageTimes Workspace<S>::stage_times() const noexcept {
+  const auto& ns = impl_->clock.ns;
+  using C = detail::StageClock;
+  return {ns[C::inputs] * 1e-9, ns[C::projections] * 1e-9, ns[C::gathers] * 1e-9, ns[C::attention] * 1e-9,
+      ns[C::head] * 1e-9};
+}
+template <typename S>
 SceneCache<S>::SceneCache() : impl_(std::make_unique<detail::SceneCacheImpl<S>>()) {}
 template <typename S>
 SceneCache<S>::~SceneCache() = default;
@@ -323,9 +335,12 @@ void detail::forward_graph(
     const BasicModel<S>& model, const GraphInput& in, WorkspaceImpl<S>& w, const TrainingNoise& noise) {
   const ModelConfig& cfg = model.config();
   const auto P = make_tensors<CMatMap<S>>(cfg, model.parameters().data());
+  StageClock& clock = w.clock;
+  clock.start();
   load_x0(cfg, in, true, w);
   tc_load(cfg, in, w.tc);
   build_graph(in, true, cfg.flow, w.g);
+  clock.lap(StageClock::inputs);
   const Index n = w.g.n, N = w.N, G1 = cfg.gat_width(), T = cfg.tc_width();
   const float pa = noise.attention_dropout, pf = noise.feature_dropout, pi = noise.input_dropout;
   using detail::splitmix64;
@@ -341,7 +356,12 @@ void detail::forward_graph(
     auto& st = w.gat[static_cast<std::size_t>(l)];
     const auto stream = static_cast<std::uint64_t>(2 * l);
     const S* am = w.drop_att ? draw_mask(st.amask, Eg * cfg.gat_heads, noise.seed, stream + 1, pa) : nullptr;
-    gat_forward(P.gat[static_cast<std::size_t>(l)], X, w.g, st, am);
+    // gat_forward, with the projection and the attention timed apart.
+    auto h = st.h.mat(n, P.gat[static_cast<std::size_t>(l)].w.rows());
+    gemm_nt(h, X, P.gat[static_cast<std::size_t>(l)].w, false);
+    clock.lap(StageClock::projections);
+    gat_attend_all(P.gat[static_cast<std::size_t>(l)], w.g, st, am);
+    clock.lap(StageClock::attention);
     // The ELU output stays intact (the backward pass takes its slope from it); the next layer
     // reads the dropped copy.
     new (&X) MatMap<S>(st.x.view(n, G1));
@@ -354,7 +374,7 @@ void detail::forward_graph(
   }
   const auto tstream = static_cast<std::uint64_t>(2 * cfg.gat_layers);
   const S* amt = w.drop_att ? draw_mask(w.tc.amask, Et * cfg.tc_heads, noise.seed, tstream + 1, pa) : nullptr;
-  tc_forward(cfg, P.tc, X, w.g, w.tc, amt);
+  tc_forward(cfg, P.tc, X, w.g, w.tc, amt, &clock);
   const float pc = noise.context_dropout;
   w.drop_out = w.drop_feat || pc > 0.0f;
   if (w.drop_out) {
@@ -376,6 +396,7 @@ void detail::forward_graph(
   head_nodes(cfg, P.head, MatMap<S>(vhat.data(), N, vhat.cols()), w.head);
   auto vt = MatMap<S>(vhat.data() + N * vhat.cols(), 1, vhat.cols());
   head_target(cfg, P.head, vt, w.head, N, in.pair_priors, model.calibration(), in.num_scored(), w.head);
+  clock.lap(StageClock::head);
 }
 
 template void detail::forward_graph<float>(

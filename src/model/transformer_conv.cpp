@@ -45,7 +45,10 @@ void tc_load(const ModelConfig& cfg, const GraphInput& in, TcState<S>& st) {
 
 template <typename S>
 void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g,
-    TcState<S>& st, const S* amask) noexcept {
+    TcState<S>& st, const S* amask, StageClock* clock) noexcept {
+  const auto lap = [clock](StageClock::Stage s) {
+    if (clock) clock->lap(s);
+  };
   const Index n = g.n, H = cfg.tc_heads, C = cfg.tc_channels, T = H * C;
   const Index Dt = cfg.edge_text_features, G = cfg.edge_numeric_features;
   const Index Pe = cfg.uses(kPriorTargetEdge) ? cfg.pair_priors : 0;
@@ -64,6 +67,7 @@ void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const Ma
   if (G > 0) gemm_nt(en, st.numeric.view(st.E, G), P.e_w.middleCols(Dt, G), false);
   auto ep = st.epri.mat(Pe > 0 ? st.N : 0, T);
   if (Pe > 0) gemm_nt(ep, st.priors.view(st.N, Pe), P.e_w.middleCols(Dt + G, Pe), false);
+  lap(StageClock::projections);
   const Index Et = g.off[static_cast<std::size_t>(n)];
   // E_ij of every edge: table part + numeric part (scene edges) + prior part (target links).
   auto eall = st.eall.mat(Et, T);
@@ -74,6 +78,7 @@ void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const Ma
     if (nu >= 0 && G > 0) eall.row(kk) += en.row(nu);
     if (pi >= 0 && Pe > 0) eall.row(kk) += ep.row(pi);
   }
+  lap(StageClock::gathers);
   auto al = st.alpha.mat(Et, H);
   auto m = st.m.mat(n, T);
   auto out = st.out.mat(n, T);
@@ -107,6 +112,7 @@ void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const Ma
     else
       out.row(i) = m.row(i) + s.row(i);
   }
+  lap(StageClock::attention);
 }
 
 template <typename S>
@@ -236,7 +242,7 @@ void tc_backward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const M
 #define CSG_TC_INSTANTIATE(S)                                                                                    \
   template void tc_load<S>(const ModelConfig&, const GraphInput&, TcState<S>&);                                  \
   template void tc_forward<S>(const ModelConfig&, const TcTensors<CMatMap<S>>&, const MatMap<S>&, const Graph&,  \
-      TcState<S>&, const S*) noexcept;                                                                           \
+      TcState<S>&, const S*, StageClock*) noexcept;                                                              \
   template void tc_target_row<S>(const ModelConfig&, const TcTensors<CMatMap<S>>&, const MatMap<S>&,             \
       const TcState<S>&, std::span<const std::int32_t>, const Eigen::MatrixXf&, TcRowScratch<S>&,                \
       MatMap<S>&) noexcept;                                                                                      \

@@ -16,6 +16,7 @@
 #include "graph.hpp"
 #include "kernels.hpp"
 #include "layout.hpp"
+#include "stage_clock.hpp"
 
 namespace csg::model::detail {
 
@@ -45,7 +46,7 @@ void tc_load(const ModelConfig& cfg, const GraphInput& in, TcState<S>& st);
 /// The layer over `g` for inputs X (n x Tin), into st.out (n x T).
 template <typename S>
 void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g,
-    TcState<S>& st, const S* amask = nullptr) noexcept;
+    TcState<S>& st, const S* amask = nullptr, StageClock* clock = nullptr) noexcept;
 
 /// The target's row when scene nodes do not depend on the target: incoming from every scene node
 /// with the edge rows `tef` (N) and the target's pair priors `priors` (N x P, used when the model

@@ -11,12 +11,14 @@
 #include "kernels.hpp"
 #include "layout.hpp"
 #include "link_head.hpp"
+#include "stage_clock.hpp"
 #include "transformer_conv.hpp"
 
 namespace csg::model::detail {
 
 template <typename S>
 struct WorkspaceImpl {
+  StageClock clock;  // forward_graph's per-stage times (Workspace::time_stages)
   Graph g;
   Index N = 0;
   Buf<S> x0;                                   // n x input_width: [x, attributes, node-input priors]

@@ -156,10 +156,34 @@ std::vector<eval::LinkDataset> load_test_datasets(const EvalToolOptions& o) {
       if (other.name == name)
         throw Error(
             ErrorCode::usage, spec, "--test", "two test datasets are called '" + name + "'; name them NAME=PATH");
-    datasets.push_back({name, load_all("csg-eval", {path}, o.load, "--test", rooms_kept(o.test_range)), {}});
-    if (datasets.back().scenes.empty())
-      throw Error(ErrorCode::usage, path, "--test", "no scene left after --test-rooms " + o.test_rooms);
-    std::cerr << "csg-eval: test '" << name << "': " << datasets.back().scenes.size() << " scenes\n";
+    if (!o.train.empty()) {
+      // Loaded whole: --train is checked to share no scene with the test sets (check_disjoint).
+      datasets.push_back({name, load_all("csg-eval", {path}, o.load, "--test", rooms_kept(o.test_range)), {}, {}});
+      if (datasets.back().scenes.empty())
+        throw Error(ErrorCode::usage, path, "--test", "no scene left after --test-rooms " + o.test_rooms);
+      std::cerr << "csg-eval: test '" << name << "': " << datasets.back().scenes.size() << " scenes\n";
+      continue;
+    }
+    // Streamed: the scenes are read while they are scored, a batch at a time, so a ProcTHOR-10K
+    // file takes the memory of one batch. The files are listed (and checked) now.
+    std::vector<std::string> files = expand_inputs_noted("csg-eval", path);
+    if (files.empty()) throw Error(ErrorCode::usage, path, "--test", "no scene files found");
+    const std::function<bool(const Scene&)> keep = rooms_kept(o.test_range);
+    auto count = std::make_shared<std::size_t>(0);
+    eval::LinkDataset ds{name, {}, {}, {}};
+    ds.source = [files, keep, count, load = o.load, path, name, rooms = o.test_rooms](
+                    const std::function<void(Scene &&)>& deliver) {
+      io::SceneLoader loader(load);
+      for (const std::string& f : files)
+        loader.for_each(f, [&](Scene&& s, const io::SceneInfo&) {
+          if (keep && !keep(s)) return;
+          ++*count;
+          deliver(std::move(s));
+        });
+      if (*count == 0) throw Error(ErrorCode::usage, path, "--test", "no scene left after --test-rooms " + rooms);
+      std::cerr << "csg-eval: test '" << name << "': " << *count << " scenes\n";
+    };
+    datasets.push_back(std::move(ds));
   }
   return datasets;
 }
@@ -172,7 +196,7 @@ std::vector<eval::LinkDataset> load_placement_datasets(const EvalToolOptions& o)
     eval::LinkDataset* ds = nullptr;
     for (eval::LinkDataset& d : datasets)
       if (d.name == name) ds = &d;
-    if (!ds) ds = &datasets.emplace_back(eval::LinkDataset{name, {}, {}});
+    if (!ds) ds = &datasets.emplace_back(eval::LinkDataset{name, {}, {}, {}});
     std::vector<Scene> scenes = load_all("csg-eval", {path}, o.load, "SCENES");
     if (scenes.empty()) throw Error(ErrorCode::usage, path, "SCENES", "no scene found");
     for (Scene& s : scenes) ds->scenes.push_back(std::move(s));

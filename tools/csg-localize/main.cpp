@@ -3,10 +3,12 @@
 // JSON document; several print JSON Lines, one per (scene, target), in input order.
 #include <atomic>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "common/batch.hpp"
 #include "common/localize_options.hpp"
+#include "common/ordered_output.hpp"
 #include "common/scenes.hpp"
 #include "common/shard.hpp"
 #include "common/tool.hpp"
@@ -41,12 +43,22 @@ int main(int argc, char** argv) {
     // Targets that named nothing, per job: reported after the run; the job's other targets and
     // every other job are still answered (docs/localize-format.md, "Error records").
     std::vector<std::vector<std::string>> unresolved(jobs.size());
-    const auto results = tools::run_items(jobs.size(), common.threads, common.fail_fast, [&](std::size_t i) {
+    // -o: records stream into the output's temporary file in input order (a ProcTHOR-10K file in
+    // the memory of one record); without -o they are printed at the end, in order.
+    std::optional<tools::OrderedOutput> ordered;
+    if (!opt.out.empty()) ordered.emplace(opt.out, jobs.size());
+    const auto localize_job = [&](std::size_t i) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(opt.load);
       thread_local std::unique_ptr<Localizer> loc;  // shares the loaded model; own scene and workspace
       if (!loc) loc = std::make_unique<Localizer>(base.fork());
       std::ostringstream os, summary;
+      const auto put = [&](const std::string& record) {
+        if (ordered)
+          ordered->append(i, record);
+        else
+          os << record;
+      };
       std::size_t scene_no = 0;
       tools::for_each_scene(*loader, jobs[i].scene, common.fail_fast, [&](const Scene& scene, const io::SceneInfo&) {
         if (!shard.keeps(i, scene_no++)) return;  // another --shard's scene
@@ -83,29 +95,34 @@ int main(int argc, char** argv) {
             const Error e(ErrorCode::invalid, jobs[i].scene, "target",
                 "'" + t + "' says nothing the knowledge base, WordNet or the word vectors know");
             if (single || common.fail_fast) throw e;
-            os << tools::unresolved_record(scene.id, t, e).dump() << '\n';
+            put(tools::unresolved_record(scene.id, t, e).dump() + "\n");
             unresolved[i].push_back(e.what());
             continue;
           }
           const LocalizeResult r = loc->localize(q, jobs[i].robot);
           ++localized;
-          os << to_json(r, loc->scene(), loc->options()).dump(single ? 2 : -1) << '\n';
+          put(to_json(r, loc->scene(), loc->options()).dump(single ? 2 : -1) + "\n");
           if (!opt.svg.empty() && i == 0 && first_svg.empty()) first_svg = viz::localization_svg(r, loc->scene());
           if (!opt.quiet) summary << tools::localize_summary(scene.id, t, r);
         }
       });
       if (!opt.quiet) std::cerr << summary.str();
       return os.str();
+    };
+    const auto results = tools::run_items(jobs.size(), common.threads, common.fail_fast, [&](std::size_t i) {
+      try {
+        std::string out = localize_job(i);
+        if (ordered) ordered->finish(i, true);
+        return out;
+      } catch (...) {
+        if (ordered) ordered->finish(i, false);
+        throw;
+      }
     });
     // The output file is replaced only by a run that produced something: when every input failed
     // (or --fail-fast stopped the run) the previous output stays as it was.
     const bool write_outputs = tools::batch_output_wanted(results, common.fail_fast);
-    if (!opt.out.empty() && write_outputs) {
-      std::string all;
-      for (const auto& r : results)
-        if (r.ok) all += r.output;
-      io::write_file_atomic(opt.out, all);
-    }
+    if (ordered && write_outputs) ordered->commit();  // else the previous output stays
     if (!opt.svg.empty() && !first_svg.empty() && write_outputs) {
       io::write_file_atomic(opt.svg, first_svg);
       // One picture of several localizations: say which one, not nothing.
@@ -114,10 +131,7 @@ int main(int argc, char** argv) {
                   << " draws the first localization only (of the first input's first target); " << localized - 1
                   << " other" << (localized == 2 ? " was" : "s were") << " not drawn\n";
     }
-    auto printed = results;
-    if (!opt.out.empty())
-      for (auto& r : printed) r.output.clear();
     return tools::report_unresolved(
-        "csg-localize", unresolved, tools::report_items("csg-localize", printed, common.fail_fast));
+        "csg-localize", unresolved, tools::report_items("csg-localize", results, common.fail_fast));
   });
 }

@@ -48,13 +48,14 @@ int main(int argc, char** argv) {
     const auto results = tools::run_items(files.size(), common.threads, common.fail_fast, [&](std::size_t i) {
       thread_local std::unique_ptr<io::SceneLoader> loader;
       if (!loader) loader = std::make_unique<io::SceneLoader>(opt.load);
-      const std::vector<Scene> scenes = tools::load_scenes(*loader, files[i], common.fail_fast);
+      // Streamed: a JSON Lines file of any size holds one house in memory at a time.
       std::string lines;
-      for (std::size_t si = 0; si < scenes.size(); ++si) {
-        if (!shard.keeps(i, si)) continue;  // another --shard's scene
-        const Scene& truth = scenes[si];
+      std::size_t si = 0;
+      tools::for_each_scene(*loader, files[i], common.fail_fast, [&](const Scene& truth, const io::SceneInfo&) {
+        const std::size_t k = si++;
+        if (!shard.keeps(i, k)) return;  // another --shard's scene
         search::DrawRequest draw;
-        draw.scene = !opt.svg.empty() && (opt.svg_scene.empty() ? (i == 0 && si == 0) : truth.id == opt.svg_scene);
+        draw.scene = !opt.svg.empty() && (opt.svg_scene.empty() ? (i == 0 && k == 0) : truth.id == opt.svg_scene);
         draw.episode = opt.svg_episode;
         draw.policy = opt.svg_kind;
         search::SceneRun run = search::run_scene_episodes(
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
           std::cerr << "csg-search: [" << done.load() + 1 << "/" << files.size() << "] " << tools::printable(truth.id)
                     << ": " << run.episodes << " episodes x " << opt.kinds.size() << " policies\n";
         }
-      }
+      });
       ++done;
       return lines;
     });

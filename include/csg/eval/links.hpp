@@ -34,6 +34,10 @@ struct LinkDataset {
   std::string name;
   std::vector<Scene> scenes;
   std::vector<LinkCase> cases;  ///< empty: every movable object of every scene, in scene order
+  /// Instead of `scenes`: calls its argument with each scene, in order (a JSON Lines file of any
+  /// size read line by line); evaluate_links holds LinkEvalOptions::stream_batch scenes at a time.
+  /// The results equal those of the same scenes in `scenes`. Takes no `cases`.
+  std::function<void(const std::function<void(Scene&&)>&)> source;
 };
 
 /// How a target object becomes the query the scorers see.
@@ -52,6 +56,7 @@ struct LinkEvalOptions {
   EdgeRuleOptions edges;              ///< Eq. (1) for the graphs and the ground truth
   double threshold = kLinkThreshold;  ///< the paper's H
   unsigned threads = 1;               ///< worker threads over scenes (0 = all cores)
+  std::size_t stream_batch = 256;     ///< scenes of a streamed dataset (LinkDataset::source) held at a time
   Limits limits;
   QueryFn query;  ///< empty: plain_query
   /// Which movable objects are targets (datasets without explicit cases); empty = all. csg-eval's

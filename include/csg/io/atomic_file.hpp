@@ -2,6 +2,7 @@
 /// @file io/atomic_file.hpp
 /// Writing outputs so that an interrupted run leaves either the old file or the complete new one.
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -20,6 +21,38 @@ namespace csg::io {
 /// The first write into a folder removes the temporary files of runs killed mid-write
 /// (".<name>.tmp.<pid>.<n>" of this user whose process is gone, untouched for a minute).
 void write_file_atomic(const std::string& path, std::string_view content);
+
+/// write_file_atomic for an output too large to build in memory: appended text streams (through a
+/// 1 MiB buffer) into the temporary file, and commit() flushes it to disk and renames it over
+/// `path`. Destroyed without commit() (an exception unwound past it), the temporary file is removed
+/// and `path` is untouched. Stdout (`-`), devices and FIFOs are written through, as
+/// write_file_atomic writes them; nothing written to them can be taken back. Errors are
+/// csg::Error(io) naming `path`. Not thread-safe.
+class AtomicStream {
+ public:
+  explicit AtomicStream(std::string path);
+  ~AtomicStream();
+  AtomicStream(const AtomicStream&) = delete;
+  AtomicStream& operator=(const AtomicStream&) = delete;
+
+  void append(std::string_view s);
+  /// Bytes appended so far (after truncate(), the size it kept).
+  std::uint64_t size() const noexcept { return written_ + buf_.size(); }
+  /// Takes back everything appended after the first `size` bytes (an item that failed after
+  /// writing part of its output). Error(io) for a stream or device once the bytes went out.
+  void truncate(std::uint64_t size);
+  void commit();
+  bool committed() const noexcept { return committed_; }
+  const std::string& path() const noexcept { return path_; }
+
+ private:
+  void write_out(std::string_view s);
+  std::string path_, target_, temp_;
+  std::string buf_;
+  std::uint64_t written_ = 0;
+  int fd_ = -1;
+  bool own_fd_ = false, through_ = false, committed_ = false;
+};
 
 /// Builds an output in memory piece by piece and commits it atomically; if the object is
 /// destroyed without commit() (an exception unwound past it), nothing is written.

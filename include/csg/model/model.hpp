@@ -125,6 +125,17 @@ template <typename Scalar>
 struct SceneCacheImpl;
 }  // namespace detail
 
+/// Seconds one full forward pass (BasicModel::forward) spent per stage, for profiling
+/// (docs/performance.md, "Where the forward's time goes").
+struct ForwardStageTimes {
+  double inputs = 0;       ///< input rows and the message-passing graph (CSR) built from the GraphInput
+  double projections = 0;  ///< the dense products: GAT W, TransformerConv q, k, v, skip and edge projections
+  double gathers = 0;      ///< TransformerConv's per-edge rows e_ij (table + numeric + prior parts)
+  double attention = 0;    ///< scores, grouped softmax and weighted aggregation (GAT and TransformerConv)
+  double head = 0;         ///< v̂ fusion and the link head (Eq. 2)
+  double total() const noexcept { return inputs + projections + gathers + attention + head; }
+};
+
 /// Scratch memory of one thread's forward passes; reuse it so that the hot path allocates
 /// nothing after warm-up. Not shareable between threads running at the same time.
 template <typename Scalar>
@@ -134,6 +145,10 @@ class Workspace {
   ~Workspace();
   Workspace(Workspace&&) noexcept;
   Workspace& operator=(Workspace&&) noexcept;
+  /// Times forward()'s stages from now on (off by default: a clock read per stage when on).
+  void time_stages(bool on) noexcept;
+  /// The last forward()'s stage times; zeros unless time_stages(true).
+  ForwardStageTimes stage_times() const noexcept;
   detail::WorkspaceImpl<Scalar>& impl() noexcept { return *impl_; }
 
  private:

@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""A ProcTHOR-10K-sized JSON Lines file from the shared ProcTHOR houses, for scale runs.
+
+  scripts/make-scale-houses.py [--data ../shared/data] [--houses 10000] OUT.jsonl.gz
+
+Reads every house of the public sets the project uses (docs/results.md; fetched by
+scripts/fetch-data.sh): procthor/houses/*.json (27 ProcTHOR-10K houses), procthor_more/ram81-1k,
+roseh-ai2-tiny and roseh-ai2-objaverse-tiny (*.jsonl.gz), in that order, and writes them round-robin
+over the sets, again and again, until OUT has --houses lines. Each line is the house unchanged
+except its "id", which is made unique: "<set>/<file stem>:<line>#<copy>". The first K lines of the
+10,000-house file are the K-house file, so runs at 1,000 and 10,000 houses read the same houses.
+The asset database the loader finds for OUT is the one of procthor/ (give csg tools
+--asset-db DATA/procthor/asset-database.json when OUT is elsewhere). The output is not committed.
+"""
+import argparse
+import gzip
+import json
+import os
+import sys
+
+
+def sources(data):
+    sets = []
+    folder = os.path.join(data, "procthor", "houses")
+    if os.path.isdir(folder):
+        houses = []
+        for name in sorted(os.listdir(folder)):
+            if name.endswith(".json"):
+                with open(os.path.join(folder, name), encoding="utf-8") as f:
+                    houses.append((f"procthor/{name[:-5]}:1", json.load(f)))
+        sets.append(houses)
+    for rel in ("ram81-1k/train.jsonl.gz", "ram81-1k/val.jsonl.gz", "roseh-ai2-tiny/tiny-train.jsonl.gz",
+                "roseh-ai2-tiny/tiny-val.jsonl.gz", "roseh-ai2-tiny/tiny-test.jsonl.gz",
+                "roseh-ai2-objaverse-tiny/train.jsonl.gz", "roseh-ai2-objaverse-tiny/val.jsonl.gz",
+                "roseh-ai2-objaverse-tiny/test.jsonl.gz"):
+        path = os.path.join(data, "procthor_more", rel)
+        if not os.path.exists(path):
+            continue
+        houses = []
+        with gzip.open(path, "rt", encoding="utf-8") as f:
+            for k, line in enumerate(f, 1):
+                if line.strip():
+                    houses.append((f"{rel.split('/')[0]}/{rel.split('/')[1].split('.')[0]}:{k}", json.loads(line)))
+        sets.append(houses)
+    return [s for s in sets if s]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("out")
+    ap.add_argument("--data", default=os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data"))
+    ap.add_argument("--houses", type=int, default=10000)
+    args = ap.parse_args()
+    sets = sources(args.data)
+    if not sets:
+        print(f"error: no ProcTHOR houses under {args.data} (scripts/fetch-data.sh fetches them)", file=sys.stderr)
+        return 2
+    # Round-robin over the sets, each cycled: the mix is the same at every prefix length.
+    order, index = [], [0] * len(sets)
+    while len(order) < args.houses:
+        for s, houses in enumerate(sets):
+            if len(order) == args.houses:
+                break
+            k = index[s]
+            index[s] += 1
+            order.append((s, k % len(houses), k // len(houses)))
+    os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
+    tmp = args.out + ".part"
+    with gzip.open(tmp, "wt", encoding="utf-8", compresslevel=6) as out:
+        for s, k, copy in order:
+            name, house = sets[s][k]
+            house = dict(house)
+            house["id"] = f"{name}#{copy}"
+            out.write(json.dumps(house, separators=(",", ":")) + "\n")
+    os.replace(tmp, args.out)
+    print(f"{args.out}: {len(order)} houses from {sum(len(s) for s in sets)} distinct ones in {len(sets)} sets")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
