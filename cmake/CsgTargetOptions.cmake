@@ -41,11 +41,6 @@ function(csg_aux_target_options target)
     endif()
   endif()
   csg_target_sanitize(${target})
-  # Unity builds of the tests and tools: their many small files share the same heavy headers
-  # (gtest, json, CLI11), which one batch instantiates once instead of once per file.
-  if(CSG_UNITY_BUILD)
-    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${CSG_UNITY_BUILD_BATCH})
-  endif()
 endfunction()
 
 # csg_aux_optimization([default...]): in the calling folder, CSG_AUX_OPTIMIZATION when set, else

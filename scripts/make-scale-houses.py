@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
 """A ProcTHOR-10K-sized JSON Lines file from the shared ProcTHOR houses, for scale runs.
 
-  scripts/make-scale-houses.py [--data ../shared/data] [--houses 10000] OUT.jsonl.gz
+  scripts/make-scale-houses.py [--data ../shared/data] [--houses 10000] [--distinct K] OUT.jsonl.gz
 
 Reads every house of the public sets the project uses (docs/results.md; fetched by
 scripts/fetch-data.sh): procthor/houses/*.json (27 ProcTHOR-10K houses), procthor_more/ram81-1k,
 roseh-ai2-tiny and roseh-ai2-objaverse-tiny (*.jsonl.gz), in that order, and writes them round-robin
 over the sets, again and again, until OUT has --houses lines. Each line is the house unchanged
 except its "id", which is made unique: "<set>/<file stem>:<line>#<copy>". The first K lines of the
-10,000-house file are the K-house file, so runs at 1,000 and 10,000 houses read the same houses.
+10,000-house file are the K-house file. With --distinct K only the first K houses of that order are
+used, cycled (copy c of house k is line c*K + k): a 10,000-house file of 10 copies of the
+1,000-house one, so that a time measured at both sizes compares the same houses (`--distinct 1000`).
 The asset database the loader finds for OUT is the one of procthor/ (give csg tools
 --asset-db DATA/procthor/asset-database.json when OUT is elsewhere). The output is not committed.
 """
@@ -50,6 +52,7 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--data", default=os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data"))
     ap.add_argument("--houses", type=int, default=10000)
+    ap.add_argument("--distinct", type=int, default=0, help="cycle the first K houses of the mix (0 = all)")
     args = ap.parse_args()
     sets = sources(args.data)
     if not sets:
@@ -64,6 +67,10 @@ def main():
             k = index[s]
             index[s] += 1
             order.append((s, k % len(houses), k // len(houses)))
+    if args.distinct > 0:
+        base = order[:args.distinct]
+        order = [(s, k, c * 1000 + copy) for c in range(args.houses // len(base) + 1) for s, k, copy in base]
+        order = order[:args.houses]
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     tmp = args.out + ".part"
     with gzip.open(tmp, "wt", encoding="utf-8", compresslevel=6) as out:
@@ -73,7 +80,8 @@ def main():
             house["id"] = f"{name}#{copy}"
             out.write(json.dumps(house, separators=(",", ":")) + "\n")
     os.replace(tmp, args.out)
-    print(f"{args.out}: {len(order)} houses from {sum(len(s) for s in sets)} distinct ones in {len(sets)} sets")
+    distinct = len({(s, k) for s, k, _ in order})
+    print(f"{args.out}: {len(order)} houses, {distinct} distinct, from {len(sets)} sets")
     return 0
 
 

@@ -45,8 +45,9 @@ void add_localize_options(CLI::App& app, LocalizeToolOptions& o) {
                        "known movable nodes, never as answers (ID[,ID...])")
                     ->delimiter(',');
   app.add_flag("--known-all", o.known_all, "mark every movable object of the scene known")->excludes(known);
-  app.add_flag("--llm", o.llm, "resolve free-form targets with the LLM configured by CSG_LLM_* (docs/llm.md)");
-  app.add_option("--llm-config", o.llm_config, "LLM config JSON (docs/llm.md); implies --llm");
+  app.add_flag("--llm", o.llm,
+      "resolve free-form targets with the LLM configured by CSG_LLM_* (docs/llm.md); any --llm-* option implies it");
+  add_llm_options(app, o.llm_opts);
   app.add_flag("-q,--quiet", o.quiet, "no text summary on stderr");
 }
 
@@ -106,7 +107,7 @@ void check_localize_files(const LocalizeToolOptions& o, const std::vector<io::Lo
       .input(o.load.asset_db)
       .input(o.load.scannet_labels)
       .input(o.scene.labels)
-      .input(o.llm_config);
+      .input(o.llm_opts.config_file);
   add_data_inputs(files, o.files);
   files.output("-o", o.out).output("--svg", o.svg).check();
 }
@@ -125,21 +126,10 @@ Localizer load_localizer(LocalizeToolOptions& o) {
   return loc;
 }
 
-#if CSG_WITH_LLM
-namespace {
-llm::LlmConfig llm_config(const LocalizeToolOptions& o) {
-  llm::LlmConfig cfg = o.llm_config.empty() ? llm::LlmConfig{} : llm::load_llm_config(o.llm_config);
-  llm::apply_llm_env(cfg);
-  llm::validate(cfg);
-  return cfg;
-}
-}  // namespace
-#endif
-
 void check_llm_options(const LocalizeToolOptions& o) {
-  if (!o.llm && o.llm_config.empty()) return;
+  if (!o.llm && !o.llm_opts.given()) return;
 #if CSG_WITH_LLM
-  (void)llm_config(o);
+  (void)llm_config(o.llm_opts);
 #else
   require_llm(o.llm ? "--llm" : "--llm-config");
 #endif
@@ -147,10 +137,10 @@ void check_llm_options(const LocalizeToolOptions& o) {
 
 TargetQuery resolve_request(const LocalizeToolOptions& o, const Localizer& loc, const std::string& request) {
 #if CSG_WITH_LLM
-  if (o.llm || !o.llm_config.empty()) {
+  if (o.llm || o.llm_opts.given()) {
     // A ChatClient (its libcurl handle) serves one thread at a time: each worker makes its own.
     thread_local std::unique_ptr<llm::ChatClient> client;
-    if (!client) client = std::make_unique<llm::ChatClient>(llm_config(o));
+    if (!client) client = std::make_unique<llm::ChatClient>(llm_config(o.llm_opts));
     return llm::resolve_target(request, *client, *loc.knowledge()->resolver);
   }
 #endif

@@ -25,8 +25,9 @@ namespace csg::tools {
 /// Everything csg-localize takes besides the common options.
 struct LocalizeToolOptions {
   std::vector<std::string> inputs, targets;
-  std::string model, preset = "auto", out, svg, robot_text, format = "auto", llm_config;
-  DataOptions files;  ///< --vectors, --knowledge, --wordnet
+  std::string model, preset = "auto", out, svg, robot_text, format = "auto";
+  LlmOptions llm_opts;  ///< the --llm-* group (any of them implies --llm)
+  DataOptions files;    ///< --vectors, --knowledge, --wordnet
   io::LoadOptions load;
   SceneOptions scene;
   LocalizeOptions localize;

@@ -289,3 +289,36 @@ TEST(EvaluateLinks, KnownFractionsGiveARowEach) {
   EXPECT_TRUE(TimedScorer(std::make_unique<KnownCountScorer>()).reads_known_nodes());
   EXPECT_FALSE(TimedScorer(std::make_unique<OracleScorer>()).reads_known_nodes());
 }
+
+TEST(EvaluateLinks, AStreamedDatasetGivesTheResultsOfTheSameScenesInMemory) {
+  const std::vector<LinkDataset> in_memory = datasets();
+  const OracleScorer oracle;
+  const ConstScorer half("half", 0.5);
+  LinkEvalOptions opts = id_query_options();
+  opts.known_fractions = {0.0, 0.5};
+  const std::string want = evaluate_links(in_memory, {&oracle, &half}, opts).to_json().dump();
+  for (const std::size_t batch : {1, 2, 256}) {
+    std::vector<LinkDataset> streamed;
+    std::size_t delivered = 0;
+    for (const LinkDataset& d : in_memory) {
+      LinkDataset s{d.name, {}, {}, {}};
+      s.source = [scenes = d.scenes, &delivered](const std::function<void(Scene&&)>& deliver) {
+        for (Scene sc : scenes) {
+          ++delivered;
+          deliver(std::move(sc));
+        }
+      };
+      streamed.push_back(std::move(s));
+    }
+    opts.stream_batch = batch;
+    opts.threads = batch == 2 ? 3 : 1;
+    EXPECT_EQ(evaluate_links(streamed, {&oracle, &half}, opts).to_json().dump(), want) << "batch " << batch;
+    EXPECT_EQ(delivered, 4u);  // read once, for every known fraction
+  }
+  // A source takes no explicit cases.
+  std::vector<LinkDataset> bad(1);
+  bad[0].name = "bad";
+  bad[0].cases = {{0, 0}};
+  bad[0].source = [](const std::function<void(Scene&&)>&) {};
+  EXPECT_EQ(catch_error([&] { evaluate_links(bad, {&half}); }).code(), ErrorCode::usage);
+}
