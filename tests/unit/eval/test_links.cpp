@@ -302,7 +302,7 @@ TEST(EvaluateLinks, AStreamedDatasetGivesTheResultsOfTheSameScenesInMemory) {
     std::size_t delivered = 0;
     for (const LinkDataset& d : in_memory) {
       LinkDataset s{d.name, {}, {}, {}};
-      s.source = [scenes = d.scenes, &delivered](const std::function<void(Scene&&)>& deliver) {
+      s.source = [scenes = d.scenes, &delivered](const std::function<void(Scene &&)>& deliver) {
         for (Scene sc : scenes) {
           ++delivered;
           deliver(std::move(sc));
@@ -319,6 +319,6 @@ TEST(EvaluateLinks, AStreamedDatasetGivesTheResultsOfTheSameScenesInMemory) {
   std::vector<LinkDataset> bad(1);
   bad[0].name = "bad";
   bad[0].cases = {{0, 0}};
-  bad[0].source = [](const std::function<void(Scene&&)>&) {};
+  bad[0].source = [](const std::function<void(Scene &&)>&) {};
   EXPECT_EQ(catch_error([&] { evaluate_links(bad, {&half}); }).code(), ErrorCode::usage);
 }
