@@ -171,8 +171,9 @@ std::vector<eval::LinkDataset> load_test_datasets(const EvalToolOptions& o) {
     const std::function<bool(const Scene&)> keep = rooms_kept(o.test_range);
     auto count = std::make_shared<std::size_t>(0);
     eval::LinkDataset ds{name, {}, {}, {}};
-    ds.source = [files, keep, count, load = o.load, path, name, rooms = o.test_rooms](
-                    const std::function<void(Scene &&)>& deliver) {
+    // Clang 14 cannot capture a structured binding: named copies.
+    ds.source = [files, keep, count, load = o.load, set_path = std::string(path), set_name = std::string(name),
+                    rooms = o.test_rooms](const std::function<void(Scene &&)>& deliver) {
       io::SceneLoader loader(load);
       for (const std::string& f : files)
         loader.for_each(f, [&](Scene&& s, const io::SceneInfo&) {
@@ -180,8 +181,8 @@ std::vector<eval::LinkDataset> load_test_datasets(const EvalToolOptions& o) {
           ++*count;
           deliver(std::move(s));
         });
-      if (*count == 0) throw Error(ErrorCode::usage, path, "--test", "no scene left after --test-rooms " + rooms);
-      std::cerr << "csg-eval: test '" << name << "': " << *count << " scenes\n";
+      if (*count == 0) throw Error(ErrorCode::usage, set_path, "--test", "no scene left after --test-rooms " + rooms);
+      std::cerr << "csg-eval: test '" << set_name << "': " << *count << " scenes\n";
     };
     datasets.push_back(std::move(ds));
   }
