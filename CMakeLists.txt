@@ -45,6 +45,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+# simdjson: reads the knowledge base at start-up ~50x faster than nlohmann's lexer (README).
+find_package(simdjson 3 REQUIRED CONFIG)
 
 # --- components -------------------------------------------------------------------------------
 # libcsg is built as a few static components so that a broken or unfinished part cannot stop

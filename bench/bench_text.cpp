@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "csg/io/json.hpp"
 #include "csg/text/encoder.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg/text/resolver.hpp"
@@ -22,6 +23,32 @@ std::string shipped() {
   // a compiler cache may make relative).
   return std::string(CSG_BENCH_SOURCE_DIR) + "/data/vectors/glove-wink-100d-q8.csgv";
 }
+
+std::string shipped_categories() { return std::string(CSG_BENCH_SOURCE_DIR) + "/data/knowledge/categories.json"; }
+
+// The shipped knowledge base (1.9 MB, the largest part of a tool's start-up) by each reader
+// (KnowledgeBase::Reader: 0 automatic = simdjson, 1 tree), and a JSON tree of the same text by
+// each lexer (io::JsonLexer: 0 automatic = simdjson's values as nlohmann's events, 1 nlohmann).
+// The ratios of the pairs are the speed-ups the start-up figures of docs/performance.md rest on.
+void BM_KnowledgeParse(benchmark::State& state) {
+  const std::string text = csg::io::read_file(shipped_categories());
+  const auto reader =
+      state.range(0) == 0 ? csg::text::KnowledgeBase::Reader::automatic : csg::text::KnowledgeBase::Reader::tree;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(csg::text::KnowledgeBase::parse(text, "categories.json", {}, reader).categories().size());
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+}
+BENCHMARK(BM_KnowledgeParse)->ArgName("tree")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
+void BM_JsonTree(benchmark::State& state) {
+  const std::string text = csg::io::read_file(shipped_categories());
+  const csg::io::JsonLexer before =
+      csg::io::set_json_lexer(state.range(0) == 0 ? csg::io::JsonLexer::automatic : csg::io::JsonLexer::nlohmann);
+  for (auto _ : state) benchmark::DoNotOptimize(csg::io::parse_json(text, "categories.json").size());
+  csg::io::set_json_lexer(before);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
+}
+BENCHMARK(BM_JsonTree)->ArgName("nlohmann")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 const std::vector<std::string> kSentences = {
     "Kitchens on countertops, shelves and in cabinets; also on desks and coffee tables.",

@@ -12,7 +12,7 @@ set -euo pipefail
 # ninja-build: the scripts' default CMake generator for new build folders (CMAKE_GENERATOR): it
 # schedules the two cores better than make (CI's sanitizer build 349 -> 290 s).
 packages=(build-essential cmake ninja-build pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
-          zlib1g-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev libcpp-httplib-dev wordnet-base
+          libsimdjson-dev zlib1g-dev libcurl4-openssl-dev libgtest-dev libgmock-dev libbenchmark-dev libcpp-httplib-dev wordnet-base
           pybind11-dev python3-dev python3-numpy)
 if [[ "${1:-}" == "--test" ]]; then
   # python3-torch: the independent PyTorch reference of the model; clang-14 + libclang-rt-14-dev:
@@ -28,12 +28,12 @@ fi
 
 if [[ "${1:-}" == "--arm" ]]; then
   # scripts/test-arm.sh: Debian's cross compiler, qemu-user to run its output, and the arm64 builds
-  # of the two compiled libraries the library and its tests link (Debian multiarch).
+  # of the compiled libraries the library and its tests link (Debian multiarch).
   if ! dpkg --print-foreign-architectures | grep -qx arm64; then
     echo "install-deps: adding the arm64 architecture to dpkg (multiarch)" >&2
     if [[ $(id -u) -ne 0 ]]; then sudo dpkg --add-architecture arm64; else dpkg --add-architecture arm64; fi
   fi
-  packages+=(g++-aarch64-linux-gnu qemu-user zlib1g-dev:arm64 libgtest-dev:arm64)
+  packages+=(g++-aarch64-linux-gnu qemu-user zlib1g-dev:arm64 libsimdjson-dev:arm64 libgtest-dev:arm64)
 fi
 
 missing=()

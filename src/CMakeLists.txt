@@ -4,9 +4,13 @@ set(CSG_COMPONENTS)
 
 csg_add_component(core DIRS core io
   PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
+# simdjson, privately: the JSON lexer behind io::parse_json (src/io/json.cpp) and the knowledge
+# base's reader (src/text/knowledge_fast.cpp); no public header includes it.
+target_link_libraries(csg_core PRIVATE simdjson::simdjson)
 # Word vectors, sentence encoder, knowledge base, node / edge features.
 # Word vectors, sentence encoder, knowledge base and its bundle, request resolution (rule-based).
 csg_add_component(text DIRS text DEPS csg_core)
+target_link_libraries(csg_text PRIVATE simdjson::simdjson)
 # The CSG-TL model: its input adapter (features, pair priors, co-occurrence counts), layers,
 # forward / backward passes, weights file, trainer.
 csg_add_component(model DIRS model DEPS csg_text)

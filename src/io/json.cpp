@@ -1,5 +1,6 @@
 #include "csg/io/json.hpp"
 
+#include <simdjson.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "inflate.hpp"
 
@@ -300,10 +302,14 @@ class TreeBuilder final : public nlohmann::json_sax<json> {
   std::string frames_path() const {
     std::string p;
     for (std::size_t i = 1; i < stack_.size(); ++i) {
-      if (stack_[i].key)
-        p += (p.empty() ? "" : ".") + *stack_[i].key;
-      else
-        p += "[" + std::to_string(stack_[i].index) + "]";
+      if (stack_[i].key) {
+        if (!p.empty()) p += '.';
+        p += *stack_[i].key;
+      } else {
+        p += '[';
+        p += std::to_string(stack_[i].index);
+        p += ']';
+      }
     }
     return p;
   }
@@ -373,13 +379,91 @@ void check_before_parse(std::string_view text, const std::string& file, const Li
   if (!valid_utf8(text, bad)) throw Error(ErrorCode::parse, file, "", "not valid UTF-8 at byte " + std::to_string(bad));
 }
 
+thread_local JsonLexer t_lexer = JsonLexer::automatic;
+
+// Texts above this are parsed by nlohmann's lexer: simdjson's DOM reserves about 14 bytes per
+// byte of text (tape, structural index, string buffer), too much to hold for a huge document.
+constexpr std::size_t kFastJsonMaxBytes = std::size_t{64} << 20;
+
+// nlohmann reads "-0" as a signed integer, simdjson as the 0 any other integer 0 is: a text
+// with it (or with "-0" inside a string, which costs only the speed) takes nlohmann's path.
+bool has_minus_zero_integer(std::string_view t) {
+  for (std::size_t at = t.find("-0"); at != std::string_view::npos; at = t.find("-0", at + 2)) {
+    const char next = at + 2 < t.size() ? t[at + 2] : ' ';
+    if (next != '.' && next != 'e' && next != 'E') return true;
+  }
+  return false;
+}
+
+// The events nlohmann's parser would send for `e` (check_before_parse() has bounded the depth).
+// False when the handler stopped, as sax_parse() returns.
+bool replay(simdjson::dom::element e, nlohmann::json_sax<json>& sax) {
+  using Type = simdjson::dom::element_type;
+  static const std::string no_lexeme;                          // no handler here reads a number's spelling
+  constexpr auto unknown_size = static_cast<std::size_t>(-1);  // what nlohmann's parser passes
+  switch (e.type()) {
+    case Type::OBJECT: {
+      if (!sax.start_object(unknown_size)) return false;
+      for (const simdjson::dom::key_value_pair kv : simdjson::dom::object(e)) {
+        std::string key(kv.key);
+        if (!sax.key(key) || !replay(kv.value, sax)) return false;
+      }
+      return sax.end_object();
+    }
+    case Type::ARRAY: {
+      if (!sax.start_array(unknown_size)) return false;
+      for (const simdjson::dom::element v : simdjson::dom::array(e))
+        if (!replay(v, sax)) return false;
+      return sax.end_array();
+    }
+    case Type::STRING: {
+      std::string v{std::string_view(e)};
+      return sax.string(v);
+    }
+    case Type::INT64: {
+      // nlohmann's parser: a non-negative integer is unsigned, a negative one signed.
+      const auto v = static_cast<std::int64_t>(e);
+      return v >= 0 ? sax.number_unsigned(static_cast<std::uint64_t>(v)) : sax.number_integer(v);
+    }
+    case Type::UINT64: return sax.number_unsigned(static_cast<std::uint64_t>(e));
+    case Type::DOUBLE: return sax.number_float(static_cast<double>(e), no_lexeme);
+    case Type::BOOL: return sax.boolean(static_cast<bool>(e));
+    case Type::NULL_VALUE: return sax.null();
+  }
+  return false;
+}
+
+// sax_parse() of `text` by simdjson: nullopt when simdjson does not take the text (a syntax
+// error among others: nlohmann's parser then reads it and reports the error), else whether the
+// handler took every event.
+std::optional<bool> fast_sax_parse(std::string_view text, nlohmann::json_sax<json>& sax) {
+  if (t_lexer != JsonLexer::automatic || text.size() > kFastJsonMaxBytes || has_minus_zero_integer(text))
+    return std::nullopt;
+  // One parser per thread for the many small documents of a JSON Lines file; a large document
+  // gets its own, freed after it.
+  constexpr std::size_t kKeptCapacity = std::size_t{1} << 20;
+  thread_local simdjson::dom::parser kept(kKeptCapacity);
+  simdjson::dom::parser own;
+  simdjson::dom::parser& parser = text.size() <= kKeptCapacity ? kept : own;
+  const simdjson::padded_string padded(text);
+  simdjson::dom::element root;
+  if (parser.parse(padded).get(root) != simdjson::SUCCESS) return std::nullopt;
+  return replay(root, sax);
+}
+
 }  // namespace
+
+JsonLexer set_json_lexer(JsonLexer lexer) noexcept { return std::exchange(t_lexer, lexer); }
 
 std::optional<json> parse_json_with(
     std::string_view text, const std::string& file, const Limits& limits, SubtreeReader& reader) {
   check_before_parse(text, file, limits);
   json root;
   TreeBuilder builder(root, &reader);
+  if (const std::optional<bool> took = fast_sax_parse(text, builder)) {
+    if (!*took) return std::nullopt;  // only the reader stops a text simdjson accepted
+    return root;
+  }
   if (!json::sax_parse(text.begin(), text.end(), &builder)) {
     if (builder.reader_gave_up()) return std::nullopt;
     malformed(text, file, builder.error_id(), builder.error());
@@ -392,7 +476,7 @@ json parse_json(std::string_view text, const std::string& file, const Limits& li
     check_before_parse(text, file, limits);
     json root;
     TreeBuilder builder(root);
-    if (!json::sax_parse(text.begin(), text.end(), &builder))
+    if (!fast_sax_parse(text, builder) && !json::sax_parse(text.begin(), text.end(), &builder))
       malformed(text, file, builder.error_id(), builder.error());
     if (!builder.duplicate().empty()) throw Error(ErrorCode::invalid, file, builder.duplicate(), "duplicate key");
     return root;
@@ -408,6 +492,15 @@ std::optional<Error> try_parse_json(std::string_view text, const std::string& fi
     check_before_parse(text, file, limits);
   } catch (const Error& e) {
     return e;
+  }
+  {
+    // The tree nlohmann's parser builds (the last of a repeated key wins, as in TreeBuilder).
+    json root;
+    TreeBuilder builder(root);
+    if (fast_sax_parse(text, builder)) {
+      out = std::move(root);
+      return std::nullopt;
+    }
   }
   // Without exceptions: a file of millions of bad lines would otherwise spend most of its time
   // unwinding nlohmann's exception, then ours.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <shared_mutex>
 
 #include "csg/error.hpp"
@@ -145,12 +146,16 @@ FeatureOptions FeatureOptions::from_json(
   return o;
 }
 
-FeatureOptions FeatureOptions::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
+FeatureOptions FeatureOptions::parse(
+    std::string_view json_text, const std::string& file, const Limits& limits, nlohmann::json* document) {
   // The pair-count tables are read from the parser's events, not through a tree of them (a
   // weights file's 0.36 MB of features: csg_bench_model StartParseFeatures).
   detail::PriorCountsReader reader("priors.");
-  if (auto doc = io::parse_json_with(json_text, file, limits, reader)) return from_json(*doc, file, &reader);
-  return from_json(io::parse_json(json_text, file, limits), file);
+  std::optional<nlohmann::json> doc = io::parse_json_with(json_text, file, limits, reader);
+  FeatureOptions f =
+      doc ? from_json(*doc, file, &reader) : from_json(*(doc = io::parse_json(json_text, file, limits)), file);
+  if (document) *document = std::move(*doc);
+  return f;
 }
 
 namespace {

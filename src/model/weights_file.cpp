@@ -1,6 +1,7 @@
 #include "csg/model/weights_file.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -10,6 +11,7 @@
 
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
+#include "csg/io/files.hpp"
 #include "csg/io/json.hpp"
 #include "csg/sha256.hpp"
 
@@ -320,28 +322,46 @@ void save_model(
 
 namespace {
 
+// The bytes that matter to a structural scan of JSON; everything else (digits, letters, white
+// space) is skipped a run at a time.
+constexpr std::array<bool, 256> kStructural = [] {
+  std::array<bool, 256> t{};
+  for (unsigned char c : {'"', '[', ']', '{', '}', ','}) t[c] = true;
+  return t;
+}();
+
 /// The byte range [first, second) of the value of key `key` of the top-level object `json`, or
 /// nullopt (not an object, no such key, or malformed: the JSON parser then reports it). Strings
-/// are skipped with their escapes, so a key or bracket inside a string does not count.
+/// are skipped with their escapes, so a key or bracket inside a string does not count. The
+/// self-test cases (2.3 MB of numbers in the shipped model) are scanned to their end at start-up:
+/// hence the skipping by table and memchr rather than a test per byte.
 std::optional<std::pair<std::size_t, std::size_t>> top_level_value(
     std::string_view json, std::string_view key) noexcept {
   int depth = 0;
-  std::size_t i = 0;
   const std::size_t n = json.size();
+  const char* const p = json.data();
   auto skip_string = [&](std::size_t at) {  // at: the opening quote; returns one past the closing one
-    for (std::size_t k = at + 1; k < n; ++k) {
-      if (json[k] == '\\')
-        ++k;
-      else if (json[k] == '"')
-        return k + 1;
+    for (std::size_t k = at + 1; k < n;) {
+      const void* q = std::memchr(p + k, '"', n - k);
+      if (!q) return n;
+      std::size_t e = static_cast<std::size_t>(static_cast<const char*>(q) - p);
+      // Escaped when an odd number of backslashes precede it.
+      std::size_t b = e;
+      while (b > at + 1 && p[b - 1] == '\\') --b;
+      if ((e - b) % 2 == 0) return e + 1;
+      k = e + 1;
     }
     return n;
+  };
+  auto next_structural = [&](std::size_t at) {
+    while (at < n && !kStructural[static_cast<unsigned char>(p[at])]) ++at;
+    return at;
   };
   auto skip_ws = [&](std::size_t at) {
     while (at < n && (json[at] == ' ' || json[at] == '\n' || json[at] == '\r' || json[at] == '\t')) ++at;
     return at;
   };
-  while (i < n) {
+  for (std::size_t i = next_structural(0); i < n; i = next_structural(i)) {
     const char c = json[i];
     if (c == '"') {
       const std::size_t end = skip_string(i);
@@ -351,11 +371,11 @@ std::optional<std::pair<std::size_t, std::size_t>> top_level_value(
         v = skip_ws(v + 1);
         // The value ends where depth returns to 1 at a ',' or '}'.
         int d = 0;
-        std::size_t k = v;
+        std::size_t k = next_structural(v);
         while (k < n) {
           const char ck = json[k];
           if (ck == '"') {
-            k = skip_string(k);
+            k = next_structural(skip_string(k));
             continue;
           }
           if (ck == '[' || ck == '{')
@@ -365,7 +385,7 @@ std::optional<std::pair<std::size_t, std::size_t>> top_level_value(
             --d;
           } else if (ck == ',' && d == 0)
             break;
-          ++k;
+          k = next_structural(k + 1);
         }
         if (k >= n || d != 0) return std::nullopt;
         std::size_t e = k;
@@ -387,7 +407,8 @@ std::optional<std::pair<std::size_t, std::size_t>> top_level_value(
 }  // namespace
 
 LoadedModel load_model(const std::string& path, Verify verify, const Limits& limits) {
-  return parse_model(io::read_file(path, limits), path, verify, limits);
+  // Mapped, not read: parse_model() copies out what it keeps (tensors, features text).
+  return parse_model(io::FileView(path, limits).bytes(), path, verify, limits);
 }
 
 LoadedModel parse_model(std::string_view bytes, const std::string& path, Verify verify, const Limits& limits) {

@@ -30,21 +30,15 @@ CsgTlScorer::CsgTlScorer(std::shared_ptr<const text::KnowledgeBundle> knowledge,
   // Items the knowledge base lacks get their resolution's texts, as in training (run_training).
   features_->set_resolver(knowledge_->resolver.get());
   check_widths();
-  check_vocabulary();
+  check_vocabulary(weights);
 }
 
-void CsgTlScorer::check_vocabulary() const {
+void CsgTlScorer::check_vocabulary(const Weights& weights) const {
   // Any vector file of the right width passes check_widths(). The vectors a model was trained
   // with cover the words of the knowledge base's names (scripts/make-vectors.sh keeps them), so
   // far fewer is another file, said in those terms; any other file of theirs is caught by the
   // digest the weights file records (older weights files have none).
-  const nlohmann::json f = nlohmann::json::parse(model_.features_json, nullptr, /*allow_exceptions=*/false);
-  auto field = [&](const char* key) {
-    if (f.is_object())
-      if (const auto it = f.find(key); it != f.end() && it->is_string()) return it->get<std::string>();
-    return std::string();
-  };
-  const std::string trained = field("vectors");
+  const std::string& trained = weights.vectors;
   const std::string trained_with = trained.empty() ? std::string("other vectors") : "'" + trained + "'";
   std::size_t words = 0, known = 0;
   for (const text::CategoryKnowledge& c : knowledge_->kb.categories()) {
@@ -67,7 +61,7 @@ void CsgTlScorer::check_vocabulary() const {
         "cover only " + std::to_string(known) + " of the " + std::to_string(words) +
             " words of the knowledge base's names; this model was trained with " + trained_with +
             " (give --vectors that file, or the model trained with these vectors)");
-  const std::string digest = field("vectors_digest");
+  const std::string& digest = weights.vectors_digest;
   if (!digest.empty() && knowledge_->vectors.digest() != 0) {
     const std::string have = text::vectors_digest_string(knowledge_->vectors.digest());
     if (have != digest)
@@ -95,9 +89,14 @@ void CsgTlScorer::check_widths() const {
 
 CsgTlScorer::Weights CsgTlScorer::read_weights(const std::string& weights_path, const Limits& limits) {
   model::LoadedModel m = model::load_model(weights_path, model::Verify::integrity, limits);
+  nlohmann::json doc;
   model::FeatureOptions f =
-      naming(weights_path, [&] { return model::FeatureOptions::parse(m.features_json, "weights file", limits); });
-  return {std::move(m), std::move(f), weights_path};
+      naming(weights_path, [&] { return model::FeatureOptions::parse(m.features_json, "weights file", limits, &doc); });
+  auto field = [&](const char* key) {
+    const auto it = doc.find(key);
+    return it != doc.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
+  return {std::move(m), std::move(f), weights_path, field("vectors"), field("vectors_digest")};
 }
 
 std::unique_ptr<CsgTlScorer> CsgTlScorer::load(

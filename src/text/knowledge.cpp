@@ -4,6 +4,7 @@
 
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
+#include "csg/io/files.hpp"
 #include "csg/io/json.hpp"
 #include "csg/room_kind.hpp"
 #include "csg/text/tokenize.hpp"
@@ -81,7 +82,17 @@ std::string KnowledgeBase::pair_key(const std::string& a, const std::string& b) 
   return a <= b ? a + '\n' + b : b + '\n' + a;
 }
 
-KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string& file, const Limits& limits) {
+KnowledgeBase KnowledgeBase::parse(
+    std::string_view json_text, const std::string& file, const Limits& limits, Reader reader) {
+  if (reader != Reader::tree)
+    if (std::optional<KnowledgeBase> kb = parse_fast(json_text, file, limits)) return std::move(*kb);
+  if (reader == Reader::fast)
+    throw Error(ErrorCode::parse, file, "",
+        "not of the form the fast reader reads (Reader::tree or automatic name what differs, if anything is wrong)");
+  return parse_tree(json_text, file, limits);
+}
+
+KnowledgeBase KnowledgeBase::parse_tree(std::string_view json_text, const std::string& file, const Limits& limits) {
   // A knowledge file is edited by hand: "mug" twice would otherwise lose an entry without a word.
   const io::json doc = io::parse_json(json_text, file, limits, io::DuplicateKeys::reject);
   const JsonField root(doc, file, "", &limits);
@@ -185,8 +196,14 @@ KnowledgeBase KnowledgeBase::parse(std::string_view json_text, const std::string
   return kb;
 }
 
+KnowledgeBase KnowledgeBase::load_one(const std::string& path, const Limits& limits) {
+  const io::FileView view(path, limits);
+  if (std::optional<KnowledgeBase> kb = parse_fast(view.bytes(), path, limits, view.readable())) return std::move(*kb);
+  return parse_tree(view.bytes(), path, limits);
+}
+
 KnowledgeBase KnowledgeBase::load(const std::string& path, const Limits& limits) {
-  KnowledgeBase kb = parse(io::read_file(path, limits), path, limits);
+  KnowledgeBase kb = load_one(path, limits);
   kb.relink();
   kb.validate();
   return kb;
@@ -195,11 +212,11 @@ KnowledgeBase KnowledgeBase::load(const std::string& path, const Limits& limits)
 KnowledgeBase KnowledgeBase::load(const std::vector<std::string>& paths, MergePolicy policy, const Limits& limits) {
   KnowledgeBase kb;
   for (std::size_t i = 0; i < paths.size(); ++i) {
-    KnowledgeBase next = parse(io::read_file(paths[i], limits), paths[i], limits);
+    KnowledgeBase next = load_one(paths[i], limits);
     if (i == 0)
       kb = std::move(next);  // merging into nothing is taking it whole
     else
-      kb.merge(next, policy);
+      kb.merge(std::move(next), policy);
   }
   kb.relink();
   kb.validate();
@@ -224,8 +241,8 @@ void KnowledgeBase::add_category_at(
   normalised_or_fail(c.key, file, field, "category key");
   std::vector<std::string> aliases;
   for (std::size_t i = 0; i < c.aliases.size(); ++i) {
-    const std::string af = field + ".aliases[" + std::to_string(i) + "]";
-    normalised_or_fail(c.aliases[i], file, af, "alias");
+    if (c.aliases[i].empty() || !is_words(c.aliases[i]))
+      normalised_or_fail(c.aliases[i], file, field + ".aliases[" + std::to_string(i) + "]", "alias");
     if (c.aliases[i] == c.key || std::find(aliases.begin(), aliases.end(), c.aliases[i]) != aliases.end())
       continue;  // repeating a name of the same category is harmless
     aliases.push_back(c.aliases[i]);
@@ -290,7 +307,32 @@ void KnowledgeBase::merge(const KnowledgeBase& other, MergePolicy policy) {
   if (!other.source_.empty()) source_ += (source_.empty() ? "" : ", ") + other.source_;
 }
 
+void KnowledgeBase::merge(KnowledgeBase&& other, MergePolicy policy) {
+  for (CategoryKnowledge& c : other.categories_) {
+    const std::string field = "categories." + c.key;
+    add_category_at(std::move(c), policy, other.source_, field);
+  }
+  for (std::size_t i = 0; i < other.pairs_.size(); ++i)
+    add_pair_at(std::move(other.pairs_[i]), policy, other.source_, "pairs[" + std::to_string(i) + "]");
+  if (provenance_.empty()) provenance_ = std::move(other.provenance_);
+  if (!other.source_.empty()) source_ += (source_.empty() ? "" : ", ") + other.source_;
+  other = KnowledgeBase();
+}
+
 void KnowledgeBase::relink() {
+  // Nothing to do when every endpoint is already a category's key (the usual case: merge()
+  // resolved them against the categories read before): re-adding ~1,500 pairs is a tool's
+  // start-up time.
+  bool resolved = true;
+  for (const PairKnowledge& p : pairs_) {
+    const CategoryKnowledge* a = find_normalised(p.a);
+    const CategoryKnowledge* b = find_normalised(p.b);
+    if (!a || !b || a->key != p.a || b->key != p.b) {
+      resolved = false;
+      break;
+    }
+  }
+  if (resolved) return;
   std::vector<PairKnowledge> old = std::move(pairs_);
   pairs_.clear();
   pair_index_.clear();
@@ -356,15 +398,22 @@ std::string KnowledgeBase::to_json() const {
 
 void KnowledgeBase::save(const std::string& path) const { io::write_file_atomic(path, to_json()); }
 
+// `name` already normalised.
+const CategoryKnowledge* KnowledgeBase::find_normalised(std::string_view name) const {
+  const auto it = names_.find(std::string(name));
+  return it == names_.end() ? nullptr : &categories_[it->second];
+}
+
 std::optional<std::string> KnowledgeBase::resolve(std::string_view name) const {
-  const auto it = names_.find(normalize_name(name));
-  if (it == names_.end()) return std::nullopt;
-  return categories_[it->second].key;
+  const CategoryKnowledge* c = find_category(name);
+  if (!c) return std::nullopt;
+  return c->key;
 }
 
 const CategoryKnowledge* KnowledgeBase::find_category(std::string_view name) const {
-  const auto it = names_.find(normalize_name(name));
-  return it == names_.end() ? nullptr : &categories_[it->second];
+  // Names from the knowledge base itself (receptacles, kind_of, pair endpoints) and from most
+  // scenes are normalised already: is_words() is much cheaper than normalize_name().
+  return find_normalised(!name.empty() && is_words(name) ? std::string(name) : normalize_name(name));
 }
 
 const CategoryKnowledge& KnowledgeBase::get_category(std::string_view name) const {

@@ -6,6 +6,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+
+#include "csg/limits.hpp"
 
 namespace csg::io {
 
@@ -35,5 +38,31 @@ std::optional<FileId> file_id(const std::string& path) noexcept;
 
 /// The size of the regular file `path` (require_regular_file() first).
 std::uint64_t regular_file_size(const std::string& path);
+
+/// The bytes of a whole file, for a reader that parses them once and keeps nothing that points
+/// into them. A plain regular file is memory-mapped (the parse reads the page cache: no copy, and
+/// a tenth of the page faults of a buffer, most of a tool's start-up on a virtual machine); a
+/// `.gz` file, or one that cannot be mapped, is read as io::read_file() reads it, with the same
+/// errors and limits. Keep a view no longer than the parse: a file truncated while it is mapped
+/// would fault on the lost pages.
+class FileView {
+ public:
+  explicit FileView(const std::string& path, const Limits& limits = {});
+  ~FileView();
+  FileView(const FileView&) = delete;
+  FileView& operator=(const FileView&) = delete;
+  std::string_view bytes() const noexcept { return bytes_; }
+  /// How many bytes from bytes().data() may be read (at least bytes().size()): a mapping ends at
+  /// a page boundary, the rest of its last page reading as zeros. For parsers that read ahead
+  /// (simdjson needs 64 bytes) and may then parse in place instead of in a padded copy.
+  std::size_t readable() const noexcept { return readable_; }
+
+ private:
+  std::string copy_;  // when not mapped
+  void* map_ = nullptr;
+  std::size_t map_bytes_ = 0;
+  std::string_view bytes_;
+  std::size_t readable_ = 0;
+};
 
 }  // namespace csg::io

@@ -31,6 +31,18 @@ enum class DuplicateKeys : std::uint8_t {
               ///< edited by hand, where a repeated key is a mistake that would lose an entry
 };
 
+/// Which lexer parse_json(), try_parse_json() and parse_json_with() use.
+enum class JsonLexer : std::uint8_t {
+  /// simdjson for a text of at most 64 MiB that it accepts, its values handed on as the events
+  /// of nlohmann's parser (the same tree, the same duplicate-key rule, the same readers), several
+  /// times faster than nlohmann's lexer; nlohmann's parser for anything else, which names any
+  /// syntax error as before.
+  automatic,
+  nlohmann,  ///< nlohmann's parser only (the reference the tests compare with)
+};
+/// Sets the lexer of this thread's JSON parsing (default automatic); returns the previous one.
+JsonLexer set_json_lexer(JsonLexer lexer) noexcept;
+
 /// Parses JSON text: the one entry point for every JSON document libcsg reads. Throws
 /// Error(parse) naming `file` and the byte offset on a syntax error, Error(parse) for text that
 /// is not valid UTF-8, and Error(limit) for text longer than `limits.max_file_bytes` or nested
@@ -56,7 +68,8 @@ class SubtreeReader : public nlohmann::json_sax<json> {
   /// The other events are json_sax's; an event that returns false means the reader cannot read
   /// this subtree (a spelling it does not handle, or a value that is wrong): parse_json_with()
   /// then returns nothing, and the caller parses the text the ordinary way, whose reading
-  /// reports the error with its field. parse_error() is never called on a reader.
+  /// reports the error with its field. parse_error() is never called on a reader. The spelling
+  /// number_float() gets is empty when simdjson read the text (JsonLexer): read the value.
   bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override { return false; }
 };
 

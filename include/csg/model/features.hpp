@@ -111,7 +111,10 @@ struct FeatureOptions {
   static FeatureOptions from_json(
       const nlohmann::json& j, const std::string& file, detail::PriorCountsReader* read = nullptr);
   /// from_json() of JSON text (LoadedModel::features_json); Error(parse) naming `file` for bad JSON.
-  static FeatureOptions parse(std::string_view json_text, const std::string& file, const Limits& limits = {});
+  /// `document`, if given, receives the parsed text without its count tables (the metadata a
+  /// weights file keeps beside the options: "vectors", "training", ...).
+  static FeatureOptions parse(std::string_view json_text, const std::string& file, const Limits& limits = {},
+      nlohmann::json* document = nullptr);
 };
 
 /// How many features fell back, for reports (csg-knowledge check, csg-eval).

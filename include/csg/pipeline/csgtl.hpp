@@ -30,6 +30,9 @@ class CsgTlScorer final : public ItemScorer {
     model::LoadedModel model;
     model::FeatureOptions features;
     std::string path;  ///< what errors name
+    /// The word vectors the model was trained with (the features' "vectors" file name and
+    /// "vectors_digest"); empty when the weights file does not record them.
+    std::string vectors, vectors_digest;
   };
   /// Loads `weights_path` with Verify::integrity and parses its features; errors name the file.
   static Weights read_weights(const std::string& weights_path, const Limits& limits = {});
@@ -65,7 +68,7 @@ class CsgTlScorer final : public ItemScorer {
   void check_widths() const;
   /// Error(invalid) when the word vectors know fewer than half of the words of the knowledge
   /// base's names (a vector file the model was not trained with).
-  void check_vocabulary() const;
+  void check_vocabulary(const Weights& weights) const;
   void check_work(const Scene& scene, const SceneGraph& graph) const;
   Limits limits_;
   std::shared_ptr<const text::KnowledgeBundle> knowledge_;

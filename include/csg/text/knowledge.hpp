@@ -93,12 +93,28 @@ class KnowledgeBase {
   /// file of pairs may refer to the categories of another file).
   static KnowledgeBase load(
       const std::vector<std::string>& paths, MergePolicy policy = MergePolicy::error, const Limits& limits = {});
-  /// Parses a document (no cross-file checks: call validate()); `file` names it in errors.
-  static KnowledgeBase parse(std::string_view json_text, const std::string& file, const Limits& limits = {});
+  /// How parse() reads a document.
+  enum class Reader : std::uint8_t {
+    /// simdjson for a document of the form this library writes (no unknown, repeated or null
+    /// field), the tree reader for anything else: the same knowledge base, ~10x sooner.
+    automatic,
+    /// nlohmann's tree walked field by field, the reader that names the field of every error.
+    tree,
+    /// simdjson alone: Error(parse) "not of the form the fast reader reads" for anything the
+    /// automatic reader would hand to the tree reader (to check that a shipped file is fast).
+    fast,
+  };
+  /// Parses a document (no cross-file checks: call validate()); `file` names it in errors. The
+  /// readers give the same knowledge base and the same errors (the automatic one leaves every
+  /// error to the tree reader).
+  static KnowledgeBase parse(std::string_view json_text, const std::string& file, const Limits& limits = {},
+      Reader reader = Reader::automatic);
 
   /// Adds the categories and pairs of `other`. Duplicates follow `policy`; an alias of one that
   /// equals a key or alias of another category is always an Error(invalid).
   void merge(const KnowledgeBase& other, MergePolicy policy = MergePolicy::error);
+  /// merge() that takes the entries of `other` instead of copying them.
+  void merge(KnowledgeBase&& other, MergePolicy policy = MergePolicy::error);
   /// Adds or (per policy) replaces one category; its key and aliases are normalised first.
   void add_category(CategoryKnowledge c, MergePolicy policy = MergePolicy::error);
   /// Adds or (per policy) replaces one pair; a and b are resolved to category keys if known.
@@ -135,9 +151,16 @@ class KnowledgeBase {
 
  private:
   static std::string pair_key(const std::string& a, const std::string& b);
+  static KnowledgeBase parse_tree(std::string_view json_text, const std::string& file, const Limits& limits);
+  // Nothing for a document it does not accept (src/text/knowledge_fast.cpp). `readable`: bytes
+  // from json_text.data() that may be read (parsed in place with 64 to spare, else copied).
+  static std::optional<KnowledgeBase> parse_fast(
+      std::string_view json_text, const std::string& file, const Limits& limits, std::size_t readable = 0);
+  static KnowledgeBase load_one(const std::string& path, const Limits& limits);
   void add_category_at(CategoryKnowledge c, MergePolicy policy, const std::string& file, const std::string& field);
   void add_pair_at(PairKnowledge p, MergePolicy policy, const std::string& file, const std::string& field);
   void relink();  // re-resolve pair endpoints once all categories are known
+  const CategoryKnowledge* find_normalised(std::string_view name) const;
   std::string provenance_;
   std::string source_;
   std::vector<CategoryKnowledge> categories_;

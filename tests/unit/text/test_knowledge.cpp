@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 
 #include "csg/error.hpp"
@@ -425,4 +426,190 @@ TEST(KnowledgeBase, ShippedCategoriesHaveRolesAndTheTrainedTextsAreUnchanged) {
     ++checked;
   }
   EXPECT_EQ(checked, 330u);
+}
+
+// --- The two readers (automatic = simdjson for the usual form, else the tree reader) ---------
+
+namespace {
+
+using Reader = KnowledgeBase::Reader;
+
+// What a reader makes of a document: its knowledge base written out, or its error.
+std::string outcome(const std::string& text, Reader reader, const csg::Limits& limits = {}) {
+  try {
+    return "ok " + KnowledgeBase::parse(text, "kb.json", limits, reader).to_json();
+  } catch (const csg::Error& e) {
+    return "error " + std::string(e.what());
+  }
+}
+
+bool fast_reads(const std::string& text, const csg::Limits& limits = {}) {
+  try {
+    (void)KnowledgeBase::parse(text, "kb.json", limits, Reader::fast);
+    return true;
+  } catch (const csg::Error&) {
+    return false;
+  }
+}
+
+const char* kV2 = R"({
+  "format": "csg-knowledge", "version": 2, "provenance": "test fixture",
+  "categories": {
+    "saucepan": {"aliases": ["sauce pan"], "role": "movable", "wordnet": ["saucepan.n.01"],
+                 "location": "Kitchens, on the stove or in a cabinet.", "usage": "Cooking sauces.",
+                 "rooms": ["kitchen"], "receptacles": ["stove", "cabinet"], "kind_of": "pot"},
+    "pot": {"role": "movable", "location": "Kitchens.", "usage": "Cooking.", "rooms": ["kitchen", "dining_room"]},
+    "stove": {"aliases": ["cooker", "range"], "role": "stationary", "location": "Kitchens.", "usage": "Heating food."},
+    "cabinet": {"role": "stationary", "wordnet": [], "location": "Kitchens \u00e9 bathrooms.", "usage": "Storage."}
+  },
+  "pairs": [
+    {"a": "sauce pan", "b": "cooker", "geometric": "On a burner.", "functional": "Heated by it."},
+    {"geometric": "Inside it.", "functional": "Stored in it.", "b": "cabinet", "a": "pot"}
+  ]
+})";
+
+}  // namespace
+
+TEST(KnowledgeReaders, TheShippedFilesAreReadFastAndEqualTheTreeReader) {
+  const auto src = csg::test::source_dir();
+  for (const char* name : {"data/knowledge/categories.json", "data/knowledge/pairs.json"}) {
+    const auto path = src / name;
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << "no " << name;
+    const std::string text = csg::test::read_text(path);
+    EXPECT_TRUE(fast_reads(text)) << name << " is not of the fast reader's form: start-up reads it 10x slower";
+    const std::string tree = outcome(text, Reader::tree);
+    ASSERT_EQ(tree.rfind("ok ", 0), 0u) << tree.substr(0, 300);
+    EXPECT_TRUE(outcome(text, Reader::automatic) == tree) << name;
+  }
+}
+
+TEST(KnowledgeReaders, EveryVariantGivesTheTreeReadersResult) {
+  const std::string base = kV2;
+  auto replaced = [&](const std::string& from, const std::string& to) {
+    const auto at = base.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    std::string s = base;
+    return at == std::string::npos ? s : s.replace(at, from.size(), to);
+  };
+  struct Variant {
+    std::string name, text;
+    bool fast;  // whether the fast reader reads it (else it hands it to the tree reader)
+  };
+  const std::vector<Variant> variants = {
+      {"the fixture", base, true},
+      {"pairs before categories",
+          R"({"format": "csg-knowledge", "version": 2, "pairs": [{"a": "cup", "b": "t", "geometric": "g", "functional": "f"}],
+              "categories": {"t": {"location": "l", "usage": "u"}, "mug": {"aliases": ["cup"], "location": "l", "usage": "u"}}})",
+          true},
+      {"version 1 without v2 fields",
+          R"({"format": "csg-knowledge", "version": 1, "categories": {"mug": {"location": "l", "usage": "u"}}})", true},
+      {"no categories, no pairs", R"({"format": "csg-knowledge", "version": 2})", true},
+      {"version 1 with rooms", replaced(R"("version": 2)", R"("version": 1)"), false},
+      {"version 2.0", replaced(R"("version": 2)", R"("version": 2.0)"), false},
+      {"version 3", replaced(R"("version": 2)", R"("version": 3)"), false},
+      {"version as text", replaced(R"("version": 2)", R"("version": "2")"), false},
+      {"another format", replaced(R"("csg-knowledge")", R"("csg-scene")"), false},
+      {"no format", replaced(R"("format": "csg-knowledge",)", ""), false},
+      {"format twice", replaced(R"("format": "csg-knowledge",)", R"("format": "csg-knowledge", "format": "x",)"),
+          false},
+      {"unknown top-level field", replaced(R"("provenance")", R"("extra": 1, "provenance")"), false},
+      {"provenance null", replaced(R"("test fixture")", "null"), false},
+      {"role null", replaced(R"("role": "stationary", "wordnet")", R"("role": null, "wordnet")"), false},
+      {"unknown role", replaced(R"("role": "stationary", "wordnet")", R"("role": "fixed", "wordnet")"), false},
+      {"unknown category field", replaced(R"("usage": "Cooking.")", R"("usage": "Cooking.", "colour": "red")"), false},
+      {"a field twice", replaced(R"("usage": "Cooking.")", R"("usage": "Cooking.", "usage": "Boiling.")"), false},
+      {"a category twice", replaced(R"("pot": {)", R"("stove": {"location": "x", "usage": "y"}, "pot": {)"), false},
+      {"no usage", replaced(R"(, "usage": "Cooking.")", ""), false},
+      {"blank location", replaced(R"("Kitchens.", "usage": "Cooking.")", R"(" \t", "usage": "Cooking.")"), false},
+      {"location a number", replaced(R"("Kitchens.", "usage": "Cooking.")", R"(7, "usage": "Cooking.")"), false},
+      {"key not normalised", replaced(R"("pot": {)", R"("Pot": {)"), false},
+      {"alias not normalised", replaced(R"("cooker")", R"("Cooker")"), false},
+      {"alias of another category", replaced(R"("cooker")", R"("pot")"), false},
+      {"alias repeated", replaced(R"(["cooker", "range"])", R"(["cooker", "range", "cooker", "stove"])"), true},
+      {"bad sense", replaced(R"("saucepan.n.01")", R"("saucepan")"), false},
+      {"unknown room", replaced(R"(["kitchen", "dining_room"])", R"(["kitchen", "attic_space"])"), false},
+      {"room twice", replaced(R"(["kitchen", "dining_room"])", R"(["kitchen", "kitchen"])"), false},
+      {"receptacle twice", replaced(R"(["stove", "cabinet"])", R"(["stove", "stove"])"), false},
+      {"receptacle not normalised", replaced(R"(["stove", "cabinet"])", R"(["Stove"])"), false},
+      {"kind_of not normalised", replaced(R"("kind_of": "pot")", R"("kind_of": "Pot")"), false},
+      {"pair with an unknown field", replaced(R"("a": "pot")", R"("a": "pot", "c": "x")"), false},
+      {"pair without functional", replaced(R"("functional": "Stored in it.", )", ""), false},
+      {"pair twice (reversed)", replaced(R"("b": "cabinet", "a": "pot")", R"("b": "cooker", "a": "sauce pan")"), false},
+      {"pair endpoint empty", replaced(R"("a": "pot")", R"("a": "")"), false},
+      {"pair endpoint not normalised", replaced(R"("a": "pot")", R"("a": "Pot")"), false},
+      {"pairs not an array", replaced(R"("pairs": [)", R"("pairs": {"x": [)") + "}", false},
+      {"categories an array", R"({"format": "csg-knowledge", "version": 2, "categories": []})", false},
+      {"a byte-order mark", "\xEF\xBB\xBF" + base, false},
+      {"trailing text", base + " x", false},
+      {"two documents", base + base, false},
+      {"escaped control character", replaced("Storage.", R"(Stor\u0001age.)"), true},
+      {"raw control character",
+          replaced("Storage.",
+              "Stor\x01"
+              "age."),
+          false},
+      {"lone surrogate escape", replaced("Storage.", R"(Stor\ud800age.)"), false},
+      {"overlong UTF-8",
+          replaced("Storage.",
+              "Stor\xC0\xAF"
+              "age."),
+          false},
+      {"UTF-8 surrogate",
+          replaced("Storage.",
+              "Stor\xED\xA0\x80"
+              "age."),
+          false},
+      {"UTF-8 above U+10FFFF",
+          replaced("Storage.",
+              "Stor\xF4\x90\x80\x80"
+              "age."),
+          false},
+      {"truncated", base.substr(0, base.size() / 2), false},
+  };
+  for (const Variant& v : variants) {
+    const std::string tree = outcome(v.text, Reader::tree);
+    EXPECT_EQ(outcome(v.text, Reader::automatic), tree) << v.name;
+    EXPECT_EQ(fast_reads(v.text), v.fast) << v.name << ": " << tree.substr(0, 200);
+  }
+  // Limits the tree reader applies, the fast one defers to it.
+  csg::Limits tight;
+  tight.max_text_bytes = 20;
+  EXPECT_EQ(outcome(base, Reader::automatic, tight), outcome(base, Reader::tree, tight));
+  EXPECT_FALSE(fast_reads(base, tight));
+  tight = {};
+  tight.max_objects = 3;
+  EXPECT_EQ(outcome(base, Reader::automatic, tight), outcome(base, Reader::tree, tight));
+  EXPECT_FALSE(fast_reads(base, tight));
+  tight = {};
+  tight.max_json_depth = 3;
+  EXPECT_EQ(outcome(base, Reader::automatic, tight), outcome(base, Reader::tree, tight));
+}
+
+// Random byte edits of the fixture: whatever the fast reader accepts, the tree reader reads the
+// same way, and whatever it refuses comes out as the tree reader's result.
+TEST(KnowledgeReaders, RandomEditsAgreeWithTheTreeReader) {
+  std::mt19937 rng(20261225);
+  const std::string base = kV2;
+  const std::string alphabet = "{}[]\":, \\u0aZ.\x01\xC3\xA9\xFF";
+  std::size_t fast = 0, agreed = 0;
+  for (int i = 0; i < 3000; ++i) {
+    std::string s = base;
+    const int edits = 1 + static_cast<int>(rng() % 3);
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t at = rng() % s.size();
+      switch (rng() % 3) {
+        case 0: s[at] = alphabet[rng() % alphabet.size()]; break;
+        case 1: s.erase(at, 1 + rng() % 4); break;
+        default: s.insert(at, 1, alphabet[rng() % alphabet.size()]); break;
+      }
+      if (s.empty()) s = "{";
+    }
+    const std::string tree = outcome(s, Reader::tree);
+    const std::string automatic = outcome(s, Reader::automatic);
+    EXPECT_EQ(automatic, tree) << "edited fixture:\n" << s;
+    agreed += automatic == tree;
+    fast += fast_reads(s);
+  }
+  EXPECT_EQ(agreed, 3000u);
+  EXPECT_GT(fast, 100u);  // edits inside texts keep the form: the comparison covers the fast reader
 }
