@@ -45,8 +45,14 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
-# simdjson: reads the knowledge base at start-up ~50x faster than nlohmann's lexer (README).
-find_package(simdjson 3 REQUIRED CONFIG)
+# simdjson: the JSON lexer under io::parse_json and the knowledge base's reader (README,
+# docs/architecture.md). Optional: without it every JSON text goes through nlohmann's lexer, with
+# the same results, 2-4x slower (the AArch64 cross build: Debian has no arm64 multiarch package).
+find_package(simdjson 3 CONFIG QUIET)
+option(CSG_WITH_SIMDJSON "Read JSON with simdjson (else nlohmann's lexer alone)" ${simdjson_FOUND})
+if(CSG_WITH_SIMDJSON AND NOT simdjson_FOUND)
+  message(FATAL_ERROR "CSG_WITH_SIMDJSON=ON but simdjson was not found (apt-get install libsimdjson-dev)")
+endif()
 
 # --- components -------------------------------------------------------------------------------
 # libcsg is built as a few static components so that a broken or unfinished part cannot stop

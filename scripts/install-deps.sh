@@ -28,12 +28,13 @@ fi
 
 if [[ "${1:-}" == "--arm" ]]; then
   # scripts/test-arm.sh: Debian's cross compiler, qemu-user to run its output, and the arm64 builds
-  # of the compiled libraries the library and its tests link (Debian multiarch).
+  # of the compiled libraries the library and its tests link (Debian multiarch; simdjson has no
+# arm64 multiarch package, so that build reads JSON with nlohmann's lexer alone).
   if ! dpkg --print-foreign-architectures | grep -qx arm64; then
     echo "install-deps: adding the arm64 architecture to dpkg (multiarch)" >&2
     if [[ $(id -u) -ne 0 ]]; then sudo dpkg --add-architecture arm64; else dpkg --add-architecture arm64; fi
   fi
-  packages+=(g++-aarch64-linux-gnu qemu-user zlib1g-dev:arm64 libsimdjson-dev:arm64 libgtest-dev:arm64)
+  packages+=(g++-aarch64-linux-gnu qemu-user zlib1g-dev:arm64 libgtest-dev:arm64)
 fi
 
 missing=()

@@ -11,7 +11,7 @@ scripts/install-deps.sh --arm
 # New build folders use Ninja; a configured folder keeps its generator.
 export CMAKE_GENERATOR="${CMAKE_GENERATOR:-Ninja}"
 cmake -S . -B "$build" -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
-  -DCSG_BUILD_TESTS=ON -DCSG_BUILD_TOOLS=OFF -DCSG_BUILD_BENCH=OFF -DCSG_BUILD_PYTHON=OFF -DCSG_WITH_LLM=OFF \
+  -DCSG_BUILD_TESTS=ON -DCSG_BUILD_TOOLS=OFF -DCSG_BUILD_BENCH=OFF -DCSG_BUILD_PYTHON=OFF -DCSG_WITH_LLM=OFF -DCSG_WITH_SIMDJSON=OFF \
   -DCSG_INSTALL=OFF -DCSG_PRECOMPILE_HEADERS=ON >/dev/null
 cmake --build "$build" -j "$(nproc)" --target csg_test_model csg_model_parity_driver
 ctest --test-dir "$build" -L '^model$' --output-on-failure -j "$(nproc)"

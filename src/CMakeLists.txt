@@ -6,11 +6,32 @@ csg_add_component(core DIRS core io
   PUBLIC_LIBS Eigen3::Eigen nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 # simdjson, privately: the JSON lexer behind io::parse_json (src/io/json.cpp) and the knowledge
 # base's reader (src/text/knowledge_fast.cpp); no public header includes it.
-target_link_libraries(csg_core PRIVATE simdjson::simdjson)
-# Word vectors, sentence encoder, knowledge base, node / edge features.
+if(CSG_WITH_SIMDJSON)
+  target_link_libraries(csg_core PRIVATE $<LINK_ONLY:simdjson::simdjson>)
+  # Its definitions and include folder on the two files that include it, not on the targets: the
+  # other components reuse csg_core's precompiled header, which a definition of its own would
+  # make unusable to them (-Winvalid-pch).
+  get_target_property(csg_simdjson_defs simdjson::simdjson INTERFACE_COMPILE_DEFINITIONS)
+  get_target_property(csg_simdjson_dirs simdjson::simdjson INTERFACE_INCLUDE_DIRECTORIES)
+  if(NOT csg_simdjson_defs)
+    set(csg_simdjson_defs)
+  endif()
+  set_source_files_properties(io/json.cpp text/knowledge_fast.cpp PROPERTIES
+    COMPILE_DEFINITIONS "CSG_WITH_SIMDJSON=1;${csg_simdjson_defs}" SKIP_PRECOMPILE_HEADERS ON)
+  # Not the compiler's own folders (-isystem /usr/include breaks the C++ headers' #include_next).
+  if(csg_simdjson_dirs)
+    list(REMOVE_ITEM csg_simdjson_dirs ${CMAKE_CXX_IMPLICIT_INCLUDE_DIRECTORIES} /usr/include)
+  endif()
+  if(csg_simdjson_dirs)
+    set_source_files_properties(io/json.cpp text/knowledge_fast.cpp PROPERTIES INCLUDE_DIRECTORIES "${csg_simdjson_dirs}")
+  endif()
+  set(CSG_CONFIG_EXTRA_DEPS "find_dependency(simdjson 3 CONFIG)" PARENT_SCOPE)
+endif()
 # Word vectors, sentence encoder, knowledge base and its bundle, request resolution (rule-based).
 csg_add_component(text DIRS text DEPS csg_core)
-target_link_libraries(csg_text PRIVATE simdjson::simdjson)
+if(CSG_WITH_SIMDJSON)
+  target_link_libraries(csg_text PRIVATE $<LINK_ONLY:simdjson::simdjson>)
+endif()
 # The CSG-TL model: its input adapter (features, pair priors, co-occurrence counts), layers,
 # forward / backward passes, weights file, trainer.
 csg_add_component(model DIRS model DEPS csg_text)

@@ -1,6 +1,11 @@
 #include "csg/io/json.hpp"
 
+#ifndef CSG_WITH_SIMDJSON
+#define CSG_WITH_SIMDJSON 0
+#endif
+#if CSG_WITH_SIMDJSON
 #include <simdjson.h>
+#endif
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -385,6 +390,7 @@ thread_local JsonLexer t_lexer = JsonLexer::automatic;
 // byte of text (tape, structural index, string buffer), too much to hold for a huge document.
 constexpr std::size_t kFastJsonMaxBytes = std::size_t{64} << 20;
 
+#if CSG_WITH_SIMDJSON
 // nlohmann reads "-0" as a signed integer, simdjson as the 0 any other integer 0 is: a text
 // with it (or with "-0" inside a string, which costs only the speed) takes nlohmann's path.
 bool has_minus_zero_integer(std::string_view t) {
@@ -433,10 +439,16 @@ bool replay(simdjson::dom::element e, nlohmann::json_sax<json>& sax) {
   return false;
 }
 
+#endif
+
 // sax_parse() of `text` by simdjson: nullopt when simdjson does not take the text (a syntax
 // error among others: nlohmann's parser then reads it and reports the error), else whether the
 // handler took every event.
 std::optional<bool> fast_sax_parse(std::string_view text, nlohmann::json_sax<json>& sax) {
+#if !CSG_WITH_SIMDJSON
+  (void)text, (void)sax, (void)kFastJsonMaxBytes;
+  return std::nullopt;
+#else
   if (t_lexer != JsonLexer::automatic || text.size() > kFastJsonMaxBytes || has_minus_zero_integer(text))
     return std::nullopt;
   // One parser per thread for the many small documents of a JSON Lines file; a large document
@@ -449,11 +461,14 @@ std::optional<bool> fast_sax_parse(std::string_view text, nlohmann::json_sax<jso
   simdjson::dom::element root;
   if (parser.parse(padded).get(root) != simdjson::SUCCESS) return std::nullopt;
   return replay(root, sax);
+#endif
 }
 
 }  // namespace
 
 JsonLexer set_json_lexer(JsonLexer lexer) noexcept { return std::exchange(t_lexer, lexer); }
+
+bool has_fast_json() noexcept { return CSG_WITH_SIMDJSON != 0; }
 
 std::optional<json> parse_json_with(
     std::string_view text, const std::string& file, const Limits& limits, SubtreeReader& reader) {

@@ -3,11 +3,13 @@
 namespace csg::model::detail {
 
 template <typename S>
-void gat_forward(
-    const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st, const S* amask) noexcept {
+void gat_forward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st, const S* amask,
+    StageClock* clock) noexcept {
   auto h = st.h.mat(g.n, P.w.rows());
   gemm_nt(h, X, P.w, false);
+  if (clock) clock->lap(StageClock::projections);
   gat_attend_all(P, g, st, amask);
+  if (clock) clock->lap(StageClock::attention);
 }
 
 template <typename S>
@@ -123,10 +125,10 @@ template void gat_attend_all<float>(
     const GatTensors<CMatMap<float>>&, const Graph&, GatState<float>&, const float*) noexcept;
 template void gat_attend_all<double>(
     const GatTensors<CMatMap<double>>&, const Graph&, GatState<double>&, const double*) noexcept;
-template void gat_forward<float>(
-    const GatTensors<CMatMap<float>>&, const MatMap<float>&, const Graph&, GatState<float>&, const float*) noexcept;
-template void gat_forward<double>(
-    const GatTensors<CMatMap<double>>&, const MatMap<double>&, const Graph&, GatState<double>&, const double*) noexcept;
+template void gat_forward<float>(const GatTensors<CMatMap<float>>&, const MatMap<float>&, const Graph&,
+    GatState<float>&, const float*, StageClock*) noexcept;
+template void gat_forward<double>(const GatTensors<CMatMap<double>>&, const MatMap<double>&, const Graph&,
+    GatState<double>&, const double*, StageClock*) noexcept;
 template void gat_target_row<float>(const GatTensors<CMatMap<float>>&, const MatMap<float>&, const GatState<float>&,
     Index, GatRowScratch<float>&, MatMap<float>&) noexcept;
 template void gat_target_row<double>(const GatTensors<CMatMap<double>>&, const MatMap<double>&, const GatState<double>&,

@@ -10,6 +10,7 @@
 #include "graph.hpp"
 #include "kernels.hpp"
 #include "layout.hpp"
+#include "stage_clock.hpp"
 
 namespace csg::model::detail {
 
@@ -34,10 +35,11 @@ struct GatRowScratch {
 };
 
 /// The layer over `g` for inputs X (n x in). `amask` (Eg x H, or null) multiplies the attention
-/// coefficients (dropout); the undropped coefficients stay in st.alpha.
+/// coefficients (dropout); the undropped coefficients stay in st.alpha. `clock`, if given, takes
+/// a lap after the projection (StageClock::projections) and after the attention.
 template <typename S>
 void gat_forward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st,
-    const S* amask = nullptr) noexcept;
+    const S* amask = nullptr, StageClock* clock = nullptr) noexcept;
 
 /// gat_forward after its projection: st.h (n x HC) must hold W x already (the batched forward
 /// assembles it from cached parts).

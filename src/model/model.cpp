@@ -356,12 +356,7 @@ void detail::forward_graph(
     auto& st = w.gat[static_cast<std::size_t>(l)];
     const auto stream = static_cast<std::uint64_t>(2 * l);
     const S* am = w.drop_att ? draw_mask(st.amask, Eg * cfg.gat_heads, noise.seed, stream + 1, pa) : nullptr;
-    // gat_forward, with the projection and the attention timed apart.
-    auto h = st.h.mat(n, P.gat[static_cast<std::size_t>(l)].w.rows());
-    gemm_nt(h, X, P.gat[static_cast<std::size_t>(l)].w, false);
-    clock.lap(StageClock::projections);
-    gat_attend_all(P.gat[static_cast<std::size_t>(l)], w.g, st, am);
-    clock.lap(StageClock::attention);
+    detail::gat_forward(P.gat[static_cast<std::size_t>(l)], X, w.g, st, am, &clock);
     // The ELU output stays intact (the backward pass takes its slope from it); the next layer
     // reads the dropped copy.
     new (&X) MatMap<S>(st.x.view(n, G1));

@@ -88,7 +88,10 @@ KnowledgeBase KnowledgeBase::parse(
     if (std::optional<KnowledgeBase> kb = parse_fast(json_text, file, limits)) return std::move(*kb);
   if (reader == Reader::fast)
     throw Error(ErrorCode::parse, file, "",
-        "not of the form the fast reader reads (Reader::tree or automatic name what differs, if anything is wrong)");
+        io::has_fast_json()
+            ? "not of the form the fast reader reads (Reader::tree or automatic name what differs, if anything is "
+              "wrong)"
+            : "this build has no fast reader (CMake CSG_WITH_SIMDJSON=OFF): Reader::tree reads every document");
   return parse_tree(json_text, file, limits);
 }
 

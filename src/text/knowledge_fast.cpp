@@ -5,7 +5,9 @@
 // nothing for anything else, so that the tree reader, which names the field and the problem,
 // reports every error: one set of messages, and a differential test (tests/unit/text/
 // test_knowledge.cpp, tests/fuzz/fuzz_knowledge.cpp) that the two give the same knowledge base.
+#if CSG_WITH_SIMDJSON
 #include <simdjson.h>
+#endif
 
 #include <algorithm>
 #include <cstdint>
@@ -17,6 +19,14 @@
 #include "csg/words.hpp"
 
 namespace csg::text {
+
+#if !CSG_WITH_SIMDJSON
+// A build without simdjson: the tree reader reads every document.
+std::optional<KnowledgeBase> KnowledgeBase::parse_fast(
+    std::string_view, const std::string&, const Limits&, std::size_t) {
+  return std::nullopt;
+}
+#else
 
 namespace {
 
@@ -184,7 +194,7 @@ std::optional<KnowledgeBase> KnowledgeBase::parse_fast(
     if (have_categories) {
       dom::object cats;
       if (categories.get_object().get(cats) || cats.size() > limits.max_objects) give_up();
-      std::vector<std::pair<std::string_view, dom::element>> entries;
+      std::vector<std::pair<std::string_view, dom::element> > entries;
       entries.reserve(cats.size());
       for (const dom::key_value_pair c : cats) entries.emplace_back(c.key, c.value);
       std::sort(entries.begin(), entries.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
@@ -225,5 +235,7 @@ std::optional<KnowledgeBase> KnowledgeBase::parse_fast(
     return std::nullopt;
   }
 }
+
+#endif  // CSG_WITH_SIMDJSON
 
 }  // namespace csg::text

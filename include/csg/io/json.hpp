@@ -42,6 +42,8 @@ enum class JsonLexer : std::uint8_t {
 };
 /// Sets the lexer of this thread's JSON parsing (default automatic); returns the previous one.
 JsonLexer set_json_lexer(JsonLexer lexer) noexcept;
+/// Whether this build has simdjson (CMake CSG_WITH_SIMDJSON): without it `automatic` is nlohmann.
+bool has_fast_json() noexcept;
 
 /// Parses JSON text: the one entry point for every JSON document libcsg reads. Throws
 /// Error(parse) naming `file` and the byte offset on a syntax error, Error(parse) for text that

@@ -96,7 +96,8 @@ class KnowledgeBase {
   /// How parse() reads a document.
   enum class Reader : std::uint8_t {
     /// simdjson for a document of the form this library writes (no unknown, repeated or null
-    /// field), the tree reader for anything else: the same knowledge base, ~10x sooner.
+    /// field), the tree reader for anything else: the same knowledge base, ~4x sooner. A build
+    /// without simdjson (io::has_fast_json()) reads every document with the tree reader.
     automatic,
     /// nlohmann's tree walked field by field, the reader that names the field of every error.
     tree,

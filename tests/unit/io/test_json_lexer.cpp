@@ -63,6 +63,7 @@ void expect_same(const std::string& text) {
 }  // namespace
 
 TEST(JsonLexer, NumbersStringsAndStructureAsNlohmannReadsThem) {
+  if (!io::has_fast_json()) GTEST_SKIP() << "built without simdjson (CSG_WITH_SIMDJSON=OFF): one lexer";
   for (const std::string t :
       {R"({"a": 1, "b": -1, "c": 0, "d": -0, "e": -0.0, "f": 1.5, "g": 1e2, "h": 1E-3, "i": -2.5e+3})",
           R"([18446744073709551615, 18446744073709551616, 9223372036854775807, 9223372036854775808,
@@ -79,6 +80,7 @@ TEST(JsonLexer, NumbersStringsAndStructureAsNlohmannReadsThem) {
 
 // Random documents and random edits of them: every outcome, tree or error, is the reference's.
 TEST(JsonLexer, RandomDocumentsAndEditsAgree) {
+  if (!io::has_fast_json()) GTEST_SKIP() << "built without simdjson (CSG_WITH_SIMDJSON=OFF): one lexer";
   std::mt19937 rng(1225);
   const std::vector<std::string> atoms = {"0", "-0", "7", "-12", "3.25", "-0.5", "1e3", "18446744073709551615", "true",
       "false", "null", "\"\"", "\"x\"", "\"\\u00e9\\n\"", "\"-0\"", "1e999"};
@@ -115,6 +117,7 @@ TEST(JsonLexer, RandomDocumentsAndEditsAgree) {
 // The shipped files through both lexers: scenes, the knowledge base, a weights file's features
 // (parse_json_with and its pair-count reader).
 TEST(JsonLexer, ShippedFilesGiveTheSameTreesAndFeatures) {
+  if (!io::has_fast_json()) GTEST_SKIP() << "built without simdjson (CSG_WITH_SIMDJSON=OFF): one lexer";
   const auto src = test::source_dir();
   std::size_t files = 0;
   for (const char* dir : {"data/scenes", "data/knowledge"}) {

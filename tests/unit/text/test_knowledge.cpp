@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "csg/error.hpp"
+#include "csg/io/json.hpp"
 #include "csg/sha256.hpp"
 #include "csg/text/knowledge.hpp"
 #include "csg_test.hpp"
@@ -471,6 +472,7 @@ const char* kV2 = R"({
 }  // namespace
 
 TEST(KnowledgeReaders, TheShippedFilesAreReadFastAndEqualTheTreeReader) {
+  if (!csg::io::has_fast_json()) GTEST_SKIP() << "built without simdjson (CSG_WITH_SIMDJSON=OFF): one reader";
   const auto src = csg::test::source_dir();
   for (const char* name : {"data/knowledge/categories.json", "data/knowledge/pairs.json"}) {
     const auto path = src / name;
@@ -569,7 +571,7 @@ TEST(KnowledgeReaders, EveryVariantGivesTheTreeReadersResult) {
   for (const Variant& v : variants) {
     const std::string tree = outcome(v.text, Reader::tree);
     EXPECT_EQ(outcome(v.text, Reader::automatic), tree) << v.name;
-    EXPECT_EQ(fast_reads(v.text), v.fast) << v.name << ": " << tree.substr(0, 200);
+    if (csg::io::has_fast_json()) EXPECT_EQ(fast_reads(v.text), v.fast) << v.name << ": " << tree.substr(0, 200);
   }
   // Limits the tree reader applies, the fast one defers to it.
   csg::Limits tight;
@@ -611,5 +613,6 @@ TEST(KnowledgeReaders, RandomEditsAgreeWithTheTreeReader) {
     fast += fast_reads(s);
   }
   EXPECT_EQ(agreed, 3000u);
-  EXPECT_GT(fast, 100u);  // edits inside texts keep the form: the comparison covers the fast reader
+  if (csg::io::has_fast_json())
+    EXPECT_GT(fast, 100u);  // edits inside texts keep the form: the comparison covers the fast reader
 }
