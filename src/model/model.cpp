@@ -134,8 +134,8 @@ template <typename S>
 ForwardStageTimes Workspace<S>::stage_times() const noexcept {
   const auto& ns = impl_->clock.ns;
   using C = detail::StageClock;
-  return {ns[C::inputs] * 1e-9, ns[C::projections] * 1e-9, ns[C::gathers] * 1e-9, ns[C::attention] * 1e-9,
-      ns[C::head] * 1e-9};
+  const auto seconds = [&ns](C::Stage s) { return static_cast<double>(ns[s]) * 1e-9; };
+  return {seconds(C::inputs), seconds(C::projections), seconds(C::gathers), seconds(C::attention), seconds(C::head)};
 }
 template <typename S>
 SceneCache<S>::SceneCache() : impl_(std::make_unique<detail::SceneCacheImpl<S>>()) {}

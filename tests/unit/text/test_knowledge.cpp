@@ -148,7 +148,8 @@ TEST(KnowledgeBase, MergePolicies) {
 TEST(KnowledgeBase, SaveRoundTrip) {
   csg::test::TempDir dir;
   KnowledgeBase kb = KnowledgeBase::parse(kCats, "kb.json");
-  kb.add_category({"TVStand", {"TV_Cabinet"}, "Living rooms.", "Holds a television."});
+  kb.add_category(
+      {"TVStand", {"TV_Cabinet"}, "Living rooms.", "Holds a television.", std::nullopt, std::nullopt, {}, {}, {}});
   kb.add_pair({"tv stand", "Mug", "Rarely near each other.", "Unrelated."});
   kb.save((dir / "out.json").string());
   const KnowledgeBase back = KnowledgeBase::load((dir / "out.json").string());
@@ -571,7 +572,9 @@ TEST(KnowledgeReaders, EveryVariantGivesTheTreeReadersResult) {
   for (const Variant& v : variants) {
     const std::string tree = outcome(v.text, Reader::tree);
     EXPECT_EQ(outcome(v.text, Reader::automatic), tree) << v.name;
-    if (csg::io::has_fast_json()) EXPECT_EQ(fast_reads(v.text), v.fast) << v.name << ": " << tree.substr(0, 200);
+    if (csg::io::has_fast_json()) {
+      EXPECT_EQ(fast_reads(v.text), v.fast) << v.name << ": " << tree.substr(0, 200);
+    }
   }
   // Limits the tree reader applies, the fast one defers to it.
   csg::Limits tight;
@@ -613,6 +616,7 @@ TEST(KnowledgeReaders, RandomEditsAgreeWithTheTreeReader) {
     fast += fast_reads(s);
   }
   EXPECT_EQ(agreed, 3000u);
-  if (csg::io::has_fast_json())
+  if (csg::io::has_fast_json()) {
     EXPECT_GT(fast, 100u);  // edits inside texts keep the form: the comparison covers the fast reader
+  }
 }
