@@ -44,8 +44,9 @@ std::string normalised_or_fail(
   return n;
 }
 
-// "lemma.n.NN": the spelling of a WordNet noun sense (lemma lower case, '_' between words).
-bool is_sense_name(std::string_view s) {
+}  // namespace
+
+bool is_sense_name(std::string_view s) noexcept {
   const std::size_t dot = s.rfind(".n.");
   if (dot == std::string_view::npos || dot == 0 || dot + 3 >= s.size()) return false;
   for (char c : s.substr(dot + 3))
@@ -54,8 +55,6 @@ bool is_sense_name(std::string_view s) {
     if (c == ' ' || (c >= 'A' && c <= 'Z') || static_cast<unsigned char>(c) < 0x20) return false;
   return true;
 }
-
-}  // namespace
 
 const char* to_string(CategoryRole r) noexcept {
   switch (r) {

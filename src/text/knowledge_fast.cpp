@@ -37,6 +37,16 @@ struct GiveUp {};
 
 [[noreturn]] void give_up() { throw GiveUp{}; }
 
+// The fields of one object seen so far, one bit each: a repeated field is the tree reader's.
+struct Fields {
+  unsigned seen = 0;
+  void once(unsigned bit) {
+    if (seen & bit) give_up();
+    seen |= bit;
+  }
+  bool has(unsigned bit) const noexcept { return (seen & bit) != 0; }
+};
+
 // A string of at most `max` bytes that is not blank when `text` (a location / usage text).
 std::string string_of(dom::element e, std::size_t max, bool text = false) {
   std::string_view s;
@@ -58,16 +68,6 @@ std::string name_of(dom::element e, std::size_t max) {
   return s;
 }
 
-bool is_sense_name(std::string_view s) {
-  const std::size_t dot = s.rfind(".n.");
-  if (dot == std::string_view::npos || dot == 0 || dot + 3 >= s.size()) return false;
-  for (char c : s.substr(dot + 3))
-    if (c < '0' || c > '9') return false;
-  for (char c : s.substr(0, dot))
-    if (c == ' ' || (c >= 'A' && c <= 'Z') || static_cast<unsigned char>(c) < 0x20) return false;
-  return true;
-}
-
 template <class T>
 bool contains(const std::vector<T>& v, const T& x) {
   return std::find(v.begin(), v.end(), x) != v.end();
@@ -79,23 +79,19 @@ CategoryKnowledge category_of(std::string_view key, dom::element value, long lon
   if (value.get_object().get(o)) give_up();
   CategoryKnowledge ck;
   ck.key = std::string(key);
-  unsigned seen = 0;
-  auto once = [&](unsigned bit) {
-    if (seen & bit) give_up();
-    seen |= bit;
-  };
+  Fields fields;
   for (const dom::key_value_pair kv : o) {
     const std::string_view k = kv.key;
     if (k == "aliases") {
-      once(1u << 0);
+      fields.once(1u << 0);
       for (dom::element a : array_of(kv.value, 10'000)) ck.aliases.push_back(string_of(a, max_text));
     } else if (k == "role") {
-      once(1u << 1);
+      fields.once(1u << 1);
       CategoryRole role{};
       if (!parse_category_role(string_of(kv.value, max_text), role)) give_up();
       ck.role = role;
     } else if (k == "wordnet") {
-      once(1u << 2);
+      fields.once(1u << 2);
       ck.wordnet.emplace();
       for (dom::element w : array_of(kv.value, 100)) {
         std::string sense = string_of(w, max_text);
@@ -103,33 +99,33 @@ CategoryKnowledge category_of(std::string_view key, dom::element value, long lon
         ck.wordnet->push_back(std::move(sense));
       }
     } else if (k == "location") {
-      once(1u << 3);
+      fields.once(1u << 3);
       ck.location = string_of(kv.value, max_text, true);
     } else if (k == "usage") {
-      once(1u << 4);
+      fields.once(1u << 4);
       ck.usage = string_of(kv.value, max_text, true);
     } else if (version >= 2 && k == "rooms") {
-      once(1u << 5);
+      fields.once(1u << 5);
       for (dom::element r : array_of(kv.value, room_kinds().size())) {
         std::string room = string_of(r, max_text);
         if (room_kind_index(room) < 0 || contains(ck.rooms, room)) give_up();
         ck.rooms.push_back(std::move(room));
       }
     } else if (version >= 2 && k == "receptacles") {
-      once(1u << 6);
+      fields.once(1u << 6);
       for (dom::element r : array_of(kv.value, 100)) {
         std::string name = name_of(r, max_text);
         if (contains(ck.receptacles, name)) give_up();
         ck.receptacles.push_back(std::move(name));
       }
     } else if (version >= 2 && k == "kind_of") {
-      once(1u << 7);
+      fields.once(1u << 7);
       ck.kind_of = name_of(kv.value, max_text);
     } else {
       give_up();
     }
   }
-  if (!(seen & (1u << 3)) || !(seen & (1u << 4))) give_up();  // location and usage are required
+  if (!fields.has(1u << 3) || !fields.has(1u << 4)) give_up();  // location and usage are required
   return ck;
 }
 
@@ -163,26 +159,22 @@ std::optional<KnowledgeBase> KnowledgeBase::parse_fast(
     kb.source_ = file;
     dom::element categories, pairs;
     bool have_categories = false, have_pairs = false;
-    unsigned seen = 0;
-    auto once = [&](unsigned bit) {
-      if (seen & bit) give_up();
-      seen |= bit;
-    };
+    Fields fields;
     for (const dom::key_value_pair kv : root) {
       const std::string_view k = kv.key;
       if (k == "format") {
-        once(1u << 0);
+        fields.once(1u << 0);
       } else if (k == "version") {
-        once(1u << 1);
+        fields.once(1u << 1);
       } else if (k == "provenance") {
-        once(1u << 2);
+        fields.once(1u << 2);
         kb.provenance_ = string_of(kv.value, limits.max_text_bytes);
       } else if (k == "categories") {
-        once(1u << 3);
+        fields.once(1u << 3);
         categories = kv.value;
         have_categories = true;
       } else if (k == "pairs") {
-        once(1u << 4);
+        fields.once(1u << 4);
         pairs = kv.value;
         have_pairs = true;
       } else {
@@ -213,12 +205,12 @@ std::optional<KnowledgeBase> KnowledgeBase::parse_fast(
         dom::object p;
         if (e.get_object().get(p) || p.size() != 4) give_up();
         PairKnowledge pk;
-        unsigned fields = 0;
+        Fields pair_fields;
         for (const dom::key_value_pair f : p) {
           const std::string_view fk = f.key;
           const unsigned bit = fk == "a" ? 1u : fk == "b" ? 2u : fk == "geometric" ? 4u : fk == "functional" ? 8u : 0u;
-          if (bit == 0 || (fields & bit)) give_up();
-          fields |= bit;
+          if (bit == 0) give_up();
+          pair_fields.once(bit);
           std::string s = string_of(f.value, limits.max_text_bytes, bit >= 4u);
           (bit == 1u ? pk.a : bit == 2u ? pk.b : bit == 4u ? pk.geometric : pk.functional) = std::move(s);
         }

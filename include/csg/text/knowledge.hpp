@@ -42,6 +42,9 @@ enum class CategoryRole : std::uint8_t {
 const char* to_string(CategoryRole r) noexcept;
 /// Inverse of to_string(); false for any other text.
 bool parse_category_role(std::string_view s, CategoryRole& out) noexcept;
+/// Whether `s` is spelled as a WordNet noun sense, "lemma.n.NN" (lemma lower case, '_' between
+/// words): what CategoryKnowledge::wordnet holds.
+bool is_sense_name(std::string_view s) noexcept;
 
 /// Knowledge about one category.
 struct CategoryKnowledge {
