@@ -45,6 +45,11 @@ if(TARGET csg_model AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYST
   # functions with AVX, and the linker may keep those copies for every caller.
   set_source_files_properties(model/kernels_avx2.cpp model/kernels_avx512.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()
+# Adam's update (loss.cpp) runs over every parameter once per batch; without errno for sqrt its
+# loop vectorises, with the same results. Its own flags rule out the shared precompiled header.
+if(TARGET csg_model AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(model/loss.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno" SKIP_PRECOMPILE_HEADERS ON)
+endif()
 # Occupancy grid, A*, Dijkstra, likelihood map, regions and costs (Eq. 5-7).
 csg_add_component(nav DIRS nav DEPS csg_core)
 # OpenAI-compatible chat-completions client, prompts, reply cache, LLM request resolution. The

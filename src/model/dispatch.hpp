@@ -35,6 +35,9 @@ struct Kernels {
       float* x) noexcept;
   /// out_i = Σ_c max(hz_ic, 0) w_c + b for n rows of width M (row stride ldh): the head's MLP.
   void (*relu_dot)(KIndex n, KIndex M, const float* hz, KIndex ldh, const float* w, float b, float* out) noexcept;
+  /// out_i = 0 where (splitmix64(base + i) >> 40) · 2^-24 < p, else keep, for i < count: the
+  /// dropout masks (kernels.hpp draw_mask). Integer arithmetic: the same bits in every variant.
+  void (*dropout_mask)(KIndex count, std::uint64_t base, float p, float keep, float* out) noexcept;
 };
 
 /// The variants compiled into this build for this architecture (null: not compiled).

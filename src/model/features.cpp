@@ -174,6 +174,16 @@ struct FeatureBuilder::Cache {
   std::unordered_map<std::string, bool> pair_fallback;     // "a\x1fb" -> had no KB pair
   std::unordered_map<std::string, NodeTexts> resolved;     // item category the KB lacks -> its resolution's texts
   NodeTexts item_texts(const text::KnowledgeBase& kb, const text::Resolver* resolver, std::string_view category);
+  // Records a fallback once. Most calls find the key already there: looking under the shared lock
+  // first keeps the builder's threads from queueing on the writer lock for every node and pair.
+  void note(std::unordered_map<std::string, bool>& map, std::string key, bool fallback) {
+    {
+      std::shared_lock lock(mutex);
+      if (map.count(key) != 0) return;
+    }
+    std::unique_lock lock(mutex);
+    map.emplace(std::move(key), fallback);
+  }
 };
 
 FeatureBuilder::FeatureBuilder(const text::KnowledgeBase& kb, const text::SentenceEncoder& encoder, FeatureOptions opts)
@@ -345,10 +355,7 @@ std::pair<std::vector<float>, std::vector<float>> FeatureBuilder::attribute_stat
 
 Eigen::RowVectorXf FeatureBuilder::node_feature(std::string_view category) const {
   const NodeTexts t = cache_->item_texts(*kb_, resolver_, category);
-  {
-    std::unique_lock lock(cache_->mutex);
-    cache_->node_fallback.emplace(t.name, t.fallback);
-  }
+  cache_->note(cache_->node_fallback, t.name, t.fallback);
   TargetQuery q;
   q.category = t.name;
   q.location = t.location;
@@ -460,8 +467,7 @@ model::GraphInput FeatureBuilder::build_scene(const Scene& scene, const SceneGra
           // the mean of the two categories' location and usage encodings.
           v << 0.5f * (enc(a.location) + enc(b.location)), 0.5f * (enc(a.usage) + enc(b.usage));
         }
-        std::unique_lock lock(cache_->mutex);
-        cache_->pair_fallback.emplace(unordered_key(a.name, b.name), p == nullptr);
+        cache_->note(cache_->pair_fallback, unordered_key(a.name, b.name), p == nullptr);
         return v;
       });
     }
@@ -520,8 +526,7 @@ model::TargetInput FeatureBuilder::add_target(const SceneGraph& graph, const Tar
         v << enc(p->geometric), enc(p->functional);
       } else {
         v << 0.5f * (enc(tloc) + enc(item.location)), 0.5f * (enc(tuse) + enc(item.usage));
-        std::unique_lock lock(cache_->mutex);
-        cache_->pair_fallback.emplace(unordered_key(tname, item.name), true);
+        cache_->note(cache_->pair_fallback, unordered_key(tname, item.name), true);
       }
       it = rows.emplace(item.name, base + static_cast<std::int32_t>(extra.size())).first;
       extra.push_back(std::move(v));

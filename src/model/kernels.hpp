@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 #include <vector>
@@ -178,17 +179,44 @@ inline std::uint64_t splitmix64(std::uint64_t x) noexcept {
 }
 
 /// Dropout mask of `count` entries (0 or 1/(1-p)) for stream `stream`: entry i depends only on
-/// (seed, stream, i), so the masks of a graph do not depend on which thread draws them.
+/// (seed, stream, i), so the masks of a graph do not depend on which thread draws them. Entry i
+/// is 0 where splitmix64(base + i) >> 40 is below p·2^24 (Kernels::dropout_mask, which the float
+/// masks use: integer arithmetic, so every instruction set draws the same bits).
 template <typename S>
 const S* draw_mask(Buf<S>& b, Index count, std::uint64_t seed, std::uint64_t stream, float p) {
   auto m = b.mat(count, 1);
   const std::uint64_t base = splitmix64(seed ^ splitmix64(stream));
   const S keep = S(1) / (S(1) - static_cast<S>(p));
-  for (Index i = 0; i < count; ++i) {
-    const float u = static_cast<float>(splitmix64(base + static_cast<std::uint64_t>(i)) >> 40) * 0x1.0p-24f;
-    m(i, 0) = u < p ? S(0) : keep;
+  if constexpr (std::is_same_v<S, float>) {
+    kernels().dropout_mask(count, base, p, keep, m.data());
+  } else {
+    for (Index i = 0; i < count; ++i) {
+      const float u = static_cast<float>(splitmix64(base + static_cast<std::uint64_t>(i)) >> 40) * 0x1.0p-24f;
+      m(i, 0) = u < p ? S(0) : keep;
+    }
   }
   return m.data();
+}
+
+/// True when no entry of m is NaN or infinite. Eigen's allFinite() compares m − m with itself
+/// element by element and does not vectorise; this exponent test on the bits does, and every
+/// forward pass checks its inputs with it.
+template <typename Derived>
+bool all_finite(const Eigen::DenseBase<Derived>& m) noexcept {
+  using S = typename Derived::Scalar;
+  static_assert(std::is_same_v<S, float> || std::is_same_v<S, double>);
+  const auto& d = m.derived();
+  const S* p = d.data();
+  const auto n = static_cast<std::size_t>(d.size());
+  using U = std::conditional_t<std::is_same_v<S, float>, std::uint32_t, std::uint64_t>;
+  constexpr U exponent = static_cast<U>(std::is_same_v<S, float> ? 0x7f800000ull : 0x7ff0000000000000ull);
+  U bad = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    U u;
+    std::memcpy(&u, p + i, sizeof u);
+    bad |= static_cast<U>((u & exponent) == exponent);
+  }
+  return bad == 0;
 }
 
 /// Multiplies `d` elementwise by a mask drawn by draw_mask (same size).

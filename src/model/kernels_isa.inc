@@ -345,7 +345,20 @@ void relu_dot(KIndex n, KIndex M, const float* hz, KIndex ldh, const float* w, f
   }
 }
 
-constexpr Kernels kTable{kLevel, gemm, tc_attend, gat_attend, relu_dot};
+// Written as a plain loop so that each variant's compile flags vectorise it (64-bit multiplies
+// are single instructions with AVX-512DQ); u < p is tested in float, as the scalar reference does.
+void dropout_mask(KIndex count, std::uint64_t base, float p, float keep, float* out) noexcept {
+  for (KIndex i = 0; i < count; ++i) {
+    std::uint64_t x = base + static_cast<std::uint64_t>(i) + 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    x ^= x >> 31;
+    const float u = static_cast<float>(static_cast<std::int32_t>(x >> 40)) * 0x1.0p-24f;
+    out[i] = u < p ? 0.0f : keep;
+  }
+}
+
+constexpr Kernels kTable{kLevel, gemm, tc_attend, gat_attend, relu_dot, dropout_mask};
 
 }  // namespace
 

@@ -156,12 +156,20 @@ void Adam::step(std::span<float> params, std::span<const float> grad) noexcept {
   ++t_;
   const double c1 = 1.0 - std::pow(b1_, static_cast<double>(t_)), c2 = 1.0 - std::pow(b2_, static_cast<double>(t_));
   const double decay = 1.0 - lr * weight_decay;
-  for (std::size_t i = 0; i < m_.size() && i < params.size() && i < grad.size(); ++i) {
-    const double gi = static_cast<double>(grad[i]);
-    m_[i] = b1_ * m_[i] + (1.0 - b1_) * gi;
-    v_[i] = b2_ * v_[i] + (1.0 - b2_) * gi * gi;
-    const double upd = lr * (m_[i] / c1) / (std::sqrt(v_[i] / c2) + eps_);
-    params[i] = static_cast<float>(static_cast<double>(params[i]) * decay - upd);
+  // One bound and unaliased pointers, so that the loop vectorises (it runs once per batch over
+  // every parameter); each element's arithmetic is unchanged.
+  const std::size_t n = std::min({m_.size(), v_.size(), params.size(), grad.size()});
+  double* __restrict m = m_.data();
+  double* __restrict v = v_.data();
+  float* __restrict p = params.data();
+  const float* __restrict g = grad.data();
+  const double b1 = b1_, b2 = b2_, eps = eps_, rate = lr;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double gi = static_cast<double>(g[i]);
+    m[i] = b1 * m[i] + (1.0 - b1) * gi;
+    v[i] = b2 * v[i] + (1.0 - b2) * gi * gi;
+    const double upd = rate * (m[i] / c1) / (std::sqrt(v[i] / c2) + eps);
+    p[i] = static_cast<float>(static_cast<double>(p[i]) * decay - upd);
   }
 }
 

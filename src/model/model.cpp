@@ -220,7 +220,7 @@ void BasicModel<S>::validate(const GraphInput& in) const {
       fail(field, "has " + std::to_string(m.rows()) + " rows for " + std::to_string(N) + " scene nodes");
     if (N > 0 && m.cols() != want && !(want == 0 && m.size() == 0))
       fail(field, "has " + std::to_string(m.cols()) + " columns, the model expects " + std::to_string(want));
-    if (!m.allFinite()) fail(field, "contains NaN or infinity");
+    if (!detail::all_finite(m)) fail(field, "contains NaN or infinity");
   };
   if (N > 0 && in.node_features.cols() != cfg_.node_features)
     fail("node_features", "has " + std::to_string(in.node_features.cols()) + " columns, the model expects " +
@@ -242,7 +242,7 @@ void BasicModel<S>::validate(const GraphInput& in) const {
   if (cfg_.edge_numeric_features > 0) {
     if (in.edge_numeric.rows() != E || in.edge_numeric.cols() != cfg_.edge_numeric_features)
       fail("edge_numeric", "must be E x " + std::to_string(cfg_.edge_numeric_features));
-    if (!in.edge_numeric.allFinite()) fail("edge_numeric", "contains NaN or infinity");
+    if (!detail::all_finite(in.edge_numeric)) fail("edge_numeric", "contains NaN or infinity");
   } else if (in.edge_numeric.size() != 0) {
     fail("edge_numeric", "the model has no numeric edge attributes; leave it empty");
   }
@@ -263,9 +263,9 @@ void BasicModel<S>::validate(const GraphInput& in) const {
     if (f < 0 || f >= U)
       fail("target_edge_feature[" + std::to_string(i) + "]", "table row " + std::to_string(f) + " out of range");
   }
-  if (!in.node_features.allFinite()) fail("node_features", "contains NaN or infinity");
-  if (!in.target_features.allFinite()) fail("target_features", "contains NaN or infinity");
-  if (!in.edge_table.allFinite()) fail("edge_table", "contains NaN or infinity");
+  if (!detail::all_finite(in.node_features)) fail("node_features", "contains NaN or infinity");
+  if (!detail::all_finite(in.target_features)) fail("target_features", "contains NaN or infinity");
+  if (!detail::all_finite(in.edge_table)) fail("edge_table", "contains NaN or infinity");
 }
 
 namespace {
@@ -294,7 +294,7 @@ void validate_target(const ModelConfig& cfg, const TargetInput& t, Index N, Inde
     throw Error(ErrorCode::invalid, file, "features",
         "has " + std::to_string(t.features.size()) + " entries, the model expects " +
             std::to_string(cfg.node_features));
-  if (!t.features.allFinite()) throw Error(ErrorCode::invalid, file, "features", "contains NaN or infinity");
+  if (!detail::all_finite(t.features)) throw Error(ErrorCode::invalid, file, "features", "contains NaN or infinity");
   if (static_cast<Index>(t.edge_feature.size()) != N)
     throw Error(ErrorCode::invalid, file, "edge_feature", "must have one entry per scene node");
   for (Index i = 0; i < N; ++i)
@@ -302,7 +302,8 @@ void validate_target(const ModelConfig& cfg, const TargetInput& t, Index N, Inde
       throw Error(ErrorCode::invalid, file, "edge_feature[" + std::to_string(i) + "]", "table row out of range");
   if (cfg.pair_priors > 0 && (t.pair_priors.rows() != N || t.pair_priors.cols() != cfg.pair_priors))
     throw Error(ErrorCode::invalid, file, "pair_priors", "must be N x " + std::to_string(cfg.pair_priors));
-  if (!t.pair_priors.allFinite()) throw Error(ErrorCode::invalid, file, "pair_priors", "contains NaN or infinity");
+  if (!detail::all_finite(t.pair_priors))
+    throw Error(ErrorCode::invalid, file, "pair_priors", "contains NaN or infinity");
 }
 
 /// `in` itself if its target fields fit `cfg`, else `copy` = `in` with a stand-in target, so that

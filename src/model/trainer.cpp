@@ -4,6 +4,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <limits>
@@ -52,6 +54,58 @@ void parallel_for(std::size_t count, int threads, Fn&& fn) {
   const std::size_t spawn = std::min(t, count) - 1;
   pool.reserve(spawn);
   for (std::size_t id = 1; id <= spawn; ++id) pool.emplace_back(worker, id);
+  worker(0);
+  for (auto& th : pool) th.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+/// Runs compute(thread, j, slot) for the graphs j < count of a batch on `threads` threads and
+/// add(j, slot) for each of them in graph order (one at a time, on whichever thread is free), so
+/// that every parameter sums its graphs' gradients in the order j = 0, 1, ...: the same bits for
+/// any thread count. Graph j uses slot j % ring, free again once graph j - ring has been added:
+/// a batch needs `ring` gradient buffers instead of one per graph, and they stay in cache.
+template <typename Compute, typename Add>
+void ordered_batch(std::size_t count, std::size_t ring, int threads, Compute&& compute, Add&& add) {
+  std::mutex mu;
+  std::condition_variable freed;
+  std::vector<std::uint8_t> done(count, 0);
+  std::size_t added = 0;  // graphs [0, added) are added
+  bool adding = false, failed = false;
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{0};
+  auto worker = [&](std::size_t t) {
+    try {
+      for (std::size_t j = next++; j < count; j = next++) {
+        {
+          std::unique_lock lock(mu);
+          freed.wait(lock, [&] { return failed || added + ring > j; });
+          if (failed) return;
+        }
+        compute(t, j, j % ring);
+        std::unique_lock lock(mu);
+        done[j] = 1;
+        if (adding) continue;  // the thread adding takes this graph in its turn
+        adding = true;
+        while (added < count && done[added]) {
+          const std::size_t a = added;
+          lock.unlock();
+          add(a, a % ring);
+          lock.lock();
+          added = a + 1;
+          freed.notify_all();
+        }
+        adding = false;
+      }
+    } catch (...) {
+      const std::lock_guard lock(mu);
+      if (!failure) failure = std::current_exception();
+      failed = true;
+      freed.notify_all();
+    }
+  };
+  std::vector<std::thread> pool;
+  const auto spawn = static_cast<std::size_t>(std::max(1, threads)) - 1;
+  for (std::size_t id = 1; id <= spawn && id < count; ++id) pool.emplace_back(worker, id);
   worker(0);
   for (auto& th : pool) th.join();
   if (failure) std::rethrow_exception(failure);
@@ -320,7 +374,9 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
   const std::size_t slots = std::min(B, n);
   std::vector<Workspace<float>> ws(static_cast<std::size_t>(threads));
   std::vector<GraphInput> scratch(static_cast<std::size_t>(threads));  // a graph with its target blurred
-  std::vector<std::vector<float>> graph_grad(slots, std::vector<float>(P));
+  // Gradient buffers in flight: enough that no thread waits for a slot behind a slow graph.
+  const std::size_t ring = std::min(slots, 4 * static_cast<std::size_t>(threads));
+  std::vector<std::vector<float>> graph_grad(ring, std::vector<float>(P));
   std::vector<float> grad(P), graph_loss(slots);
   std::vector<float> best_params(model.parameters().begin(), model.parameters().end());
   std::vector<float> ema(o.ema > 0 ? P : 0), live(o.ema > 0 ? P : 0);
@@ -359,9 +415,12 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
     std::size_t batches = 0;
     for (std::size_t b0 = 0; b0 < n; b0 += B) {
       const std::size_t nb = std::min(B, n - b0);
-      parallel_for(nb, threads, [&](std::size_t t, std::size_t j) {
+      // grad = Σ_j w_j g_j / Σ_j w_j in graph order (ordered_batch); each g_j is added as soon as
+      // it and the graphs before it are done, and its buffer cleared for the graph that reuses it.
+      std::fill(grad.begin(), grad.end(), 0.0f);
+      auto compute = [&](std::size_t t, std::size_t j, std::size_t slot) {
         const std::size_t k = order[b0 + j];
-        std::fill(graph_grad[j].begin(), graph_grad[j].end(), 0.0f);
+        // graph_grad[slot] is all zeros here: allocated so, and cleared when its last graph was added.
         TrainingNoise noise;
         noise.seed = mix(o.seed, static_cast<std::uint64_t>(epoch), k + 1);
         noise.attention_dropout = o.attention_dropout;
@@ -385,22 +444,23 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
           if (drop_prior) scratch[t].pair_priors = ex.blurred->pair_priors;
           in = &scratch[t];
         }
-        graph_loss[j] = loss_and_gradient(model, *in, ex.labels, lo, ws[t], std::span<float>(graph_grad[j]), noise);
-      });
+        graph_loss[j] = loss_and_gradient(model, *in, ex.labels, lo, ws[t], std::span<float>(graph_grad[slot]), noise);
+      };
+      auto add = [&](std::size_t j, std::size_t slot) {
+        const float wj = train_set[order[b0 + j]].weight;
+        float* __restrict acc = grad.data();
+        float* __restrict g = graph_grad[slot].data();
+        for (std::size_t i = 0; i < P; ++i) {
+          acc[i] += wj * g[i];
+          g[i] = 0.0f;
+        }
+      };
+      ordered_batch(nb, ring, threads, compute, add);
       float wsum = 0;
       for (std::size_t j = 0; j < nb; ++j) wsum += train_set[order[b0 + j]].weight;
       if (!(wsum > 0)) continue;  // a batch of weight-0 graphs teaches nothing
-      // Weighted sum in graph order, split by parameter range: deterministic for any thread count.
       const float inv = 1.0f / wsum;
-      const auto chunks = static_cast<std::size_t>(threads);
-      parallel_for(chunks, threads, [&](std::size_t, std::size_t c) {
-        const std::size_t lo_i = P * c / chunks, hi = P * (c + 1) / chunks;
-        for (std::size_t i = lo_i; i < hi; ++i) {
-          float s = 0;
-          for (std::size_t j = 0; j < nb; ++j) s += train_set[order[b0 + j]].weight * graph_grad[j][i];
-          grad[i] = s * inv;
-        }
-      });
+      for (float& g : grad) g *= inv;
       double norm = 0;
       for (const float g : grad) norm += static_cast<double>(g) * static_cast<double>(g);
       norm_sum += std::sqrt(norm);

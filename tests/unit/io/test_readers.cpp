@@ -5,6 +5,7 @@
 // link loop is an I/O error by name, and nothing is opened that could block).
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <zlib.h>
 
 #include <chrono>
@@ -195,6 +196,57 @@ TEST(Readers, ManyBadLinesAreReportedWithoutAnExceptionEach) {
   EXPECT_EQ(j, csg::io::json::parse("[1]"));
   // An out-of-range number stays Error(invalid), as through parse_json.
   EXPECT_EQ(catch_error([] { (void)csg::io::parse_json("[1e400]", "n"); }).code(), ErrorCode::invalid);
+}
+
+// io::FileView against io::read_file, the reader it stands in for: the same bytes for a mapped
+// file, an empty one and a .gz; the same errors (file named) for a missing file, a folder, a
+// FIFO (never opened, so nothing blocks) and a file over the size limit; a mapping's readable
+// tail is whole pages of zeros after the bytes.
+TEST(Readers, FileViewReadsWhatReadFileReads) {
+  TempDir tmp;
+  const auto page = static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
+  for (const std::size_t size : {std::size_t{1}, std::size_t{100}, page - 1, page, page + 1, 3 * page + 17}) {
+    std::string text(size, '\0');
+    for (std::size_t i = 0; i < size; ++i) text[i] = static_cast<char>('a' + (i * 7) % 26);
+    const std::string path = (tmp / ("f" + std::to_string(size) + ".json")).string();
+    write_text(path, text);
+    const csg::io::FileView v(path);
+    EXPECT_EQ(v.bytes(), csg::io::read_file(path)) << size;
+    EXPECT_GE(v.readable(), v.bytes().size());
+    if (v.readable() != v.bytes().size()) {  // mapped: the rest of the last page reads as zeros
+      EXPECT_EQ(v.readable() % page, 0u) << size;
+      EXPECT_LT(v.readable() - v.bytes().size(), page) << size;
+      for (std::size_t i = v.bytes().size(); i < v.readable(); ++i) ASSERT_EQ(v.bytes().data()[i], '\0') << size;
+    }
+  }
+  write_text(tmp / "empty.json", "");
+  const csg::io::FileView empty((tmp / "empty.json").string());
+  EXPECT_TRUE(empty.bytes().empty());
+  EXPECT_EQ(empty.readable(), 0u);
+  const std::string inner = "{\"a\": [1, 2, 3]}\n";
+  write_text(tmp / "doc.json.gz", gzip_bytes(inner));
+  const csg::io::FileView gz((tmp / "doc.json.gz").string());
+  EXPECT_EQ(gz.bytes(), inner);
+  EXPECT_EQ(gz.readable(), inner.size());
+  // Errors: the same code as read_file's, naming the file.
+  ASSERT_EQ(::mkfifo((tmp / "pipe.json").c_str(), 0600), 0);
+  fs::create_directory(tmp / "folder.json");
+  csg::Limits small;
+  small.max_file_bytes = 50;
+  write_text(tmp / "big.json", std::string(51, 'x'));
+  const std::vector<std::pair<std::string, csg::Limits>> bad = {{(tmp / "missing.json").string(), {}},
+      {(tmp / "folder.json").string(), {}}, {(tmp / "pipe.json").string(), {}}, {(tmp / "big.json").string(), small}};
+  for (const auto& entry : bad) {
+    const std::string& path = entry.first;
+    const csg::Limits& limits = entry.second;
+    const Error want = catch_error([&] { (void)csg::io::read_file(path, limits); });
+    const Error got = catch_error([&] { const csg::io::FileView v(path, limits); });
+    EXPECT_EQ(got.code(), want.code()) << path;
+    EXPECT_EQ(got.file(), path);
+    EXPECT_NE(std::string(got.what()).find(path), std::string::npos) << got.what();
+  }
+  EXPECT_EQ(
+      catch_error([&] { const csg::io::FileView v((tmp / "big.json").string(), small); }).code(), ErrorCode::limit);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "csg/model/model.hpp"
 #include "csg/model/weights_file.hpp"
 #include "dispatch.hpp"
+#include "kernels.hpp"
 
 using namespace csg::model;
 using csg::model::detail::Kernels;
@@ -206,6 +208,70 @@ GraphInput rich_input(const ModelConfig& c, int N, std::uint64_t seed) {
   o.max_degree = 5;
   o.table_rows = 9;
   return random_graph_input(c, o, seed);
+}
+
+// The dropout masks of every variant against the formula written out here: entry i is 0 when
+// the top 24 bits of splitmix64(base + i), as a fraction of 2^24, are below p, else 1/(1-p).
+// Bit-identical in every variant, so a model trains the same on every CPU.
+TEST(CpuDispatch, DropoutMaskOfEveryVariantIsTheScalarFormula) {
+  auto splitmix = [](std::uint64_t x) {
+    x += 0x9E3779B97F4A7C15ull;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+    return x ^ (x >> 31);
+  };
+  const long counts[] = {0, 1, 7, 15, 16, 17, 33, 1000};
+  const float rates[] = {0.0f, 0.2f, 0.5f, 0.9f};
+  for (CpuLevel l : supported_levels()) {
+    const Kernels& k = *detail::kernels_for(l);
+    for (long n : counts)
+      for (float p : rates)
+        for (std::uint64_t base : {std::uint64_t{0}, std::uint64_t{0xFFFFFFFFFFFFFFF0ull}, std::uint64_t{12345}}) {
+          const float keep = 1.0f / (1.0f - p);
+          std::vector<float> got(static_cast<std::size_t>(n) + 1, -7.0f);
+          k.dropout_mask(n, base, p, keep, got.data());
+          std::size_t dropped = 0;
+          for (long i = 0; i < n; ++i) {
+            const double u = static_cast<double>(splitmix(base + static_cast<std::uint64_t>(i)) >> 40) / 16777216.0;
+            const float want = u < static_cast<double>(p) ? 0.0f : keep;
+            dropped += want == 0.0f ? 1 : 0;
+            ASSERT_EQ(got[static_cast<std::size_t>(i)], want) << to_string(l) << " n " << n << " p " << p << " i " << i;
+          }
+          EXPECT_EQ(got[static_cast<std::size_t>(n)], -7.0f) << "wrote past the end";
+          if (n == 1000) {
+            EXPECT_NEAR(static_cast<double>(dropped) / 1000.0, p, 0.05) << to_string(l);
+          }
+        }
+  }
+}
+
+// The input check's finite test against std::isfinite, for float and double, with every kind of
+// non-finite value and the extremes of the finite ones at each position of short and long blocks.
+template <typename M>
+void check_all_finite_against_isfinite() {
+  using S = typename M::Scalar;
+  const S specials[] = {std::numeric_limits<S>::quiet_NaN(), -std::numeric_limits<S>::quiet_NaN(),
+      std::numeric_limits<S>::infinity(), -std::numeric_limits<S>::infinity(), std::numeric_limits<S>::max(),
+      -std::numeric_limits<S>::max(), std::numeric_limits<S>::denorm_min(), std::numeric_limits<S>::min(), S(-0.0)};
+  for (const Eigen::Index rows : {0, 1, 3, 40})
+    for (const Eigen::Index cols : {1, 5, 17}) {
+      M m = M::Random(rows, cols);
+      EXPECT_TRUE(detail::all_finite(m));
+      for (Eigen::Index at = 0; at < m.size(); at += std::max<Eigen::Index>(1, m.size() / 7))
+        for (const S v : specials) {
+          M c = m;
+          c.data()[at] = v;
+          bool want = true;
+          for (Eigen::Index i = 0; i < c.size(); ++i) want = want && std::isfinite(c.data()[i]);
+          EXPECT_EQ(detail::all_finite(c), want) << rows << "x" << cols << " at " << at << " value " << v;
+        }
+    }
+}
+
+TEST(InputCheck, AllFiniteAgreesWithIsfinite) {
+  check_all_finite_against_isfinite<Eigen::MatrixXf>();
+  check_all_finite_against_isfinite<Eigen::MatrixXd>();
+  check_all_finite_against_isfinite<Eigen::RowVectorXf>();
 }
 
 // The whole forward pass under every variant agrees with the baseline variant to float

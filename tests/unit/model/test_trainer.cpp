@@ -224,6 +224,40 @@ TEST(Trainer, SameSeedSameModelForOneAndTwoThreads) {
   EXPECT_NE(std::vector<float>(m0.parameters().begin(), m0.parameters().end()), a.first) << "nothing trained";
 }
 
+// A batch whose graphs all weigh 0 takes no step, and its gradient buffers must not carry into
+// the next batch: training on {a weight-0 graph, A} (batches of one) ends where training on {A}
+// alone does, bit for bit (no dropout, constant rate, so nothing else depends on the order).
+TEST(Trainer, AWeightZeroBatchLeavesNoGradientBehind) {
+  const ModelConfig cfg = csg::test::gradient_config(true, TargetFlow::both_ways, 1);
+  auto ex = learnable(cfg, 2, 9, 21);
+  ex[0].weight = 0.0f;
+  auto run = [&](const std::vector<TrainingExample>& set, int threads) {
+    Model m(cfg);
+    m.init_random(4);
+    TrainOptions o;
+    o.epochs = 4;
+    o.batch_size = 1;
+    o.threads = threads;
+    o.lr = 1e-2;
+    o.schedule = Schedule::constant;
+    o.pos_weight = 1.0f;
+    o.patience = 0;
+    o.calibrate = false;
+    train(m, set, {}, o);
+    return std::vector<float>(m.parameters().begin(), m.parameters().end());
+  };
+  const auto alone = run({ex[1]}, 1);
+  for (int threads : {1, 2}) {
+    const auto both = run(ex, threads);
+    ASSERT_EQ(both.size(), alone.size());
+    for (std::size_t i = 0; i < both.size(); ++i)
+      ASSERT_EQ(both[i], alone[i]) << "parameter " << i << ", threads " << threads;
+  }
+  Model m0(cfg);
+  m0.init_random(4);
+  EXPECT_NE(std::vector<float>(m0.parameters().begin(), m0.parameters().end()), alone) << "nothing trained";
+}
+
 TEST(Trainer, EarlyStoppingRestoresTheBestEpoch) {
   // Validation labels are the opposite of the training rule, so validation loss rises as the
   // model learns: the best epoch is early and training stops `patience` epochs later.
