@@ -93,9 +93,9 @@ namespace {
 
 template <typename S>
 S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::span<const float> labels,
-    const LossOptions& lo, Workspace<S>& ws, std::span<S> grad, const TrainingNoise& noise) {
+    const LossOptions& lo, Workspace<S>& ws, std::span<S> grad, const TrainingNoise& noise, bool validated = false) {
   check_inputs(grad.size(), model.num_parameters(), labels, in.num_scored(), lo, noise);
-  model.validate(in);
+  if (!validated) model.validate(in);
   auto& w = ws.impl();
   detail::forward_graph(model, in, w, noise);
   const ModelConfig& cfg = model.config();
@@ -143,6 +143,11 @@ S loss_and_gradient_impl(const BasicModel<S>& model, const GraphInput& in, std::
 float loss_and_gradient(const BasicModel<float>& model, const GraphInput& in, std::span<const float> labels,
     const LossOptions& loss, Workspace<float>& ws, std::span<float> grad, const TrainingNoise& noise) {
   return loss_and_gradient_impl(model, in, labels, loss, ws, grad, noise);
+}
+float detail::loss_and_gradient_validated(const BasicModel<float>& model, const GraphInput& in,
+    std::span<const float> labels, const LossOptions& loss, Workspace<float>& ws, std::span<float> grad,
+    const TrainingNoise& noise) {
+  return loss_and_gradient_impl(model, in, labels, loss, ws, grad, noise, true);
 }
 double loss_and_gradient(const BasicModel<double>& model, const GraphInput& in, std::span<const float> labels,
     const LossOptions& loss, Workspace<double>& ws, std::span<double> grad, const TrainingNoise& noise) {

@@ -14,4 +14,9 @@ template <typename S>
 S graph_loss(
     std::span<const S> logits, std::span<const float> labels, const LossOptions& lo, std::span<S> dlogits) noexcept;
 
+/// loss_and_gradient for an input that BasicModel::validate has already accepted: the trainer
+/// checks each example once before the first epoch instead of at every one of its steps.
+float loss_and_gradient_validated(const BasicModel<float>& model, const GraphInput& in, std::span<const float> labels,
+    const LossOptions& lo, Workspace<float>& ws, std::span<float> grad, const TrainingNoise& noise);
+
 }  // namespace csg::model::detail

@@ -18,6 +18,7 @@
 #include "csg/error.hpp"
 #include "kernels.hpp"
 #include "loss.hpp"
+#include "workspace.hpp"
 
 namespace csg::model {
 
@@ -124,6 +125,17 @@ void check_examples(const Model& model, const std::vector<TrainingExample>& ex, 
       model.validate(ex[k].input);
     } catch (const Error& e) {
       throw Error(e.code(), "TrainingExample", at + ".input." + e.field(), e.problem() + who);
+    }
+    if (const auto& b = ex[k].blurred) {
+      // Category and prior dropout swap these in at a step, which does not check its input again.
+      const ModelConfig& cfg = model.config();
+      if (b->features.size() != cfg.node_features || !detail::all_finite(b->features))
+        throw Error(ErrorCode::invalid, "TrainingExample", at + ".blurred.features",
+            "must have " + std::to_string(cfg.node_features) + " finite entries, as input.target_features" + who);
+      if (b->pair_priors.rows() != ex[k].input.pair_priors.rows() ||
+          b->pair_priors.cols() != ex[k].input.pair_priors.cols() || !detail::all_finite(b->pair_priors))
+        throw Error(ErrorCode::invalid, "TrainingExample", at + ".blurred.pair_priors",
+            "must be finite and of the shape of input.pair_priors" + who);
     }
     if (ex[k].labels.size() != static_cast<std::size_t>(ex[k].input.num_scored()))
       throw Error(ErrorCode::invalid, "TrainingExample", at + ".labels",
@@ -258,8 +270,11 @@ float auto_pos_weight(const std::vector<TrainingExample>& examples, float max_we
   return static_cast<float>(std::clamp(std::sqrt(neg / pos), 1.0, static_cast<double>(std::max(1.0f, max_weight))));
 }
 
-SetFigures evaluate_set(
-    const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& lo, int threads) {
+namespace {
+
+// With `validated`, the examples have passed check_examples and each forward skips the input check.
+SetFigures evaluate_examples(const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& lo,
+    int threads, bool validated) {
   threads = resolve_threads(threads);
   std::vector<Workspace<float>> ws(static_cast<std::size_t>(threads));
   std::vector<eval::LinkMetrics> per(examples.size());
@@ -267,7 +282,14 @@ SetFigures evaluate_set(
   std::vector<std::vector<double>> scores(static_cast<std::size_t>(threads));
   std::vector<std::vector<std::uint8_t>> truth(static_cast<std::size_t>(threads));
   parallel_for(examples.size(), threads, [&](std::size_t t, std::size_t k) {
-    const auto p = model.forward(examples[k].input, ws[t]);
+    std::span<const float> p;
+    if (validated) {
+      auto& w = ws[t].impl();
+      detail::forward_graph(model, examples[k].input, w, TrainingNoise{});
+      p = {w.head.prob.v.data(), static_cast<std::size_t>(w.N)};
+    } else {
+      p = model.forward(examples[k].input, ws[t]);
+    }
     const auto& y = examples[k].labels;
     loss[k] = static_cast<double>(detail::graph_loss<float>(model.last_logits(ws[t]).first(y.size()), y, lo, {}));
     scores[t].assign(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(y.size()));
@@ -282,6 +304,13 @@ SetFigures evaluate_set(
   }
   if (!examples.empty()) f.loss /= static_cast<double>(examples.size());
   return f;
+}
+
+}  // namespace
+
+SetFigures evaluate_set(
+    const Model& model, const std::vector<TrainingExample>& examples, const LossOptions& lo, int threads) {
+  return evaluate_examples(model, examples, lo, threads, false);
 }
 
 Calibration fit_calibration(const Model& model, const std::vector<TrainingExample>& examples, int threads) {
@@ -444,7 +473,8 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
           if (drop_prior) scratch[t].pair_priors = ex.blurred->pair_priors;
           in = &scratch[t];
         }
-        graph_loss[j] = loss_and_gradient(model, *in, ex.labels, lo, ws[t], std::span<float>(graph_grad[slot]), noise);
+        graph_loss[j] = detail::loss_and_gradient_validated(
+            model, *in, ex.labels, lo, ws[t], std::span<float>(graph_grad[slot]), noise);
       };
       auto add = [&](std::size_t j, std::size_t slot) {
         const float wj = train_set[order[b0 + j]].weight;
@@ -489,8 +519,8 @@ TrainResult train(Model& model, const std::vector<TrainingExample>& train_set, c
     rec.train_loss = weight_sum > 0 ? epoch_loss / weight_sum : 0.0;
     rec.grad_norm = batches > 0 ? norm_sum / static_cast<double>(batches) : 0.0;
     rec.graphs_per_second = train_seconds > 0 ? static_cast<double>(n) / train_seconds : 0.0;
-    rec.train = evaluate_set(model, train_eval, lo, threads);
-    if (!val.empty()) rec.val = evaluate_set(model, val, lo, threads);
+    rec.train = evaluate_examples(model, train_eval, lo, threads, true);
+    if (!val.empty()) rec.val = evaluate_examples(model, val, lo, threads, true);
     const double crit = val.empty() ? -rec.train.loss : rec.val.criterion(o.select);
     rec.improved = epoch == 1 || crit > best;
     if (rec.improved) {

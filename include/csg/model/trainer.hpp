@@ -137,7 +137,8 @@ struct TrainResult {
 /// model's Calibration is fitted on `val` by maximum likelihood (Platt scaling). Per-graph
 /// gradients are summed in a fixed order, so the result is bit-identical for any `threads`.
 /// Throws Error(invalid) for bad options or examples (file "TrainOptions" / "TrainingExample",
-/// field e.g. "train[4].labels"), before any training.
+/// field e.g. "train[4].labels" or "train[4].blurred.features"), before any training: every
+/// example is checked once (BasicModel::validate), not again at each step.
 TrainResult train(Model& model, const std::vector<TrainingExample>& train, const std::vector<TrainingExample>& val,
     const TrainOptions& options);
 

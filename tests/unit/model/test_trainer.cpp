@@ -370,6 +370,18 @@ TEST(Trainer, RejectsBadInputBeforeTraining) {
   tr[1].labels.back() = 0.0f;
   tr[2].input.edge_dst[0] = 99;
   EXPECT_EQ(field_of(tr, TrainOptions{}), "train[2].input.edge_dst[0]");
+  tr[2].input.edge_dst[0] = tr[2].input.edge_src[0] == 0 ? 1 : 0;
+  EXPECT_EQ(field_of(tr, TrainOptions{}), "(no error)");
+  // The blurred target that category / prior dropout swaps in is checked before training too.
+  tr[0].blurred = target_input(tr[0].input);
+  tr[0].blurred->features(0) = std::nanf("");
+  EXPECT_EQ(field_of(tr, TrainOptions{}), "train[0].blurred.features");
+  tr[0].blurred->features = Eigen::RowVectorXf::Zero(cfg.node_features + 1);
+  EXPECT_EQ(field_of(tr, TrainOptions{}), "train[0].blurred.features");
+  tr[0].blurred = target_input(tr[0].input);
+  tr[0].blurred->pair_priors = Eigen::MatrixXf::Zero(tr[0].input.pair_priors.rows() + 1, 1);
+  EXPECT_EQ(field_of(tr, TrainOptions{}), "train[0].blurred.pair_priors");
+  tr[0].blurred.reset();
   EXPECT_EQ(field_of({}, TrainOptions{}), "train");
 }
 
