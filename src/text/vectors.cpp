@@ -16,13 +16,6 @@
 #include <new>
 #include <random>
 
-#if defined(__linux__)
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
-#endif
-
 #include "csg/error.hpp"
 #include "csg/io/atomic_file.hpp"
 
@@ -383,45 +376,13 @@ VectorFileInfo VectorTable::read_info(const std::string& path) {
 }
 
 VectorTable VectorTable::load(const std::string& path, const Limits& limits) {
-  io::require_regular_file(path);  // a folder, FIFO or device by name, never opened
-#if defined(__linux__)
-  // Memory-mapped: the parse reads the page cache directly instead of a copy of the file.
-  if (const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
-    struct stat sb {};
-    if (::fstat(fd, &sb) == 0 && S_ISREG(sb.st_mode) && sb.st_size > 0) {
-      const auto size = static_cast<std::uint64_t>(sb.st_size);
-      if (size > limits.max_file_bytes) {
-        ::close(fd);
-        throw Error(ErrorCode::limit, path, "",
-            "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
-      }
-      // No MAP_POPULATE: loading reads the vocabulary, index and scales, not the codes (most of
-      // the file), so their pages are mapped only for the words that are decoded.
-      void* map = ::mmap(nullptr, static_cast<std::size_t>(size), PROT_READ, MAP_PRIVATE, fd, 0);
-      ::close(fd);
-      if (map != MAP_FAILED) {
-        // The table keeps the mapping while it decodes int8 vectors on demand.
-        const auto bytes = static_cast<std::size_t>(size);
-        std::shared_ptr<const void> owner(map, [bytes](const void* p) { ::munmap(const_cast<void*>(p), bytes); });
-        return parse_owned(std::string_view(static_cast<const char*>(map), bytes), path, limits, std::move(owner));
-      }
-    } else {
-      ::close(fd);
-    }
-  }
-  // Not mappable (a pipe, an empty file, mmap refused): read it.
-#endif
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error(ErrorCode::io, path, "", "cannot open for reading");
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw Error(ErrorCode::io, path, "", "cannot determine the file size");
-  if (static_cast<std::uint64_t>(size) > limits.max_file_bytes)
-    throw Error(
-        ErrorCode::limit, path, "", "file exceeds the limit of " + std::to_string(limits.max_file_bytes) + " bytes");
-  std::vector<char, detail::LargeAllocator<char>> bytes(static_cast<std::size_t>(size));
-  in.seekg(0);
-  if (size > 0 && !in.read(bytes.data(), size)) throw Error(ErrorCode::io, path, "", "read failed");
-  return parse(std::string_view(bytes.data(), bytes.size()), path, limits);
+  // Memory-mapped (io::FileView): the parse reads the page cache directly instead of a copy, and
+  // the table keeps the view while it decodes int8 vectors on demand. No MAP_POPULATE: loading
+  // reads the vocabulary, index and scales, not the codes (most of the file), so their pages are
+  // mapped only for the words that are decoded.
+  auto view = std::make_shared<const io::FileView>(path, limits);
+  const std::string_view bytes = view->bytes();
+  return parse_owned(bytes, path, limits, std::move(view));
 }
 
 VectorTable VectorTable::parse(std::string_view bytes, const std::string& name, const Limits& limits) {

@@ -39,12 +39,12 @@ std::optional<FileId> file_id(const std::string& path) noexcept;
 /// The size of the regular file `path` (require_regular_file() first).
 std::uint64_t regular_file_size(const std::string& path);
 
-/// The bytes of a whole file, for a reader that parses them once and keeps nothing that points
-/// into them. A plain regular file is memory-mapped (the parse reads the page cache: no copy, and
-/// a tenth of the page faults of a buffer, most of a tool's start-up on a virtual machine); a
-/// `.gz` file, or one that cannot be mapped, is read as io::read_file() reads it, with the same
-/// errors and limits. Keep a view no longer than the parse: a file truncated while it is mapped
-/// would fault on the lost pages.
+/// The bytes of a whole file, for a reader that parses them once, or one that holds the view (a
+/// shared_ptr, as text::VectorTable does) as long as it points into them. A plain regular file is
+/// memory-mapped (the parse reads the page cache: no copy, and a tenth of the page faults of a
+/// buffer, most of a tool's start-up on a virtual machine); a `.gz` file, or one that cannot be
+/// mapped, is read as io::read_file() reads it, with the same errors and limits. Keep a view no
+/// longer than needed: a file truncated while it is mapped would fault on the lost pages.
 class FileView {
  public:
   explicit FileView(const std::string& path, const Limits& limits = {});
