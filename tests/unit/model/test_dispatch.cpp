@@ -255,6 +255,7 @@ void check_all_finite_against_isfinite() {
       -std::numeric_limits<S>::max(), std::numeric_limits<S>::denorm_min(), std::numeric_limits<S>::min(), S(-0.0)};
   for (const Eigen::Index rows : {0, 1, 3, 40})
     for (const Eigen::Index cols : {1, 5, 17}) {
+      if (M::RowsAtCompileTime == 1 && rows != 1) continue;  // a row vector has one row
       M m = M::Random(rows, cols);
       EXPECT_TRUE(detail::all_finite(m));
       for (Eigen::Index at = 0; at < m.size(); at += std::max<Eigen::Index>(1, m.size() / 7))
