@@ -112,17 +112,18 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-/// Best single-core float32 GFLOP/s over the ISAs this CPU has (measured once, ~0.3 s), on
+/// Best single-core float32 GFLOP/s over the ISAs this CPU has (measured once, ~0.1 s), on
 /// thread CPU time like Google Benchmark's rates, so that other processes on the cores do not
-/// lower it.
+/// lower it; the best of 12 short runs, because a virtual machine's core is sometimes slowed
+/// for a few milliseconds, and a slowed run would raise every share of the peak.
 double peak_gflops() {
   static const double peak = [] {
     double best = 0;
     for (Isa isa : {Isa::avx512, Isa::avx2, Isa::sse}) {
       if (!supported(isa)) continue;
-      const long iters = 4'000'000;
-      run_kernel(isa, iters / 10);  // warm-up (clock ramp)
-      for (int rep = 0; rep < 3; ++rep) {
+      const long iters = 1'000'000;
+      run_kernel(isa, 4 * iters);  // warm-up (clock ramp)
+      for (int rep = 0; rep < 12; ++rep) {
         const double t0 = thread_cpu_seconds();
         benchmark::DoNotOptimize(run_kernel(isa, iters));
         const double s = thread_cpu_seconds() - t0;
@@ -423,7 +424,8 @@ void BM_ShippedTargetsScorer(benchmark::State& st) {
 BENCHMARK(BM_ShippedTargetsScorer)->ArgsProduct({{50, 1000}, {1, 30}})->Unit(benchmark::kMicrosecond);
 
 // The dense products of one forward() alone, with the model's GEMM helper and the same shapes
-// (row-major activations times [out, in] weights): what "half of peak" is judged on.
+// (row-major activations times [out, in] weights, packed once as the model packs them; the
+// caller's column-major edge table): what "half of peak" is judged on.
 void BM_DenseProducts(benchmark::State& st) {
   using detail::RowMat;
   const ModelConfig c = bench_config(TargetFlow::into_target);
@@ -433,18 +435,21 @@ void BM_DenseProducts(benchmark::State& st) {
   const Eigen::Index Dt = c.edge_text_features, Ef = c.tc_edge_width(), M = c.mlp_hidden, D = c.fused_width();
   const RowMat<float> x0 = RowMat<float>::Random(n, F), x1 = RowMat<float>::Random(n, G1),
                       x3 = RowMat<float>::Random(n, T);
-  const RowMat<float> table = RowMat<float>::Random(U, Dt);
+  const Eigen::MatrixXf table = Eigen::MatrixXf::Random(U, Dt);
   const RowMat<float> w1 = RowMat<float>::Random(G1, F), w2 = RowMat<float>::Random(G1, G1);
   const RowMat<float> wq = RowMat<float>::Random(4 * T, G1), we = RowMat<float>::Random(T, Ef);
   const RowMat<float> wh = RowMat<float>::Random(M, 2 * D);
+  const auto pw = detail::pack_weights(
+      {{w1.data(), G1, F}, {w2.data(), G1, G1}, {wq.data(), 4 * T, G1}, {we.data(), T, Ef}, {wh.data(), M, 2 * D}});
+  const detail::PackedWeights* p = pw.get();
   RowMat<float> h1(n, G1), h2(n, G1), qkvs(n, 4 * T), ptab(U, T), a(N, M);
   for (auto _ : st) {
-    detail::gemm_nt(h1, x0, w1, false);
-    detail::gemm_nt(h2, x1, w2, false);
-    detail::gemm_nt(qkvs, x1, wq, false);  // the four TC projections, as one [4T, G1] product
-    detail::gemm_nt(ptab, table, we.leftCols(Dt), false);
-    detail::gemm_nt(a, x3.topRows(N), wh.middleCols(D, T), false);
-    detail::gemm_nt(a, x0.topRows(N), wh.middleCols(D + T, F), true);
+    detail::gemm_nt(h1, x0, w1, false, p);
+    detail::gemm_nt(h2, x1, w2, false, p);
+    detail::gemm_nt(qkvs, x1, wq, false, p);  // the four TC projections, as one [4T, G1] product
+    detail::gemm_nt(ptab, table, we.leftCols(Dt), false, p);
+    detail::gemm_nt(a, x3.topRows(N), wh.middleCols(D, T), false, p);
+    detail::gemm_nt(a, x0.topRows(N), wh.middleCols(D + T, F), true, p);
     benchmark::DoNotOptimize(a.data());
     benchmark::ClobberMemory();
   }

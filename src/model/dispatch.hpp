@@ -14,6 +14,18 @@ namespace csg::model::detail {
 
 using KIndex = long;
 
+/// Where the TransformerConv edge rows of one destination node come from (transformer_conv.hpp):
+/// E_kk = table[row[kk]] + numeric[num[kk]] (when num[kk] >= 0) + prior[pri[kk]] (when
+/// pri[kk] >= 0), each row T wide; numeric and prior may be null (the model has no such part).
+struct EdgeParts {
+  const float* table = nullptr;
+  const std::int32_t* row = nullptr;
+  const float* numeric = nullptr;
+  const std::int32_t* num = nullptr;
+  const float* prior = nullptr;
+  const std::int32_t* pri = nullptr;
+};
+
 struct Kernels {
   CpuLevel level;
   /// Y (n x M, row stride ldy) (+)= A (n x K) * B (K x M) with A(i, k) = a[i*ars + k*acs] and
@@ -21,13 +33,27 @@ struct Kernels {
   /// variant (blocks of 256, sequential inside), so the variants differ by FMA rounding only.
   void (*gemm)(KIndex n, KIndex M, KIndex K, const float* a, KIndex ars, KIndex acs, const float* b, KIndex brs,
       KIndex bcs, float* y, KIndex ldy, bool accumulate) noexcept;
+  /// Columns per packed panel of gemm_packed's B (twice the vector width).
+  KIndex pack_width;
+  /// Packs W (M x K, row stride ldw) as B = W^T for gemm_packed into `out`, which holds
+  /// ceil(M / pack_width) panels of K x pack_width floats (rows of W past M are zeros): the
+  /// layout gemm copies B into for each block, done once for weights that do not change.
+  void (*pack_nt)(KIndex M, KIndex K, const float* w, KIndex ldw, float* out) noexcept;
+  /// gemm with B packed by pack_nt: panel p of the M output columns starts at bp + p *
+  /// panel_stride (K x pack_width, row k at k * pack_width), so that a packed W serves every
+  /// column range W[:, c0 : c0 + K] as bp = packed + c0 * pack_width, panel_stride = W's
+  /// columns * pack_width. Sums in gemm's order: the same bits as gemm on the unpacked B.
+  void (*gemm_packed)(KIndex n, KIndex M, KIndex K, const float* a, KIndex ars, KIndex acs, const float* bp,
+      KIndex panel_stride, float* y, KIndex ldy, bool accumulate) noexcept;
   /// One TransformerConv destination node (transformer_conv.hpp): for its `deg` incoming edges
   /// kk with sources src[kk] and edge projections E (deg x T, row stride ldE), scores
   /// α(kk, h) = (q_h · (K_src,h + E_kk,h)) * scale, the grouped softmax per head into alpha
-  /// (deg x H, row stride H) and m = Σ α (· amask) (V_src + E_kk) (T = H*C).
+  /// (deg x H, row stride H) and m = Σ α (· amask) (V_src + E_kk) (T = H*C). With `parts`, the
+  /// kernel first writes the rows E from them (the gather happens where the rows are used, while
+  /// they are in cache); without, E is only read.
   void (*tc_attend)(KIndex H, KIndex C, const float* q, const float* K, KIndex ldk, const float* V, KIndex ldv,
-      const std::int32_t* src, const float* E, KIndex ldE, KIndex deg, float scale, float* alpha, const float* amask,
-      float* m) noexcept;
+      const std::int32_t* src, const EdgeParts* parts, float* E, KIndex ldE, KIndex deg, float scale, float* alpha,
+      const float* amask, float* m) noexcept;
   /// One GATConv destination node (gat.hpp): α(k, h) = softmax_k(LeakyReLU(ss[src_k, h] + sd_h)),
   /// z = bias + Σ α (· amask) h_src, x = ELU(z).
   void (*gat_attend)(KIndex H, KIndex C, const float* ss, const float* sd, const float* h, KIndex ldh,

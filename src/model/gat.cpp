@@ -6,7 +6,7 @@ template <typename S>
 void gat_forward(const GatTensors<CMatMap<S>>& P, const MatMap<S>& X, const Graph& g, GatState<S>& st, const S* amask,
     StageClock* clock) noexcept {
   auto h = st.h.mat(g.n, P.w.rows());
-  gemm_nt(h, X, P.w, false);
+  gemm_nt(h, X, P.w, false, P.packed);
   if (clock) clock->lap(StageClock::projections);
   gat_attend_all(P, g, st, amask);
   if (clock) clock->lap(StageClock::attention);

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <type_traits>
 #include <vector>
 
@@ -81,13 +82,48 @@ bool gemm_dispatch(Y& y, const A& a, const B& b, bool accumulate) noexcept {
   }
 }
 
+/// A float model's [out, in] weight tensors packed once by Kernels::pack_nt (BasicModel::
+/// packed_weights()): each entry is one tensor of the flat parameter vector.
+struct PackedWeights {
+  struct Entry {
+    const float* w = nullptr;  ///< the tensor in the parameter vector (rows x cols, row-major)
+    Index rows = 0, cols = 0;
+    std::size_t at = 0;  ///< its first panel in `data`
+  };
+  const Kernels* kernels = nullptr;  ///< the variant whose layout `data` has
+  std::vector<Entry> entries;
+  std::vector<float> data;
+
+  /// The packed form of the view W (rows x cols, row stride ld, at p) as gemm_packed's B = W^T:
+  /// true, with its first panel and panel stride, when W is a column range of a packed tensor
+  /// starting at a panel's first row and the active kernels are the ones it was packed for.
+  bool find(const float* p, Index rows, Index cols, Index ld, const float*& bp, KIndex& panel_stride) const noexcept;
+};
+
+/// Packs `tensors` (each row-major, rows x cols, row stride cols; `at` is filled in) with the
+/// active kernels.
+std::unique_ptr<PackedWeights> pack_weights(std::vector<PackedWeights::Entry> tensors);
+
 /// Y (+)= X * W^T for row-major X (n x K) and W (M x K): the layers' projections with PyTorch's
-/// [out, in] weights. Float goes to the dispatched kernel; double (gradient checks) and
-/// expressions without direct access go to Eigen, in blocks small enough that its GEMM keeps
-/// its packing buffers on the stack (EIGEN_STACK_ALLOCATION_LIMIT, 128 KiB), so that the hot
-/// path does not allocate.
+/// [out, in] weights. Float goes to the dispatched kernel, with W's packed copy from `packed`
+/// when it has one; double (gradient checks) and expressions without direct access go to Eigen,
+/// in blocks small enough that its GEMM keeps its packing buffers on the stack
+/// (EIGEN_STACK_ALLOCATION_LIMIT, 128 KiB), so that the hot path does not allocate.
 template <typename Y, typename X, typename W>
-void gemm_nt(Y&& y, const X& x, const W& w, bool accumulate) noexcept {
+void gemm_nt(Y&& y, const X& x, const W& w, bool accumulate, const PackedWeights* packed = nullptr) noexcept {
+  using TY = std::decay_t<Y>;
+  if constexpr (std::is_same_v<typename TY::Scalar, float> && (int(TY::Flags) & Eigen::RowMajorBit) != 0 &&
+                (int(TY::Flags) & Eigen::DirectAccessBit) != 0) {
+    const float *pa = nullptr, *pw = nullptr, *bp = nullptr;
+    Index ars = 0, acs = 0, wrs = 0, wcs = 0;
+    KIndex ps = 0;
+    if (packed && y.innerStride() == 1 && strides_of(x, pa, ars, acs) && strides_of(w, pw, wrs, wcs) && wcs == 1 &&
+        packed->find(pw, w.rows(), w.cols(), wrs, bp, ps)) {
+      packed->kernels->gemm_packed(
+          y.rows(), y.cols(), x.cols(), pa, ars, acs, bp, ps, y.data(), y.outerStride(), accumulate);
+      return;
+    }
+  }
   if (gemm_dispatch(y, x, w.transpose(), accumulate)) return;
   constexpr Index kRows = 96, kDepth = 128, kCols = 128;
   const Index n = x.rows(), K = x.cols(), M = w.rows();

@@ -48,4 +48,19 @@ TensorSpecs tensor_specs(const ModelConfig& c) noexcept {
   return t.s;
 }
 
+bool is_projection(Slot s) noexcept {
+  switch (s) {
+    case Slot::gat_w:
+    case Slot::tc_q_w:
+    case Slot::tc_k_w:
+    case Slot::tc_v_w:
+    case Slot::tc_e_w:
+    case Slot::tc_skip_w:
+    case Slot::head_w1:
+    case Slot::head_bilinear_t:
+    case Slot::head_bilinear_i: return true;
+    default: return false;
+  }
+}
+
 }  // namespace csg::model::detail

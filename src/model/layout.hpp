@@ -63,25 +63,32 @@ struct TensorSpecs {
   const TensorSpec* end() const noexcept { return items.data() + count; }
 };
 
+/// Whether gemm_nt multiplies by this tensor as [out, in] weights (BasicModel packs these).
+bool is_projection(Slot s) noexcept;
+
 /// The table, in file order. Order rule: the paper's tensors first (so a version-1 file, which
 /// has only those, maps onto the same offsets), then the optional ones.
 TensorSpecs tensor_specs(const ModelConfig& cfg) noexcept;
 
-/// Typed views of every tensor of one model over a flat parameter (or gradient) vector. Tensors
-/// a configuration lacks are empty maps.
+/// Typed views of every tensor of one model over a flat parameter (or gradient) vector.
+/// Tensors a configuration lacks are empty maps; `packed` (parameter views of a float model
+/// only) holds the weights' packed copy for gemm_nt.
 template <typename Map>
 struct GatTensors {
   Map w{nullptr, 0, 0}, att_src{nullptr, 0, 0}, att_dst{nullptr, 0, 0}, bias{nullptr, 0, 0};
+  const PackedWeights* packed = nullptr;
 };
 template <typename Map>
 struct TcTensors {
   Map q_w{nullptr, 0, 0}, q_b{nullptr, 0, 0}, k_w{nullptr, 0, 0}, k_b{nullptr, 0, 0}, v_w{nullptr, 0, 0},
       v_b{nullptr, 0, 0}, e_w{nullptr, 0, 0}, skip_w{nullptr, 0, 0}, skip_b{nullptr, 0, 0}, beta_w{nullptr, 0, 0};
+  const PackedWeights* packed = nullptr;
 };
 template <typename Map>
 struct HeadTensors {
   Map w1{nullptr, 0, 0}, b1{nullptr, 0, 0}, w2{nullptr, 0, 0}, b2{nullptr, 0, 0};
   Map bt{nullptr, 0, 0}, bi{nullptr, 0, 0}, prior_w{nullptr, 0, 0};
+  const PackedWeights* packed = nullptr;
 };
 template <typename Map>
 struct Tensors {
@@ -91,8 +98,10 @@ struct Tensors {
 };
 
 template <typename Map, typename Ptr>
-Tensors<Map> make_tensors(const ModelConfig& cfg, Ptr base) {
+Tensors<Map> make_tensors(const ModelConfig& cfg, Ptr base, const PackedWeights* packed = nullptr) {
   Tensors<Map> t;
+  for (auto& g : t.gat) g.packed = packed;
+  t.tc.packed = t.head.packed = packed;
   std::size_t off = 0;
   for (const TensorSpec& s : tensor_specs(cfg)) {
     Map m(base + off, s.rows, s.cols);

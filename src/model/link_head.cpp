@@ -7,10 +7,10 @@ void head_nodes(
     const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, const MatMap<S>& vhat, HeadState<S>& st) noexcept {
   const Index N = vhat.rows(), D = cfg.fused_width(), M = cfg.mlp_hidden, R = cfg.bilinear_rank;
   auto a = st.a.mat(N, M);
-  gemm_nt(a, vhat, P.w1.middleCols(D, D), false);
+  gemm_nt(a, vhat, P.w1.middleCols(D, D), false, P.packed);
   if (R > 0) {
     auto bi = st.bi.mat(N, R);
-    gemm_nt(bi, vhat, P.bi, false);
+    gemm_nt(bi, vhat, P.bi, false, P.packed);
   }
 }
 

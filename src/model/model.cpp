@@ -163,6 +163,14 @@ BasicModel<S>::BasicModel(ModelConfig cfg) : cfg_(cfg) {
 }
 
 template <typename S>
+const detail::PackedWeights* BasicModel<S>::packed_weights() const {
+  if constexpr (std::is_same_v<S, float>)
+    return &pack_.get(cfg_, params_.data());
+  else
+    return nullptr;
+}
+
+template <typename S>
 const TensorInfo* BasicModel<S>::find_tensor(const std::string& name) const noexcept {
   for (const auto& t : layout_)
     if (t.name == name) return &t;
@@ -178,6 +186,7 @@ void BasicModel<S>::set_calibration(const Calibration& c) {
 
 template <typename S>
 void BasicModel<S>::init_random(std::uint64_t seed) {
+  pack_.reset();
   std::mt19937_64 rng(seed);  // the engine's sequence is fixed by the standard; the mapping below too
   auto uniform = [&](double a) { return (static_cast<double>(rng() >> 11) * 0x1.0p-53 * 2.0 - 1.0) * a; };
   int fan_in = 1;
@@ -335,7 +344,7 @@ template <typename S>
 void detail::forward_graph(
     const BasicModel<S>& model, const GraphInput& in, WorkspaceImpl<S>& w, const TrainingNoise& noise) {
   const ModelConfig& cfg = model.config();
-  const auto P = make_tensors<CMatMap<S>>(cfg, model.parameters().data());
+  const auto P = make_tensors<CMatMap<S>>(cfg, model.parameters().data(), model.packed_weights());
   StageClock& clock = w.clock;
   clock.start();
   load_x0(cfg, in, true, w);
@@ -427,7 +436,7 @@ void BasicModel<S>::prepare_scene(const GraphInput& in, SceneCache<S>& cache) co
   GraphInput copy;
   const GraphInput* src = &with_stand_in_target(cfg_, in, copy);
   validate(*src);
-  const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data());
+  const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data(), packed_weights());
   load_x0(cfg_, *src, false, w);
   detail::tc_load(cfg_, *src, w.tc);
   detail::build_graph(*src, false, cfg_.flow, w.g);
@@ -453,7 +462,7 @@ std::span<const S> BasicModel<S>::forward_target(
   const Index N = c.ws.N, U = c.ws.tc.U;
   validate_target(cfg_, t, N, U, "TargetInput");
   auto& w = ws.impl();
-  const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data());
+  const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data(), packed_weights());
   const Index F = cfg_.node_features, FA = F + cfg_.node_attributes, G1 = cfg_.gat_width(), T = cfg_.tc_width();
   w.N = N;
   auto x0 = w.t_x0.mat(1, cfg_.input_width());
@@ -487,7 +496,7 @@ std::span<const S> BasicModel<S>::forward_many(
   w.N = N;
   auto out = w.b_out.mat(Tn, N);
   if (Tn == 0 || N == 0) return {out.data(), static_cast<std::size_t>(Tn * N)};
-  const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data());
+  const auto P = detail::make_tensors<CMatMap<S>>(cfg_, params_.data(), packed_weights());
   const Index n1 = N + 1, n = Tn * n1;
   const Index F = cfg_.node_features, A = cfg_.node_attributes, FA = F + A, T = cfg_.tc_width(), D = cfg_.fused_width();
   const Index M = cfg_.mlp_hidden, R = cfg_.bilinear_rank, Pr = cfg_.pair_priors, G1 = cfg_.gat_width();
@@ -527,13 +536,13 @@ std::span<const S> BasicModel<S>::forward_many(
       // The first projection of the scene rows splits into [x, attributes] (the same for every
       // target: once) and the target's priors.
       auto hs = w.b_hs.mat(N, G1);
-      detail::gemm_nt(hs, x0.topRows(N).leftCols(FA), L.w.leftCols(FA), false);
+      detail::gemm_nt(hs, x0.topRows(N).leftCols(FA), L.w.leftCols(FA), false, L.packed);
       auto h = st.h.mat(n, G1);
       for (Index t = 0; t < Tn; ++t) {
         auto hb = h.middleRows(t * n1, N);
         hb = hs;
-        if (Pn > 0) detail::gemm_nt(hb, x0.middleRows(t * n1, N).rightCols(Pn), L.w.rightCols(Pn), true);
-        detail::gemm_nt(h.row(t * n1 + N), x0.row(t * n1 + N).leftCols(F), L.w.leftCols(F), false);
+        if (Pn > 0) detail::gemm_nt(hb, x0.middleRows(t * n1, N).rightCols(Pn), L.w.rightCols(Pn), true, L.packed);
+        detail::gemm_nt(h.row(t * n1 + N), x0.row(t * n1 + N).leftCols(F), L.w.leftCols(F), false, L.packed);
       }
       detail::gat_attend_all(L, g, st);
     } else {
@@ -546,15 +555,15 @@ std::span<const S> BasicModel<S>::forward_many(
   const auto vhat = w.vhat.view(n, D);
   // The head's node half: v* rows of every copy, plus the [x, attributes] share once.
   auto a = w.head.a.mat(n, M);
-  detail::gemm_nt(a, vhat.leftCols(T), P.head.w1.middleCols(D, T), false);
+  detail::gemm_nt(a, vhat.leftCols(T), P.head.w1.middleCols(D, T), false, P.head.packed);
   auto ax = w.b_ax.mat(N, M);
-  detail::gemm_nt(ax, vhat.topRows(N).rightCols(FA), P.head.w1.middleCols(D + T, FA), false);
+  detail::gemm_nt(ax, vhat.topRows(N).rightCols(FA), P.head.w1.middleCols(D + T, FA), false, P.head.packed);
   for (Index t = 0; t < Tn; ++t) a.middleRows(t * n1, N) += ax;
   if (R > 0) {
     auto bi = w.head.bi.mat(n, R);
-    detail::gemm_nt(bi, vhat.leftCols(T), P.head.bi.leftCols(T), false);
+    detail::gemm_nt(bi, vhat.leftCols(T), P.head.bi.leftCols(T), false, P.head.packed);
     auto bx = w.b_bx.mat(N, R);
-    detail::gemm_nt(bx, vhat.topRows(N).rightCols(FA), P.head.bi.rightCols(FA), false);
+    detail::gemm_nt(bx, vhat.topRows(N).rightCols(FA), P.head.bi.rightCols(FA), false, P.head.packed);
     for (Index t = 0; t < Tn; ++t) bi.middleRows(t * n1, N) += bx;
   }
   for (Index t = 0; t < Tn; ++t) {

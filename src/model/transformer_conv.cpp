@@ -33,8 +33,12 @@ void tc_load(const ModelConfig& cfg, const GraphInput& in, TcState<S>& st) {
   st.U = in.edge_table.rows();
   st.E = static_cast<Index>(in.edge_src.size());
   st.N = in.node_features.rows();
-  auto table = st.table.mat(st.U, in.edge_table.cols());
-  table = in.edge_table.template cast<S>();
+  if constexpr (std::is_same_v<S, float>) {
+    st.table_in = &in.edge_table;
+  } else {
+    auto table = st.table.mat(st.U, in.edge_table.cols());
+    table = in.edge_table.template cast<S>();
+  }
   auto numeric = st.numeric.mat(in.edge_numeric.rows(), in.edge_numeric.cols());
   numeric = in.edge_numeric.template cast<S>();
   if (cfg.uses(kPriorTargetEdge) && in.pair_priors.rows() == st.N) {
@@ -53,32 +57,38 @@ void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const Ma
   const Index Dt = cfg.edge_text_features, G = cfg.edge_numeric_features;
   const Index Pe = cfg.uses(kPriorTargetEdge) ? cfg.pair_priors : 0;
   auto q = st.q.mat(n, T), k = st.k.mat(n, T), v = st.v.mat(n, T), s = st.s.mat(n, T);
-  gemm_nt(q, X, P.q_w, false);
+  gemm_nt(q, X, P.q_w, false, P.packed);
   q.rowwise() += P.q_b.row(0);
-  gemm_nt(k, X, P.k_w, false);
+  gemm_nt(k, X, P.k_w, false, P.packed);
   k.rowwise() += P.k_b.row(0);
-  gemm_nt(v, X, P.v_w, false);
+  gemm_nt(v, X, P.v_w, false, P.packed);
   v.rowwise() += P.v_b.row(0);
-  gemm_nt(s, X, P.skip_w, false);
+  gemm_nt(s, X, P.skip_w, false, P.packed);
   s.rowwise() += P.skip_b.row(0);
   auto ptab = st.ptab.mat(st.U, T);
-  gemm_nt(ptab, st.table.view(st.U, Dt), P.e_w.leftCols(Dt), false);
+  if constexpr (std::is_same_v<S, float>)
+    gemm_nt(ptab, *st.table_in, P.e_w.leftCols(Dt), false, P.packed);
+  else
+    gemm_nt(ptab, st.table.view(st.U, Dt), P.e_w.leftCols(Dt), false, P.packed);
   auto en = st.enumeric.mat(G > 0 ? st.E : 0, T);
-  if (G > 0) gemm_nt(en, st.numeric.view(st.E, G), P.e_w.middleCols(Dt, G), false);
+  if (G > 0) gemm_nt(en, st.numeric.view(st.E, G), P.e_w.middleCols(Dt, G), false, P.packed);
   auto ep = st.epri.mat(Pe > 0 ? st.N : 0, T);
-  if (Pe > 0) gemm_nt(ep, st.priors.view(st.N, Pe), P.e_w.middleCols(Dt + G, Pe), false);
+  if (Pe > 0) gemm_nt(ep, st.priors.view(st.N, Pe), P.e_w.middleCols(Dt + G, Pe), false, P.packed);
   lap(StageClock::projections);
   const Index Et = g.off[static_cast<std::size_t>(n)];
   // E_ij of every edge: table part + numeric part (scene edges) + prior part (target links).
+  // Float: the attention kernel gathers each node's rows as it uses them.
   auto eall = st.eall.mat(Et, T);
-  for (Index kk = 0; kk < Et; ++kk) {
-    const auto r = g.row[static_cast<std::size_t>(kk)], nu = g.num[static_cast<std::size_t>(kk)],
-               pi = g.pri[static_cast<std::size_t>(kk)];
-    eall.row(kk) = ptab.row(r);
-    if (nu >= 0 && G > 0) eall.row(kk) += en.row(nu);
-    if (pi >= 0 && Pe > 0) eall.row(kk) += ep.row(pi);
+  if constexpr (!std::is_same_v<S, float>) {
+    for (Index kk = 0; kk < Et; ++kk) {
+      const auto r = g.row[static_cast<std::size_t>(kk)], nu = g.num[static_cast<std::size_t>(kk)],
+                 pi = g.pri[static_cast<std::size_t>(kk)];
+      eall.row(kk) = ptab.row(r);
+      if (nu >= 0 && G > 0) eall.row(kk) += en.row(nu);
+      if (pi >= 0 && Pe > 0) eall.row(kk) += ep.row(pi);
+    }
+    lap(StageClock::gathers);
   }
-  lap(StageClock::gathers);
   auto al = st.alpha.mat(Et, H);
   auto m = st.m.mat(n, T);
   auto out = st.out.mat(n, T);
@@ -87,8 +97,11 @@ void tc_forward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const Ma
   for (Index i = 0; i < n; ++i) {
     const Index b = g.off[static_cast<std::size_t>(i)], e = g.off[static_cast<std::size_t>(i) + 1];
     if constexpr (std::is_same_v<S, float>) {
-      kernels().tc_attend(H, C, q.row(i).data(), k.data(), T, v.data(), T, g.src.data() + b, eall.data() + b * T, T,
-          e - b, scale, al.data() + b * H, amask ? amask + b * H : nullptr, m.row(i).data());
+      const auto at = static_cast<std::size_t>(b);
+      const EdgeParts parts{ptab.data(), g.row.data() + at, G > 0 ? en.data() : nullptr, g.num.data() + at,
+          Pe > 0 ? ep.data() : nullptr, g.pri.data() + at};
+      kernels().tc_attend(H, C, q.row(i).data(), k.data(), T, v.data(), T, g.src.data() + b, &parts,
+          eall.data() + b * T, T, e - b, scale, al.data() + b * H, amask ? amask + b * H : nullptr, m.row(i).data());
     } else {
       for (Index kk = b; kk < e; ++kk) {
         const auto j = g.src[static_cast<std::size_t>(kk)];
@@ -215,7 +228,10 @@ void tc_backward(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const M
   }
   {
     auto ge = Gd.e_w.leftCols(Dt);
-    gemm(ge, dptab.transpose(), st.table.view(st.U, Dt), true);
+    if constexpr (std::is_same_v<S, float>)
+      gemm(ge, dptab.transpose(), *st.table_in, true);
+    else
+      gemm(ge, dptab.transpose(), st.table.view(st.U, Dt), true);
   }
   if (G > 0) {
     auto ge = Gd.e_w.middleCols(Dt, G);

@@ -24,6 +24,9 @@ template <typename S>
 struct TcState {
   Index U = 0, E = 0, N = 0;      // table rows, scene edges, scene nodes (prior rows)
   Buf<S> table, numeric, priors;  // the layer's edge inputs
+  // Float: the caller's edge table itself (column-major, which the product reads as it is),
+  // in place of the copy `table`; valid while the GraphInput of the last tc_load lives.
+  const Eigen::MatrixXf* table_in = nullptr;
   Buf<S> q, k, v, s, ptab, enumeric, epri, eall, alpha, m, beta, out;
   Buf<S> amask;  // training noise: attention mask (edge, head)
 };
@@ -38,8 +41,8 @@ struct TcRowScratch {
   Buf<S> q, s, pq, alpha, wr, m, out, epri;
 };
 
-/// Copies the edge inputs of `in` into `st` (table, numeric, and the pair priors when the model
-/// feeds them to the target links).
+/// Copies the edge inputs of `in` into `st` (numeric, the pair priors when the model feeds them
+/// to the target links, and the table unless it can be read in place: see table_in).
 template <typename S>
 void tc_load(const ModelConfig& cfg, const GraphInput& in, TcState<S>& st);
 

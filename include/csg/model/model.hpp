@@ -10,9 +10,11 @@
 /// Inference is `const` and thread-safe (one Workspace per thread); after the first call with
 /// a given size the hot path allocates nothing.
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <span>
 #include <string>
 #include <string_view>
@@ -130,7 +132,8 @@ struct SceneCacheImpl;
 struct ForwardStageTimes {
   double inputs = 0;       ///< input rows and the message-passing graph (CSR) built from the GraphInput
   double projections = 0;  ///< the dense products: GAT W, TransformerConv q, k, v, skip and edge projections
-  double gathers = 0;      ///< TransformerConv's per-edge rows e_ij (table + numeric + prior parts)
+  double gathers = 0;      ///< TransformerConv's per-edge rows e_ij (table + numeric + prior parts), double
+                           ///< precision; float gathers them inside the attention kernel (in `attention`)
   double attention = 0;    ///< scores, grouped softmax and weighted aggregation (GAT and TransformerConv)
   double head = 0;         ///< v̂ fusion and the link head (Eq. 2)
   double total() const noexcept { return inputs + projections + gathers + attention + head; }
@@ -174,6 +177,34 @@ class SceneCache {
   std::unique_ptr<detail::SceneCacheImpl<Scalar>> impl_;
 };
 
+namespace detail {
+struct PackedWeights;  // src/model/packed_weights.cpp
+
+/// A float model's weight matrices in the layout of the dense-product kernel (docs/method.md
+/// §3.5), made by the first forward pass after the parameters were last handed out for
+/// writing, so that inference does not repack the same weights on every call. Copies start
+/// empty (they pack again on first use).
+class WeightPackSlot {
+ public:
+  WeightPackSlot() noexcept = default;
+  WeightPackSlot(const WeightPackSlot&) noexcept {}
+  WeightPackSlot& operator=(const WeightPackSlot&) noexcept {
+    reset();
+    return *this;
+  }
+  ~WeightPackSlot();
+  /// Drops the packed copy (the parameters may change).
+  void reset() noexcept;
+  /// The packed copy of `params` (laid out as `cfg`'s tensors), made on the first call after a
+  /// reset; thread-safe.
+  const PackedWeights& get(const ModelConfig& cfg, const float* params) const;
+
+ private:
+  mutable std::mutex mu_;
+  mutable std::atomic<const PackedWeights*> packed_{nullptr};
+};
+}  // namespace detail
+
 /// The CSG-TL model with parameters of type Scalar (float for inference, double for gradient
 /// checks).
 template <typename Scalar>
@@ -184,8 +215,13 @@ class BasicModel {
 
   const ModelConfig& config() const noexcept { return cfg_; }
   const std::vector<TensorInfo>& tensors() const noexcept { return layout_; }
-  /// All parameters, flat, in tensors() order.
-  std::span<Scalar> parameters() noexcept { return params_; }
+  /// All parameters, flat, in tensors() order. The span is for writes before the next forward
+  /// pass: each call drops the float kernels' packed copy of the weights, which the next forward
+  /// makes from the new values, so write through a span taken after the last forward.
+  std::span<Scalar> parameters() noexcept {
+    pack_.reset();
+    return params_;
+  }
   std::span<const Scalar> parameters() const noexcept { return params_; }
   /// The tensor called `name`, or nullptr.
   const TensorInfo* find_tensor(const std::string& name) const noexcept;
@@ -241,11 +277,15 @@ class BasicModel {
   std::span<const Scalar> forward_many(
       const GraphInput& scene, std::span<const TargetInput> targets, Workspace<Scalar>& ws) const;
 
+  /// The packed weights of the float kernels (null for double), made on first use.
+  const detail::PackedWeights* packed_weights() const;
+
  private:
   ModelConfig cfg_;
   std::vector<TensorInfo> layout_;
   std::vector<Scalar> params_;
   Calibration calib_;
+  detail::WeightPackSlot pack_;
 };
 
 using Model = BasicModel<float>;

@@ -3,11 +3,13 @@
 // variant the CPU has, and the batched forward_many against one forward() per target.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "csg/error.hpp"
@@ -114,71 +116,137 @@ TEST(CpuDispatch, GemmOfEveryVariantMatchesABruteForceProduct) {
   }
 }
 
-TEST(CpuDispatch, AttentionKernelsOfEveryVariantMatchBruteForce) {
-  const long H = 3, C = 20, T = H * C, nodes = 9, deg = 7;
-  const auto q = random_vec(T, 11), K = random_vec(nodes * T, 12), V = random_vec(nodes * T, 13),
-             E = random_vec(deg * T, 14), mask = random_vec(deg * H, 15);
-  const std::vector<std::int32_t> src = {3, 0, 8, 5, 5, 1, 7};
-  const float scale = 0.3f;
-  // Brute force: scores, softmax per head, aggregation (with the mask's values as weights).
-  std::vector<double> al(deg * H), m(T, 0.0);
-  for (long h = 0; h < H; ++h) {
-    double mx = -1e300, sum = 0;
-    for (long k = 0; k < deg; ++k) {
-      double s = 0;
-      for (long c = 0; c < C; ++c)
-        s +=
-            static_cast<double>(q[h * C + c]) * (K[src[k] * T + h * C + c] + static_cast<double>(E[k * T + h * C + c]));
-      al[k * H + h] = s * scale;
-      mx = std::max(mx, al[k * H + h]);
-    }
-    for (long k = 0; k < deg; ++k) sum += al[k * H + h] = std::exp(al[k * H + h] - mx);
-    for (long k = 0; k < deg; ++k) al[k * H + h] /= sum;
-    for (long k = 0; k < deg; ++k)
-      for (long c = 0; c < C; ++c)
-        m[h * C + c] +=
-            al[k * H + h] * mask[k * H + h] * (V[src[k] * T + h * C + c] + static_cast<double>(E[k * T + h * C + c]));
-  }
-  // GATConv: scores from per-node source scores and the node's destination score.
-  const auto ss = random_vec(nodes * H, 16), sd = random_vec(H, 17), bias = random_vec(T, 18),
-             hm = random_vec(nodes * T, 19);
-  std::vector<double> gal(deg * H), z(T);
-  for (long c = 0; c < T; ++c) z[c] = bias[c];
-  for (long h = 0; h < H; ++h) {
-    double mx = -1e300, sum = 0;
-    for (long k = 0; k < deg; ++k) {
-      const double s = static_cast<double>(ss[src[k] * H + h]) + sd[h];
-      gal[k * H + h] = s > 0 ? s : 0.2 * s;
-      mx = std::max(mx, gal[k * H + h]);
-    }
-    for (long k = 0; k < deg; ++k) sum += gal[k * H + h] = std::exp(gal[k * H + h] - mx);
-    for (long k = 0; k < deg; ++k) gal[k * H + h] /= sum;
-    for (long k = 0; k < deg; ++k)
-      for (long c = 0; c < C; ++c) z[h * C + c] += gal[k * H + h] * mask[k * H + h] * hm[src[k] * T + h * C + c];
-  }
-  const auto w = random_vec(T, 20);
+// gemm_packed over W packed once by pack_nt gives gemm's bits on the unpacked W^T, for column
+// ranges of W starting at any column (how the layers multiply by parts of one weight tensor),
+// rows past a multiple of 6, a last panel that is partly padding, and depth past a block.
+TEST(CpuDispatch, PackedGemmOfEveryVariantIsGemmBitForBit) {
+  const long sizes_n[] = {1, 7, 51}, sizes_m[] = {1, 17, 64, 130}, widths[] = {1, 40, 300};
+  std::uint64_t seed = 500;
   for (CpuLevel l : supported_levels()) {
-    SCOPED_TRACE(to_string(l));
     const Kernels& k = *detail::kernels_for(l);
-    std::vector<float> alpha(deg * H), mo(T);
-    k.tc_attend(H, C, q.data(), K.data(), T, V.data(), T, src.data(), E.data(), T, deg, scale, alpha.data(),
-        mask.data(), mo.data());
-    for (long i = 0; i < deg * H; ++i) EXPECT_NEAR(alpha[i], al[i], 1e-6);
-    for (long c = 0; c < T; ++c) EXPECT_NEAR(mo[c], m[c], 1e-5);
-    std::vector<float> galpha(deg * H), zo(T), xo(T);
-    k.gat_attend(H, C, ss.data(), sd.data(), hm.data(), T, src.data(), deg, bias.data(), galpha.data(), mask.data(),
-        zo.data(), xo.data());
-    for (long i = 0; i < deg * H; ++i) EXPECT_NEAR(galpha[i], gal[i], 1e-6);
-    for (long c = 0; c < T; ++c) {
-      EXPECT_NEAR(zo[c], z[c], 1e-5);
-      EXPECT_NEAR(xo[c], z[c] > 0 ? z[c] : std::expm1(z[c]), 1e-5);
+    ASSERT_GT(k.pack_width, 0) << to_string(l);
+    for (long M : sizes_m)
+      for (long W : widths) {
+        const auto w = random_vec(static_cast<std::size_t>(M * W), seed++);
+        const long panels = (M + k.pack_width - 1) / k.pack_width;
+        std::vector<float> packed(static_cast<std::size_t>(panels * k.pack_width * W) + 1, 7.0f);
+        k.pack_nt(M, W, w.data(), W, packed.data());
+        EXPECT_EQ(packed.back(), 7.0f) << "pack_nt writes past its size";
+        for (long n : sizes_n)
+          for (long c0 : {0L, W / 3, W - 1})
+            for (long K : {W - c0, (W - c0) / 2})
+              for (bool acc : {false, true}) {
+                const auto a = random_vec(static_cast<std::size_t>(n * K) + 1, seed++);
+                const long ldy = M + 3;
+                std::vector<float> want = random_vec(static_cast<std::size_t>(n * ldy), seed++);
+                std::vector<float> got = want;
+                k.gemm(n, M, K, a.data(), K, 1, w.data() + c0, 1, W, want.data(), ldy, acc);
+                k.gemm_packed(
+                    n, M, K, a.data(), K, 1, packed.data() + c0 * k.pack_width, W * k.pack_width, got.data(), ldy, acc);
+                ASSERT_EQ(got, want) << to_string(l) << " n=" << n << " M=" << M << " W=" << W << " c0=" << c0
+                                     << " K=" << K << " acc=" << acc;
+              }
+      }
+  }
+}
+
+// Shapes: heads that do not divide the vector width and ones that do (the softmax's whole-vector
+// path, with and without a tail), channels that are a multiple of it (the aggregation's register
+// blocks, one and two of them) and ones that are not, one incoming edge.
+TEST(CpuDispatch, AttentionKernelsOfEveryVariantMatchBruteForce) {
+  struct Shape {
+    long H, C, deg;
+  };
+  for (const Shape sh : {Shape{3, 20, 7}, Shape{4, 32, 7}, Shape{4, 32, 1}, Shape{4, 64, 5}, Shape{2, 16, 9},
+           Shape{1, 48, 5}, Shape{16, 8, 3}, Shape{8, 4, 7}}) {
+    SCOPED_TRACE("H=" + std::to_string(sh.H) + " C=" + std::to_string(sh.C) + " deg=" + std::to_string(sh.deg));
+    const long H = sh.H, C = sh.C, T = H * C, nodes = 9, deg = sh.deg;
+    const auto q = random_vec(T, 11), K = random_vec(nodes * T, 12), V = random_vec(nodes * T, 13),
+               mask = random_vec(deg * H, 15);
+    const std::vector<std::int32_t> all_src = {3, 0, 8, 5, 5, 1, 7, 2, 6};
+    const std::vector<std::int32_t> src(all_src.begin(), all_src.begin() + deg);
+    // The edge rows from their parts (a table row, a numeric row or none, a prior row or none),
+    // summed in that order as the kernel's gather does.
+    const long U = 4, En = 3, Pn = 2;
+    const auto table = random_vec(U * T, 14), numeric = random_vec(En * T, 21), prior = random_vec(Pn * T, 22);
+    const std::vector<std::int32_t> all_row = {2, 0, 3, 3, 1, 0, 2, 1, 3}, all_num = {-1, 0, 2, -1, 1, 1, -1, 0, 2},
+                                    all_pri = {1, -1, -1, 0, 1, -1, 0, -1, 1};
+    std::vector<float> E(static_cast<std::size_t>(deg * T));
+    for (long k = 0; k < deg; ++k)
+      for (long c = 0; c < T; ++c) {
+        float x = table[all_row[k] * T + c];
+        if (all_num[k] >= 0) x += numeric[all_num[k] * T + c];
+        if (all_pri[k] >= 0) x += prior[all_pri[k] * T + c];
+        E[k * T + c] = x;
+      }
+    const detail::EdgeParts parts{
+        table.data(), all_row.data(), numeric.data(), all_num.data(), prior.data(), all_pri.data()};
+    const float scale = 0.3f;
+    // Brute force: scores, softmax per head, aggregation (with the mask's values as weights).
+    std::vector<double> al(deg * H), m(T, 0.0);
+    for (long h = 0; h < H; ++h) {
+      double mx = -1e300, sum = 0;
+      for (long k = 0; k < deg; ++k) {
+        double s = 0;
+        for (long c = 0; c < C; ++c)
+          s += static_cast<double>(q[h * C + c]) *
+               (K[src[k] * T + h * C + c] + static_cast<double>(E[k * T + h * C + c]));
+        al[k * H + h] = s * scale;
+        mx = std::max(mx, al[k * H + h]);
+      }
+      for (long k = 0; k < deg; ++k) sum += al[k * H + h] = std::exp(al[k * H + h] - mx);
+      for (long k = 0; k < deg; ++k) al[k * H + h] /= sum;
+      for (long k = 0; k < deg; ++k)
+        for (long c = 0; c < C; ++c)
+          m[h * C + c] +=
+              al[k * H + h] * mask[k * H + h] * (V[src[k] * T + h * C + c] + static_cast<double>(E[k * T + h * C + c]));
     }
-    std::vector<float> logits(nodes);
-    k.relu_dot(nodes, T, hm.data(), T, w.data(), 0.5f, logits.data());
-    for (long i = 0; i < nodes; ++i) {
-      double r = 0.5;
-      for (long c = 0; c < T; ++c) r += std::max(0.0f, hm[i * T + c]) * static_cast<double>(w[c]);
-      EXPECT_NEAR(logits[i], r, 1e-5);
+    // GATConv: scores from per-node source scores and the node's destination score.
+    const auto ss = random_vec(nodes * H, 16), sd = random_vec(H, 17), bias = random_vec(T, 18),
+               hm = random_vec(nodes * T, 19);
+    std::vector<double> gal(deg * H), z(T);
+    for (long c = 0; c < T; ++c) z[c] = bias[c];
+    for (long h = 0; h < H; ++h) {
+      double mx = -1e300, sum = 0;
+      for (long k = 0; k < deg; ++k) {
+        const double s = static_cast<double>(ss[src[k] * H + h]) + sd[h];
+        gal[k * H + h] = s > 0 ? s : 0.2 * s;
+        mx = std::max(mx, gal[k * H + h]);
+      }
+      for (long k = 0; k < deg; ++k) sum += gal[k * H + h] = std::exp(gal[k * H + h] - mx);
+      for (long k = 0; k < deg; ++k) gal[k * H + h] /= sum;
+      for (long k = 0; k < deg; ++k)
+        for (long c = 0; c < C; ++c) z[h * C + c] += gal[k * H + h] * mask[k * H + h] * hm[src[k] * T + h * C + c];
+    }
+    const auto w = random_vec(T, 20);
+    for (CpuLevel l : supported_levels()) {
+      SCOPED_TRACE(to_string(l));
+      const Kernels& k = *detail::kernels_for(l);
+      for (bool gather : {false, true}) {
+        SCOPED_TRACE(gather ? "rows gathered by the kernel" : "rows given");
+        std::vector<float> alpha(deg * H), mo(T), rows = E;
+        if (gather) std::fill(rows.begin(), rows.end(), std::nanf(""));
+        k.tc_attend(H, C, q.data(), K.data(), T, V.data(), T, src.data(), gather ? &parts : nullptr, rows.data(), T,
+            deg, scale, alpha.data(), mask.data(), mo.data());
+        EXPECT_EQ(rows, E);
+        for (long i = 0; i < deg * H; ++i) EXPECT_NEAR(alpha[i], al[i], 1e-6);
+        for (long c = 0; c < T; ++c) EXPECT_NEAR(mo[c], m[c], 1e-5);
+      }
+      std::vector<float> galpha(deg * H), zo(T), xo(T);
+      k.gat_attend(H, C, ss.data(), sd.data(), hm.data(), T, src.data(), deg, bias.data(), galpha.data(), mask.data(),
+          zo.data(), xo.data());
+      for (long i = 0; i < deg * H; ++i) EXPECT_NEAR(galpha[i], gal[i], 1e-6);
+      for (long c = 0; c < T; ++c) {
+        EXPECT_NEAR(zo[c], z[c], 1e-5);
+        EXPECT_NEAR(xo[c], z[c] > 0 ? z[c] : std::expm1(z[c]), 1e-5);
+      }
+      std::vector<float> logits(nodes);
+      k.relu_dot(nodes, T, hm.data(), T, w.data(), 0.5f, logits.data());
+      for (long i = 0; i < nodes; ++i) {
+        double r = 0.5;
+        for (long c = 0; c < T; ++c) r += std::max(0.0f, hm[i * T + c]) * static_cast<double>(w[c]);
+        EXPECT_NEAR(logits[i], r, 1e-5);
+      }
     }
   }
 }
@@ -295,6 +363,42 @@ TEST(CpuDispatch, ModelForwardIsTheSameUnderEveryVariant) {
       for (std::size_t i = 0; i < want.size(); ++i)
         EXPECT_NEAR(got[i], want[i], 1e-6 * std::abs(want[i]) + 1e-7) << to_string(l) << " node " << i;
     }
+  }
+}
+
+// The float model packs its weights at the first forward; a write through parameters() drops the
+// packed copy, so the next forward sees the new values (as a model built from them does); a
+// copy packs its own; after set_cpu_level the old layout is not used.
+TEST(PackedWeights, FollowTheParametersAndTheActiveKernels) {
+  const ModelConfig c = rich_config(TargetFlow::both_ways);
+  Model m(c);
+  m.init_random(5);
+  const GraphInput in = rich_input(c, 60, 7);
+  auto forward = [&](const Model& model) {
+    Workspace<float> ws;
+    const auto p = model.forward(in, ws);
+    return std::vector<float>(p.begin(), p.end());
+  };
+  const std::vector<float> before = forward(m);
+  ASSERT_NE(m.packed_weights(), nullptr);
+  for (float& x : m.parameters()) x *= 0.75f;
+  const std::vector<float> after = forward(m);
+  Model fresh(c);
+  std::copy(m.parameters().begin(), m.parameters().end(), fresh.parameters().begin());
+  EXPECT_EQ(after, forward(fresh));
+  EXPECT_NE(after, before);
+  const Model copy = m;  // NOLINT(performance-unnecessary-copy-initialization): the copy is the test
+  EXPECT_NE(copy.packed_weights(), m.packed_weights());
+  EXPECT_EQ(forward(copy), after);
+  const auto levels = supported_levels();
+  if (levels.size() < 2) GTEST_SKIP() << "one instruction set on this CPU: no other layout to switch to";
+  LevelGuard g;
+  const Model& packed_once = m;  // const: parameters() would drop the packed copy
+  for (CpuLevel l : levels) {
+    set_cpu_level(l);
+    Model packed_here(c);
+    std::copy(packed_once.parameters().begin(), packed_once.parameters().end(), packed_here.parameters().begin());
+    EXPECT_EQ(forward(packed_once), forward(packed_here)) << to_string(l) << ": m was packed for another variant";
   }
 }
 
