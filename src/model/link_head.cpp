@@ -34,7 +34,7 @@ void head_target_rows(const ModelConfig& cfg, const HeadTensors<CMatMap<S>>& P, 
   const CMatMap<S> a(a_rows, N, M);
   auto hz = st.hz.mat(N, M);
   for (Index i = 0; i < N; ++i) hz.row(i) = a.row(i) + at.row(0);
-  if (ph) gemm_nt(hz, priors.template cast<S>(), P.w1.rightCols(Pn), true);
+  if (ph) gemm_nt(hz, priors.template cast<S>(), P.w1.rightCols(Pn), true, P.packed);
   auto logits = st.logits.mat(N, 1), prob = st.prob.mat(N, 1);
   const S b2 = P.b2(0, 0);
   if constexpr (std::is_same_v<S, float>)

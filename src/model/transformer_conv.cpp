@@ -141,7 +141,7 @@ void tc_target_row(const ModelConfig& cfg, const TcTensors<CMatMap<S>>& P, const
   s += P.skip_b;
   const auto K = scene.k.view(N, T), V = scene.v.view(N, T), ptab = scene.ptab.view(U, T);
   auto ep = w.epri.mat(Pe > 0 ? N : 0, T);
-  if (Pe > 0) gemm_nt(ep, priors.template cast<S>(), P.e_w.middleCols(Dt + G, Pe), false);
+  if (Pe > 0) gemm_nt(ep, priors.template cast<S>(), P.e_w.middleCols(Dt + G, Pe), false, P.packed);
   auto pq = w.pq.mat(H, U);  // q_h · Ptab_r,h
   auto al = w.alpha.mat(H, N);
   auto wr = w.wr.mat(H, U);  // attention mass per table row
