@@ -257,6 +257,18 @@ void micro(KIndex kc, const float* const* arow, KIndex acs, const float* wp, flo
   if (mr > 5) put(5, c0[5], c1[5]);
 }
 
+/// One panel of B (kc x nc, B(k, j) = b[k*brs + j*bcs]) into wp as kc rows of NR, zero past nc.
+inline void pack_panel(KIndex kc, KIndex nc, const float* b, KIndex brs, KIndex bcs, float* wp) noexcept {
+  for (KIndex jj = 0; jj < NR; ++jj) {
+    if (jj < nc) {
+      const float* bj = b + jj * bcs;
+      for (KIndex k = 0; k < kc; ++k) wp[k * NR + jj] = bj[k * brs];
+    } else {
+      for (KIndex k = 0; k < kc; ++k) wp[k * NR + jj] = 0.0f;
+    }
+  }
+}
+
 /// The row blocks of Y (+)= A * B over one packed panel (kc x NR at wp) of B's columns j0..j0+nc.
 inline void panel(KIndex n, KIndex kc, const float* a, KIndex ars, KIndex acs, const float* wp, float* y, KIndex ldy,
     KIndex nc, bool first) noexcept {
@@ -289,14 +301,7 @@ void gemm(KIndex n, KIndex M, KIndex K, const float* a, KIndex ars, KIndex acs, 
         for (KIndex k = 0; k < kc; ++k)
           std::memcpy(wp + k * NR, b + (k0 + k) * brs + j0, NR * sizeof(float));
       } else {
-        for (KIndex jj = 0; jj < NR; ++jj) {
-          if (jj < nc) {
-            const float* bj = b + (j0 + jj) * bcs + k0 * brs;
-            for (KIndex k = 0; k < kc; ++k) wp[k * NR + jj] = bj[k * brs];
-          } else {
-            for (KIndex k = 0; k < kc; ++k) wp[k * NR + jj] = 0.0f;
-          }
-        }
+        pack_panel(kc, nc, b + j0 * bcs + k0 * brs, brs, bcs, wp);
       }
       panel(n, kc, a + k0 * acs, ars, acs, wp, y + j0, ldy, nc, k0 == 0 && !accumulate);
     }
@@ -306,17 +311,8 @@ void gemm(KIndex n, KIndex M, KIndex K, const float* a, KIndex ars, KIndex acs, 
 // Panel p of a packed W (M x K, row stride ldw, B = W^T) holds rows p*NR.. of W as K x NR,
 // zero past row M: the layout gemm packs into wp, for every depth at once.
 void pack_nt(KIndex M, KIndex K, const float* w, KIndex ldw, float* out) noexcept {
-  for (KIndex j0 = 0; j0 < M; j0 += NR) {
-    float* panel_out = out + (j0 / NR) * K * NR;
-    for (KIndex jj = 0; jj < NR; ++jj) {
-      if (j0 + jj < M) {
-        const float* wj = w + (j0 + jj) * ldw;
-        for (KIndex k = 0; k < K; ++k) panel_out[k * NR + jj] = wj[k];
-      } else {
-        for (KIndex k = 0; k < K; ++k) panel_out[k * NR + jj] = 0.0f;
-      }
-    }
-  }
+  for (KIndex j0 = 0; j0 < M; j0 += NR)
+    pack_panel(K, M - j0 < NR ? M - j0 : NR, w + j0 * ldw, 1, ldw, out + (j0 / NR) * K * NR);
 }
 
 // Rows per block of gemm_packed: B is packed whole, so the loop can take a block of A's rows
