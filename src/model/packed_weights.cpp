@@ -1,5 +1,7 @@
 // The float model's packed weights (kernels.hpp PackedWeights, model.hpp WeightPackSlot).
 
+#include <functional>
+
 #include "csg/model/model.hpp"
 #include "kernels.hpp"
 #include "layout.hpp"
@@ -40,8 +42,9 @@ bool PackedWeights::find(
     const float* p, Index rows, Index cols, Index ld, const float*& bp, KIndex& panel_stride) const noexcept {
   if (kernels != &detail::kernels()) return false;  // set_cpu_level since: another layout
   const Index nr = kernels->pack_width;
+  const std::less<const float*> before;  // a total order, also for pointers into other objects
   for (const Entry& e : entries) {
-    if (p < e.w || p >= e.w + e.rows * e.cols) continue;
+    if (before(p, e.w) || !before(p, e.w + e.rows * e.cols)) continue;
     const Index off = p - e.w, r0 = off / e.cols, c0 = off % e.cols;
     if (ld != e.cols || r0 % nr != 0 || r0 + rows > e.rows || c0 + cols > e.cols) return false;
     bp = data.data() + e.at + (r0 / nr) * e.cols * nr + c0 * nr;
