@@ -412,9 +412,7 @@ template void detail::forward_graph<double>(
 template <typename S>
 std::span<const S> BasicModel<S>::forward(const GraphInput& in, Workspace<S>& ws) const {
   validate(in);
-  auto& w = ws.impl();
-  detail::forward_graph(*this, in, w, TrainingNoise{});
-  return {w.head.prob.v.data(), static_cast<std::size_t>(w.N)};
+  return detail::forward_validated(*this, in, ws.impl());
 }
 
 template <typename S>

@@ -282,14 +282,8 @@ SetFigures evaluate_examples(const Model& model, const std::vector<TrainingExamp
   std::vector<std::vector<double>> scores(static_cast<std::size_t>(threads));
   std::vector<std::vector<std::uint8_t>> truth(static_cast<std::size_t>(threads));
   parallel_for(examples.size(), threads, [&](std::size_t t, std::size_t k) {
-    std::span<const float> p;
-    if (validated) {
-      auto& w = ws[t].impl();
-      detail::forward_graph(model, examples[k].input, w, TrainingNoise{});
-      p = {w.head.prob.v.data(), static_cast<std::size_t>(w.N)};
-    } else {
-      p = model.forward(examples[k].input, ws[t]);
-    }
+    const auto p = validated ? detail::forward_validated(model, examples[k].input, ws[t].impl())
+                             : model.forward(examples[k].input, ws[t]);
     const auto& y = examples[k].labels;
     loss[k] = static_cast<double>(detail::graph_loss<float>(model.last_logits(ws[t]).first(y.size()), y, lo, {}));
     scores[t].assign(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(y.size()));

@@ -3,6 +3,7 @@
 // order) and the full-graph forward pass shared by inference and training.
 
 #include <array>
+#include <span>
 
 #include "csg/model/gradients.hpp"
 #include "csg/model/model.hpp"
@@ -56,6 +57,14 @@ struct SceneCacheImpl {
 /// masks drawn from `noise.seed`; none when every rate is 0). `in` must be validated already.
 template <typename S>
 void forward_graph(const BasicModel<S>& model, const GraphInput& in, WorkspaceImpl<S>& w, const TrainingNoise& noise);
+
+/// BasicModel::forward without its input check, for inputs validated already (the trainer's
+/// per-epoch evaluation): the probabilities p_i, pointing into `w`.
+template <typename S>
+std::span<const S> forward_validated(const BasicModel<S>& model, const GraphInput& in, WorkspaceImpl<S>& w) {
+  forward_graph(model, in, w, TrainingNoise{});
+  return {w.head.prob.v.data(), static_cast<std::size_t>(w.N)};
+}
 
 /// The input of the TransformerConv of the last forward_graph: the (dropped) output of the last
 /// GATConv layer, or x0 without GATConv layers.
