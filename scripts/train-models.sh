@@ -20,6 +20,7 @@
 # Every setting below was chosen on those validation sets (docs/results.md, "Training"); none on a test set.
 #   scripts/train-models.sh [build-folder]
 #   CSG_DATA_DIR (default ../shared/data) is the public data folder; CSG_TRAIN_EPOCHS overrides the epochs.
+#   CSG_TRAIN_JOBS: how many train at once (default 2 with 2 cores and 15 GiB free, else 1).
 #   For experiments (scripts/eval-heldout.sh): CSG_MODELS (default "csg-tl csg-tl-nocs csg-tl-paper
 #   csg-tl-cacheable") picks the models, CSG_MODELS_OUT (default data/models) their folder, and
 #   CSG_EXCLUDE_TARGETS a file of categories never used as a training target (--exclude-targets).
@@ -58,19 +59,58 @@ knowledge=(--knowledge-match lists --category-dropout 0.3)
 shipped=(--known-context --attributes map_rooms --priors --prior-use node_input+target_edge+head+logit --bilinear 32
   --listwise 1 --bce 0.3 --dropout 0.3 --attention-dropout 0.2 --context-dropout 0.5
   --weight-decay 0.01 --ema 0.99 --lr 1e-3 --schedule cosine --epochs "${CSG_TRAIN_EPOCHS:-12}")
+# Two trainings at once when the machine has the cores and the memory (each holds its examples,
+# about 6.5 GB at its peak): a trainer's second thread gains about 1.5x, a second process nearly 2x.
+# Each keeps --threads $(nproc), so the one left running alone uses every core; the weights are
+# the same bits for any thread count (docs/method.md §4.3). CSG_TRAIN_JOBS=1 runs them one by one.
+mem_kb=$(awk '/^MemAvailable:/ {print $2}' /proc/meminfo 2>/dev/null || echo 0)
+jobs_max=1
+[ "$(nproc)" -lt 2 ] || [ "${mem_kb:-0}" -lt $((15 * 1024 * 1024)) ] || jobs_max=2
+jobs_max="${CSG_TRAIN_JOBS:-$jobs_max}"
+[[ "$jobs_max" =~ ^[1-9][0-9]*$ ]] || { echo "train-models.sh: CSG_TRAIN_JOBS must be a positive integer" >&2; exit 2; }
 mkdir -p "$dest" "$logs"
 [ "$dest" != data/models ] || "$build/tools/csg-eval" links --train "$data/ithor/rooms" --train-rooms 1-20 \
   --test "ithor=$data/ithor/rooms" --save-cooccurrence data/models/cooccurrence.json >/dev/null
-! want csg-tl || time "$build/tools/csg-train" "${sources[@]}" "${shipped[@]}" --features commonsense "${knowledge[@]}" \
+t0=$(date +%s%N)
+running=0 failed=0
+# Runs one training (its output in $logs/NAME.out when others run beside it) and prints its time.
+train_one() {
+  local name=$1 start rc=0
+  shift
+  start=$(date +%s%N)
+  if [ "$jobs_max" -eq 1 ]; then "$@" || rc=$?; else "$@" >"$logs/$name.out" 2>&1 || rc=$?; fi
+  local secs=$(( ($(date +%s%N) - start) / 1000000 ))
+  if [ "$rc" -ne 0 ]; then
+    echo "train-models.sh: $name failed (exit $rc)$([ "$jobs_max" -eq 1 ] || echo "; its output: $logs/$name.out")" >&2
+  else
+    [ "$jobs_max" -eq 1 ] || tail -n 1 "$logs/$name.out"
+    printf '%s: %d.%03d s\n' "$name" $((secs / 1000)) $((secs % 1000))
+  fi
+  return "$rc"
+}
+reap() { if wait -n; then :; else failed=1; fi; running=$((running - 1)); }
+launch() {
+  want "$1" || return 0
+  if [ "$jobs_max" -eq 1 ]; then train_one "$@" || failed=1; return 0; fi
+  while [ "$running" -ge "$jobs_max" ]; do reap; done
+  train_one "$@" &
+  running=$((running + 1))
+}
+# The longest first, so that the short one fills the gap at the end.
+launch csg-tl "$build/tools/csg-train" "${sources[@]}" "${shipped[@]}" --features commonsense "${knowledge[@]}" \
   --log "$logs/csg-tl.jsonl" --curve "$logs/csg-tl.svg" -o "$dest/csg-tl.csgm"
-# The ablation keeps the data and the architecture and drops every knowledge-base feature (texts
-# and knowledge matches); category dropout would leave it nothing to rank by.
-! want csg-tl-nocs || time "$build/tools/csg-train" "${sources[@]}" "${shipped[@]}" --features category_only \
-  --log "$logs/csg-tl-nocs.jsonl" --curve "$logs/csg-tl-nocs.svg" -o "$dest/csg-tl-nocs.csgm"
-! want csg-tl-paper || time "$build/tools/csg-train" "${sources[@]}" --features commonsense --epochs "${CSG_TRAIN_EPOCHS:-6}" \
-  --patience 3 --log "$logs/csg-tl-paper.jsonl" --curve "$logs/csg-tl-paper.svg" -o "$dest/csg-tl-paper.csgm"
 # The default's settings with this model's prior use (CLI11 refuses a second --prior-use) and flow.
 cacheable=("${shipped[@]/node_input+target_edge+head+logit/target_edge+head+logit}")
-! want csg-tl-cacheable || time "$build/tools/csg-train" "${sources[@]}" "${cacheable[@]}" --flow into_target \
+launch csg-tl-cacheable "$build/tools/csg-train" "${sources[@]}" "${cacheable[@]}" --flow into_target \
   --features commonsense "${knowledge[@]}" --log "$logs/csg-tl-cacheable.jsonl" --curve "$logs/csg-tl-cacheable.svg" \
   -o "$dest/csg-tl-cacheable.csgm"
+# The ablation keeps the data and the architecture and drops every knowledge-base feature (texts
+# and knowledge matches); category dropout would leave it nothing to rank by.
+launch csg-tl-nocs "$build/tools/csg-train" "${sources[@]}" "${shipped[@]}" --features category_only \
+  --log "$logs/csg-tl-nocs.jsonl" --curve "$logs/csg-tl-nocs.svg" -o "$dest/csg-tl-nocs.csgm"
+launch csg-tl-paper "$build/tools/csg-train" "${sources[@]}" --features commonsense --epochs "${CSG_TRAIN_EPOCHS:-6}" \
+  --patience 3 --log "$logs/csg-tl-paper.jsonl" --curve "$logs/csg-tl-paper.svg" -o "$dest/csg-tl-paper.csgm"
+while [ "$running" -gt 0 ]; do reap; done
+total=$(( ($(date +%s%N) - t0) / 1000000 ))
+printf 'train-models.sh: %d job(s) at a time, %d.%03d s in all\n' "$jobs_max" $((total / 1000)) $((total % 1000))
+[ "$failed" -eq 0 ] || exit 1
