@@ -11,6 +11,10 @@ except its "id", which is made unique: "<set>/<file stem>:<line>#<copy>". The fi
 10,000-house file are the K-house file. With --distinct K only the first K houses of that order are
 used, cycled (copy c of house k is line c*K + k): a 10,000-house file of 10 copies of the
 1,000-house one, so that a time measured at both sizes compares the same houses (`--distinct 1000`).
+With --same-ids as well, every copy keeps the id of its first copy: the tools seed a house's
+episodes from its id, so the copies repeat the 1,000 houses' episodes exactly and the file is 10
+times their work, which times a tool's growth without the sampling noise of new episodes (its
+outputs then repeat ids; for timing only).
 The asset database the loader finds for OUT is the one of procthor/ (give csg tools
 --asset-db DATA/procthor/asset-database.json when OUT is elsewhere). The output is not committed.
 """
@@ -53,7 +57,11 @@ def main():
     ap.add_argument("--data", default=os.path.join(os.path.dirname(__file__), "..", "..", "shared", "data"))
     ap.add_argument("--houses", type=int, default=10000)
     ap.add_argument("--distinct", type=int, default=0, help="cycle the first K houses of the mix (0 = all)")
+    ap.add_argument("--same-ids", action="store_true", help="with --distinct: copies keep the first copy's id")
     args = ap.parse_args()
+    if args.same_ids and args.distinct <= 0:
+        print("error: --same-ids needs --distinct K", file=sys.stderr)
+        return 2
     sets = sources(args.data)
     if not sets:
         print(f"error: no ProcTHOR houses under {args.data} (scripts/fetch-data.sh fetches them)", file=sys.stderr)
@@ -69,7 +77,8 @@ def main():
             order.append((s, k % len(houses), k // len(houses)))
     if args.distinct > 0:
         base = order[:args.distinct]
-        order = [(s, k, c * 1000 + copy) for c in range(args.houses // len(base) + 1) for s, k, copy in base]
+        order = [(s, k, copy if args.same_ids else c * 1000 + copy)
+                 for c in range(args.houses // len(base) + 1) for s, k, copy in base]
         order = order[:args.houses]
     os.makedirs(os.path.dirname(os.path.abspath(args.out)), exist_ok=True)
     tmp = args.out + ".part"
