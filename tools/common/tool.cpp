@@ -9,6 +9,10 @@
 #include <exception>
 #include <iostream>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 #include "common/batch.hpp"
 
 #include "csg/error.hpp"
@@ -36,6 +40,20 @@ int check_stdout(const std::string& name, int code) {
   return code;
 }
 
+// A tool's start-up allocates and frees tens of MB (the JSON parsers' buffers, the knowledge
+// base's tree, the weights): every fresh page is a page fault, about 4 µs on a virtual machine,
+// and glibc hands large freed blocks straight back to the kernel. Blocks up to 32 MB therefore
+// come from the heap, where the next allocation reuses them, the heap grows in steps of 64 MB of
+// address space (pages are only faulted when written), and up to 512 MB of free heap is kept.
+// docs/performance.md "Start-up" has the measurement; memory a tool holds is unchanged.
+void tune_allocator() noexcept {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TOP_PAD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
+}
+
 }  // namespace
 
 void add_common_options(CLI::App& app, CommonOptions& opts, bool batch) {
@@ -52,6 +70,7 @@ void add_common_options(CLI::App& app, CommonOptions& opts, bool batch) {
 }
 
 int run_tool(CLI::App& app, int argc, char** argv, const CommonOptions& opts, const std::function<int()>& body) {
+  tune_allocator();
   const std::string name = app.get_name();
   try {
     app.parse(argc, argv);
