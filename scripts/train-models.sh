@@ -60,7 +60,7 @@ shipped=(--known-context --attributes map_rooms --priors --prior-use node_input+
   --listwise 1 --bce 0.3 --dropout 0.3 --attention-dropout 0.2 --context-dropout 0.5
   --weight-decay 0.01 --ema 0.99 --lr 1e-3 --schedule cosine --epochs "${CSG_TRAIN_EPOCHS:-12}")
 # Two trainings at once when the machine has the cores and the memory (each holds its examples,
-# about 6.5 GB at its peak): a trainer's second thread gains about 1.5x, a second process nearly 2x.
+# about 6.4 GB at its peak): a trainer's second thread gains about 1.5x, a second process nearly 2x.
 # Each keeps --threads $(nproc), so the one left running alone uses every core; the weights are
 # the same bits for any thread count (docs/method.md §4.3). CSG_TRAIN_JOBS=1 runs them one by one.
 mem_kb=$(awk '/^MemAvailable:/ {print $2}' /proc/meminfo 2>/dev/null || echo 0)

@@ -45,7 +45,7 @@ int check_stdout(const std::string& name, int code) {
 // and glibc hands large freed blocks straight back to the kernel. Blocks up to 32 MB therefore
 // come from the heap, where the next allocation reuses them, the heap grows in steps of 64 MB of
 // address space (pages are only faulted when written), and up to 512 MB of free heap is kept.
-// docs/performance.md "Start-up" has the measurement; memory a tool holds is unchanged.
+// docs/performance.md "Start-up" has the measurement; a tool's peak memory grows by 1–3 MB.
 void tune_allocator() noexcept {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
